@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(adaptarm VERSION 0.1.0 LANGUAGES C CXX)   # C: Cyclone's idlc emits C sources
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(ADAPTARM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ADAPTARM_BUILD_BENCH "Build the Google Benchmark executables" ON)
+option(ADAPTARM_WITH_FASTDDS "Build the Fast DDS transport backend" ON)
+option(ADAPTARM_WITH_CYCLONEDDS "Build the Cyclone DDS transport backend" ON)
+
+# Every adaptarm target links this for one warning policy.
+add_library(adaptarm_warnings INTERFACE)
+target_compile_options(adaptarm_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wno-deprecated-copy>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+if(ADAPTARM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Libraries and processes, one folder per concept (see docs/design.md).
+foreach(dir plant controller config sim transport recorder supervisor cli bench tests)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
