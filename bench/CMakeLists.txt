@@ -1,0 +1,10 @@
+if(NOT ADAPTARM_BUILD_BENCH)
+  return()
+endif()
+find_package(benchmark REQUIRED)
+# One benchmark source per component, built only when the component is.
+foreach(dir ${ADAPTARM_COMPONENTS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,9 @@
+if(NOT ADAPTARM_BUILD_TESTS)
+  return()
+endif()
+# One suite per component: tests/<component>/, built only when the component is.
+foreach(dir ${ADAPTARM_COMPONENTS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
