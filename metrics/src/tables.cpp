@@ -1,0 +1,55 @@
+#include "adaptarm/metrics/tables.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+namespace adaptarm::metrics {
+namespace {
+
+std::string fmt(double v, const char* spec = "%.4g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string to_csv(const std::vector<RunMetrics>& runs) {
+  std::ostringstream os;
+  os << "controller,scenario,joint,sample_period_s,window_start_s,duration_s,rms_error_rad,"
+        "rms_error_after_rad,max_error_rad,max_error_after_rad,iae_rad_s,rms_torque_Nm,"
+        "torque_tv_Nm_per_s,peak_torque_Nm\n";
+  for (const auto& r : runs) {
+    for (size_t i = 0; i < r.joints.size(); ++i) {
+      const auto& j = r.joints[i];
+      os << r.controller << ',' << r.scenario << ',' << i + 1 << ',' << fmt(r.sample_period, "%.6g") << ','
+         << fmt(r.window_start, "%.6g") << ',' << fmt(r.duration, "%.6g") << ','
+         << fmt(j.rms_error, "%.9g") << ',' << fmt(j.rms_error_after, "%.9g") << ','
+         << fmt(j.max_error, "%.9g") << ',' << fmt(j.max_error_after, "%.9g") << ','
+         << fmt(j.iae, "%.9g") << ',' << fmt(j.rms_torque, "%.9g") << ',' << fmt(j.torque_tv, "%.9g")
+         << ',' << fmt(j.peak_torque, "%.9g") << '\n';
+    }
+  }
+  return os.str();
+}
+
+std::string to_markdown(const std::vector<RunMetrics>& runs) {
+  std::ostringstream os;
+  if (runs.empty()) return "(no runs)\n";
+  const double window = runs.front().window_start;
+  os << "| scenario | controller | joint | RMS e, t≥" << fmt(window, "%g") << " s [rad] | max |e| [rad] | max |e|, t≥"
+     << fmt(window, "%g") << " s [rad] | IAE [rad·s] | RMS τ [N·m] | peak τ [N·m] | τ TV [N·m/s] | dt [ms] |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    for (size_t i = 0; i < r.joints.size(); ++i) {
+      const auto& j = r.joints[i];
+      os << "| " << r.scenario << " | " << r.controller << " | " << i + 1 << " | " << fmt(j.rms_error_after)
+         << " | " << fmt(j.max_error) << " | " << fmt(j.max_error_after) << " | " << fmt(j.iae) << " | "
+         << fmt(j.rms_torque) << " | " << fmt(j.peak_torque) << " | " << fmt(j.torque_tv) << " | "
+         << fmt(r.sample_period * 1e3, "%g") << " |\n";
+    }
+  }
+  return os.str();
+}
+
+}  // namespace adaptarm::metrics
