@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// Fixed-step simulation of paper eq 3,
+/// @f[ M(q)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q) = \tau - T_d(t), @f]
+/// with classical RK4 sub-steps and a zero-order hold on τ over each control period.
+
+#include "adaptarm/plant/arm_model.hpp"
+#include "adaptarm/plant/disturbance.hpp"
+#include "adaptarm/plant/friction.hpp"
+
+#include <Eigen/Cholesky>
+#include <memory>
+
+namespace adaptarm::plant {
+
+struct SimulatorOptions {
+  double substep = 1e-4;  ///< RK4 step [s], > 0
+};
+
+/// What the plant knows and a controller does not: published for comparison plots.
+struct PlantTruth {
+  double mass_norm = 0;      ///< ‖M(q)‖_F [kg·m²]
+  double coriolis_norm = 0;  ///< ‖C(q, q̇)‖_F (Christoffel C) [kg·m²/s]
+  double gravity_norm = 0;   ///< ‖G(q)‖_2 [N·m]
+  double energy = 0;         ///< kinetic + potential [J]
+  Eigen::VectorXd disturbance;  ///< T_d(time()) [N·m]
+  Eigen::VectorXd friction;     ///< F(q̇) [N·m]
+};
+
+/// Not thread-safe (one simulator per thread).
+class ArmSimulator {
+ public:
+  /// Throws std::invalid_argument if `model` is null, friction has joints but not dof() of
+  /// them, or options.substep is not positive and finite. State starts at q = q̇ = 0, t = 0.
+  ArmSimulator(std::unique_ptr<ArmModel> model, FrictionModel friction,
+               SimulatorOptions options = {});
+
+  /// Sets the state. Throws std::invalid_argument on a wrong size or non-finite value.
+  void reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0, double t0 = 0);
+
+  /// Advances by `period` [s] holding `tau` (size dof) constant. If period is a whole multiple
+  /// of the substep (within 1e-9 relative) it is split into equal sub-steps; otherwise into
+  /// full sub-steps followed by one shortened last sub-step. No allocation, no exceptions:
+  /// preconditions (tau size dof, period > 0) are checked by assert only.
+  void step(const Eigen::VectorXd& tau, double period);
+
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qd() const { return qd_; }
+  /// q̈ at the current state under the last held τ (zero τ after reset()).
+  const Eigen::VectorXd& qdd() const { return qdd_; }
+  double time() const { return t_; }
+
+  DisturbanceSet& disturbances() { return disturbances_; }
+  const DisturbanceSet& disturbances() const { return disturbances_; }
+  const FrictionModel& friction() const { return friction_; }
+  /// Forwards to ArmModel::set_payload; the state (q, q̇) is kept, q̈ is recomputed.
+  void set_payload(int link, double mass_kg);
+
+  ArmModel& model() { return *model_; }
+  const ArmModel& model() const { return *model_; }
+  const SimulatorOptions& options() const { return options_; }
+
+  /// Kinetic + potential energy at the current state [J].
+  double energy() const;
+  /// Norms of M, C, G, energy, T_d(time()) and F(q̇) at the current state.
+  PlantTruth truth() const;
+
+ private:
+  /// q̈ = M⁻¹(τ − T_d(t) − C q̇ − G − F) into `qdd`, using the workspaces.
+  void acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                    const Eigen::VectorXd& tau, Eigen::VectorXd& qdd);
+  void rk4_substep(double h, const Eigen::VectorXd& tau);
+
+  std::unique_ptr<ArmModel> model_;
+  FrictionModel friction_;
+  SimulatorOptions options_;
+  DisturbanceSet disturbances_;
+
+  double t_ = 0;
+  Eigen::VectorXd q_, qd_, qdd_, tau_held_;
+
+  // Workspaces sized at construction (step() never allocates).
+  Eigen::MatrixXd mass_;
+  Eigen::LLT<Eigen::MatrixXd> mass_llt_;
+  Eigen::VectorXd rhs_, cqd_, gravity_, friction_torque_, disturbance_;
+  Eigen::VectorXd k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, q_stage_, qd_stage_;
+  mutable Eigen::MatrixXd scratch_matrix_;  // for energy() and truth()
+  mutable Eigen::VectorXd scratch_vector_;
+};
+
+}  // namespace adaptarm::plant

@@ -1,0 +1,141 @@
+#include "adaptarm/plant/simulator.hpp"
+
+#include "check.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace adaptarm::plant {
+
+namespace {
+// Relative tolerance under which period / substep counts as a whole number (header contract).
+constexpr double kWholeMultipleTolerance = 1e-9;
+
+int checked_dof(const std::unique_ptr<ArmModel>& model) {
+  if (!model) throw std::invalid_argument("ArmSimulator model: must not be null");
+  return model->dof();
+}
+}  // namespace
+
+ArmSimulator::ArmSimulator(std::unique_ptr<ArmModel> model, FrictionModel friction,
+                           SimulatorOptions options)
+    : model_(std::move(model)),
+      friction_(std::move(friction)),
+      options_(options),
+      disturbances_(checked_dof(model_)) {
+  const int n = model_->dof();
+  detail::require(friction_.joints().empty() || friction_.joints().size() == std::size_t(n),
+                  "ArmSimulator friction.size", static_cast<double>(friction_.joints().size()),
+                  "must be 0 or the arm's dof");
+  detail::require_finite_positive("SimulatorOptions.substep", options_.substep);
+
+  mass_.setZero(n, n);
+  mass_llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  scratch_matrix_.setZero(n, n);
+  for (Eigen::VectorXd* v : {&q_, &qd_, &qdd_, &tau_held_, &rhs_, &cqd_, &gravity_,
+                             &friction_torque_, &disturbance_, &k1q_, &k1v_, &k2q_, &k2v_, &k3q_,
+                             &k3v_, &k4q_, &k4v_, &q_stage_, &qd_stage_, &scratch_vector_}) {
+    v->setZero(n);
+  }
+  reset(q_, qd_, 0);
+}
+
+void ArmSimulator::reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0, double t0) {
+  const int n = model_->dof();
+  detail::require(q0.size() == n, "reset q0.size", static_cast<double>(q0.size()),
+                  "must equal the arm's dof");
+  detail::require(qd0.size() == n, "reset qd0.size", static_cast<double>(qd0.size()),
+                  "must equal the arm's dof");
+  detail::require(q0.allFinite(), "reset q0", q0.sum(), "must be finite");
+  detail::require(qd0.allFinite(), "reset qd0", qd0.sum(), "must be finite");
+  detail::require(std::isfinite(t0), "reset t0", t0, "must be finite");
+  q_ = q0;
+  qd_ = qd0;
+  t_ = t0;
+  tau_held_.setZero();
+  acceleration(t_, q_, qd_, tau_held_, qdd_);
+}
+
+void ArmSimulator::acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                const Eigen::VectorXd& tau, Eigen::VectorXd& qdd) {
+  model_->mass_matrix(q, mass_);
+  model_->coriolis_vector(q, qd, cqd_);
+  model_->gravity(q, gravity_);
+  friction_.evaluate(qd, friction_torque_);
+  disturbances_.evaluate(t, disturbance_);
+  rhs_ = tau - disturbance_ - cqd_ - gravity_ - friction_torque_;
+  mass_llt_.compute(mass_);
+  qdd = rhs_;
+  mass_llt_.solveInPlace(qdd);
+}
+
+void ArmSimulator::rk4_substep(double h, const Eigen::VectorXd& tau) {
+  // State x = (q, q̇), ẋ = (q̇, q̈(t, q, q̇, τ)); the k*q_ are velocity slopes, k*v_ accelerations.
+  k1q_ = qd_;
+  acceleration(t_, q_, qd_, tau, k1v_);
+
+  q_stage_ = q_ + 0.5 * h * k1q_;
+  qd_stage_ = qd_ + 0.5 * h * k1v_;
+  k2q_ = qd_stage_;
+  acceleration(t_ + 0.5 * h, q_stage_, qd_stage_, tau, k2v_);
+
+  q_stage_ = q_ + 0.5 * h * k2q_;
+  qd_stage_ = qd_ + 0.5 * h * k2v_;
+  k3q_ = qd_stage_;
+  acceleration(t_ + 0.5 * h, q_stage_, qd_stage_, tau, k3v_);
+
+  q_stage_ = q_ + h * k3q_;
+  qd_stage_ = qd_ + h * k3v_;
+  k4q_ = qd_stage_;
+  acceleration(t_ + h, q_stage_, qd_stage_, tau, k4v_);
+
+  q_ += (h / 6.0) * (k1q_ + 2.0 * k2q_ + 2.0 * k3q_ + k4q_);
+  qd_ += (h / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
+  t_ += h;
+}
+
+void ArmSimulator::step(const Eigen::VectorXd& tau, double period) {
+  assert(tau.size() == model_->dof());
+  assert(period > 0);
+  tau_held_ = tau;
+  const double t_end = t_ + period;
+  const double ratio = period / options_.substep;
+  const double whole = std::round(ratio);
+  if (whole >= 1 && std::abs(ratio - whole) <= kWholeMultipleTolerance * ratio) {
+    const int count = static_cast<int>(whole);
+    const double h = period / count;
+    for (int i = 0; i < count; ++i) rk4_substep(h, tau_held_);
+  } else {
+    const int full = static_cast<int>(std::floor(ratio));
+    for (int i = 0; i < full; ++i) rk4_substep(options_.substep, tau_held_);
+    rk4_substep(period - full * options_.substep, tau_held_);
+  }
+  t_ = t_end;  // the sub-step sum may differ from period in the last bits
+  acceleration(t_, q_, qd_, tau_held_, qdd_);
+}
+
+void ArmSimulator::set_payload(int link, double mass_kg) {
+  model_->set_payload(link, mass_kg);
+  acceleration(t_, q_, qd_, tau_held_, qdd_);
+}
+
+double ArmSimulator::energy() const {
+  return model_->kinetic_energy(q_, qd_, scratch_matrix_) + model_->potential_energy(q_);
+}
+
+PlantTruth ArmSimulator::truth() const {
+  PlantTruth truth;
+  truth.energy = model_->kinetic_energy(q_, qd_, scratch_matrix_) + model_->potential_energy(q_);
+  truth.mass_norm = scratch_matrix_.norm();  // kinetic_energy() left M(q) in the workspace
+  model_->coriolis_matrix(q_, qd_, scratch_matrix_);
+  truth.coriolis_norm = scratch_matrix_.norm();
+  model_->gravity(q_, scratch_vector_);
+  truth.gravity_norm = scratch_vector_.norm();
+  disturbances_.evaluate(t_, truth.disturbance);
+  friction_.evaluate(qd_, truth.friction);
+  return truth;
+}
+
+}  // namespace adaptarm::plant

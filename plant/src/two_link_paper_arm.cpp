@@ -1,0 +1,86 @@
+#include "adaptarm/plant/two_link_paper_arm.hpp"
+
+#include "check.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace adaptarm::plant {
+
+namespace {
+void require_link(int link) {
+  detail::require(link == 0 || link == 1, "link", link, "must be 0 or 1 on the two-link arm");
+}
+}  // namespace
+
+TwoLinkPaperArm::TwoLinkPaperArm(const TwoLinkParams& params)
+    : params_(params), limits_(JointLimits::unbounded(2)) {
+  detail::require_finite_positive("TwoLinkParams.m1", params.m1);
+  detail::require_finite_positive("TwoLinkParams.m2", params.m2);
+  detail::require_finite_positive("TwoLinkParams.l1", params.l1);
+  detail::require_finite_positive("TwoLinkParams.l2", params.l2);
+  detail::require_finite_nonnegative("TwoLinkParams.g", params.g);
+}
+
+void TwoLinkPaperArm::mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const {
+  const double m1 = tip_mass1(), m2 = tip_mass2(), l1 = params_.l1, l2 = params_.l2;
+  const double c2 = std::cos(q[1]);
+  const double m12 = m2 * l2 * l2 + m2 * l1 * l2 * c2;
+  M.resize(2, 2);
+  M(0, 0) = (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2 * m2 * l1 * l2 * c2;
+  M(0, 1) = m12;
+  M(1, 0) = m12;
+  M(1, 1) = m2 * l2 * l2;
+}
+
+void TwoLinkPaperArm::coriolis_matrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                      Eigen::MatrixXd& C) const {
+  const double h = tip_mass2() * params_.l1 * params_.l2 * std::sin(q[1]);
+  C.resize(2, 2);
+  C(0, 0) = -h * qd[1];
+  C(0, 1) = -h * (qd[0] + qd[1]);
+  C(1, 0) = h * qd[0];
+  C(1, 1) = 0;
+}
+
+void TwoLinkPaperArm::coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                      Eigen::VectorXd& cqd) const {
+  const double h = tip_mass2() * params_.l1 * params_.l2 * std::sin(q[1]);
+  cqd.resize(2);
+  cqd[0] = -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]);
+  cqd[1] = h * qd[0] * qd[0];
+}
+
+void TwoLinkPaperArm::gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const {
+  const double m1 = tip_mass1(), m2 = tip_mass2(), l1 = params_.l1, l2 = params_.l2;
+  const double g = params_.g;
+  const double c12 = std::cos(q[0] + q[1]);
+  // The paper prints cos(q2) here; the Lagrangian of the tip masses gives cos(q1).
+  const double c_first = params_.paper_typo_g1 ? std::cos(q[1]) : std::cos(q[0]);
+  G.resize(2);
+  G[0] = (m1 + m2) * l1 * g * c_first + m2 * l2 * g * c12;
+  G[1] = m2 * l2 * g * c12;
+}
+
+double TwoLinkPaperArm::potential_energy(const Eigen::VectorXd& q) const {
+  const double height1 = params_.l1 * std::sin(q[0]);
+  const double height2 = height1 + params_.l2 * std::sin(q[0] + q[1]);
+  return params_.g * (tip_mass1() * height1 + tip_mass2() * height2);
+}
+
+void TwoLinkPaperArm::set_payload(int link, double mass_kg) {
+  require_link(link);
+  detail::require_finite_nonnegative("payload mass_kg", mass_kg);
+  payload_[link] = mass_kg;
+}
+
+double TwoLinkPaperArm::payload(int link) const {
+  require_link(link);
+  return payload_[link];
+}
+
+std::unique_ptr<ArmModel> TwoLinkPaperArm::clone() const {
+  return std::make_unique<TwoLinkPaperArm>(*this);
+}
+
+}  // namespace adaptarm::plant
