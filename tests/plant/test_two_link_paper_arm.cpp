@@ -1,0 +1,147 @@
+#include "adaptarm/plant/two_link_paper_arm.hpp"
+
+#include "plant_test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <random>
+
+namespace adaptarm::plant {
+namespace {
+
+constexpr int kRandomStates = 200;
+
+TEST(TwoLinkPaperArm, MassMatrixIsSymmetricPositiveDefinite) {
+  const TwoLinkPaperArm arm{TwoLinkParams{}};
+  std::mt19937_64 rng(42);
+  Eigen::MatrixXd M;
+  for (int trial = 0; trial < kRandomStates; ++trial) {
+    arm.mass_matrix(test::random_vector(rng, 2, M_PI), M);
+    EXPECT_EQ((M - M.transpose()).norm(), 0.0);  // the off-diagonals are one computed value
+    // det M = m2 l2² l1² (m1 + m2 s2²) ≥ m1 m2 l1² l2² = 3.84 > 0: far from 0, so 1e-3 is safe.
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 1e-3);
+  }
+}
+
+TEST(TwoLinkPaperArm, MassMatrixMatchesPaperAtZero) {
+  const TwoLinkPaperArm arm{TwoLinkParams{}};
+  Eigen::MatrixXd M;
+  arm.mass_matrix(Eigen::Vector2d::Zero(), M);
+  // (3+2)·0.64 + 2·1 + 2·2·0.8 = 8.4; 2 + 1.6 = 3.6; m2 l2² = 2. Exact in binary to ~1 ulp.
+  EXPECT_NEAR(M(0, 0), 8.4, 1e-12);
+  EXPECT_NEAR(M(0, 1), 3.6, 1e-12);
+  EXPECT_NEAR(M(1, 1), 2.0, 1e-12);
+}
+
+TEST(TwoLinkPaperArm, MassRateMinusTwoCoriolisIsSkewSymmetric) {
+  const TwoLinkPaperArm arm{TwoLinkParams{}};
+  std::mt19937_64 rng(7);
+  Eigen::MatrixXd C;
+  for (int trial = 0; trial < kRandomStates; ++trial) {
+    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
+    const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
+    arm.coriolis_matrix(q, qd, C);
+    // ε = 1e-5: truncation ε²·|M'''|·|q̇|³ ≈ 1e-10·3.2·27 ≈ 1e-8, rounding 1e-16·8/1e-5 ≈ 1e-10.
+    const Eigen::MatrixXd N = test::mass_matrix_rate(arm, q, qd, 1e-5) - 2 * C;
+    EXPECT_LT((N + N.transpose()).norm(), 1e-7) << "q = " << q.transpose();
+  }
+}
+
+TEST(TwoLinkPaperArm, CoriolisVectorIsMatrixTimesVelocity) {
+  const TwoLinkPaperArm arm{TwoLinkParams{}};
+  std::mt19937_64 rng(11);
+  Eigen::MatrixXd C;
+  Eigen::VectorXd cqd;
+  for (int trial = 0; trial < kRandomStates; ++trial) {
+    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
+    const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
+    arm.coriolis_matrix(q, qd, C);
+    arm.coriolis_vector(q, qd, cqd);
+    // Same products in another order: a few ulp of |h q̇²| ≤ 1.6·9·2.
+    EXPECT_LT((C * qd - cqd).norm(), 1e-12);
+  }
+}
+
+TEST(TwoLinkPaperArm, GravityIsGradientOfPotentialEnergy) {
+  const TwoLinkPaperArm arm{TwoLinkParams{}};
+  std::mt19937_64 rng(3);
+  Eigen::VectorXd G;
+  for (int trial = 0; trial < kRandomStates; ++trial) {
+    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
+    arm.gravity(q, G);
+    // ε = 1e-6: truncation ε²·|V'''| ≈ 1e-12·70, rounding 1e-16·70/1e-6 ≈ 1e-8.
+    EXPECT_LT((G - test::potential_gradient(arm, q, 1e-6)).norm(), 1e-7);
+  }
+}
+
+TEST(TwoLinkPaperArm, TypoFlagReproducesPrintedG1) {
+  TwoLinkParams params;
+  params.paper_typo_g1 = true;
+  const TwoLinkPaperArm printed(params);
+  const TwoLinkPaperArm corrected{TwoLinkParams{}};
+  const Eigen::Vector2d q(0.3, -1.1);
+  Eigen::VectorXd G_printed, G_corrected;
+  printed.gravity(q, G_printed);
+  corrected.gravity(q, G_corrected);
+  const double c12 = std::cos(q[0] + q[1]);
+  // The printed formula: (m1 + m2) l1 g cos(q2) + m2 l2 g cos(q1 + q2); rounding only.
+  EXPECT_NEAR(G_printed[0], 5 * 0.8 * 10 * std::cos(q[1]) + 2 * 10 * c12, 1e-12);
+  EXPECT_NEAR(G_corrected[0], 5 * 0.8 * 10 * std::cos(q[0]) + 2 * 10 * c12, 1e-12);
+  EXPECT_EQ(G_printed[1], G_corrected[1]);  // G2 is the same formula in both
+}
+
+TEST(TwoLinkPaperArm, PayloadAddsToTipMass) {
+  TwoLinkPaperArm loaded{TwoLinkParams{}};
+  loaded.set_payload(1, 5.0);
+  loaded.set_payload(1, 1.5);  // sets, does not add
+  TwoLinkParams heavier;
+  heavier.m2 += 1.5;
+  const TwoLinkPaperArm reference(heavier);
+
+  const Eigen::Vector2d q(0.4, 0.9), qd(-1.0, 2.0);
+  Eigen::MatrixXd M_loaded, M_reference, M_nominal;
+  Eigen::VectorXd G_loaded, G_reference;
+  loaded.mass_matrix(q, M_loaded);
+  reference.mass_matrix(q, M_reference);
+  loaded.gravity(q, G_loaded);
+  reference.gravity(q, G_reference);
+  EXPECT_DOUBLE_EQ(loaded.payload(1), 1.5);
+  EXPECT_LT((M_loaded - M_reference).norm(), 1e-12);  // same formula, rounding only
+  EXPECT_LT((G_loaded - G_reference).norm(), 1e-12);
+
+  // Link 0's payload sits at the elbow: M gains m l1² in the top-left entry only.
+  TwoLinkPaperArm elbow{TwoLinkParams{}};
+  elbow.set_payload(0, 2.0);
+  elbow.mass_matrix(q, M_loaded);
+  TwoLinkPaperArm{TwoLinkParams{}}.mass_matrix(q, M_nominal);
+  Eigen::Matrix2d expected_change = Eigen::Matrix2d::Zero();
+  expected_change(0, 0) = 2.0 * 0.8 * 0.8;
+  EXPECT_LT((M_loaded - M_nominal - expected_change).norm(), 1e-12);
+
+  // clone() keeps the payload.
+  EXPECT_DOUBLE_EQ(elbow.clone()->payload(0), 2.0);
+}
+
+TEST(TwoLinkPaperArm, RejectsBadParametersAndPayloads) {
+  TwoLinkParams params;
+  params.m1 = -1;
+  try {
+    TwoLinkPaperArm arm(params);
+    FAIL() << "negative m1 accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("m1 = -1"), std::string::npos) << error.what();
+  }
+  params = TwoLinkParams{};
+  params.l2 = std::nan("");
+  EXPECT_THROW(TwoLinkPaperArm{params}, std::invalid_argument);
+
+  TwoLinkPaperArm arm{TwoLinkParams{}};
+  EXPECT_THROW(arm.set_payload(2, 1.0), std::invalid_argument);
+  EXPECT_THROW(arm.set_payload(0, -0.1), std::invalid_argument);
+  EXPECT_THROW(arm.payload(-1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adaptarm::plant
