@@ -1,0 +1,17 @@
+add_library(adaptarm_controller
+  src/basis.cpp
+  src/config.cpp
+  src/controller.cpp
+  src/estimator.cpp
+  src/estimators.cpp
+  src/parameters.cpp
+  src/rbf_structured.cpp
+  src/sliding_frame.cpp
+  src/trajectory.cpp)
+add_library(adaptarm::controller ALIAS adaptarm_controller)
+target_include_directories(adaptarm_controller PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# adaptarm::plant: only the ArmModel / FrictionModel interfaces (computed torque, Lyapunov M).
+target_link_libraries(adaptarm_controller
+  PUBLIC Eigen3::Eigen adaptarm::plant
+  PRIVATE adaptarm_warnings)

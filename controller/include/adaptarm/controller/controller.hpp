@@ -1,0 +1,114 @@
+#pragma once
+/// @file
+/// Controller = SlidingFrame + Estimator: τ = f̂ + K s + K_s ⊙ sw(s), clamped (SPEC §2, §11).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "adaptarm/controller/config.hpp"
+#include "adaptarm/controller/estimator.hpp"
+#include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/controller/sliding_frame.hpp"
+#include "adaptarm/controller/trajectory.hpp"
+#include "adaptarm/plant/arm_model.hpp"
+#include "adaptarm/plant/friction.hpp"
+
+namespace adaptarm::control {
+
+/// Outcome of one step. Anything but Ok: τ was not written and nothing adapted.
+enum class StepStatus {
+  Ok,
+  WrongSize,           ///< q, q̇ or a reference vector is not of size n
+  NonFiniteState,      ///< NaN/Inf in q or q̇
+  NonFiniteReference,  ///< NaN/Inf in q_d, q̇_d or q̈_d
+  BadTimeStep,         ///< dt not finite and > 0, or t not finite
+  NonFiniteEstimate,   ///< the estimator produced NaN/Inf (diverged weights)
+};
+std::string_view to_string(StepStatus status);
+
+/// Everything a step exposes (SPEC §2.2). Vectors are of size n; written by every Ok step.
+struct Telemetry {
+  StepStatus status = StepStatus::Ok;  ///< of the last step
+  std::uint64_t steps = 0;             ///< Ok steps since construction / reset()
+  double time = 0;                     ///< t of the last Ok step [s]
+  Eigen::VectorXd e, s;                ///< tracking error [rad], sliding variable [rad/s]
+  Eigen::VectorXd f_hat;               ///< f̂ [N·m]
+  Eigen::VectorXd robust;              ///< K_s ⊙ sw(s) [N·m]
+  Eigen::VectorXd tau;                 ///< the clamped command [N·m]
+  /// V = ½ sᵀ M s + ½ Σ ‖W*_i − Ŵ_i‖²_F/Φ_i (paper eq 20, centre/width terms omitted: their
+  /// ideal values are unknown). M is M(q) of the diagnostic model if set, else the identity.
+  double lyapunov = 0;
+  double lyapunov_tracking = 0;        ///< ½ sᵀ M s
+  double lyapunov_weights = 0;         ///< ½ Σ ‖W̃_i‖²_F/Φ_i, after this step's adaptation
+  bool lyapunov_uses_model = false;
+  std::vector<double> weight_norms;    ///< ‖Ŵ_i‖_F, index as Estimator::weight_set(i)
+  ModelNorms model_norms;
+  std::int64_t compute_time_ns = 0;    ///< steady_clock time of the step (measurement only)
+};
+
+class Controller {
+ public:
+  /// Throws std::invalid_argument if `estimator` is null, of another dof, or a gain is bad.
+  Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator);
+
+  int dof() const { return frame_.dof(); }
+
+  /// One control step at time t [s] with period dt [s]: checks sizes and finiteness, computes
+  /// τ (size n) into `tau`, then adapts (unless frozen). On any error returns the status and
+  /// leaves `tau`, the weights and the telemetry vectors untouched. Allocation-free when
+  /// `tau` has size n.
+  StepStatus step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                  const Reference& ref, double dt, Eigen::VectorXd& tau);
+
+  const Telemetry& telemetry() const { return telemetry_; }
+  /// Estimator back to its initial state, telemetry cleared.
+  void reset();
+  void freeze_adaptation(bool frozen) { frozen_ = frozen; }
+  bool adaptation_frozen() const { return frozen_; }
+
+  /// Model whose M(q) is used in the Lyapunov diagnostic (cloned; nullptr = identity).
+  /// Throws std::invalid_argument if its dof differs.
+  void set_lyapunov_model(const plant::ArmModel* model);
+
+  /// Live parameters: frame "lambda", "K", "Ks", "phi", "effort_limit" (per joint),
+  /// "freeze_adaptation" (0/1), "reset_weights" (trigger), plus the estimator's.
+  std::vector<ParameterSpec> parameter_specs() const;
+  std::vector<ParameterValue> parameters() const;
+  /// Applies atomically or refuses (unknown name, wrong size, NaN/Inf, constraint) with a reason
+  /// naming name and value; on refusal nothing changes. Call between steps.
+  ParameterResult set_parameter(std::string_view name, const std::vector<double>& values);
+
+  const SlidingFrame& frame() const { return frame_; }
+  Estimator& estimator() { return *estimator_; }
+  const Estimator& estimator() const { return *estimator_; }
+
+ private:
+  StepStatus check_inputs(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                          const Reference& ref, double dt) const;
+
+  SlidingFrame frame_;
+  std::unique_ptr<Estimator> estimator_;
+  std::unique_ptr<plant::ArmModel> lyapunov_model_;
+  bool frozen_ = false;
+  FrameSignals signals_;
+  Eigen::VectorXd f_hat_, robust_, tau_;
+  Eigen::MatrixXd mass_;  // workspace for the Lyapunov diagnostic
+  Telemetry telemetry_;
+};
+
+/// Builds the controller of `config.type` for n = dof joints. `model` and `friction` are used
+/// (cloned/copied) only by "computed_torque", which requires both; others may pass nullptr.
+/// Throws std::invalid_argument naming the field and value on any bad configuration.
+std::unique_ptr<Controller> make_controller(const ControllerConfig& config, int dof,
+                                            const plant::ArmModel* model = nullptr,
+                                            const plant::FrictionModel* friction = nullptr);
+
+/// The estimator alone (same rules as make_controller).
+std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int dof,
+                                          const plant::ArmModel* model = nullptr,
+                                          const plant::FrictionModel* friction = nullptr);
+
+}  // namespace adaptarm::control

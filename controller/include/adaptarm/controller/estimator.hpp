@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// The part that differs between controllers: the estimate f̂ of
+/// f = M(q) q̈_r + C(q, q̇) q̇_r + G(q) + F(q̇) (paper eq 15) and its adaptation.
+///
+/// Step protocol (Controller::step): estimate() at the current signals (caches the basis), the
+/// frame computes τ, then adapt() integrates the laws by explicit Euler over the control period
+/// with that cached basis. Neither call allocates.
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/controller/sliding_frame.hpp"
+
+namespace adaptarm::control {
+
+/// One adaptive weight matrix Ŵ (nodes × outputs) and its adaptation gain Φ.
+struct WeightSet {
+  std::string name;           ///< e.g. "mass", "coriolis", "global"
+  Eigen::MatrixXd weights;    ///< Ŵ, the running estimate
+  Eigen::MatrixXd initial;    ///< Ŵ(0), restored by reset()
+  Eigen::MatrixXd reference;  ///< W* used by the Lyapunov diagnostic W̃ = W* − Ŵ (default 0)
+  double gain = 0;            ///< Φ ≥ 0 (0 = frozen)
+};
+
+/// Frobenius / Euclidean norms of the estimated model parts; NaN where a method has none.
+struct ModelNorms {
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  double mass = kNone;      ///< ‖M̂‖_F [kg·m²]
+  double coriolis = kNone;  ///< ‖Ĉ‖_F [kg·m²/s]
+  double gravity = kNone;   ///< ‖Ĝ‖ [N·m]
+  double friction = kNone;  ///< ‖F̂‖ [N·m]
+};
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  int dof() const { return dof_; }
+  /// The ControllerConfig::type that builds this estimator.
+  virtual std::string_view type() const = 0;
+
+  /// f̂ (size n) at `signals`; caches what adapt() needs.
+  virtual void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) = 0;
+  /// One explicit-Euler step of the adaptation laws over dt [s], using the basis cached by the
+  /// last estimate(). Methods without adaptation do nothing.
+  virtual void adapt(const FrameSignals& signals, double dt) = 0;
+  /// Weights, centres, widths back to their initial values.
+  virtual void reset();
+
+  virtual ModelNorms model_norms() const { return {}; }
+
+  // Adaptive weights, explicit so tests and tools can read, set and compare them.
+  int weight_set_count() const { return static_cast<int>(weight_sets_.size()); }
+  const WeightSet& weight_set(int index) const;
+  /// Throws std::invalid_argument on a bad index, a shape mismatch or a non-finite entry.
+  void set_weights(int index, const Eigen::MatrixXd& weights);
+  void set_reference_weights(int index, const Eigen::MatrixXd& reference);
+  /// Weight part of paper eq 20: ½ Σ_i tr(W̃_iᵀ Φ_i⁻¹ W̃_i) = ½ Σ_i ‖W*_i − Ŵ_i‖²_F / Φ_i,
+  /// over the sets with Φ_i > 0.
+  double weight_lyapunov() const;
+
+  /// Estimator-specific live parameters (the frame's are the Controller's).
+  virtual std::vector<ParameterSpec> parameter_specs() const { return {}; }
+  virtual std::vector<ParameterValue> parameter_values() const { return {}; }
+  /// Applies a value already checked against its spec by check_parameter(); unknown names are
+  /// ignored (the Controller only passes names from parameter_specs()).
+  virtual void apply_parameter(std::string_view /*name*/, const std::vector<double>& /*values*/) {}
+
+ protected:
+  explicit Estimator(int dof);
+  /// Adds a nodes × outputs set filled with `initial`; returns its index.
+  int add_weight_set(std::string name, int nodes, int outputs, double initial, double gain);
+  /// Ŵ += dt Φ (basis gradᵀ − leak Ŵ): one basis (nodes) shared by all outputs, grad the
+  /// output gradient (outputs). leak = k ‖s‖ (e-modification) or σ (σ-modification).
+  void integrate_weights(int index, const Eigen::VectorXd& basis, const Eigen::VectorXd& grad,
+                         double leak, double dt);
+  /// Ŵ[:, i] += dt Φ (basis[:, i] s_i − leak Ŵ[:, i]): one network per joint i.
+  void integrate_joint_weights(int index, const Eigen::MatrixXd& basis, const Eigen::VectorXd& s,
+                               double leak, double dt);
+
+  std::vector<WeightSet> weight_sets_;
+
+ private:
+  int dof_;
+};
+
+}  // namespace adaptarm::control

@@ -1,0 +1,160 @@
+#pragma once
+/// @file
+/// The estimators: RBF structured (default), RBF global, adaptive fuzzy, wavelet network,
+/// none (PD + robust) and the exact model (computed torque). Laws: docs/control-law.md.
+
+#include <memory>
+
+#include "adaptarm/controller/basis.hpp"
+#include "adaptarm/controller/config.hpp"
+#include "adaptarm/controller/estimator.hpp"
+#include "adaptarm/plant/arm_model.hpp"
+#include "adaptarm/plant/friction.hpp"
+
+namespace adaptarm::control {
+
+/// Paper §4.1: f̂ = M̂(q) q̈_r + Ĉ(q, q̇) q̇_r + Ĝ(q) + F̂(q̇), one RBF layer per part and one
+/// weight column per matrix/vector element (M̂_kl = Ŵ_M[:, k n + l]ᵀ h_M, …).
+/// Weight sets 0..3: "mass" (m_M × n²), "coriolis" (m_C × n²), "gravity" (m_G × n),
+/// "friction" (m_F × n). Law: Ŵ̇ = Φ (h ⊗ regressor-times-s − k ‖s‖ Ŵ), e.g.
+/// Ŵ̇_M[:, k n + l] = Φ_M (h_M s_k q̈_r,l − k ‖s‖ Ŵ_M[:, k n + l]).
+class RbfStructured final : public Estimator {
+ public:
+  enum Part { kMass = 0, kCoriolis = 1, kGravity = 2, kFriction = 3 };
+  /// Throws std::invalid_argument naming the field ("rbf_structured.<field>") and value.
+  RbfStructured(int dof, const RbfStructuredConfig& config);
+
+  std::string_view type() const override { return "rbf_smc"; }
+  void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void adapt(const FrameSignals& signals, double dt) override;
+  void reset() override;
+  ModelNorms model_norms() const override;
+
+  const GaussianLayer& layer(Part part) const { return layers_[part]; }
+  GaussianLayer& layer(Part part) { return layers_[part]; }
+  /// The latest M̂ and Ĉ (n × n), Ĝ and F̂ (n).
+  const Eigen::MatrixXd& mass_estimate() const { return mass_hat_; }
+  const Eigen::MatrixXd& coriolis_estimate() const { return coriolis_hat_; }
+  const Eigen::VectorXd& gravity_estimate() const { return gravity_hat_; }
+  const Eigen::VectorXd& friction_estimate() const { return friction_hat_; }
+
+  std::vector<ParameterSpec> parameter_specs() const override;
+  std::vector<ParameterValue> parameter_values() const override;
+  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+
+ private:
+  RbfStructuredConfig config_;
+  GaussianLayer layers_[4];
+  GaussianLayer initial_layers_[4];
+  Eigen::VectorXd box_low_[4], box_high_[4];
+  // Workspaces (sized at construction).
+  Eigen::VectorXd input_[4], basis_[4], output_grad_[4], node_gain_[4], d_widths_[4];
+  Eigen::MatrixXd d_centres_[4];
+  Eigen::MatrixXd mass_hat_, coriolis_hat_;
+  Eigen::VectorXd gravity_hat_, friction_hat_, elements_;
+};
+
+/// Option: f̂_i = Ŵ[:, i]ᵀ h(z_i), z_i = [e_i, ė_i, q_d,i, q̇_d,i, q̈_d,i]; one layer layout
+/// shared by the joints. Weight set 0 "global" (m × n); Ŵ̇[:, i] = Φ (h(z_i) s_i − k ‖s‖ Ŵ[:, i]).
+class RbfGlobal final : public Estimator {
+ public:
+  static constexpr int kInputs = 5;
+  RbfGlobal(int dof, const RbfGlobalConfig& config);
+
+  std::string_view type() const override { return "rbf_global"; }
+  void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void adapt(const FrameSignals& signals, double dt) override;
+  const GaussianLayer& layer() const { return layer_; }
+
+  std::vector<ParameterSpec> parameter_specs() const override;
+  std::vector<ParameterValue> parameter_values() const override;
+  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+
+ private:
+  double leakage_;
+  GaussianLayer layer_;
+  Eigen::VectorXd input_, node_basis_;
+  Eigen::MatrixXd basis_;  // m × n, column i = h(z_i)
+};
+
+/// AF-A: f̂_i = θ[:, i]ᵀ ξ(x_i), x_i = [q_i, q̇_i], ξ the normalised product of Gaussian
+/// memberships (centre-average defuzzification) on the full levels × levels grid.
+/// Weight set 0 "fuzzy" (rules × n); θ̇[:, i] = Γ_f (ξ(x_i) s_i − σ θ[:, i]).
+class AdaptiveFuzzy final : public Estimator {
+ public:
+  AdaptiveFuzzy(int dof, const FuzzyConfig& config);
+
+  std::string_view type() const override { return "adaptive_fuzzy"; }
+  void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void adapt(const FrameSignals& signals, double dt) override;
+  /// ξ of the last estimate(), rules × n (each column sums to 1).
+  const Eigen::MatrixXd& basis() const { return basis_; }
+  int rules() const { return rule_layer_.nodes(); }
+
+  std::vector<ParameterSpec> parameter_specs() const override;
+  std::vector<ParameterValue> parameter_values() const override;
+  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+
+ private:
+  double leakage_;
+  GaussianLayer rule_layer_;  // product of 1-D Gaussians = one 2-D Gaussian per rule
+  Eigen::VectorXd input_, rule_strength_;
+  Eigen::MatrixXd basis_;
+};
+
+/// WN: f̂_i = Ŵ[:, i]ᵀ ψ(x_i; t_i, d_i), x_i = [q_i, q̇_i], product Mexican hats; each joint has
+/// its own translations and dilations, adapted by the gradient laws with d ≥ d_min.
+/// Weight set 0 "wavelet" (m × n); Ŵ̇[:, i] = Γ_w (ψ s_i − k ‖s‖ Ŵ[:, i]).
+class WaveletNetwork final : public Estimator {
+ public:
+  WaveletNetwork(int dof, const WaveletConfig& config);
+
+  std::string_view type() const override { return "wavelet"; }
+  void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void adapt(const FrameSignals& signals, double dt) override;
+  void reset() override;
+  const WaveletLayer& layer(int joint) const { return layers_[joint]; }
+  WaveletLayer& layer(int joint) { return layers_[joint]; }
+
+  std::vector<ParameterSpec> parameter_specs() const override;
+  std::vector<ParameterValue> parameter_values() const override;
+  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+
+ private:
+  WaveletConfig config_;
+  std::vector<WaveletLayer> layers_, initial_layers_;
+  Eigen::VectorXd box_low_, box_high_;
+  Eigen::VectorXd input_, node_basis_, node_gain_;
+  Eigen::MatrixXd basis_;  // m × n
+  Eigen::MatrixXd inputs_; // 2 × n, x_i of the last estimate
+  Eigen::MatrixXd d_translations_, d_dilations_;
+};
+
+/// PD + robust: f̂ = 0 (the floor of the comparison).
+class NoEstimate final : public Estimator {
+ public:
+  explicit NoEstimate(int dof) : Estimator(dof) {}
+  std::string_view type() const override { return "pd_robust"; }
+  void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void adapt(const FrameSignals&, double) override {}
+};
+
+/// Computed torque: f̂ = M q̈_r + C q̇_r + G + F from the true model (the ideal).
+/// Keeps its own deep copy of `model` (clone(), payloads included) and of `friction`.
+class ExactModel final : public Estimator {
+ public:
+  ExactModel(const plant::ArmModel& model, const plant::FrictionModel& friction);
+  std::string_view type() const override { return "computed_torque"; }
+  void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void adapt(const FrameSignals&, double) override {}
+  ModelNorms model_norms() const override;
+  const plant::ArmModel& model() const { return *model_; }
+
+ private:
+  std::unique_ptr<plant::ArmModel> model_;
+  plant::FrictionModel friction_;
+  Eigen::MatrixXd mass_, coriolis_;
+  Eigen::VectorXd gravity_, friction_torque_;
+};
+
+}  // namespace adaptarm::control

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// The sliding-mode frame shared by every controller (SPEC §2.1, paper eqs 12–17):
+///   e = q_d − q,  ė = q̇_d − q̇,  s = ė + Λe,  q̇_r = q̇_d + Λe,  q̈_r = q̈_d + Λė,
+///   τ = clamp(f̂ + K s + K_s ⊙ sw(s), ±effort_limit).
+/// Λ [1/s], K [N·m·s/rad], K_s [N·m] are diagonal gains stored as per-joint vectors.
+
+#include <Eigen/Core>
+
+#include "adaptarm/controller/trajectory.hpp"
+
+namespace adaptarm::control {
+
+/// The switching function sw(s) of the robust term.
+enum class BoundaryLayer {
+  Sign,        ///< sgn(s) (the paper; sgn(0) = 0)
+  Saturation,  ///< sat(s/φ) = clamp(s/φ, −1, 1)
+  Tanh,        ///< tanh(s/φ)
+};
+
+/// Gains of the frame, all of size n.
+struct FrameGains {
+  Eigen::VectorXd lambda;        ///< Λ_i > 0 [1/s]
+  Eigen::VectorXd K;             ///< K_i > 0 [N·m·s/rad]
+  Eigen::VectorXd Ks;            ///< K_s,i ≥ 0 [N·m]
+  BoundaryLayer boundary_layer = BoundaryLayer::Tanh;
+  double phi = 0.05;             ///< boundary-layer width φ > 0 [rad/s]; unused with Sign
+  Eigen::VectorXd effort_limit;  ///< |τ_i| ≤ effort_limit_i > 0 [N·m]; +inf = no clamp
+};
+
+/// The frame signals of one step, every vector of size n; sized once, reused every step.
+struct FrameSignals {
+  Eigen::VectorXd q, qd;              ///< measured state [rad], [rad/s]
+  Eigen::VectorXd q_d, qd_d, qdd_d;   ///< reference [rad], [rad/s], [rad/s²]
+  Eigen::VectorXd e, ed;              ///< e = q_d − q [rad], ė [rad/s]
+  Eigen::VectorXd s;                  ///< s = ė + Λe [rad/s]
+  Eigen::VectorXd qd_r, qdd_r;        ///< q̇_r [rad/s], q̈_r [rad/s²]
+
+  explicit FrameSignals(int dof = 0);
+};
+
+class SlidingFrame {
+ public:
+  /// Throws std::invalid_argument naming the field and value when a gain has the wrong size
+  /// (sizes must be n ≥ 1), is non-finite (effort_limit may be +inf), or violates its sign.
+  SlidingFrame(int dof, FrameGains gains);
+
+  int dof() const { return dof_; }
+  const FrameGains& gains() const { return gains_; }
+  /// Validates like the constructor; on failure throws and keeps the current gains.
+  void set_gains(FrameGains gains);
+
+  /// Fills e, ė, s, q̇_r, q̈_r of `out` from out.q, out.qd, out.q_d, out.qd_d, out.qdd_d.
+  void compute_errors(FrameSignals& out) const;
+
+  /// robust = K_s ⊙ sw(s); tau = clamp(f_hat + K s + robust). All size n, no allocation.
+  void compute_torque(const FrameSignals& signals, const Eigen::VectorXd& f_hat,
+                      Eigen::VectorXd& robust, Eigen::VectorXd& tau) const;
+
+  /// sw(s) for one joint.
+  double switching(double s) const;
+
+ private:
+  static void validate(int dof, const FrameGains& gains);
+  int dof_;
+  FrameGains gains_;
+};
+
+}  // namespace adaptarm::control

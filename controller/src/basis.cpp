@@ -1,0 +1,194 @@
+#include "adaptarm/controller/basis.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "validation.hpp"
+
+namespace adaptarm::control {
+
+Eigen::MatrixXd build_centres(const CentreLayout& layout, int inputs, const std::string& field) {
+  if (inputs < 1) detail::fail(field + ".inputs", inputs, "must be >= 1");
+  if (layout.kind == CentreLayout::Kind::List) {
+    if (layout.centres.empty()) detail::fail(field + ".centres.size", 0, "must be >= 1");
+    if (layout.centres.size() > static_cast<std::size_t>(kMaxNodes))
+      detail::fail(field + ".centres.size", layout.centres.size(), "exceeds the node cap " + std::to_string(kMaxNodes));
+    Eigen::MatrixXd centres(inputs, static_cast<Eigen::Index>(layout.centres.size()));
+    for (std::size_t j = 0; j < layout.centres.size(); ++j) {
+      const auto& row = layout.centres[j];
+      const std::string node = field + ".centres[" + std::to_string(j) + "]";
+      if (row.size() != static_cast<std::size_t>(inputs))
+        detail::fail(node + ".size", row.size(), "must equal the input size " + std::to_string(inputs));
+      for (int k = 0; k < inputs; ++k) {
+        detail::require_finite(node, row[k]);
+        centres(k, static_cast<Eigen::Index>(j)) = row[k];
+      }
+    }
+    return centres;
+  }
+  const auto levels = static_cast<int>(layout.levels.size());
+  if (levels < 1) detail::fail(field + ".levels.size", 0, "must be >= 1");
+  for (int l = 0; l < levels; ++l)
+    detail::require_finite(field + ".levels[" + std::to_string(l) + "]", layout.levels[l]);
+  if (layout.kind == CentreLayout::Kind::Diagonal) {
+    Eigen::MatrixXd centres(inputs, levels);
+    for (int j = 0; j < levels; ++j) centres.col(j).setConstant(layout.levels[j]);
+    return centres;
+  }
+  double nodes = std::pow(static_cast<double>(levels), inputs);
+  if (nodes > kMaxNodes)
+    detail::fail(field + ".levels.size", levels,
+                 "grid over " + std::to_string(inputs) + " inputs exceeds the node cap " + std::to_string(kMaxNodes));
+  const int count = static_cast<int>(nodes);
+  Eigen::MatrixXd centres(inputs, count);
+  for (int j = 0; j < count; ++j) {
+    int index = j;  // mixed-radix digits of j select the level of each input
+    for (int k = 0; k < inputs; ++k) {
+      centres(k, j) = layout.levels[index % levels];
+      index /= levels;
+    }
+  }
+  return centres;
+}
+
+Eigen::VectorXd build_widths(const CentreLayout& layout, int nodes, const std::string& field) {
+  const auto count = layout.widths.size();
+  if (count != 1 && count != static_cast<std::size_t>(nodes))
+    detail::fail(field + ".widths.size", count, "must be 1 or the node count " + std::to_string(nodes));
+  Eigen::VectorXd widths(nodes);
+  for (int j = 0; j < nodes; ++j) {
+    const double d = layout.widths[count == 1 ? 0 : j];
+    detail::require_positive(field + ".widths[" + std::to_string(count == 1 ? 0 : j) + "]", d);
+    widths[j] = d;
+  }
+  return widths;
+}
+
+// ---------------------------------------------------------------------------------------------
+GaussianLayer::GaussianLayer(Eigen::MatrixXd centres, Eigen::VectorXd widths) {
+  if (centres.rows() < 1 || centres.cols() < 1)
+    detail::fail("gaussian.centres.shape", std::to_string(centres.rows()) + "x" + std::to_string(centres.cols()), "must be non-empty");
+  centres_ = Eigen::MatrixXd::Zero(centres.rows(), centres.cols());
+  widths_ = Eigen::VectorXd::Ones(centres.cols());
+  set_centres(centres);
+  set_widths(widths);
+}
+
+void GaussianLayer::set_centres(const Eigen::MatrixXd& centres) {
+  if (centres.rows() != centres_.rows() || centres.cols() != centres_.cols())
+    detail::fail("gaussian.centres.shape", std::to_string(centres.rows()) + "x" + std::to_string(centres.cols()), "must keep the layer shape");
+  detail::require_finite("gaussian.centres", centres);
+  centres_ = centres;
+}
+
+void GaussianLayer::set_widths(const Eigen::VectorXd& widths) {
+  if (widths.size() != centres_.cols())
+    detail::fail("gaussian.widths.size", widths.size(), "must equal the node count " + std::to_string(centres_.cols()));
+  for (Eigen::Index j = 0; j < widths.size(); ++j)
+    detail::require_positive("gaussian.widths[" + std::to_string(j) + "]", widths[j]);
+  widths_ = widths;
+}
+
+void GaussianLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const {
+  h.resize(nodes());
+  for (int j = 0; j < nodes(); ++j) {
+    const double distance2 = (x - centres_.col(j)).squaredNorm();
+    h[j] = std::exp(-distance2 / (2 * widths_[j] * widths_[j]));
+  }
+}
+
+void GaussianLayer::output_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& h,
+                                    const Eigen::VectorXd& a, Eigen::MatrixXd& d_centres,
+                                    Eigen::VectorXd& d_widths) const {
+  d_centres.resize(inputs(), nodes());
+  d_widths.resize(nodes());
+  for (int j = 0; j < nodes(); ++j) {
+    const double d2 = widths_[j] * widths_[j];
+    const double weight = a[j] * h[j];
+    d_centres.col(j) = (weight / d2) * (x - centres_.col(j));
+    d_widths[j] = weight * (x - centres_.col(j)).squaredNorm() / (d2 * widths_[j]);
+  }
+}
+
+void GaussianLayer::apply_gradient(const Eigen::MatrixXd& d_centres,
+                                   const Eigen::VectorXd& d_widths, double centre_rate,
+                                   double width_rate, double dt, double width_min,
+                                   const Eigen::VectorXd& box_low,
+                                   const Eigen::VectorXd& box_high) {
+  centres_.noalias() += (dt * centre_rate) * d_centres;
+  widths_.noalias() += (dt * width_rate) * d_widths;
+  for (int j = 0; j < nodes(); ++j) {
+    widths_[j] = std::max(widths_[j], width_min);
+    centres_.col(j) = centres_.col(j).cwiseMax(box_low).cwiseMin(box_high);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+double mexican_hat(double z) { return (1 - z * z) * std::exp(-0.5 * z * z); }
+double mexican_hat_derivative(double z) { return (z * z * z - 3 * z) * std::exp(-0.5 * z * z); }
+
+WaveletLayer::WaveletLayer(Eigen::MatrixXd translations, Eigen::MatrixXd dilations) {
+  if (translations.rows() < 1 || translations.cols() < 1)
+    detail::fail("wavelet.translations.shape", std::to_string(translations.rows()) + "x" + std::to_string(translations.cols()), "must be non-empty");
+  translations_ = Eigen::MatrixXd::Zero(translations.rows(), translations.cols());
+  dilations_ = Eigen::MatrixXd::Ones(translations.rows(), translations.cols());
+  set_translations(translations);
+  set_dilations(dilations);
+}
+
+void WaveletLayer::set_translations(const Eigen::MatrixXd& translations) {
+  if (translations.rows() != translations_.rows() || translations.cols() != translations_.cols())
+    detail::fail("wavelet.translations.shape", std::to_string(translations.rows()) + "x" + std::to_string(translations.cols()), "must keep the layer shape");
+  detail::require_finite("wavelet.translations", translations);
+  translations_ = translations;
+}
+
+void WaveletLayer::set_dilations(const Eigen::MatrixXd& dilations) {
+  if (dilations.rows() != translations_.rows() || dilations.cols() != translations_.cols())
+    detail::fail("wavelet.dilations.shape", std::to_string(dilations.rows()) + "x" + std::to_string(dilations.cols()), "must keep the layer shape");
+  for (Eigen::Index i = 0; i < dilations.size(); ++i)
+    detail::require_positive("wavelet.dilations[" + std::to_string(i) + "]", dilations.data()[i]);
+  dilations_ = dilations;
+}
+
+void WaveletLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& psi) const {
+  psi.resize(nodes());
+  for (int j = 0; j < nodes(); ++j) {
+    double product = 1;
+    for (int k = 0; k < inputs(); ++k)
+      product *= mexican_hat((x[k] - translations_(k, j)) / dilations_(k, j));
+    psi[j] = product;
+  }
+}
+
+void WaveletLayer::output_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& a,
+                                   Eigen::MatrixXd& d_translations,
+                                   Eigen::MatrixXd& d_dilations) const {
+  d_translations.resize(inputs(), nodes());
+  d_dilations.resize(inputs(), nodes());
+  for (int j = 0; j < nodes(); ++j) {
+    for (int k = 0; k < inputs(); ++k) {
+      double others = 1;  // Π_{l≠k} φ(z_jl), recomputed: D is small (2 by default)
+      for (int l = 0; l < inputs(); ++l)
+        if (l != k) others *= mexican_hat((x[l] - translations_(l, j)) / dilations_(l, j));
+      const double z = (x[k] - translations_(k, j)) / dilations_(k, j);
+      const double slope = a[j] * mexican_hat_derivative(z) * others;
+      d_translations(k, j) = -slope / dilations_(k, j);
+      d_dilations(k, j) = -slope * z / dilations_(k, j);
+    }
+  }
+}
+
+void WaveletLayer::apply_gradient(const Eigen::MatrixXd& d_translations,
+                                  const Eigen::MatrixXd& d_dilations, double translation_rate,
+                                  double dilation_rate, double dt, double dilation_min,
+                                  const Eigen::VectorXd& box_low,
+                                  const Eigen::VectorXd& box_high) {
+  translations_.noalias() += (dt * translation_rate) * d_translations;
+  dilations_.noalias() += (dt * dilation_rate) * d_dilations;
+  dilations_ = dilations_.cwiseMax(dilation_min);
+  for (int j = 0; j < nodes(); ++j)
+    translations_.col(j) = translations_.col(j).cwiseMax(box_low).cwiseMin(box_high);
+}
+
+}  // namespace adaptarm::control

@@ -1,0 +1,201 @@
+#include "adaptarm/controller/controller.hpp"
+#include <algorithm>
+
+#include <chrono>
+#include <cmath>
+
+#include "adaptarm/controller/estimators.hpp"
+#include "validation.hpp"
+
+namespace adaptarm::control {
+
+std::string_view to_string(StepStatus status) {
+  switch (status) {
+    case StepStatus::Ok: return "ok";
+    case StepStatus::WrongSize: return "wrong-size state or reference";
+    case StepStatus::NonFiniteState: return "non-finite joint state";
+    case StepStatus::NonFiniteReference: return "non-finite reference";
+    case StepStatus::BadTimeStep: return "bad time or time step";
+    case StepStatus::NonFiniteEstimate: return "non-finite estimate (diverged adaptation)";
+  }
+  return "unknown";
+}
+
+namespace {
+std::unique_ptr<Estimator> checked(std::unique_ptr<Estimator> estimator, int dof) {
+  if (!estimator) detail::fail("estimator", "null", "must not be null");
+  if (estimator->dof() != dof) detail::fail("estimator.dof", estimator->dof(), "must equal dof " + std::to_string(dof));
+  return estimator;
+}
+}  // namespace
+
+Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator)
+    : frame_(dof, make_frame_gains(frame, dof)), estimator_(checked(std::move(estimator), dof)),
+      signals_(dof), f_hat_(Eigen::VectorXd::Zero(dof)), robust_(Eigen::VectorXd::Zero(dof)),
+      tau_(Eigen::VectorXd::Zero(dof)), mass_(Eigen::MatrixXd::Identity(dof, dof)) {
+  reset();
+}
+
+void Controller::reset() {
+  estimator_->reset();
+  const int n = dof();
+  telemetry_ = Telemetry{};
+  telemetry_.e = telemetry_.s = telemetry_.f_hat = telemetry_.robust = telemetry_.tau =
+      Eigen::VectorXd::Zero(n);
+  telemetry_.weight_norms.assign(estimator_->weight_set_count(), 0.0);
+  telemetry_.lyapunov_uses_model = lyapunov_model_ != nullptr;
+}
+
+void Controller::set_lyapunov_model(const plant::ArmModel* model) {
+  if (model && model->dof() != dof())
+    detail::fail("lyapunov_model.dof", model->dof(), "must equal dof " + std::to_string(dof()));
+  lyapunov_model_ = model ? model->clone() : nullptr;
+  telemetry_.lyapunov_uses_model = model != nullptr;
+  if (!model) mass_.setIdentity();
+}
+
+StepStatus Controller::check_inputs(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                    const Reference& ref, double dt) const {
+  const Eigen::Index n = dof();
+  if (q.size() != n || qd.size() != n || ref.q.size() != n || ref.qd.size() != n ||
+      ref.qdd.size() != n)
+    return StepStatus::WrongSize;
+  if (!q.allFinite() || !qd.allFinite()) return StepStatus::NonFiniteState;
+  if (!ref.q.allFinite() || !ref.qd.allFinite() || !ref.qdd.allFinite())
+    return StepStatus::NonFiniteReference;
+  if (!std::isfinite(t) || !std::isfinite(dt) || !(dt > 0)) return StepStatus::BadTimeStep;
+  return StepStatus::Ok;
+}
+
+StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                            const Reference& ref, double dt, Eigen::VectorXd& tau) {
+  const auto start = std::chrono::steady_clock::now();
+  telemetry_.status = check_inputs(t, q, qd, ref, dt);
+  if (telemetry_.status != StepStatus::Ok) return telemetry_.status;
+
+  signals_.q = q;
+  signals_.qd = qd;
+  signals_.q_d = ref.q;
+  signals_.qd_d = ref.qd;
+  signals_.qdd_d = ref.qdd;
+  frame_.compute_errors(signals_);
+  estimator_->estimate(signals_, f_hat_);
+  if (!f_hat_.allFinite()) return telemetry_.status = StepStatus::NonFiniteEstimate;
+  frame_.compute_torque(signals_, f_hat_, robust_, tau_);
+  tau = tau_;
+  if (!frozen_) estimator_->adapt(signals_, dt);
+
+  telemetry_.steps += 1;
+  telemetry_.time = t;
+  telemetry_.e = signals_.e;
+  telemetry_.s = signals_.s;
+  telemetry_.f_hat = f_hat_;
+  telemetry_.robust = robust_;
+  telemetry_.tau = tau_;
+  if (lyapunov_model_) lyapunov_model_->mass_matrix(q, mass_);
+  telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(mass_ * signals_.s);
+  telemetry_.lyapunov_weights = estimator_->weight_lyapunov();
+  telemetry_.lyapunov = telemetry_.lyapunov_tracking + telemetry_.lyapunov_weights;
+  for (int i = 0; i < estimator_->weight_set_count(); ++i)
+    telemetry_.weight_norms[i] = estimator_->weight_set(i).weights.norm();
+  telemetry_.model_norms = estimator_->model_norms();
+  telemetry_.compute_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   std::chrono::steady_clock::now() - start).count();
+  return StepStatus::Ok;
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+const std::vector<ParameterSpec> kFrameParameters = {
+    {"lambda", Constraint::Positive, true},        // Λ > 0: the sliding surface must be stable
+    {"K", Constraint::Positive, true},             // K > 0: V̇ ≤ −sᵀKs needs K positive definite
+    {"Ks", Constraint::NonNegative, true},         // K_s ≥ 0 (0 = no robust term)
+    {"phi", Constraint::Positive, false},          // boundary-layer width
+    {"effort_limit", Constraint::Positive, true},  // torque clamp
+    {"freeze_adaptation", Constraint::Boolean, false},
+    {"reset_weights", Constraint::Trigger, false},
+};
+
+std::vector<double> as_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+}  // namespace
+
+std::vector<ParameterSpec> Controller::parameter_specs() const {
+  std::vector<ParameterSpec> specs = kFrameParameters;
+  for (auto& spec : estimator_->parameter_specs()) specs.push_back(std::move(spec));
+  return specs;
+}
+
+std::vector<ParameterValue> Controller::parameters() const {
+  const FrameGains& g = frame_.gains();
+  std::vector<ParameterValue> values = {
+      {"lambda", as_std(g.lambda)},
+      {"K", as_std(g.K)},
+      {"Ks", as_std(g.Ks)},
+      {"phi", {g.phi}},
+      {"effort_limit", as_std(g.effort_limit)},
+      {"freeze_adaptation", {frozen_ ? 1.0 : 0.0}},
+      {"reset_weights", {0.0}},
+  };
+  for (auto& value : estimator_->parameter_values()) values.push_back(std::move(value));
+  return values;
+}
+
+ParameterResult Controller::set_parameter(std::string_view name, const std::vector<double>& values) {
+  const auto specs = parameter_specs();
+  const auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == name; });
+  if (spec == specs.end())
+    return ParameterResult::refused(std::string(name) + " = " + format_values(values) +
+                                    ": unknown parameter for controller " + std::string(estimator_->type()));
+  if (auto check = check_parameter(*spec, values, dof()); !check) return check;
+
+  const bool frame_parameter = spec - specs.begin() < static_cast<std::ptrdiff_t>(kFrameParameters.size());
+  if (!frame_parameter) {
+    estimator_->apply_parameter(name, values);
+    return ParameterResult::accepted();
+  }
+  if (name == "freeze_adaptation") {
+    frozen_ = values.front() != 0;
+  } else if (name == "reset_weights") {
+    estimator_->reset();
+  } else {
+    FrameGains gains = frame_.gains();
+    const Eigen::VectorXd v = values.size() == 1 ? Eigen::VectorXd::Constant(dof(), values.front())
+                                                 : Eigen::Map<const Eigen::VectorXd>(values.data(), dof()).eval();
+    if (name == "lambda") gains.lambda = v;
+    if (name == "K") gains.K = v;
+    if (name == "Ks") gains.Ks = v;
+    if (name == "phi") gains.phi = v[0];
+    if (name == "effort_limit") gains.effort_limit = v;
+    frame_.set_gains(std::move(gains));  // already checked: cannot throw
+  }
+  return ParameterResult::accepted();
+}
+
+// ---------------------------------------------------------------------------------------------
+std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int dof,
+                                          const plant::ArmModel* model,
+                                          const plant::FrictionModel* friction) {
+  if (dof < 1) detail::fail("dof", dof, "must be >= 1");
+  const std::string& type = config.type;
+  if (type == "rbf_smc") return std::make_unique<RbfStructured>(dof, config.rbf_structured);
+  if (type == "rbf_global") return std::make_unique<RbfGlobal>(dof, config.rbf_global);
+  if (type == "adaptive_fuzzy") return std::make_unique<AdaptiveFuzzy>(dof, config.fuzzy);
+  if (type == "wavelet") return std::make_unique<WaveletNetwork>(dof, config.wavelet);
+  if (type == "pd_robust") return std::make_unique<NoEstimate>(dof);
+  if (type == "computed_torque") {
+    if (!model) detail::fail("model", "null", "computed_torque needs the arm model");
+    if (!friction) detail::fail("friction", "null", "computed_torque needs the friction model");
+    if (model->dof() != dof) detail::fail("model.dof", model->dof(), "must equal dof " + std::to_string(dof));
+    return std::make_unique<ExactModel>(*model, *friction);
+  }
+  detail::fail("type", type,
+               "must be one of rbf_smc, rbf_global, adaptive_fuzzy, wavelet, pd_robust, computed_torque");
+}
+
+std::unique_ptr<Controller> make_controller(const ControllerConfig& config, int dof,
+                                            const plant::ArmModel* model,
+                                            const plant::FrictionModel* friction) {
+  return std::make_unique<Controller>(dof, config.frame, make_estimator(config, dof, model, friction));
+}
+
+}  // namespace adaptarm::control

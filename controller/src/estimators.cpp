@@ -1,0 +1,200 @@
+#include "adaptarm/controller/estimators.hpp"
+#include <algorithm>
+#include "validation.hpp"
+
+namespace adaptarm::control {
+
+RbfGlobal::RbfGlobal(int dof, const RbfGlobalConfig& config)
+    : Estimator(dof), leakage_(config.leakage) {
+  detail::require_non_negative("rbf_global.leakage", config.leakage);
+  detail::require_non_negative("rbf_global.gain", config.gain);
+  Eigen::MatrixXd centres = build_centres(config.layout, kInputs, "rbf_global.layout");
+  Eigen::VectorXd widths = build_widths(config.layout, static_cast<int>(centres.cols()), "rbf_global.layout");
+  layer_ = GaussianLayer(std::move(centres), std::move(widths));
+  add_weight_set("global", layer_.nodes(), dof, config.initial_weight, config.gain);
+  input_ = Eigen::VectorXd::Zero(kInputs);
+  node_basis_ = Eigen::VectorXd::Zero(layer_.nodes());
+  basis_ = Eigen::MatrixXd::Zero(layer_.nodes(), dof);
+}
+
+void RbfGlobal::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
+  for (int i = 0; i < dof(); ++i) {
+    input_ << signals.e[i], signals.ed[i], signals.q_d[i], signals.qd_d[i], signals.qdd_d[i];
+    layer_.evaluate(input_, node_basis_);
+    basis_.col(i) = node_basis_;
+    f_hat[i] = weight_sets_[0].weights.col(i).dot(node_basis_);
+  }
+}
+
+void RbfGlobal::adapt(const FrameSignals& signals, double dt) {
+  integrate_joint_weights(0, basis_, signals.s, leakage_ * signals.s.norm(), dt);
+}
+
+std::vector<ParameterSpec> RbfGlobal::parameter_specs() const {
+  return {{"gain", Constraint::NonNegative, false}, {"leakage", Constraint::NonNegative, false}};
+}
+
+std::vector<ParameterValue> RbfGlobal::parameter_values() const {
+  return {{"gain", {weight_sets_[0].gain}}, {"leakage", {leakage_}}};
+}
+
+void RbfGlobal::apply_parameter(std::string_view name, const std::vector<double>& values) {
+  if (name == "gain") weight_sets_[0].gain = values.front();
+  if (name == "leakage") leakage_ = values.front();
+}
+
+// ---------------------------------------------------------------------------------------------
+AdaptiveFuzzy::AdaptiveFuzzy(int dof, const FuzzyConfig& config)
+    : Estimator(dof), leakage_(config.leakage) {
+  detail::require_non_negative("fuzzy.leakage", config.leakage);
+  detail::require_non_negative("fuzzy.gain", config.gain);
+  CentreLayout grid{CentreLayout::Kind::Grid, config.levels, {}, {config.width}};
+  Eigen::MatrixXd centres = build_centres(grid, 2, "fuzzy");
+  Eigen::VectorXd widths = build_widths(grid, static_cast<int>(centres.cols()), "fuzzy");
+  // Product of 1-D memberships exp(−(x_k − c_k)²/(2d²)) = one 2-D Gaussian of width d.
+  rule_layer_ = GaussianLayer(std::move(centres), std::move(widths));
+  add_weight_set("fuzzy", rule_layer_.nodes(), dof, 0.0, config.gain);
+  input_ = Eigen::VectorXd::Zero(2);
+  rule_strength_ = Eigen::VectorXd::Zero(rule_layer_.nodes());
+  basis_ = Eigen::MatrixXd::Zero(rule_layer_.nodes(), dof);
+}
+
+void AdaptiveFuzzy::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
+  // Floor on Σ strengths: far outside the grid every rule underflows; avoids 0/0 there.
+  constexpr double kMinTotalStrength = 1e-300;
+  for (int i = 0; i < dof(); ++i) {
+    input_ << signals.q[i], signals.qd[i];
+    rule_layer_.evaluate(input_, rule_strength_);
+    basis_.col(i) = rule_strength_ / std::max(rule_strength_.sum(), kMinTotalStrength);
+    f_hat[i] = weight_sets_[0].weights.col(i).dot(basis_.col(i));
+  }
+}
+
+void AdaptiveFuzzy::adapt(const FrameSignals& signals, double dt) {
+  integrate_joint_weights(0, basis_, signals.s, leakage_, dt);
+}
+
+std::vector<ParameterSpec> AdaptiveFuzzy::parameter_specs() const {
+  return {{"gain", Constraint::NonNegative, false}, {"leakage", Constraint::NonNegative, false}};
+}
+
+std::vector<ParameterValue> AdaptiveFuzzy::parameter_values() const {
+  return {{"gain", {weight_sets_[0].gain}}, {"leakage", {leakage_}}};
+}
+
+void AdaptiveFuzzy::apply_parameter(std::string_view name, const std::vector<double>& values) {
+  if (name == "gain") weight_sets_[0].gain = values.front();
+  if (name == "leakage") leakage_ = values.front();
+}
+
+// ---------------------------------------------------------------------------------------------
+WaveletNetwork::WaveletNetwork(int dof, const WaveletConfig& config)
+    : Estimator(dof), config_(config) {
+  detail::require_positive("wavelet.dilation", config.dilation);
+  detail::require_positive("wavelet.dilation_min", config.dilation_min);
+  detail::require_non_negative("wavelet.translation_margin", config.translation_margin);
+  detail::require_non_negative("wavelet.gain", config.gain);
+  detail::require_non_negative("wavelet.translation_rate", config.translation_rate);
+  detail::require_non_negative("wavelet.dilation_rate", config.dilation_rate);
+  detail::require_non_negative("wavelet.leakage", config.leakage);
+  CentreLayout diagonal{CentreLayout::Kind::Diagonal, config.levels, {}, {config.dilation}};
+  Eigen::MatrixXd translations = build_centres(diagonal, 2, "wavelet");
+  const auto m = translations.cols();
+  box_low_ = translations.rowwise().minCoeff().array() - config.translation_margin;
+  box_high_ = translations.rowwise().maxCoeff().array() + config.translation_margin;
+  const WaveletLayer initial(translations, Eigen::MatrixXd::Constant(2, m, config.dilation));
+  layers_.assign(dof, initial);
+  initial_layers_ = layers_;
+  add_weight_set("wavelet", static_cast<int>(m), dof, 0.0, config.gain);
+  input_ = Eigen::VectorXd::Zero(2);
+  node_basis_ = Eigen::VectorXd::Zero(m);
+  node_gain_ = Eigen::VectorXd::Zero(m);
+  basis_ = Eigen::MatrixXd::Zero(m, dof);
+  inputs_ = Eigen::MatrixXd::Zero(2, dof);
+  d_translations_ = Eigen::MatrixXd::Zero(2, m);
+  d_dilations_ = Eigen::MatrixXd::Zero(2, m);
+}
+
+void WaveletNetwork::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
+  for (int i = 0; i < dof(); ++i) {
+    inputs_.col(i) << signals.q[i], signals.qd[i];
+    input_ = inputs_.col(i);
+    layers_[i].evaluate(input_, node_basis_);
+    basis_.col(i) = node_basis_;
+    f_hat[i] = weight_sets_[0].weights.col(i).dot(node_basis_);
+  }
+}
+
+void WaveletNetwork::adapt(const FrameSignals& signals, double dt) {
+  const double dilation_rate = config_.dilation_rate, translation_rate = config_.translation_rate;
+  const bool adapt_shape = translation_rate > 0 || dilation_rate > 0;
+  for (int i = 0; i < dof() && adapt_shape; ++i) {
+    // Gradient of s_i f̂_i w.r.t. joint i's translations and dilations, with the old weights.
+    node_gain_ = weight_sets_[0].weights.col(i) * signals.s[i];
+    input_ = inputs_.col(i);
+    layers_[i].output_gradient(input_, node_gain_, d_translations_, d_dilations_);
+    layers_[i].apply_gradient(d_translations_, d_dilations_, translation_rate, dilation_rate, dt,
+                              config_.dilation_min, box_low_, box_high_);
+  }
+  integrate_joint_weights(0, basis_, signals.s, config_.leakage * signals.s.norm(), dt);
+}
+
+void WaveletNetwork::reset() {
+  Estimator::reset();
+  layers_ = initial_layers_;
+}
+
+std::vector<ParameterSpec> WaveletNetwork::parameter_specs() const {
+  return {{"gain", Constraint::NonNegative, false},
+          {"translation_rate", Constraint::NonNegative, false},
+          {"dilation_rate", Constraint::NonNegative, false},
+          {"dilation_min", Constraint::Positive, false},
+          {"leakage", Constraint::NonNegative, false}};
+}
+
+std::vector<ParameterValue> WaveletNetwork::parameter_values() const {
+  return {{"gain", {weight_sets_[0].gain}},
+          {"translation_rate", {config_.translation_rate}},
+          {"dilation_rate", {config_.dilation_rate}},
+          {"dilation_min", {config_.dilation_min}},
+          {"leakage", {config_.leakage}}};
+}
+
+void WaveletNetwork::apply_parameter(std::string_view name, const std::vector<double>& values) {
+  const double value = values.front();
+  if (name == "gain") weight_sets_[0].gain = value;
+  if (name == "translation_rate") config_.translation_rate = value;
+  if (name == "dilation_rate") config_.dilation_rate = value;
+  if (name == "dilation_min") config_.dilation_min = value;
+  if (name == "leakage") config_.leakage = value;
+}
+
+// ---------------------------------------------------------------------------------------------
+void NoEstimate::estimate(const FrameSignals&, Eigen::VectorXd& f_hat) { f_hat.setZero(); }
+
+ExactModel::ExactModel(const plant::ArmModel& model, const plant::FrictionModel& friction)
+    : Estimator(model.dof()), model_(model.clone()), friction_(friction) {
+  const int n = model.dof();
+  if (!friction.joints().empty() && friction.joints().size() != static_cast<std::size_t>(n))
+    detail::fail("computed_torque.friction.joints", friction.joints().size(), "must be 0 or dof " + std::to_string(n));
+  mass_ = Eigen::MatrixXd::Zero(n, n);
+  coriolis_ = Eigen::MatrixXd::Zero(n, n);
+  gravity_ = Eigen::VectorXd::Zero(n);
+  friction_torque_ = Eigen::VectorXd::Zero(n);
+}
+
+void ExactModel::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
+  model_->mass_matrix(signals.q, mass_);
+  model_->coriolis_matrix(signals.q, signals.qd, coriolis_);
+  model_->gravity(signals.q, gravity_);
+  friction_.evaluate(signals.qd, friction_torque_);
+  f_hat = gravity_ + friction_torque_;
+  f_hat.noalias() += mass_ * signals.qdd_r;
+  f_hat.noalias() += coriolis_ * signals.qd_r;
+}
+
+ModelNorms ExactModel::model_norms() const {
+  return {mass_.norm(), coriolis_.norm(), gravity_.norm(), friction_torque_.norm()};
+}
+
+}  // namespace adaptarm::control

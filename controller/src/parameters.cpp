@@ -1,0 +1,41 @@
+#include "adaptarm/controller/parameters.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace adaptarm::control {
+
+std::string format_values(const std::vector<double>& values) {
+  std::ostringstream out;
+  out << '[';
+  for (std::size_t i = 0; i < values.size(); ++i) out << (i ? ", " : "") << values[i];
+  out << ']';
+  return out.str();
+}
+
+ParameterResult check_parameter(const ParameterSpec& spec, const std::vector<double>& values,
+                                int dof) {
+  const std::string subject = spec.name + " = " + format_values(values);
+  const bool size_ok = values.size() == 1 || (spec.per_joint && values.size() == static_cast<std::size_t>(dof));
+  if (!size_ok)
+    return ParameterResult::refused(subject + ": expected " +
+                                    (spec.per_joint ? "1 or " + std::to_string(dof) + " values" : std::string("1 value")));
+  for (double value : values) {
+    if (!std::isfinite(value)) return ParameterResult::refused(subject + ": values must be finite");
+    switch (spec.constraint) {
+      case Constraint::Positive:
+        if (!(value > 0)) return ParameterResult::refused(subject + ": must be > 0");
+        break;
+      case Constraint::NonNegative:
+        if (!(value >= 0)) return ParameterResult::refused(subject + ": must be >= 0");
+        break;
+      case Constraint::Boolean:
+        if (value != 0 && value != 1) return ParameterResult::refused(subject + ": must be 0 or 1");
+        break;
+      case Constraint::Trigger: break;
+    }
+  }
+  return ParameterResult::accepted();
+}
+
+}  // namespace adaptarm::control

@@ -1,0 +1,74 @@
+#include "adaptarm/controller/sliding_frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "validation.hpp"
+
+namespace adaptarm::control {
+
+FrameSignals::FrameSignals(int dof)
+    : q(Eigen::VectorXd::Zero(dof)), qd(Eigen::VectorXd::Zero(dof)),
+      q_d(Eigen::VectorXd::Zero(dof)), qd_d(Eigen::VectorXd::Zero(dof)),
+      qdd_d(Eigen::VectorXd::Zero(dof)), e(Eigen::VectorXd::Zero(dof)),
+      ed(Eigen::VectorXd::Zero(dof)), s(Eigen::VectorXd::Zero(dof)),
+      qd_r(Eigen::VectorXd::Zero(dof)), qdd_r(Eigen::VectorXd::Zero(dof)) {}
+
+void SlidingFrame::validate(int dof, const FrameGains& gains) {
+  if (dof < 1) detail::fail("dof", dof, "must be >= 1");
+  auto check = [dof](const char* name, const Eigen::VectorXd& v, bool allow_zero, bool allow_inf) {
+    const std::string field = std::string("frame.") + name;
+    if (v.size() != dof) detail::fail(field + ".size", v.size(), "must equal dof " + std::to_string(dof));
+    for (int i = 0; i < dof; ++i) {
+      const double x = v[i];
+      const bool finite_ok = std::isfinite(x) || (allow_inf && x == INFINITY);
+      const bool sign_ok = allow_zero ? x >= 0 : x > 0;
+      if (!(finite_ok && sign_ok))
+        detail::fail(field + "[" + std::to_string(i) + "]", x,
+                     allow_zero ? "must be finite and >= 0" : "must be > 0");
+    }
+  };
+  check("lambda", gains.lambda, false, false);
+  check("K", gains.K, false, false);
+  check("Ks", gains.Ks, true, false);
+  check("effort_limit", gains.effort_limit, false, true);
+  detail::require_positive("frame.phi", gains.phi);
+}
+
+SlidingFrame::SlidingFrame(int dof, FrameGains gains) : dof_(dof) {
+  validate(dof, gains);
+  gains_ = std::move(gains);
+}
+
+void SlidingFrame::set_gains(FrameGains gains) {
+  validate(dof_, gains);
+  gains_ = std::move(gains);
+}
+
+void SlidingFrame::compute_errors(FrameSignals& out) const {
+  out.e = out.q_d - out.q;
+  out.ed = out.qd_d - out.qd;
+  out.s = out.ed + gains_.lambda.cwiseProduct(out.e);
+  out.qd_r = out.qd_d + gains_.lambda.cwiseProduct(out.e);
+  out.qdd_r = out.qdd_d + gains_.lambda.cwiseProduct(out.ed);
+}
+
+double SlidingFrame::switching(double s) const {
+  switch (gains_.boundary_layer) {
+    case BoundaryLayer::Sign: return static_cast<double>((s > 0) - (s < 0));
+    case BoundaryLayer::Saturation: return std::clamp(s / gains_.phi, -1.0, 1.0);
+    case BoundaryLayer::Tanh: return std::tanh(s / gains_.phi);
+  }
+  return 0;
+}
+
+void SlidingFrame::compute_torque(const FrameSignals& signals, const Eigen::VectorXd& f_hat,
+                                  Eigen::VectorXd& robust, Eigen::VectorXd& tau) const {
+  for (int i = 0; i < dof_; ++i) {
+    robust[i] = gains_.Ks[i] * switching(signals.s[i]);
+    const double limit = gains_.effort_limit[i];
+    tau[i] = std::clamp(f_hat[i] + gains_.K[i] * signals.s[i] + robust[i], -limit, limit);
+  }
+}
+
+}  // namespace adaptarm::control
