@@ -9,3 +9,14 @@ add_library(adaptarm::plant ALIAS adaptarm_plant)
 target_include_directories(adaptarm_plant PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(adaptarm_plant PUBLIC Eigen3::Eigen PRIVATE adaptarm_warnings)
+
+# adaptarm_plant_urdf: an ArmModel of a URDF chain. kdl_parser is ROS-only in Debian, so the
+# KDL::Chain is built from urdfdom's model in src/urdf_arm.cpp.
+find_package(orocos_kdl CONFIG REQUIRED)
+find_package(urdfdom CONFIG REQUIRED)
+add_library(adaptarm_plant_urdf src/urdf_arm.cpp)
+add_library(adaptarm::plant_urdf ALIAS adaptarm_plant_urdf)
+target_link_libraries(adaptarm_plant_urdf
+  PUBLIC adaptarm_plant
+  PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model adaptarm_warnings)
+target_include_directories(adaptarm_plant_urdf SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

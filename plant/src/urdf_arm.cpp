@@ -1,0 +1,380 @@
+#include "adaptarm/plant/urdf_arm.hpp"
+
+#include "check.hpp"
+
+#include <console_bridge/console.h>
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace adaptarm::plant {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Step of the central differences ∂M/∂q_k behind the Christoffel C. Truncation is
+// ~h²/6·|M'''| and rounding ~ε·|M|/h; with |M'''| ~ |M| the sum is least near h = (3ε)^(1/3)
+// ≈ 9e-6, where both are ~2e-11·|M|. 1e-5 rad (or m) sits there.
+constexpr double kMassDerivativeStep = 1e-5;
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw std::runtime_error(source + ": " + what);
+}
+
+// Collects urdfdom's console_bridge error messages so they can go into the exception
+// instead of stderr. console_bridge's handler is process-global, hence the mutex.
+class CapturingOutputHandler final : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages_.empty()) messages_ += "; ";
+      messages_ += text;
+    }
+  }
+  const std::string& messages() const { return messages_; }
+
+ private:
+  std::string messages_;
+};
+
+urdf::ModelInterfaceSharedPtr parse_model(const std::string& xml, const std::string& source) {
+  static std::mutex console_mutex;
+  std::lock_guard<std::mutex> lock(console_mutex);
+  CapturingOutputHandler capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  std::string exception_text;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& error) {
+    exception_text = error.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!model) {
+    std::string detail = capture.messages();
+    if (!exception_text.empty()) detail += (detail.empty() ? "" : "; ") + exception_text;
+    fail(source, "invalid URDF: " + (detail.empty() ? std::string("parser gave no detail") : detail));
+  }
+  return model;
+}
+
+KDL::Vector to_kdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
+
+KDL::Frame to_kdl(const urdf::Pose& pose) {
+  double x, y, z, w;
+  pose.rotation.getQuaternion(x, y, z, w);
+  return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w), to_kdl(pose.position));
+}
+
+// The link's inertia about its own frame origin, expressed in its frame (KDL's convention for
+// a segment, whose tip frame is the child link frame). URDF gives it about the centre of mass
+// in the <inertial><origin> frame.
+KDL::RigidBodyInertia link_inertia(const urdf::Link& link, const std::string& source) {
+  if (!link.inertial) return KDL::RigidBodyInertia::Zero();
+  const urdf::Inertial& inertial = *link.inertial;
+  const std::string where = "link '" + link.name + "' <inertial>";
+  if (!std::isfinite(inertial.mass) || inertial.mass <= 0) {
+    fail(source, where + " <mass value> = " + detail::format_value(inertial.mass) +
+                     ": must be finite and > 0 (omit <inertial> for a massless link)");
+  }
+  const double diagonal[3] = {inertial.ixx, inertial.iyy, inertial.izz};
+  const char* names[3] = {"ixx", "iyy", "izz"};
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(diagonal[i]) || diagonal[i] < 0) {
+      fail(source, where + " <inertia " + names[i] + "> = " + detail::format_value(diagonal[i]) +
+                       ": must be finite and >= 0");
+    }
+  }
+  const KDL::Frame origin = to_kdl(inertial.origin);
+  // Rotate the central inertia into the link frame: a zero-mass body at the origin rotates
+  // like a rotational inertia (KDL has no rotation operator for RotationalInertia itself).
+  const KDL::RigidBodyInertia central_rotated =
+      origin.M * KDL::RigidBodyInertia(0, KDL::Vector::Zero(),
+                                       KDL::RotationalInertia(inertial.ixx, inertial.iyy,
+                                                              inertial.izz, inertial.ixy,
+                                                              inertial.ixz, inertial.iyz));
+  return KDL::RigidBodyInertia(inertial.mass, origin.p, central_rotated.getRotationalInertia());
+}
+
+KDL::Joint to_kdl_joint(const urdf::Joint& joint, const std::string& source) {
+  const KDL::Frame parent_to_joint = to_kdl(joint.parent_to_joint_origin_transform);
+  const std::string where = "joint '" + joint.name + "'";
+  auto axis_in_parent = [&] {
+    KDL::Vector axis = to_kdl(joint.axis);
+    if (!(axis.Norm() > 1e-12)) fail(source, where + " <axis xyz>: must be non-zero");
+    axis.Normalize();
+    return parent_to_joint.M * axis;
+  };
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      return KDL::Joint(joint.name, parent_to_joint.p, axis_in_parent(), KDL::Joint::RotAxis);
+    case urdf::Joint::PRISMATIC:
+      return KDL::Joint(joint.name, parent_to_joint.p, axis_in_parent(), KDL::Joint::TransAxis);
+    case urdf::Joint::FIXED:
+      return KDL::Joint(joint.name, KDL::Joint::None);
+    default:
+      fail(source, where + " type: only revolute, continuous, prismatic and fixed joints form "
+                           "a serial arm");
+  }
+}
+
+/// Where a payload on one moving link sits: a point in the tip frame of `segment`.
+struct PayloadSite {
+  unsigned int segment;
+  KDL::Vector position;
+};
+
+class KdlChainArm final : public ArmModel {
+ public:
+  KdlChainArm(KDL::Chain chain, std::vector<PayloadSite> sites, JointLimits limits,
+              const Eigen::Vector3d& gravity)
+      : chain_(std::move(chain)),
+        sites_(std::move(sites)),
+        limits_(std::move(limits)),
+        gravity_(gravity.x(), gravity.y(), gravity.z()),
+        dof_(static_cast<int>(chain_.getNrOfJoints())),
+        payload_(static_cast<std::size_t>(dof_), 0.0),
+        q_kdl_(chain_.getNrOfJoints()),
+        qd_kdl_(chain_.getNrOfJoints()),
+        out_kdl_(chain_.getNrOfJoints()),
+        mass_kdl_(chain_.getNrOfJoints()),
+        mass_rate_(static_cast<std::size_t>(dof_), Eigen::MatrixXd::Zero(dof_, dof_)),
+        velocity_terms_(Eigen::MatrixXd::Zero(dof_, dof_)) {
+    for (const KDL::Segment& segment : chain_.segments) nominal_inertia_.push_back(segment.getInertia());
+    dynamics_ = std::make_unique<KDL::ChainDynParam>(chain_, gravity_);
+  }
+
+  int dof() const override { return dof_; }
+
+  void mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const override {
+    q_kdl_.data = q;
+    dynamics_->JntToMass(q_kdl_, mass_kdl_);
+    M = mass_kdl_.data;
+  }
+
+  void coriolis_matrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       Eigen::MatrixXd& C) const override {
+    // D_k = ∂M/∂q_k; C = ½(Σ_k q̇_k D_k + A − Aᵀ) with column j of A = D_j q̇, which is the
+    // Christoffel sum ½ Σ_k (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k.
+    for (int k = 0; k < dof_; ++k) {
+      q_kdl_.data = q;
+      q_kdl_.data[k] += kMassDerivativeStep;
+      dynamics_->JntToMass(q_kdl_, mass_kdl_);
+      Eigen::MatrixXd& rate = mass_rate_[static_cast<std::size_t>(k)];
+      rate = mass_kdl_.data;
+      q_kdl_.data[k] = q[k] - kMassDerivativeStep;
+      dynamics_->JntToMass(q_kdl_, mass_kdl_);
+      rate = (rate - mass_kdl_.data) / (2 * kMassDerivativeStep);
+    }
+    C.setZero(dof_, dof_);
+    for (int k = 0; k < dof_; ++k) {
+      const Eigen::MatrixXd& rate = mass_rate_[static_cast<std::size_t>(k)];
+      C += qd[k] * rate;
+      velocity_terms_.col(k).noalias() = rate * qd;
+    }
+    C += velocity_terms_;
+    C -= velocity_terms_.transpose();
+    C *= 0.5;
+  }
+
+  void coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       Eigen::VectorXd& cqd) const override {
+    q_kdl_.data = q;
+    qd_kdl_.data = qd;
+    dynamics_->JntToCoriolis(q_kdl_, qd_kdl_, out_kdl_);
+    cqd = out_kdl_.data;
+  }
+
+  void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
+    q_kdl_.data = q;
+    dynamics_->JntToGravity(q_kdl_, out_kdl_);
+    // KDL returns the torque that gravity exerts; paper eq 3 keeps G on the left-hand side.
+    G = -out_kdl_.data;
+  }
+
+  double potential_energy(const Eigen::VectorXd& q) const override {
+    KDL::Frame base_to_tip = KDL::Frame::Identity();
+    double energy = 0;
+    int joint = 0;
+    for (const KDL::Segment& segment : chain_.segments) {
+      const bool moving = segment.getJoint().getType() != KDL::Joint::None;
+      base_to_tip = base_to_tip * segment.pose(moving ? q[joint++] : 0.0);
+      const KDL::RigidBodyInertia& inertia = segment.getInertia();
+      energy -= inertia.getMass() * KDL::dot(gravity_, base_to_tip * inertia.getCOG());
+    }
+    return energy;
+  }
+
+  void set_payload(int link, double mass_kg) override {
+    require_link(link);
+    detail::require_finite_nonnegative("payload mass_kg", mass_kg);
+    payload_[static_cast<std::size_t>(link)] = mass_kg;
+    const PayloadSite& site = sites_[static_cast<std::size_t>(link)];
+    // Several links cannot share a segment (each moving joint starts its own), so the
+    // segment's inertia is its nominal one plus this link's payload.
+    chain_.segments[site.segment].setInertia(
+        nominal_inertia_[site.segment] +
+        KDL::RigidBodyInertia(mass_kg, site.position, KDL::RotationalInertia::Zero()));
+    dynamics_ = std::make_unique<KDL::ChainDynParam>(chain_, gravity_);  // it caches the chain
+  }
+
+  double payload(int link) const override {
+    require_link(link);
+    return payload_[static_cast<std::size_t>(link)];
+  }
+
+  std::unique_ptr<ArmModel> clone() const override {
+    KDL::Chain nominal = chain_;
+    for (std::size_t s = 0; s < nominal.segments.size(); ++s) {
+      nominal.segments[s].setInertia(nominal_inertia_[s]);
+    }
+    auto copy = std::make_unique<KdlChainArm>(nominal, sites_, limits_,
+                                              Eigen::Vector3d(gravity_.x(), gravity_.y(), gravity_.z()));
+    for (int link = 0; link < dof_; ++link) {
+      if (payload(link) > 0) copy->set_payload(link, payload(link));
+    }
+    return copy;
+  }
+
+  const JointLimits& limits() const override { return limits_; }
+
+ private:
+  void require_link(int link) const {
+    detail::require(link >= 0 && link < dof_, "link", link, "must be in [0, dof)");
+  }
+
+  KDL::Chain chain_;
+  std::vector<KDL::RigidBodyInertia> nominal_inertia_;  // per segment, without payload
+  std::vector<PayloadSite> sites_;                      // per moving link
+  JointLimits limits_;
+  KDL::Vector gravity_;
+  int dof_;
+  std::vector<double> payload_;
+  std::unique_ptr<KDL::ChainDynParam> dynamics_;  // refers to chain_
+
+  // Workspaces: KDL's solver API is non-const, the model's queries are const.
+  mutable KDL::JntArray q_kdl_, qd_kdl_, out_kdl_;
+  mutable KDL::JntSpaceInertiaMatrix mass_kdl_;
+  mutable std::vector<Eigen::MatrixXd> mass_rate_;  // ∂M/∂q_k
+  mutable Eigen::MatrixXd velocity_terms_;
+};
+
+double limit_or_infinity(double value) { return value > 0 ? value : kInf; }
+
+}  // namespace
+
+std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::string& base_link,
+                                         const std::string& tip_link,
+                                         const Eigen::Vector3d& gravity,
+                                         const std::string& source_name) {
+  const std::string& source = source_name;
+  if (!gravity.allFinite()) fail(source, "gravity must be finite");
+  const urdf::ModelInterfaceSharedPtr model = parse_model(xml, source);
+  if (!model->getLink(base_link)) fail(source, "base_link '" + base_link + "': no such <link>");
+  urdf::LinkConstSharedPtr tip = model->getLink(tip_link);
+  if (!tip) fail(source, "tip_link '" + tip_link + "': no such <link>");
+
+  // Walk from the tip up to the base; the joints come out tip-first.
+  std::vector<urdf::LinkConstSharedPtr> links;  // children of the chain's joints
+  for (urdf::LinkConstSharedPtr link = tip; link->name != base_link;) {
+    if (!link->parent_joint) {
+      fail(source, "tip_link '" + tip_link + "' is not below base_link '" + base_link +
+                       "' in the kinematic tree (no serial chain from base to tip)");
+    }
+    links.push_back(link);
+    link = model->getLink(link->parent_joint->parent_link_name);
+  }
+  if (links.empty()) fail(source, "base_link and tip_link are the same link '" + base_link + "'");
+
+  KDL::Chain chain;
+  std::vector<unsigned int> first_segment_of_joint;  // segment index of each moving joint
+  std::vector<urdf::JointConstSharedPtr> moving_joints;
+  for (auto it = links.rbegin(); it != links.rend(); ++it) {
+    const urdf::Link& link = **it;
+    const urdf::Joint& joint = *link.parent_joint;
+    const KDL::Joint kdl_joint = to_kdl_joint(joint, source);
+    if (kdl_joint.getType() != KDL::Joint::None) {
+      first_segment_of_joint.push_back(chain.getNrOfSegments());
+      moving_joints.push_back(link.parent_joint);
+    }
+    chain.addSegment(KDL::Segment(link.name, kdl_joint, to_kdl(joint.parent_to_joint_origin_transform),
+                                  link_inertia(link, source)));
+  }
+  const int dof = static_cast<int>(moving_joints.size());
+  if (dof == 0) fail(source, "no revolute, continuous or prismatic joint between '" + base_link +
+                                 "' and '" + tip_link + "'");
+
+  // Link i spans segments first_segment_of_joint[i] .. (next joint's segment − 1); its distal
+  // end is the next joint's origin (in the last of those segments' tip frame), or tip_link.
+  std::vector<PayloadSite> sites;
+  for (int i = 0; i < dof; ++i) {
+    if (i + 1 < dof) {
+      const unsigned int next = first_segment_of_joint[static_cast<std::size_t>(i + 1)];
+      sites.push_back({next - 1, chain.getSegment(next).getJoint().JointOrigin()});
+    } else {
+      sites.push_back({chain.getNrOfSegments() - 1, KDL::Vector::Zero()});
+    }
+  }
+
+  JointLimits limits = JointLimits::unbounded(dof);
+  for (int i = 0; i < dof; ++i) {
+    const urdf::Joint& joint = *moving_joints[static_cast<std::size_t>(i)];
+    if (!joint.limits) continue;
+    limits.effort[i] = limit_or_infinity(joint.limits->effort);
+    limits.velocity[i] = limit_or_infinity(joint.limits->velocity);
+    if (joint.type != urdf::Joint::CONTINUOUS) {
+      if (!(joint.limits->lower <= joint.limits->upper)) {
+        fail(source, "joint '" + joint.name + "' <limit lower upper>: lower " +
+                         detail::format_value(joint.limits->lower) + " > upper " +
+                         detail::format_value(joint.limits->upper));
+      }
+      limits.position_min[i] = joint.limits->lower;
+      limits.position_max[i] = joint.limits->upper;
+    }
+  }
+
+  auto arm = std::make_unique<KdlChainArm>(std::move(chain), std::move(sites), std::move(limits),
+                                           gravity);
+  // A joint that moves no mass makes M singular: the simulator could not solve for q̈.
+  Eigen::MatrixXd M;
+  arm->mass_matrix(Eigen::VectorXd::Zero(dof), M);
+  const double scale = M.diagonal().cwiseAbs().maxCoeff();
+  for (int i = 0; i < dof; ++i) {
+    if (!(M(i, i) > 1e-12 * scale) || !(scale > 0)) {
+      fail(source, "joint '" + moving_joints[static_cast<std::size_t>(i)]->name +
+                       "' moves no mass or inertia (singular mass matrix); add <inertial> to the "
+                       "links it carries");
+    }
+  }
+  if (Eigen::LLT<Eigen::MatrixXd>(M).info() != Eigen::Success) {
+    fail(source, "mass matrix at q = 0 is not positive definite (check the <inertia> values)");
+  }
+  return arm;
+}
+
+std::unique_ptr<ArmModel> load_urdf_arm(const std::string& path, const std::string& base_link,
+                                        const std::string& tip_link,
+                                        const Eigen::Vector3d& gravity) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) fail(path, "cannot open URDF file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (!file.good() && !file.eof()) fail(path, "cannot read URDF file");
+  return parse_urdf_arm(text.str(), base_link, tip_link, gravity, path);
+}
+
+}  // namespace adaptarm::plant
