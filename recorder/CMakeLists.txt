@@ -1,0 +1,33 @@
+# adaptarm_mcap: MCAP writer/reader/info and the DDS-free recording core (docs/recording.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+# Embed idl/adaptarm.idl as the omgidl schema text, so recordings need no file at run time.
+set(ADAPTARM_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/adaptarm.idl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ADAPTARM_IDL_FILE})
+file(READ ${ADAPTARM_IDL_FILE} ADAPTARM_IDL_TEXT)
+string(FIND "${ADAPTARM_IDL_TEXT}" ")adaptarm_idl\"" idl_delimiter_at)
+if(NOT idl_delimiter_at EQUAL -1)
+  message(FATAL_ERROR "${ADAPTARM_IDL_FILE} contains the raw-string delimiter )adaptarm_idl\"")
+endif()
+configure_file(src/adaptarm_idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/adaptarm_idl_text.cpp @ONLY)
+
+add_library(adaptarm_mcap
+  src/byte_io.cpp
+  src/compression.cpp
+  src/crc32.cpp
+  src/mcap_info.cpp
+  src/mcap_reader.cpp
+  src/mcap_sink.cpp
+  src/mcap_types.cpp
+  src/mcap_writer.cpp
+  src/records.cpp
+  src/recording.cpp
+  src/topic_schemas.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/adaptarm_idl_text.cpp)
+add_library(adaptarm::mcap ALIAS adaptarm_mcap)
+target_include_directories(adaptarm_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(adaptarm_mcap PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 adaptarm_warnings
+                                    PUBLIC Threads::Threads)

@@ -1,0 +1,21 @@
+#pragma once
+// The adaptarm topic types as MCAP schemas: the whole of idl/adaptarm.idl, embedded at build time,
+// is the `omgidl` schema data of every type (it is self-contained, as the encoding requires).
+
+#include <string>
+#include <string_view>
+
+namespace adaptarm::recorder {
+
+inline constexpr char kSchemaEncoding[] = "omgidl";
+/// Messages keep their 4-byte CDR encapsulation header.
+inline constexpr char kMessageEncoding[] = "cdr";
+
+/// The text of idl/adaptarm.idl as it was at build time.
+std::string_view adaptarm_idl_text();
+
+/// The MCAP schema name of a type of the IDL's adaptarm::msg module: "JointState" ->
+/// "adaptarm::msg::JointState".
+std::string schema_name_of(std::string_view type_name);
+
+}  // namespace adaptarm::recorder
