@@ -1,0 +1,15 @@
+find_package(yaml-cpp REQUIRED)
+add_library(adaptarm_config STATIC
+  src/yaml_reader.cpp
+  src/disturbance_reader.cpp
+  src/robot_config.cpp
+  src/scenario_config.cpp
+  src/controller_config.cpp
+  src/run_config.cpp)
+add_library(adaptarm::config ALIAS adaptarm_config)
+target_include_directories(adaptarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adaptarm_config
+  PUBLIC adaptarm::plant adaptarm::plant_urdf adaptarm::controller
+  PRIVATE yaml-cpp adaptarm_warnings)
+# Tests and tools find the shipped YAML files here.
+set(ADAPTARM_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")

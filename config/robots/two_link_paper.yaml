@@ -1,0 +1,8 @@
+# The paper's two-link arm (§5.1): point masses at the link tips, vertical plane, q1 from the
+# horizontal. G1 uses cos(q1) (the Lagrangian); paper_typo_g1: true reproduces the printed cos(q2).
+name: two_link_paper
+model: two_link_paper
+two_link: { m1: 3.0, m2: 2.0, l1: 0.8, l2: 1.0, g: 10.0, paper_typo_g1: false }
+friction: { coulomb: 0.5, viscous: 0.0 }       # F(q̇) = 0.5 sgn(q̇)
+disturbances:                                  # T_d = 0.5 sin t on both joints, always on
+  - { id: paper_td, kind: sine, amplitude: 0.5, omega: 1.0 }

@@ -1,0 +1,35 @@
+#pragma once
+// `adaptarm sim`: controller and plant in one process, no DDS. The reference every distributed
+// lockstep run is compared against.
+#include <cstdint>
+#include <functional>
+
+#include "adaptarm/config/run_config.hpp"
+#include "adaptarm/metrics/run_metrics.hpp"
+#include "adaptarm/sim/controller_runner.hpp"
+#include "adaptarm/sim/plant_runner.hpp"
+
+namespace adaptarm::sim {
+
+/// What an observer sees after the controller computed τ_k for state k (before the plant steps).
+struct StepView {
+  std::uint64_t seq;
+  double t;
+  const PlantRunner& plant;
+  const ControllerRunner& controller;
+  const Eigen::VectorXd& tau;
+};
+using StepObserver = std::function<void(const StepView&)>;
+
+struct RunResult {
+  metrics::RunMetrics metrics;
+  std::uint64_t steps = 0;
+  control::StepStatus status = control::StepStatus::Ok;  ///< first non-Ok status, if the run stopped
+  Eigen::VectorXd final_q, final_qd;
+};
+
+/// Runs round(duration / period) steps of the scenario. Stops early (status set) if the
+/// controller refuses a state, e.g. the plant diverged to NaN.
+RunResult run_closed_loop(const config::RunConfig& run, const StepObserver& observer = {});
+
+}  // namespace adaptarm::sim

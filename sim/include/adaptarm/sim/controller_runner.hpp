@@ -1,0 +1,42 @@
+#pragma once
+// The controller side of one control period, shared by `adaptarm sim` and the controller process:
+// reference at t_k = k·period, one Controller::step, the command. Same arithmetic in both, so a
+// lockstep DDS run reproduces the in-process run bit for bit.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+
+#include "adaptarm/config/robot_config.hpp"
+#include "adaptarm/config/scenario_config.hpp"
+#include "adaptarm/controller/controller.hpp"
+
+namespace adaptarm::sim {
+
+class ControllerRunner {
+ public:
+  /// The controller gets the *nominal* model of `robot` (computed torque, Lyapunov diagnostic):
+  /// it never sees the plant's payload changes or disturbances.
+  ControllerRunner(const config::RobotConfig& robot, const control::ControllerConfig& controller,
+                   const config::TrajectoryConfig& trajectory, double control_period);
+
+  /// Torque for the state of step `seq` (time seq·period). On a bad state (NaN, wrong size) the
+  /// status says why and `tau` is left untouched: the caller must not send anything.
+  control::StepStatus step(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                           Eigen::VectorXd& tau);
+
+  control::Controller& controller() { return *controller_; }
+  const control::Controller& controller() const { return *controller_; }
+  const control::Reference& reference() const { return reference_; }  ///< of the last step
+  double period() const { return period_; }
+  int dof() const { return controller_->dof(); }
+
+ private:
+  std::unique_ptr<plant::ArmModel> model_;
+  plant::FrictionModel friction_;
+  std::unique_ptr<control::Trajectory> trajectory_;
+  std::unique_ptr<control::Controller> controller_;
+  control::Reference reference_;
+  double period_;
+};
+
+}  // namespace adaptarm::sim

@@ -1,0 +1,58 @@
+#pragma once
+// The plant side of one control period, shared by `adaptarm sim` and the plant process so a
+// lockstep DDS run and the in-process run execute the very same arithmetic (bit-identical).
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "adaptarm/config/robot_config.hpp"
+#include "adaptarm/config/scenario_config.hpp"
+#include "adaptarm/plant/simulator.hpp"
+
+namespace adaptarm::sim {
+
+/// An ArmSimulator on a fixed control period with scheduled payload changes.
+/// Step k integrates [t_k, t_{k+1}] with t_k = k·period under the zero-order-held torque τ_k.
+class PlantRunner {
+ public:
+  /// The plant's own disturbances (robot file) are installed; scenario events are added with
+  /// add_disturbance()/add_payload_event() (the supervisor sends them in a distributed run).
+  PlantRunner(const config::RobotConfig& robot, double control_period, double substep,
+              const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0);
+
+  /// A torque profile on its own [start, end) window (replaces one with the same id).
+  void add_disturbance(const plant::DisturbanceProfile& profile);
+  bool remove_disturbance(const std::string& id);
+  /// Sets link's extra mass at the first step boundary t_k ≥ at.
+  void add_payload_event(const config::PayloadEvent& event);
+  /// All scheduled events of a scenario at once (what `sim` does; the supervisor sends the same).
+  void add_scenario(const config::ScenarioConfig& scenario);
+
+  /// Applies payload events due at t_k, then integrates one period with `tau`. No allocation
+  /// unless a payload event fires.
+  void step(const Eigen::VectorXd& tau);
+
+  std::uint64_t seq() const { return seq_; }  ///< k of the current state
+  double time() const;                        ///< t_k = k·period [s]
+  double period() const { return period_; }
+  const Eigen::VectorXd& q() const { return sim_.q(); }
+  const Eigen::VectorXd& qd() const { return sim_.qd(); }
+  const Eigen::VectorXd& applied_torque() const { return applied_tau_; }  ///< τ of the last step
+  plant::PlantTruth truth() const { return sim_.truth(); }
+  std::vector<double> payloads() const;
+  int dof() const { return sim_.model().dof(); }
+  const plant::ArmModel& model() const { return sim_.model(); }
+  const plant::FrictionModel& friction() const { return sim_.friction(); }
+
+ private:
+  void apply_due_payloads();
+
+  plant::ArmSimulator sim_;
+  double period_;
+  std::uint64_t seq_ = 0;
+  Eigen::VectorXd applied_tau_;
+  std::vector<config::PayloadEvent> pending_payloads_;  // sorted by time
+};
+
+}  // namespace adaptarm::sim

@@ -1,0 +1,67 @@
+#include "adaptarm/sim/plant_runner.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace adaptarm::sim {
+
+PlantRunner::PlantRunner(const config::RobotConfig& robot, double control_period, double substep,
+                         const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0)
+    : sim_(config::make_arm_model(robot), config::make_friction(robot), plant::SimulatorOptions{substep}),
+      period_(control_period) {
+  if (!(control_period > 0)) {
+    throw std::invalid_argument("PlantRunner: control_period must be > 0, got " + std::to_string(control_period));
+  }
+  sim_.reset(q0, qd0, 0.0);
+  applied_tau_.setZero(sim_.model().dof());
+  for (const auto& d : robot.disturbances) sim_.disturbances().add(d);
+}
+
+void PlantRunner::add_disturbance(const plant::DisturbanceProfile& profile) { sim_.disturbances().add(profile); }
+
+bool PlantRunner::remove_disturbance(const std::string& id) { return sim_.disturbances().remove(id); }
+
+void PlantRunner::add_payload_event(const config::PayloadEvent& event) {
+  if (event.link < 0 || event.link >= dof()) {
+    throw std::invalid_argument("payload event: link must be in [0, " + std::to_string(dof() - 1) + "], got " +
+                                std::to_string(event.link));
+  }
+  const auto pos = std::upper_bound(pending_payloads_.begin(), pending_payloads_.end(), event,
+                                    [](const auto& a, const auto& b) { return a.at < b.at; });
+  pending_payloads_.insert(pos, event);
+  apply_due_payloads();  // an event at or before now takes effect before the next step
+}
+
+void PlantRunner::add_scenario(const config::ScenarioConfig& scenario) {
+  for (const auto& d : scenario.disturbances) add_disturbance(d);
+  for (const auto& p : scenario.payloads) add_payload_event(p);
+}
+
+double PlantRunner::time() const { return static_cast<double>(seq_) * period_; }
+
+void PlantRunner::apply_due_payloads() {
+  // Half a period of tolerance: an event "at 5.0" fires at the boundary nearest 5.0 s, whatever
+  // the rounding of k·period.
+  const double now = time() + 0.5 * period_;
+  size_t fired = 0;
+  while (fired < pending_payloads_.size() && pending_payloads_[fired].at < now) {
+    sim_.set_payload(pending_payloads_[fired].link, pending_payloads_[fired].mass_kg);
+    ++fired;
+  }
+  pending_payloads_.erase(pending_payloads_.begin(), pending_payloads_.begin() + static_cast<long>(fired));
+}
+
+void PlantRunner::step(const Eigen::VectorXd& tau) {
+  if (!pending_payloads_.empty()) apply_due_payloads();
+  sim_.step(tau, period_);
+  applied_tau_ = tau;
+  ++seq_;
+}
+
+std::vector<double> PlantRunner::payloads() const {
+  std::vector<double> out(static_cast<size_t>(dof()));
+  for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_.model().payload(i);
+  return out;
+}
+
+}  // namespace adaptarm::sim

@@ -1,0 +1,51 @@
+#pragma once
+// The supervisor's safety monitor (SPEC §8, §11): checks every joint state and tracking error
+// against limits and says which limit, which joint and which value broke it. Pure; no I/O.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+namespace adaptarm::supervisor {
+
+/// Per-joint limits, each of size n; +inf (or −inf for position_min) disables one.
+struct SafetyLimits {
+  Eigen::VectorXd torque;          ///< |τ_i| ≤ torque_i [N·m] (applied torque, as measured)
+  Eigen::VectorXd position_min;    ///< q_i ≥ position_min_i [rad]
+  Eigen::VectorXd position_max;    ///< q_i ≤ position_max_i [rad]
+  Eigen::VectorXd velocity;        ///< |q̇_i| ≤ velocity_i [rad/s]
+  Eigen::VectorXd tracking_error;  ///< |e_i| ≤ tracking_error_i [rad]
+
+  static SafetyLimits unbounded(int dof);
+};
+
+struct SafetyBreach {
+  enum class Limit { Torque, PositionMin, PositionMax, Velocity, TrackingError, NonFinite };
+  Limit limit;
+  int joint;     ///< 0-based
+  double value;  ///< the offending measurement
+  double bound;  ///< the limit it crossed
+  /// e.g. "velocity limit on joint 2: |q̇| = 3.2 rad/s > 3 rad/s"
+  std::string describe() const;
+};
+
+std::string to_string(SafetyBreach::Limit limit);
+
+class SafetyMonitor {
+ public:
+  /// Throws std::invalid_argument if sizes differ or a limit is NaN / non-positive.
+  explicit SafetyMonitor(SafetyLimits limits);
+
+  int dof() const { return static_cast<int>(limits_.torque.size()); }
+  const SafetyLimits& limits() const { return limits_; }
+
+  /// First breach of the state (position, velocity, applied torque, NaN), if any.
+  std::optional<SafetyBreach> check_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                          const Eigen::VectorXd& tau) const;
+  /// First breach of the tracking error, if any.
+  std::optional<SafetyBreach> check_tracking(const Eigen::VectorXd& error) const;
+
+ private:
+  SafetyLimits limits_;
+};
+
+}  // namespace adaptarm::supervisor

@@ -1,0 +1,114 @@
+#include "adaptarm/supervisor/safety_monitor.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace adaptarm::supervisor {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void check_limit_vector(const Eigen::VectorXd& v, int n, const char* name, bool allow_negative) {
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string("SafetyLimits.") + name + ": expected " + std::to_string(n) +
+                                " joints, got " + std::to_string(v.size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (std::isnan(v[i]) || (!allow_negative && !(v[i] > 0))) {
+      throw std::invalid_argument(std::string("SafetyLimits.") + name + "[" + std::to_string(i) +
+                                  "]: expected a positive limit (or inf), got " + std::to_string(v[i]));
+    }
+  }
+}
+
+const char* unit(SafetyBreach::Limit l) {
+  switch (l) {
+    case SafetyBreach::Limit::Torque: return "N·m";
+    case SafetyBreach::Limit::Velocity: return "rad/s";
+    default: return "rad";
+  }
+}
+
+}  // namespace
+
+SafetyLimits SafetyLimits::unbounded(int dof) {
+  SafetyLimits l;
+  l.torque = l.position_max = l.velocity = l.tracking_error = Eigen::VectorXd::Constant(dof, kInf);
+  l.position_min = Eigen::VectorXd::Constant(dof, -kInf);
+  return l;
+}
+
+std::string to_string(SafetyBreach::Limit limit) {
+  switch (limit) {
+    case SafetyBreach::Limit::Torque: return "torque";
+    case SafetyBreach::Limit::PositionMin: return "position_min";
+    case SafetyBreach::Limit::PositionMax: return "position_max";
+    case SafetyBreach::Limit::Velocity: return "velocity";
+    case SafetyBreach::Limit::TrackingError: return "tracking_error";
+    case SafetyBreach::Limit::NonFinite: return "non_finite";
+  }
+  return "?";
+}
+
+std::string SafetyBreach::describe() const {
+  char buf[200];
+  const char* what = limit == Limit::Torque ? "|τ|" : limit == Limit::Velocity ? "|q̇|"
+                     : limit == Limit::TrackingError ? "|e|" : "q";
+  const char* cmp = limit == Limit::PositionMin ? "<" : ">";
+  if (limit == Limit::NonFinite) {
+    std::snprintf(buf, sizeof buf, "non-finite state on joint %d: %g", joint + 1, value);
+  } else {
+    std::snprintf(buf, sizeof buf, "%s limit on joint %d: %s = %.6g %s %s %.6g %s", to_string(limit).c_str(),
+                  joint + 1, what, value, unit(limit), cmp, bound, unit(limit));
+  }
+  return buf;
+}
+
+SafetyMonitor::SafetyMonitor(SafetyLimits limits) : limits_(std::move(limits)) {
+  const int n = static_cast<int>(limits_.torque.size());
+  if (n < 1) throw std::invalid_argument("SafetyLimits.torque: expected at least one joint");
+  check_limit_vector(limits_.torque, n, "torque", false);
+  check_limit_vector(limits_.velocity, n, "velocity", false);
+  check_limit_vector(limits_.tracking_error, n, "tracking_error", false);
+  check_limit_vector(limits_.position_min, n, "position_min", true);
+  check_limit_vector(limits_.position_max, n, "position_max", true);
+  for (int i = 0; i < n; ++i) {
+    if (!(limits_.position_min[i] < limits_.position_max[i])) {
+      throw std::invalid_argument("SafetyLimits.position_min[" + std::to_string(i) + "]: expected < position_max, got " +
+                                  std::to_string(limits_.position_min[i]));
+    }
+  }
+}
+
+std::optional<SafetyBreach> SafetyMonitor::check_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                                       const Eigen::VectorXd& tau) const {
+  const int n = dof();
+  if (q.size() != n || qd.size() != n || tau.size() != n) {
+    return SafetyBreach{SafetyBreach::Limit::NonFinite, -1, static_cast<double>(q.size()), static_cast<double>(n)};
+  }
+  using L = SafetyBreach::Limit;
+  for (int i = 0; i < n; ++i) {
+    for (double v : {q[i], qd[i], tau[i]}) {
+      if (!std::isfinite(v)) return SafetyBreach{L::NonFinite, i, v, 0};
+    }
+    if (q[i] < limits_.position_min[i]) return SafetyBreach{L::PositionMin, i, q[i], limits_.position_min[i]};
+    if (q[i] > limits_.position_max[i]) return SafetyBreach{L::PositionMax, i, q[i], limits_.position_max[i]};
+    if (std::abs(qd[i]) > limits_.velocity[i]) return SafetyBreach{L::Velocity, i, std::abs(qd[i]), limits_.velocity[i]};
+    if (std::abs(tau[i]) > limits_.torque[i]) return SafetyBreach{L::Torque, i, std::abs(tau[i]), limits_.torque[i]};
+  }
+  return std::nullopt;
+}
+
+std::optional<SafetyBreach> SafetyMonitor::check_tracking(const Eigen::VectorXd& error) const {
+  for (int i = 0; i < std::min<int>(dof(), static_cast<int>(error.size())); ++i) {
+    if (!std::isfinite(error[i])) return SafetyBreach{SafetyBreach::Limit::NonFinite, i, error[i], 0};
+    if (std::abs(error[i]) > limits_.tracking_error[i]) {
+      return SafetyBreach{SafetyBreach::Limit::TrackingError, i, std::abs(error[i]), limits_.tracking_error[i]};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace adaptarm::supervisor

@@ -1,0 +1,154 @@
+// Config loading (SPEC §7): the shipped files load; each kind of bad input gets an error that
+// names the file, the key and the value.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "adaptarm/config/config_error.hpp"
+#include "adaptarm/config/run_config.hpp"
+
+namespace adaptarm::config {
+namespace {
+
+const std::string kDir = ADAPTARM_CONFIG_DIR;
+
+class TempFile {
+ public:
+  explicit TempFile(const std::string& text, const std::string& name = "bad.yaml") {
+    dir_ = std::filesystem::temp_directory_path() / ("adaptarm_cfg_" + std::to_string(::getpid()) + "_" +
+                                                     std::to_string(counter_++));
+    std::filesystem::create_directories(dir_);
+    path_ = (dir_ / name).string();
+    std::ofstream(path_) << text;
+  }
+  ~TempFile() { std::filesystem::remove_all(dir_); }
+  const std::string& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  std::filesystem::path dir_;
+  std::string path_;
+};
+
+// Asserts that `f` throws ConfigError whose message contains every one of `parts`.
+template <class F>
+void expect_config_error(F&& f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+  }
+}
+
+TEST(ShippedConfigs, PaperRunsLoadWithEveryController) {
+  for (const char* scenario : {"paper_nominal", "paper_payload", "paper_disturbance"}) {
+    const RunConfig run = load_run_config(kDir + "/runs/" + scenario + ".yaml");
+    EXPECT_EQ(run.robot.dof, 2);
+    EXPECT_EQ(run.scenario.name, scenario);
+    EXPECT_EQ(run.scenario.initial_q.size(), 2u);
+    EXPECT_DOUBLE_EQ(run.control_period, 1e-3);
+  }
+  for (const char* c : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque"}) {
+    EXPECT_EQ(load_controller_config(kDir + "/controllers/" + c + ".yaml", 2).type, c);
+  }
+}
+
+TEST(ShippedConfigs, PaperScenariosCarryThePaperEvents) {
+  const RunConfig payload = load_run_config(kDir + "/runs/paper_payload.yaml");
+  ASSERT_EQ(payload.scenario.payloads.size(), 1u);
+  EXPECT_EQ(payload.scenario.payloads[0].link, 1);
+  EXPECT_DOUBLE_EQ(payload.scenario.payloads[0].mass_kg, 1.0);
+  const RunConfig dist = load_run_config(kDir + "/runs/paper_disturbance.yaml");
+  ASSERT_EQ(dist.scenario.disturbances.size(), 1u);
+  EXPECT_DOUBLE_EQ(dist.scenario.disturbances[0].amplitude[1], 20.0);  // broadcast to both joints
+  EXPECT_DOUBLE_EQ(dist.scenario.disturbances[0].omega, 10.0);
+  EXPECT_DOUBLE_EQ(dist.scenario.disturbances[0].start, 5.0);
+  // The plant's own T_d = 0.5 sin t and Coulomb 0.5 come from the robot file.
+  ASSERT_EQ(dist.robot.disturbances.size(), 1u);
+  EXPECT_DOUBLE_EQ(dist.robot.friction[1].coulomb, 0.5);
+}
+
+TEST(ConfigErrors, UnknownKeyNamesFileKeyAndLine) {
+  TempFile f("type: rbf_smc\nframe: { lambda: 5, Kx: 20 }\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {f.path() + ":2", "frame.Kx", "unknown key"});
+}
+
+TEST(ConfigErrors, NegativeGainNamesKeyAndValue) {
+  TempFile f("type: rbf_smc\nframe: { K: -3 }\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {f.path(), "frame.K", "positive", "'-3'"});
+}
+
+TEST(ConfigErrors, NanIsRefused) {
+  TempFile f("type: adaptive_fuzzy\nadaptive_fuzzy: { gain: .nan }\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {"adaptive_fuzzy.gain", "'.nan'"});
+}
+
+TEST(ConfigErrors, WrongTypeIsRefused) {
+  TempFile f("type: rbf_smc\nframe: { lambda: fast }\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {"frame.lambda", "'fast'"});
+  TempFile g("type: rbf_smc\nrbf_smc: { adapt_centres: maybe }\n");
+  expect_config_error([&] { load_controller_config(g.path(), 2); }, {"rbf_smc.adapt_centres", "true or false", "'maybe'"});
+}
+
+TEST(ConfigErrors, SizeMismatchIsRefused) {
+  TempFile f("type: rbf_smc\nframe: { K: [1, 2, 3] }\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {"frame.K", "1 or 2 values", "got 3"});
+}
+
+TEST(ConfigErrors, UnknownChoiceListsTheChoices) {
+  TempFile f("type: neural_magic\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {"type", "rbf_smc", "'neural_magic'"});
+}
+
+TEST(ConfigErrors, SectionOfAnotherTypeIsAMistake) {
+  TempFile f("type: wavelet\nrbf_smc: { leakage: 0.1 }\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {"rbf_smc", "but type is wavelet"});
+}
+
+TEST(ConfigErrors, MissingFileAndSyntaxError) {
+  expect_config_error([] { load_controller_config("/nonexistent/c.yaml", 2); }, {"/nonexistent/c.yaml", "not found"});
+  TempFile f("type: rbf_smc\nframe: { lambda: [5, 5\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {f.path(), "YAML syntax error"});
+  TempFile g("- just\n- a list\n");
+  expect_config_error([&] { load_controller_config(g.path(), 2); }, {g.path(), "expected a mapping"});
+}
+
+TEST(ConfigErrors, ScenarioSizesAreCheckedAgainstTheArm) {
+  TempFile f("name: s\nduration: 1\ninitial: { q: [0.1, 0.2, 0.3] }\n");
+  const ScenarioConfig s = load_scenario_config(f.path());  // arm unknown yet: fine
+  expect_config_error([&] { bind_scenario(s, 2); }, {f.path(), "initial.q", "1 or 2"});
+  TempFile g("name: s\nduration: 1\npayloads: [ { at: 0, link: 2, mass: 1 } ]\n");
+  expect_config_error([&] { bind_scenario(load_scenario_config(g.path()), 2); }, {"payloads[0].link", "'2'"});
+}
+
+TEST(ConfigErrors, ScenarioValuesAreChecked) {
+  TempFile f("name: s\nduration: -1\n");
+  expect_config_error([&] { load_scenario_config(f.path()); }, {"duration", "'-1'"});
+  TempFile g("name: s\nduration: 1\ndisturbances: [ { id: d, kind: chirp, amplitude: 1 } ]\n");
+  expect_config_error([&] { load_scenario_config(g.path()); }, {"disturbances[0].end", "chirp"});
+  TempFile h("name: s\nduration: 1\ndisturbances: [ { id: d, kind: sine, amplitude: 1, start: 2, end: 1 } ]\n");
+  expect_config_error([&] { load_scenario_config(h.path()); }, {"disturbances[0].end", "end > start"});
+}
+
+TEST(ConfigErrors, RobotErrors) {
+  TempFile f("model: two_link_paper\ntwo_link: { m1: 0 }\n");
+  expect_config_error([&] { load_robot_config(f.path()); }, {"two_link.m1", "positive", "'0'"});
+  TempFile g("model: urdf\nurdf: { file: missing.urdf, base_link: a, tip_link: b }\n");
+  expect_config_error([&] { load_robot_config(g.path()); }, {"urdf.file", "missing.urdf"});
+  TempFile h("model: two_link_paper\nfriction: [ {coulomb: 1}, {coulomb: 1}, {coulomb: 1} ]\n");
+  expect_config_error([&] { load_robot_config(h.path()); }, {"friction", "1 or 2"});
+}
+
+TEST(ConfigErrors, RunFileErrors) {
+  TempFile f("robot: r.yaml\ncontroller: c.yaml\nscenario: s.yaml\ncontrol_period: 0.001\nplant_substep: 0.01\n");
+  expect_config_error([&] { load_run_config(f.path()); }, {"plant_substep", "<= control_period"});
+  TempFile g("robot: r.yaml\ncontroller: c.yaml\n");
+  expect_config_error([&] { load_run_config(g.path()); }, {"scenario", "missing"});
+}
+
+}  // namespace
+}  // namespace adaptarm::config
