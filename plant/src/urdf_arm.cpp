@@ -202,8 +202,8 @@ class KdlChainArm final : public ArmModel {
   void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
     q_kdl_.data = q;
     dynamics_->JntToGravity(q_kdl_, out_kdl_);
-    // KDL returns the torque that gravity exerts; paper eq 3 keeps G on the left-hand side.
-    G = -out_kdl_.data;
+    // KDL's gravity term is the holding torque (inverse dynamics at rest): paper eq 3's G.
+    G = out_kdl_.data;
   }
 
   double potential_energy(const Eigen::VectorXd& q) const override {

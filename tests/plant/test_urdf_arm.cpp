@@ -1,0 +1,311 @@
+#include "adaptarm/plant/simulator.hpp"
+#include "adaptarm/plant/two_link_paper_arm.hpp"
+#include "adaptarm/plant/urdf_arm.hpp"
+
+#include "plant_test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+#include <string>
+
+namespace adaptarm::plant {
+namespace {
+
+const std::string kRobots = ADAPTARM_ROBOTS_DIR;
+const Eigen::Vector3d kPaperGravity(0, 0, -10);
+
+std::unique_ptr<ArmModel> paper_urdf() {
+  return load_urdf_arm(kRobots + "/two_link_paper.urdf", "base_link", "tip", kPaperGravity);
+}
+
+TEST(UrdfArm, TwoLinkMatchesAnalyticModel) {
+  const auto urdf = paper_urdf();
+  const TwoLinkPaperArm analytic{TwoLinkParams{}};
+  ASSERT_EQ(urdf->dof(), 2);
+  std::mt19937_64 rng(5);
+  Eigen::MatrixXd M_u, M_a, C_u, C_a;
+  Eigen::VectorXd c_u, c_a, G_u, G_a;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
+    const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
+    urdf->mass_matrix(q, M_u);
+    analytic.mass_matrix(q, M_a);
+    urdf->coriolis_vector(q, qd, c_u);
+    analytic.coriolis_vector(q, qd, c_a);
+    urdf->gravity(q, G_u);
+    analytic.gravity(q, G_a);
+    // The spec's 1e-9; the URDF's 1e-12 point-mass inertias add ≤ 3e-12 to M.
+    EXPECT_LT((M_u - M_a).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((c_u - c_a).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((G_u - G_a).cwiseAbs().maxCoeff(), 1e-9);
+    // The differenced C: ~2e-11·|M|·|q̇| ≈ 1e-9 (kMassDerivativeStep analysis), bound 1e-7.
+    urdf->coriolis_matrix(q, qd, C_u);
+    analytic.coriolis_matrix(q, qd, C_a);
+    EXPECT_LT((C_u - C_a).cwiseAbs().maxCoeff(), 1e-7);
+    // Potential energies agree up to the constant (both are 0 at q = 0).
+    EXPECT_NEAR(urdf->potential_energy(q), analytic.potential_energy(q), 1e-9);
+  }
+}
+
+TEST(UrdfArm, TwoLinkPayloadMatchesAnalyticPayload) {
+  const auto urdf = paper_urdf();
+  TwoLinkPaperArm analytic{TwoLinkParams{}};
+  urdf->set_payload(0, 0.7);
+  urdf->set_payload(1, 1.5);
+  analytic.set_payload(0, 0.7);
+  analytic.set_payload(1, 1.5);
+  const auto copy = urdf->clone();
+  const Eigen::Vector2d q(0.3, -0.8);
+  Eigen::MatrixXd M_u, M_a, M_c;
+  Eigen::VectorXd G_u, G_a;
+  urdf->mass_matrix(q, M_u);
+  copy->mass_matrix(q, M_c);
+  analytic.mass_matrix(q, M_a);
+  urdf->gravity(q, G_u);
+  analytic.gravity(q, G_a);
+  EXPECT_LT((M_u - M_a).cwiseAbs().maxCoeff(), 1e-9);  // as in the nominal comparison
+  EXPECT_LT((G_u - G_a).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(M_c, M_u);  // clone() keeps payloads
+  EXPECT_DOUBLE_EQ(copy->payload(1), 1.5);
+  urdf->set_payload(1, 0.0);  // sets, not adds: back to nominal on link 2
+  analytic.set_payload(1, 0.0);
+  urdf->mass_matrix(q, M_u);
+  analytic.mass_matrix(q, M_a);
+  EXPECT_LT((M_u - M_a).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_THROW(urdf->set_payload(2, 1.0), std::invalid_argument);
+  EXPECT_THROW(urdf->set_payload(0, -1.0), std::invalid_argument);
+}
+
+// Independent model of config/robots/three_link.urdf: forward kinematics by hand and
+// M = Σ m Jvᵀ Jv + Jωᵀ R I Rᵀ Jω, G = −Σ m Jvᵀ g, C q̇ from the Lagrangian by finite differences.
+struct ThreeLinkReference {
+  struct Body {
+    double mass;
+    Eigen::Vector3d com;      // in the link frame
+    Eigen::Matrix3d inertia;  // about the COM, in the link frame
+  };
+  Body bodies[3];
+  Eigen::Vector3d gravity{0, 0, -9.81};
+
+  ThreeLinkReference() {
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    bodies[0] = {4.0, {0, 0, 0.1}, Eigen::Vector3d(0.02, 0.02, 0.01).asDiagonal()};
+    bodies[1] = {2.5, {0.25, 0, 0}, Eigen::Vector3d(0.002, 0.05, 0.05).asDiagonal()};
+    bodies[2] = {1.5, {0.2, 0, 0},
+                 turn * Eigen::Vector3d(0.001, 0.02, 0.03).asDiagonal() * turn.transpose()};
+  }
+
+  // Link frames (world pose) and world joint axes.
+  void kinematics(const Eigen::Vector3d& q, Eigen::Isometry3d frames[3], Eigen::Vector3d axes[3]) const {
+    using Eigen::AngleAxisd;
+    using Eigen::Translation3d;
+    using Eigen::Vector3d;
+    frames[0] = Translation3d(0, 0, 0.3) * AngleAxisd(q[0], Vector3d::UnitZ());
+    frames[1] = frames[0] * Translation3d(0, 0, 0.2) * AngleAxisd(q[1], Vector3d::UnitY());
+    frames[2] = frames[1] * Translation3d(0.5, 0, 0) * AngleAxisd(q[2], Vector3d::UnitY());
+    axes[0] = frames[0].linear() * Vector3d::UnitZ();
+    axes[1] = frames[1].linear() * Vector3d::UnitY();
+    axes[2] = frames[2].linear() * Vector3d::UnitY();
+  }
+
+  Eigen::Matrix3d mass(const Eigen::Vector3d& q) const {
+    Eigen::Isometry3d frames[3];
+    Eigen::Vector3d axes[3];
+    kinematics(q, frames, axes);
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d com = frames[i] * bodies[i].com;
+      Eigen::Matrix3d Jv = Eigen::Matrix3d::Zero(), Jw = Eigen::Matrix3d::Zero();
+      for (int j = 0; j <= i; ++j) {
+        Jw.col(j) = axes[j];
+        Jv.col(j) = axes[j].cross(com - frames[j].translation());
+      }
+      const Eigen::Matrix3d R = frames[i].linear();
+      M += bodies[i].mass * Jv.transpose() * Jv + Jw.transpose() * R * bodies[i].inertia * R.transpose() * Jw;
+    }
+    return M;
+  }
+
+  Eigen::Vector3d gravity_torque(const Eigen::Vector3d& q) const {
+    Eigen::Isometry3d frames[3];
+    Eigen::Vector3d axes[3];
+    kinematics(q, frames, axes);
+    Eigen::Vector3d G = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d com = frames[i] * bodies[i].com;
+      for (int j = 0; j <= i; ++j) G[j] -= bodies[i].mass * gravity.dot(axes[j].cross(com - frames[j].translation()));
+    }
+    return G;
+  }
+
+  // Lagrange: C q̇ = Ṁ q̇ − ½ ∂(q̇ᵀ M q̇)/∂q, both by central differences with step ε.
+  Eigen::Vector3d coriolis(const Eigen::Vector3d& q, const Eigen::Vector3d& qd) const {
+    const double eps = 1e-6;
+    const Eigen::Matrix3d M_rate = (mass(q + eps * qd) - mass(q - eps * qd)) / (2 * eps);
+    Eigen::Vector3d gradient;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d step = eps * Eigen::Vector3d::Unit(k);
+      gradient[k] = (qd.dot(mass(q + step) * qd) - qd.dot(mass(q - step) * qd)) / (2 * eps);
+    }
+    return M_rate * qd - 0.5 * gradient;
+  }
+};
+
+TEST(UrdfArm, ThreeLinkMatchesIndependentLagrangian) {
+  const auto urdf = load_urdf_arm(kRobots + "/three_link.urdf", "base_link", "tool");
+  const ThreeLinkReference reference;
+  ASSERT_EQ(urdf->dof(), 3);
+  std::mt19937_64 rng(9);
+  Eigen::MatrixXd M;
+  Eigen::VectorXd cqd, G;
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Vector3d q = test::random_vector(rng, 3, 2.0);
+    const Eigen::Vector3d qd = test::random_vector(rng, 3, 2.0);
+    urdf->mass_matrix(q, M);
+    urdf->coriolis_vector(q, qd, cqd);
+    urdf->gravity(q, G);
+    EXPECT_LT((M - reference.mass(q)).cwiseAbs().maxCoeff(), 1e-12);  // both exact up to rounding
+    EXPECT_LT((G - reference.gravity_torque(q)).cwiseAbs().maxCoeff(), 1e-12);
+    // ε = 1e-6 differences: rounding 1e-16·|M q̇²| / 1e-6 ≈ 1e-9, truncation ε²·… ≈ 1e-11.
+    EXPECT_LT((cqd - reference.coriolis(q, qd)).cwiseAbs().maxCoeff(), 1e-7);
+  }
+  const JointLimits& limits = urdf->limits();
+  EXPECT_EQ(limits.effort, Eigen::Vector3d(150, 120, 60));
+  EXPECT_EQ(limits.position_min, Eigen::Vector3d(-3.0, -2.0, -2.5));
+  EXPECT_EQ(limits.velocity, Eigen::Vector3d(2.0, 2.0, 3.0));
+}
+
+class UrdfRobot : public ::testing::TestWithParam<const char*> {
+ protected:
+  std::unique_ptr<ArmModel> load() const {
+    const std::string name = GetParam();
+    return load_urdf_arm(kRobots + "/" + name + ".urdf", "base_link",
+                         name == std::string("seven_dof") ? "flange" : "tool");
+  }
+};
+
+TEST_P(UrdfRobot, MassMatrixSymmetricPositiveDefiniteAndSkewProperty) {
+  const auto arm = load();
+  const int n = arm->dof();
+  std::mt19937_64 rng(21);
+  Eigen::MatrixXd M, C;
+  Eigen::VectorXd cqd;
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::VectorXd q = test::random_vector(rng, n, 2.0);
+    const Eigen::VectorXd qd = test::random_vector(rng, n, 2.0);
+    arm->mass_matrix(q, M);
+    EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);  // KDL fills both triangles
+    // The lightest distal body (0.3 kg, 1e-3 kg·m²) bounds the smallest eigenvalue well above 1e-5.
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 1e-5);
+    arm->coriolis_matrix(q, qd, C);
+    arm->coriolis_vector(q, qd, cqd);
+    // ε = 1e-5 for Ṁ along q̇: ~1e-9 error, like the 2e-11·|M| of C's own differences.
+    const Eigen::MatrixXd N = test::mass_matrix_rate(*arm, q, qd, 1e-5) - 2 * C;
+    EXPECT_LT((N + N.transpose()).cwiseAbs().maxCoeff(), 1e-7);
+    EXPECT_LT((C * qd - cqd).cwiseAbs().maxCoeff(), 1e-7);  // differenced C vs KDL's RNE C q̇
+    Eigen::VectorXd G;
+    arm->gravity(q, G);
+    EXPECT_LT((G - test::potential_gradient(*arm, q, 1e-6)).cwiseAbs().maxCoeff(), 1e-6);  // ε² + 1e-16·V/ε
+  }
+}
+
+TEST_P(UrdfRobot, EnergyConservedInFreeMotion) {
+  ArmSimulator sim(load(), {}, SimulatorOptions{1e-4});
+  const int n = sim.model().dof();
+  sim.reset(Eigen::VectorXd::Constant(n, 0.3), Eigen::VectorXd::Constant(n, 0.5));
+  const double initial = sim.energy();
+  for (int k = 0; k < 1000; ++k) sim.step(Eigen::VectorXd::Zero(n), 1e-3);  // 1 s
+  // RK4 at h = 1e-4 with speeds of a few rad/s: truncation ≪ 1e-9 J; rounding ~1e-12 J.
+  EXPECT_NEAR(sim.energy(), initial, 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, UrdfRobot, ::testing::Values("three_link", "seven_dof"));
+
+TEST(UrdfArm, SevenDofLimitsAndPayloadAtFlange) {
+  const auto arm = load_urdf_arm(kRobots + "/seven_dof.urdf", "base_link", "flange");
+  ASSERT_EQ(arm->dof(), 7);
+  EXPECT_DOUBLE_EQ(arm->limits().effort[0], 320);
+  EXPECT_DOUBLE_EQ(arm->limits().position_max[6], 3.05);
+  EXPECT_DOUBLE_EQ(arm->limits().velocity[5], 3.14);
+  // Straight up (q = 0) a flange payload loads no joint; tilted by joint 2, joint 2 carries
+  // m g × (horizontal distance of the flange from the joint-2 axis); tilting about +y lowers the
+  // flange, so G2 = ∂V/∂q2 = −m g L sin q2.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(7), G0, G1;
+  q[1] = 0.5;
+  arm->gravity(q, G0);
+  arm->set_payload(6, 2.0);
+  arm->gravity(q, G1);
+  const double arm_above_joint2 = 0.2045 + 0.2155 + 0.1845 + 0.2155 + 0.081 + 0.045;
+  EXPECT_NEAR(G1[1] - G0[1], -2.0 * 9.81 * arm_above_joint2 * std::sin(0.5), 1e-9);  // rounding only
+}
+
+// ---- malformed input: a clear std::runtime_error naming the source, never a crash ----
+
+void expect_error(const std::string& xml, const std::string& base, const std::string& tip,
+                  const std::string& expected_fragment) {
+  try {
+    parse_urdf_arm(xml, base, tip, {0, 0, -9.81}, "test.urdf");
+    FAIL() << "accepted; expected an error containing '" << expected_fragment << "'";
+  } catch (const std::runtime_error& error) {
+    const std::string what = error.what();
+    EXPECT_EQ(what.rfind("test.urdf: ", 0), 0u) << what;
+    EXPECT_NE(what.find(expected_fragment), std::string::npos) << what;
+  }
+}
+
+std::string link_xml(const std::string& name, const std::string& mass = "1") {
+  return "<link name='" + name + "'><inertial><origin xyz='0.5 0 0'/><mass value='" + mass +
+         "'/><inertia ixx='0.01' ixy='0' ixz='0' iyy='0.01' iyz='0' izz='0.01'/></inertial></link>";
+}
+std::string joint_xml(const std::string& name, const std::string& parent, const std::string& child,
+                      const std::string& type = "continuous") {
+  return "<joint name='" + name + "' type='" + type + "'><parent link='" + parent +
+         "'/><child link='" + child + "'/><origin xyz='0.5 0 0'/><axis xyz='0 1 0'/></joint>";
+}
+
+TEST(UrdfArm, MissingFileNamesThePath) {
+  try {
+    load_urdf_arm("/nonexistent/arm.urdf", "base_link", "tip");
+    FAIL();
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/arm.urdf"), std::string::npos);
+  }
+}
+
+TEST(UrdfArm, MalformedInputGivesClearErrors) {
+  expect_error("<robot name='r'><link name='a'>", "a", "b", "invalid URDF");
+  expect_error("not xml at all", "a", "b", "invalid URDF");
+  expect_error("", "a", "b", "invalid URDF");
+  const std::string two = "<robot name='r'><link name='base'/>" + link_xml("l1") +
+                          joint_xml("j1", "base", "l1") + "</robot>";
+  expect_error(two, "base", "missing", "tip_link 'missing': no such <link>");
+  expect_error(two, "nope", "l1", "base_link 'nope': no such <link>");
+  expect_error(two, "l1", "base", "not below base_link");
+  // Tip on another branch of the tree: not a serial chain from base to tip.
+  const std::string branched = "<robot name='r'><link name='base'/>" + link_xml("l1") +
+                               link_xml("l2") + joint_xml("j1", "base", "l1") +
+                               joint_xml("j2", "base", "l2") + "</robot>";
+  expect_error(branched, "l1", "l2", "not below base_link 'l1'");
+  expect_error("<robot name='r'><link name='base'/>" + link_xml("l1", "0") +
+                   joint_xml("j1", "base", "l1") + "</robot>",
+               "base", "l1", "link 'l1' <inertial> <mass value> = 0");
+  expect_error("<robot name='r'><link name='base'/>" + link_xml("l1") +
+                   joint_xml("j1", "base", "l1", "floating") + "</robot>",
+               "base", "l1", "joint 'j1' type");
+  expect_error("<robot name='r'><link name='base'/><link name='l1'/>" +
+                   joint_xml("j1", "base", "l1") + "</robot>",
+               "base", "l1", "joint 'j1' moves no mass");
+  expect_error("<robot name='r'><link name='base'/>" + link_xml("l1") +
+                   joint_xml("j1", "base", "l1", "fixed") + "</robot>",
+               "base", "l1", "no revolute, continuous or prismatic joint");
+  expect_error("<robot name='r'><link name='base'/>" + link_xml("l1", "abc") +
+                   joint_xml("j1", "base", "l1") + "</robot>",
+               "base", "l1", "l1");  // urdfdom either rejects the number or reads it as 0 (mass check)
+}
+
+}  // namespace
+}  // namespace adaptarm::plant
