@@ -1,0 +1,58 @@
+// Built into test_plant_no_malloc together with the plant sources, all with
+// EIGEN_RUNTIME_NO_MALLOC and without NDEBUG, so any Eigen heap allocation inside
+// ArmSimulator::step() trips Eigen's assertion and aborts the test.
+#include "adaptarm/plant/simulator.hpp"
+#include "adaptarm/plant/two_link_paper_arm.hpp"
+#include "adaptarm/plant/urdf_arm.hpp"
+
+#include <gtest/gtest.h>
+
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+#error "this test needs EIGEN_RUNTIME_NO_MALLOC"
+#endif
+
+namespace adaptarm::plant {
+namespace {
+
+void expect_step_allocation_free(ArmSimulator& sim) {
+  const int n = sim.model().dof();
+  DisturbanceProfile noise;
+  noise.kind = DisturbanceProfile::Kind::Noise;
+  noise.amplitude = Eigen::VectorXd::Constant(n, 0.1);
+  sim.disturbances().add(noise);
+  sim.reset(Eigen::VectorXd::Constant(n, 0.2), Eigen::VectorXd::Constant(n, -0.1));
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 1.0);
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 10; ++k) sim.step(tau, 1e-3);
+  sim.step(tau, 1.05e-3);  // the shortened-last-substep path too
+  const double energy = sim.energy();
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(std::isfinite(energy));
+  EXPECT_TRUE(sim.q().allFinite());
+}
+
+TEST(NoMalloc, TwoLinkStep) {
+  ArmSimulator sim(std::make_unique<TwoLinkPaperArm>(TwoLinkParams{}),
+                   FrictionModel::uniform(2, {0.5, 0.1, 0.2, 0.1}));
+  expect_step_allocation_free(sim);
+}
+
+TEST(NoMalloc, SevenDofUrdfStep) {
+  ArmSimulator sim(load_urdf_arm(ADAPTARM_ROBOTS_DIR "/seven_dof.urdf", "base_link", "flange"),
+                   FrictionModel::uniform(7, {0.5, 0.1}));
+  expect_step_allocation_free(sim);
+}
+
+TEST(NoMalloc, GuardIsActive) {
+  // The check must be able to fail: an allocation with the guard on aborts.
+  EXPECT_DEATH(
+      {
+        Eigen::internal::set_is_malloc_allowed(false);
+        Eigen::VectorXd v(100);
+        v.setZero();
+      },
+      "");
+}
+
+}  // namespace
+}  // namespace adaptarm::plant
