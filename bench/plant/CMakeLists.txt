@@ -1,0 +1,5 @@
+# bench_plant: cost of one 1 ms control period (10 sub-steps) of the 2-link and 7-DOF plants.
+add_executable(bench_plant bench_plant.cpp)
+target_link_libraries(bench_plant PRIVATE adaptarm::plant adaptarm::plant_urdf benchmark::benchmark
+                                          adaptarm_warnings)
+target_compile_definitions(bench_plant PRIVATE ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")
