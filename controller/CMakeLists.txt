@@ -15,3 +15,8 @@ target_include_directories(adaptarm_controller PUBLIC
 target_link_libraries(adaptarm_controller
   PUBLIC Eigen3::Eigen adaptarm::plant
   PRIVATE adaptarm_warnings)
+
+# Tuning / boundary-layer study of docs/control-law.md (uses the plant simulator).
+add_executable(controller_study tools/controller_study.cpp)
+target_include_directories(controller_study PRIVATE tools)
+target_link_libraries(controller_study PRIVATE adaptarm::controller adaptarm::plant adaptarm_warnings)

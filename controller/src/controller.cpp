@@ -32,7 +32,8 @@ std::unique_ptr<Estimator> checked(std::unique_ptr<Estimator> estimator, int dof
 Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator)
     : frame_(dof, make_frame_gains(frame, dof)), estimator_(checked(std::move(estimator), dof)),
       signals_(dof), f_hat_(Eigen::VectorXd::Zero(dof)), robust_(Eigen::VectorXd::Zero(dof)),
-      tau_(Eigen::VectorXd::Zero(dof)), mass_(Eigen::MatrixXd::Identity(dof, dof)) {
+      tau_(Eigen::VectorXd::Zero(dof)), mass_(Eigen::MatrixXd::Identity(dof, dof)),
+      mass_times_s_(Eigen::VectorXd::Zero(dof)) {
   reset();
 }
 
@@ -93,7 +94,8 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   telemetry_.robust = robust_;
   telemetry_.tau = tau_;
   if (lyapunov_model_) lyapunov_model_->mass_matrix(q, mass_);
-  telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(mass_ * signals_.s);
+  mass_times_s_.noalias() = mass_ * signals_.s;
+  telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(mass_times_s_);
   telemetry_.lyapunov_weights = estimator_->weight_lyapunov();
   telemetry_.lyapunov = telemetry_.lyapunov_tracking + telemetry_.lyapunov_weights;
   for (int i = 0; i < estimator_->weight_set_count(); ++i)

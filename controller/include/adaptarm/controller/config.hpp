@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Plain configuration aggregates of every controller, with the defaults chosen in
-/// docs/control-law.md (paper gains λ = 5, K = 20; adaptation gains from the declared grid).
+/// docs/control-law.md (paper gains λ = 5, K = 20; adaptation gains = best of the declared grid
+/// Φ ∈ {1 … 500} × leakage ∈ {0, 0.01, 0.1} by RMS e over 5–10 s, paper nominal case).
 /// Per-joint vectors are std::vector<double> of size 1 (broadcast to all joints) or n.
 /// Validation happens in the constructors (std::invalid_argument naming field and value).
 
@@ -31,11 +32,11 @@ struct RbfStructuredConfig {
   CentreLayout coriolis{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
   CentreLayout gravity{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
   CentreLayout friction{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
-  double gain_mass = 20.0;      ///< Φ_M ≥ 0 (0 = that network is frozen)
-  double gain_coriolis = 20.0;  ///< Φ_C ≥ 0
-  double gain_gravity = 20.0;   ///< Φ_G ≥ 0
-  double gain_friction = 20.0;  ///< Φ_F ≥ 0
-  double leakage = 0.0;         ///< e-modification k ≥ 0 (Ŵ̇ ∋ −k Φ ‖s‖ Ŵ)
+  double gain_mass = 500.0;      ///< Φ_M ≥ 0 (0 = that network is frozen)
+  double gain_coriolis = 500.0;  ///< Φ_C ≥ 0
+  double gain_gravity = 500.0;   ///< Φ_G ≥ 0
+  double gain_friction = 500.0;  ///< Φ_F ≥ 0
+  double leakage = 0.01;        ///< e-modification k ≥ 0 (Ŵ̇ ∋ −k Φ ‖s‖ Ŵ)
   double initial_weight = 0.0;  ///< Ŵ(0), every entry (paper §4.2: zero)
   bool adapt_centres = false;   ///< gradient laws on centres and widths (off: measured no merit)
   double centre_rate = 0.5;     ///< Φ_c ≥ 0
@@ -48,7 +49,7 @@ struct RbfStructuredConfig {
 struct RbfGlobalConfig {
   CentreLayout layout{CentreLayout::Kind::Diagonal,
                       {-1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5}, {}, {1.0}};
-  double gain = 5.0;            ///< Φ_w ≥ 0
+  double gain = 500.0;          ///< Φ_w ≥ 0
   double leakage = 0.0;         ///< e-modification k ≥ 0
   double initial_weight = 0.0;  ///< Ŵ(0)
 };
@@ -60,7 +61,7 @@ struct FuzzyConfig {
   /// Membership standard deviation d > 0, μ = exp(−(x − c)²/(2d²)); notes' σ = 0.5 in
   /// exp(−((x − c)/σ)²) is d = σ/√2 ≈ 0.354.
   double width = 0.354;
-  double gain = 150.0;          ///< Γ_f ≥ 0
+  double gain = 200.0;          ///< Γ_f ≥ 0
   double leakage = 0.0;         ///< σ-modification σ ≥ 0 (θ̇ ∋ −σ Γ_f θ)
 };
 
@@ -71,7 +72,7 @@ struct WaveletConfig {
   double dilation = 1.0;           ///< d(0) > 0
   double dilation_min = 0.2;       ///< projection d ≥ dilation_min > 0
   double translation_margin = 0.5; ///< translations kept in the initial box ± margin ≥ 0
-  double gain = 15.0;              ///< Γ_w ≥ 0 (weights)
+  double gain = 200.0;             ///< Γ_w ≥ 0 (weights)
   double translation_rate = 0.5;   ///< Γ_m ≥ 0
   double dilation_rate = 0.5;      ///< Γ_d ≥ 0
   double leakage = 0.0;            ///< e-modification k ≥ 0 on the weights

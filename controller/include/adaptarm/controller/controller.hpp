@@ -95,7 +95,8 @@ class Controller {
   bool frozen_ = false;
   FrameSignals signals_;
   Eigen::VectorXd f_hat_, robust_, tau_;
-  Eigen::MatrixXd mass_;  // workspace for the Lyapunov diagnostic
+  Eigen::MatrixXd mass_;  // workspaces of the Lyapunov diagnostic
+  Eigen::VectorXd mass_times_s_;
   Telemetry telemetry_;
 };
 

@@ -1,0 +1,168 @@
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "adaptarm/controller/controller.hpp"
+#include "adaptarm/controller/estimators.hpp"
+
+using namespace adaptarm::control;
+
+namespace {
+const char* kLearningTypes[] = {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust"};
+
+// A deterministic, non-trivial state for an n-joint arm.
+void sample_state(int n, double t, Eigen::VectorXd& q, Eigen::VectorXd& qd) {
+  q.resize(n);
+  qd.resize(n);
+  for (int i = 0; i < n; ++i) {
+    q[i] = 0.3 * std::sin(t + i);
+    qd[i] = 0.2 * std::cos(2 * t + i);
+  }
+}
+
+double total_weight_norm(const Estimator& estimator) {
+  double total = 0;
+  for (int i = 0; i < estimator.weight_set_count(); ++i) total += estimator.weight_set(i).weights.norm();
+  return total;
+}
+}  // namespace
+
+class EveryTypeAndSize : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+TEST_P(EveryTypeAndSize, StepsGiveFiniteTorqueAndAdapt) {
+  const auto [type, n] = GetParam();
+  ControllerConfig config;
+  config.type = type;
+  auto controller = make_controller(config, n);
+  const SineTrajectory reference(Eigen::VectorXd::Constant(n, 0.5), Eigen::VectorXd::Ones(n),
+                                 Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n));
+  Reference ref;
+  Eigen::VectorXd q, qd, tau(n);
+  for (int k = 0; k < 50; ++k) {
+    const double t = 1e-3 * k;
+    sample_state(n, t, q, qd);
+    reference.evaluate(t, ref);
+    ASSERT_EQ(controller->step(t, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+    ASSERT_TRUE(tau.allFinite());
+  }
+  EXPECT_EQ(controller->telemetry().steps, 50u);
+  if (std::string(type) != "pd_robust") {
+    EXPECT_GT(total_weight_norm(controller->estimator()), 0.0) << "weights never moved from zero";
+    controller->reset();
+    EXPECT_EQ(total_weight_norm(controller->estimator()), 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, EveryTypeAndSize,
+                         ::testing::Combine(::testing::ValuesIn(kLearningTypes), ::testing::Values(1, 2, 7)));
+
+TEST(Controller, BadStateYieldsErrorAndNoTorque) {
+  auto controller = make_controller(ControllerConfig{}, 2);
+  const Reference ref(2);
+  const Eigen::Vector2d good(0.1, 0.2);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd tau = Eigen::Vector2d(7, 7);
+  ASSERT_EQ(controller->step(0, good, good, ref, 1e-3, tau), StepStatus::Ok);  // prime some weights
+  const Eigen::MatrixXd weights_before = controller->estimator().weight_set(RbfStructured::kGravity).weights;
+  tau << 7, 7;
+  EXPECT_EQ(controller->step(0, Eigen::Vector2d(nan, 0), good, ref, 1e-3, tau), StepStatus::NonFiniteState);
+  EXPECT_EQ(controller->step(0, good, Eigen::Vector2d(0, inf), ref, 1e-3, tau), StepStatus::NonFiniteState);
+  EXPECT_EQ(controller->step(0, Eigen::Vector3d(0, 0, 0), good, ref, 1e-3, tau), StepStatus::WrongSize);
+  Reference bad_ref(2);
+  bad_ref.qdd[1] = nan;
+  EXPECT_EQ(controller->step(0, good, good, bad_ref, 1e-3, tau), StepStatus::NonFiniteReference);
+  EXPECT_EQ(controller->step(0, good, good, Reference(3), 1e-3, tau), StepStatus::WrongSize);
+  EXPECT_EQ(controller->step(0, good, good, ref, 0.0, tau), StepStatus::BadTimeStep);
+  EXPECT_EQ(controller->step(nan, good, good, ref, 1e-3, tau), StepStatus::BadTimeStep);
+  EXPECT_EQ(tau, Eigen::Vector2d(7, 7));
+  EXPECT_EQ(controller->estimator().weight_set(RbfStructured::kGravity).weights, weights_before);
+  EXPECT_EQ(controller->telemetry().steps, 1u);
+}
+
+TEST(Controller, DivergedEstimateYieldsErrorAndNoTorque) {
+  auto controller = make_controller(ControllerConfig{}, 2);
+  Eigen::MatrixXd huge = Eigen::MatrixXd::Constant(5, 2, std::numeric_limits<double>::max());
+  controller->estimator().set_weights(RbfStructured::kGravity, huge);  // Σ overflows to inf
+  Eigen::VectorXd tau = Eigen::Vector2d(7, 7);
+  EXPECT_EQ(controller->step(0, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau),
+            StepStatus::NonFiniteEstimate);
+  EXPECT_EQ(tau, Eigen::Vector2d(7, 7));
+}
+
+namespace {
+std::vector<double> value_of(const Controller& controller, const std::string& name) {
+  for (const auto& p : controller.parameters())
+    if (p.name == name) return p.values;
+  return {};
+}
+}  // namespace
+
+TEST(Parameters, AcceptedUpdatesApply) {
+  auto controller = make_controller(ControllerConfig{}, 2);
+  EXPECT_TRUE(controller->set_parameter("K", {30}));
+  EXPECT_EQ(value_of(*controller, "K"), (std::vector<double>{30, 30}));
+  EXPECT_TRUE(controller->set_parameter("lambda", {4, 6}));
+  EXPECT_EQ(controller->frame().gains().lambda, Eigen::Vector2d(4, 6));
+  EXPECT_TRUE(controller->set_parameter("gain_gravity", {50}));
+  EXPECT_EQ(controller->estimator().weight_set(RbfStructured::kGravity).gain, 50);
+  EXPECT_TRUE(controller->set_parameter("freeze_adaptation", {1}));
+  EXPECT_TRUE(controller->adaptation_frozen());
+}
+
+TEST(Parameters, RefusedUpdatesLeaveEverythingUntouched) {
+  auto controller = make_controller(ControllerConfig{}, 2);
+  const auto before = controller->parameters();
+  struct Case { std::string name; std::vector<double> values; std::string reason_part; };
+  const Case cases[] = {
+      {"K", {-1}, "K = [-1]: must be > 0"},
+      {"K", {20, std::numeric_limits<double>::quiet_NaN()}, "finite"},
+      {"lambda", {1, 2, 3}, "expected 1 or 2 values"},
+      {"phi", {0.1, 0.1}, "expected 1 value"},
+      {"Ks", {-0.5}, "must be >= 0"},
+      {"freeze_adaptation", {0.5}, "must be 0 or 1"},
+      {"no_such_gain", {1}, "unknown parameter"},
+      {"gain_mass", {-3}, "gain_mass = [-3]"},
+  };
+  for (const auto& c : cases) {
+    const ParameterResult result = controller->set_parameter(c.name, c.values);
+    EXPECT_FALSE(result) << c.name;
+    EXPECT_NE(result.reason.find(c.reason_part), std::string::npos) << result.reason;
+  }
+  const auto after = controller->parameters();
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < after.size(); ++i) EXPECT_EQ(after[i].values, before[i].values) << after[i].name;
+}
+
+TEST(Parameters, ResetWeightsTriggerRestoresInitialWeights) {
+  auto controller = make_controller(ControllerConfig{}, 2);
+  Eigen::VectorXd tau(2);
+  controller->step(0, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau);
+  ASSERT_GT(total_weight_norm(controller->estimator()), 0.0);
+  EXPECT_TRUE(controller->set_parameter("reset_weights", {1}));
+  EXPECT_EQ(total_weight_norm(controller->estimator()), 0.0);
+}
+
+TEST(Factory, RejectsUnknownTypeAndMissingModel) {
+  ControllerConfig config;
+  config.type = "pid";
+  try {
+    make_controller(config, 2);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("type = pid"), std::string::npos) << e.what();
+  }
+  config.type = "computed_torque";
+  EXPECT_THROW(make_controller(config, 2), std::invalid_argument);
+  config.type = "rbf_smc";
+  config.rbf_structured.gain_mass = -1;
+  EXPECT_THROW(make_controller(config, 2), std::invalid_argument);
+  EXPECT_THROW(make_controller(ControllerConfig{}, 0), std::invalid_argument);
+}
+
+TEST(Controller, FreezeStopsAdaptation) {
+  auto controller = make_controller(ControllerConfig{}, 2);
+  controller->freeze_adaptation(true);
+  Eigen::VectorXd tau(2);
+  controller->step(0, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau);
+  EXPECT_EQ(total_weight_norm(controller->estimator()), 0.0);
+}

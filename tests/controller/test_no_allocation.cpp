@@ -1,0 +1,45 @@
+// Compiled with EIGEN_RUNTIME_NO_MALLOC (and assertions on), like the controller sources of this
+// executable: any Eigen heap allocation while malloc is disallowed aborts the test.
+#include <gtest/gtest.h>
+
+#include "adaptarm/controller/controller.hpp"
+
+using namespace adaptarm::control;
+
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+#error "this test needs EIGEN_RUNTIME_NO_MALLOC"
+#endif
+
+TEST(NoAllocationGuard, DetectsAnAllocation) {
+  EXPECT_DEATH(
+      {
+        Eigen::internal::set_is_malloc_allowed(false);
+        Eigen::VectorXd v(16);
+        v.setZero();
+      },
+      "heap allocation is forbidden");
+}
+
+class NoAllocation : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+TEST_P(NoAllocation, StepDoesNotAllocate) {
+  const auto [type, n] = GetParam();
+  ControllerConfig config;
+  config.type = type;
+  config.rbf_structured.adapt_centres = true;  // cover the gradient laws too
+  auto controller = make_controller(config, n);
+  Reference ref(n);
+  ref.q.setConstant(0.2);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), qd = Eigen::VectorXd::Constant(n, -0.3);
+  Eigen::VectorXd tau(n);
+  Eigen::internal::set_is_malloc_allowed(false);
+  StepStatus status = StepStatus::Ok;
+  for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(status, StepStatus::Ok);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation,
+                         ::testing::Combine(::testing::Values("rbf_smc", "rbf_global", "adaptive_fuzzy",
+                                                              "wavelet", "pd_robust"),
+                                            ::testing::Values(1, 2, 7)));
