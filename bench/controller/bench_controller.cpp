@@ -1,0 +1,41 @@
+// Controller step time (SPEC §10: RBF-SMC structured ≤ 1 µs median at 2 links, ≤ 10 µs at 7).
+// Run: bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+
+#include "adaptarm/controller/controller.hpp"
+#include "adaptarm/plant/two_link_paper_arm.hpp"
+
+using namespace adaptarm::control;
+
+namespace {
+void step_loop(benchmark::State& state, const std::string& type, int n) {
+  const adaptarm::plant::TwoLinkPaperArm arm{adaptarm::plant::TwoLinkParams{}};
+  const adaptarm::plant::FrictionModel friction;
+  ControllerConfig config;
+  config.type = type;
+  auto controller = make_controller(config, n, n == 2 ? &arm : nullptr, n == 2 ? &friction : nullptr);
+  const SineTrajectory reference = SineTrajectory::paper(n);
+  Reference ref;
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), qd = Eigen::VectorXd::Zero(n), tau(n);
+  double t = 0;
+  for (auto _ : state) {
+    reference.evaluate(t, ref);
+    controller->step(t, q, qd, ref, 1e-3, tau);
+    q += 1e-3 * qd;  // keep the inputs moving so nothing is hoisted out of the loop
+    qd = 0.9 * qd + 0.01 * tau.cwiseMin(1).cwiseMax(-1);
+    t += 1e-3;
+    benchmark::DoNotOptimize(tau.data());
+  }
+}
+}  // namespace
+
+BENCHMARK_CAPTURE(step_loop, rbf_smc_2link, std::string("rbf_smc"), 2);
+BENCHMARK_CAPTURE(step_loop, rbf_smc_7link, std::string("rbf_smc"), 7);
+BENCHMARK_CAPTURE(step_loop, rbf_global_2link, std::string("rbf_global"), 2);
+BENCHMARK_CAPTURE(step_loop, adaptive_fuzzy_2link, std::string("adaptive_fuzzy"), 2);
+BENCHMARK_CAPTURE(step_loop, wavelet_2link, std::string("wavelet"), 2);
+BENCHMARK_CAPTURE(step_loop, pd_robust_2link, std::string("pd_robust"), 2);
+BENCHMARK_CAPTURE(step_loop, computed_torque_2link, std::string("computed_torque"), 2);
+
+BENCHMARK_MAIN();
