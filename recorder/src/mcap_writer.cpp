@@ -17,6 +17,7 @@ namespace {
 struct ChannelState {
   Channel channel;
   bool in_open_chunk = false;
+  bool in_some_chunk = false;  // its Channel record was repeated in a chunk
   std::vector<MessageIndexEntry> open_chunk_index;  // entries of the open chunk
 };
 
@@ -39,7 +40,7 @@ struct McapWriter::State {
 
   std::vector<Schema> schemas;          // id = index + 1
   std::vector<ChannelState> channels;   // id = index + 1
-  std::vector<bool> schema_in_open_chunk;
+  std::vector<bool> schema_in_some_chunk;  // repeated in a chunk already
 
   // The open chunk.
   std::vector<uint8_t> chunk_records;
@@ -102,7 +103,7 @@ uint16_t McapWriter::add_schema(const std::string& name, const std::string& enco
   s.emit(s.out);
   s.throw_if_failed();
   s.schemas.push_back(std::move(schema));
-  s.schema_in_open_chunk.push_back(false);
+  s.schema_in_some_chunk.push_back(false);
   return s.schemas.back().id;
 }
 
@@ -153,13 +154,16 @@ Status McapWriter::write(uint16_t channel_id, uint32_t sequence, uint64_t log_ti
     return Status::error("write: unknown channel id " + std::to_string(channel_id));
   }
   ChannelState& channel = s.channels[channel_id - 1];
-  if (!channel.in_open_chunk) {  // the first message of this channel in the chunk
+  if (!channel.in_some_chunk) {  // the first chunk of this channel describes it
     const uint16_t schema_id = channel.channel.schema_id;
-    if (schema_id != 0 && !s.schema_in_open_chunk[schema_id - 1]) {
+    if (schema_id != 0 && !s.schema_in_some_chunk[schema_id - 1]) {
       detail::append_schema(s.chunk_records, s.schemas[schema_id - 1]);
-      s.schema_in_open_chunk[schema_id - 1] = true;
+      s.schema_in_some_chunk[schema_id - 1] = true;
     }
     detail::append_channel(s.chunk_records, channel.channel);
+    channel.in_some_chunk = true;
+  }
+  if (!channel.in_open_chunk) {
     channel.in_open_chunk = true;
     s.chunk_channel_ids.push_back(channel_id);
   }
@@ -244,7 +248,6 @@ Status McapWriter::flush_chunk() {
   s.chunk_records.clear();
   s.chunk_channel_ids.clear();
   s.chunk_message_count = 0;
-  std::fill(s.schema_in_open_chunk.begin(), s.schema_in_open_chunk.end(), false);
 
   Status status = s.emit(s.out);  // the chunk and its indexes in one write(2)
   if (status) {

@@ -3,8 +3,8 @@
 //
 // File layout: magic, Header, then in the data section each Schema/Channel when it is added,
 // Metadata when added, and closed Chunks each followed at once by one MessageIndex per channel in
-// the chunk. A chunk also repeats the Schema and Channel records of every channel it is the first
-// to carry, so the chunks alone describe the file. close() writes DataEnd (data-section CRC), the
+// the chunk. The first chunk to carry a channel also repeats its Schema and Channel records, so
+// the chunks alone describe the file. close() writes DataEnd (data-section CRC), the
 // summary (Schemas, Channels, ChunkIndexes, MetadataIndexes, Statistics), SummaryOffsets, Footer
 // (summary CRC) and the closing magic.
 //
