@@ -1,6 +1,6 @@
 // Tuning and boundary-layer study of docs/control-law.md: runs the paper case for every method
 // over the pre-declared grid (same frame, same budget) and prints markdown tables.
-// Usage: controller_study [grid|layer|cases]   (default: all three)
+// Usage: controller_study [grid|layer|centres|cases]   (default: all three)
 
 #include <cstdio>
 #include <string>
@@ -90,6 +90,18 @@ void layer() {
   }
 }
 
+void centres() {
+  study::PaperCase nominal;
+  std::printf("\n### rbf_smc centre/width adaptation (defaults otherwise)\n");
+  header();
+  for (double rate : {0.0, 0.1, 0.5, 2.0}) {
+    ControllerConfig config;
+    config.rbf_structured.adapt_centres = rate > 0;
+    config.rbf_structured.centre_rate = config.rbf_structured.width_rate = rate;
+    print_row("Φ_c = Φ_d = " + std::to_string(rate).substr(0, 4), run(config, nominal));
+  }
+}
+
 void cases() {
   const char* methods[] = {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque"};
   study::PaperCase nominal, payload, disturbance;
@@ -113,6 +125,7 @@ int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
   if (what == "grid" || what == "all") grid();
   if (what == "layer" || what == "all") layer();
+  if (what == "centres" || what == "all") centres();
   if (what == "cases" || what == "all") cases();
   return 0;
 }
