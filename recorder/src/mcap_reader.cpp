@@ -1,6 +1,7 @@
 #include "adaptarm/recorder/mcap_reader.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <queue>

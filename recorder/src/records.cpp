@@ -1,7 +1,5 @@
 #include "records.hpp"
 
-#include <limits>
-
 namespace adaptarm::recorder::detail {
 namespace {
 
