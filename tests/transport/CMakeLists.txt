@@ -1,0 +1,11 @@
+add_executable(test_transport
+  test_cdr.cpp
+  test_qos.cpp
+  test_conformance.cpp)
+target_link_libraries(test_transport PRIVATE adaptarm::transport_all GTest::gtest_main adaptarm_warnings)
+# Byte-equality with fastddsgen's serializer (the Cyclone side is checked through the wire).
+if(TARGET adaptarm_fastdds_reference_types)
+  target_sources(test_transport PRIVATE test_fastdds_reference.cpp)
+  target_link_libraries(test_transport PRIVATE adaptarm_fastdds_reference_types)
+endif()
+gtest_discover_tests(test_transport DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

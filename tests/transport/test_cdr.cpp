@@ -1,0 +1,180 @@
+// The XCDR1 codec on its own: layout, round trips, bounds and malformed input.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "adaptarm/transport/cdr.hpp"
+#include "test_samples.hpp"
+
+namespace adaptarm::transport {
+namespace {
+
+using testing::make_sample;
+
+template <class T>
+class CdrRoundTrip : public ::testing::Test {};
+using AllMessages = ::testing::Types<msg::JointState, msg::JointCommand, msg::ControllerStatus,
+                                     msg::PlantTruth, msg::ParamRequest, msg::Parameter,
+                                     msg::ParamEvent, msg::Disturbance, msg::Event>;
+TYPED_TEST_SUITE(CdrRoundTrip, AllMessages);
+
+TYPED_TEST(CdrRoundTrip, DecodeOfEncodeGivesTheSample) {
+  const TypeParam sample = make_sample<TypeParam>(3);
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(sample, bytes).ok());
+  ASSERT_GE(bytes.size(), kEncapsulationHeaderSize);
+  EXPECT_EQ(bytes[0], 0x00);
+  EXPECT_EQ(bytes[1], 0x01);
+  EXPECT_EQ(bytes[2], 0x00);
+  EXPECT_EQ(bytes[3], 0x00);
+  TypeParam decoded;
+  const Status status = cdr_decode(bytes, decoded);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(decoded, sample);
+}
+
+TYPED_TEST(CdrRoundTrip, EveryTruncationIsRefusedWithTheField) {
+  const TypeParam sample = make_sample<TypeParam>(3);
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(sample, bytes).ok());
+  for (std::size_t size = 0; size < bytes.size(); ++size) {
+    TypeParam decoded;
+    const Status status = cdr_decode(bytes.data(), size, decoded);
+    // A cut inside trailing padding is not an error; anywhere else it must be.
+    if (status.ok()) {
+      EXPECT_EQ(decoded, sample) << "size " << size;
+      continue;
+    }
+    const bool names_cause = status.message().find("truncated") != std::string::npos ||
+                             status.message().find("need 4 header bytes") != std::string::npos;
+    EXPECT_TRUE(names_cause) << status.message();
+  }
+}
+
+TEST(CdrLayout, JointStateBytesFollowXcdr1Alignment) {
+  msg::JointState m;
+  m.stamp_ns = 0x0102030405060708ull;
+  m.seq = 9;
+  m.q = {1.0};
+  m.qd = {};
+  m.tau = {2.0, 3.0};
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(m, bytes).ok());
+  // header 4 | stamp 8 | seq 8 | q.len 4 + pad 4 + 8 | qd.len 4 | tau.len 4 + 16
+  ASSERT_EQ(bytes.size(), 4u + 8 + 8 + 4 + 4 + 8 + 4 + 4 + 16);
+  EXPECT_EQ(bytes[4], 0x08);   // little endian
+  EXPECT_EQ(bytes[11], 0x01);
+  EXPECT_EQ(bytes[20], 1);     // q length
+  double q0 = 0;
+  std::memcpy(&q0, &bytes[28], 8);  // aligned to 8 after the length
+  EXPECT_EQ(q0, 1.0);
+  EXPECT_EQ(bytes[36], 0);  // qd length 0, no padding after an empty sequence
+  EXPECT_EQ(bytes[40], 2);  // tau length; its doubles start at body offset 40 (no padding)
+  double tau1 = 0;
+  std::memcpy(&tau1, &bytes[52], 8);
+  EXPECT_EQ(tau1, 3.0);
+}
+
+TEST(CdrBounds, SeventeenJointsAreRefusedNamingTheField) {
+  msg::JointState m = make_sample<msg::JointState>(1);
+  m.qd.assign(17, 0.0);
+  std::vector<std::uint8_t> bytes;
+  const Status status = cdr_encode(m, bytes);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "JointState.qd: length 17 exceeds bound 16");
+}
+
+TEST(CdrBounds, SixteenJointsAreAccepted) {
+  msg::JointState m = make_sample<msg::JointState>(1);
+  m.q.assign(16, 1.0);
+  m.qd.assign(16, 2.0);
+  m.tau.assign(16, 3.0);
+  std::vector<std::uint8_t> bytes;
+  EXPECT_TRUE(cdr_encode(m, bytes).ok());
+  EXPECT_EQ(bytes.size(), *cdr_max_encoded_size("adaptarm::msg::JointState"));
+}
+
+TEST(CdrBounds, TooLongStringIsRefusedNamingTheField) {
+  msg::ControllerStatus m = make_sample<msg::ControllerStatus>(1);
+  m.controller.assign(33, 'c');
+  std::vector<std::uint8_t> bytes;
+  const Status status = cdr_encode(m, bytes);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "ControllerStatus.controller: length 33 exceeds bound 32");
+}
+
+TEST(CdrBounds, NestedFieldErrorsNameTheElement) {
+  msg::ParamEvent m = make_sample<msg::ParamEvent>(1);
+  m.parameters[1].name.assign(65, 'n');
+  std::vector<std::uint8_t> bytes;
+  const Status status = cdr_encode(m, bytes);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "ParamEvent.parameters[1].name: length 65 exceeds bound 64");
+}
+
+TEST(CdrBounds, EnumOutOfRangeIsRefused) {
+  msg::Event m = make_sample<msg::Event>(1);
+  m.kind = static_cast<msg::EventKind>(11);
+  std::vector<std::uint8_t> bytes;
+  const Status status = cdr_encode(m, bytes);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "Event.kind: value 11 out of range (11 enumerators)");
+}
+
+TEST(CdrBounds, EmbeddedNulInStringIsRefused) {
+  msg::Event m = make_sample<msg::Event>(1);
+  m.source = std::string("pla\0nt", 6);
+  std::vector<std::uint8_t> bytes;
+  EXPECT_EQ(cdr_encode(m, bytes).message(), "Event.source: contains a NUL character");
+}
+
+TEST(CdrDecode, OversizeSequenceLengthIsRefused) {
+  msg::JointCommand m = make_sample<msg::JointCommand>(1);
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(m, bytes).ok());
+  bytes[4 + 24] = 17;  // tau length field after stamp, seq, state_seq
+  msg::JointCommand decoded;
+  EXPECT_EQ(cdr_decode(bytes, decoded).message(), "JointCommand.tau: length 17 exceeds bound 16");
+}
+
+TEST(CdrDecode, BigEndianEncapsulationIsRefused) {
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(make_sample<msg::JointCommand>(1), bytes).ok());
+  bytes[1] = 0x00;  // CDR_BE
+  msg::JointCommand decoded;
+  EXPECT_EQ(cdr_decode(bytes, decoded).message(),
+            "JointCommand.encapsulation: header 00 00 is not CDR_LE (00 01)");
+}
+
+TEST(CdrDecode, InvalidBooleanIsRefused) {
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(make_sample<msg::PlantTruth>(1), bytes).ok());
+  bytes.back() = 2;  // safe_mode is the last byte
+  msg::PlantTruth decoded;
+  EXPECT_EQ(cdr_decode(bytes, decoded).message(),
+            "PlantTruth.safe_mode: boolean byte 2 is not 0 or 1");
+}
+
+TEST(CdrDecode, TrailingPaddingIsIgnored) {
+  const auto sample = make_sample<msg::ControllerStatus>(2);
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(sample, bytes).ok());
+  bytes.insert(bytes.end(), {0, 0, 0});
+  bytes[3] = 3;  // options: 3 padding bytes, as Cyclone writes them
+  msg::ControllerStatus decoded;
+  ASSERT_TRUE(cdr_decode(bytes, decoded).ok());
+  EXPECT_EQ(decoded, sample);
+}
+
+TEST(CdrTypes, MaxSizesAreKnownForEveryTopicTypeOnly) {
+  for (std::string_view name : topic_type_names()) {
+    EXPECT_TRUE(cdr_max_encoded_size(name).has_value()) << name;
+  }
+  EXPECT_FALSE(cdr_max_encoded_size("adaptarm::msg::Parameter").has_value());
+  EXPECT_FALSE(cdr_max_encoded_size("JointState").has_value());
+  EXPECT_EQ(topic_type_names().size(), 8u);
+}
+
+}  // namespace
+}  // namespace adaptarm::transport

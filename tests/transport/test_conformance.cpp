@@ -1,0 +1,413 @@
+// One conformance suite run against every available backend, plus mixed-vendor pairs and the
+// Cyclone serializer byte check. Each test uses its own domain id and topic prefix, so parallel
+// ctest processes never see each other's samples. Waits are on conditions with generous timeouts
+// (discovery can take ~3 s, notes §2.7); nothing sleeps.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <tuple>
+
+#include "adaptarm/transport/builtin_backends.hpp"
+#include "adaptarm/transport/participant.hpp"
+#include "test_samples.hpp"
+
+namespace adaptarm::transport {
+namespace {
+
+using testing::make_sample;
+using namespace std::chrono_literals;
+constexpr auto kMatchTimeout = 10s;
+constexpr auto kDataTimeout = 10s;
+
+std::vector<Vendor> vendors() {
+  register_builtin_backends();
+  return available_vendors();
+}
+
+/// Distinct per test and process: domain from the test name, prefix from the pid.
+TransportConfig config_for(Vendor vendor) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string name = std::string(info->test_suite_name()) + "." + info->name();
+  TransportConfig config;
+  config.vendor = vendor;
+  config.domain_id = 10 + int(std::hash<std::string>{}(name) % 200);
+  config.topic_prefix = "adaptarm_test_" + std::to_string(::getpid()) + "/";
+  return config;
+}
+
+QosProfile reliable_keep_all() {
+  QosProfile q;
+  q.history = QosProfile::History::kKeepAll;
+  return q;
+}
+
+/// Blocks until pred() holds (re-checked on every notify) or the timeout passes.
+class Latch {
+ public:
+  void notify(const std::function<void()>& change) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      change();
+    }
+    cv_.notify_all();
+  }
+  bool wait(const std::function<bool()>& pred, std::chrono::seconds timeout = kDataTimeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, pred);
+  }
+  std::mutex& mutex() { return mutex_; }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+};
+
+/// Waits until `count` samples are queued in total, returning all of them.
+template <class T>
+std::vector<T> take_n(Subscriber<T>& sub, std::size_t count) {
+  std::vector<T> all;
+  const auto deadline = std::chrono::steady_clock::now() + kDataTimeout;
+  while (all.size() < count && std::chrono::steady_clock::now() < deadline) {
+    if (!sub.wait_for_data(100ms)) continue;
+    for (T& m : sub.take_all()) all.push_back(std::move(m));
+  }
+  return all;
+}
+
+class Conformance : public ::testing::TestWithParam<Vendor> {
+ protected:
+  void SetUp() override {
+    writer_side_ = make_participant(config_for(GetParam()));
+    reader_side_ = make_participant(config_for(GetParam()));
+  }
+  void TearDown() override {
+    reader_side_.reset();
+    writer_side_.reset();
+  }
+
+  template <class T>
+  void expect_round_trip() {
+    SCOPED_TRACE(std::string(TopicTraits<T>::kTypeName));
+    auto sub = reader_side_->create_subscriber<T>(reliable_keep_all());
+    auto pub = writer_side_->create_publisher<T>(reliable_keep_all());
+    ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+    ASSERT_TRUE(sub->wait_for_matched(1, kMatchTimeout));
+    const T sample = make_sample<T>(5);
+    const Status status = pub->publish(sample);
+    ASSERT_TRUE(status.ok()) << status.message();
+    const std::vector<T> got = take_n(*sub, 1);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0], sample);
+    EXPECT_EQ(sub->decode_error_count(), 0u);
+  }
+
+  std::unique_ptr<Participant> writer_side_;
+  std::unique_ptr<Participant> reader_side_;
+};
+
+TEST_P(Conformance, EveryMessageTypeArrivesFieldForField) {
+  expect_round_trip<msg::JointState>();
+  expect_round_trip<msg::JointCommand>();
+  expect_round_trip<msg::ControllerStatus>();
+  expect_round_trip<msg::PlantTruth>();
+  expect_round_trip<msg::ParamRequest>();
+  expect_round_trip<msg::ParamEvent>();
+  expect_round_trip<msg::Disturbance>();
+  expect_round_trip<msg::Event>();
+}
+
+TEST_P(Conformance, KeepLastOneQueuesOnlyTheNewestSample) {
+  QosProfile qos;  // reliable keep-last 1, as the lockstep loop uses
+  auto sub = reader_side_->create_subscriber<msg::JointState>(qos);
+  auto pub = writer_side_->create_publisher<msg::JointState>(qos);
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) ASSERT_TRUE(pub->publish(make_sample<msg::JointState>(seq)).ok());
+  std::uint64_t newest = 0;
+  const auto deadline = std::chrono::steady_clock::now() + kDataTimeout;
+  while (newest < 5 && std::chrono::steady_clock::now() < deadline) {
+    if (!sub->wait_for_data(100ms)) continue;
+    const std::vector<msg::JointState> queued = sub->take_all();
+    ASSERT_EQ(queued.size(), 1u);  // depth 1: never more than one queued
+    EXPECT_GT(queued[0].seq, newest);
+    newest = queued[0].seq;
+  }
+  EXPECT_EQ(newest, 5u);
+  EXPECT_FALSE(sub->take_latest().has_value());
+}
+
+TEST_P(Conformance, TakeLatestReturnsTheNewestAndEmptiesTheQueue) {
+  QosProfile qos;
+  qos.depth = 4;
+  auto sub = reader_side_->create_subscriber<msg::JointCommand>(qos);
+  auto pub = writer_side_->create_publisher<msg::JointCommand>(reliable_keep_all());
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) ASSERT_TRUE(pub->publish(make_sample<msg::JointCommand>(seq)).ok());
+  std::optional<msg::JointCommand> latest;
+  const auto deadline = std::chrono::steady_clock::now() + kDataTimeout;
+  while (!(latest && latest->seq == 3) && std::chrono::steady_clock::now() < deadline) {
+    if (sub->wait_for_data(100ms)) latest = sub->take_latest();
+  }
+  ASSERT_TRUE(latest.has_value());
+  EXPECT_EQ(*latest, make_sample<msg::JointCommand>(3));
+  EXPECT_TRUE(sub->take_all().empty());
+}
+
+TEST_P(Conformance, ReliableKeepAllDeliversEverySampleInOrder) {
+  auto sub = reader_side_->create_subscriber<msg::Event>(reliable_keep_all());
+  auto pub = writer_side_->create_publisher<msg::Event>(reliable_keep_all());
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(sub->wait_for_matched(1, kMatchTimeout));
+  constexpr std::uint64_t kCount = 300;
+  for (std::uint64_t seq = 1; seq <= kCount; ++seq) {
+    ASSERT_TRUE(pub->publish(make_sample<msg::Event>(seq)).ok());
+  }
+  const std::vector<msg::Event> got = take_n(*sub, kCount);
+  ASSERT_EQ(got.size(), kCount);
+  for (std::uint64_t i = 0; i < kCount; ++i) EXPECT_EQ(got[i].seq, i + 1);
+}
+
+TEST_P(Conformance, TransientLocalLateJoinerGetsTheLastSample) {
+  QosProfile qos;
+  qos.durability = QosProfile::Durability::kTransientLocal;  // keep-last 1, as param_event
+  auto pub = writer_side_->create_publisher<msg::ParamEvent>(qos);
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) ASSERT_TRUE(pub->publish(make_sample<msg::ParamEvent>(seq)).ok());
+  auto late = reader_side_->create_subscriber<msg::ParamEvent>(qos);
+  ASSERT_TRUE(late->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(late->wait_for_data(kDataTimeout));
+  const std::vector<msg::ParamEvent> got = late->take_all();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0], make_sample<msg::ParamEvent>(3));
+}
+
+TEST_P(Conformance, VolatileReaderDoesNotMatchRequestForTransientLocal) {
+  QosProfile volatile_qos;
+  QosProfile tl_qos;
+  tl_qos.durability = QosProfile::Durability::kTransientLocal;
+  auto pub = writer_side_->create_publisher<msg::ParamEvent>(volatile_qos);
+  auto tl_reader = reader_side_->create_subscriber<msg::ParamEvent>(tl_qos);
+  auto volatile_reader = reader_side_->create_subscriber<msg::ParamEvent>(volatile_qos);
+  // The compatible reader matching first shows discovery is done; the other must stay unmatched.
+  ASSERT_TRUE(volatile_reader->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(pub->publish(make_sample<msg::ParamEvent>(1)).ok());
+  ASSERT_TRUE(volatile_reader->wait_for_data(kDataTimeout));
+  EXPECT_EQ(tl_reader->matched_count(), 0);
+  EXPECT_TRUE(tl_reader->take_all().empty());
+}
+
+TEST_P(Conformance, DeadlineMissedFiresWhenTheWriterStops) {
+  Latch latch;
+  std::uint64_t reported = 0;
+  SubscriberCallbacks<msg::JointState> callbacks;
+  callbacks.on_deadline_missed = [&](std::uint64_t total) { latch.notify([&] { reported = total; }); };
+  QosProfile qos;
+  qos.deadline_s = 0.05;
+  auto sub = reader_side_->create_subscriber<msg::JointState>(qos, callbacks);
+  auto pub = writer_side_->create_publisher<msg::JointState>(QosProfile{});
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(pub->publish(make_sample<msg::JointState>(1)).ok());
+  ASSERT_TRUE(sub->wait_for_data(kDataTimeout));
+  // The writer now stays silent: misses keep coming, one per deadline, counted up.
+  ASSERT_TRUE(latch.wait([&] { return reported >= 2; }));
+  EXPECT_GE(sub->deadline_missed_count(), 2u);
+}
+
+TEST_P(Conformance, RawSubscriberGetsBytesThatDecodeToTheSample) {
+  Latch latch;
+  std::vector<std::uint8_t> bytes;
+  RawSample seen;
+  RawCallbacks callbacks;
+  callbacks.on_sample = [&](const RawSample& s) {
+    latch.notify([&] {
+      bytes.assign(s.data, s.data + s.size);
+      seen = s;
+    });
+  };
+  auto raw = reader_side_->create_raw_subscriber(std::string(topics::kJointState),
+                                                 "adaptarm::msg::JointState", QosProfile{}, callbacks);
+  auto pub = writer_side_->create_publisher<msg::JointState>(QosProfile{});
+  ASSERT_TRUE(raw->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  const auto sample = make_sample<msg::JointState>(9);
+  ASSERT_TRUE(pub->publish(sample).ok());
+  ASSERT_TRUE(latch.wait([&] { return !bytes.empty(); }));
+  std::lock_guard<std::mutex> lock(latch.mutex());
+  msg::JointState decoded;
+  const Status status = cdr_decode(bytes, decoded);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(decoded, sample);
+  EXPECT_EQ(raw->topic_name(), reader_side_->topic_name(topics::kJointState));
+  EXPECT_GT(seen.source_timestamp_ns, 0);
+  EXPECT_GT(seen.reception_timestamp_ns, 0);
+}
+
+TEST_P(Conformance, RawPublishDeliversToATypedSubscriber) {
+  auto sub = reader_side_->create_subscriber<msg::PlantTruth>(reliable_keep_all());
+  auto raw = writer_side_->create_raw_publisher(std::string(topics::kPlantTruth),
+                                                "adaptarm::msg::PlantTruth", reliable_keep_all());
+  ASSERT_TRUE(raw->wait_for_matched(1, kMatchTimeout));
+  const auto sample = make_sample<msg::PlantTruth>(4);
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cdr_encode(sample, bytes).ok());
+  ASSERT_TRUE(raw->publish(bytes.data(), bytes.size()).ok());
+  const auto got = take_n(*sub, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0], sample);
+}
+
+TEST_P(Conformance, OversizeSampleIsRefusedAndNothingIsWritten) {
+  auto sub = reader_side_->create_subscriber<msg::JointState>(reliable_keep_all());
+  auto pub = writer_side_->create_publisher<msg::JointState>(reliable_keep_all());
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  msg::JointState too_many = make_sample<msg::JointState>(1);
+  too_many.q.assign(17, 0.0);
+  too_many.qd.clear();  // total size fits: Fast DDS alone would send it (notes §2.6)
+  const Status refused = pub->publish(too_many);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.message(),
+            writer_side_->topic_name(topics::kJointState) + ": JointState.q: length 17 exceeds bound 16");
+  ASSERT_TRUE(pub->publish(make_sample<msg::JointState>(2)).ok());
+  const auto got = take_n(*sub, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].seq, 2u);
+}
+
+TEST_P(Conformance, OnDataCallbackReceivesSamplesInsteadOfTheQueue) {
+  Latch latch;
+  std::vector<std::uint64_t> seqs;
+  SubscriberCallbacks<msg::JointCommand> callbacks;
+  callbacks.on_data = [&](const msg::JointCommand& m) { latch.notify([&] { seqs.push_back(m.seq); }); };
+  auto sub = reader_side_->create_subscriber<msg::JointCommand>(reliable_keep_all(), callbacks);
+  auto pub = writer_side_->create_publisher<msg::JointCommand>(reliable_keep_all());
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) ASSERT_TRUE(pub->publish(make_sample<msg::JointCommand>(seq)).ok());
+  ASSERT_TRUE(latch.wait([&] { return seqs.size() == 3; }));
+  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_TRUE(sub->take_all().empty());
+}
+
+TEST_P(Conformance, PartitionsKeepParticipantsApart) {
+  TransportConfig other = config_for(GetParam());
+  other.partition = "other_stack";
+  auto foreign = make_participant(other);
+  auto foreign_sub = foreign->create_subscriber<msg::Event>(reliable_keep_all());
+  auto sub = reader_side_->create_subscriber<msg::Event>(reliable_keep_all());
+  auto pub = writer_side_->create_publisher<msg::Event>(reliable_keep_all());
+  ASSERT_TRUE(sub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(pub->publish(make_sample<msg::Event>(1)).ok());
+  ASSERT_EQ(take_n(*sub, 1).size(), 1u);
+  EXPECT_EQ(foreign_sub->matched_count(), 0);
+  EXPECT_TRUE(foreign_sub->take_all().empty());
+}
+
+std::string vendor_name(const ::testing::TestParamInfo<Vendor>& info) {
+  return std::string(to_string(info.param));
+}
+INSTANTIATE_TEST_SUITE_P(AllBackends, Conformance, ::testing::ValuesIn(vendors()), vendor_name);
+
+// ---- mixed vendors -----------------------------------------------------------------------------
+
+class MixedVendors : public ::testing::TestWithParam<std::tuple<Vendor, Vendor>> {};
+
+TEST_P(MixedVendors, ControlAndParameterTopicsCrossVendors) {
+  const auto [writer_vendor, reader_vendor] = GetParam();
+  auto writer_side = make_participant(config_for(writer_vendor));
+  auto reader_side = make_participant(config_for(reader_vendor));
+  auto state_sub = reader_side->create_subscriber<msg::JointState>(QosProfile{});
+  auto event_sub = reader_side->create_subscriber<msg::ParamEvent>(reliable_keep_all());
+  auto state_pub = writer_side->create_publisher<msg::JointState>(QosProfile{});
+  auto event_pub = writer_side->create_publisher<msg::ParamEvent>(reliable_keep_all());
+  ASSERT_TRUE(state_pub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(state_sub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(event_pub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(event_sub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(state_pub->publish(make_sample<msg::JointState>(1)).ok());
+  ASSERT_TRUE(event_pub->publish(make_sample<msg::ParamEvent>(1)).ok());
+  const auto states = take_n(*state_sub, 1);
+  const auto events = take_n(*event_sub, 1);
+  ASSERT_EQ(states.size(), 1u);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(states[0], make_sample<msg::JointState>(1));
+  EXPECT_EQ(events[0], make_sample<msg::ParamEvent>(1));
+}
+
+std::vector<std::tuple<Vendor, Vendor>> mixed_pairs() {
+  const auto available = vendors();
+  const auto has = [&](Vendor v) {
+    return std::find(available.begin(), available.end(), v) != available.end();
+  };
+  if (!has(Vendor::kFastDds) || !has(Vendor::kCycloneDds)) return {};
+  return {{Vendor::kFastDds, Vendor::kCycloneDds}, {Vendor::kCycloneDds, Vendor::kFastDds}};
+}
+std::string pair_name(const ::testing::TestParamInfo<std::tuple<Vendor, Vendor>>& info) {
+  return std::string(to_string(std::get<0>(info.param))) + "_to_" +
+         std::string(to_string(std::get<1>(info.param)));
+}
+INSTANTIATE_TEST_SUITE_P(FastAndCyclone, MixedVendors, ::testing::ValuesIn(mixed_pairs()), pair_name);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(MixedVendors);
+
+// ---- Cyclone's own serializer vs our encoder -------------------------------------------------
+// The Cyclone backend writes the idlc C struct, so Cyclone serializes; its reader hands back
+// those bytes (dds_takecdr). They must equal cdr_encode's, up to the end padding Cyclone adds and
+// declares in the header options (XTypes 7.6.3.1.2).
+
+class CycloneSerializer : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto available = vendors();
+    if (std::find(available.begin(), available.end(), Vendor::kCycloneDds) == available.end()) {
+      GTEST_SKIP() << "Cyclone DDS backend not built";
+    }
+    participant_ = make_participant(config_for(Vendor::kCycloneDds));
+  }
+
+  template <class T>
+  void expect_same_bytes() {
+    SCOPED_TRACE(std::string(TopicTraits<T>::kTypeName));
+    Latch latch;
+    std::vector<std::uint8_t> received;
+    RawCallbacks callbacks;
+    callbacks.on_sample = [&](const RawSample& s) {
+      latch.notify([&] { received.assign(s.data, s.data + s.size); });
+    };
+    auto raw = participant_->create_raw_subscriber(std::string(TopicTraits<T>::kTopic),
+                                                   std::string(TopicTraits<T>::kTypeName),
+                                                   reliable_keep_all(), callbacks);
+    auto pub = participant_->create_publisher<T>(reliable_keep_all());
+    ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+    const T sample = make_sample<T>(6);
+    ASSERT_TRUE(pub->publish(sample).ok());
+    ASSERT_TRUE(latch.wait([&] { return !received.empty(); }));
+    std::vector<std::uint8_t> ours;
+    ASSERT_TRUE(cdr_encode(sample, ours).ok());
+    std::lock_guard<std::mutex> lock(latch.mutex());
+    ASSERT_GE(received.size(), 4u);
+    const std::size_t padding = received[3] & 0x3;
+    EXPECT_EQ(received[0], 0x00);
+    EXPECT_EQ(received[1], 0x01);
+    EXPECT_EQ(received[2], 0x00);
+    ASSERT_EQ(received.size() - padding, ours.size());
+    EXPECT_TRUE(std::equal(ours.begin() + 4, ours.end(), received.begin() + 4));
+  }
+
+  std::unique_ptr<Participant> participant_;
+};
+
+TEST_F(CycloneSerializer, BytesEqualOurEncoderForEveryType) {
+  expect_same_bytes<msg::JointState>();
+  expect_same_bytes<msg::JointCommand>();
+  expect_same_bytes<msg::ControllerStatus>();
+  expect_same_bytes<msg::PlantTruth>();
+  expect_same_bytes<msg::ParamRequest>();
+  expect_same_bytes<msg::ParamEvent>();
+  expect_same_bytes<msg::Disturbance>();
+  expect_same_bytes<msg::Event>();
+}
+
+}  // namespace
+}  // namespace adaptarm::transport

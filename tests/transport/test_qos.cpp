@@ -1,0 +1,120 @@
+// QoS defaults of SPEC §4, validation errors and vendor selection.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "adaptarm/transport/builtin_backends.hpp"
+#include "adaptarm/transport/participant.hpp"
+#include "adaptarm/transport/qos.hpp"
+
+namespace adaptarm::transport {
+namespace {
+
+using R = QosProfile::Reliability;
+using D = QosProfile::Durability;
+using H = QosProfile::History;
+
+TEST(DefaultQos, JointStateIsReliableInLockstepAndBestEffortInRealtime) {
+  const QosProfile lockstep = TopicTraits<msg::JointState>::default_qos(ClockMode::kLockstep, 0.001);
+  const QosProfile realtime = TopicTraits<msg::JointState>::default_qos(ClockMode::kRealtime, 0.001);
+  EXPECT_EQ(lockstep.reliability, R::kReliable);
+  EXPECT_EQ(realtime.reliability, R::kBestEffort);
+  for (const QosProfile& q : {lockstep, realtime}) {
+    EXPECT_EQ(q.history, H::kKeepLast);
+    EXPECT_EQ(q.depth, 1);
+    ASSERT_TRUE(q.deadline_s.has_value());
+    EXPECT_DOUBLE_EQ(*q.deadline_s, 0.002);
+  }
+}
+
+TEST(DefaultQos, JointCommandDeadlineIsThreePeriods) {
+  const QosProfile q = default_qos(topics::kJointCommand, ClockMode::kRealtime, 0.004);
+  EXPECT_EQ(q.reliability, R::kBestEffort);
+  ASSERT_TRUE(q.deadline_s.has_value());
+  EXPECT_DOUBLE_EQ(*q.deadline_s, 0.012);
+}
+
+TEST(DefaultQos, EventTopicsFollowTheContract) {
+  const auto q = [](std::string_view t) { return default_qos(t, ClockMode::kLockstep, 0.001); };
+  EXPECT_EQ(q(topics::kControllerStatus).reliability, R::kBestEffort);
+  EXPECT_EQ(q(topics::kPlantTruth).reliability, R::kBestEffort);
+  EXPECT_EQ(q(topics::kParamRequest).history, H::kKeepAll);
+  EXPECT_EQ(q(topics::kParamRequest).reliability, R::kReliable);
+  EXPECT_EQ(q(topics::kParamEvent).durability, D::kTransientLocal);
+  EXPECT_EQ(q(topics::kParamEvent).reliability, R::kReliable);
+  EXPECT_EQ(q(topics::kEvent).history, H::kKeepAll);
+  EXPECT_EQ(q(topics::kDisturbance).durability, D::kTransientLocal);
+  EXPECT_EQ(q(topics::kDisturbance).history, H::kKeepAll);
+  EXPECT_FALSE(q(topics::kEvent).deadline_s.has_value());
+}
+
+TEST(DefaultQos, UnknownTopicAndBadPeriodAreRefused) {
+  EXPECT_THROW(default_qos("joint_states", ClockMode::kLockstep, 0.001), std::invalid_argument);
+  try {
+    default_qos(topics::kJointState, ClockMode::kLockstep, 0.0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("period_s"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ValidateQos, ErrorsNameFieldAndValue) {
+  QosProfile q;
+  q.depth = 0;
+  try {
+    validate_qos(q);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "QosProfile.depth: keep-last depth must be >= 1, got 0");
+  }
+  q = QosProfile{};
+  q.deadline_s = -1.0;
+  EXPECT_THROW(validate_qos(q), std::invalid_argument);
+  q = QosProfile{};
+  q.history = H::kKeepAll;
+  q.depth = 0;  // ignored for keep-all
+  EXPECT_NO_THROW(validate_qos(q));
+}
+
+TEST(Vendors, NamesRoundTripAndUnknownIsRefused) {
+  for (Vendor v : {Vendor::kInMemory, Vendor::kFastDds, Vendor::kCycloneDds}) {
+    EXPECT_EQ(vendor_from_string(to_string(v)), v);
+  }
+  EXPECT_EQ(vendor_from_string("cyclone"), Vendor::kCycloneDds);
+  try {
+    vendor_from_string("opendds");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'opendds'"), std::string::npos);
+  }
+}
+
+TEST(Vendors, InMemoryIsAlwaysAvailableAndEnvSelectsTheDefault) {
+  register_builtin_backends();
+  const auto vendors = available_vendors();
+  ASSERT_FALSE(vendors.empty());
+  EXPECT_EQ(vendors.front(), Vendor::kInMemory);
+  ::setenv("ADAPTARM_DDS", "inmemory", 1);
+  EXPECT_EQ(default_vendor(), Vendor::kInMemory);
+  ::setenv("ADAPTARM_DDS", "nonsense", 1);
+  EXPECT_THROW(default_vendor(), std::invalid_argument);
+  ::unsetenv("ADAPTARM_DDS");
+}
+
+TEST(Vendors, BadParticipantConfigIsRefused) {
+  TransportConfig config;
+  config.domain_id = 300;
+  EXPECT_THROW(make_participant(config), std::invalid_argument);
+  config.domain_id = 1;
+  auto participant = make_participant(config);
+  QosProfile bad;
+  bad.depth = -3;
+  EXPECT_THROW(participant->create_publisher<msg::Event>(bad), std::invalid_argument);
+  EXPECT_THROW(participant->create_raw_publisher("event", "adaptarm::msg::Nope", QosProfile{}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adaptarm::transport

@@ -1,0 +1,48 @@
+#pragma once
+// Vendor-neutral QoS profile and the per-topic defaults of SPEC §4.
+
+#include <optional>
+#include <string_view>
+
+namespace adaptarm::transport {
+
+/// How the stack's clock runs: lockstep (simulated time, every sample must arrive) or realtime
+/// (CLOCK_MONOTONIC; a late joint state is worthless, the next one replaces it).
+enum class ClockMode { kLockstep, kRealtime };
+
+/// The QoS policies adaptarm uses, mapped to each vendor's equivalents by the backends.
+/// Compatibility follows DDS request/offered rules: a reliable reader does not match a
+/// best-effort writer, a transient-local reader does not match a volatile writer.
+struct QosProfile {
+  enum class Reliability { kBestEffort, kReliable };
+  enum class Durability { kVolatile, kTransientLocal };
+  enum class History { kKeepLast, kKeepAll };
+  enum class Liveliness { kAutomatic, kManualByParticipant, kManualByTopic };
+
+  Reliability reliability = Reliability::kReliable;
+  Durability durability = Durability::kVolatile;
+  History history = History::kKeepLast;
+  /// Keep-last depth (writer history, late-joiner replay, subscriber queue). Ignored for keep-all.
+  int depth = 1;
+  /// Reader side: report a missed deadline when no sample arrived for this long (then once per
+  /// period while the silence lasts). Every backend implements it with one steady-clock watchdog,
+  /// not the DDS DEADLINE policy: see docs/dds-interop.md ("Deadline").
+  std::optional<double> deadline_s;
+  Liveliness liveliness = Liveliness::kAutomatic;
+  /// Liveliness lease in seconds; unset = infinite (writer loss then shows only via deadline).
+  std::optional<double> lease_s;
+};
+
+/// Throws std::invalid_argument naming the field and value (depth < 1, deadline or lease <= 0
+/// or not finite).
+void validate_qos(const QosProfile& qos);
+
+/// The SPEC §4 default for a topic suffix ("joint_state", ...), for a clock mode and the control
+/// period in seconds (deadlines are multiples of it). Throws std::invalid_argument for an unknown
+/// topic or a period that is not finite and > 0.
+QosProfile default_qos(std::string_view topic_suffix, ClockMode mode, double period_s);
+
+/// "lockstep" | "realtime"; throws std::invalid_argument otherwise.
+ClockMode clock_mode_from_string(std::string_view name);
+
+}  // namespace adaptarm::transport
