@@ -8,4 +8,5 @@ if(TARGET adaptarm_fastdds_reference_types)
   target_sources(test_transport PRIVATE test_fastdds_reference.cpp)
   target_link_libraries(test_transport PRIVATE adaptarm_fastdds_reference_types)
 endif()
+target_compile_definitions(test_transport PRIVATE ADAPTARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # config/qos files
 gtest_discover_tests(test_transport DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -114,6 +115,47 @@ TEST(Vendors, BadParticipantConfigIsRefused) {
   EXPECT_THROW(participant->create_publisher<msg::Event>(bad), std::invalid_argument);
   EXPECT_THROW(participant->create_raw_publisher("event", "adaptarm::msg::Nope", QosProfile{}),
                std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adaptarm::transport
+
+namespace adaptarm::transport {
+namespace {
+
+bool available(Vendor vendor) {
+  register_builtin_backends();
+  const auto vendors = available_vendors();
+  return std::find(vendors.begin(), vendors.end(), vendor) != vendors.end();
+}
+
+TEST(VendorConfig, ShippedConfigFilesLoad) {
+  for (const auto& [vendor, file] : {std::pair{Vendor::kFastDds, "fastdds_udp_only.xml"},
+                                     std::pair{Vendor::kCycloneDds, "cyclonedds.xml"}}) {
+    if (!available(vendor)) continue;
+    TransportConfig config;
+    config.vendor = vendor;
+    config.domain_id = 231;
+    config.vendor_config_file = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/" + file;
+    EXPECT_NO_THROW(make_participant(config)) << file;
+  }
+}
+
+TEST(VendorConfig, MissingFileIsReportedWithItsName) {
+  for (Vendor vendor : {Vendor::kFastDds, Vendor::kCycloneDds}) {
+    if (!available(vendor)) continue;
+    TransportConfig config;
+    config.vendor = vendor;
+    config.domain_id = 230;
+    config.vendor_config_file = "/nonexistent/adaptarm.xml";
+    try {
+      make_participant(config);
+      ADD_FAILURE() << to_string(vendor) << " accepted a missing config file";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/nonexistent/adaptarm.xml"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -1,0 +1,157 @@
+// Bare ping-pong through adaptarm::transport with the lockstep loop's message types and QoS:
+// JointState (ping -> pong) answered by JointCommand (pong -> ping), reliable, keep-last 1.
+// Two processes, one per role:
+//   bench_pingpong --role pong --dds cyclonedds --domain 42 --seconds 8 &
+//   bench_pingpong --role ping --dds fastdds    --domain 42 --seconds 5
+// Ping waits for each reply on Subscriber::wait_for_data (the lockstep plant's wait) and prints
+// round trips/s and the median / p99 round-trip time. Pong answers from its on_data callback.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "adaptarm/transport/builtin_backends.hpp"
+#include "adaptarm/transport/participant.hpp"
+
+namespace {
+
+using namespace adaptarm;
+using namespace adaptarm::transport;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string role;
+  Vendor vendor = Vendor::kInMemory;
+  int domain = 0;
+  double seconds = 5.0;
+  int joints = 7;
+  int warmup = 200;
+  std::string vendor_config;  // TransportConfig::vendor_config_file
+};
+
+Options parse(int argc, char** argv) {
+  Options options;
+  options.vendor = default_vendor();
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (i + 1 >= argc) throw std::invalid_argument(flag + ": missing value");
+    const std::string value = argv[++i];
+    if (flag == "--role") options.role = value;
+    else if (flag == "--dds") options.vendor = vendor_from_string(value);
+    else if (flag == "--domain") options.domain = std::stoi(value);
+    else if (flag == "--seconds") options.seconds = std::stod(value);
+    else if (flag == "--joints") options.joints = std::stoi(value);
+    else if (flag == "--warmup") options.warmup = std::stoi(value);
+    else if (flag == "--vendor-config") options.vendor_config = value;
+    else throw std::invalid_argument("unknown flag '" + flag + "'");
+  }
+  if (options.role != "ping" && options.role != "pong") {
+    throw std::invalid_argument("--role: expected 'ping' or 'pong', got '" + options.role + "'");
+  }
+  return options;
+}
+
+QosProfile lockstep_qos() {
+  // The lockstep defaults without the deadline (a bench must not pay for the watchdog twice).
+  QosProfile qos = TopicTraits<msg::JointState>::default_qos(ClockMode::kLockstep, 0.001);
+  qos.deadline_s.reset();
+  return qos;
+}
+
+int run_pong(Participant& participant, const Options& options) {
+  auto commands = participant.create_publisher<msg::JointCommand>(lockstep_qos());
+  msg::JointCommand command;
+  command.tau.assign(std::size_t(options.joints), 0.0);
+  SubscriberCallbacks<msg::JointState> callbacks;
+  callbacks.on_data = [&](const msg::JointState& state) {
+    command.seq = state.seq;
+    command.state_seq = state.seq;
+    command.stamp_ns = state.stamp_ns;
+    (void)commands->publish(command);
+  };
+  auto states = participant.create_subscriber<msg::JointState>(lockstep_qos(), callbacks);
+  // The middleware thread answers in on_data; this thread only keeps the process alive.
+  std::this_thread::sleep_for(std::chrono::duration<double>(options.seconds));
+  return 0;
+}
+
+int run_ping(Participant& participant, const Options& options) {
+  auto states = participant.create_publisher<msg::JointState>(lockstep_qos());
+  auto commands = participant.create_subscriber<msg::JointCommand>(lockstep_qos());
+  if (!states->wait_for_matched(1, std::chrono::seconds(15)) ||
+      !commands->wait_for_matched(1, std::chrono::seconds(15))) {
+    std::fprintf(stderr, "ping: no pong matched within 15 s\n");
+    return 2;
+  }
+  msg::JointState state;
+  state.q.assign(std::size_t(options.joints), 0.1);
+  state.qd.assign(std::size_t(options.joints), 0.2);
+  state.tau.assign(std::size_t(options.joints), 0.3);
+  std::uint64_t timeouts = 0;
+  // One round trip: publish, then wait for the command answering this seq (stale ones skipped).
+  const auto round_trip = [&](std::uint64_t seq) -> bool {
+    state.seq = seq;
+    state.stamp_ns = std::uint64_t(Clock::now().time_since_epoch().count());
+    if (!states->publish(state).ok()) return false;
+    const auto give_up = Clock::now() + std::chrono::seconds(1);
+    while (Clock::now() < give_up) {
+      if (!commands->wait_for_data(std::chrono::milliseconds(100))) continue;
+      const auto reply = commands->take_latest();
+      if (reply && reply->state_seq == seq) return true;
+    }
+    ++timeouts;
+    return false;
+  };
+  std::uint64_t seq = 0;
+  for (int i = 0; i < options.warmup; ++i) round_trip(++seq);
+  timeouts = 0;
+  std::vector<double> rtt_us;
+  rtt_us.reserve(200000);
+  const auto start = Clock::now();
+  const auto end = start + std::chrono::duration<double>(options.seconds);
+  while (Clock::now() < end) {
+    const auto t0 = Clock::now();
+    if (round_trip(++seq)) {
+      rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  if (rtt_us.empty()) {
+    std::fprintf(stderr, "ping: no round trip completed\n");
+    return 3;
+  }
+  std::sort(rtt_us.begin(), rtt_us.end());
+  const auto percentile = [&](double p) {
+    return rtt_us[std::min(rtt_us.size() - 1, std::size_t(p * double(rtt_us.size())))];
+  };
+  std::printf("ping=%s round_trips=%zu rate=%.0f/s median_us=%.1f p99_us=%.1f timeouts=%llu\n",
+              std::string(to_string(options.vendor)).c_str(), rtt_us.size(),
+              double(rtt_us.size()) / elapsed, percentile(0.5), percentile(0.99),
+              static_cast<unsigned long long>(timeouts));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    register_builtin_backends();
+    const Options options = parse(argc, argv);
+    TransportConfig config;
+    config.vendor = options.vendor;
+    config.domain_id = options.domain;
+    config.topic_prefix = "adaptarm_bench/";
+    config.vendor_config_file = options.vendor_config;
+    auto participant = make_participant(config);
+    return options.role == "ping" ? run_ping(*participant, options) : run_pong(*participant, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_pingpong: %s\n", e.what());
+    return 1;
+  }
+}
