@@ -76,8 +76,16 @@ int run_pong(Participant& participant, const Options& options) {
     (void)commands->publish(command);
   };
   auto states = participant.create_subscriber<msg::JointState>(lockstep_qos(), callbacks);
-  // The middleware thread answers in on_data; this thread only keeps the process alive.
-  std::this_thread::sleep_for(std::chrono::duration<double>(options.seconds));
+  // The middleware thread answers in on_data. This thread ends the process cleanly (a killed Fast
+  // process leaves /dev/shm files behind) once the ping has come and gone, or at --seconds.
+  const auto end = Clock::now() + std::chrono::duration<double>(options.seconds);
+  bool ping_seen = false;
+  while (Clock::now() < end) {
+    const int matched = states->matched_count();
+    if (ping_seen && matched == 0) break;
+    ping_seen = ping_seen || matched > 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   return 0;
 }
 

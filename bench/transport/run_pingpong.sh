@@ -15,8 +15,7 @@ pair() {  # ping vendor, pong vendor
   local pong_pid=$!
   printf '%-22s ' "$ping ping -> $pong pong:"
   "$BENCH" --role ping --dds "$ping" --domain "$DOMAIN" --seconds "$SECONDS_PER_RUN" || echo "(failed)"
-  kill "$pong_pid" 2>/dev/null || true
-  wait "$pong_pid" 2>/dev/null || true
+  wait "$pong_pid" 2>/dev/null || true  # pong exits when the ping leaves (or after its --seconds)
   DOMAIN=$((DOMAIN + 1))  # a fresh domain per pairing: no stale discovery
 }
 
