@@ -1,3 +1,23 @@
 find_package(CLI11 REQUIRED)
-add_executable(adaptarm src/main.cpp src/cmd_sim.cpp src/series_writer.cpp)
-target_link_libraries(adaptarm PRIVATE adaptarm::sim adaptarm::config adaptarm::metrics CLI11::CLI11 adaptarm_warnings)
+# The verbs, shared by `adaptarm` and the per-process executables.
+add_library(adaptarm_cli_verbs STATIC
+  src/cmd_sim.cpp
+  src/cmd_processes.cpp
+  src/series_writer.cpp
+  src/stack_options.cpp
+  src/latency_report.cpp)
+target_link_libraries(adaptarm_cli_verbs
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::transport_all CLI11::CLI11
+  PRIVATE adaptarm_warnings)
+
+add_executable(adaptarm src/main.cpp)
+target_link_libraries(adaptarm PRIVATE adaptarm_cli_verbs adaptarm_warnings)
+foreach(verb plant controller supervisor recorder)
+  add_executable(adaptarm-${verb} src/main.cpp)
+  set(single_verb ${verb})
+  if(verb STREQUAL "recorder")
+    set(single_verb record)
+  endif()
+  target_compile_definitions(adaptarm-${verb} PRIVATE ADAPTARM_SINGLE_VERB="${single_verb}")
+  target_link_libraries(adaptarm-${verb} PRIVATE adaptarm_cli_verbs adaptarm_warnings)
+endforeach()

@@ -11,5 +11,13 @@ namespace adaptarm::cli {
 using Register = void (*)(CLI::App& app, std::function<int()>& run);
 
 void register_sim(CLI::App& app, std::function<int()>& run);
+void register_plant(CLI::App& app, std::function<int()>& run);
+void register_controller(CLI::App& app, std::function<int()>& run);
+void register_supervisor(CLI::App& app, std::function<int()>& run);
+void register_recorder(CLI::App& app, std::function<int()>& run);
+
+/// Every verb, in --help order.
+inline constexpr Register kAllVerbs[] = {register_sim, register_plant, register_controller, register_supervisor,
+                                         register_recorder};
 
 }  // namespace adaptarm::cli

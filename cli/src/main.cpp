@@ -2,14 +2,24 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <vector>
 
 #include "commands.hpp"
 
+// Built twice: as `adaptarm` (every verb) and, with ADAPTARM_SINGLE_VERB="plant" etc., as the
+// process executables adaptarm-plant, …, which behave exactly like `adaptarm plant …`.
 int main(int argc, char** argv) {
   CLI::App app{"adaptarm: adaptive RBF-SMC robot-arm control stack over DDS"};
   app.require_subcommand(1);
   std::function<int()> run;
-  for (auto reg : {adaptarm::cli::register_sim}) reg(app, run);
+  for (auto reg : adaptarm::cli::kAllVerbs) reg(app, run);
+  std::vector<char*> args(argv, argv + argc);
+#ifdef ADAPTARM_SINGLE_VERB
+  static char verb[] = ADAPTARM_SINGLE_VERB;
+  args.insert(args.begin() + 1, verb);
+#endif
+  argc = static_cast<int>(args.size());
+  argv = args.data();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

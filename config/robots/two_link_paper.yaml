@@ -6,3 +6,6 @@ two_link: { m1: 3.0, m2: 2.0, l1: 0.8, l2: 1.0, g: 10.0, paper_typo_g1: false }
 friction: { coulomb: 0.5, viscous: 0.0 }       # F(q̇) = 0.5 sgn(q̇)
 disturbances:                                  # T_d = 0.5 sin t on both joints, always on
   - { id: paper_td, kind: sine, amplitude: 0.5, omega: 1.0 }
+# Supervisor limits (SPEC §8): generous for the paper's experiments, tight enough to catch a
+# diverging controller (the paper's torques stay below ~300 N·m, errors below 1 rad).
+safety: { torque: 500.0, velocity: 20.0, tracking_error: 2.0 }

@@ -73,6 +73,14 @@ RobotConfig load_robot_config(const std::string& path) {
     robot.disturbances.push_back(detail::read_disturbance(d, robot.dof));
   }
   robot.effort_limit = r.numbers_or("effort_limit", {}, Bound::Positive, {1, n});
+  if (auto sr = r.optional_map("safety")) {
+    robot.safety.torque = sr->numbers_or("torque", {}, Bound::Positive, {1, n});
+    robot.safety.position_min = sr->numbers_or("position_min", {}, Bound::Any, {1, n});
+    robot.safety.position_max = sr->numbers_or("position_max", {}, Bound::Any, {1, n});
+    robot.safety.velocity = sr->numbers_or("velocity", {}, Bound::Positive, {1, n});
+    robot.safety.tracking_error = sr->numbers_or("tracking_error", {}, Bound::Positive, {1, n});
+    sr->finish();
+  }
   r.finish();
   return robot;
 }

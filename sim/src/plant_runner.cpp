@@ -58,6 +58,19 @@ void PlantRunner::step(const Eigen::VectorXd& tau) {
   ++seq_;
 }
 
+void PlantRunner::step_held() {
+  if (!pending_payloads_.empty()) apply_due_payloads();
+  ++seq_;
+  held_q_ = sim_.q();
+  sim_.reset(held_q_, Eigen::VectorXd::Zero(dof()), time());
+  applied_tau_.setZero();
+}
+
+void PlantRunner::clamp_to_effort(Eigen::VectorXd& tau) const {
+  const Eigen::VectorXd& limit = sim_.model().limits().effort;
+  if (limit.size() == tau.size()) tau = tau.cwiseMax(-limit).cwiseMin(limit);
+}
+
 std::vector<double> PlantRunner::payloads() const {
   std::vector<double> out(static_cast<size_t>(dof()));
   for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_.model().payload(i);

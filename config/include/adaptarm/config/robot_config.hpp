@@ -12,6 +12,12 @@
 
 namespace adaptarm::config {
 
+/// Limits the supervisor's safety monitor enforces (SPEC §8); each list has 1 or dof entries,
+/// empty = the model's limit (URDF) or none.
+struct SafetyConfig {
+  std::vector<double> torque, position_min, position_max, velocity, tracking_error;
+};
+
 struct RobotConfig {
   std::string name;
   std::string source_file;           ///< the YAML it came from (for messages)
@@ -25,6 +31,7 @@ struct RobotConfig {
   /// Torque disturbances that are part of the plant itself (the paper's T_d = 0.5 sin t).
   std::vector<plant::DisturbanceProfile> disturbances;
   std::vector<double> effort_limit;  ///< optional override of the model's effort limits [N·m]
+  SafetyConfig safety;
 };
 
 /// Loads and checks a robot file; a URDF model is loaded here too, to learn dof and check it.

@@ -33,6 +33,11 @@ class PlantRunner {
   /// unless a payload event fires.
   void step(const Eigen::VectorXd& tau);
 
+  /// One period with the brakes engaged (the "hold" safe mode): q stays, q̇ = 0, time advances.
+  void step_held();
+  /// τ clamped to the model's effort limits (what the plant applies of a command).
+  void clamp_to_effort(Eigen::VectorXd& tau) const;
+
   std::uint64_t seq() const { return seq_; }  ///< k of the current state
   double time() const;                        ///< t_k = k·period [s]
   double period() const { return period_; }
@@ -52,6 +57,7 @@ class PlantRunner {
   double period_;
   std::uint64_t seq_ = 0;
   Eigen::VectorXd applied_tau_;
+  Eigen::VectorXd held_q_;
   std::vector<config::PayloadEvent> pending_payloads_;  // sorted by time
 };
 

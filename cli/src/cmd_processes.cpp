@@ -1,0 +1,151 @@
+// The four processes of a stack as `adaptarm <verb>` (also built as adaptarm-<verb>): each only
+// parses flags, loads config, builds its node on a participant and runs it.
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+
+#include "adaptarm/nodes/controller_node.hpp"
+#include "adaptarm/nodes/plant_node.hpp"
+#include "adaptarm/nodes/recorder_node.hpp"
+#include "adaptarm/nodes/supervisor_node.hpp"
+#include "commands.hpp"
+#include "latency_report.hpp"
+#include "stack_options.hpp"
+
+namespace adaptarm::cli {
+
+void register_plant(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    StackOptions stack;
+    double substep = 1e-4;
+    std::optional<double> duration;
+    bool wait_for_supervisor = false;
+    int wait_for_readers = 1;
+    std::string safe_mode = "hold";
+    double damping = 10.0;
+    std::string stats_file;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("plant", "The simulated arm on DDS: publishes joint_state, applies joint_command");
+  o->stack.add_to(*cmd, "rs");
+  cmd->add_option("--substep", o->substep, "RK4 step [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--duration", o->duration, "Run end [s] (default: scenario duration or the supervisor's run_start)");
+  cmd->add_flag("--wait-for-supervisor", o->wait_for_supervisor, "Start only after the supervisor's run_start and schedule");
+  cmd->add_option("--wait-for-readers", o->wait_for_readers, "joint_state readers to wait for before starting")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--safe-mode", o->safe_mode, "What to do without commands")->check(CLI::IsMember({"hold", "damping"}))
+      ->capture_default_str();
+  cmd->add_option("--damping", o->damping, "Damping of the damping safe mode [N·m·s/rad]")->check(CLI::PositiveNumber);
+  cmd->add_option("--stats", o->stats_file, "Write loop statistics (misses, latency, jitter) as JSON here");
+  cmd->callback([o, &run] {
+    run = [o] {
+      o->stack.start_process();
+      nodes::PlantNodeConfig c;
+      c.robot = o->stack.robot();
+      c.substep = o->substep;
+      c.stack = o->stack.stack();
+      c.duration = o->duration;
+      c.wait_for_supervisor = o->wait_for_supervisor;
+      c.wait_for_readers = o->wait_for_readers;
+      c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
+      c.damping = o->damping;
+      if (o->stack.has_scenario()) {
+        const config::ScenarioConfig sc = o->stack.scenario(c.robot.dof);
+        c.initial_q = sc.initial_q;
+        c.initial_qd = sc.initial_qd;
+        // With a supervisor the schedule comes over DDS; without one the plant applies it itself.
+        if (!o->wait_for_supervisor) c.scenario = sc;
+      }
+      auto participant = o->stack.participant();
+      nodes::PlantNode node(std::move(c), *participant);
+      const int rc = node.run(nodes::ShutdownFlag::flag());
+      if (!o->stats_file.empty()) write_plant_stats(o->stats_file, node.stats(), o->stack.period);
+      return rc;
+    };
+  });
+}
+
+void register_controller(CLI::App& app, std::function<int()>& run) {
+  auto o = std::make_shared<StackOptions>();
+  auto* cmd = app.add_subcommand("controller", "The controller on DDS: answers each joint_state with a joint_command");
+  o->add_to(*cmd, "rcs");
+  cmd->callback([o, &run] {
+    run = [o] {
+      o->start_process();
+      nodes::ControllerNodeConfig c;
+      c.robot = o->robot();
+      c.controller = o->controller(c.robot.dof);
+      c.trajectory = o->scenario(c.robot.dof).trajectory;
+      c.stack = o->stack();
+      auto participant = o->participant();
+      nodes::ControllerNode node(std::move(c), *participant);
+      return node.run(nodes::ShutdownFlag::flag());
+    };
+  });
+}
+
+void register_supervisor(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    StackOptions stack;
+    int expect = 2;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("supervisor", "Runs the scenario timeline and the safety monitor; ends the run");
+  o->stack.add_to(*cmd, "rs");
+  cmd->add_option("--expect", o->expect, "Event readers (plant, controller, recorder…) to wait for before run_start")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->callback([o, &run] {
+    run = [o] {
+      o->stack.start_process();
+      nodes::SupervisorNodeConfig c;
+      const config::RobotConfig robot = o->stack.robot();
+      c.scenario = o->stack.scenario(robot.dof);
+      c.limits = nodes::safety_limits_for(robot);
+      c.stack = o->stack.stack();
+      c.expect_event_readers = o->expect;
+      auto participant = o->stack.participant();
+      nodes::SupervisorNode node(std::move(c), *participant);
+      return node.run(nodes::ShutdownFlag::flag());
+    };
+  });
+}
+
+void register_recorder(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    StackOptions stack;
+    std::string output = "recording.mcap";
+    std::string compression = "zstd";
+    std::uint64_t chunk_size = 1024 * 1024;
+    std::vector<std::string> topics;
+    bool keep_running = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("record", "Records the stack's topics to MCAP (the recorder process)");
+  cmd->alias("recorder");
+  o->stack.add_to(*cmd, "");
+  cmd->add_option("-o,--output", o->output, "MCAP file")->capture_default_str();
+  cmd->add_option("--compression", o->compression, "Chunk compression")->check(CLI::IsMember({"zstd", "lz4", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--chunk-size", o->chunk_size, "Uncompressed chunk size [bytes]")->capture_default_str();
+  cmd->add_option("--topics", o->topics, "Topic suffixes to record (default: all)");
+  cmd->add_flag("--keep-running", o->keep_running, "Do not stop at run_end (stop with Ctrl-C)");
+  cmd->callback([o, &run] {
+    run = [o] {
+      o->stack.start_process();
+      nodes::RecorderNodeConfig c;
+      c.path = o->output;
+      c.topics = o->topics;
+      c.options.writer.compression = o->compression == "zstd"  ? recorder::Compression::Zstd
+                                     : o->compression == "lz4" ? recorder::Compression::Lz4
+                                                               : recorder::Compression::None;
+      c.options.writer.chunk_size = o->chunk_size;
+      c.stack = o->stack.stack();
+      c.stop_on_run_end = !o->keep_running;
+      auto participant = o->stack.participant();
+      nodes::RecorderNode node(std::move(c), *participant);
+      return node.run(nodes::ShutdownFlag::flag());
+    };
+  });
+}
+
+}  // namespace adaptarm::cli

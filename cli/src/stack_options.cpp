@@ -1,0 +1,80 @@
+#include "stack_options.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "adaptarm/config/config_error.hpp"
+#include "adaptarm/transport/builtin_backends.hpp"
+
+namespace adaptarm::cli {
+
+void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
+  cmd.add_option("--run", run_file, "Run file giving robot, controller and scenario (config/runs/*.yaml)")
+      ->check(CLI::ExistingFile);
+  if (need.find('r') != std::string::npos) cmd.add_option("--robot", robot_file, "Robot file (overrides --run)")->check(CLI::ExistingFile);
+  if (need.find('c') != std::string::npos) {
+    cmd.add_option("--controller", controller_file, "Controller file (overrides --run)")->check(CLI::ExistingFile);
+  }
+  if (need.find('s') != std::string::npos) {
+    cmd.add_option("--scenario", scenario_file, "Scenario file (overrides --run)")->check(CLI::ExistingFile);
+  }
+  cmd.add_option("--dds", dds, "DDS vendor: fastdds | cyclonedds | inmemory (default: $ADAPTARM_DDS, else the first built)");
+  cmd.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  cmd.add_option("--prefix", prefix, "Topic prefix")->capture_default_str();
+  cmd.add_option("--partition", partition, "DDS partition (several stacks on one domain)");
+  cmd.add_option("--vendor-config", vendor_config, "Fast DDS XML profile or Cyclone config passed to the vendor");
+  cmd.add_option("--mode", mode, "Clock mode")->check(CLI::IsMember({"lockstep", "realtime"}))->capture_default_str();
+  cmd.add_option("--period", period, "Control period [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd.add_option("--lockstep-deadline", lockstep_deadline, "Lockstep: peer silence treated as a deadline miss [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--log-level", log_level, "trace | debug | info | warn | error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+}
+
+void StackOptions::start_process() const {
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+  nodes::ShutdownFlag::install();
+}
+
+nodes::StackSettings StackOptions::stack() const {
+  nodes::StackSettings s;
+  s.mode = transport::clock_mode_from_string(mode);
+  s.control_period = period;
+  s.lockstep_deadline_s = lockstep_deadline;
+  return s;
+}
+
+std::unique_ptr<transport::Participant> StackOptions::participant() const {
+  transport::register_builtin_backends();
+  transport::TransportConfig t;
+  t.vendor = dds.empty() ? transport::default_vendor() : transport::vendor_from_string(dds);
+  t.domain_id = domain;
+  t.topic_prefix = prefix;
+  t.partition = partition;
+  t.vendor_config_file = vendor_config;
+  return transport::make_participant(t);
+}
+
+std::string StackOptions::pick(const std::string& flag, const std::string& run_key) const {
+  if (!flag.empty()) return flag;
+  if (run_file.empty()) throw config::ConfigError("no --" + run_key + " given (and no --run file)");
+  // The run file names the three parts; reading it is cheap and keeps one source of truth.
+  const config::RunConfig run = config::load_run_config(run_file);
+  if (run_key == "robot") return run.robot.source_file;
+  if (run_key == "controller") return run.controller_file;
+  return run.scenario.source_file;
+}
+
+config::RobotConfig StackOptions::robot() const { return config::load_robot_config(pick(robot_file, "robot")); }
+
+control::ControllerConfig StackOptions::controller(int dof) const {
+  return config::load_controller_config(pick(controller_file, "controller"), dof);
+}
+
+config::ScenarioConfig StackOptions::scenario(int dof) const {
+  return config::bind_scenario(config::load_scenario_config(pick(scenario_file, "scenario")), dof);
+}
+
+}  // namespace adaptarm::cli

@@ -1,0 +1,48 @@
+#pragma once
+// Flags every process verb shares: which run (robot, controller, scenario), which DDS vendor and
+// domain, which clock mode, and logging.
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "adaptarm/config/run_config.hpp"
+#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/transport/participant.hpp"
+
+namespace adaptarm::cli {
+
+struct StackOptions {
+  // run
+  std::string run_file, robot_file, controller_file, scenario_file;
+  // transport
+  std::string dds;  ///< empty: $ADAPTARM_DDS or the first built vendor
+  int domain = 0;
+  std::string prefix = "adaptarm/";
+  std::string partition;
+  std::string vendor_config;
+  // clock
+  std::string mode = "lockstep";
+  double period = 1e-3;
+  double lockstep_deadline = 0.5;
+  std::string log_level = "info";
+
+  /// `need`: which of robot/controller/scenario this verb needs ("rcs").
+  void add_to(CLI::App& cmd, const std::string& need);
+
+  /// Installs the log level and the signal handler; call first in the verb's body.
+  void start_process() const;
+  nodes::StackSettings stack() const;
+  std::unique_ptr<transport::Participant> participant() const;
+  /// robot/controller/scenario from --run, each overridable by its own flag; the scenario is bound
+  /// to the robot. Throws config::ConfigError if a needed file is missing.
+  config::RobotConfig robot() const;
+  control::ControllerConfig controller(int dof) const;
+  config::ScenarioConfig scenario(int dof) const;
+  bool has_scenario() const { return !scenario_file.empty() || !run_file.empty(); }
+
+ private:
+  std::string pick(const std::string& flag, const std::string& run_key) const;
+};
+
+}  // namespace adaptarm::cli

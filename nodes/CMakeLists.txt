@@ -1,0 +1,15 @@
+find_package(spdlog REQUIRED)
+# The processes' logic: each node wires one library to the transport. Vendor-neutral: it links
+# adaptarm::transport only; executables add adaptarm::transport_all.
+add_library(adaptarm_nodes STATIC
+  src/node_support.cpp
+  src/schedule_codec.cpp
+  src/plant_node.cpp
+  src/controller_node.cpp
+  src/supervisor_node.cpp
+  src/recorder_node.cpp)
+add_library(adaptarm::nodes ALIAS adaptarm_nodes)
+target_include_directories(adaptarm_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adaptarm_nodes
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::supervisor adaptarm::transport adaptarm::mcap spdlog::spdlog
+  PRIVATE adaptarm_warnings)

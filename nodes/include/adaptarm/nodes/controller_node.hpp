@@ -1,0 +1,45 @@
+#pragma once
+// The controller process: answers each joint_state with a joint_command (SPEC §2, §3.2), publishes
+// its telemetry, takes live parameter changes at step boundaries (SPEC §5, §11), and never sends a
+// command computed from a stale or invalid state.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "adaptarm/config/robot_config.hpp"
+#include "adaptarm/config/scenario_config.hpp"
+#include "adaptarm/controller/config.hpp"
+#include "adaptarm/nodes/node_support.hpp"
+
+namespace adaptarm::nodes {
+
+struct ControllerNodeConfig {
+  config::RobotConfig robot;  ///< nominal model (computed torque, Lyapunov diagnostic), dof
+  control::ControllerConfig controller;
+  config::TrajectoryConfig trajectory;
+  StackSettings stack;
+  std::string name = "controller";  ///< also the param_request target it answers
+};
+
+struct ControllerNodeStats {
+  std::uint64_t commands = 0;
+  std::uint64_t invalid_states = 0;   ///< NaN / wrong size: no command sent
+  std::uint64_t resent = 0;           ///< duplicate state (plant retry): cached command re-sent
+  std::uint64_t deadline_misses = 0;  ///< joint_state silent past its deadline
+  std::uint64_t params_accepted = 0, params_refused = 0;
+};
+
+class ControllerNode {
+ public:
+  ControllerNode(ControllerNodeConfig config, transport::Participant& participant);
+  ~ControllerNode();
+  /// Runs until run_end or `stop`; returns the exit code.
+  int run(const std::atomic<bool>& stop);
+  const ControllerNodeStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace adaptarm::nodes

@@ -1,0 +1,66 @@
+#pragma once
+// What every node shares: the stack settings, message <-> Eigen conversion, events, shutdown.
+#include <Eigen/Core>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adaptarm/transport/participant.hpp"
+
+namespace adaptarm::nodes {
+
+/// Settings every process of one stack agrees on.
+struct StackSettings {
+  transport::ClockMode mode = transport::ClockMode::kLockstep;
+  double control_period = 1e-3;  ///< s
+  /// Lockstep: a peer silent for this long (wall time) is treated as gone (deadline missed).
+  /// Realtime deadlines are multiples of the period (SPEC §4).
+  double lockstep_deadline_s = 0.5;
+};
+
+/// The QoS of `topic` in this stack: SPEC §4 defaults, with the lockstep deadline on the loop
+/// topics and the telemetry topics reliable in lockstep, so a recording of a deterministic run
+/// is complete.
+transport::QosProfile stack_qos(std::string_view topic, const StackSettings& stack);
+
+inline Eigen::VectorXd to_eigen(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+inline std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+/// Stack time of step `seq` in ns: round(seq · period · 1e9).
+std::uint64_t step_stamp_ns(std::uint64_t seq, double period);
+/// CLOCK_MONOTONIC now, in ns (the realtime stack clock).
+std::uint64_t monotonic_ns();
+
+/// Publishes events with a per-source sequence number.
+class EventPublisher {
+ public:
+  EventPublisher(transport::Participant& participant, std::string source, const StackSettings& stack);
+  void publish(msg::EventKind kind, std::uint64_t stamp_ns, const std::string& detail, int joint = -1,
+               double value = 0, double limit = 0);
+  int matched_count() const { return pub_->matched_count(); }
+  bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return pub_->wait_for_matched(n, timeout); }
+
+ private:
+  std::string source_;
+  std::uint64_t seq_ = 0;
+  std::unique_ptr<transport::Publisher<msg::Event>> pub_;
+};
+
+std::string_view to_string(msg::EventKind kind);
+
+/// SIGINT/SIGTERM set this flag (the handler does nothing else). install() once per process.
+class ShutdownFlag {
+ public:
+  static void install();
+  static bool requested();
+  static const std::atomic<bool>& flag();
+  /// For tests and for nodes that end the run themselves.
+  static void request();
+};
+
+}  // namespace adaptarm::nodes

@@ -1,0 +1,38 @@
+#pragma once
+// The recorder process (SPEC §6): every topic through raw-bytes subscriptions into MCAP, no
+// decode/re-encode; publish and receive times; per-topic sequence gaps; stops after run_end.
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/recorder/recording.hpp"
+
+namespace adaptarm::nodes {
+
+struct RecorderNodeConfig {
+  std::string path;                 ///< the .mcap file to write
+  std::vector<std::string> topics;  ///< suffixes to record; empty = all eight
+  recorder::RecordingOptions options;
+  StackSettings stack;
+  bool stop_on_run_end = true;
+  std::string name = "recorder";
+};
+
+class RecorderNode {
+ public:
+  RecorderNode(RecorderNodeConfig config, transport::Participant& participant);
+  ~RecorderNode();
+  int run(const std::atomic<bool>& stop);
+  recorder::RecordingStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The topic suffixes of SPEC §4 with their IDL type names ("joint_state" → "JointState").
+const std::vector<std::pair<std::string, std::string>>& recordable_topics();
+
+}  // namespace adaptarm::nodes

@@ -1,0 +1,259 @@
+#include "adaptarm/nodes/controller_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+#include "adaptarm/sim/controller_runner.hpp"
+
+namespace adaptarm::nodes {
+namespace {
+
+using transport::topics::kControllerStatus;
+using transport::topics::kEvent;
+using transport::topics::kJointCommand;
+using transport::topics::kJointState;
+using transport::topics::kParamEvent;
+using transport::topics::kParamRequest;
+
+std::string describe_invalid(const msg::JointState& s, int dof) {
+  if (s.q.size() != static_cast<std::size_t>(dof) || s.qd.size() != static_cast<std::size_t>(dof)) {
+    return "joint_state " + std::to_string(s.seq) + ": expected " + std::to_string(dof) + " joints, got q " +
+           std::to_string(s.q.size()) + ", qd " + std::to_string(s.qd.size());
+  }
+  for (std::size_t i = 0; i < s.q.size(); ++i) {
+    if (!std::isfinite(s.q[i])) return "joint_state " + std::to_string(s.seq) + ": q[" + std::to_string(i) + "] = " + std::to_string(s.q[i]);
+    if (!std::isfinite(s.qd[i])) return "joint_state " + std::to_string(s.seq) + ": qd[" + std::to_string(i) + "] = " + std::to_string(s.qd[i]);
+  }
+  return "";
+}
+
+}  // namespace
+
+struct ControllerNode::Impl {
+  ControllerNodeConfig cfg;
+  transport::Participant& participant;
+  sim::ControllerRunner runner;
+  std::shared_ptr<spdlog::logger> log;
+  ControllerNodeStats stats;
+
+  std::unique_ptr<transport::Publisher<msg::JointCommand>> command_pub;
+  std::unique_ptr<transport::Publisher<msg::ControllerStatus>> status_pub;
+  std::unique_ptr<transport::Publisher<msg::ParamEvent>> param_pub;
+  EventPublisher events;
+  std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
+  std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
+  std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
+  std::atomic<std::uint64_t> deadline_misses{0};
+
+  bool estop = false, run_ended = false;
+  bool have_last = false;
+  std::uint64_t last_state_seq = 0;
+  std::uint64_t command_seq = 0;
+  std::uint64_t invalid_streak = 0;
+  std::deque<msg::ParamRequest> pending;  // accepted by validation, applied at the next step
+  Eigen::VectorXd tau;
+  msg::JointCommand command;
+  msg::ControllerStatus status;
+
+  Impl(ControllerNodeConfig c, transport::Participant& p)
+      : cfg(std::move(c)),
+        participant(p),
+        runner(cfg.robot, cfg.controller, cfg.trajectory, cfg.stack.control_period),
+        log(spdlog::default_logger()->clone(cfg.name)),
+        events(p, cfg.name, cfg.stack) {
+    const auto& st = cfg.stack;
+    command_pub = p.create_publisher<msg::JointCommand>(stack_qos(kJointCommand, st));
+    status_pub = p.create_publisher<msg::ControllerStatus>(stack_qos(kControllerStatus, st));
+    param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
+    transport::SubscriberCallbacks<msg::JointState> state_callbacks;
+    state_callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_misses.fetch_add(1); };
+    state_sub = p.create_subscriber<msg::JointState>(stack_qos(kJointState, st), std::move(state_callbacks));
+    event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
+    param_sub = p.create_subscriber<msg::ParamRequest>(stack_qos(kParamRequest, st));
+    tau.setZero(runner.dof());
+    status.controller = cfg.controller.type;
+    publish_parameters(0, "", true, "", 0);
+  }
+
+  void publish_parameters(std::uint64_t request_id, const std::string& name, bool accepted, const std::string& reason,
+                          std::uint64_t applied_at) {
+    msg::ParamEvent ev;
+    ev.request_id = request_id;
+    ev.target = cfg.name;
+    ev.name = name;
+    ev.accepted = accepted;
+    ev.reason = reason.substr(0, msg::kLongStringBound);
+    ev.applied_at_seq = applied_at;
+    for (const auto& v : runner.controller().parameters()) {
+      if (ev.parameters.size() >= msg::kMaxParameters) break;
+      std::vector<double> values = v.values;
+      if (values.size() > msg::kMaxJoints) values.resize(msg::kMaxJoints);
+      ev.parameters.push_back({v.name.substr(0, msg::kNameStringBound), values});
+    }
+    (void)param_pub->publish(ev);
+  }
+
+  void handle_inputs() {
+    for (const msg::Event& e : event_sub->take_all()) {
+      if (e.kind == msg::EventKind::kRunEnd) run_ended = true;
+      if (e.kind == msg::EventKind::kEstop && !estop) {
+        estop = true;
+        log->warn("e-stop from {}: {} — commands stop", e.source, e.detail);
+      }
+      if (e.kind == msg::EventKind::kEstopClear && estop) {
+        estop = false;
+        log->info("e-stop cleared by {}", e.source);
+      }
+    }
+    for (msg::ParamRequest& r : param_sub->take_all()) {
+      if (r.target != cfg.name) continue;
+      // Refuse at once what can never apply; the rest waits for the next step boundary.
+      const auto specs = runner.controller().parameter_specs();
+      const auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == r.name; });
+      control::ParameterResult check =
+          spec == specs.end() ? control::ParameterResult::refused("unknown parameter '" + r.name + "'")
+                              : control::check_parameter(*spec, r.values, runner.dof());
+      if (!check) {
+        ++stats.params_refused;
+        log->warn("parameter request {} refused: {}", r.request_id, check.reason);
+        publish_parameters(r.request_id, r.name, false, check.reason, 0);
+      } else {
+        pending.push_back(std::move(r));
+      }
+    }
+  }
+
+  void apply_pending(std::uint64_t seq) {
+    while (!pending.empty()) {
+      const msg::ParamRequest r = std::move(pending.front());
+      pending.pop_front();
+      const control::ParameterResult result = runner.controller().set_parameter(r.name, r.values);
+      if (result) {
+        ++stats.params_accepted;
+        log->info("parameter {} = {} applied from step {}", r.name, control::format_values(r.values), seq);
+        events.publish(msg::EventKind::kParamChanged, step_stamp(seq), r.name + " = " + control::format_values(r.values));
+      } else {
+        ++stats.params_refused;
+        log->warn("parameter request {} refused: {}", r.request_id, result.reason);
+      }
+      publish_parameters(r.request_id, r.name, result.ok, result.reason, result ? seq : 0);
+    }
+  }
+
+  std::uint64_t step_stamp(std::uint64_t seq) const {
+    return cfg.stack.mode == transport::ClockMode::kLockstep ? step_stamp_ns(seq, cfg.stack.control_period)
+                                                             : monotonic_ns();
+  }
+
+  void process(const msg::JointState& s) {
+    if (estop) return;
+    if (have_last && s.seq == last_state_seq) {
+      (void)command_pub->publish(command);  // the plant re-sent a state: re-send its answer
+      ++stats.resent;
+      return;
+    }
+    const std::string invalid = describe_invalid(s, runner.dof());
+    if (!invalid.empty()) {
+      ++stats.invalid_states;
+      if (invalid_streak++ == 0) {
+        log->error("no command: {}", invalid);
+        events.publish(msg::EventKind::kInvalidState, s.stamp_ns, invalid);
+      }
+      return;
+    }
+    apply_pending(s.seq);
+    const control::StepStatus st = runner.step(s.seq, to_eigen(s.q), to_eigen(s.qd), tau);
+    if (st != control::StepStatus::Ok) {
+      ++stats.invalid_states;
+      if (invalid_streak++ == 0) {
+        const std::string why = "joint_state " + std::to_string(s.seq) + ": controller refused: " +
+                                std::string(control::to_string(st));
+        log->error("no command: {}", why);
+        events.publish(msg::EventKind::kInvalidState, s.stamp_ns, why);
+      }
+      return;
+    }
+    invalid_streak = 0;
+    command.stamp_ns = s.stamp_ns;
+    command.seq = ++command_seq;
+    command.state_seq = s.seq;
+    command.tau = to_std(tau);
+    if (auto r = command_pub->publish(command); !r) {
+      log->error("joint_command not sent: {}", r.message());
+      return;
+    }
+    have_last = true;
+    last_state_seq = s.seq;
+    ++stats.commands;
+    publish_status(s);
+  }
+
+  void publish_status(const msg::JointState& s) {
+    const auto& tel = runner.controller().telemetry();
+    status.stamp_ns = s.stamp_ns;
+    status.seq = command.seq;
+    status.state_seq = s.seq;
+    status.q_desired = to_std(runner.reference().q);
+    status.qd_desired = to_std(runner.reference().qd);
+    status.error = to_std(tel.e);
+    status.s = to_std(tel.s);
+    status.robust = to_std(tel.robust);
+    status.weight_norms = tel.weight_norms;
+    if (status.weight_norms.size() > msg::kMaxJoints) status.weight_norms.resize(msg::kMaxJoints);
+    status.lyapunov = tel.lyapunov;
+    // NaN means "this method has no such estimate"; the wire carries it as is.
+    status.m_hat_norm = tel.model_norms.mass;
+    status.c_hat_norm = tel.model_norms.coriolis;
+    status.g_hat_norm = tel.model_norms.gravity;
+    status.f_hat_norm = tel.model_norms.friction;
+    status.compute_ns = static_cast<std::uint64_t>(std::max<std::int64_t>(tel.compute_time_ns, 0));
+    status.adaptation_frozen = runner.controller().adaptation_frozen();
+    (void)status_pub->publish(status);
+  }
+};
+
+ControllerNode::ControllerNode(ControllerNodeConfig config, transport::Participant& participant)
+    : impl_(std::make_unique<Impl>(std::move(config), participant)) {}
+
+ControllerNode::~ControllerNode() = default;
+
+const ControllerNodeStats& ControllerNode::stats() const { return impl_->stats; }
+
+int ControllerNode::run(const std::atomic<bool>& stop) {
+  Impl& s = *impl_;
+  s.log->info("{} on {} joints, {} mode, period {} ms, vendor {}", s.cfg.controller.type, s.runner.dof(),
+              s.cfg.stack.mode == transport::ClockMode::kLockstep ? "lockstep" : "realtime",
+              s.cfg.stack.control_period * 1e3, transport::to_string(s.participant.vendor()));
+  const bool realtime = s.cfg.stack.mode == transport::ClockMode::kRealtime;
+  std::uint64_t reported_misses = 0;
+  bool silent = false;
+  while (!stop && !s.run_ended) {
+    const bool got = s.state_sub->wait_for_data(std::chrono::milliseconds(20));
+    s.handle_inputs();
+    if (got) {
+      if (realtime) {
+        if (auto latest = s.state_sub->take_latest()) s.process(*latest);
+      } else {
+        for (const msg::JointState& st : s.state_sub->take_all()) s.process(st);
+      }
+    }
+    // A silent plant is the plant's problem (its own deadline puts it in safe mode); here it
+    // only means no state to answer, so nothing is sent. Logged once per silence.
+    const std::uint64_t misses = s.deadline_misses.load();
+    if (got) silent = false;
+    if (misses != reported_misses) {
+      if (s.have_last && !silent) s.log->warn("joint_state deadline missed: plant silent, nothing to answer");
+      silent = true;
+      s.stats.deadline_misses = misses;
+      reported_misses = misses;
+    }
+  }
+  s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} params accepted, {} refused", s.stats.commands,
+              s.stats.invalid_states, s.stats.resent, s.stats.params_accepted, s.stats.params_refused);
+  return 0;
+}
+
+}  // namespace adaptarm::nodes

@@ -1,0 +1,88 @@
+#include "adaptarm/nodes/node_support.hpp"
+
+#include <csignal>
+#include <cmath>
+#include <ctime>
+
+namespace adaptarm::nodes {
+namespace {
+
+std::atomic<bool> g_shutdown{false};
+
+extern "C" void on_signal(int) { g_shutdown.store(true); }
+
+}  // namespace
+
+transport::QosProfile stack_qos(std::string_view topic, const StackSettings& stack) {
+  transport::QosProfile qos = transport::default_qos(topic, stack.mode, stack.control_period);
+  if (stack.mode == transport::ClockMode::kLockstep) {
+    if (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand) {
+      qos.deadline_s = stack.lockstep_deadline_s;
+    }
+    if (topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth) {
+      // One per step at lockstep speed: reliable with a history deep enough for a recorder that
+      // is briefly descheduled; the loop never blocks on it (keep-last overwrites).
+      qos.reliability = transport::QosProfile::Reliability::kReliable;
+      qos.depth = 256;
+    }
+  }
+  return qos;
+}
+
+std::uint64_t step_stamp_ns(std::uint64_t seq, double period) {
+  return static_cast<std::uint64_t>(std::llround(static_cast<double>(seq) * period * 1e9));
+}
+
+std::uint64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+EventPublisher::EventPublisher(transport::Participant& participant, std::string source, const StackSettings& stack)
+    : source_(std::move(source)),
+      pub_(participant.create_publisher<msg::Event>(stack_qos(transport::topics::kEvent, stack))) {}
+
+void EventPublisher::publish(msg::EventKind kind, std::uint64_t stamp_ns, const std::string& detail, int joint,
+                             double value, double limit) {
+  msg::Event e;
+  e.stamp_ns = stamp_ns;
+  e.seq = ++seq_;
+  e.source = source_.substr(0, msg::kShortStringBound);
+  e.kind = kind;
+  e.joint = joint;
+  e.value = value;
+  e.limit = limit;
+  e.detail = detail.substr(0, msg::kLongStringBound);
+  (void)pub_->publish(e);  // an event that cannot be sent is not worth stopping the loop for
+}
+
+std::string_view to_string(msg::EventKind kind) {
+  switch (kind) {
+    case msg::EventKind::kRunStart: return "run_start";
+    case msg::EventKind::kRunEnd: return "run_end";
+    case msg::EventKind::kEstop: return "estop";
+    case msg::EventKind::kEstopClear: return "estop_clear";
+    case msg::EventKind::kSafeModeEnter: return "safe_mode_enter";
+    case msg::EventKind::kSafeModeExit: return "safe_mode_exit";
+    case msg::EventKind::kDeadlineMissed: return "deadline_missed";
+    case msg::EventKind::kInvalidState: return "invalid_state";
+    case msg::EventKind::kParamChanged: return "param_changed";
+    case msg::EventKind::kError: return "error";
+    case msg::EventKind::kInfo: return "info";
+  }
+  return "?";
+}
+
+void ShutdownFlag::install() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+bool ShutdownFlag::requested() { return g_shutdown.load(); }
+const std::atomic<bool>& ShutdownFlag::flag() { return g_shutdown; }
+void ShutdownFlag::request() { g_shutdown.store(true); }
+
+}  // namespace adaptarm::nodes

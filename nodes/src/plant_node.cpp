@@ -1,0 +1,462 @@
+#include "adaptarm/nodes/plant_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/nodes/schedule_codec.hpp"
+
+namespace adaptarm::nodes {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using transport::topics::kDisturbance;
+using transport::topics::kEvent;
+using transport::topics::kJointCommand;
+using transport::topics::kJointState;
+using transport::topics::kParamEvent;
+using transport::topics::kParamRequest;
+using transport::topics::kPlantTruth;
+
+// While no command has ever arrived (discovery still settling), re-send the state this often:
+// a state written before the controller's reader matched is gone (volatile durability).
+constexpr auto kStartupResend = std::chrono::milliseconds(50);
+
+const std::vector<control::ParameterSpec> kPlantParameters = {
+    {"damping", control::Constraint::Positive, false},
+    {"safe_mode", control::Constraint::Boolean, false},  // 0 = hold (brakes), 1 = damping
+};
+
+}  // namespace
+
+SafeMode safe_mode_from_string(std::string_view name) {
+  if (name == "hold") return SafeMode::Hold;
+  if (name == "damping") return SafeMode::Damping;
+  throw std::invalid_argument("safe mode: expected 'hold' or 'damping', got '" + std::string(name) + "'");
+}
+
+struct PlantNode::Impl {
+  PlantNodeConfig cfg;
+  transport::Participant& participant;
+  sim::PlantRunner runner;
+  std::shared_ptr<spdlog::logger> log;
+
+  std::unique_ptr<transport::Publisher<msg::JointState>> state_pub;
+  std::unique_ptr<transport::Publisher<msg::PlantTruth>> truth_pub;
+  std::unique_ptr<transport::Publisher<msg::ParamEvent>> param_pub;
+  EventPublisher events;
+  std::unique_ptr<transport::Subscriber<msg::JointCommand>> command_sub;
+  std::unique_ptr<transport::Subscriber<msg::Disturbance>> disturbance_sub;
+  std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
+  std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
+
+  // Written by middleware callbacks, read by the loop.
+  std::mutex mutex;
+  std::optional<msg::JointCommand> rt_command;  // realtime: newest command
+  std::int64_t rt_command_arrival_ns = 0;
+  std::atomic<std::uint64_t> rt_deadline_misses{0};
+
+  // Loop state.
+  bool run_started = false;
+  bool run_ended = false;
+  bool estop = false;
+  bool safe = false;
+  std::size_t schedule_expected = 0, schedule_received = 0;
+  std::optional<std::uint64_t> end_seq;
+  std::vector<ScheduledFault> faults;
+  std::deque<Eigen::VectorXd> recent_commands;  // for delay faults, newest last
+  Eigen::VectorXd tau, safe_tau;
+  msg::JointState state_msg;
+  msg::PlantTruth truth_msg;
+  std::vector<std::int64_t> publish_ns_ring = std::vector<std::int64_t>(4096, 0);
+
+  Impl(PlantNodeConfig c, transport::Participant& p)
+      : cfg(std::move(c)),
+        participant(p),
+        runner(cfg.robot, cfg.stack.control_period, cfg.substep, initial(cfg.initial_q), initial(cfg.initial_qd)),
+        log(spdlog::default_logger()->clone(cfg.name)),
+        events(p, cfg.name, cfg.stack) {
+    const auto& st = cfg.stack;
+    state_pub = p.create_publisher<msg::JointState>(stack_qos(kJointState, st));
+    truth_pub = p.create_publisher<msg::PlantTruth>(stack_qos(kPlantTruth, st));
+    param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
+    transport::SubscriberCallbacks<msg::JointCommand> command_callbacks;
+    if (st.mode == transport::ClockMode::kRealtime) {
+      command_callbacks.on_data = [this](const msg::JointCommand& c) {
+        std::lock_guard<std::mutex> lock(mutex);
+        rt_command = c;
+        rt_command_arrival_ns = static_cast<std::int64_t>(monotonic_ns());
+      };
+      command_callbacks.on_deadline_missed = [this](std::uint64_t) { rt_deadline_misses.fetch_add(1); };
+    }
+    command_sub = p.create_subscriber<msg::JointCommand>(stack_qos(kJointCommand, st), std::move(command_callbacks));
+    disturbance_sub = p.create_subscriber<msg::Disturbance>(stack_qos(kDisturbance, st));
+    event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
+    param_sub = p.create_subscriber<msg::ParamRequest>(stack_qos(kParamRequest, st));
+    tau.setZero(runner.dof());
+    safe_tau.setZero(runner.dof());
+    if (cfg.duration) end_seq = seq_of(*cfg.duration);
+    if (cfg.scenario) {
+      const config::ScenarioConfig sc = config::bind_scenario(*cfg.scenario, runner.dof());
+      runner.add_scenario(sc);
+      for (const auto& f : sc.faults) faults.push_back(ScheduledFault{f.kind, f.at, f.at + f.duration, f.delay_s});
+      if (!cfg.duration) end_seq = seq_of(sc.duration);
+    }
+    publish_parameters(0, "", true, "");
+  }
+
+  static Eigen::VectorXd initial(const std::vector<double>& v) { return to_eigen(v); }
+
+  std::uint64_t seq_of(double t) const {
+    return static_cast<std::uint64_t>(std::llround(t / cfg.stack.control_period));
+  }
+
+  bool lockstep() const { return cfg.stack.mode == transport::ClockMode::kLockstep; }
+
+  std::uint64_t stamp(std::uint64_t seq) const {
+    return lockstep() ? step_stamp_ns(seq, cfg.stack.control_period) : monotonic_ns();
+  }
+
+  // --- incoming non-loop topics -------------------------------------------------------------
+
+  void handle_inputs(PlantNodeStats& stats) {
+    for (const msg::Disturbance& d : disturbance_sub->take_all()) apply_disturbance(d);
+    for (const msg::Event& e : event_sub->take_all()) handle_event(e);
+    for (const msg::ParamRequest& r : param_sub->take_all()) handle_param(r);
+    (void)stats;
+  }
+
+  void apply_disturbance(const msg::Disturbance& d) {
+    ++schedule_received;
+    try {
+      const ScheduleItem item = decode_schedule_item(d, runner.dof());
+      std::visit(
+          [this](const auto& x) {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<T, plant::DisturbanceProfile>) {
+              runner.add_disturbance(x);
+            } else if constexpr (std::is_same_v<T, config::PayloadEvent>) {
+              runner.add_payload_event(x);
+            } else if constexpr (std::is_same_v<T, ScheduledFault>) {
+              faults.push_back(x);
+            } else {
+              runner.remove_disturbance(x.id);
+            }
+          },
+          item);
+      log->debug("schedule item '{}' accepted", d.id);
+    } catch (const std::exception& e) {
+      log->error("refused disturbance '{}': {}", d.id, e.what());
+      events.publish(msg::EventKind::kError, stamp(runner.seq()), "disturbance '" + d.id + "' refused: " + e.what());
+    }
+  }
+
+  void handle_event(const msg::Event& e) {
+    if (e.source == cfg.name) return;
+    switch (e.kind) {
+      case msg::EventKind::kRunStart:
+        if (run_started) break;  // the supervisor repeats it until the run is under way
+        run_started = true;
+        if (e.value > 0) end_seq = seq_of(e.value);
+        schedule_expected = e.limit > 0 ? static_cast<std::size_t>(e.limit) : 0;
+        log->info("run '{}' started by {}: {} s, {} scheduled items", e.detail, e.source, e.value, schedule_expected);
+        break;
+      case msg::EventKind::kRunEnd:
+        run_ended = true;
+        break;
+      case msg::EventKind::kEstop:
+        if (!estop) log->warn("e-stop from {}: {}", e.source, e.detail);
+        estop = true;
+        break;
+      case msg::EventKind::kEstopClear:
+        if (estop) log->info("e-stop cleared by {}", e.source);
+        estop = false;
+        break;
+      default:
+        break;
+    }
+  }
+
+  std::vector<msg::Parameter> parameter_set() const {
+    return {{"damping", {cfg.damping}}, {"safe_mode", {cfg.safe_mode == SafeMode::Damping ? 1.0 : 0.0}}};
+  }
+
+  void publish_parameters(std::uint64_t request_id, const std::string& name, bool accepted, const std::string& reason) {
+    msg::ParamEvent ev;
+    ev.request_id = request_id;
+    ev.target = cfg.name;
+    ev.name = name;
+    ev.accepted = accepted;
+    ev.reason = reason.substr(0, msg::kLongStringBound);
+    ev.applied_at_seq = runner.seq();
+    ev.parameters = parameter_set();
+    (void)param_pub->publish(ev);
+  }
+
+  void handle_param(const msg::ParamRequest& r) {
+    if (r.target != cfg.name) return;
+    const auto spec = std::find_if(kPlantParameters.begin(), kPlantParameters.end(),
+                                   [&](const auto& s) { return s.name == r.name; });
+    control::ParameterResult result =
+        spec == kPlantParameters.end()
+            ? control::ParameterResult::refused("unknown parameter '" + r.name + "' (plant has damping, safe_mode)")
+            : control::check_parameter(*spec, r.values, runner.dof());
+    if (result) {
+      if (r.name == "damping") cfg.damping = r.values[0];
+      if (r.name == "safe_mode") cfg.safe_mode = r.values[0] != 0 ? SafeMode::Damping : SafeMode::Hold;
+      log->info("parameter {} = {} applied at step {}", r.name, control::format_values(r.values), runner.seq());
+    } else {
+      log->warn("parameter request refused: {}", result.reason);
+    }
+    publish_parameters(r.request_id, r.name, result.ok, result.reason);
+  }
+
+  // --- loop helpers ---------------------------------------------------------------------------
+
+  const ScheduledFault* active_fault(FaultKind kind) const {
+    const double t = runner.time();
+    for (const auto& f : faults) {
+      if (f.kind == kind && t >= f.start - 1e-12 && t < f.end - 1e-12) return &f;
+    }
+    return nullptr;
+  }
+
+  void publish_state(PlantNodeStats& stats) {
+    const std::uint64_t seq = runner.seq();
+    if (active_fault(FaultKind::FreezeState)) return;  // the state stream stops for the fault window
+    state_msg.stamp_ns = stamp(seq);
+    state_msg.seq = seq;
+    state_msg.q = to_std(runner.q());
+    state_msg.qd = to_std(runner.qd());
+    state_msg.tau = to_std(runner.applied_torque());
+    publish_ns_ring[seq % publish_ns_ring.size()] = static_cast<std::int64_t>(monotonic_ns());
+    if (auto s = state_pub->publish(state_msg); !s) log->error("joint_state not sent: {}", s.message());
+    const plant::PlantTruth truth = runner.truth();
+    truth_msg.stamp_ns = state_msg.stamp_ns;
+    truth_msg.seq = seq;
+    truth_msg.m_norm = truth.mass_norm;
+    truth_msg.c_norm = truth.coriolis_norm;
+    truth_msg.g_norm = truth.gravity_norm;
+    truth_msg.energy = truth.energy;
+    truth_msg.disturbance = to_std(truth.disturbance);
+    truth_msg.friction = to_std(truth.friction);
+    truth_msg.payload = runner.payloads();
+    truth_msg.safe_mode = safe;
+    (void)truth_pub->publish(truth_msg);
+    (void)stats;
+  }
+
+  void set_safe(bool on, const std::string& why, PlantNodeStats& stats) {
+    if (on == safe) return;
+    safe = on;
+    if (on) {
+      ++stats.safe_mode_entries;
+      log->warn("safe mode ({}) at t = {:.3f} s: {}", cfg.safe_mode == SafeMode::Hold ? "hold" : "damping",
+                runner.time(), why);
+      events.publish(msg::EventKind::kSafeModeEnter, stamp(runner.seq()), why);
+    } else {
+      log->info("safe mode left at t = {:.3f} s: {}", runner.time(), why);
+      events.publish(msg::EventKind::kSafeModeExit, stamp(runner.seq()), why);
+    }
+  }
+
+  // Applies `command` (or safe mode when absent) for one period.
+  void advance(const std::optional<Eigen::VectorXd>& command, const std::string& missing_reason,
+               PlantNodeStats& stats) {
+    if (estop) {
+      set_safe(true, "e-stop", stats);
+    } else if (command) {
+      set_safe(false, "commands resumed", stats);
+    } else {
+      set_safe(true, missing_reason, stats);
+    }
+    if (!safe) {
+      tau = *command;
+      if (const ScheduledFault* delay = active_fault(FaultKind::DelayCommands)) {
+        // Apply the command of `lag` steps ago: a transport delay of delay_s.
+        const auto lag = static_cast<std::size_t>(std::llround(delay->delay_s / cfg.stack.control_period));
+        tau = recent_commands.size() > lag ? recent_commands[recent_commands.size() - 1 - lag]
+                                           : Eigen::VectorXd::Zero(runner.dof());
+      }
+      recent_commands.push_back(*command);
+      if (recent_commands.size() > 4096) recent_commands.pop_front();
+      runner.clamp_to_effort(tau);
+      runner.step(tau);
+      ++stats.commands_applied;
+    } else if (cfg.safe_mode == SafeMode::Hold) {
+      runner.step_held();
+    } else {
+      safe_tau = -cfg.damping * runner.qd();
+      runner.step(safe_tau);
+    }
+    ++stats.steps;
+  }
+
+  bool finished() const { return end_seq && runner.seq() >= *end_seq; }
+
+  // Blocks until the stack is ready to start (readers matched, supervisor's run_start).
+  bool wait_for_start(const std::atomic<bool>& stop, PlantNodeStats& stats) {
+    auto last_log = Clock::now();
+    while (!stop) {
+      handle_inputs(stats);
+      const bool readers = state_pub->matched_count() >= cfg.wait_for_readers && command_sub->matched_count() >= 1;
+      const bool supervisor = !cfg.wait_for_supervisor ||
+                              (run_started && schedule_received >= schedule_expected);
+      if (readers && supervisor) return true;
+      if (Clock::now() - last_log > std::chrono::seconds(5)) {
+        log->info("waiting: joint_state readers {}/{}, controller {}, supervisor {}", state_pub->matched_count(),
+                  cfg.wait_for_readers, command_sub->matched_count() >= 1 ? "matched" : "not matched",
+                  supervisor ? "ready" : "waiting for run_start/schedule");
+        last_log = Clock::now();
+      }
+      state_pub->wait_for_matched(cfg.wait_for_readers, std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+
+  // Lockstep: one period per command answering the current state (SPEC §3.2).
+  void run_lockstep(const std::atomic<bool>& stop, PlantNodeStats& stats) {
+    const auto deadline = std::chrono::duration<double>(cfg.stack.lockstep_deadline_s);
+    bool any_command = false;
+    publish_state(stats);
+    while (!stop && !finished() && !run_ended) {
+      handle_inputs(stats);
+      const std::uint64_t seq = runner.seq();
+      std::optional<Eigen::VectorXd> command;
+      const bool frozen = active_fault(FaultKind::FreezeState) != nullptr;
+      auto start = Clock::now();
+      while (!frozen && !command && !stop) {
+        const auto waited = Clock::now() - start;
+        if (any_command && waited >= deadline) break;
+        const auto slice = any_command ? std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - waited)
+                                       : std::chrono::nanoseconds(kStartupResend);
+        if (!command_sub->wait_for_data(slice)) {
+          if (!any_command) {
+            publish_state(stats);  // discovery may have eaten the first one
+            handle_inputs(stats);
+          }
+          continue;
+        }
+        for (const msg::JointCommand& c : command_sub->take_all()) {
+          if (c.state_seq == seq && c.tau.size() == static_cast<std::size_t>(runner.dof())) {
+            command = to_eigen(c.tau);
+          } else {
+            ++stats.commands_stale;
+          }
+        }
+      }
+      if (stop) break;
+      std::string reason = "no joint_command within the deadline";
+      if (command) {
+        any_command = true;
+        if (active_fault(FaultKind::DropCommands)) {
+          command.reset();
+          ++stats.commands_dropped;
+          reason = "fault injection: commands dropped";
+        }
+      }
+      if (!command) {
+        ++stats.deadline_misses;
+        if (!safe) events.publish(msg::EventKind::kDeadlineMissed, stamp(seq), reason, -1, stats.deadline_misses);
+      }
+      advance(command, reason, stats);
+      publish_state(stats);
+    }
+  }
+
+  // Realtime: wall-clock period, zero-order hold on the newest command.
+  void run_realtime(const std::atomic<bool>& stop, PlantNodeStats& stats) {
+    const auto period = std::chrono::nanoseconds(std::llround(cfg.stack.control_period * 1e9));
+    std::uint64_t last_command_seq = 0;
+    bool have_command = false;
+    std::uint64_t seen_misses = rt_deadline_misses.load();
+    Eigen::VectorXd held = Eigen::VectorXd::Zero(runner.dof());
+    stats.latency_ns.reserve(1 << 17);
+    stats.period_error_ns.reserve(1 << 17);
+    auto next = Clock::now();
+    publish_state(stats);
+    while (!stop && !finished() && !run_ended) {
+      next += period;
+      std::this_thread::sleep_until(next);
+      stats.period_error_ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - next).count());
+      handle_inputs(stats);
+      std::optional<msg::JointCommand> cmd;
+      std::int64_t arrival = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        cmd = rt_command;
+        arrival = rt_command_arrival_ns;
+      }
+      const bool fresh = cmd && (!have_command || cmd->seq != last_command_seq);
+      if (fresh) {
+        last_command_seq = cmd->seq;
+        have_command = true;
+        const std::int64_t published = publish_ns_ring[cmd->state_seq % publish_ns_ring.size()];
+        if (published > 0 && arrival >= published) stats.latency_ns.push_back(arrival - published);
+        if (cmd->tau.size() == static_cast<std::size_t>(runner.dof())) held = to_eigen(cmd->tau);
+      }
+      const std::uint64_t misses = rt_deadline_misses.load();
+      const bool missed = misses != seen_misses;
+      seen_misses = misses;
+      std::optional<Eigen::VectorXd> command;
+      std::string reason = "no joint_command within the deadline";
+      if (have_command && (!missed || fresh) && !(safe && !fresh)) command = held;
+      if (missed) {
+        stats.deadline_misses += 1;
+        if (!safe) events.publish(msg::EventKind::kDeadlineMissed, stamp(runner.seq()), reason, -1, stats.deadline_misses);
+      }
+      if (command && active_fault(FaultKind::DropCommands)) {
+        command.reset();
+        ++stats.commands_dropped;
+        reason = "fault injection: commands dropped";
+      }
+      if (!have_command && !missed) {
+        // Before the first command: the arm waits on its brakes, not a fault.
+        runner.step_held();
+        ++stats.steps;
+      } else {
+        advance(command, reason, stats);
+      }
+      publish_state(stats);
+    }
+  }
+};
+
+PlantNode::PlantNode(PlantNodeConfig config, transport::Participant& participant)
+    : impl_(std::make_unique<Impl>(std::move(config), participant)) {}
+
+PlantNode::~PlantNode() = default;
+
+int PlantNode::run(const std::atomic<bool>& stop) {
+  Impl& s = *impl_;
+  s.log->info("{} arm, {} joints, {} mode, period {} ms, vendor {}", s.cfg.robot.name, s.runner.dof(),
+              s.lockstep() ? "lockstep" : "realtime", s.cfg.stack.control_period * 1e3,
+              transport::to_string(s.participant.vendor()));
+  if (!s.wait_for_start(stop, stats_)) return 0;
+  s.log->info("starting at t = 0 (run end: {})",
+              s.end_seq ? std::to_string(static_cast<double>(*s.end_seq) * s.cfg.stack.control_period) + " s" : "none");
+  if (s.lockstep()) {
+    s.run_lockstep(stop, stats_);
+  } else {
+    s.run_realtime(stop, stats_);
+  }
+  // Without a supervisor the plant ends the run itself; with one, it waits for its run_end.
+  if (s.finished() && !s.cfg.wait_for_supervisor) {
+    s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.runner.seq()), "duration reached");
+  }
+  const auto end_wait = Clock::now() + std::chrono::seconds(30);
+  while (s.cfg.wait_for_supervisor && !s.run_ended && !stop && Clock::now() < end_wait) {
+    s.event_sub->wait_for_data(std::chrono::milliseconds(50));
+    s.handle_inputs(stats_);
+  }
+  s.log->info("stopped at step {}: {} commands applied, {} deadline misses, {} safe-mode entries, {} dropped, {} stale",
+              s.runner.seq(), stats_.commands_applied, stats_.deadline_misses, stats_.safe_mode_entries,
+              stats_.commands_dropped, stats_.commands_stale);
+  return 0;
+}
+
+}  // namespace adaptarm::nodes
