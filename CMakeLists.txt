@@ -31,7 +31,7 @@ endif()
 
 # Libraries and processes, one folder per concept (see docs/design.md). ADAPTARM_COMPONENTS
 # restricts the build to some of them (developers working on one library); default: all.
-set(ADAPTARM_ALL_COMPONENTS plant controller config metrics sim transport recorder supervisor nodes cli)
+set(ADAPTARM_ALL_COMPONENTS plant controller config metrics sim transport recorder supervisor nodes report launch cli)
 set(ADAPTARM_COMPONENTS "${ADAPTARM_ALL_COMPONENTS}" CACHE STRING "Components to build")
 foreach(dir ${ADAPTARM_COMPONENTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -5,9 +5,10 @@ add_library(adaptarm_cli_verbs STATIC
   src/cmd_processes.cpp
   src/series_writer.cpp
   src/stack_options.cpp
-  src/latency_report.cpp)
+  src/latency_report.cpp
+  src/cmd_launch.cpp)
 target_link_libraries(adaptarm_cli_verbs
-  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::transport_all CLI11::CLI11
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::launch adaptarm::transport_all CLI11::CLI11
   PRIVATE adaptarm_warnings)
 
 add_executable(adaptarm src/main.cpp)

@@ -15,9 +15,10 @@ void register_plant(CLI::App& app, std::function<int()>& run);
 void register_controller(CLI::App& app, std::function<int()>& run);
 void register_supervisor(CLI::App& app, std::function<int()>& run);
 void register_recorder(CLI::App& app, std::function<int()>& run);
+void register_launch(CLI::App& app, std::function<int()>& run);
 
 /// Every verb, in --help order.
 inline constexpr Register kAllVerbs[] = {register_sim, register_plant, register_controller, register_supervisor,
-                                         register_recorder};
+                                         register_recorder, register_launch};
 
 }  // namespace adaptarm::cli

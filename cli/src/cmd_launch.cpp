@@ -1,0 +1,86 @@
+// adaptarm launch STACK.yaml: the stack's processes on this machine, like docker compose up.
+#include <unistd.h>
+
+#include <iostream>
+
+#include "adaptarm/config/stack_config.hpp"
+#include "adaptarm/launch/process_group.hpp"
+#include "adaptarm/nodes/node_support.hpp"
+#include "commands.hpp"
+#include "launch_stack.hpp"
+
+namespace adaptarm::cli {
+
+std::string self_executable() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the adaptarm executable (/proc/self/exe)");
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stack,
+                                                 const std::map<std::string, std::string>& overrides) {
+  std::map<std::string, std::string> defaults = stack.defaults;
+  for (const auto& [k, v] : overrides) defaults[k] = v;
+  const std::string exe = self_executable();
+  std::vector<launch::ProcessSpec> out;
+  for (const auto& p : stack.processes) {
+    launch::ProcessSpec spec;
+    spec.name = p.name;
+    spec.argv = {exe, p.verb};
+    for (const auto& [k, v] : defaults) {
+      spec.argv.push_back("--" + k);
+      spec.argv.push_back(v);
+    }
+    spec.argv.insert(spec.argv.end(), p.args.begin(), p.args.end());
+    spec.env = stack.environment;
+    for (const auto& [k, v] : p.env) spec.env[k] = v;
+    spec.ends_run = p.ends_run;
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+
+int run_stack(const std::vector<launch::ProcessSpec>& specs, std::ostream& out, double grace_s) {
+  launch::ProcessGroup group(out);
+  for (const auto& s : specs) group.start(s);
+  const auto results = group.wait(nodes::ShutdownFlag::flag(), std::chrono::milliseconds(std::llround(grace_s * 1e3)));
+  int failed = 0;
+  for (const auto& r : results) {
+    if (!r.ok()) {
+      ++failed;
+      out << "[launch] FAILED " << r.describe() << '\n';
+    }
+  }
+  return failed == 0 ? 0 : 1;
+}
+
+void register_launch(CLI::App& app, std::function<int()>& run) {
+  struct Options {
+    std::string stack_file;
+    std::vector<std::string> sets;
+    double grace = 5.0;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("launch", "Start the processes of a stack file locally (config/stacks/*.yaml)");
+  cmd->add_option("stack", o->stack_file, "Stack file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--set", o->sets, "Override a shared flag for every process: KEY=VALUE (e.g. domain=7, dds=fastdds)");
+  cmd->add_option("--grace", o->grace, "Seconds a process gets to stop on its own, then after SIGTERM")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->callback([o, &run] {
+    run = [o] {
+      nodes::ShutdownFlag::install();
+      const config::StackConfig stack = config::load_stack_config(o->stack_file);
+      std::map<std::string, std::string> overrides;
+      for (const auto& s : o->sets) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects KEY=VALUE, got '" + s + "'");
+        overrides[s.substr(0, eq)] = s.substr(eq + 1);
+      }
+      std::cout << "[launch] stack '" << stack.name << "': " << stack.processes.size() << " processes\n";
+      return run_stack(stack_processes(stack, overrides), std::cout, o->grace);
+    };
+  });
+}
+
+}  // namespace adaptarm::cli

@@ -1,0 +1,22 @@
+# The paper's scenario as a distributed lockstep run on this machine: recorder, supervisor, plant
+# and controller as separate processes over DDS. Mirrors docker/compose.yaml.
+#   adaptarm launch config/stacks/paper_lockstep.yaml [--set dds=fastdds] [--set run=...]
+name: paper_lockstep
+environment: {}
+defaults:
+  run: ../runs/paper_nominal.yaml
+  domain: "0"
+  mode: lockstep
+processes:
+  - name: recorder
+    verb: record
+    args: [--output, paper_lockstep.mcap]
+  - name: supervisor
+    verb: supervisor
+    args: [--expect, "3"]          # plant, controller, recorder
+    ends_run: true
+  - name: plant
+    verb: plant
+    args: [--wait-for-supervisor, --wait-for-readers, "3"]
+  - name: controller
+    verb: controller
