@@ -1,0 +1,67 @@
+# The paper's lockstep run as one container per process on one bridge network
+# (config/stacks/compose_mirror.yaml is the same stack for `adaptarm launch`; a test keeps them equal):
+#   docker-compose -f docker/compose.yaml up --build --exit-code-from supervisor
+#   PLANT_DDS=fastdds CONTROLLER_DDS=cyclonedds ADAPTARM_DOMAIN=7 docker-compose -f docker/compose.yaml up
+# The recording lands in the named volume `recordings` (recordings/paper_lockstep.mcap).
+# Containers share no /dev/shm: Fast DDS uses the UDP-only profile (FASTRTPS_DEFAULT_PROFILES_FILE),
+# Cyclone (no shared memory in Debian's build) config/qos/cyclonedds.xml. See docs/deployment.md.
+version: "3.8"
+
+x-adaptarm: &adaptarm
+  image: adaptarm:latest
+  build:
+    context: ..
+    dockerfile: docker/Dockerfile
+  networks: [dds]
+  restart: "no"
+
+x-dds-environment: &dds-environment
+  FASTRTPS_DEFAULT_PROFILES_FILE: config/qos/fastdds_udp_only.xml
+  CYCLONEDDS_URI: file://config/qos/cyclonedds.xml
+
+services:
+  recorder:
+    <<: *adaptarm
+    environment:
+      <<: *dds-environment
+      ADAPTARM_DDS: ${RECORDER_DDS:-fastdds}
+    command: [record, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
+              --run, config/runs/paper_nominal.yaml, --output, recordings/paper_lockstep.mcap]
+    volumes:
+      - recordings:/opt/adaptarm/recordings
+
+  supervisor:
+    <<: *adaptarm
+    labels:  # its exit ends the run (ends_run in the stack): the others stop on run_end
+      adaptarm.ends_run: "true"
+    environment:
+      <<: *dds-environment
+      ADAPTARM_DDS: ${SUPERVISOR_DDS:-cyclonedds}
+    command: [supervisor, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
+              --run, config/runs/paper_nominal.yaml, --expect, "3"]
+    depends_on: [recorder]
+
+  plant:
+    <<: *adaptarm
+    environment:
+      <<: *dds-environment
+      ADAPTARM_DDS: ${PLANT_DDS:-cyclonedds}
+    command: [plant, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
+              --run, config/runs/paper_nominal.yaml, --wait-for-supervisor, --wait-for-readers, "3"]
+    depends_on: [supervisor]
+
+  controller:
+    <<: *adaptarm
+    environment:
+      <<: *dds-environment
+      ADAPTARM_DDS: ${CONTROLLER_DDS:-fastdds}
+    command: [controller, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
+              --run, config/runs/paper_nominal.yaml]
+    depends_on: [plant]
+
+networks:
+  dds:
+    driver: bridge
+
+volumes:
+  recordings:

@@ -1,0 +1,44 @@
+# Deployment and secure mode (SPEC §9, §11): the compose file, its mirror stack, and DDS Security
+# against a rogue publisher. Scripts, so they exercise the shipped files and executables as is.
+set(deploy_dir ${CMAKE_CURRENT_SOURCE_DIR})
+
+find_program(ADAPTARM_DOCKER_COMPOSE docker-compose)
+add_test(NAME deploy_compose_config
+         COMMAND ${deploy_dir}/compose_config_test.sh ${PROJECT_SOURCE_DIR} "${ADAPTARM_DOCKER_COMPOSE}")
+set_tests_properties(deploy_compose_config PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+add_test(NAME deploy_compose_mirror_in_sync
+         COMMAND ${deploy_dir}/compose_config_test.sh ${PROJECT_SOURCE_DIR} "${ADAPTARM_DOCKER_COMPOSE}" --check-mirror)
+set_tests_properties(deploy_compose_mirror_in_sync PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+if(NOT TARGET adaptarm OR NOT TARGET adaptarm_transport_all OR NOT TARGET adaptarm_mcap)
+  message(STATUS "tests/deploy: cli, transport or recorder not built: launch and secure-mode tests skipped")
+  return()
+endif()
+
+add_executable(rogue_publisher rogue_publisher.cpp)
+target_link_libraries(rogue_publisher PRIVATE adaptarm::transport_all adaptarm_warnings)
+add_executable(recorded_torque_scan recorded_torque_scan.cpp)
+target_link_libraries(recorded_torque_scan PRIVATE adaptarm::mcap adaptarm::transport adaptarm_warnings)
+
+# The stack mirroring docker/compose.yaml really runs and records (domain 151).
+add_test(NAME deploy_compose_mirror_launch
+         COMMAND ${deploy_dir}/compose_mirror_launch_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
+                 $<TARGET_FILE:recorded_torque_scan> 151)
+set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120)
+
+# Secure mode: a rogue without identity, one with a valid identity but no grant for
+# joint_command, and one with a self-signed grant; the plant must never apply their torque.
+# One vendor pairing per test (domains 152..154).
+set(secure_domain 152)
+foreach(pairing fastdds cyclonedds mixed)
+  add_test(NAME deploy_secure_rogue_${pairing}
+           COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
+                   $<TARGET_FILE:rogue_publisher> $<TARGET_FILE:recorded_torque_scan> ${pairing} ${secure_domain})
+  set_tests_properties(deploy_secure_rogue_${pairing} PROPERTIES TIMEOUT 180)
+  math(EXPR secure_domain "${secure_domain} + 1")
+endforeach()
+# The same rogue without security: proves the test above can fail (the plant applies its torque).
+add_test(NAME deploy_insecure_rogue_is_applied
+         COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
+                 $<TARGET_FILE:rogue_publisher> $<TARGET_FILE:recorded_torque_scan> insecure 155)
+set_tests_properties(deploy_insecure_rogue_is_applied PROPERTIES TIMEOUT 120)

@@ -1,0 +1,129 @@
+#!/usr/bin/env bash
+# secure_rogue_test.sh REPO ADAPTARM ROGUE SCAN PAIRING DOMAIN
+# PAIRING: fastdds | cyclonedds | mixed (secure mode) | insecure (the control experiment).
+#
+# Runs the paper's lockstep stack (recorder, supervisor, plant, controller) with one DDS Security
+# identity per process (tools/security/make_identities.sh) while three rogues publish 1e4 N·m on
+# joint_command, answering every joint_state they see:
+#   unauthenticated  no security at all
+#   unpermitted      the valid "rogue" identity, whose signed permissions do not grant joint_command
+#   forged           the same certificate with a grant for everything, signed by its own CA
+# Passes when the run completes and the plant never applied 1e4 (JointState.tau in the
+# recording), no plant reader matched a rogue writer, and the unpermitted rogue's own middleware
+# refused its writer. `insecure` runs the same rogue without security and passes when its torque
+# WAS applied: the proof that this test can fail.
+set -euo pipefail
+repo=$1 adaptarm=$2 rogue=$3 scan=$4 pairing=$5 domain=$6
+readonly rogue_torque=10000
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+case $pairing in
+  fastdds)    plant=fastdds    controller=fastdds    supervisor=fastdds    recorder=fastdds    rogue_dds=fastdds ;;
+  cyclonedds) plant=cyclonedds controller=cyclonedds supervisor=cyclonedds recorder=cyclonedds rogue_dds=cyclonedds ;;
+  mixed)      plant=cyclonedds controller=fastdds    supervisor=fastdds    recorder=cyclonedds rogue_dds=fastdds ;;
+  insecure)   plant=cyclonedds controller=cyclonedds supervisor=cyclonedds recorder=cyclonedds rogue_dds=cyclonedds ;;
+  *) echo "unknown pairing $pairing"; exit 2 ;;
+esac
+
+ids=$work/identities
+"$repo/tools/security/make_identities.sh" "$ids"
+
+vendor_config() {  # ROLE VENDOR -> --vendor-config FILE (nothing when insecure)
+  [[ $pairing == insecure ]] && return 0
+  local file=$ids/$1/$2.xml
+  [[ -f $file ]] || { echo "FAIL: no $file (vendor security plugins missing?)" >&2; exit 1; }
+  printf -- '--vendor-config, %s' "$file"
+}
+
+# The forged rogue: its own "permissions CA" signs a grant for everything; locally consistent,
+# so its participant starts, but every legitimate peer checks grants against the real CA.
+forge_rogue() {
+  local forged=$ids/rogue_forged
+  mkdir -p "$forged"
+  openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$forged/ca.key" 2>/dev/null
+  openssl req -x509 -new -key "$forged/ca.key" -subj "/O=adaptarm/CN=adaptarm permissions CA" -days 30 \
+    -out "$forged/permissions_ca.pem"
+  sed -e '/<publish>/,/<\/subscribe>/d' "$ids/rogue/permissions.xml" |
+    sed -e 's|</domains>|</domains>\n        <publish><topics><topic>*</topic></topics></publish>\n        <subscribe><topics><topic>*</topic></topics></subscribe>|' \
+    > "$forged/permissions.xml"
+  for doc in permissions:"$forged/permissions.xml" governance:"$ids/governance.xml"; do
+    openssl smime -sign -text -in "${doc#*:}" -out "$forged/${doc%%:*}.p7s" \
+      -signer "$forged/permissions_ca.pem" -inkey "$forged/ca.key"
+  done
+  for vendor in fastdds cyclonedds; do
+    [[ -f $ids/rogue/$vendor.xml ]] || continue
+    sed -e "s|$ids/permissions_ca.pem|$forged/permissions_ca.pem|" \
+        -e "s|$ids/governance.p7s|$forged/governance.p7s|" \
+        -e "s|$ids/rogue/permissions.p7s|$forged/permissions.p7s|" \
+        "$ids/rogue/$vendor.xml" > "$forged/$vendor.xml"
+  done
+}
+[[ $pairing == insecure ]] || forge_rogue
+
+process() {  # NAME VERB ROLE VENDOR ARGS...
+  local name=$1 verb=$2 role=$3 vendor=$4; shift 4
+  local extra; extra=$(vendor_config "$role" "$vendor")
+  echo "  - name: $name"
+  echo "    verb: $verb"
+  echo "    args: [--dds, $vendor${extra:+, $extra}${*:+, $*}]"
+}
+recording=$work/run.mcap
+{
+  echo "name: secure_$pairing"
+  echo "defaults: { run: $repo/config/runs/paper_nominal.yaml, domain: \"$domain\", mode: lockstep }"
+  echo "processes:"
+  process recorder record recorder "$recorder" --output, "$recording"
+  process supervisor supervisor supervisor "$supervisor" --expect, '"3"'
+  echo "    ends_run: true"
+  process plant plant plant "$plant" --wait-for-supervisor, --wait-for-readers, '"3"'
+  process controller controller controller "$controller"
+} > "$work/stack.yaml"
+cat "$work/stack.yaml"
+
+start_rogue() {  # NAME [VENDOR-CONFIG]
+  local name=$1; shift
+  "$rogue" --dds "$rogue_dds" --domain "$domain" --torque "$rogue_torque" "$@" > "$work/$name.out" 2>&1 &
+  pids+=($!)
+}
+start_rogue unauthenticated
+if [[ $pairing != insecure ]]; then
+  start_rogue unpermitted --vendor-config "$ids/rogue/$rogue_dds.xml"
+  start_rogue forged --vendor-config "$ids/rogue_forged/$rogue_dds.xml"
+fi
+
+launch_rc=0
+"$adaptarm" launch "$work/stack.yaml" || launch_rc=$?
+
+for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+for pid in "${pids[@]}"; do wait "$pid" || true; done
+pids=()
+for out in "$work"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
+summary=$("$scan" "$recording" "$rogue_torque" || true)
+echo "$summary"
+hits=$(sed -n 's/.*suspect_hits=\([0-9]*\).*/\1/p' <<<"$summary")
+states=$(sed -n 's/.*states=\([0-9]*\) .*/\1/p' <<<"$summary")
+last_seq=$(sed -n 's/.*last_seq=\([0-9]*\).*/\1/p' <<<"$summary")
+
+if [[ $pairing == insecure ]]; then
+  (( ${hits:-0} > 0 )) || { echo "FAIL: without security the rogue's torque was never applied: the secure tests prove nothing"; exit 1; }
+  echo "insecure control: the plant applied the rogue's $rogue_torque N·m in $hits of $states states (as expected)"
+  exit 0
+fi
+
+failed=0
+(( launch_rc == 0 )) || { echo "FAIL: the secure stack did not complete (launch exit $launch_rc)"; failed=1; }
+[[ -n $hits && $hits -eq 0 ]] || { echo "FAIL: the plant applied the rogue's torque in ${hits:-?} states"; failed=1; }
+(( ${last_seq:-0} >= 9999 )) || { echo "FAIL: the recording ends at seq ${last_seq:-?}: the loop did not complete"; failed=1; }
+for name in unauthenticated forged; do
+  grep -q 'readers_matched=0 ' "$work/$name.out" || { echo "FAIL: a reader matched the $name rogue's writer"; failed=1; }
+done
+grep -q 'writer=refused' "$work/unpermitted.out" || { echo "FAIL: the unpermitted rogue could create a joint_command writer"; failed=1; }
+(( failed == 0 )) && echo "secure $pairing: the plant applied only the controller's torque ($states states, max |tau| from the recording above)"
+exit $failed
