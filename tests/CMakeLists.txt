@@ -7,3 +7,8 @@ foreach(dir ${ADAPTARM_COMPONENTS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Real processes over real DDS on loopback (needs the CLI and every library).
+if("cli" IN_LIST ADAPTARM_COMPONENTS)
+  add_subdirectory(integration)
+endif()

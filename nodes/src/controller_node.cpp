@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <mutex>
 
 #include "adaptarm/sim/controller_runner.hpp"
 
@@ -47,7 +48,11 @@ struct ControllerNode::Impl {
   std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
   std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
   std::atomic<std::uint64_t> deadline_misses{0};
+  std::atomic<std::uint64_t> states_seen{0};
+  std::mutex mutex;       // the controller state: one step at a time, inputs between steps
+  bool started = false;   // callbacks before run() (construction) are ignored
 
+  RequestDeduper dedupe;
   bool estop = false, run_ended = false;
   bool have_last = false;
   std::uint64_t last_state_seq = 0;
@@ -70,6 +75,15 @@ struct ControllerNode::Impl {
     param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
     transport::SubscriberCallbacks<msg::JointState> state_callbacks;
     state_callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_misses.fetch_add(1); };
+    // Answer on the middleware thread that delivered the state, like a DDS pong: no hand-off to
+    // another thread between state and command (SPEC §10 lockstep throughput, realtime latency).
+    state_callbacks.on_data = [this](const msg::JointState& state) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!started) return;
+      handle_inputs();
+      if (!run_ended) process(state);
+      states_seen.fetch_add(1);
+    };
     state_sub = p.create_subscriber<msg::JointState>(stack_qos(kJointState, st), std::move(state_callbacks));
     event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
     param_sub = p.create_subscriber<msg::ParamRequest>(stack_qos(kParamRequest, st));
@@ -110,6 +124,7 @@ struct ControllerNode::Impl {
     }
     for (msg::ParamRequest& r : param_sub->take_all()) {
       if (r.target != cfg.name) continue;
+      if (!dedupe.first_time(r.request_id)) continue;
       // Refuse at once what can never apply; the rest waits for the next step boundary.
       const auto specs = runner.controller().parameter_specs();
       const auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == r.name; });
@@ -227,23 +242,29 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   s.log->info("{} on {} joints, {} mode, period {} ms, vendor {}", s.cfg.controller.type, s.runner.dof(),
               s.cfg.stack.mode == transport::ClockMode::kLockstep ? "lockstep" : "realtime",
               s.cfg.stack.control_period * 1e3, transport::to_string(s.participant.vendor()));
-  const bool realtime = s.cfg.stack.mode == transport::ClockMode::kRealtime;
-  std::uint64_t reported_misses = 0;
+  {
+    std::lock_guard<std::mutex> lock(s.mutex);
+    s.started = true;
+  }
+  std::uint64_t reported_misses = 0, last_seen = 0;
   bool silent = false;
-  while (!stop && !s.run_ended) {
-    const bool got = s.state_sub->wait_for_data(std::chrono::milliseconds(20));
-    s.handle_inputs();
-    if (got) {
-      if (realtime) {
-        if (auto latest = s.state_sub->take_latest()) s.process(*latest);
-      } else {
-        for (const msg::JointState& st : s.state_sub->take_all()) s.process(st);
+  for (;;) {
+    // The work happens in the state callback; this thread only notices the end and silences.
+    s.event_sub->wait_for_data(std::chrono::milliseconds(20));
+    {
+      std::lock_guard<std::mutex> lock(s.mutex);
+      s.handle_inputs();
+      if (stop || s.run_ended) {
+        s.started = false;
+        break;
       }
     }
+    const std::uint64_t seen = s.states_seen.load();
+    if (seen != last_seen) silent = false;
+    last_seen = seen;
     // A silent plant is the plant's problem (its own deadline puts it in safe mode); here it
     // only means no state to answer, so nothing is sent. Logged once per silence.
     const std::uint64_t misses = s.deadline_misses.load();
-    if (got) silent = false;
     if (misses != reported_misses) {
       if (s.have_last && !silent) s.log->warn("joint_state deadline missed: plant silent, nothing to answer");
       silent = true;

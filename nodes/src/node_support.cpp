@@ -74,6 +74,20 @@ std::string_view to_string(msg::EventKind kind) {
   return "?";
 }
 
+bool RequestDeduper::first_time(std::uint64_t id) {
+  if (id == 0) return true;
+  for (std::uint64_t r : recent_) {
+    if (r == id) return false;
+  }
+  if (recent_.size() < kCapacity) {
+    recent_.push_back(id);
+  } else {
+    recent_[next_] = id;
+    next_ = (next_ + 1) % kCapacity;
+  }
+  return true;
+}
+
 void ShutdownFlag::install() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;

@@ -61,6 +61,7 @@ struct PlantNode::Impl {
   std::atomic<std::uint64_t> rt_deadline_misses{0};
 
   // Loop state.
+  RequestDeduper dedupe;
   bool run_started = false;
   bool run_ended = false;
   bool estop = false;
@@ -86,9 +87,9 @@ struct PlantNode::Impl {
     param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
     transport::SubscriberCallbacks<msg::JointCommand> command_callbacks;
     if (st.mode == transport::ClockMode::kRealtime) {
-      command_callbacks.on_data = [this](const msg::JointCommand& c) {
+      command_callbacks.on_data = [this](const msg::JointCommand& cmd) {
         std::lock_guard<std::mutex> lock(mutex);
-        rt_command = c;
+        rt_command = cmd;
         rt_command_arrival_ns = static_cast<std::int64_t>(monotonic_ns());
       };
       command_callbacks.on_deadline_missed = [this](std::uint64_t) { rt_deadline_misses.fetch_add(1); };
@@ -198,7 +199,7 @@ struct PlantNode::Impl {
   }
 
   void handle_param(const msg::ParamRequest& r) {
-    if (r.target != cfg.name) return;
+    if (r.target != cfg.name || !dedupe.first_time(r.request_id)) return;
     const auto spec = std::find_if(kPlantParameters.begin(), kPlantParameters.end(),
                                    [&](const auto& s) { return s.name == r.name; });
     control::ParameterResult result =
@@ -327,7 +328,9 @@ struct PlantNode::Impl {
       handle_inputs(stats);
       const std::uint64_t seq = runner.seq();
       std::optional<Eigen::VectorXd> command;
-      const bool frozen = active_fault(FaultKind::FreezeState) != nullptr;
+      // Frozen state stream: no state was sent, so no answer can come. E-stop: the controller
+      // stopped commanding and the plant would ignore a command anyway. Neither waits.
+      const bool frozen = active_fault(FaultKind::FreezeState) != nullptr || estop;
       auto start = Clock::now();
       while (!frozen && !command && !stop) {
         const auto waited = Clock::now() - start;
@@ -359,7 +362,7 @@ struct PlantNode::Impl {
           reason = "fault injection: commands dropped";
         }
       }
-      if (!command) {
+      if (!command && !estop) {
         ++stats.deadline_misses;
         if (!safe) events.publish(msg::EventKind::kDeadlineMissed, stamp(seq), reason, -1, stats.deadline_misses);
       }

@@ -58,6 +58,7 @@ struct SupervisorNode::Impl {
   std::unique_ptr<transport::Subscriber<msg::ControllerStatus>> status_sub;
   std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
   std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
+  RequestDeduper dedupe;
   bool estop = false;
   std::uint64_t end_seq;
 
@@ -115,6 +116,7 @@ struct SupervisorNode::Impl {
   void handle_params() {
     for (const msg::ParamRequest& r : param_sub->take_all()) {
       if (r.target != cfg.name) continue;
+      if (!dedupe.first_time(r.request_id)) continue;
       const int n = monitor.dof();
       const auto spec = std::find_if(kSupervisorParameters.begin(), kSupervisorParameters.end(),
                                      [&](const auto& s) { return s.name == r.name; });

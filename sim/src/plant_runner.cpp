@@ -52,18 +52,19 @@ void PlantRunner::apply_due_payloads() {
 }
 
 void PlantRunner::step(const Eigen::VectorXd& tau) {
-  if (!pending_payloads_.empty()) apply_due_payloads();
   sim_.step(tau, period_);
   applied_tau_ = tau;
   ++seq_;
+  // Events due at the new boundary take effect now, so state k already reflects them.
+  if (!pending_payloads_.empty()) apply_due_payloads();
 }
 
 void PlantRunner::step_held() {
-  if (!pending_payloads_.empty()) apply_due_payloads();
   ++seq_;
   held_q_ = sim_.q();
   sim_.reset(held_q_, Eigen::VectorXd::Zero(dof()), time());
   applied_tau_.setZero();
+  if (!pending_payloads_.empty()) apply_due_payloads();
 }
 
 void PlantRunner::clamp_to_effort(Eigen::VectorXd& tau) const {

@@ -53,6 +53,19 @@ class EventPublisher {
 
 std::string_view to_string(msg::EventKind kind);
 
+/// Remembers recently handled param_request ids: a client that re-sends a request it got no
+/// answer to (discovery race) must not have it applied twice.
+class RequestDeduper {
+ public:
+  /// True the first time `id` is seen (id 0 is never deduplicated).
+  bool first_time(std::uint64_t id);
+
+ private:
+  std::vector<std::uint64_t> recent_;  // ring of the last kCapacity ids
+  std::size_t next_ = 0;
+  static constexpr std::size_t kCapacity = 256;
+};
+
 /// SIGINT/SIGTERM set this flag (the handler does nothing else). install() once per process.
 class ShutdownFlag {
  public:

@@ -24,13 +24,13 @@ class PlantRunner {
   /// A torque profile on its own [start, end) window (replaces one with the same id).
   void add_disturbance(const plant::DisturbanceProfile& profile);
   bool remove_disturbance(const std::string& id);
-  /// Sets link's extra mass at the first step boundary t_k ≥ at.
+  /// Sets link's extra mass at the first step boundary t_k ≥ at (immediately if that is now).
   void add_payload_event(const config::PayloadEvent& event);
   /// All scheduled events of a scenario at once (what `sim` does; the supervisor sends the same).
   void add_scenario(const config::ScenarioConfig& scenario);
 
-  /// Applies payload events due at t_k, then integrates one period with `tau`. No allocation
-  /// unless a payload event fires.
+  /// Integrates one period with `tau`, then applies the payload events due at the new t_{k+1}
+  /// (so state k+1 already carries them). No allocation unless a payload event fires.
   void step(const Eigen::VectorXd& tau);
 
   /// One period with the brakes engaged (the "hold" safe mode): q stays, q̇ = 0, time advances.

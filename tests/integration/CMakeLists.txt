@@ -1,0 +1,12 @@
+# Real processes over real DDS on loopback: each test runs `adaptarm` children on its own domain.
+add_library(adaptarm_stack_harness STATIC stack_harness.cpp)
+target_link_libraries(adaptarm_stack_harness PUBLIC adaptarm::transport adaptarm::mcap PRIVATE adaptarm_warnings)
+target_compile_definitions(adaptarm_stack_harness PRIVATE
+  ADAPTARM_EXE="$<TARGET_FILE:adaptarm>" ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
+target_include_directories(adaptarm_stack_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(adaptarm_stack_harness adaptarm)
+
+add_executable(test_integration lockstep_test.cpp failure_test.cpp)
+target_link_libraries(test_integration PRIVATE adaptarm_stack_harness adaptarm::sim adaptarm::transport_all
+  GTest::gtest_main adaptarm_warnings)
+gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)

@@ -1,0 +1,165 @@
+// Failure behaviour over real DDS (SPEC §3.2, §11): a killed controller puts the plant in safe
+// mode at its first missed deadline and a restarted one resumes tracking; a NaN or wrong-size
+// state never produces a command.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/transport/builtin_backends.hpp"
+#include "stack_harness.hpp"
+
+namespace adaptarm::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+std::unique_ptr<transport::Participant> participant(int domain) {
+  transport::register_builtin_backends();
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kCycloneDds;
+  t.domain_id = domain;
+  return transport::make_participant(t);
+}
+
+std::vector<std::string> process(const std::string& verb, int domain, std::vector<std::string> extra) {
+  std::vector<std::string> a{adaptarm_exe(), verb, "--run", config_dir() + "/runs/paper_nominal.yaml", "--dds",
+                             "cyclonedds", "--domain", std::to_string(domain), "--lockstep-deadline", "0.5"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// Waits (bounded) until `pred` holds on a message of `sub`, feeding every message to `seen`.
+template <class T, class Pred>
+bool wait_for(transport::Subscriber<T>& sub, Pred pred, std::chrono::seconds timeout, std::vector<T>* seen = nullptr) {
+  const auto end = Clock::now() + timeout;
+  while (Clock::now() < end) {
+    sub.wait_for_data(50ms);
+    for (auto& m : sub.take_all()) {
+      if (seen) seen->push_back(m);
+      if (pred(m)) return true;
+    }
+  }
+  return false;
+}
+
+TEST(Failure, KilledControllerPutsPlantInSafeModeAndRestartResumesTracking) {
+  constexpr int kDomain = 71;
+  TempDir dir;
+  nodes::StackSettings stack;  // lockstep, 1 ms
+  auto p = participant(kDomain);
+  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
+  auto states = p->create_subscriber<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+
+  Child plant(process("plant", kDomain, {"--duration", "1000", "--wait-for-readers", "2"}), {}, dir.file("plant.log"));
+  auto controller = std::make_unique<Child>(process("controller", kDomain, {}), std::map<std::string, std::string>{},
+                                            dir.file("controller1.log"));
+  ASSERT_TRUE(wait_for(*states, [](const msg::JointState& s) { return s.seq >= 500; }, 60s))
+      << read_file(dir.file("plant.log"));
+
+  controller->signal(SIGKILL);
+  controller->wait(10);
+  std::vector<msg::Event> seen;
+  ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kSafeModeEnter; }, 20s, &seen))
+      << read_file(dir.file("plant.log"));
+  // "Within one deadline": the first missed deadline is the one that switches to safe mode.
+  std::vector<double> misses_before;
+  for (const auto& e : seen) {
+    if (e.kind == msg::EventKind::kDeadlineMissed) misses_before.push_back(e.value);
+  }
+  ASSERT_EQ(misses_before.size(), 1u);
+  EXPECT_EQ(misses_before[0], 1.0);
+
+  // While the controller is gone the brakes hold the arm: every state then has q̇ = 0.
+  std::vector<msg::JointState> held;
+  ASSERT_TRUE(wait_for(*states, [](const msg::JointState&) { return true; }, 10s, &held));
+  states->take_all();
+  ASSERT_TRUE(wait_for(*states, [](const msg::JointState&) { return true; }, 10s, &held));
+  for (const auto& s : held) {
+    if (s.qd != std::vector<double>{0.0, 0.0}) continue;  // a state written just before the switch
+    EXPECT_EQ(s.tau, (std::vector<double>{0.0, 0.0}));
+  }
+  EXPECT_EQ(held.back().qd, (std::vector<double>{0.0, 0.0}));
+
+  controller = std::make_unique<Child>(process("controller", kDomain, {}), std::map<std::string, std::string>{},
+                                       dir.file("controller2.log"));
+  ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kSafeModeExit; }, 30s))
+      << read_file(dir.file("plant.log")) << read_file(dir.file("controller2.log"));
+  std::uint64_t resumed_at = 0;
+  ASSERT_TRUE(wait_for(*states, [&](const msg::JointState& s) {
+    if (!resumed_at) resumed_at = s.seq;
+    return s.seq >= resumed_at + 2000;
+  }, 60s));
+  const auto last = states->take_all();
+  std::optional<msg::JointState> s;
+  ASSERT_TRUE(wait_for(*states, [&](const msg::JointState& m) { s = m; return true; }, 10s));
+  // Tracking resumed: 2 s of simulated time after the restart the error to q_d = 0.5 sin t is
+  // back to the RBF-SMC's transient level (the nominal run is below 0.01 rad after 1 s; the hold
+  // lasted only a few periods of simulated time, so the restart error is of that order too).
+  const double t = static_cast<double>(s->seq) * 1e-3;
+  for (int i = 0; i < 2; ++i) EXPECT_LT(std::abs(0.5 * std::sin(t) - s->q[i]), 0.05) << "joint " << i;
+  EXPECT_NE(s->tau, (std::vector<double>{0.0, 0.0}));
+  (void)last;
+  plant.signal(SIGTERM);
+  controller->signal(SIGTERM);
+  EXPECT_EQ(plant.wait(20), 0);
+  EXPECT_EQ(controller->wait(20), 0);
+}
+
+TEST(Failure, NanOrWrongSizeStateProducesNoCommand) {
+  constexpr int kDomain = 72;
+  TempDir dir;
+  nodes::StackSettings stack;
+  auto p = participant(kDomain);
+  auto fake_plant = p->create_publisher<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+  auto commands = p->create_subscriber<msg::JointCommand>(nodes::stack_qos(transport::topics::kJointCommand, stack));
+  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
+  Child controller(process("controller", kDomain, {}), {}, dir.file("controller.log"));
+  ASSERT_TRUE(fake_plant->wait_for_matched(1, 30000ms));
+  ASSERT_TRUE(commands->wait_for_matched(1, 30000ms));
+
+  auto state = [](std::uint64_t seq, std::vector<double> q) {
+    msg::JointState s;
+    s.seq = seq;
+    s.stamp_ns = seq * 1000000;
+    s.qd.assign(q.size(), 0.0);
+    s.q = std::move(q);
+    s.tau.assign(s.q.size(), 0.0);
+    return s;
+  };
+  std::vector<msg::JointCommand> got;
+  auto answered = [&](std::uint64_t seq) {
+    return wait_for(*commands, [&](const msg::JointCommand& c) { return c.state_seq == seq; }, 20s, &got);
+  };
+  // The controller may not have matched our writer's samples before its reader was ready:
+  // re-send state 0 until it answers.
+  bool first = false;
+  for (int i = 0; i < 100 && !first; ++i) {
+    ASSERT_TRUE(fake_plant->publish(state(0, {0.1, -0.1})));
+    first = wait_for(*commands, [](const msg::JointCommand& c) { return c.state_seq == 0; }, 1s, &got);
+  }
+  ASSERT_TRUE(first) << read_file(dir.file("controller.log"));
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(fake_plant->publish(state(1, {nan, 0.0})));
+  ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kInvalidState; }, 20s));
+  ASSERT_TRUE(fake_plant->publish(state(2, {0.1, -0.1})));
+  ASSERT_TRUE(answered(2));
+  ASSERT_TRUE(fake_plant->publish(state(3, {0.1, -0.1, 0.3})));  // three joints for a two-joint arm
+  ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kInvalidState; }, 20s));
+  ASSERT_TRUE(fake_plant->publish(state(4, {0.1, -0.1})));
+  ASSERT_TRUE(answered(4));
+  // Commands of one writer arrive in order, so by now an answer to 1 or 3 would have been seen.
+  for (const auto& c : got) {
+    EXPECT_NE(c.state_seq, 1u);
+    EXPECT_NE(c.state_seq, 3u);
+    for (double v : c.tau) EXPECT_TRUE(std::isfinite(v));
+  }
+  controller.signal(SIGTERM);
+  EXPECT_EQ(controller.wait(20), 0);
+}
+
+}  // namespace
+}  // namespace adaptarm::testing

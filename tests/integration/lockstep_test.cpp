@@ -1,0 +1,101 @@
+// Distributed lockstep runs over real DDS on loopback reproduce `adaptarm sim` bit for bit, for
+// each vendor and both mixed pairings, through the supervisor (scenario events over DDS) and the
+// recorder (what we compare is what was recorded).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "adaptarm/config/run_config.hpp"
+#include "adaptarm/sim/closed_loop.hpp"
+#include "adaptarm/transport/participant.hpp"
+#include "stack_harness.hpp"
+
+namespace adaptarm::testing {
+namespace {
+
+struct Case {
+  std::string plant_dds, controller_dds, scenario, controller;
+  int domain;
+};
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  return info.param.plant_dds + "_" + info.param.controller_dds + "_" + info.param.scenario + "_" + info.param.controller;
+}
+
+std::string write_stack(const TempDir& dir, const Case& c) {
+  const std::string path = dir.file("stack.yaml");
+  std::ofstream g(path);
+  g << "name: lockstep_test\n"
+    << "defaults:\n"
+    << "  run: " << dir.file("run.yaml") << "\n"
+    << "  domain: \"" << c.domain << "\"\n"
+    << "  mode: lockstep\n"
+    << "processes:\n"
+    << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "], env: { ADAPTARM_DDS: "
+    << c.plant_dds << " } }\n"
+    << "  - { name: supervisor, verb: supervisor, args: [--expect, \"3\"], ends_run: true, env: { ADAPTARM_DDS: "
+    << c.plant_dds << " } }\n"
+    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor, --wait-for-readers, \"3\"], env: { ADAPTARM_DDS: "
+    << c.plant_dds << " } }\n"
+    << "  - { name: controller, verb: controller, env: { ADAPTARM_DDS: " << c.controller_dds << " } }\n";
+  std::ofstream run(dir.file("run.yaml"));
+  run << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
+      << "controller: " << config_dir() << "/controllers/" << c.controller << ".yaml\n"
+      << "scenario: " << config_dir() << "/scenarios/" << c.scenario << ".yaml\n";
+  return path;
+}
+
+bool vendor_built(const std::string& name) {
+  transport::register_builtin_backends();
+  for (auto v : transport::available_vendors()) {
+    if (transport::to_string(v) == name) return true;
+  }
+  return false;
+}
+
+class LockstepEqualsSim : public ::testing::TestWithParam<Case> {};
+
+TEST_P(LockstepEqualsSim, RecordedStatesEqualTheInProcessRun) {
+  const Case c = GetParam();
+  // tools/setup.sh installs both vendors; a build without one is a broken set-up, not a pass.
+  ASSERT_TRUE(vendor_built(c.plant_dds) && vendor_built(c.controller_dds)) << "DDS vendor backend not built";
+  TempDir dir;
+  const std::string stack = write_stack(dir, c);
+  const int rc = run_adaptarm({"launch", stack, "--grace", "5"}, dir.file("launch.log"), 120);
+  ASSERT_EQ(rc, 0) << read_file(dir.file("launch.log"));
+
+  const auto states = read_topic<msg::JointState>(dir.file("run.mcap"), "adaptarm/joint_state");
+  // The reference: the same three files in one process.
+  const config::RunConfig run = config::load_run_config(dir.file("run.yaml"));
+  std::vector<std::vector<double>> q_ref, qd_ref;
+  const sim::RunResult ref = sim::run_closed_loop(run, [&](const sim::StepView& v) {
+    q_ref.emplace_back(v.plant.q().data(), v.plant.q().data() + 2);
+    qd_ref.emplace_back(v.plant.qd().data(), v.plant.qd().data() + 2);
+  });
+  q_ref.emplace_back(ref.final_q.data(), ref.final_q.data() + 2);
+  qd_ref.emplace_back(ref.final_qd.data(), ref.final_qd.data() + 2);
+
+  ASSERT_EQ(states.size(), q_ref.size()) << "every state 0..N recorded once (reliable in lockstep)";
+  std::size_t mismatches = 0;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    ASSERT_EQ(states[k].seq, k);
+    // Bitwise: the plant and controller processes run the very code of the in-process loop and
+    // CDR carries doubles exactly, so nothing may differ — not even in the last bit.
+    if (states[k].q != q_ref[k] || states[k].qd != qd_ref[k]) ++mismatches;
+  }
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_EQ(states.back().q, q_ref.back());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Pairings, LockstepEqualsSim,
+    ::testing::Values(Case{"cyclonedds", "cyclonedds", "paper_disturbance", "rbf_smc", 61},
+                      Case{"fastdds", "fastdds", "paper_disturbance", "rbf_smc", 62},
+                      Case{"fastdds", "cyclonedds", "paper_disturbance", "rbf_smc", 63},
+                      Case{"cyclonedds", "fastdds", "paper_disturbance", "rbf_smc", 64},
+                      Case{"cyclonedds", "cyclonedds", "paper_payload", "wavelet", 65},
+                      Case{"fastdds", "cyclonedds", "paper_nominal", "adaptive_fuzzy", 66}),
+    case_name);
+
+}  // namespace
+}  // namespace adaptarm::testing

@@ -1,0 +1,60 @@
+#pragma once
+// Helpers for tests that run real adaptarm processes over real DDS on this machine: temporary
+// directories, child processes we can kill, stack files, and reading recordings back.
+#include <signal.h>
+#include <sys/types.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "adaptarm/transport/messages.hpp"
+
+namespace adaptarm::testing {
+
+/// The adaptarm executable under test and the repository's config/ directory.
+std::string adaptarm_exe();
+std::string config_dir();
+
+/// A fresh directory removed at destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// One child process with its output in a log file; killed (SIGKILL) at destruction if running.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::map<std::string, std::string>& env, const std::string& log);
+  ~Child();
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  void signal(int sig);
+  /// Waits for exit; returns the exit code, or 128 + signal. -1 if still running after timeout_s.
+  int wait(double timeout_s);
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  int status_ = 0;
+};
+
+/// Runs `adaptarm args…` to completion (timeout_s), output to `log`; returns its exit code.
+int run_adaptarm(const std::vector<std::string>& args, const std::string& log, double timeout_s,
+                 const std::map<std::string, std::string>& env = {});
+
+std::string read_file(const std::string& path);
+
+/// Every decoded message of one topic type in a recording, in log-time order.
+template <class T>
+std::vector<T> read_topic(const std::string& mcap_path, const std::string& topic);
+
+}  // namespace adaptarm::testing

@@ -1,0 +1,261 @@
+// The nodes wired together over the in-memory transport, in lockstep, in one process: parameter
+// changes take effect at their step and nowhere else, refused requests change nothing, the
+// supervisor's scenario equals the in-process run, safety limits and faults reach safe mode.
+#include <gtest/gtest.h>
+
+#include <future>
+#include <thread>
+
+#include "adaptarm/config/run_config.hpp"
+#include "adaptarm/nodes/controller_node.hpp"
+#include "adaptarm/nodes/plant_node.hpp"
+#include "adaptarm/nodes/supervisor_node.hpp"
+#include "adaptarm/sim/closed_loop.hpp"
+
+namespace adaptarm::nodes {
+namespace {
+
+using namespace std::chrono_literals;
+const std::string kDir = ADAPTARM_CONFIG_DIR;
+
+std::unique_ptr<transport::Participant> memory(int domain) {
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kInMemory;
+  t.domain_id = domain;
+  return transport::make_participant(t);
+}
+
+config::RunConfig paper(const std::string& scenario, double duration) {
+  auto run = config::make_run_config(kDir + "/robots/two_link_paper.yaml", kDir + "/controllers/rbf_smc.yaml",
+                                     kDir + "/scenarios/" + scenario + ".yaml");
+  run.scenario.duration = duration;
+  return run;
+}
+
+// A plant + controller (+ supervisor) stack in threads on one in-memory domain.
+class Stack {
+ public:
+  Stack(int domain, const config::RunConfig& run, bool with_supervisor)
+      : plant_p_(memory(domain)), controller_p_(memory(domain)), supervisor_p_(memory(domain)), test_p_(memory(domain)) {
+    StackSettings stack;
+    ControllerNodeConfig cc{run.robot, run.controller, run.scenario.trajectory, stack, "controller"};
+    controller_ = std::make_unique<ControllerNode>(cc, *controller_p_);
+    PlantNodeConfig pc;
+    pc.robot = run.robot;
+    pc.initial_q = run.scenario.initial_q;
+    pc.initial_qd = run.scenario.initial_qd;
+    pc.stack = stack;
+    if (with_supervisor) {
+      pc.wait_for_supervisor = true;
+      pc.wait_for_readers = 2;
+      SupervisorNodeConfig sc;
+      sc.scenario = run.scenario;
+      sc.limits = safety_limits_for(run.robot);
+      sc.stack = stack;
+      sc.expect_event_readers = 2;
+      supervisor_ = std::make_unique<SupervisorNode>(sc, *supervisor_p_);
+    } else {
+      pc.scenario = run.scenario;
+    }
+    plant_ = std::make_unique<PlantNode>(pc, *plant_p_);
+    events = test_p_->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
+    param_events = test_p_->create_subscriber<msg::ParamEvent>(stack_qos(transport::topics::kParamEvent, stack));
+    states = test_p_->create_subscriber<msg::JointState>(stack_qos(transport::topics::kJointState, stack));
+    requests = test_p_->create_publisher<msg::ParamRequest>(stack_qos(transport::topics::kParamRequest, stack));
+  }
+  void start() {
+    threads_.emplace_back([this] { controller_->run(stop_); });
+    if (supervisor_) threads_.emplace_back([this] { supervisor_->run(stop_); });
+    threads_.emplace_back([this] {
+      plant_->run(stop_);
+      plant_done_.set_value();
+    });
+  }
+  // Until the plant ends the run (bounded: a hung stack fails the test instead of hanging it).
+  void join() {
+    EXPECT_EQ(plant_done_future_.wait_for(120s), std::future_status::ready) << "the run did not end";
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+    threads_.clear();
+  }
+  ~Stack() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+  }
+  const PlantNodeStats& plant_stats() const { return plant_->stats(); }
+
+  std::unique_ptr<transport::Subscriber<msg::Event>> events;
+  std::unique_ptr<transport::Subscriber<msg::ParamEvent>> param_events;
+  std::unique_ptr<transport::Subscriber<msg::JointState>> states;
+  std::unique_ptr<transport::Publisher<msg::ParamRequest>> requests;
+
+ private:
+  std::unique_ptr<transport::Participant> plant_p_, controller_p_, supervisor_p_, test_p_;
+  std::unique_ptr<ControllerNode> controller_;
+  std::unique_ptr<PlantNode> plant_;
+  std::unique_ptr<SupervisorNode> supervisor_;
+  std::atomic<bool> stop_{false};
+  std::promise<void> plant_done_;
+  std::future<void> plant_done_future_ = plant_done_.get_future();
+  std::vector<std::thread> threads_;
+};
+
+TEST(Nodes, SupervisedLockstepEqualsSimForPayloadAndDisturbance) {
+  int domain = 201;
+  for (const char* scenario : {"paper_payload", "paper_disturbance"}) {
+    const auto run = paper(scenario, 6.0);  // past the 5 s disturbance onset
+    Stack stack(domain++, run, true);
+    stack.start();
+    stack.join();
+    const auto states = stack.states->take_all();  // keep-last 1 per the stack QoS: the final state
+    ASSERT_FALSE(states.empty());
+    const sim::RunResult ref = sim::run_closed_loop(run);
+    EXPECT_EQ(states.back().seq, 6000u) << scenario;
+    // Bitwise: same code path, scenario events delivered over the (in-memory) transport.
+    EXPECT_EQ(states.back().q, (std::vector<double>{ref.final_q[0], ref.final_q[1]})) << scenario;
+    EXPECT_EQ(stack.plant_stats().deadline_misses, 0u);
+  }
+}
+
+// Runs the nominal case for 1 s and returns every command; `during` runs in the test thread while
+// the stack runs (it may send parameter requests).
+template <class F>
+std::vector<msg::JointCommand> commands_of_run(int domain, F&& during, std::vector<msg::ParamEvent>* answers) {
+  Stack stack(domain, paper("paper_nominal", 1.0), false);
+  // Keep-all copy of the commands: the stack QoS is keep-last 1, so collect in the callback way:
+  // a dedicated reliable keep-all subscriber.
+  transport::TransportConfig t{transport::Vendor::kInMemory, domain};
+  auto p = transport::make_participant(t);
+  transport::QosProfile all = stack_qos(transport::topics::kJointCommand, StackSettings{});
+  all.history = transport::QosProfile::History::kKeepAll;
+  all.deadline_s.reset();
+  std::vector<msg::JointCommand> got;
+  std::mutex m;
+  transport::SubscriberCallbacks<msg::JointCommand> cb;
+  cb.on_data = [&](const msg::JointCommand& c) {
+    std::lock_guard<std::mutex> lock(m);
+    got.push_back(c);
+  };
+  auto sub = p->create_subscriber<msg::JointCommand>(all, cb);
+  stack.start();
+  during(stack);
+  stack.join();
+  if (answers) {
+    for (auto& e : stack.param_events->take_all()) answers->push_back(e);
+  }
+  std::lock_guard<std::mutex> lock(m);
+  return got;
+}
+
+void wait_for_step(Stack& stack, std::uint64_t seq) {
+  for (int i = 0; i < 10000; ++i) {
+    stack.states->wait_for_data(10ms);
+    if (auto s = stack.states->take_latest(); s && s->seq >= seq) return;
+  }
+  FAIL() << "stack never reached step " << seq;
+}
+
+TEST(Nodes, GainChangeAtStepKChangesCommandsFromKOnAndNotBefore) {
+  const auto reference = commands_of_run(211, [](Stack&) {}, nullptr);
+  std::vector<msg::ParamEvent> answers;
+  const auto changed = commands_of_run(212, [](Stack& s) {
+    wait_for_step(s, 300);
+    msg::ParamRequest r{42, "controller", "K", {40.0, 40.0}};
+    ASSERT_TRUE(s.requests->publish(r));
+  }, &answers);
+  ASSERT_GE(reference.size(), 1000u);
+  ASSERT_EQ(changed.size(), reference.size());
+  std::optional<msg::ParamEvent> answer;
+  for (const auto& a : answers) {
+    if (a.request_id == 42) answer = a;
+  }
+  ASSERT_TRUE(answer) << "the request was acknowledged";
+  ASSERT_TRUE(answer->accepted) << answer->reason;
+  const std::uint64_t k = answer->applied_at_seq;
+  ASSERT_GE(k, 300u);
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    ASSERT_EQ(changed[i].state_seq, reference[i].state_seq);
+    if (changed[i].state_seq < k) {
+      EXPECT_EQ(changed[i].tau, reference[i].tau) << "step " << changed[i].state_seq << " is before the change";
+    }
+  }
+  // At step k the state is still identical (commands before k were), so only K explains a change.
+  EXPECT_NE(changed[k].tau, reference[k].tau);
+  bool k_listed = false;
+  for (const auto& p : answer->parameters) k_listed |= p.name == "K" && p.values == std::vector<double>{40.0, 40.0};
+  EXPECT_TRUE(k_listed) << "the answer carries the new full parameter set";
+}
+
+TEST(Nodes, RefusedRequestsLeaveTheRunningParametersUntouched) {
+  const auto reference = commands_of_run(213, [](Stack&) {}, nullptr);
+  std::vector<msg::ParamEvent> answers;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<msg::ParamRequest> bad = {
+      {1, "controller", "K", {-5.0}},              // K must be > 0
+      {2, "controller", "lambda", {nan, 5.0}},     // non-finite
+      {3, "controller", "gain_magic", {1.0}},      // unknown name
+      {4, "controller", "K", {10.0, 10.0, 10.0}},  // 3 values for 2 joints
+      {5, "controller", "freeze_adaptation", {0.5}},
+  };
+  const auto changed = commands_of_run(214, [&](Stack& s) {
+    wait_for_step(s, 200);
+    for (const auto& r : bad) ASSERT_TRUE(s.requests->publish(r));
+  }, &answers);
+  ASSERT_EQ(changed.size(), reference.size());
+  for (std::size_t i = 0; i < reference.size(); ++i) ASSERT_EQ(changed[i].tau, reference[i].tau) << "step " << i;
+  for (const auto& r : bad) {
+    const auto a = std::find_if(answers.begin(), answers.end(), [&](const auto& e) { return e.request_id == r.request_id; });
+    ASSERT_NE(a, answers.end()) << "request " << r.request_id << " acknowledged";
+    EXPECT_FALSE(a->accepted);
+    EXPECT_NE(a->reason.find(r.name), std::string::npos) << a->reason;
+  }
+}
+
+TEST(Nodes, TrackingErrorLimitTripsTheEstopAndThePlantSafeMode) {
+  auto run = paper("paper_nominal", 0.5);
+  run.robot.safety.tracking_error = {0.05};  // q(0) is 0.1 rad off the reference: trips at once
+  Stack stack(221, run, true);
+  stack.start();
+  stack.join();
+  bool estop = false, safe = false;
+  std::string detail;
+  for (const auto& e : stack.events->take_all()) {
+    if (e.kind == msg::EventKind::kEstop) {
+      estop = true;
+      detail = e.detail;
+      EXPECT_EQ(e.joint, 0);
+      EXPECT_DOUBLE_EQ(e.limit, 0.05);
+      EXPECT_GT(e.value, 0.05);
+    }
+    if (e.kind == msg::EventKind::kSafeModeEnter) safe = true;
+  }
+  EXPECT_TRUE(estop);
+  EXPECT_NE(detail.find("tracking_error limit on joint 1"), std::string::npos) << detail;
+  EXPECT_TRUE(safe);
+  EXPECT_GE(stack.plant_stats().safe_mode_entries, 1u);
+}
+
+TEST(Nodes, DroppedCommandsFaultTripsTheDeadlineSafeModeAndRecovers) {
+  auto run = paper("paper_nominal", 0.5);
+  run.scenario.faults.push_back({config::FaultEvent::Kind::DropCommands, 0.2, 0.05, 0.0});
+  Stack stack(222, run, false);
+  stack.start();
+  stack.join();
+  // 50 periods of dropped commands: one safe-mode entry, left when commands come through again.
+  EXPECT_EQ(stack.plant_stats().commands_dropped, 50u);
+  EXPECT_EQ(stack.plant_stats().safe_mode_entries, 1u);
+  int enter = 0, exit = 0;
+  for (const auto& e : stack.events->take_all()) {
+    if (e.kind == msg::EventKind::kSafeModeEnter) {
+      ++enter;
+      EXPECT_NE(e.detail.find("fault injection"), std::string::npos) << e.detail;
+      EXPECT_EQ(e.stamp_ns, 200000000u);  // at t = 0.2 s exactly
+    }
+    if (e.kind == msg::EventKind::kSafeModeExit) ++exit;
+  }
+  EXPECT_EQ(enter, 1);
+  EXPECT_EQ(exit, 1);
+}
+
+}  // namespace
+}  // namespace adaptarm::nodes
