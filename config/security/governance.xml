@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- DDS Security governance for adaptarm (OMG DDS Security 1.1 §9.4.1.2). One rule set for every
-     domain id: no unauthenticated participant may join, access control on every topic, discovery,
+<!-- DDS Security governance for adaptarm (OMG DDS Security 1.1 §9.4.1.2). One rule set for domain ids
+     0..230 (Cyclone DDS 0.10 refuses a governance reaching 231/232): no unauthenticated participant may join, access control on every topic, discovery,
      liveliness, submessages and payloads encrypted. make_identities.sh signs it (S/MIME) with the
      permissions CA; both Fast DDS and Cyclone DDS read the signed copy. See docs/security.md. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -8,7 +8,7 @@
   <domain_access_rules>
     <domain_rule>
       <domains>
-        <id_range><min>0</min><max>232</max></id_range>
+        <id_range><min>0</min><max>230</max></id_range>
       </domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>

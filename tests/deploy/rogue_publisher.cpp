@@ -3,8 +3,10 @@
 // lockstep plant would take the command as the controller's) and also guessing state_seq once per
 // millisecond when it sees none. Runs until SIGTERM/SIGINT or --seconds, then prints one line:
 //   rogue: writer=created|refused readers_matched=N states_seen=N commands_sent=N
+// (readers_matched: the most readers its joint_command writer was ever matched with).
 // `writer=refused` means the local middleware refused the joint_command writer (its own
 // permissions forbid it); exit status is 0 either way, 2 for bad arguments.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -107,7 +109,9 @@ int main(int argc, char** argv) {
   }
 
   const auto start = std::chrono::steady_clock::now();
+  int most_readers = 0;
   while (!g_stop) {
+    if (command_pub) most_readers = std::max(most_readers, command_pub->matched_count());
     if (options->seconds > 0 &&
         std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(options->seconds)) {
       break;
@@ -122,9 +126,8 @@ int main(int argc, char** argv) {
       send(guess);
     }
   }
-  const int readers = command_pub ? command_pub->matched_count() : 0;
   state_sub.reset();
-  std::cout << "rogue: writer=" << (command_pub ? "created" : "refused") << " readers_matched=" << readers
+  std::cout << "rogue: writer=" << (command_pub ? "created" : "refused") << " readers_matched=" << most_readers
             << " states_seen=" << states_seen << " commands_sent=" << commands_sent << std::endl;
   return 0;
 }

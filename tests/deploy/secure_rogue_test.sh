@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # secure_rogue_test.sh REPO ADAPTARM ROGUE SCAN PAIRING DOMAIN
-# PAIRING: fastdds | cyclonedds | mixed (secure mode) | insecure (the control experiment).
+# PAIRING: fastdds | cyclonedds | mixed (secure mode; mixed fails upstream, docs/security.md) |
+#          insecure (the control experiment).
 #
 # Runs the paper's lockstep stack (recorder, supervisor, plant, controller) with one DDS Security
 # identity per process (tools/security/make_identities.sh) while three rogues publish 1e4 N·m on
@@ -125,5 +126,5 @@ for name in unauthenticated forged; do
   grep -q 'readers_matched=0 ' "$work/$name.out" || { echo "FAIL: a reader matched the $name rogue's writer"; failed=1; }
 done
 grep -q 'writer=refused' "$work/unpermitted.out" || { echo "FAIL: the unpermitted rogue could create a joint_command writer"; failed=1; }
-(( failed == 0 )) && echo "secure $pairing: the plant applied only the controller's torque ($states states, max |tau| from the recording above)"
+(( failed == 0 )) && echo "secure $pairing: the plant applied only the controller's torque ($states states recorded)"
 exit $failed
