@@ -6,9 +6,12 @@ add_library(adaptarm_cli_verbs STATIC
   src/series_writer.cpp
   src/stack_options.cpp
   src/latency_report.cpp
-  src/cmd_launch.cpp)
+  src/cmd_launch.cpp
+  src/cmd_info.cpp
+  src/cmd_replay.cpp
+  src/cmd_report.cpp)
 target_link_libraries(adaptarm_cli_verbs
-  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::launch adaptarm::transport_all CLI11::CLI11
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::report adaptarm::launch adaptarm::transport_all CLI11::CLI11
   PRIVATE adaptarm_warnings)
 
 add_executable(adaptarm src/main.cpp)

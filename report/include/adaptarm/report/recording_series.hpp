@@ -1,0 +1,97 @@
+#pragma once
+// A recording decoded into the time series of one run, on stack time: what `adaptarm report`
+// computes its metrics and draws its figures from.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "adaptarm/metrics/run_metrics.hpp"
+#include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/transport/messages.hpp"
+
+namespace adaptarm::report {
+
+/// A recording that cannot be turned into a report; the message names the file and the problem.
+class ReportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Every message of the report's topics, decoded, in log-time order. Channels are recognised by
+/// their schema name (adaptarm::msg::<Type>), so any topic prefix works.
+struct DecodedRecording {
+  std::string source;  ///< the file path (for errors and names)
+  /// Empty for an indexed read; for a recovered file how far it was readable and why not further.
+  std::string recovery_note;
+  std::vector<msg::JointState> joint_states;
+  std::vector<msg::JointCommand> joint_commands;
+  std::vector<msg::ControllerStatus> controller_statuses;
+  std::vector<msg::PlantTruth> plant_truths;
+  std::vector<msg::ParamEvent> param_events;
+  std::vector<msg::Event> events;
+};
+
+/// Decodes the recording; throws ReportError naming the file, topic and log time of a message
+/// that does not decode, or the McapError of a corrupt chunk.
+DecodedRecording decode_recording(const recorder::McapReader& reader, const std::string& source);
+/// Opens `path` (indexed, else recovered) and decodes it; throws ReportError naming the path.
+DecodedRecording load_recording(const std::string& path);
+
+/// One control step: the state the controller answered, its status and its command.
+struct StepSample {
+  double t = 0;            ///< stack time of the state [s]
+  std::uint64_t stamp_ns = 0;
+  std::uint64_t seq = 0;   ///< JointState.seq (= ControllerStatus/JointCommand.state_seq)
+  std::vector<double> q;   ///< measured [rad]; NaN when the state was not recorded
+  std::vector<double> q_desired, error;  ///< [rad]
+  std::vector<double> tau;               ///< commanded [N·m]
+  double m_hat_norm = 0, c_hat_norm = 0, g_hat_norm = 0;  ///< NaN when the method has none
+};
+
+struct TruthSample {
+  double t = 0;
+  double m_norm = 0, c_norm = 0, g_norm = 0;
+};
+
+enum class MarkerKind { kParamChange, kEstop, kEstopClear, kSafeModeEnter, kSafeModeExit, kDeadlineMissed, kInvalidState };
+
+/// A vertical line with a label on the figures.
+struct Marker {
+  double t = 0;  ///< stack time [s]
+  MarkerKind kind = MarkerKind::kParamChange;
+  std::string label;
+};
+
+struct RunSeries {
+  std::string name;        ///< file stem: names the figures
+  std::string controller;  ///< ControllerStatus.controller
+  std::string scenario;    ///< the run_start Event's detail, else the file stem
+  int dof = 0;
+  double sample_period = 0;  ///< s, from the state stamps
+  /// s; the run_start Event's value (the scenario duration), 0 if not recorded. Steps at or past
+  /// it are left out: the plant's final state is answered but that command is never applied,
+  /// and `adaptarm sim` runs round(duration / period) steps.
+  double duration = 0;
+  std::vector<StepSample> steps;   ///< by seq; one per state that has both status and command
+  std::vector<TruthSample> truth;  ///< by stamp
+  std::vector<Marker> markers;     ///< by time
+  /// Statuses without a command of the same state_seq (not in `steps`); 0 for a complete lockstep recording.
+  std::uint64_t unmatched_statuses = 0;
+};
+
+/// Pairs statuses and commands by state_seq (first of each, so re-sent commands count once),
+/// adds q from the JointState of that seq, the truth and the markers. Throws ReportError if the
+/// recording has no controller_status/joint_command pair or joint counts disagree.
+RunSeries build_series(const DecodedRecording& recording);
+
+/// Accepted ParamEvents with request_id ≠ 0 (at the stamp of applied_at_seq) and the estop,
+/// safe-mode, deadline-missed and invalid-state Events. Deadline misses repeat once per deadline
+/// while a peer is silent: a run of them within 1 s is one marker "deadline missed ×N".
+std::vector<Marker> extract_markers(const DecodedRecording& recording, double sample_period);
+
+/// The metrics `adaptarm sim` computes (metrics::MetricsAccumulator), from e = status.error and
+/// τ = command.tau per step, at series.sample_period; window_start in s.
+metrics::RunMetrics compute_metrics(const RunSeries& series, double window_start);
+
+}  // namespace adaptarm::report

@@ -1,0 +1,94 @@
+#pragma once
+// `adaptarm replay`: republishes the recorded bytes (no decode/re-encode) on their topics with
+// their original spacing, like `ros2 bag play`. The pacing clock is injected so tests need no
+// sleeping.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/transport/participant.hpp"
+
+namespace adaptarm::report {
+
+/// Time source of the pacing: steady time in ns (any origin).
+class ReplayClock {
+ public:
+  virtual ~ReplayClock() = default;
+  virtual std::int64_t now_ns() = 0;
+  /// Returns at `deadline_ns` or soon after; may return early (the replayer re-checks).
+  virtual void sleep_until_ns(std::int64_t deadline_ns) = 0;
+};
+
+/// std::chrono::steady_clock and std::this_thread::sleep_until.
+class SteadyReplayClock : public ReplayClock {
+ public:
+  std::int64_t now_ns() override;
+  void sleep_until_ns(std::int64_t deadline_ns) override;
+};
+
+struct ReplayOptions {
+  double rate = 1.0;  ///< > 0; log-time deltas are scaled by 1/rate
+  bool loop = false;  ///< start over after the last message until stopped
+  /// Topic suffixes ("joint_state") or recorded topic names ("adaptarm/joint_state"); empty = all.
+  std::vector<std::string> topics;
+  double start_offset_s = 0;  ///< skip the first S seconds of log time (from the first message)
+};
+
+struct ReplayProgress {
+  std::uint64_t published = 0;  ///< messages so far (all loops)
+  std::uint64_t per_loop = 0;   ///< messages one pass publishes
+  int loop = 0;                 ///< 0-based pass
+  double log_time_s = 0;        ///< position in the recording, from its first message
+  double duration_s = 0;        ///< log-time span of the recording
+};
+
+/// One recorded channel and where it is replayed.
+struct ReplayTopic {
+  std::string recorded_topic;  ///< "adaptarm/joint_state"
+  std::string suffix;          ///< "joint_state"; published as participant prefix + suffix
+  std::string type_name;       ///< "adaptarm::msg::JointState"
+  std::uint64_t messages = 0;  ///< in the replayed window
+};
+
+class Replayer {
+ public:
+  /// Creates one raw publisher per selected channel with stack_qos(suffix, stack). Throws
+  /// std::invalid_argument for a bad rate/offset or a --topics entry matching no channel.
+  /// Channels of unknown type or topic are skipped (see skipped()).
+  Replayer(const recorder::McapReader& reader, transport::Participant& participant, const nodes::StackSettings& stack,
+           ReplayOptions options, ReplayClock& clock);
+  ~Replayer();
+
+  const std::vector<ReplayTopic>& topics() const { return topics_; }
+  /// Recorded topics not replayed and why ("adaptarm/foo: not an adaptarm topic").
+  const std::vector<std::string>& skipped() const { return skipped_; }
+
+  /// Waits until every replayed topic has a matched reader, at most `timeout` (wall time);
+  /// returns the topics still without one. Gives up early when `stop` is set.
+  std::vector<std::string> wait_for_readers(std::chrono::milliseconds timeout, const std::atomic<bool>& stop);
+
+  /// Publishes until the end (or forever with loop) or until `stop` is set; `on_progress` after
+  /// every message. Returns the number of messages published. Throws std::runtime_error naming
+  /// the topic if the middleware refuses a sample.
+  std::uint64_t run(const std::atomic<bool>& stop, const std::function<void(const ReplayProgress&)>& on_progress = {});
+
+ private:
+  const recorder::McapReader& reader_;
+  ReplayOptions options_;
+  ReplayClock& clock_;
+  std::vector<ReplayTopic> topics_;
+  std::vector<std::string> skipped_;
+  std::vector<std::unique_ptr<transport::RawPublisher>> publishers_;  ///< by topics_ index
+  std::vector<int> publisher_of_channel_;                             ///< by channel id, -1: not replayed
+  std::uint64_t window_start_ = 0, window_end_ = 0;                   ///< log times replayed
+  std::uint64_t per_loop_ = 0;
+  double duration_s_ = 0;
+};
+
+}  // namespace adaptarm::report

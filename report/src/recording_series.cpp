@@ -1,0 +1,206 @@
+#include "adaptarm/report/recording_series.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/transport/cdr.hpp"
+
+namespace adaptarm::report {
+namespace {
+
+template <class T>
+void decode_into(const recorder::MessageView& m, const std::string& source, std::vector<T>& out) {
+  T msg;
+  const transport::Status status = transport::cdr_decode(m.data, m.size, msg);
+  if (!status) {
+    throw ReportError(source + ": " + m.channel.topic + " message at log time " + std::to_string(m.log_time) +
+                      " ns does not decode: " + status.message());
+  }
+  out.push_back(std::move(msg));
+}
+
+double ns_to_s(std::uint64_t ns) { return static_cast<double>(ns) / 1e9; }
+
+std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+}  // namespace
+
+DecodedRecording decode_recording(const recorder::McapReader& reader, const std::string& source) {
+  DecodedRecording rec;
+  rec.source = source;
+  if (reader.mode() == recorder::ReadMode::Recovered) {
+    rec.recovery_note = "index unusable (" + reader.index_error() + "); recovered " +
+                        std::to_string(reader.recovery().valid_bytes) + " of " + std::to_string(reader.file_size()) +
+                        " bytes" + (reader.recovery().stop_reason.empty() ? "" : ": " + reader.recovery().stop_reason);
+  }
+  try {
+    reader.read_messages({}, [&](const recorder::MessageView& m) {
+      if (m.schema == nullptr) return;
+      const std::string& type = m.schema->name;
+      if (type == "adaptarm::msg::JointState") decode_into(m, source, rec.joint_states);
+      else if (type == "adaptarm::msg::JointCommand") decode_into(m, source, rec.joint_commands);
+      else if (type == "adaptarm::msg::ControllerStatus") decode_into(m, source, rec.controller_statuses);
+      else if (type == "adaptarm::msg::PlantTruth") decode_into(m, source, rec.plant_truths);
+      else if (type == "adaptarm::msg::ParamEvent") decode_into(m, source, rec.param_events);
+      else if (type == "adaptarm::msg::Event") decode_into(m, source, rec.events);
+    });
+  } catch (const recorder::McapError& e) {
+    throw ReportError(source + ": corrupt recording: " + e.what());
+  }
+  return rec;
+}
+
+DecodedRecording load_recording(const std::string& path) {
+  try {
+    return decode_recording(recorder::McapReader::open(path), path);
+  } catch (const ReportError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ReportError(path + ": not a readable MCAP recording: " + e.what());
+  }
+}
+
+std::vector<Marker> extract_markers(const DecodedRecording& rec, double sample_period) {
+  std::map<std::uint64_t, std::uint64_t> stamp_of_seq;
+  for (const msg::JointState& s : rec.joint_states) stamp_of_seq.emplace(s.seq, s.stamp_ns);
+  std::vector<Marker> markers;
+  for (const msg::ParamEvent& p : rec.param_events) {
+    if (!p.accepted || p.request_id == 0) continue;  // 0: the unsolicited current set, not a change
+    const auto stamp = stamp_of_seq.find(p.applied_at_seq);
+    const double t = stamp != stamp_of_seq.end() ? ns_to_s(stamp->second)
+                                                 : static_cast<double>(p.applied_at_seq) * sample_period;
+    std::string label = p.name;
+    for (const msg::Parameter& param : p.parameters) {
+      if (param.name != p.name) continue;
+      label += " =";
+      for (double v : param.values) {
+        char text[32];
+        std::snprintf(text, sizeof text, " %g", v);
+        label += text;
+      }
+    }
+    markers.push_back({t, MarkerKind::kParamChange, label});
+  }
+  // Index, not pointer, of the open run of deadline misses: push_back may move the vector.
+  std::size_t deadline_marker = 0;
+  int deadline_run = 0;
+  for (const msg::Event& e : rec.events) {
+    const double t = ns_to_s(e.stamp_ns);
+    MarkerKind kind;
+    switch (e.kind) {
+      case msg::EventKind::kEstop: kind = MarkerKind::kEstop; break;
+      case msg::EventKind::kEstopClear: kind = MarkerKind::kEstopClear; break;
+      case msg::EventKind::kSafeModeEnter: kind = MarkerKind::kSafeModeEnter; break;
+      case msg::EventKind::kSafeModeExit: kind = MarkerKind::kSafeModeExit; break;
+      case msg::EventKind::kDeadlineMissed: kind = MarkerKind::kDeadlineMissed; break;
+      case msg::EventKind::kInvalidState: kind = MarkerKind::kInvalidState; break;
+      default: continue;  // run start/end bound the plots anyway; param_changed comes from ParamEvent
+    }
+    if (kind == MarkerKind::kDeadlineMissed) {
+      if (deadline_run > 0 && t - markers[deadline_marker].t <= 1.0) {
+        markers[deadline_marker].label = "deadline missed x" + std::to_string(++deadline_run);
+        continue;
+      }
+      deadline_run = 1;
+      deadline_marker = markers.size();
+      markers.push_back({t, kind, "deadline missed"});
+      continue;
+    }
+    deadline_run = 0;
+    markers.push_back({t, kind, std::string(nodes::to_string(e.kind)) + (e.detail.empty() ? "" : ": " + e.detail)});
+  }
+  std::stable_sort(markers.begin(), markers.end(), [](const Marker& a, const Marker& b) { return a.t < b.t; });
+  return markers;
+}
+
+RunSeries build_series(const DecodedRecording& rec) {
+  RunSeries series;
+  series.name = stem_of(rec.source);
+  const std::string note = rec.recovery_note.empty() ? "" : " [" + rec.recovery_note + "]";
+  if (rec.controller_statuses.empty() || rec.joint_commands.empty()) {
+    throw ReportError(rec.source + ": no " + std::string(rec.controller_statuses.empty() ? "controller_status" : "joint_command") +
+                      " messages: a report needs both controller_status and joint_command recorded" + note);
+  }
+  std::map<std::uint64_t, const msg::JointCommand*> command_of_seq;
+  for (const msg::JointCommand& c : rec.joint_commands) command_of_seq.emplace(c.state_seq, &c);
+  std::map<std::uint64_t, const msg::JointState*> state_of_seq;
+  for (const msg::JointState& s : rec.joint_states) state_of_seq.emplace(s.seq, &s);
+  std::map<std::uint64_t, const msg::ControllerStatus*> status_of_seq;
+  for (const msg::ControllerStatus& s : rec.controller_statuses) status_of_seq.emplace(s.state_seq, &s);
+
+  series.scenario = series.name;
+  for (const msg::Event& e : rec.events) {
+    if (e.kind == msg::EventKind::kRunStart) {
+      if (!e.detail.empty()) series.scenario = e.detail;
+      if (std::isfinite(e.value) && e.value > 0) series.duration = e.value;
+      break;
+    }
+  }
+  series.controller = rec.controller_statuses.front().controller;
+  series.dof = static_cast<int>(rec.controller_statuses.front().error.size());
+  for (const auto& [seq, status] : status_of_seq) {
+    const auto command = command_of_seq.find(seq);
+    if (command == command_of_seq.end()) {
+      ++series.unmatched_statuses;
+      continue;
+    }
+    StepSample step;
+    step.stamp_ns = status->stamp_ns;
+    step.t = ns_to_s(status->stamp_ns);
+    step.seq = seq;
+    step.q_desired = status->q_desired;
+    step.error = status->error;
+    step.tau = command->second->tau;
+    const auto state = state_of_seq.find(seq);
+    step.q = state != state_of_seq.end() ? state->second->q
+                                         : std::vector<double>(step.error.size(), std::numeric_limits<double>::quiet_NaN());
+    step.m_hat_norm = status->m_hat_norm;
+    step.c_hat_norm = status->c_hat_norm;
+    step.g_hat_norm = status->g_hat_norm;
+    const auto dof = static_cast<std::size_t>(series.dof);
+    if (step.error.size() != dof || step.tau.size() != dof || step.q_desired.size() != dof || step.q.size() != dof) {
+      throw ReportError(rec.source + ": step " + std::to_string(seq) + ": joint counts disagree (error " +
+                        std::to_string(step.error.size()) + ", tau " + std::to_string(step.tau.size()) + ", q_desired " +
+                        std::to_string(step.q_desired.size()) + ", q " + std::to_string(step.q.size()) +
+                        "; expected " + std::to_string(dof) + ")");
+    }
+    series.steps.push_back(std::move(step));
+  }
+  if (series.steps.empty()) {
+    throw ReportError(rec.source + ": no controller_status has a joint_command of the same state_seq" + note);
+  }
+  // The period from the stamps: exact in lockstep (stamp = round(seq · period · 1e9)).
+  const StepSample& first = series.steps.front();
+  const StepSample& last = series.steps.back();
+  series.sample_period = last.seq > first.seq ? static_cast<double>(last.stamp_ns - first.stamp_ns) /
+                                                    static_cast<double>(last.seq - first.seq) / 1e9
+                                              : 0.0;
+  if (!(series.sample_period > 0)) {
+    throw ReportError(rec.source + ": cannot tell the sample period: fewer than two steps with distinct stamps");
+  }
+  if (series.duration > 0) {
+    const double end = series.duration - 0.5 * series.sample_period;
+    const auto past_end = std::find_if(series.steps.begin(), series.steps.end(), [&](const StepSample& s) { return s.t >= end; });
+    series.steps.erase(past_end, series.steps.end());
+  }
+  for (const msg::PlantTruth& p : rec.plant_truths) series.truth.push_back({ns_to_s(p.stamp_ns), p.m_norm, p.c_norm, p.g_norm});
+  std::stable_sort(series.truth.begin(), series.truth.end(), [](const TruthSample& a, const TruthSample& b) { return a.t < b.t; });
+
+  series.markers = extract_markers(rec, series.sample_period);
+  return series;
+}
+
+metrics::RunMetrics compute_metrics(const RunSeries& series, double window_start) {
+  metrics::MetricsAccumulator acc(series.dof, series.sample_period, window_start);
+  for (const StepSample& step : series.steps) {
+    acc.add(step.t, Eigen::Map<const Eigen::VectorXd>(step.error.data(), series.dof),
+            Eigen::Map<const Eigen::VectorXd>(step.tau.data(), series.dof));
+  }
+  return acc.finish(series.controller, series.scenario);
+}
+
+}  // namespace adaptarm::report

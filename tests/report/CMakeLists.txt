@@ -1,0 +1,15 @@
+# test_report: recordings → series, markers, metrics (also against `adaptarm sim` through a real
+# lockstep stack), info, plots, and replay over the in-memory backend with a fake clock.
+add_executable(test_report
+  synthetic_recording.cpp
+  series_test.cpp
+  info_test.cpp
+  plots_test.cpp
+  replay_test.cpp
+  report_vs_sim_test.cpp)
+target_link_libraries(test_report PRIVATE adaptarm::report adaptarm::sim adaptarm::config adaptarm::transport_all
+  GTest::gtest_main adaptarm_warnings)
+target_compile_definitions(test_report PRIVATE
+  ADAPTARM_EXE="$<TARGET_FILE:adaptarm>" ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
+add_dependencies(test_report adaptarm)
+gtest_discover_tests(test_report DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,223 @@
+// Decoding a recording into series, marker extraction, metrics, and errors for bad files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "adaptarm/report/recording_series.hpp"
+#include "adaptarm/report/report.hpp"
+#include "synthetic_recording.hpp"
+
+namespace adaptarm::report {
+namespace {
+
+using testing::SyntheticRun;
+
+TEST(Series, DecodesEveryStepOnStackTime) {
+  const std::string path = testing::fresh_test_dir() + "/run_a.mcap";
+  const SyntheticRun run;
+  testing::write_synthetic_recording(path, run);
+  const RunSeries s = build_series(load_recording(path));
+  EXPECT_EQ(s.name, "run_a");
+  EXPECT_EQ(s.controller, "rbf_smc");
+  EXPECT_EQ(s.scenario, "synthetic");
+  EXPECT_EQ(s.dof, 2);
+  EXPECT_DOUBLE_EQ(s.sample_period, run.period);
+  EXPECT_EQ(s.unmatched_statuses, 0u);
+  ASSERT_EQ(s.steps.size(), static_cast<std::size_t>(run.steps));
+  for (int k : {0, 1, 57, run.steps - 1}) {
+    const StepSample& step = s.steps[static_cast<std::size_t>(k)];
+    EXPECT_EQ(step.seq, static_cast<std::uint64_t>(k));
+    EXPECT_EQ(step.stamp_ns, testing::synthetic_stamp(run, k));
+    EXPECT_DOUBLE_EQ(step.t, static_cast<double>(testing::synthetic_stamp(run, k)) / 1e9);
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_EQ(step.error[static_cast<std::size_t>(j)], testing::synthetic_error(j, k));
+      EXPECT_EQ(step.tau[static_cast<std::size_t>(j)], testing::synthetic_torque(j, k));
+      EXPECT_NEAR(step.q[static_cast<std::size_t>(j)] + step.error[static_cast<std::size_t>(j)],
+                  step.q_desired[static_cast<std::size_t>(j)], 1e-15);
+    }
+    EXPECT_DOUBLE_EQ(step.m_hat_norm, 4.0 + 0.001 * k);
+  }
+  ASSERT_EQ(s.truth.size(), static_cast<std::size_t>(run.steps));
+  EXPECT_EQ(s.truth.back().g_norm, 32.0);
+}
+
+TEST(Series, StepsAtOrPastTheAnnouncedDurationAreLeftOut) {
+  const std::string path = testing::fresh_test_dir() + "/short.mcap";
+  SyntheticRun run;
+  run.announced_duration = 150 * run.period;  // like sim: steps 0..149
+  testing::write_synthetic_recording(path, run);
+  const RunSeries s = build_series(load_recording(path));
+  EXPECT_DOUBLE_EQ(s.duration, 1.5);
+  ASSERT_EQ(s.steps.size(), 150u);
+  EXPECT_EQ(s.steps.back().seq, 149u);
+}
+
+TEST(Series, ScenarioFallsBackToTheFileStem) {
+  const std::string path = testing::fresh_test_dir() + "/no_start.mcap";
+  SyntheticRun run;
+  run.with_run_start = false;
+  testing::write_synthetic_recording(path, run);
+  EXPECT_EQ(build_series(load_recording(path)).scenario, "no_start");
+}
+
+TEST(Series, ResentCommandsCountOnceAndStatusesWithoutCommandAreReported) {
+  DecodedRecording rec;
+  rec.source = "/tmp/x.mcap";
+  for (std::uint64_t k = 0; k < 4; ++k) {
+    msg::ControllerStatus st;
+    st.stamp_ns = k * 1'000'000;
+    st.state_seq = k;
+    st.controller = "pd_robust";
+    st.q_desired = st.error = {0.1 * static_cast<double>(k)};
+    rec.controller_statuses.push_back(st);
+    if (k == 2) continue;  // this step's command was lost
+    msg::JointCommand c;
+    c.state_seq = k;
+    c.tau = {static_cast<double>(k)};
+    rec.joint_commands.push_back(c);
+    if (k == 1) {
+      c.tau = {99.0};  // a re-sent answer: the first one counts
+      rec.joint_commands.push_back(c);
+    }
+  }
+  const RunSeries s = build_series(rec);
+  ASSERT_EQ(s.steps.size(), 3u);
+  EXPECT_EQ(s.unmatched_statuses, 1u);
+  EXPECT_EQ(s.steps[1].tau[0], 1.0);
+  EXPECT_TRUE(std::isnan(s.steps[0].q[0]));  // no joint_state recorded
+  EXPECT_DOUBLE_EQ(s.sample_period, 1e-3);
+}
+
+TEST(Markers, AcceptedChangesAndSafetyEventsBecomeMarkers) {
+  const std::string path = testing::fresh_test_dir() + "/markers.mcap";
+  const SyntheticRun run;
+  testing::write_synthetic_recording(path, run);
+  const RunSeries s = build_series(load_recording(path));
+  // request 0 (current set) and the refused request 8 are no markers; 3 deadline misses are one.
+  ASSERT_EQ(s.markers.size(), 4u);
+  EXPECT_EQ(s.markers[0].kind, MarkerKind::kParamChange);
+  EXPECT_DOUBLE_EQ(s.markers[0].t, 50 * run.period);
+  EXPECT_EQ(s.markers[0].label, "lambda = 8 8");
+  EXPECT_EQ(s.markers[1].kind, MarkerKind::kEstop);
+  EXPECT_DOUBLE_EQ(s.markers[1].t, 100 * run.period);
+  EXPECT_EQ(s.markers[1].label, "estop: joint 1 speed");
+  EXPECT_EQ(s.markers[2].kind, MarkerKind::kDeadlineMissed);
+  EXPECT_DOUBLE_EQ(s.markers[2].t, 120 * run.period);
+  EXPECT_EQ(s.markers[2].label, "deadline missed x3");
+  EXPECT_EQ(s.markers[3].kind, MarkerKind::kSafeModeEnter);
+  EXPECT_EQ(s.markers[3].label, "safe_mode_enter: controller silent");
+}
+
+TEST(Markers, ParamChangeWithoutItsStateUsesSeqTimesPeriod) {
+  DecodedRecording rec;
+  msg::ParamEvent p;
+  p.request_id = 3;
+  p.accepted = true;
+  p.name = "k";
+  p.applied_at_seq = 250;
+  rec.param_events.push_back(p);
+  const std::vector<Marker> markers = extract_markers(rec, 0.002);
+  ASSERT_EQ(markers.size(), 1u);
+  EXPECT_DOUBLE_EQ(markers[0].t, 0.5);
+  EXPECT_EQ(markers[0].label, "k");
+}
+
+TEST(Metrics, EqualTheAccumulatorOverTheRecordedSamples) {
+  const std::string path = testing::fresh_test_dir() + "/metrics.mcap";
+  const SyntheticRun run;
+  testing::write_synthetic_recording(path, run);
+  const metrics::RunMetrics m = compute_metrics(build_series(load_recording(path)), 1.0);
+  metrics::MetricsAccumulator expected_acc(2, run.period, 1.0);
+  for (int k = 0; k < run.steps; ++k) {
+    expected_acc.add(static_cast<double>(testing::synthetic_stamp(run, k)) / 1e9,
+                     Eigen::Vector2d(testing::synthetic_error(0, k), testing::synthetic_error(1, k)),
+                     Eigen::Vector2d(testing::synthetic_torque(0, k), testing::synthetic_torque(1, k)));
+  }
+  const metrics::RunMetrics expected = expected_acc.finish("rbf_smc", "synthetic");
+  EXPECT_EQ(m.controller, "rbf_smc");
+  EXPECT_EQ(m.scenario, "synthetic");
+  EXPECT_EQ(m.samples, run.steps);
+  ASSERT_EQ(m.joints.size(), 2u);
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_EQ(m.joints[j].rms_error, expected.joints[j].rms_error);
+    EXPECT_EQ(m.joints[j].rms_error_after, expected.joints[j].rms_error_after);
+    EXPECT_EQ(m.joints[j].iae, expected.joints[j].iae);
+    EXPECT_EQ(m.joints[j].torque_tv, expected.joints[j].torque_tv);
+    EXPECT_EQ(m.joints[j].peak_torque, expected.joints[j].peak_torque);
+  }
+  EXPECT_NE(m.joints[0].rms_error_after, m.joints[0].rms_error);  // the window start is used
+}
+
+TEST(BadInput, CorruptFileGivesAClearError) {
+  const std::string dir = testing::fresh_test_dir();
+  const std::string garbage = dir + "/garbage.mcap";
+  std::ofstream(garbage) << "this is not an MCAP file at all";
+  try {
+    load_recording(garbage);
+    FAIL() << "no error for a non-MCAP file";
+  } catch (const ReportError& e) {
+    EXPECT_NE(std::string(e.what()).find(garbage), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not a readable MCAP recording"), std::string::npos) << e.what();
+  }
+  // A valid file with a flipped byte inside a chunk: indexed read fails its CRC, recovery stops there.
+  const std::string flipped = dir + "/flipped.mcap";
+  SyntheticRun run;
+  run.compression = recorder::Compression::None;
+  testing::write_synthetic_recording(flipped, run);
+  {
+    std::fstream f(flipped, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(std::filesystem::file_size(flipped) / 3));
+    f.put('\x5a');
+  }
+  // The whole run sits in one chunk, so nothing is recoverable: refused, naming file and cause.
+  ReportOptions options;
+  options.output_dir = dir + "/out";
+  options.plots = false;
+  std::ostringstream log;
+  try {
+    write_report({flipped}, options, log);
+    FAIL() << "no error for a corrupt chunk";
+  } catch (const ReportError& e) {
+    EXPECT_NE(std::string(e.what()).find(flipped), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("index unusable"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(options.output_dir + "/metrics.csv"));  // nothing written
+}
+
+TEST(BadInput, RecordingWithoutControllerTopicsIsRefused) {
+  DecodedRecording rec;
+  rec.source = "only_states.mcap";
+  rec.joint_states.resize(3);
+  try {
+    build_series(rec);
+    FAIL() << "no error without controller_status";
+  } catch (const ReportError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller_status"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Report, WritesTheMetricsTablesOverAllFiles) {
+  const std::string dir = testing::fresh_test_dir();
+  SyntheticRun a, b;
+  b.controller = "wavelet";
+  testing::write_synthetic_recording(dir + "/a.mcap", a);
+  testing::write_synthetic_recording(dir + "/b.mcap", b);
+  ReportOptions options;
+  options.output_dir = dir + "/out";
+  options.plots = false;
+  std::ostringstream log;
+  const ReportResult r = write_report({dir + "/a.mcap", dir + "/b.mcap"}, options, log);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[1].controller, "wavelet");
+  std::ifstream csv(options.output_dir + "/metrics.csv");
+  std::stringstream text;
+  text << csv.rdbuf();
+  EXPECT_NE(text.str().find("wavelet"), std::string::npos);
+  EXPECT_GT(std::filesystem::file_size(options.output_dir + "/metrics.md"), 0u);
+}
+
+}  // namespace
+}  // namespace adaptarm::report

@@ -1,0 +1,152 @@
+#include "synthetic_recording.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+
+#include "adaptarm/recorder/recording.hpp"
+#include "adaptarm/recorder/topic_schemas.hpp"
+#include "adaptarm/transport/cdr.hpp"
+
+namespace adaptarm::report::testing {
+
+double synthetic_error(int joint, int step) { return (joint + 1) * 0.1 * std::exp(-0.02 * step) * std::cos(0.3 * step); }
+double synthetic_torque(int joint, int step) { return (joint == 0 ? 10.0 : -4.0) + std::sin(0.1 * step + joint); }
+
+std::uint64_t synthetic_stamp(const SyntheticRun& run, int step) {
+  return static_cast<std::uint64_t>(std::llround(step * run.period * 1e9));
+}
+
+namespace {
+
+class Writer {
+ public:
+  Writer(const std::string& path, const SyntheticRun& run) : recording_(path, options(run)) {
+    for (const char* topic : {"joint_state", "joint_command", "controller_status", "plant_truth", "param_event", "event"}) {
+      static const std::map<std::string, std::string> types = {
+          {"joint_state", "JointState"}, {"joint_command", "JointCommand"}, {"controller_status", "ControllerStatus"},
+          {"plant_truth", "PlantTruth"}, {"param_event", "ParamEvent"},     {"event", "Event"}};
+      recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), std::string(recorder::adaptarm_idl_text()));
+    }
+  }
+  template <class T>
+  void write(const std::string& suffix, const T& msg, std::uint64_t log_time) {
+    std::vector<std::uint8_t> bytes;
+    if (!transport::cdr_encode(msg, bytes)) throw std::runtime_error("synthetic message does not encode");
+    const std::string topic = "adaptarm/" + suffix;
+    const recorder::Status status =
+        recording_.on_message(topic, ++sequence_[topic], log_time, log_time, bytes.data(), bytes.size());
+    if (!status) throw std::runtime_error("synthetic recording: " + status.message());
+  }
+  void close() {
+    if (!recording_.close()) throw std::runtime_error("synthetic recording does not close");
+  }
+
+ private:
+  static recorder::RecordingOptions options(const SyntheticRun& run) {
+    recorder::RecordingOptions o;
+    o.writer.compression = run.compression;
+    o.writer.chunk_size = run.chunk_size;
+    return o;
+  }
+  recorder::Recording recording_;
+  std::map<std::string, std::uint64_t> sequence_;
+};
+
+msg::Event event(msg::EventKind kind, std::uint64_t stamp, const std::string& source, const std::string& detail) {
+  msg::Event e;
+  e.stamp_ns = stamp;
+  e.kind = kind;
+  e.source = source;
+  e.detail = detail;
+  return e;
+}
+
+msg::ParamEvent param_event(std::uint64_t request_id, bool accepted, std::uint64_t applied_at, double lambda) {
+  msg::ParamEvent p;
+  p.request_id = request_id;
+  p.target = "controller";
+  p.name = request_id == 0 ? "" : "lambda";
+  p.accepted = accepted;
+  p.reason = accepted ? "" : "lambda must be > 0";
+  p.applied_at_seq = applied_at;
+  p.parameters = {{"lambda", {lambda, lambda}}, {"k", {20, 20}}};
+  return p;
+}
+
+}  // namespace
+
+void write_synthetic_recording(const std::string& path, const SyntheticRun& run) {
+  Writer w(path, run);
+  const std::uint64_t us = 1000;
+  if (run.with_run_start) {
+    msg::Event start = event(msg::EventKind::kRunStart, 0, "supervisor", run.scenario);
+    start.value = run.announced_duration;
+    w.write("event", start, run.log_start_ns - 10 * us);
+  }
+  w.write("param_event", param_event(0, true, 0, 5.0), run.log_start_ns - 5 * us);
+  for (int k = 0; k < run.steps; ++k) {
+    const std::uint64_t log = run.log_start_ns + static_cast<std::uint64_t>(k) * run.log_step_ns;
+    const std::uint64_t stamp = synthetic_stamp(run, k);
+    const double t = k * run.period;
+    msg::JointState state;
+    state.stamp_ns = stamp;
+    state.seq = static_cast<std::uint64_t>(k);
+    for (int j = 0; j < 2; ++j) {
+      const double qd = 0.5 * std::sin(t);
+      state.q.push_back(qd - synthetic_error(j, k));
+      state.qd.push_back(0.0);
+      state.tau.push_back(k > 0 ? synthetic_torque(j, k - 1) : 0.0);
+    }
+    w.write("joint_state", state, log);
+    msg::JointCommand command;
+    command.stamp_ns = stamp;
+    command.seq = static_cast<std::uint64_t>(k + 1);
+    command.state_seq = state.seq;
+    for (int j = 0; j < 2; ++j) command.tau.push_back(synthetic_torque(j, k));
+    w.write("joint_command", command, log + 100 * us);
+    msg::ControllerStatus status;
+    status.stamp_ns = stamp;
+    status.seq = command.seq;
+    status.state_seq = state.seq;
+    status.controller = run.controller;
+    for (int j = 0; j < 2; ++j) {
+      status.q_desired.push_back(0.5 * std::sin(t));
+      status.qd_desired.push_back(0.5 * std::cos(t));
+      status.error.push_back(synthetic_error(j, k));
+    }
+    status.m_hat_norm = 4.0 + 0.001 * k;
+    status.c_hat_norm = 0.5;
+    status.g_hat_norm = 30.0 - 0.01 * k;
+    w.write("controller_status", status, log + 200 * us);
+    msg::PlantTruth truth;
+    truth.stamp_ns = stamp;
+    truth.seq = state.seq;
+    truth.m_norm = 5.0;
+    truth.c_norm = 0.8;
+    truth.g_norm = 32.0;
+    w.write("plant_truth", truth, log + 300 * us);
+    if (k == 50) w.write("param_event", param_event(7, true, 50, 8.0), log + 400 * us);
+    if (k == 60) w.write("param_event", param_event(8, false, 0, 8.0), log + 400 * us);
+    if (k == 100) w.write("event", event(msg::EventKind::kEstop, stamp, "supervisor", "joint 1 speed"), log + 400 * us);
+    if (k == 120 || k == 130 || k == 140) {
+      w.write("event", event(msg::EventKind::kDeadlineMissed, stamp, "plant", "no joint_command"), log + 400 * us);
+    }
+    if (k == 150) w.write("event", event(msg::EventKind::kSafeModeEnter, stamp, "plant", "controller silent"), log + 400 * us);
+  }
+  w.close();
+}
+
+std::string fresh_test_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "adaptarm_report" /
+                                    (std::string(info->test_suite_name()) + "." + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace adaptarm::report::testing
