@@ -78,6 +78,7 @@ void write_truth_csv(const RunSeries& s, const fs::path& path) {
 const char* marker_colour(MarkerKind kind) {
   switch (kind) {
     case MarkerKind::kParamChange: return "#1f77b4";
+    case MarkerKind::kDisturbance: return "#555555";
     case MarkerKind::kEstop:
     case MarkerKind::kEstopClear: return "#d62728";
     case MarkerKind::kSafeModeEnter:
@@ -96,7 +97,7 @@ std::string marker_commands(const std::vector<Marker>& markers) {
     std::string label = m.label.size() > 48 ? m.label.substr(0, 45) + "..." : m.label;
     gp << "set arrow from " << number(m.t) << ", graph 0 to " << number(m.t) << ", graph 1 nohead dt 2 lw 1.2 lc rgb "
        << quoted(marker_colour(m.kind)) << " front\n";
-    gp << "set label " << quoted(label) << " at " << number(m.t) << ", graph 0.97 rotate by 90 right offset -0.6,0 font \",8\" tc rgb "
+    gp << "set label " << quoted(label) << " at " << number(m.t) << ", graph 0.97 rotate by 90 right offset -1,0 font \",8\" tc rgb "
        << quoted(marker_colour(m.kind)) << " front\n";
   }
   return gp.str();
@@ -107,6 +108,7 @@ std::string preamble() {
          "set datafile separator \",\"\n"
          "set grid lc rgb \"#dddddd\"\n"
          "set key top right box opaque\n"
+         "set offsets graph 0, graph 0, graph 0.05, graph 0.05\n"  // a curve on the range edge stays visible
          "set xlabel \"t [s]\"\n";
 }
 
@@ -219,7 +221,10 @@ std::vector<std::string> write_run_figures(const RunSeries& s, const std::string
        << marker_commands(s.markers);
     for (int k = 0; k < 3; ++k) {
       const std::string n = names[k];
-      gp << "set title " << quoted("||" + n + "^|| estimate vs ||" + n + "|| of the plant") << "\n"
+      gp << "set title "
+         << quoted(has_estimate[k] ? "||" + n + "^|| estimate vs ||" + n + "|| of the plant"
+                                   : "||" + n + "|| of the plant (" + s.controller + " has no ||" + n + "^|| estimate)")
+         << "\n"
          << "set ylabel " << quoted("||" + n + "|| " + units[k]) << "\n";
       std::vector<std::string> curves;
       if (has_truth) {

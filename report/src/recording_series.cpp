@@ -25,6 +25,14 @@ void decode_into(const recorder::MessageView& m, const std::string& source, std:
 
 double ns_to_s(std::uint64_t ns) { return static_cast<double>(ns) / 1e9; }
 
+/// The IDL enumerator names, in the order of msg::DisturbanceKind.
+const char* disturbance_kind_name(msg::DisturbanceKind kind) {
+  static const char* const kNames[msg::kDisturbanceKindCount] = {
+      "sine", "step", "chirp", "noise", "payload", "clear", "drop commands", "delay commands", "freeze state"};
+  const auto index = static_cast<std::uint32_t>(kind);
+  return index < msg::kDisturbanceKindCount ? kNames[index] : "unknown";
+}
+
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 }  // namespace
@@ -46,6 +54,7 @@ DecodedRecording decode_recording(const recorder::McapReader& reader, const std:
       else if (type == "adaptarm::msg::ControllerStatus") decode_into(m, source, rec.controller_statuses);
       else if (type == "adaptarm::msg::PlantTruth") decode_into(m, source, rec.plant_truths);
       else if (type == "adaptarm::msg::ParamEvent") decode_into(m, source, rec.param_events);
+      else if (type == "adaptarm::msg::Disturbance") decode_into(m, source, rec.disturbances);
       else if (type == "adaptarm::msg::Event") decode_into(m, source, rec.events);
     });
   } catch (const recorder::McapError& e) {
@@ -76,14 +85,19 @@ std::vector<Marker> extract_markers(const DecodedRecording& rec, double sample_p
     std::string label = p.name;
     for (const msg::Parameter& param : p.parameters) {
       if (param.name != p.name) continue;
-      label += " =";
-      for (double v : param.values) {
+      label += " = [";
+      for (std::size_t i = 0; i < param.values.size(); ++i) {
         char text[32];
-        std::snprintf(text, sizeof text, " %g", v);
+        std::snprintf(text, sizeof text, "%s%g", i ? ", " : "", param.values[i]);
         label += text;
       }
+      label += "]";
     }
     markers.push_back({t, MarkerKind::kParamChange, label});
+  }
+  for (const msg::Disturbance& d : rec.disturbances) {
+    markers.push_back({d.start_s, MarkerKind::kDisturbance,
+                       std::string(disturbance_kind_name(d.kind)) + (d.id.empty() ? "" : " (" + d.id + ")")});
   }
   // Index, not pointer, of the open run of deadline misses: push_back may move the vector.
   std::size_t deadline_marker = 0;

@@ -97,18 +97,21 @@ TEST(Markers, AcceptedChangesAndSafetyEventsBecomeMarkers) {
   testing::write_synthetic_recording(path, run);
   const RunSeries s = build_series(load_recording(path));
   // request 0 (current set) and the refused request 8 are no markers; 3 deadline misses are one.
-  ASSERT_EQ(s.markers.size(), 4u);
+  ASSERT_EQ(s.markers.size(), 5u);
   EXPECT_EQ(s.markers[0].kind, MarkerKind::kParamChange);
   EXPECT_DOUBLE_EQ(s.markers[0].t, 50 * run.period);
-  EXPECT_EQ(s.markers[0].label, "lambda = 8 8");
-  EXPECT_EQ(s.markers[1].kind, MarkerKind::kEstop);
-  EXPECT_DOUBLE_EQ(s.markers[1].t, 100 * run.period);
-  EXPECT_EQ(s.markers[1].label, "estop: joint 1 speed");
-  EXPECT_EQ(s.markers[2].kind, MarkerKind::kDeadlineMissed);
-  EXPECT_DOUBLE_EQ(s.markers[2].t, 120 * run.period);
-  EXPECT_EQ(s.markers[2].label, "deadline missed x3");
-  EXPECT_EQ(s.markers[3].kind, MarkerKind::kSafeModeEnter);
-  EXPECT_EQ(s.markers[3].label, "safe_mode_enter: controller silent");
+  EXPECT_EQ(s.markers[0].label, "lambda = [8, 8]");
+  EXPECT_EQ(s.markers[1].kind, MarkerKind::kDisturbance);
+  EXPECT_DOUBLE_EQ(s.markers[1].t, 80 * run.period);
+  EXPECT_EQ(s.markers[1].label, "sine (d1)");
+  EXPECT_EQ(s.markers[2].kind, MarkerKind::kEstop);
+  EXPECT_DOUBLE_EQ(s.markers[2].t, 100 * run.period);
+  EXPECT_EQ(s.markers[2].label, "estop: joint 1 speed");
+  EXPECT_EQ(s.markers[3].kind, MarkerKind::kDeadlineMissed);
+  EXPECT_DOUBLE_EQ(s.markers[3].t, 120 * run.period);
+  EXPECT_EQ(s.markers[3].label, "deadline missed x3");
+  EXPECT_EQ(s.markers[4].kind, MarkerKind::kSafeModeEnter);
+  EXPECT_EQ(s.markers[4].label, "safe_mode_enter: controller silent");
 }
 
 TEST(Markers, ParamChangeWithoutItsStateUsesSeqTimesPeriod) {

@@ -25,10 +25,11 @@ namespace {
 class Writer {
  public:
   Writer(const std::string& path, const SyntheticRun& run) : recording_(path, options(run)) {
-    for (const char* topic : {"joint_state", "joint_command", "controller_status", "plant_truth", "param_event", "event"}) {
+    for (const char* topic : {"joint_state", "joint_command", "controller_status", "plant_truth", "param_event", "disturbance", "event"}) {
       static const std::map<std::string, std::string> types = {
           {"joint_state", "JointState"}, {"joint_command", "JointCommand"}, {"controller_status", "ControllerStatus"},
-          {"plant_truth", "PlantTruth"}, {"param_event", "ParamEvent"},     {"event", "Event"}};
+          {"plant_truth", "PlantTruth"}, {"param_event", "ParamEvent"},     {"event", "Event"},
+          {"disturbance", "Disturbance"}};
       recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), std::string(recorder::adaptarm_idl_text()));
     }
   }
@@ -88,6 +89,13 @@ void write_synthetic_recording(const std::string& path, const SyntheticRun& run)
     w.write("event", start, run.log_start_ns - 10 * us);
   }
   w.write("param_event", param_event(0, true, 0, 5.0), run.log_start_ns - 5 * us);
+  msg::Disturbance d;
+  d.id = "d1";
+  d.kind = msg::DisturbanceKind::kSine;
+  d.amplitude = {1.0, 1.0};
+  d.omega = 10;
+  d.start_s = 80 * run.period;
+  w.write("disturbance", d, run.log_start_ns - 4 * us);
   for (int k = 0; k < run.steps; ++k) {
     const std::uint64_t log = run.log_start_ns + static_cast<std::uint64_t>(k) * run.log_step_ns;
     const std::uint64_t stamp = synthetic_stamp(run, k);

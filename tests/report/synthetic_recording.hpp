@@ -31,7 +31,7 @@ std::uint64_t synthetic_stamp(const SyntheticRun& run, int step);
 
 /// Writes `path`: per step a JointState, JointCommand, ControllerStatus, PlantTruth; a run_start
 /// Event; the unsolicited ParamEvent (request 0), an accepted change at step 50, a refused one
-/// at step 60; an estop at step 100; deadline misses at steps 120, 130, 140 (one marker ×3); a
+/// at step 60; a sine disturbance (id d1) from step 80; an estop at step 100; deadline misses at steps 120, 130, 140 (one marker ×3); a
 /// safe_mode_enter at step 150. Topics are "adaptarm/<suffix>".
 void write_synthetic_recording(const std::string& path, const SyntheticRun& run = {});
 

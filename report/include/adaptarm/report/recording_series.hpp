@@ -29,6 +29,7 @@ struct DecodedRecording {
   std::vector<msg::ControllerStatus> controller_statuses;
   std::vector<msg::PlantTruth> plant_truths;
   std::vector<msg::ParamEvent> param_events;
+  std::vector<msg::Disturbance> disturbances;
   std::vector<msg::Event> events;
 };
 
@@ -54,7 +55,7 @@ struct TruthSample {
   double m_norm = 0, c_norm = 0, g_norm = 0;
 };
 
-enum class MarkerKind { kParamChange, kEstop, kEstopClear, kSafeModeEnter, kSafeModeExit, kDeadlineMissed, kInvalidState };
+enum class MarkerKind { kParamChange, kDisturbance, kEstop, kEstopClear, kSafeModeEnter, kSafeModeExit, kDeadlineMissed, kInvalidState };
 
 /// A vertical line with a label on the figures.
 struct Marker {
@@ -85,7 +86,8 @@ struct RunSeries {
 /// recording has no controller_status/joint_command pair or joint counts disagree.
 RunSeries build_series(const DecodedRecording& recording);
 
-/// Accepted ParamEvents with request_id ≠ 0 (at the stamp of applied_at_seq) and the estop,
+/// Accepted ParamEvents with request_id ≠ 0 (at the stamp of applied_at_seq), scheduled
+/// disturbances, payloads and faults (at their start_s), and the estop,
 /// safe-mode, deadline-missed and invalid-state Events. Deadline misses repeat once per deadline
 /// while a peer is silent: a run of them within 1 s is one marker "deadline missed ×N".
 std::vector<Marker> extract_markers(const DecodedRecording& recording, double sample_period);
