@@ -1,0 +1,70 @@
+# libFuzzer targets for the parsers that take outside input (SPEC §11): YAML configs, URDF, MCAP,
+# and param_request bytes into a controller. They need clang (-fsanitize=fuzzer) while the main
+# build uses gcc, so this file has two roles:
+#  - configured on its own with clang (run_fuzz.sh, or the ExternalProject below): builds the
+#    libraries it needs and the four fuzz_* executables with ASan + UBSan;
+#  - included from tests/CMakeLists.txt in the main build: builds that clang configuration as an
+#    ExternalProject and registers one short ctest run per target (run_fuzz.sh --ctest).
+set(fuzz_targets fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request)
+
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.22)
+  project(adaptarm_fuzz LANGUAGES C CXX)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "tests/fuzz needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  get_filename_component(repo ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+  # Every library the targets reach is instrumented (coverage + sanitizers); only the fuzz_*
+  # executables link libFuzzer's main.
+  set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link ${sanitize} -g -O1)
+  add_link_options(${sanitize})
+  set(ADAPTARM_COMPONENTS plant controller config transport recorder CACHE STRING "" FORCE)
+  set(ADAPTARM_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(ADAPTARM_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+  set(ADAPTARM_WITH_FASTDDS OFF CACHE BOOL "" FORCE)     # the parsers need no middleware
+  set(ADAPTARM_WITH_CYCLONEDDS OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${repo} adaptarm EXCLUDE_FROM_ALL)
+
+  foreach(target ${fuzz_targets})
+    add_executable(${target} ${target}.cpp)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(${target} PRIVATE ADAPTARM_CONFIG_DIR="${repo}/config")
+  endforeach()
+  target_link_libraries(fuzz_config PRIVATE adaptarm::config)
+  target_link_libraries(fuzz_urdf PRIVATE adaptarm_plant_urdf)
+  target_link_libraries(fuzz_mcap PRIVATE adaptarm::mcap)
+  target_link_libraries(fuzz_param_request PRIVATE adaptarm::config adaptarm::controller adaptarm::transport)
+  # Regenerates corpus/fuzz_mcap/ (small files written by our own writer).
+  add_executable(make_mcap_seeds make_mcap_seeds.cpp)
+  target_link_libraries(make_mcap_seeds PRIVATE adaptarm::mcap adaptarm::transport)
+  return()
+endif()
+
+# ---- inside the main build ----------------------------------------------------------------------
+find_program(ADAPTARM_CLANG clang)
+find_program(ADAPTARM_CLANGXX clang++)
+option(ADAPTARM_BUILD_FUZZ "Build the libFuzzer targets with clang (tests/fuzz)" ON)
+if(NOT ADAPTARM_BUILD_FUZZ OR NOT ADAPTARM_CLANG OR NOT ADAPTARM_CLANGXX)
+  message(STATUS "tests/fuzz: clang not found or ADAPTARM_BUILD_FUZZ=OFF: fuzz tests not registered")
+  return()
+endif()
+include(ExternalProject)
+set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/clang)
+ExternalProject_Add(adaptarm_fuzzers
+  SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
+  BINARY_DIR ${fuzz_bin}
+  CMAKE_ARGS -DCMAKE_C_COMPILER=${ADAPTARM_CLANG} -DCMAKE_CXX_COMPILER=${ADAPTARM_CLANGXX}
+             -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  BUILD_ALWAYS ON            # its own dependency tracking decides what to rebuild
+  INSTALL_COMMAND ""
+  BUILD_BYPRODUCTS ${fuzz_bin}/fuzz_config)
+# A fixed number of seconds per target: enough to replay the seed corpus and explore a little,
+# so a regression in a parser shows up in every ctest run (about 80 s for all four).
+foreach(target ${fuzz_targets})
+  add_test(NAME ${target}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --bin-dir ${fuzz_bin} --seconds 20 ${target})
+  set_tests_properties(${target} PROPERTIES TIMEOUT 90 LABELS fuzz)
+endforeach()

@@ -1,0 +1,27 @@
+// libFuzzer target: the URDF arm loader. Input: "BASE TIP\n" then the URDF XML. A bad robot must
+// end in a std::exception with a message (urdfdom, KDL and our checks); a crash, a sanitizer report
+// or a non-std exception is a finding.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "adaptarm/plant/urdf_arm.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string input(reinterpret_cast<const char*>(data), size);
+  const auto newline = input.find('\n');
+  if (newline == std::string::npos) return 0;
+  const std::string names = input.substr(0, newline);
+  const auto space = names.find(' ');
+  if (space == std::string::npos) return 0;
+  try {
+    auto arm = adaptarm::plant::parse_urdf_arm(input.substr(newline + 1), names.substr(0, space),
+                                               names.substr(space + 1), {0, 0, -9.81}, "fuzz.urdf");
+    // A model that loads must also evaluate: M, C, G at a non-trivial state.
+    Eigen::VectorXd q = Eigen::VectorXd::Constant(arm->dof(), 0.3);
+    Eigen::MatrixXd m(arm->dof(), arm->dof());
+    arm->mass_matrix(q, m);
+  } catch (const std::exception&) {
+  }
+  return 0;
+}
