@@ -47,8 +47,14 @@ endif()
 find_program(ADAPTARM_CLANG clang)
 find_program(ADAPTARM_CLANGXX clang++)
 option(ADAPTARM_BUILD_FUZZ "Build the libFuzzer targets with clang (tests/fuzz)" ON)
-if(NOT ADAPTARM_BUILD_FUZZ OR NOT ADAPTARM_CLANG OR NOT ADAPTARM_CLANGXX)
-  message(STATUS "tests/fuzz: clang not found or ADAPTARM_BUILD_FUZZ=OFF: fuzz tests not registered")
+if(ADAPTARM_CLANG)
+  # libFuzzer's runtime is a separate Debian package (libclang-rt-14-dev, only recommended by clang).
+  execute_process(COMMAND ${ADAPTARM_CLANG} -print-file-name=libclang_rt.fuzzer-x86_64.a
+                  OUTPUT_VARIABLE libfuzzer_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+if(NOT ADAPTARM_BUILD_FUZZ OR NOT ADAPTARM_CLANGXX OR NOT IS_ABSOLUTE "${libfuzzer_runtime}")
+  message(STATUS "tests/fuzz: clang or its libFuzzer runtime (libclang-rt-14-dev) missing, or "
+                 "ADAPTARM_BUILD_FUZZ=OFF: fuzz targets not built, fuzz tests not registered")
   return()
 endif()
 include(ExternalProject)
