@@ -7,12 +7,16 @@ add_library(adaptarm_cli_verbs STATIC
   src/stack_options.cpp
   src/latency_report.cpp
   src/cmd_launch.cpp
+  src/cmd_param.cpp
+  src/cmd_demo.cpp
   src/cmd_info.cpp
   src/cmd_replay.cpp
   src/cmd_report.cpp)
 target_link_libraries(adaptarm_cli_verbs
   PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::report adaptarm::launch adaptarm::transport_all CLI11::CLI11
   PRIVATE adaptarm_warnings)
+
+target_compile_definitions(adaptarm_cli_verbs PRIVATE ADAPTARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(adaptarm src/main.cpp)
 target_link_libraries(adaptarm PRIVATE adaptarm_cli_verbs adaptarm_warnings)

@@ -47,7 +47,8 @@ services:
       <<: *dds-environment
       ADAPTARM_DDS: ${PLANT_DDS:-cyclonedds}
     command: [plant, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
-              --run, config/runs/paper_nominal.yaml, --wait-for-supervisor, --wait-for-readers, "3"]
+              --run, config/runs/paper_nominal.yaml, --wait-for-supervisor, --wait-for-readers, "3",
+              --wait-for-truth-readers, "1"]
     depends_on: [supervisor]
 
   controller:
@@ -56,7 +57,7 @@ services:
       <<: *dds-environment
       ADAPTARM_DDS: ${CONTROLLER_DDS:-fastdds}
     command: [controller, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
-              --run, config/runs/paper_nominal.yaml]
+              --run, config/runs/paper_nominal.yaml, --wait-for-readers, "2", --wait-for-status-readers, "2"]
     depends_on: [plant]
 
 networks:

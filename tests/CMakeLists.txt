@@ -12,3 +12,7 @@ endforeach()
 if("cli" IN_LIST ADAPTARM_COMPONENTS)
   add_subdirectory(integration)
 endif()
+
+# Deployment (compose, secure mode, rogue publishers) and the libFuzzer harnesses.
+add_subdirectory(deploy)
+add_subdirectory(fuzz)

@@ -12,7 +12,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libzstd-dev liblz4-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox nodejs npm iproute2 openssl docker-compose clang
+  gnuplot-nox nodejs npm iproute2 openssl docker-compose python3-yaml clang libclang-rt-14-dev
 )
 
 missing=()

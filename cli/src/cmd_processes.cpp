@@ -21,6 +21,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
     std::optional<double> duration;
     bool wait_for_supervisor = false;
     int wait_for_readers = 1;
+    int wait_for_truth_readers = 0;
     std::string safe_mode = "hold";
     double damping = 10.0;
     std::string stats_file;
@@ -32,6 +33,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--duration", o->duration, "Run end [s] (default: scenario duration or the supervisor's run_start)");
   cmd->add_flag("--wait-for-supervisor", o->wait_for_supervisor, "Start only after the supervisor's run_start and schedule");
   cmd->add_option("--wait-for-readers", o->wait_for_readers, "joint_state readers to wait for before starting")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--wait-for-truth-readers", o->wait_for_truth_readers, "plant_truth readers (recorder) to wait for")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--safe-mode", o->safe_mode, "What to do without commands")->check(CLI::IsMember({"hold", "damping"}))
       ->capture_default_str();
@@ -47,6 +50,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       c.duration = o->duration;
       c.wait_for_supervisor = o->wait_for_supervisor;
       c.wait_for_readers = o->wait_for_readers;
+      c.wait_for_truth_readers = o->wait_for_truth_readers;
       c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
       c.damping = o->damping;
       if (o->stack.has_scenario()) {
@@ -66,18 +70,28 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
 }
 
 void register_controller(CLI::App& app, std::function<int()>& run) {
-  auto o = std::make_shared<StackOptions>();
+  struct Options {
+    StackOptions stack;
+    int command_readers = 1, status_readers = 0;
+  };
+  auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("controller", "The controller on DDS: answers each joint_state with a joint_command");
-  o->add_to(*cmd, "rcs");
+  o->stack.add_to(*cmd, "rcs");
+  cmd->add_option("--wait-for-readers", o->command_readers, "joint_command readers (plant, recorder) before answering")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--wait-for-status-readers", o->status_readers, "controller_status readers (recorder, supervisor)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->callback([o, &run] {
     run = [o] {
-      o->start_process();
+      o->stack.start_process();
       nodes::ControllerNodeConfig c;
-      c.robot = o->robot();
-      c.controller = o->controller(c.robot.dof);
-      c.trajectory = o->scenario(c.robot.dof).trajectory;
-      c.stack = o->stack();
-      auto participant = o->participant();
+      c.robot = o->stack.robot();
+      c.controller = o->stack.controller(c.robot.dof);
+      c.trajectory = o->stack.scenario(c.robot.dof).trajectory;
+      c.stack = o->stack.stack();
+      c.wait_for_command_readers = o->command_readers;
+      c.wait_for_status_readers = o->status_readers;
+      auto participant = o->stack.participant();
       nodes::ControllerNode node(std::move(c), *participant);
       return node.run(nodes::ShutdownFlag::flag());
     };

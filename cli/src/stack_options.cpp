@@ -23,7 +23,9 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   cmd.add_option("--partition", partition, "DDS partition (several stacks on one domain)");
   cmd.add_option("--vendor-config", vendor_config, "Fast DDS XML profile or Cyclone config passed to the vendor");
   cmd.add_option("--mode", mode, "Clock mode")->check(CLI::IsMember({"lockstep", "realtime"}))->capture_default_str();
-  cmd.add_option("--period", period, "Control period [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  period_option_ = cmd.add_option("--period", period, "Control period [s] (default: the run file's)")
+                       ->check(CLI::PositiveNumber)
+                       ->capture_default_str();
   cmd.add_option("--lockstep-deadline", lockstep_deadline, "Lockstep: peer silence treated as a deadline miss [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -42,6 +44,9 @@ nodes::StackSettings StackOptions::stack() const {
   nodes::StackSettings s;
   s.mode = transport::clock_mode_from_string(mode);
   s.control_period = period;
+  if (period_option_ && period_option_->count() == 0 && !run_file.empty()) {
+    s.control_period = config::load_run_config(run_file).control_period;
+  }
   s.lockstep_deadline_s = lockstep_deadline;
   return s;
 }

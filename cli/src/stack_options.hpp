@@ -23,7 +23,7 @@ struct StackOptions {
   std::string vendor_config;
   // clock
   std::string mode = "lockstep";
-  double period = 1e-3;
+  double period = 1e-3;  ///< --period, else the run file's control_period, else 1 ms
   double lockstep_deadline = 0.5;
   std::string log_level = "info";
 
@@ -43,6 +43,7 @@ struct StackOptions {
 
  private:
   std::string pick(const std::string& flag, const std::string& run_key) const;
+  CLI::Option* period_option_ = nullptr;  // unset on the command line: the run file's period
 };
 
 }  // namespace adaptarm::cli

@@ -256,12 +256,15 @@ std::string MapReader::resolve_path(const std::string& relative) const {
 
 YAML::Node load_yaml_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw ConfigError(path + ": file not found");
+  if (!std::filesystem::is_regular_file(path)) throw ConfigError(path + ": not a regular file");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ": cannot read YAML: " + e.what());
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(path + ": cannot read: " + e.what());
   }
 }
 

@@ -13,10 +13,13 @@ processes:
     args: [--output, paper_lockstep.mcap]
   - name: supervisor
     verb: supervisor
-    args: [--expect, "3"]          # plant, controller, recorder
+    args: [--expect, "3"]                       # event readers: plant, controller, recorder
     ends_run: true
   - name: plant
     verb: plant
-    args: [--wait-for-supervisor, --wait-for-readers, "3"]
+    # joint_state readers: controller, supervisor, recorder; plant_truth: recorder
+    args: [--wait-for-supervisor, --wait-for-readers, "3", --wait-for-truth-readers, "1"]
   - name: controller
     verb: controller
+    # joint_command readers: plant, recorder; controller_status: recorder, supervisor
+    args: [--wait-for-readers, "2", --wait-for-status-readers, "2"]

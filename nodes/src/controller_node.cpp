@@ -58,6 +58,7 @@ struct ControllerNode::Impl {
   std::uint64_t last_state_seq = 0;
   std::uint64_t command_seq = 0;
   std::uint64_t invalid_streak = 0;
+  bool readers_matched = false;
   std::deque<msg::ParamRequest> pending;  // accepted by validation, applied at the next step
   Eigen::VectorXd tau;
   msg::JointCommand command;
@@ -79,7 +80,7 @@ struct ControllerNode::Impl {
     // another thread between state and command (SPEC §10 lockstep throughput, realtime latency).
     state_callbacks.on_data = [this](const msg::JointState& state) {
       std::lock_guard<std::mutex> lock(mutex);
-      if (!started) return;
+      if (!started || !readers_ready()) return;
       handle_inputs();
       if (!run_ended) process(state);
       states_seen.fetch_add(1);
@@ -90,6 +91,16 @@ struct ControllerNode::Impl {
     tau.setZero(runner.dof());
     status.controller = cfg.controller.type;
     publish_parameters(0, "", true, "", 0);
+  }
+
+  // Writer-side matched counts: only the writer knows when its samples will be delivered
+  // (across vendors a reader can report a match the writer has not made yet).
+  bool readers_ready() {
+    if (!readers_matched) {
+      readers_matched = command_pub->matched_count() >= cfg.wait_for_command_readers &&
+                        status_pub->matched_count() >= cfg.wait_for_status_readers;
+    }
+    return readers_matched;
   }
 
   void publish_parameters(std::uint64_t request_id, const std::string& name, bool accepted, const std::string& reason,

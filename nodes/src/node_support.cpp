@@ -19,9 +19,12 @@ transport::QosProfile stack_qos(std::string_view topic, const StackSettings& sta
     if (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand) {
       qos.deadline_s = stack.lockstep_deadline_s;
     }
-    if (topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth) {
-      // One per step at lockstep speed: reliable with a history deep enough for a recorder that
-      // is briefly descheduled; the loop never blocks on it (keep-last overwrites).
+    // One sample per step at lockstep speed: a reliable writer keeps only `depth` samples for
+    // readers that have not acknowledged yet, so keep-last 1 would let a recorder that acks a
+    // little late lose states the controller got. The loop itself pairs on seq, so depth does
+    // not change what it uses; it never blocks on it (keep-last overwrites).
+    if (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand ||
+        topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth) {
       qos.reliability = transport::QosProfile::Reliability::kReliable;
       qos.depth = 256;
     }

@@ -304,7 +304,9 @@ struct PlantNode::Impl {
     auto last_log = Clock::now();
     while (!stop) {
       handle_inputs(stats);
-      const bool readers = state_pub->matched_count() >= cfg.wait_for_readers && command_sub->matched_count() >= 1;
+      const bool readers = state_pub->matched_count() >= cfg.wait_for_readers &&
+                           truth_pub->matched_count() >= cfg.wait_for_truth_readers &&
+                           command_sub->matched_count() >= 1;
       const bool supervisor = !cfg.wait_for_supervisor ||
                               (run_started && schedule_received >= schedule_expected);
       if (readers && supervisor) return true;

@@ -296,7 +296,12 @@ std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::stri
                        "' in the kinematic tree (no serial chain from base to tip)");
     }
     links.push_back(link);
+    // A tree has at most links_.size() links above the tip: a longer walk is a kinematic loop.
+    if (links.size() > model->links_.size()) {
+      fail(source, "kinematic loop above link '" + link->name + "': the joints do not form a tree");
+    }
     link = model->getLink(link->parent_joint->parent_link_name);
+    if (!link) fail(source, "a joint names a parent link that does not exist");
   }
   if (links.empty()) fail(source, "base_link and tip_link are the same link '" + base_link + "'");
 

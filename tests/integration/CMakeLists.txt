@@ -7,6 +7,6 @@ target_include_directories(adaptarm_stack_harness PUBLIC ${CMAKE_CURRENT_SOURCE_
 add_dependencies(adaptarm_stack_harness adaptarm)
 
 add_executable(test_integration lockstep_test.cpp failure_test.cpp)
-target_link_libraries(test_integration PRIVATE adaptarm_stack_harness adaptarm::sim adaptarm::transport_all
+target_link_libraries(test_integration PRIVATE adaptarm_stack_harness adaptarm::sim adaptarm::nodes adaptarm::transport_all
   GTest::gtest_main adaptarm_warnings)
 gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)

@@ -7,6 +7,7 @@
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/sim/closed_loop.hpp"
+#include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
 #include "stack_harness.hpp"
 
@@ -35,9 +36,9 @@ std::string write_stack(const TempDir& dir, const Case& c) {
     << c.plant_dds << " } }\n"
     << "  - { name: supervisor, verb: supervisor, args: [--expect, \"3\"], ends_run: true, env: { ADAPTARM_DDS: "
     << c.plant_dds << " } }\n"
-    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor, --wait-for-readers, \"3\"], env: { ADAPTARM_DDS: "
+    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor, --wait-for-readers, \"3\", --wait-for-truth-readers, \"1\"], env: { ADAPTARM_DDS: "
     << c.plant_dds << " } }\n"
-    << "  - { name: controller, verb: controller, env: { ADAPTARM_DDS: " << c.controller_dds << " } }\n";
+    << "  - { name: controller, verb: controller, args: [--wait-for-readers, \"2\", --wait-for-status-readers, \"2\"], env: { ADAPTARM_DDS: " << c.controller_dds << " } }\n";
   std::ofstream run(dir.file("run.yaml"));
   run << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
       << "controller: " << config_dir() << "/controllers/" << c.controller << ".yaml\n"
@@ -53,6 +54,8 @@ bool vendor_built(const std::string& name) {
   return false;
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.plant_dds << "/" << c.controller_dds << " " << c.scenario << " " << c.controller; }
+
 class LockstepEqualsSim : public ::testing::TestWithParam<Case> {};
 
 TEST_P(LockstepEqualsSim, RecordedStatesEqualTheInProcessRun) {
@@ -64,7 +67,16 @@ TEST_P(LockstepEqualsSim, RecordedStatesEqualTheInProcessRun) {
   const int rc = run_adaptarm({"launch", stack, "--grace", "5"}, dir.file("launch.log"), 120);
   ASSERT_EQ(rc, 0) << read_file(dir.file("launch.log"));
 
-  const auto states = read_topic<msg::JointState>(dir.file("run.mcap"), "adaptarm/joint_state");
+  // The plant re-sends state 0 until the controller answers (start-up handshake): keep one per
+  // seq, after checking the repeats are identical.
+  std::vector<msg::JointState> states;
+  for (auto& s : read_topic<msg::JointState>(dir.file("run.mcap"), "adaptarm/joint_state")) {
+    if (!states.empty() && s.seq == states.back().seq) {
+      EXPECT_EQ(s, states.back());
+      continue;
+    }
+    states.push_back(std::move(s));
+  }
   // The reference: the same three files in one process.
   const config::RunConfig run = config::load_run_config(dir.file("run.yaml"));
   std::vector<std::vector<double>> q_ref, qd_ref;

@@ -59,7 +59,9 @@ class Stack {
     }
     plant_ = std::make_unique<PlantNode>(pc, *plant_p_);
     events = test_p_->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
-    param_events = test_p_->create_subscriber<msg::ParamEvent>(stack_qos(transport::topics::kParamEvent, stack));
+    transport::QosProfile every_answer = stack_qos(transport::topics::kParamEvent, stack);
+    every_answer.history = transport::QosProfile::History::kKeepAll;  // the test reads them all at the end
+    param_events = test_p_->create_subscriber<msg::ParamEvent>(every_answer);
     states = test_p_->create_subscriber<msg::JointState>(stack_qos(transport::topics::kJointState, stack));
     requests = test_p_->create_publisher<msg::ParamRequest>(stack_qos(transport::topics::kParamRequest, stack));
   }

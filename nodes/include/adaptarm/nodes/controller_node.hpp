@@ -19,6 +19,11 @@ struct ControllerNodeConfig {
   config::TrajectoryConfig trajectory;
   StackSettings stack;
   std::string name = "controller";  ///< also the param_request target it answers
+  /// Answer no state before this many joint_command / controller_status readers matched
+  /// (plant + recorder; recorder + supervisor), so a recording starts at step 0. The plant
+  /// re-sends its first state until answered, so waiting costs nothing.
+  int wait_for_command_readers = 1;
+  int wait_for_status_readers = 0;
 };
 
 struct ControllerNodeStats {

@@ -34,6 +34,8 @@ struct PlantNodeConfig {
   bool wait_for_supervisor = false;
   /// Do not start before this many joint_state readers matched (controller, supervisor, recorder).
   int wait_for_readers = 1;
+  /// …and this many plant_truth readers (the recorder).
+  int wait_for_truth_readers = 0;
   SafeMode safe_mode = SafeMode::Hold;
   double damping = 10.0;  ///< N·m·s/rad, SafeMode::Damping
   std::string name = "plant";
