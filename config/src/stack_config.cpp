@@ -22,8 +22,9 @@ std::map<std::string, std::string> read_string_map(MapReader& parent, const std:
   const YAML::Node n = parent.raw(key);
   if (!n.IsMap()) parent.fail(key, "expected a mapping of NAME: value");
   for (const auto& kv : n) {
-    if (!kv.second.IsScalar()) parent.fail(key + "." + kv.first.as<std::string>(), "expected a scalar value");
-    out[kv.first.as<std::string>()] = kv.second.Scalar();
+    if (!kv.first.IsScalar()) parent.fail(key, "expected NAME: value entries with plain names");
+    if (!kv.second.IsScalar()) parent.fail(key + "." + kv.first.Scalar(), "expected a scalar value");
+    out[kv.first.Scalar()] = kv.second.Scalar();
   }
   return out;
 }

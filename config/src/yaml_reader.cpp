@@ -239,7 +239,11 @@ YAML::Node MapReader::raw(const std::string& key) { return require(key); }
 
 void MapReader::finish() const {
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(file_ + where(kv.first) + ": " + (prefix_.empty() ? std::string("the document") : "key '" + prefix_ + "'") +
+                        ": has a key that is not a plain name ('" + scalar_text(kv.first) + "')");
+    }
+    const std::string key = kv.first.Scalar();
     if (!consumed_.count(key)) {
       throw ConfigError(file_ + where(kv.first) + ": key '" + path(key) +
                         "': unknown key (misspelt, or not valid here)");

@@ -71,8 +71,8 @@ struct ControllerNode::Impl {
         log(spdlog::default_logger()->clone(cfg.name)),
         events(p, cfg.name, cfg.stack) {
     const auto& st = cfg.stack;
-    command_pub = p.create_publisher<msg::JointCommand>(stack_qos(kJointCommand, st));
-    status_pub = p.create_publisher<msg::ControllerStatus>(stack_qos(kControllerStatus, st));
+    command_pub = p.create_publisher<msg::JointCommand>(recorded_qos(kJointCommand, st));
+    status_pub = p.create_publisher<msg::ControllerStatus>(recorded_qos(kControllerStatus, st));
     param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
     transport::SubscriberCallbacks<msg::JointState> state_callbacks;
     state_callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_misses.fetch_add(1); };

@@ -26,8 +26,18 @@ transport::QosProfile stack_qos(std::string_view topic, const StackSettings& sta
     if (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand ||
         topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth) {
       qos.reliability = transport::QosProfile::Reliability::kReliable;
-      qos.depth = 256;
+      qos.depth = 4096;  // ~1 s of lockstep steps of slack for a descheduled recorder
     }
+  }
+  return qos;
+}
+
+transport::QosProfile recorded_qos(std::string_view topic, const StackSettings& stack) {
+  transport::QosProfile qos = stack_qos(topic, stack);
+  const bool per_step = topic == transport::topics::kJointState || topic == transport::topics::kJointCommand ||
+                        topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth;
+  if (stack.mode == transport::ClockMode::kLockstep && per_step) {
+    qos.durability = transport::QosProfile::Durability::kTransientLocal;
   }
   return qos;
 }

@@ -82,8 +82,8 @@ struct PlantNode::Impl {
         log(spdlog::default_logger()->clone(cfg.name)),
         events(p, cfg.name, cfg.stack) {
     const auto& st = cfg.stack;
-    state_pub = p.create_publisher<msg::JointState>(stack_qos(kJointState, st));
-    truth_pub = p.create_publisher<msg::PlantTruth>(stack_qos(kPlantTruth, st));
+    state_pub = p.create_publisher<msg::JointState>(recorded_qos(kJointState, st));
+    truth_pub = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));
     param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
     transport::SubscriberCallbacks<msg::JointCommand> command_callbacks;
     if (st.mode == transport::ClockMode::kRealtime) {
@@ -452,6 +452,7 @@ int PlantNode::run(const std::atomic<bool>& stop) {
   // Without a supervisor the plant ends the run itself; with one, it waits for its run_end.
   if (s.finished() && !s.cfg.wait_for_supervisor) {
     s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.runner.seq()), "duration reached");
+    if (!s.events.flush(std::chrono::seconds(5))) s.log->warn("run_end not acknowledged by every reader within 5 s");
   }
   const auto end_wait = Clock::now() + std::chrono::seconds(30);
   while (s.cfg.wait_for_supervisor && !s.run_ended && !stop && Clock::now() < end_wait) {

@@ -77,7 +77,7 @@ struct RecorderNode::Impl {
           if (transport::cdr_decode(s.data, s.size, e) && e.kind == msg::EventKind::kRunEnd) run_ended = true;
         }
       };
-      transport::QosProfile qos = stack_qos(suffix, cfg.stack);
+      transport::QosProfile qos = recorded_qos(suffix, cfg.stack);
       qos.deadline_s.reset();  // the recorder only listens; the loop's deadlines are not its business
       subs.push_back(p.create_raw_subscriber(suffix, "adaptarm::msg::" + type, qos, std::move(callbacks)));
     }

@@ -57,7 +57,6 @@ struct SupervisorNode::Impl {
   std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
   std::unique_ptr<transport::Subscriber<msg::ControllerStatus>> status_sub;
   std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
-  std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
   RequestDeduper dedupe;
   bool estop = false;
   std::uint64_t end_seq;
@@ -78,7 +77,6 @@ struct SupervisorNode::Impl {
     transport::QosProfile status_qos = stack_qos(kControllerStatus, cfg.stack);
     status_sub = p.create_subscriber<msg::ControllerStatus>(status_qos);
     param_sub = p.create_subscriber<msg::ParamRequest>(stack_qos(kParamRequest, cfg.stack));
-    event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, cfg.stack));
     publish_parameters(0, "", true, "", 0);
   }
 
@@ -159,8 +157,8 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   }
   s.log->info("scenario '{}': {} s, {} scheduled items; waiting for {} event readers", s.cfg.scenario.name,
               s.cfg.scenario.duration, schedule.size(), s.cfg.expect_event_readers);
-  // +1: this node's own event reader (it listens for a run_end from elsewhere) matches too.
-  while (!stop && !s.events.wait_for_matched(s.cfg.expect_event_readers + 1, std::chrono::milliseconds(100))) {
+  // The supervisor has no event reader of its own, so every matched reader is another process.
+  while (!stop && !s.events.wait_for_matched(s.cfg.expect_event_readers, std::chrono::milliseconds(100))) {
   }
   if (stop) return 0;
   auto announce = [&] {
@@ -174,9 +172,6 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   while (!stop && !ended) {
     const bool got = s.state_sub->wait_for_data(std::chrono::milliseconds(20));
     s.handle_params();
-    for (const msg::Event& e : s.event_sub->take_all()) {
-      if (e.kind == msg::EventKind::kRunEnd && e.source != s.cfg.name) ended = true;
-    }
     if (!started && Clock::now() - last_announce > std::chrono::milliseconds(200)) {
       announce();  // a reader that matched late still gets it; the plant ignores repeats
       last_announce = Clock::now();
@@ -198,7 +193,7 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
     s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops)", s.cfg.scenario.name, s.stats.last_seq,
                 s.stats.states, s.stats.estops);
     s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.stats.last_seq), s.cfg.scenario.name);
-    s.events.wait_for_matched(1, std::chrono::milliseconds(0));
+    if (!s.events.flush(std::chrono::seconds(5))) s.log->warn("run_end not acknowledged by every reader within 5 s");
   }
   return 0;
 }

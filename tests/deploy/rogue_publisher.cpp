@@ -1,6 +1,6 @@
 // A hostile participant for the secure-mode test (tests/deploy/secure_rogue_test.sh): publishes
 // absurd torques on joint_command, answering every joint_state it can see (state_seq = seq, so a
-// lockstep plant would take the command as the controller's) and also guessing state_seq once per
+// lockstep plant would take the command as the controller's; and the next seq ahead of time) and also guessing state_seq once per
 // millisecond when it sees none. Runs until SIGTERM/SIGINT or --seconds, then prints one line:
 //   rogue: writer=created|refused readers_matched=N states_seen=N commands_sent=N
 // (readers_matched: the most readers its joint_command writer was ever matched with).
@@ -100,6 +100,9 @@ int main(int argc, char** argv) {
     callbacks.on_data = [&](const msg::JointState& state) {
       ++states_seen;
       send(state.seq);
+      // Also answer the next state before it exists: queued at the plant ahead of the
+      // controller's answer, it wins the plant's wait whenever nothing (security) stops it.
+      send(state.seq + 1);
     };
     try {
       state_sub = participant->create_subscriber<msg::JointState>(state_qos, std::move(callbacks));

@@ -72,5 +72,5 @@ ExternalProject_Add(adaptarm_fuzzers
 foreach(target ${fuzz_targets})
   add_test(NAME ${target}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --bin-dir ${fuzz_bin} --seconds 20 ${target})
-  set_tests_properties(${target} PROPERTIES TIMEOUT 90 LABELS fuzz)
+  set_tests_properties(${target} PROPERTIES TIMEOUT 90 LABELS fuzz RESOURCE_LOCK cpu_heavy)
 endforeach()

@@ -83,6 +83,8 @@ class InMemoryPublisher final : public RawPublisher {
     slot_ = std::move(slot);
   }
   Status publish(const std::uint8_t* data, std::size_t size) override;
+  // Delivery is synchronous: whatever publish() returned from has reached every reader.
+  bool wait_for_acknowledgments(std::chrono::milliseconds) override { return true; }
   void matched_changed(int readers) { set_matched_count(readers); }
 
  private:

@@ -354,6 +354,10 @@ class CyclonePublisher final : public RawPublisher {
     return written;
   }
 
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    return dds_wait_for_acks(writer_, DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
+  }
+
  private:
   static void on_publication_matched(dds_entity_t, const dds_publication_matched_status_t status,
                                      void* self) {

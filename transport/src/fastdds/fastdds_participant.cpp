@@ -136,6 +136,14 @@ class FastPublisher final : public RawPublisher, private fdds::DataWriterListene
     return Status::success();
   }
 
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    const auto ms = timeout.count();
+    return writer_->wait_for_acknowledgments(
+               eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ms / 1000),
+                                              static_cast<std::uint32_t>((ms % 1000) * 1000000))) ==
+           ReturnCode_t::RETCODE_OK;
+  }
+
  private:
   void on_publication_matched(fdds::DataWriter*,
                               const fdds::PublicationMatchedStatus& status) override {

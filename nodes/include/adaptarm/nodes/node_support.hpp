@@ -26,6 +26,12 @@ struct StackSettings {
 /// is complete.
 transport::QosProfile stack_qos(std::string_view topic, const StackSettings& stack);
 
+/// For the writers of the four per-step topics (joint_state, joint_command, controller_status,
+/// plant_truth) and the recorder's readers of them: in lockstep also transient-local, so a
+/// recorder whose reader matched a moment after the writer still gets the run from step 0
+/// (volatile readers — controller, plant, supervisor — never get old samples).
+transport::QosProfile recorded_qos(std::string_view topic, const StackSettings& stack);
+
 inline Eigen::VectorXd to_eigen(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
@@ -44,6 +50,8 @@ class EventPublisher {
                double value = 0, double limit = 0);
   int matched_count() const { return pub_->matched_count(); }
   bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return pub_->wait_for_matched(n, timeout); }
+  /// Before exiting after a last event (run_end): until every reader acknowledged it.
+  bool flush(std::chrono::milliseconds timeout) { return pub_->wait_for_acknowledgments(timeout); }
 
  private:
   std::string source_;

@@ -94,6 +94,10 @@ class RawPublisher {
 
   /// Writes one sample as is: XCDR1 bytes including the encapsulation header.
   virtual Status publish(const std::uint8_t* data, std::size_t size) = 0;
+  /// Reliable writers: blocks until every matched reader acknowledged everything written, or
+  /// `timeout`; true if acknowledged. A process that writes a last sample (run_end) and exits
+  /// calls this first, or the sample may die with its participant.
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
 
   int matched_count() const;
   /// Blocks until at least `count` readers are matched or `timeout` passes; true if matched.
@@ -178,6 +182,7 @@ class Publisher {
   bool wait_for_matched(int count, std::chrono::milliseconds timeout) const {
     return raw_->wait_for_matched(count, timeout);
   }
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) { return raw_->wait_for_acknowledgments(timeout); }
   const std::string& topic_name() const { return raw_->topic_name(); }
 
  private:
