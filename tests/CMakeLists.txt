@@ -16,3 +16,5 @@ endif()
 # Deployment (compose, secure mode, rogue publishers) and the libFuzzer harnesses.
 add_subdirectory(deploy)
 add_subdirectory(fuzz)
+# Two hosts in two network namespaces joined by a veth pair (SPEC §9).
+add_subdirectory(netns)
