@@ -1,0 +1,199 @@
+#!/usr/bin/env bash
+# Lockstep over DDS vs a bare ping-pong, on this machine's loopback, in one run (SPEC §10).
+#   bench/lockstep/run_lockstep_bench.sh [BUILD_DIR] [SECONDS] [--realtime SECONDS]
+#     BUILD_DIR  default build (needs cli/adaptarm and bench/transport/bench_pingpong)
+#     SECONDS    wall time of each lockstep stepping phase and of each ping-pong (default 15)
+#     --realtime realtime 1 kHz Cyclone/Cyclone run length (default 60; 0 skips it)
+# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 205; one fresh domain per run, ~14 used).
+#
+# For every pairing plant/controller = fast/fast, cyclone/cyclone, fast/cyclone, cyclone/fast:
+#  (a) lockstep: `adaptarm controller` + `adaptarm plant --mode lockstep --wait-for-readers 1
+#      --stats`; a 2 s calibration run sizes --duration so the stepping lasts ~SECONDS of wall.
+#      rate = stats.steps / (end - plant log "starting at t = 0"), end = the earlier of the plant's
+#      and the controller's "stopped" lines (ms timestamps); discovery and start-up excluded;
+#  (b) bench_pingpong, ping = the plant's vendor, pong = the controller's, same message types
+#      (JointState -> JointCommand, 2 joints like the paper arm), lockstep QoS, same wall time;
+#  (c) once: Cyclone's ddsperf ping/pong (size 136), rate = mean per-second "cnt";
+#  (d) realtime 1 kHz Cyclone/Cyclone: deadline misses, state->command latency, period jitter.
+set -uo pipefail
+
+BUILD=build
+RUN_SECONDS=15
+REALTIME_SECONDS=60
+positional=()
+while (($#)); do
+  case "$1" in
+    --realtime) REALTIME_SECONDS=${2:?--realtime needs seconds}; shift 2 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    *) positional+=("$1"); shift ;;
+  esac
+done
+((${#positional[@]} > 0)) && BUILD=${positional[0]}
+((${#positional[@]} > 1)) && RUN_SECONDS=${positional[1]}
+
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+ADAPTARM="$BUILD/cli/adaptarm"
+PINGPONG="$BUILD/bench/transport/bench_pingpong"
+RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
+DOMAIN=${ADAPTARM_BENCH_DOMAIN:-205}
+for exe in "$ADAPTARM" "$PINGPONG"; do
+  [[ -x "$exe" ]] || { echo "run_lockstep_bench: $exe is not executable (build adaptarm bench_pingpong)" >&2; exit 1; }
+done
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/adaptarm_lockstep_bench.XXXXXX")
+BG=()
+cleanup() {
+  local p
+  for p in "${BG[@]}"; do kill "$p" 2>/dev/null; done
+  for p in "${BG[@]}"; do wait "$p" 2>/dev/null; done
+  [[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+short() { [[ $1 == fastdds ]] && echo fast || echo cyclone; }
+json_num() {  # file key -> first number after "key":
+  sed -n "s/.*\"$2\": *\([0-9.eE+-]*\).*/\1/p" "$1" | head -1
+}
+json_obj() {  # file object key -> "median p99 max"
+  local line
+  line=$(grep "\"$2\"" "$1" | head -1)
+  for k in median p99 max; do
+    sed -n "s/.*\"$k\": *\([0-9.eE+-]*\).*/\1/p" <<<"$line"
+  done | paste -sd' '
+}
+log_ms() {  # plant log, pattern -> ms since midnight of the first matching line
+  grep -m1 "$2" "$1" | sed -n 's/^\[\([0-9]*\):\([0-9]*\):\([0-9.]*\)\].*/\1 \2 \3/p' |
+    awk '{printf "%.0f\n", ($1 * 3600 + $2 * 60 + $3) * 1000}'
+}
+
+# lockstep PLANT_VENDOR CONTROLLER_VENDOR DURATION TAG -> "steps wall_s rate misses" (or "fail")
+lockstep() {
+  local pv=$1 cv=$2 dur=$3 tag=$4 dom=$DOMAIN
+  DOMAIN=$((DOMAIN + 1))
+  local plog="$WORK/$tag.plant.log" clog="$WORK/$tag.controller.log" stats="$WORK/$tag.json"
+  timeout $((RUN_SECONDS * 4 + 60)) "$ADAPTARM" controller --run "$RUN_FILE" --mode lockstep --dds "$cv" \
+    --domain "$dom" --log-level info >"$clog" 2>&1 &
+  local cpid=$!
+  BG+=("$cpid")
+  timeout $((RUN_SECONDS * 4 + 60)) "$ADAPTARM" plant --run "$RUN_FILE" --mode lockstep --dds "$pv" --domain "$dom" \
+    --duration "$dur" --wait-for-readers 1 --stats "$stats" --log-level info >"$plog" 2>&1
+  local prc=$?
+  wait "$cpid" 2>/dev/null
+  BG=()
+  local t0 t1 steps misses
+  t0=$(log_ms "$plog" "starting at t = 0")
+  # End of stepping: the plant's "stopped" line, or the controller's (it stops on the plant's
+  # run_end, published right after the last step) when that is earlier: the plant's line comes
+  # after its run_end flush, which can wait up to 5 s (Fast plant -> Cyclone controller).
+  t1=$(log_ms "$plog" "stopped at step")
+  local tc
+  tc=$(log_ms "$clog" "\] stopped:")
+  [[ -n "$tc" && -n "$t1" && "$tc" -lt "$t1" && "$tc" -gt "${t0:-0}" ]] && t1=$tc
+  steps=$(json_num "$stats" steps 2>/dev/null)
+  misses=$(json_num "$stats" deadline_misses 2>/dev/null)
+  if [[ $prc -ne 0 || -z "$t0" || -z "$t1" || -z "$steps" ]]; then
+    echo "lockstep $tag failed (plant rc $prc); plant log:" >&2
+    tail -n 5 "$plog" >&2
+    echo fail
+    return
+  fi
+  awk -v s="$steps" -v a="$t0" -v b="$t1" -v m="$misses" \
+    'BEGIN {d = b - a; if (d < 0) d += 86400000; if (d < 1) d = 1; printf "%d %.3f %.0f %s\n", s, d / 1000, s / (d / 1000), m}'
+}
+
+# pingpong PING_VENDOR PONG_VENDOR SECONDS -> "rate median_us p99_us" (or "fail")
+pingpong() {
+  local ping=$1 pong=$2 secs=$3 dom=$DOMAIN
+  DOMAIN=$((DOMAIN + 1))
+  "$PINGPONG" --role pong --dds "$pong" --domain "$dom" --joints 2 --seconds "$(awk -v s="$secs" 'BEGIN{print s + 30}')" \
+    >/dev/null 2>&1 &
+  local pid=$!
+  BG+=("$pid")
+  local out
+  out=$("$PINGPONG" --role ping --dds "$ping" --domain "$dom" --joints 2 --seconds "$secs" 2>&1)
+  wait "$pid" 2>/dev/null
+  BG=()
+  local rate med p99
+  rate=$(sed -n 's/.*rate=\([0-9.]*\)\/s.*/\1/p' <<<"$out")
+  med=$(sed -n 's/.*median_us=\([0-9.]*\).*/\1/p' <<<"$out")
+  p99=$(sed -n 's/.*p99_us=\([0-9.]*\).*/\1/p' <<<"$out")
+  if [[ -z "$rate" ]]; then echo "pingpong $ping->$pong failed: $out" >&2; echo fail; return; fi
+  echo "$rate $med $p99"
+}
+
+echo "# adaptarm lockstep bench: $(date -u '+%Y-%m-%d %H:%M:%S UTC'), $(nproc) CPUs, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "# ${RUN_SECONDS} s per phase; run file $(basename "$RUN_FILE")"
+rows=()
+for pairing in "fastdds fastdds" "cyclonedds cyclonedds" "fastdds cyclonedds" "cyclonedds fastdds"; do
+  read -r pv cv <<<"$pairing"
+  name="$(short "$pv")-$(short "$cv")"
+  # Calibration: 2000 steps give the rate that sizes the measured run.
+  read -r _ _ cal_rate _ <<<"$(lockstep "$pv" "$cv" 2 "$name.cal")"
+  [[ "$cal_rate" =~ ^[0-9]+$ ]] || cal_rate=5000
+  duration=$(awk -v r="$cal_rate" -v s="$RUN_SECONDS" 'BEGIN {d = r * s / 1000; if (d < 2) d = 2; printf "%.0f\n", d}')
+  read -r steps wall ls_rate misses <<<"$(lockstep "$pv" "$cv" "$duration" "$name")"
+  if [[ "$steps" == fail ]]; then
+    rows+=("$name fail - - - - - -"); continue
+  fi
+  read -r pp_rate pp_med pp_p99 <<<"$(pingpong "$pv" "$cv" "$wall")"
+  echo "# $name: lockstep $steps steps in $wall s ($misses deadline misses); ping-pong median $pp_med us, p99 $pp_p99 us" >&2
+  rows+=("$name $ls_rate $pp_rate $steps $wall $misses $pp_med $pp_p99")
+done
+
+# (c) ddsperf, once (Cyclone both sides, its own types; prints RTT/2 and a per-second count).
+dd_rate="n/a"
+dd_half=""
+if command -v ddsperf >/dev/null; then
+  dom=$DOMAIN; DOMAIN=$((DOMAIN + 1))
+  ddsperf -i "$dom" -D $((RUN_SECONDS + 5)) pong >/dev/null 2>&1 &
+  pid=$!; BG+=("$pid")
+  ddsperf -i "$dom" -D "$RUN_SECONDS" ping size 136 >"$WORK/ddsperf.log" 2>&1
+  wait "$pid" 2>/dev/null; BG=()
+  # Per-second lines "... size 136 mean 21.0us min ... 50% 20.2us ... cnt 23621"; skip the first.
+  read -r dd_rate dd_half <<<"$(awk '/ size [0-9]+ mean / {n++; if (n == 1) next; for (i = 1; i < NF; i++) {
+        if ($i == "cnt") c += $(i + 1); if ($i == "50%") { v = $(i + 1); sub("us", "", v); h += v } } k++ }
+        END { if (k) printf "%.0f %.1f\n", c / k, h / k; else print "n/a" }' "$WORK/ddsperf.log")"
+else
+  echo "# ddsperf not installed (apt-get install cyclonedds-tools)" >&2
+fi
+
+echo
+printf '| %-15s | %13s | %19s | %5s | %12s |\n' "plant-ctrl" "lockstep rt/s" "bare ping-pong rt/s" "ratio" "ddsperf rt/s"
+printf '|%s|%s|%s|%s|%s|\n' "-----------------" "--------------:" "--------------------:" "------:" "-------------:"
+for row in "${rows[@]}"; do
+  read -r name ls pp _ <<<"$row"
+  ratio=$(awk -v a="$ls" -v b="$pp" 'BEGIN { if (a + 0 > 0 && b + 0 > 0) printf "%.0f %%", 100 * a / b; else print "-" }')
+  printf '| %-15s | %13s | %19s | %5s | %12s |\n' "$name" "$ls" "$pp" "$ratio" "$dd_rate"
+done
+[[ -n "$dd_half" ]] && echo "ddsperf (Cyclone/Cyclone, size 136): median printed latency $dd_half us = RTT/2"
+echo "details (steps, stepping wall s, deadline misses, ping-pong median/p99 RTT us):"
+for row in "${rows[@]}"; do
+  read -r name _ _ steps wall misses med p99 <<<"$row"
+  echo "  $name: $steps steps, $wall s, $misses misses; ping-pong RTT median $med us, p99 $p99 us"
+done
+
+# (d) realtime 1 kHz, Cyclone/Cyclone.
+if ((REALTIME_SECONDS > 0)); then
+  dom=$DOMAIN; DOMAIN=$((DOMAIN + 1))
+  stats="$WORK/realtime.json"
+  timeout $((REALTIME_SECONDS + 60)) "$ADAPTARM" controller --run "$RUN_FILE" --mode realtime --period 0.001 \
+    --dds cyclonedds --domain "$dom" >"$WORK/rt.controller.log" 2>&1 &
+  cpid=$!; BG+=("$cpid")
+  timeout $((REALTIME_SECONDS + 60)) "$ADAPTARM" plant --run "$RUN_FILE" --mode realtime --period 0.001 \
+    --dds cyclonedds --domain "$dom" --duration "$REALTIME_SECONDS" --wait-for-readers 1 --stats "$stats" \
+    >"$WORK/rt.plant.log" 2>&1
+  prc=$?
+  wait "$cpid" 2>/dev/null; BG=()
+  echo
+  if [[ $prc -ne 0 || ! -s "$stats" ]]; then
+    echo "realtime run failed (plant rc $prc):"; tail -n 5 "$WORK/rt.plant.log"
+  else
+    read -r lmed lp99 lmax <<<"$(json_obj "$stats" latency_us)"
+    read -r jmed jp99 jmax <<<"$(json_obj "$stats" period_jitter_us)"
+    echo "realtime 1 kHz cyclone-cyclone, ${REALTIME_SECONDS} s: steps $(json_num "$stats" steps)," \
+         "deadline misses $(json_num "$stats" deadline_misses), safe-mode entries $(json_num "$stats" safe_mode_entries)"
+    echo "  state->command latency us: median $lmed, p99 $lp99, max $lmax"
+    echo "  period jitter us:          median $jmed, p99 $jp99, max $jmax"
+  fi
+fi
+echo "# load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
