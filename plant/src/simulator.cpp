@@ -66,8 +66,17 @@ void ArmSimulator::acceleration(double t, const Eigen::VectorXd& q, const Eigen:
   friction_.evaluate(qd, friction_torque_);
   disturbances_.evaluate(t, disturbance_);
   rhs_ = tau - disturbance_ - cqd_ - gravity_ - friction_torque_;
-  mass_llt_.compute(mass_);
   qdd = rhs_;
+  if (mass_.rows() == 2) {
+    // Two joints (the paper's arm): Cramer's rule on the SPD 2×2 M is exact enough (M is well
+    // conditioned, det > 0) and several times cheaper than a dynamic-size Cholesky, which
+    // dominates the in-process sim's cost (SPEC §10 real-time factor).
+    const double det = mass_(0, 0) * mass_(1, 1) - mass_(0, 1) * mass_(1, 0);
+    qdd[0] = (mass_(1, 1) * rhs_[0] - mass_(0, 1) * rhs_[1]) / det;
+    qdd[1] = (mass_(0, 0) * rhs_[1] - mass_(1, 0) * rhs_[0]) / det;
+    return;
+  }
+  mass_llt_.compute(mass_);
   mass_llt_.solveInPlace(qdd);
 }
 
