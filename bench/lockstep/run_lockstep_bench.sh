@@ -4,6 +4,8 @@
 #     BUILD_DIR  default build (needs cli/adaptarm and bench/transport/bench_pingpong)
 #     SECONDS    wall time of each lockstep stepping phase and of each ping-pong (default 15)
 #     --realtime realtime 1 kHz Cyclone/Cyclone run length (default 60; 0 skips it)
+#     --repeat N lockstep + ping-pong alternated N times per pairing, best rate of each kept
+#                (a loaded machine slows one phase more than the other; default 1)
 # Env: ADAPTARM_BENCH_DOMAIN first domain id (default 205; one fresh domain per run, ~14 used).
 #
 # For every pairing plant/controller = fast/fast, cyclone/cyclone, fast/cyclone, cyclone/fast:
@@ -20,10 +22,12 @@ set -uo pipefail
 BUILD=build
 RUN_SECONDS=15
 REALTIME_SECONDS=60
+REPEAT=1
 positional=()
 while (($#)); do
   case "$1" in
     --realtime) REALTIME_SECONDS=${2:?--realtime needs seconds}; shift 2 ;;
+    --repeat) REPEAT=${2:?--repeat needs a count}; shift 2 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) positional+=("$1"); shift ;;
   esac
@@ -131,12 +135,20 @@ for pairing in "fastdds fastdds" "cyclonedds cyclonedds" "fastdds cyclonedds" "c
   read -r _ _ cal_rate _ <<<"$(lockstep "$pv" "$cv" 2 "$name.cal")"
   [[ "$cal_rate" =~ ^[0-9]+$ ]] || cal_rate=5000
   duration=$(awk -v r="$cal_rate" -v s="$RUN_SECONDS" 'BEGIN {d = r * s / 1000; if (d < 2) d = 2; printf "%.0f\n", d}')
-  read -r steps wall ls_rate misses <<<"$(lockstep "$pv" "$cv" "$duration" "$name")"
+  best_ls=0 best_pp=0 steps=fail
+  for ((rep = 0; rep < REPEAT; rep++)); do
+    read -r r_steps r_wall r_ls r_misses <<<"$(lockstep "$pv" "$cv" "$duration" "$name.$rep")"
+    [[ "$r_steps" == fail ]] && continue
+    read -r r_pp r_med r_p99 <<<"$(pingpong "$pv" "$cv" "$r_wall")"
+    echo "# $name: lockstep $r_steps steps in $r_wall s = $r_ls/s ($r_misses deadline misses);" \
+         "ping-pong $r_pp/s, RTT median $r_med us, p99 $r_p99 us" >&2
+    if ((r_ls > best_ls)); then best_ls=$r_ls steps=$r_steps wall=$r_wall misses=$r_misses; fi
+    if [[ "$r_pp" =~ ^[0-9]+$ ]] && ((r_pp > best_pp)); then best_pp=$r_pp pp_med=$r_med pp_p99=$r_p99; fi
+  done
   if [[ "$steps" == fail ]]; then
     rows+=("$name fail - - - - - -"); continue
   fi
-  read -r pp_rate pp_med pp_p99 <<<"$(pingpong "$pv" "$cv" "$wall")"
-  echo "# $name: lockstep $steps steps in $wall s ($misses deadline misses); ping-pong median $pp_med us, p99 $pp_p99 us" >&2
+  ls_rate=$best_ls pp_rate=$best_pp
   rows+=("$name $ls_rate $pp_rate $steps $wall $misses $pp_med $pp_p99")
 done
 
@@ -150,9 +162,10 @@ if command -v ddsperf >/dev/null; then
   ddsperf -i "$dom" -D "$RUN_SECONDS" ping size 136 >"$WORK/ddsperf.log" 2>&1
   wait "$pid" 2>/dev/null; BG=()
   # Per-second lines "... size 136 mean 21.0us min ... 50% 20.2us ... cnt 23621"; skip the first.
-  read -r dd_rate dd_half <<<"$(awk '/ size [0-9]+ mean / {n++; if (n == 1) next; for (i = 1; i < NF; i++) {
-        if ($i == "cnt") c += $(i + 1); if ($i == "50%") { v = $(i + 1); sub("us", "", v); h += v } } k++ }
-        END { if (k) printf "%.0f %.1f\n", c / k, h / k; else print "n/a" }' "$WORK/ddsperf.log")"
+  read -r dd_rate dd_half <<<"$(awk '/ size [0-9]+ mean / {n++; c1 = 0; h1 = 0; for (i = 1; i < NF; i++) {
+        if ($i == "cnt") c1 = $(i + 1); if ($i == "50%") { v = $(i + 1); sub("us", "", v); h1 = v } }
+        if (n == 1) { fc = c1; fh = h1; next } c += c1; h += h1; k++ }
+        END { if (k) printf "%.0f %.1f\n", c / k, h / k; else if (n) printf "%.0f %.1f\n", fc, fh; else print "n/a" }' "$WORK/ddsperf.log")"
 else
   echo "# ddsperf not installed (apt-get install cyclonedds-tools)" >&2
 fi
