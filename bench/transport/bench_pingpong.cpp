@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
 
@@ -57,15 +58,15 @@ Options parse(int argc, char** argv) {
   return options;
 }
 
-QosProfile lockstep_qos() {
-  // The lockstep defaults without the deadline (a bench must not pay for the watchdog twice).
-  QosProfile qos = TopicTraits<msg::JointState>::default_qos(ClockMode::kLockstep, 0.001);
-  qos.deadline_s.reset();
-  return qos;
-}
+// Exactly the QoS of a lockstep stack (SPEC §10 compares like with like): the loop writers'
+// recorded_qos (reliable, transient-local, keep-last 4096) and the loop readers' stack_qos
+// (volatile, with the lockstep deadline watchdog).
+const adaptarm::nodes::StackSettings kLockstep{};
+QosProfile writer_qos(std::string_view topic) { return adaptarm::nodes::recorded_qos(topic, kLockstep); }
+QosProfile reader_qos(std::string_view topic) { return adaptarm::nodes::stack_qos(topic, kLockstep); }
 
 int run_pong(Participant& participant, const Options& options) {
-  auto commands = participant.create_publisher<msg::JointCommand>(lockstep_qos());
+  auto commands = participant.create_publisher<msg::JointCommand>(writer_qos(topics::kJointCommand));
   msg::JointCommand command;
   command.tau.assign(std::size_t(options.joints), 0.0);
   SubscriberCallbacks<msg::JointState> callbacks;
@@ -75,7 +76,7 @@ int run_pong(Participant& participant, const Options& options) {
     command.stamp_ns = state.stamp_ns;
     (void)commands->publish(command);
   };
-  auto states = participant.create_subscriber<msg::JointState>(lockstep_qos(), callbacks);
+  auto states = participant.create_subscriber<msg::JointState>(reader_qos(topics::kJointState), callbacks);
   // The middleware thread answers in on_data. This thread ends the process cleanly (a killed Fast
   // process leaves /dev/shm files behind) once the ping has come and gone, or at --seconds.
   const auto end = Clock::now() + std::chrono::duration<double>(options.seconds);
@@ -90,8 +91,8 @@ int run_pong(Participant& participant, const Options& options) {
 }
 
 int run_ping(Participant& participant, const Options& options) {
-  auto states = participant.create_publisher<msg::JointState>(lockstep_qos());
-  auto commands = participant.create_subscriber<msg::JointCommand>(lockstep_qos());
+  auto states = participant.create_publisher<msg::JointState>(writer_qos(topics::kJointState));
+  auto commands = participant.create_subscriber<msg::JointCommand>(reader_qos(topics::kJointCommand));
   if (!states->wait_for_matched(1, std::chrono::seconds(15)) ||
       !commands->wait_for_matched(1, std::chrono::seconds(15))) {
     std::fprintf(stderr, "ping: no pong matched within 15 s\n");

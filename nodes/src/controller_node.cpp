@@ -218,6 +218,7 @@ struct ControllerNode::Impl {
   }
 
   void publish_status(const msg::JointState& s) {
+    if (status_pub->matched_count() == 0) return;  // telemetry nobody listens to is not built
     const auto& tel = runner.controller().telemetry();
     status.stamp_ns = s.stamp_ns;
     status.seq = command.seq;
@@ -282,6 +283,11 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
       s.stats.deadline_misses = misses;
       reported_misses = misses;
     }
+  }
+  // As the plant: what a recorder has not acknowledged yet would die with the writers.
+  if (!s.command_pub->wait_for_acknowledgments(std::chrono::seconds(2)) ||
+      !s.status_pub->wait_for_acknowledgments(std::chrono::seconds(2))) {
+    s.log->warn("joint_command/controller_status not acknowledged by every reader within 2 s");
   }
   s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} params accepted, {} refused", s.stats.commands,
               s.stats.invalid_states, s.stats.resent, s.stats.params_accepted, s.stats.params_refused);

@@ -236,6 +236,8 @@ struct PlantNode::Impl {
     state_msg.tau = to_std(runner.applied_torque());
     publish_ns_ring[seq % publish_ns_ring.size()] = static_cast<std::int64_t>(monotonic_ns());
     if (auto s = state_pub->publish(state_msg); !s) log->error("joint_state not sent: {}", s.message());
+    // The truth costs M, C, G evaluations (finite differences for a URDF arm): only for a reader.
+    if (truth_pub->matched_count() == 0) return;
     const plant::PlantTruth truth = runner.truth();
     truth_msg.stamp_ns = state_msg.stamp_ns;
     truth_msg.seq = seq;
@@ -452,12 +454,18 @@ int PlantNode::run(const std::atomic<bool>& stop) {
   // Without a supervisor the plant ends the run itself; with one, it waits for its run_end.
   if (s.finished() && !s.cfg.wait_for_supervisor) {
     s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.runner.seq()), "duration reached");
-    if (!s.events.flush(std::chrono::seconds(5))) s.log->warn("run_end not acknowledged by every reader within 5 s");
+    if (!s.events.flush(std::chrono::seconds(2))) s.log->warn("run_end not acknowledged by every reader within 2 s");
   }
   const auto end_wait = Clock::now() + std::chrono::seconds(30);
   while (s.cfg.wait_for_supervisor && !s.run_ended && !stop && Clock::now() < end_wait) {
     s.event_sub->wait_for_data(std::chrono::milliseconds(50));
     s.handle_inputs(stats_);
+  }
+  // Samples still unacknowledged (a recorder a few steps behind) die with the writer: flush
+  // the per-step topics before going (bounded: a reader that left never acknowledges).
+  if (!s.state_pub->wait_for_acknowledgments(std::chrono::seconds(2)) ||
+      !s.truth_pub->wait_for_acknowledgments(std::chrono::seconds(2))) {
+    s.log->warn("joint_state/plant_truth not acknowledged by every reader within 2 s");
   }
   s.log->info("stopped at step {}: {} commands applied, {} deadline misses, {} safe-mode entries, {} dropped, {} stale",
               s.runner.seq(), stats_.commands_applied, stats_.deadline_misses, stats_.safe_mode_entries,

@@ -193,7 +193,7 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
     s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops)", s.cfg.scenario.name, s.stats.last_seq,
                 s.stats.states, s.stats.estops);
     s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.stats.last_seq), s.cfg.scenario.name);
-    if (!s.events.flush(std::chrono::seconds(5))) s.log->warn("run_end not acknowledged by every reader within 5 s");
+    if (!s.events.flush(std::chrono::seconds(2))) s.log->warn("run_end not acknowledged by every reader within 2 s");
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 //   scan: states=N suspect_hits=N max_abs_tau=X last_seq=N
 // and exits 0 if states > 0 and no state carried the suspect torque, 1 otherwise, 2 on bad input.
 //   recorded_torque_scan FILE.mcap SUSPECT_TORQUE
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -32,7 +33,8 @@ int main(int argc, char** argv) {
         return;
       }
       ++states;
-      last_seq = state.seq;
+      // Log time is reception time: a repaired sample can be logged after a newer one.
+      last_seq = std::max(last_seq, state.seq);
       bool suspect_seen = false;
       for (double tau : state.tau) {
         max_abs_tau = std::max(max_abs_tau, std::abs(tau));

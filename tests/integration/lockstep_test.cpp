@@ -3,6 +3,7 @@
 // recorder (what we compare is what was recorded).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "adaptarm/config/run_config.hpp"
@@ -69,8 +70,11 @@ TEST_P(LockstepEqualsSim, RecordedStatesEqualTheInProcessRun) {
 
   // The plant re-sends state 0 until the controller answers (start-up handshake): keep one per
   // seq, after checking the repeats are identical.
+  // Log time is reception time (a repaired sample may be logged after a newer one): order by seq.
+  auto recorded = read_topic<msg::JointState>(dir.file("run.mcap"), "adaptarm/joint_state");
+  std::stable_sort(recorded.begin(), recorded.end(), [](const auto& a, const auto& b) { return a.seq < b.seq; });
   std::vector<msg::JointState> states;
-  for (auto& s : read_topic<msg::JointState>(dir.file("run.mcap"), "adaptarm/joint_state")) {
+  for (auto& s : recorded) {
     if (!states.empty() && s.seq == states.back().seq) {
       EXPECT_EQ(s, states.back());
       continue;
