@@ -26,7 +26,7 @@ TEST(Plots, RunFiguresAndScenarioOverlayAreWritten) {
   try {
     find_gnuplot();
   } catch (const ReportError& e) {
-    GTEST_SKIP() << e.what();
+    FAIL() << "gnuplot is part of the set-up (tools/setup.sh): " << e.what();
   }
   const std::string dir = testing::fresh_test_dir();
   testing::SyntheticRun rbf, wn;
@@ -68,7 +68,7 @@ TEST(Plots, GnuplotErrorsAreReportedWithItsOutput) {
   try {
     gnuplot = find_gnuplot();
   } catch (const ReportError& e) {
-    GTEST_SKIP() << e.what();
+    FAIL() << "gnuplot is part of the set-up (tools/setup.sh): " << e.what();
   }
   const std::string dir = testing::fresh_test_dir();
   std::ofstream(dir + "/bad.gp") << "this_is_not_a_gnuplot_command\n";

@@ -60,7 +60,7 @@ TEST(ReportVsSim, LockstepRecordingGivesTheSimMetrics) {
   for (transport::Vendor v : transport::available_vendors()) {
     if (v != transport::Vendor::kInMemory) dds = std::string(transport::to_string(v));
   }
-  if (dds.empty()) GTEST_SKIP() << "no DDS backend built: a multi-process stack cannot run";
+  ASSERT_FALSE(dds.empty()) << "no DDS backend built (tools/setup.sh installs both): a multi-process stack cannot run";
 
   // The paper's nominal case, shortened to 3 s (window from 1 s) to keep the test quick.
   const std::string dir = testing::fresh_test_dir();

@@ -361,7 +361,7 @@ class CycloneSerializer : public ::testing::Test {
   void SetUp() override {
     const auto available = vendors();
     if (std::find(available.begin(), available.end(), Vendor::kCycloneDds) == available.end()) {
-      GTEST_SKIP() << "Cyclone DDS backend not built";
+      FAIL() << "Cyclone DDS backend not built (tools/setup.sh installs it)";
     }
     participant_ = make_participant(config_for(Vendor::kCycloneDds));
   }
