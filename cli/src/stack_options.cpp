@@ -1,6 +1,11 @@
 #include "stack_options.hpp"
 
+#include <sched.h>
 #include <spdlog/spdlog.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "adaptarm/config/config_error.hpp"
 #include "adaptarm/transport/builtin_backends.hpp"
@@ -29,6 +34,10 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   cmd.add_option("--lockstep-deadline", lockstep_deadline, "Lockstep: peer silence treated as a deadline miss [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority 1-99 and mlockall for a realtime loop (needs root or CAP_SYS_NICE); 0 = off")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
   cmd.add_option("--log-level", log_level, "trace | debug | info | warn | error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
@@ -38,6 +47,19 @@ void StackOptions::start_process() const {
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
   nodes::ShutdownFlag::install();
+  if (rt_priority > 0) {
+    // Like ros2_control's thread_priority + lock_memory: the loop must not wait for the
+    // scheduler or a page fault. Threads created later (the middleware's) inherit the policy.
+    sched_param param{};
+    param.sched_priority = rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+      throw std::runtime_error("--rt-priority " + std::to_string(rt_priority) + ": sched_setscheduler(SCHED_FIFO): " +
+                               std::strerror(errno) + " (needs root or CAP_SYS_NICE)");
+    }
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      spdlog::warn("--rt-priority: mlockall failed ({}): page faults may add latency", std::strerror(errno));
+    }
+  }
 }
 
 nodes::StackSettings StackOptions::stack() const {

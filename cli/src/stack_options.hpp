@@ -26,6 +26,7 @@ struct StackOptions {
   double period = 1e-3;  ///< --period, else the run file's control_period, else 1 ms
   double lockstep_deadline = 0.5;
   std::string log_level = "info";
+  int rt_priority = 0;  ///< > 0: SCHED_FIFO at this priority and locked memory (realtime loops)
 
   /// `need`: which of robot/controller/scenario this verb needs ("rcs").
   void add_to(CLI::App& cmd, const std::string& need);
