@@ -26,7 +26,7 @@ transport::QosProfile stack_qos(std::string_view topic, const StackSettings& sta
     if (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand ||
         topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth) {
       qos.reliability = transport::QosProfile::Reliability::kReliable;
-      qos.depth = 4096;  // ~1 s of lockstep steps of slack for a descheduled recorder
+      qos.depth = 16384;  // a few seconds of lockstep steps of slack for a descheduled recorder
     }
   }
   return qos;

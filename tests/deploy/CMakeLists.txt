@@ -24,7 +24,7 @@ target_link_libraries(recorded_torque_scan PRIVATE adaptarm::mcap adaptarm::tran
 add_test(NAME deploy_compose_mirror_launch
          COMMAND ${deploy_dir}/compose_mirror_launch_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
                  $<TARGET_FILE:recorded_torque_scan> 151)
-set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy)
+set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
 
 # Secure mode: a rogue without identity, one with a valid identity but no grant for
 # joint_command, and one with a self-signed grant; the plant must never apply their torque.
@@ -36,11 +36,11 @@ foreach(pairing fastdds cyclonedds)
   add_test(NAME deploy_secure_rogue_${pairing}
            COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
                    $<TARGET_FILE:rogue_publisher> $<TARGET_FILE:recorded_torque_scan> ${pairing} ${secure_domain})
-  set_tests_properties(deploy_secure_rogue_${pairing} PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
+  set_tests_properties(deploy_secure_rogue_${pairing} PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
   math(EXPR secure_domain "${secure_domain} + 1")
 endforeach()
 # The same rogue without security: proves the test above can fail (the plant applies its torque).
 add_test(NAME deploy_insecure_rogue_is_applied
          COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
                  $<TARGET_FILE:rogue_publisher> $<TARGET_FILE:recorded_torque_scan> insecure 155)
-set_tests_properties(deploy_insecure_rogue_is_applied PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy)
+set_tests_properties(deploy_insecure_rogue_is_applied PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)

@@ -9,6 +9,6 @@ add_dependencies(adaptarm_stack_harness adaptarm)
 add_executable(test_integration lockstep_test.cpp failure_test.cpp)
 target_link_libraries(test_integration PRIVATE adaptarm_stack_harness adaptarm::sim adaptarm::nodes adaptarm::transport_all
   GTest::gtest_main adaptarm_warnings)
-# Multi-process stacks (and the fuzzers) take every core while they run: one at a time, so a
-# starved recorder or a slow shutdown never decides a result (RESOURCE_LOCK cpu_heavy).
-gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
+# Multi-process stacks take every core while they run: alone (RUN_SERIAL), so a recorder starved
+# by a neighbouring test never decides a result; the fuzzers hold the same lock.
+gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)

@@ -7,4 +7,4 @@ if(NOT TARGET adaptarm)
 endif()
 add_test(NAME netns_two_hosts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh $<TARGET_FILE:adaptarm> ${PROJECT_SOURCE_DIR} 171)
-set_tests_properties(netns_two_hosts PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy SKIP_RETURN_CODE 77)
+set_tests_properties(netns_two_hosts PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
