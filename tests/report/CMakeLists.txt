@@ -12,4 +12,4 @@ target_link_libraries(test_report PRIVATE adaptarm::report adaptarm::sim adaptar
 target_compile_definitions(test_report PRIVATE
   ADAPTARM_EXE="$<TARGET_FILE:adaptarm>" ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
 add_dependencies(test_report adaptarm)
-gtest_discover_tests(test_report DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy)
+gtest_discover_tests(test_report DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
