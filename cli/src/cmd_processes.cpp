@@ -2,7 +2,11 @@
 // parses flags, loads config, builds its node on a participant and runs it.
 #include <spdlog/spdlog.h>
 
+#include <condition_variable>
+#include <cstdlib>
 #include <fstream>
+#include <mutex>
+#include <thread>
 
 #include "adaptarm/nodes/controller_node.hpp"
 #include "adaptarm/nodes/plant_node.hpp"
@@ -13,6 +17,36 @@
 #include "stack_options.hpp"
 
 namespace adaptarm::cli {
+namespace {
+
+// Destroys the node, then its participant, within a bound: a middleware teardown that hangs
+// (seen with Fast DDS 2.9 writers whose Cyclone readers left first) must not turn a finished run
+// into a process the launcher has to kill. Past the bound the process exits with the run's code.
+template <class Node>
+int bounded_teardown(int rc, std::unique_ptr<Node>& node, std::unique_ptr<transport::Participant>& participant) {
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock<std::mutex> lock(m);
+    if (!cv.wait_for(lock, std::chrono::seconds(3), [&] { return done; })) {
+      spdlog::warn("DDS teardown still running after 3 s: exiting without waiting for it");
+      spdlog::default_logger()->flush();
+      std::_Exit(rc);
+    }
+  });
+  node.reset();
+  participant.reset();
+  {
+    std::lock_guard<std::mutex> lock(m);
+    done = true;
+  }
+  cv.notify_all();
+  watchdog.join();
+  return rc;
+}
+
+}  // namespace
 
 void register_plant(CLI::App& app, std::function<int()>& run) {
   struct Options {
@@ -61,10 +95,10 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
         if (!o->wait_for_supervisor) c.scenario = sc;
       }
       auto participant = o->stack.participant();
-      nodes::PlantNode node(std::move(c), *participant);
-      const int rc = node.run(nodes::ShutdownFlag::flag());
-      if (!o->stats_file.empty()) write_plant_stats(o->stats_file, node.stats(), o->stack.period);
-      return rc;
+      auto node = std::make_unique<nodes::PlantNode>(std::move(c), *participant);
+      const int rc = node->run(nodes::ShutdownFlag::flag());
+      if (!o->stats_file.empty()) write_plant_stats(o->stats_file, node->stats(), o->stack.period);
+      return bounded_teardown(rc, node, participant);
     };
   });
 }
@@ -92,8 +126,8 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
       c.wait_for_command_readers = o->command_readers;
       c.wait_for_status_readers = o->status_readers;
       auto participant = o->stack.participant();
-      nodes::ControllerNode node(std::move(c), *participant);
-      return node.run(nodes::ShutdownFlag::flag());
+      auto node = std::make_unique<nodes::ControllerNode>(std::move(c), *participant);
+      return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
     };
   });
 }
@@ -118,8 +152,8 @@ void register_supervisor(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.expect_event_readers = o->expect;
       auto participant = o->stack.participant();
-      nodes::SupervisorNode node(std::move(c), *participant);
-      return node.run(nodes::ShutdownFlag::flag());
+      auto node = std::make_unique<nodes::SupervisorNode>(std::move(c), *participant);
+      return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
     };
   });
 }
@@ -156,8 +190,8 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.stop_on_run_end = !o->keep_running;
       auto participant = o->stack.participant();
-      nodes::RecorderNode node(std::move(c), *participant);
-      return node.run(nodes::ShutdownFlag::flag());
+      auto node = std::make_unique<nodes::RecorderNode>(std::move(c), *participant);
+      return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
     };
   });
 }

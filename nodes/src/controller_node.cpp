@@ -285,9 +285,9 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     }
   }
   // As the plant: what a recorder has not acknowledged yet would die with the writers.
-  if (!s.command_pub->wait_for_acknowledgments(std::chrono::seconds(2)) ||
-      !s.status_pub->wait_for_acknowledgments(std::chrono::seconds(2))) {
-    s.log->warn("joint_command/controller_status not acknowledged by every reader within 2 s");
+  if (!s.command_pub->wait_for_acknowledgments(std::chrono::seconds(1)) ||
+      !s.status_pub->wait_for_acknowledgments(std::chrono::seconds(1))) {
+    s.log->warn("joint_command/controller_status not acknowledged by every reader within 1 s");
   }
   s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} params accepted, {} refused", s.stats.commands,
               s.stats.invalid_states, s.stats.resent, s.stats.params_accepted, s.stats.params_refused);
