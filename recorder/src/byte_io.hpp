@@ -30,7 +30,7 @@ class ByteWriter {
   /// Map<string,string>: u32 byte length of the entries, then key, value, key, value...
   void string_map(const KeyValueMap& map);
   /// Reserves a u64 at the current end; returns its position for patch_u64().
-  size_t placeholder_u64() {
+  size_t reserve_length_u64() {
     const size_t at = out_.size();
     u64(0);
     return at;

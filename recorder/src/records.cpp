@@ -3,12 +3,12 @@
 namespace adaptarm::recorder::detail {
 namespace {
 
-/// Writes opcode and a content-length placeholder, runs `content`, patches the length.
+/// Writes opcode and reserves the content length, runs `content`, then writes the length in.
 template <typename Content>
 void append_record(std::vector<uint8_t>& out, Opcode opcode, Content&& content) {
   ByteWriter w(out);
   w.u8(static_cast<uint8_t>(opcode));
-  const size_t length_at = w.placeholder_u64();
+  const size_t length_at = w.reserve_length_u64();
   content(w);
   w.patch_u64(length_at, out.size() - length_at - 8);
 }
