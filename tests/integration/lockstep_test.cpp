@@ -93,9 +93,8 @@ TEST_P(LockstepEqualsSim, RecordedStatesEqualTheInProcessRun) {
 
   // Every recorded state equals the in-process run bit for bit: the plant and controller
   // processes run the very code of the in-process loop and CDR carries doubles exactly.
-  // Completeness: a Cyclone recorder gets every state. A Fast DDS 2.9 recorder intermittently
-  // misses a block of states at lockstep speed (known defect, docs/design.md); for it this test
-  // checks only that whatever was recorded is exact.
+  // Completeness: every state 0..N is recorded, whichever vendor records (reliable per-step
+  // topics, transient-local in lockstep, a history deep enough for the recorder to fall behind).
   ASSERT_FALSE(states.empty());
   std::size_t mismatches = 0;
   for (const auto& st : states) {
@@ -103,13 +102,8 @@ TEST_P(LockstepEqualsSim, RecordedStatesEqualTheInProcessRun) {
     if (st.q != q_ref[st.seq] || st.qd != qd_ref[st.seq]) ++mismatches;
   }
   EXPECT_EQ(mismatches, 0u);
-  const std::size_t absent = q_ref.size() - states.size();
-  if (c.plant_dds == "cyclonedds") {
-    EXPECT_EQ(absent, 0u) << "every state 0..N recorded (reliable, transient-local in lockstep)";
-    EXPECT_EQ(states.back().q, q_ref.back());
-  } else if (absent > 0) {
-    std::cout << "[ note ] Fast DDS recorder: " << absent << " of " << q_ref.size() << " states not recorded\n";
-  }
+  EXPECT_EQ(q_ref.size() - states.size(), 0u) << "states not recorded";
+  EXPECT_EQ(states.back().q, q_ref.back());
 }
 
 INSTANTIATE_TEST_SUITE_P(

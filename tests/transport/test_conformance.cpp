@@ -185,6 +185,45 @@ TEST_P(Conformance, TransientLocalLateJoinerGetsTheLastSample) {
   EXPECT_EQ(got[0], make_sample<msg::ParamEvent>(3));
 }
 
+// The lockstep recorder relies on the writer keeping its whole declared depth (16384) for a
+// reader that fell behind. Fast DDS's default resource limits (400 per instance) used to cap it.
+TEST_P(Conformance, TransientLocalLateJoinerGetsTheWholeKeepLastDepth) {
+  constexpr int kDepth = 2000;
+  constexpr std::uint64_t kPublished = kDepth + 500;
+  QosProfile qos;
+  qos.durability = QosProfile::Durability::kTransientLocal;
+  qos.depth = kDepth;
+  auto pub = writer_side_->create_publisher<msg::JointState>(qos);
+  for (std::uint64_t seq = 1; seq <= kPublished; ++seq) {
+    ASSERT_TRUE(pub->publish(make_sample<msg::JointState>(seq)).ok());
+  }
+  auto late = reader_side_->create_subscriber<msg::JointState>(qos);
+  ASSERT_TRUE(late->wait_for_matched(1, kMatchTimeout));
+  const std::vector<msg::JointState> got = take_n(*late, kDepth);
+  ASSERT_EQ(got.size(), std::size_t{kDepth});
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].seq, kPublished - kDepth + 1 + i);
+}
+
+// A reader that does not take for a while (a recorder busy writing a chunk) still holds its
+// whole keep-last depth once the writer's samples are acknowledged.
+TEST_P(Conformance, KeepLastReaderQueuesTheWholeDepthWhileNotTaking) {
+  constexpr int kDepth = 2000;
+  constexpr std::uint64_t kPublished = kDepth + 500;
+  QosProfile qos;
+  qos.depth = kDepth;
+  auto sub = reader_side_->create_subscriber<msg::JointState>(qos);
+  auto pub = writer_side_->create_publisher<msg::JointState>(qos);
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(sub->wait_for_matched(1, kMatchTimeout));
+  for (std::uint64_t seq = 1; seq <= kPublished; ++seq) {
+    ASSERT_TRUE(pub->publish(make_sample<msg::JointState>(seq)).ok());
+  }
+  ASSERT_TRUE(pub->wait_for_acknowledgments(std::chrono::milliseconds(10000)));
+  const std::vector<msg::JointState> got = sub->take_all();
+  ASSERT_EQ(got.size(), std::size_t{kDepth});
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].seq, kPublished - kDepth + 1 + i);
+}
+
 TEST_P(Conformance, VolatileReaderDoesNotMatchRequestForTransientLocal) {
   QosProfile volatile_qos;
   QosProfile tl_qos;

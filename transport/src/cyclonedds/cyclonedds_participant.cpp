@@ -58,6 +58,14 @@ class Qos {
                      profile.history == QosProfile::History::kKeepAll ? DDS_HISTORY_KEEP_ALL
                                                                        : DDS_HISTORY_KEEP_LAST,
                      profile.depth);
+    // What a transient-local writer keeps for late joiners follows DURABILITY_SERVICE, whose
+    // default is keep-last 1: without this a recorder that joined late got one sample, not depth.
+    if (profile.durability == QosProfile::Durability::kTransientLocal) {
+      dds_qset_durability_service(
+          qos_, 0,
+          profile.history == QosProfile::History::kKeepAll ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+          profile.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    }
     const dds_duration_t lease =
         profile.lease_s ? static_cast<dds_duration_t>(*profile.lease_s * 1e9) : DDS_INFINITY;
     switch (profile.liveliness) {

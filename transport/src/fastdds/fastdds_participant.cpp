@@ -6,6 +6,7 @@
 
 #include "fastdds_backend.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -91,12 +92,22 @@ void apply_profile(const QosProfile& profile, EndpointQos& qos) {
   qos.durability().kind = profile.durability == QosProfile::Durability::kTransientLocal
                               ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
                               : fdds::VOLATILE_DURABILITY_QOS;
+  // Resource limits follow the history, so the declared depth is the only limit (Fast's defaults,
+  // 5000 samples and 400 per instance, are below the lockstep recorder's 16384; Fast 2.9 widens
+  // them for keyless types today, which the conformance suite checks). adaptarm types are keyless.
+  auto& limits = qos.resource_limits();
+  limits.max_instances = 1;
   if (profile.history == QosProfile::History::kKeepAll) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    limits.max_samples = fdds::LENGTH_UNLIMITED;
+    limits.max_samples_per_instance = fdds::LENGTH_UNLIMITED;
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = profile.depth;
+    limits.max_samples = profile.depth;
+    limits.max_samples_per_instance = profile.depth;
   }
+  limits.allocated_samples = std::min(limits.allocated_samples, profile.depth);
   switch (profile.liveliness) {
     case QosProfile::Liveliness::kAutomatic:
       qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
