@@ -6,6 +6,7 @@
 #     --realtime realtime 1 kHz Cyclone/Cyclone run length (default 60; 0 skips it)
 #     --repeat N lockstep + ping-pong alternated N times per pairing, best rate of each kept
 #                (a loaded machine slows one phase more than the other; default 1)
+#     --pairings "fast-fast cyclone-cyclone ..." the pairings to run (default: all four)
 # Env: ADAPTARM_BENCH_DOMAIN first domain id (default 205; one fresh domain per run, ~14 used).
 #
 # For every pairing plant/controller = fast/fast, cyclone/cyclone, fast/cyclone, cyclone/fast:
@@ -23,11 +24,13 @@ BUILD=build
 RUN_SECONDS=15
 REALTIME_SECONDS=60
 REPEAT=1
+PAIRINGS="fast-fast cyclone-cyclone fast-cyclone cyclone-fast"
 positional=()
 while (($#)); do
   case "$1" in
     --realtime) REALTIME_SECONDS=${2:?--realtime needs seconds}; shift 2 ;;
     --repeat) REPEAT=${2:?--repeat needs a count}; shift 2 ;;
+    --pairings) PAIRINGS=${2:?--pairings needs a list}; shift 2 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) positional+=("$1"); shift ;;
   esac
@@ -128,9 +131,10 @@ pingpong() {
 echo "# adaptarm lockstep bench: $(date -u '+%Y-%m-%d %H:%M:%S UTC'), $(nproc) CPUs, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "# ${RUN_SECONDS} s per phase; run file $(basename "$RUN_FILE")"
 rows=()
-for pairing in "fastdds fastdds" "cyclonedds cyclonedds" "fastdds cyclonedds" "cyclonedds fastdds"; do
-  read -r pv cv <<<"$pairing"
-  name="$(short "$pv")-$(short "$cv")"
+long() { [[ $1 == fast ]] && echo fastdds || echo cyclonedds; }
+for name in $PAIRINGS; do
+  pv=$(long "${name%-*}") cv=$(long "${name#*-}")
+  [[ "$(short "$pv")-$(short "$cv")" == "$name" ]] || { echo "run_lockstep_bench: unknown pairing '$name'" >&2; exit 1; }
   # Calibration: 2000 steps give the rate that sizes the measured run.
   read -r _ _ cal_rate _ <<<"$(lockstep "$pv" "$cv" 2 "$name.cal")"
   [[ "$cal_rate" =~ ^[0-9]+$ ]] || cal_rate=5000

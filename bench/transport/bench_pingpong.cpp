@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -34,6 +36,7 @@ struct Options {
   int joints = 7;
   int warmup = 200;
   std::string vendor_config;  // TransportConfig::vendor_config_file
+  std::string wait = "thread";  // ping: "thread" (wait_for_data) or "callback" (answer in on_data)
 };
 
 Options parse(int argc, char** argv) {
@@ -50,6 +53,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--joints") options.joints = std::stoi(value);
     else if (flag == "--warmup") options.warmup = std::stoi(value);
     else if (flag == "--vendor-config") options.vendor_config = value;
+    else if (flag == "--wait") options.wait = value;
     else throw std::invalid_argument("unknown flag '" + flag + "'");
   }
   if (options.role != "ping" && options.role != "pong") {
@@ -146,6 +150,78 @@ int run_ping(Participant& participant, const Options& options) {
   return 0;
 }
 
+// Ping answering from its on_data callback, as the lockstep plant does: the next state is
+// published from the middleware thread that delivered the reply (no hand-off to another thread).
+int run_ping_callback(Participant& participant, const Options& options) {
+  auto states = participant.create_publisher<msg::JointState>(writer_qos(topics::kJointState));
+  msg::JointState state;
+  state.q.assign(std::size_t(options.joints), 0.1);
+  state.qd.assign(std::size_t(options.joints), 0.2);
+  state.tau.assign(std::size_t(options.joints), 0.3);
+  std::mutex mutex;
+  std::condition_variable done;
+  std::vector<double> rtt_us;
+  rtt_us.reserve(400000);
+  Clock::time_point sent_at, measure_from, end_at = Clock::time_point::max();
+  bool finished = false;
+  std::uint64_t seq = 0;
+  const auto send_next = [&] {  // mutex held
+    state.seq = ++seq;
+    state.stamp_ns = std::uint64_t(Clock::now().time_since_epoch().count());
+    sent_at = Clock::now();
+    (void)states->publish(state);
+  };
+  SubscriberCallbacks<msg::JointCommand> callbacks;
+  callbacks.on_data = [&](const msg::JointCommand& reply) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (finished || reply.state_seq != seq) return;
+    const auto now = Clock::now();
+    if (seq > std::uint64_t(options.warmup)) {
+      if (rtt_us.empty()) measure_from = sent_at;
+      rtt_us.push_back(std::chrono::duration<double, std::micro>(now - sent_at).count());
+    }
+    if (seq == std::uint64_t(options.warmup)) end_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.seconds));
+    if (now >= end_at) {
+      finished = true;
+      done.notify_all();
+      return;
+    }
+    send_next();
+  };
+  auto commands = participant.create_subscriber<msg::JointCommand>(reader_qos(topics::kJointCommand), callbacks);
+  if (!states->wait_for_matched(1, std::chrono::seconds(15)) ||
+      !commands->wait_for_matched(1, std::chrono::seconds(15))) {
+    std::fprintf(stderr, "ping: no pong matched within 15 s\n");
+    return 2;
+  }
+  std::unique_lock<std::mutex> lock(mutex);
+  std::uint64_t timeouts = 0;
+  send_next();
+  while (!finished) {
+    // A lost reply (none expected: reliable) would stall the chain: re-send after 1 s.
+    const std::uint64_t before = seq;
+    if (!done.wait_for(lock, std::chrono::seconds(1), [&] { return finished || seq != before; })) {
+      ++timeouts;
+      send_next();
+    }
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - measure_from).count();
+  lock.unlock();
+  commands.reset();
+  if (rtt_us.empty()) {
+    std::fprintf(stderr, "ping: no round trip completed\n");
+    return 3;
+  }
+  std::sort(rtt_us.begin(), rtt_us.end());
+  const auto percentile = [&](double p) {
+    return rtt_us[std::min(rtt_us.size() - 1, std::size_t(p * double(rtt_us.size())))];
+  };
+  std::printf("ping=%s wait=callback round_trips=%zu rate=%.0f/s median_us=%.1f p99_us=%.1f timeouts=%llu\n",
+              std::string(to_string(options.vendor)).c_str(), rtt_us.size(), double(rtt_us.size()) / elapsed,
+              percentile(0.5), percentile(0.99), static_cast<unsigned long long>(timeouts));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,7 +234,8 @@ int main(int argc, char** argv) {
     config.topic_prefix = "adaptarm_bench/";
     config.vendor_config_file = options.vendor_config;
     auto participant = make_participant(config);
-    return options.role == "ping" ? run_ping(*participant, options) : run_pong(*participant, options);
+    if (options.role == "pong") return run_pong(*participant, options);
+    return options.wait == "callback" ? run_ping_callback(*participant, options) : run_ping(*participant, options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_pingpong: %s\n", e.what());
     return 1;

@@ -189,7 +189,7 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
       c.options.writer.chunk_size = o->chunk_size;
       c.stack = o->stack.stack();
       c.stop_on_run_end = !o->keep_running;
-      auto participant = o->stack.participant();
+      auto participant = o->stack.participant(/*bulk_receiver=*/true);
       auto node = std::make_unique<nodes::RecorderNode>(std::move(c), *participant);
       return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
     };

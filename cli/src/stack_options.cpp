@@ -73,7 +73,7 @@ nodes::StackSettings StackOptions::stack() const {
   return s;
 }
 
-std::unique_ptr<transport::Participant> StackOptions::participant() const {
+std::unique_ptr<transport::Participant> StackOptions::participant(bool bulk_receiver) const {
   transport::register_builtin_backends();
   transport::TransportConfig t;
   t.vendor = dds.empty() ? transport::default_vendor() : transport::vendor_from_string(dds);
@@ -81,6 +81,7 @@ std::unique_ptr<transport::Participant> StackOptions::participant() const {
   t.topic_prefix = prefix;
   t.partition = partition;
   t.vendor_config_file = vendor_config;
+  t.bulk_receiver = bulk_receiver;
   return transport::make_participant(t);
 }
 

@@ -34,7 +34,8 @@ struct StackOptions {
   /// Installs the log level and the signal handler; call first in the verb's body.
   void start_process() const;
   nodes::StackSettings stack() const;
-  std::unique_ptr<transport::Participant> participant() const;
+  /// `bulk_receiver`: see TransportConfig::bulk_receiver (the recorder).
+  std::unique_ptr<transport::Participant> participant(bool bulk_receiver = false) const;
   /// robot/controller/scenario from --run, each overridable by its own flag; the scenario is bound
   /// to the robot. Throws config::ConfigError if a needed file is missing.
   config::RobotConfig robot() const;

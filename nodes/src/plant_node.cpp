@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <condition_variable>
 #include <deque>
 #include <mutex>
 #include <thread>
@@ -54,7 +55,18 @@ struct PlantNode::Impl {
   std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
   std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
 
-  // Written by middleware callbacks, read by the loop.
+  // Lockstep: the loop state below is stepped by on_lockstep_command (middleware thread) and by
+  // the loop thread on deadline misses, frozen states and e-stop; loop_mutex serialises them.
+  std::mutex loop_mutex;
+  std::condition_variable loop_wake;  // the loop thread must take over (see on_lockstep_command)
+  Clock::time_point last_period_end;  // when the newest state went out
+  bool loop_active = false;
+  bool any_command = false;
+  std::optional<msg::JointCommand> pending_command;  // an answer not applied yet
+  std::atomic<std::thread::id> loop_owner{};          // the thread holding loop_mutex, if any
+  PlantNodeStats* loop_stats = nullptr;  // the run's stats while loop_active
+
+  // Realtime: written by the middleware callback, read by the loop.
   std::mutex mutex;
   std::optional<msg::JointCommand> rt_command;  // realtime: newest command
   std::int64_t rt_command_arrival_ns = 0;
@@ -86,7 +98,11 @@ struct PlantNode::Impl {
     truth_pub = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));
     param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
     transport::SubscriberCallbacks<msg::JointCommand> command_callbacks;
-    if (st.mode == transport::ClockMode::kRealtime) {
+    if (st.mode == transport::ClockMode::kLockstep) {
+      // The step runs in the middleware thread that delivers the answer: handing it to the loop
+      // thread cost a wake-up per step, ~40 % of the round-trip rate (docs/performance.md).
+      command_callbacks.on_data = [this](const msg::JointCommand& cmd) { on_lockstep_command(cmd); };
+    } else {
       command_callbacks.on_data = [this](const msg::JointCommand& cmd) {
         std::lock_guard<std::mutex> lock(mutex);
         rt_command = cmd;
@@ -323,56 +339,117 @@ struct PlantNode::Impl {
     return false;
   }
 
-  // Lockstep: one period per command answering the current state (SPEC §3.2).
-  void run_lockstep(const std::atomic<bool>& stop, PlantNodeStats& stats) {
-    const auto deadline = std::chrono::duration<double>(cfg.stack.lockstep_deadline_s);
-    bool any_command = false;
-    publish_state(stats);
-    while (!stop && !finished() && !run_ended) {
-      handle_inputs(stats);
-      const std::uint64_t seq = runner.seq();
-      std::optional<Eigen::VectorXd> command;
-      // Frozen state stream: no state was sent, so no answer can come. E-stop: the controller
-      // stopped commanding and the plant would ignore a command anyway. Neither waits.
-      const bool frozen = active_fault(FaultKind::FreezeState) != nullptr || estop;
-      auto start = Clock::now();
-      while (!frozen && !command && !stop) {
-        const auto waited = Clock::now() - start;
-        if (any_command && waited >= deadline) break;
-        const auto slice = any_command ? std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - waited)
-                                       : std::chrono::nanoseconds(kStartupResend);
-        if (!command_sub->wait_for_data(slice)) {
-          if (!any_command) {
-            publish_state(stats);  // discovery may have eaten the first one
-            handle_inputs(stats);
-          }
-          continue;
-        }
-        for (const msg::JointCommand& c : command_sub->take_all()) {
-          if (c.state_seq == seq && c.tau.size() == static_cast<std::size_t>(runner.dof())) {
-            command = to_eigen(c.tau);
-          } else {
-            ++stats.commands_stale;
-          }
-        }
+  // --- lockstep: one period per command answering the current state (SPEC §3.2) ----------
+
+  // Frozen state stream: no state was sent, so no answer can come. E-stop: the controller stopped
+  // commanding and the plant would ignore a command anyway. Neither waits for a command.
+  bool free_running() const { return active_fault(FaultKind::FreezeState) != nullptr || estop; }
+
+  bool loop_done() const { return finished() || run_ended; }
+
+  // One period once the wait for the current state's command is over (loop_mutex held): with the
+  // command, or without it (a deadline miss, unless e-stopped); then the next state goes out.
+  void finish_period(std::optional<Eigen::VectorXd> command, PlantNodeStats& stats) {
+    std::string reason = "no joint_command within the deadline";
+    if (command) {
+      any_command = true;
+      if (active_fault(FaultKind::DropCommands)) {
+        command.reset();
+        ++stats.commands_dropped;
+        reason = "fault injection: commands dropped";
       }
-      if (stop) break;
-      std::string reason = "no joint_command within the deadline";
-      if (command) {
-        any_command = true;
-        if (active_fault(FaultKind::DropCommands)) {
-          command.reset();
-          ++stats.commands_dropped;
-          reason = "fault injection: commands dropped";
-        }
-      }
-      if (!command && !estop) {
-        ++stats.deadline_misses;
-        if (!safe) events.publish(msg::EventKind::kDeadlineMissed, stamp(seq), reason, -1, stats.deadline_misses);
-      }
-      advance(command, reason, stats);
-      publish_state(stats);
     }
+    if (!command && !estop) {
+      ++stats.deadline_misses;
+      if (!safe) events.publish(msg::EventKind::kDeadlineMissed, stamp(runner.seq()), reason, -1, stats.deadline_misses);
+    }
+    advance(command, reason, stats);
+    publish_state(stats);
+    last_period_end = Clock::now();
+  }
+
+  // The middleware thread steps the plant on the answer to the current state. The loop thread
+  // is woken only when it has to take over (run over, frozen state, e-stop), not every step.
+  void on_lockstep_command(const msg::JointCommand& c) {
+    if (loop_owner.load() == std::this_thread::get_id()) {
+      // Delivered from inside our own publish (in-process delivery is synchronous in the
+      // in-memory backend and in Cyclone): keep it for the drain loop instead of recursing.
+      pending_command = c;
+      return;
+    }
+    std::lock_guard<std::mutex> lock(loop_mutex);
+    const LoopOwner owner(loop_owner);
+    if (!loop_active) return;
+    pending_command = c;
+    drain_commands(*loop_stats);
+    if (free_running() || loop_done()) loop_wake.notify_all();
+  }
+
+  // Applies commands one period each, iteratively: publishing a state can deliver its answer
+  // synchronously, which lands in pending_command again (loop_mutex held by this thread).
+  void drain_commands(PlantNodeStats& stats) {
+    while (pending_command && !loop_done()) {
+      const msg::JointCommand c = std::move(*pending_command);
+      pending_command.reset();
+      if (c.state_seq != runner.seq() || c.tau.size() != static_cast<std::size_t>(runner.dof())) {
+        ++stats.commands_stale;
+        continue;
+      }
+      handle_inputs(stats);  // requests, events and schedule items take effect at the step boundary
+      if (free_running() || loop_done()) break;  // the loop thread steps without a command
+      finish_period(to_eigen(c.tau), stats);
+    }
+    pending_command.reset();
+  }
+
+  /// Marks the thread holding loop_mutex, so a synchronous delivery on it is recognised.
+  struct LoopOwner {
+    explicit LoopOwner(std::atomic<std::thread::id>& id) : id_(id) { id_.store(std::this_thread::get_id()); }
+    ~LoopOwner() { id_.store(std::thread::id()); }
+    std::atomic<std::thread::id>& id_;
+  };
+
+  void run_lockstep(const std::atomic<bool>& stop, PlantNodeStats& stats) {
+    const auto deadline = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(cfg.stack.lockstep_deadline_s));
+    std::unique_lock<std::mutex> lock(loop_mutex);
+    std::optional<LoopOwner> owner(std::in_place, loop_owner);
+    loop_stats = &stats;
+    loop_active = true;
+    any_command = false;
+    publish_state(stats);
+    last_period_end = Clock::now();
+    drain_commands(stats);
+    while (!stop && !loop_done()) {
+      handle_inputs(stats);
+      if (free_running()) {
+        finish_period(std::nullopt, stats);
+        drain_commands(stats);
+        continue;
+      }
+      // Before the first command, re-send state 0 every kStartupResend (discovery may have eaten
+      // it); after it, a period without an answer within the deadline is a miss.
+      const auto due = last_period_end + (any_command ? deadline : std::chrono::duration_cast<Clock::duration>(kStartupResend));
+      const std::uint64_t seq = runner.seq();
+      // Wakes at `due`, on stop (polled each 50 ms: the flag is not ours to notify) or when the
+      // middleware thread hands over; steps made meanwhile move `due` on.
+      owner.reset();
+      loop_wake.wait_until(lock, std::min(due, Clock::now() + std::chrono::milliseconds(50)),
+                           [&] { return loop_done() || free_running() || stop; });
+      owner.emplace(loop_owner);
+      if (stop || loop_done() || runner.seq() != seq || Clock::now() < due) continue;
+      handle_inputs(stats);  // an e-stop that came while waiting is not a deadline miss
+      if (free_running()) continue;
+      if (!any_command) {
+        publish_state(stats);
+        last_period_end = Clock::now();
+      } else {
+        finish_period(std::nullopt, stats);
+      }
+      drain_commands(stats);
+    }
+    loop_active = false;  // no step after this, whatever arrives
+    loop_stats = nullptr;
   }
 
   // Realtime: wall-clock period, zero-order hold on the newest command.

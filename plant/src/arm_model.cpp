@@ -21,6 +21,13 @@ void ArmModel::coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& 
   cqd.noalias() = C * qd;
 }
 
+void ArmModel::dynamics_terms(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
+                              Eigen::VectorXd& cqd, Eigen::VectorXd& G) const {
+  mass_matrix(q, M);
+  coriolis_vector(q, qd, cqd);
+  gravity(q, G);
+}
+
 double ArmModel::kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                 Eigen::MatrixXd& M) const {
   mass_matrix(q, M);

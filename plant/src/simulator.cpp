@@ -60,9 +60,7 @@ void ArmSimulator::reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0, 
 
 void ArmSimulator::acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                 const Eigen::VectorXd& tau, Eigen::VectorXd& qdd) {
-  model_->mass_matrix(q, mass_);
-  model_->coriolis_vector(q, qd, cqd_);
-  model_->gravity(q, gravity_);
+  model_->dynamics_terms(q, qd, mass_, cqd_, gravity_);
   friction_.evaluate(qd, friction_torque_);
   disturbances_.evaluate(t, disturbance_);
   rhs_ = tau - disturbance_ - cqd_ - gravity_ - friction_torque_;

@@ -62,6 +62,31 @@ void TwoLinkPaperArm::gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) cons
   G[1] = m2 * l2 * g * c12;
 }
 
+void TwoLinkPaperArm::dynamics_terms(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
+                                     Eigen::VectorXd& cqd, Eigen::VectorXd& G) const {
+  // The formulas of mass_matrix, coriolis_vector and gravity, with sin q2 and cos q2 from one
+  // sincos: trigonometry is most of the cost of a forward-dynamics stage (SPEC §10 sim speed).
+  const double m1 = tip_mass1(), m2 = tip_mass2(), l1 = params_.l1, l2 = params_.l2;
+  const double g = params_.g;
+  double s2 = 0, c2 = 0;
+  ::sincos(q[1], &s2, &c2);
+  const double m12 = m2 * l2 * l2 + m2 * l1 * l2 * c2;
+  M.resize(2, 2);
+  M(0, 0) = (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2 * m2 * l1 * l2 * c2;
+  M(0, 1) = m12;
+  M(1, 0) = m12;
+  M(1, 1) = m2 * l2 * l2;
+  const double h = m2 * l1 * l2 * s2;
+  cqd.resize(2);
+  cqd[0] = -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]);
+  cqd[1] = h * qd[0] * qd[0];
+  const double c12 = std::cos(q[0] + q[1]);
+  const double c_first = params_.paper_typo_g1 ? c2 : std::cos(q[0]);
+  G.resize(2);
+  G[0] = (m1 + m2) * l1 * g * c_first + m2 * l2 * g * c12;
+  G[1] = m2 * l2 * g * c12;
+}
+
 double TwoLinkPaperArm::potential_energy(const Eigen::VectorXd& q) const {
   const double height1 = params_.l1 * std::sin(q[0]);
   const double height2 = height1 + params_.l2 * std::sin(q[0] + q[1]);

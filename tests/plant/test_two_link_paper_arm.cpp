@@ -76,6 +76,32 @@ TEST(TwoLinkPaperArm, GravityIsGradientOfPotentialEnergy) {
   }
 }
 
+// The simulator integrates with dynamics_terms; the controllers' models and the truth topic use
+// the three separate functions. They must agree bit for bit (lockstep equals sim, recorded
+// truth equals the integrated plant), with payloads and with the printed-G1 flag.
+TEST(TwoLinkPaperArm, DynamicsTermsEqualTheSeparateFunctionsBitForBit) {
+  std::mt19937_64 rng(12);
+  for (const bool typo : {false, true}) {
+    TwoLinkParams params;
+    params.paper_typo_g1 = typo;
+    TwoLinkPaperArm arm(params);
+    arm.set_payload(1, 0.7);
+    Eigen::MatrixXd M, M_ref;
+    Eigen::VectorXd cqd, cqd_ref, G, G_ref;
+    for (int trial = 0; trial < kRandomStates; ++trial) {
+      const Eigen::VectorXd q = test::random_vector(rng, 2, 4 * M_PI);
+      const Eigen::VectorXd qd = test::random_vector(rng, 2, 5.0);
+      arm.dynamics_terms(q, qd, M, cqd, G);
+      arm.mass_matrix(q, M_ref);
+      arm.coriolis_vector(q, qd, cqd_ref);
+      arm.gravity(q, G_ref);
+      EXPECT_EQ(M, M_ref);
+      EXPECT_EQ(cqd, cqd_ref);
+      EXPECT_EQ(G, G_ref);
+    }
+  }
+}
+
 TEST(TwoLinkPaperArm, TypoFlagReproducesPrintedG1) {
   TwoLinkParams params;
   params.paper_typo_g1 = true;

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -25,6 +26,7 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 namespace adaptarm::transport::detail {
 namespace {
@@ -128,6 +130,20 @@ void apply_profile(const QosProfile& profile, EndpointQos& qos) {
   qos.data_sharing().off();
 }
 
+// See TransportConfig::bulk_receiver. Transports a vendor config chose are kept; only the
+// socket buffers are raised then.
+void make_bulk_receiver(fdds::DomainParticipantQos& qos) {
+  constexpr std::uint32_t kSocketBuffer = 4u << 20;
+  if (qos.transport().use_builtin_transports) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->receiveBufferSize = kSocketBuffer;
+    udp->sendBufferSize = kSocketBuffer;
+    qos.transport().user_transports.push_back(udp);
+    qos.transport().use_builtin_transports = false;
+  }
+  if (qos.transport().listen_socket_buffer_size == 0) qos.transport().listen_socket_buffer_size = kSocketBuffer;
+}
+
 class FastParticipant;
 
 class FastPublisher final : public RawPublisher, private fdds::DataWriterListener {
@@ -173,13 +189,22 @@ class FastSubscriber final : public RawSubscriber, private fdds::DataReaderListe
   ~FastSubscriber() override;
 
  private:
+  // One loaned batch per notification rather than take_next_sample() per sample: every take
+  // walks the reader's history, with a gettid syscall per change in Debian's Fast 2.9 build
+  // (perf), which is what a reader waiting for repairs spends its time on.
   void on_data_available(fdds::DataReader* reader) override {
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const std::int64_t received = info.reception_timestamp.to_ns();
-      deliver(RawSample{sample_.data, sample_.size, info.source_timestamp.to_ns(),
-                        received > 0 ? received : wall_clock_ns()});
+    for (;;) {
+      fdds::LoanableSequence<CdrSample> samples;
+      fdds::SampleInfoSeq infos;
+      if (reader->take(samples, infos) != ReturnCode_t::RETCODE_OK) return;
+      for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+        const fdds::SampleInfo& info = infos[i];
+        if (!info.valid_data) continue;
+        const std::int64_t received = info.reception_timestamp.to_ns();
+        deliver(RawSample{samples[i].data, samples[i].size, info.source_timestamp.to_ns(),
+                          received > 0 ? received : wall_clock_ns()});
+      }
+      reader->return_loan(samples, infos);
     }
   }
   void on_subscription_matched(fdds::DataReader*,
@@ -192,7 +217,6 @@ class FastSubscriber final : public RawSubscriber, private fdds::DataReaderListe
   }
 
   FastParticipant& owner_;
-  CdrSample sample_;  // only touched by the listener thread
   fdds::Topic* topic_ = nullptr;
   fdds::DataReader* reader_ = nullptr;
 };
@@ -222,6 +246,7 @@ class FastParticipant final : public Participant {
       }
     }
     qos.name("adaptarm");
+    if (config.bulk_receiver) make_bulk_receiver(qos);
     participant_ = factory->create_participant(config.domain_id, qos);
     if (participant_ == nullptr) {
       throw std::runtime_error("fastdds: create_participant failed for domain " +

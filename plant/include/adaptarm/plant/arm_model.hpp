@@ -48,6 +48,12 @@ class ArmModel {
   /// Gravity torque G(q), size n [N·m].
   virtual void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const = 0;
 
+  /// M(q), C(q, q̇) q̇ and G(q) in one call: what forward dynamics needs at every integration
+  /// stage. The default calls the three functions above; a model that shares work between them
+  /// (the two-link arm's sines and cosines) overrides it. Same results as the three calls.
+  virtual void dynamics_terms(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
+                              Eigen::VectorXd& cqd, Eigen::VectorXd& G) const;
+
   /// Potential energy of the arm (and payloads) in the gravity field [J], up to a constant.
   virtual double potential_energy(const Eigen::VectorXd& q) const = 0;
 

@@ -36,6 +36,8 @@ class TwoLinkPaperArm final : public ArmModel {
   void coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::VectorXd& cqd) const override;
   void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const override;
+  void dynamics_terms(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
+                      Eigen::VectorXd& cqd, Eigen::VectorXd& G) const override;
   /// m1 g l1 s1 + m2 g (l1 s1 + l2 s12) with the payloads included; always the physical one.
   double potential_energy(const Eigen::VectorXd& q) const override;
   /// A payload on link i adds to the tip mass m_{i+1}.

@@ -53,6 +53,12 @@ struct TransportConfig {
   /// Optional vendor configuration passed through: a Fast DDS XML profiles file (its default
   /// participant profile applies) or a Cyclone config (file path, file:// URI or XML text).
   std::string vendor_config_file;
+  /// A participant that takes in many topics at loop speed and must not fall behind or lose any
+  /// (the recorder). Fast DDS then receives over UDPv4 only, with 4 MiB socket buffers: its
+  /// shared-memory ports overflow while the consumer is busy, and a Fast reader that has to
+  /// wait for repairs walks its whole history on every take, so it never catches up
+  /// (docs/dds-interop.md, "Recorder"). Cyclone needs nothing: unchanged.
+  bool bulk_receiver = false;
 };
 
 /// One sample as serialized bytes, for the recorder. Valid only during the callback.
