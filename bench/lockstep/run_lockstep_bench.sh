@@ -15,7 +15,9 @@
 #      rate = stats.steps / (end - plant log "starting at t = 0"), end = the earlier of the plant's
 #      and the controller's "stopped" lines (ms timestamps); discovery and start-up excluded;
 #  (b) bench_pingpong, ping = the plant's vendor, pong = the controller's, same message types
-#      (JointState -> JointCommand, 2 joints like the paper arm), lockstep QoS, same wall time;
+#      (JointState -> JointCommand, 2 joints like the paper arm), lockstep QoS, same wall time,
+#      both sides answering in their middleware callback as the lockstep plant and controller do
+#      (the ratio's denominator); and, for reference, a ping waiting on its own thread;
 #  (c) once: Cyclone's ddsperf ping/pong (size 136), rate = mean per-second "cnt";
 #  (d) realtime 1 kHz Cyclone/Cyclone: deadline misses, state->command latency, period jitter.
 set -uo pipefail
@@ -108,16 +110,16 @@ lockstep() {
     'BEGIN {d = b - a; if (d < 0) d += 86400000; if (d < 1) d = 1; printf "%d %.3f %.0f %s\n", s, d / 1000, s / (d / 1000), m}'
 }
 
-# pingpong PING_VENDOR PONG_VENDOR SECONDS -> "rate median_us p99_us" (or "fail")
+# pingpong PING_VENDOR PONG_VENDOR SECONDS WAIT(callback|thread) -> "rate median_us p99_us" (or "fail")
 pingpong() {
-  local ping=$1 pong=$2 secs=$3 dom=$DOMAIN
+  local ping=$1 pong=$2 secs=$3 wait=$4 dom=$DOMAIN
   DOMAIN=$((DOMAIN + 1))
   "$PINGPONG" --role pong --dds "$pong" --domain "$dom" --joints 2 --seconds "$(awk -v s="$secs" 'BEGIN{print s + 30}')" \
     >/dev/null 2>&1 &
   local pid=$!
   BG+=("$pid")
   local out
-  out=$("$PINGPONG" --role ping --dds "$ping" --domain "$dom" --joints 2 --seconds "$secs" 2>&1)
+  out=$("$PINGPONG" --role ping --dds "$ping" --domain "$dom" --joints 2 --seconds "$secs" --wait "$wait" 2>&1)
   wait "$pid" 2>/dev/null
   BG=()
   local rate med p99
@@ -139,21 +141,23 @@ for name in $PAIRINGS; do
   read -r _ _ cal_rate _ <<<"$(lockstep "$pv" "$cv" 2 "$name.cal")"
   [[ "$cal_rate" =~ ^[0-9]+$ ]] || cal_rate=5000
   duration=$(awk -v r="$cal_rate" -v s="$RUN_SECONDS" 'BEGIN {d = r * s / 1000; if (d < 2) d = 2; printf "%.0f\n", d}')
-  best_ls=0 best_pp=0 steps=fail
+  best_ls=0 best_pp=0 best_th=0 steps=fail
   for ((rep = 0; rep < REPEAT; rep++)); do
     read -r r_steps r_wall r_ls r_misses <<<"$(lockstep "$pv" "$cv" "$duration" "$name.$rep")"
     [[ "$r_steps" == fail ]] && continue
-    read -r r_pp r_med r_p99 <<<"$(pingpong "$pv" "$cv" "$r_wall")"
+    read -r r_pp r_med r_p99 <<<"$(pingpong "$pv" "$cv" "$r_wall" callback)"
+    read -r r_th _ _ <<<"$(pingpong "$pv" "$cv" "$r_wall" thread)"
     echo "# $name: lockstep $r_steps steps in $r_wall s = $r_ls/s ($r_misses deadline misses);" \
-         "ping-pong $r_pp/s, RTT median $r_med us, p99 $r_p99 us" >&2
+         "ping-pong $r_pp/s, RTT median $r_med us, p99 $r_p99 us; ping waiting on a thread $r_th/s" >&2
+    if [[ "$r_th" =~ ^[0-9]+$ ]] && ((r_th > best_th)); then best_th=$r_th; fi
     if ((r_ls > best_ls)); then best_ls=$r_ls steps=$r_steps wall=$r_wall misses=$r_misses; fi
     if [[ "$r_pp" =~ ^[0-9]+$ ]] && ((r_pp > best_pp)); then best_pp=$r_pp pp_med=$r_med pp_p99=$r_p99; fi
   done
   if [[ "$steps" == fail ]]; then
-    rows+=("$name fail - - - - - -"); continue
+    rows+=("$name fail - - - - - - -"); continue
   fi
   ls_rate=$best_ls pp_rate=$best_pp
-  rows+=("$name $ls_rate $pp_rate $steps $wall $misses $pp_med $pp_p99")
+  rows+=("$name $ls_rate $pp_rate $steps $wall $misses $pp_med $pp_p99 $best_th")
 done
 
 # (c) ddsperf, once (Cyclone both sides, its own types; prints RTT/2 and a per-second count).
@@ -175,17 +179,17 @@ else
 fi
 
 echo
-printf '| %-15s | %13s | %19s | %5s | %12s |\n' "plant-ctrl" "lockstep rt/s" "bare ping-pong rt/s" "ratio" "ddsperf rt/s"
-printf '|%s|%s|%s|%s|%s|\n' "-----------------" "--------------:" "--------------------:" "------:" "-------------:"
+printf '| %-15s | %13s | %19s | %5s | %21s | %12s |\n' "plant-ctrl" "lockstep rt/s" "bare ping-pong rt/s" "ratio" "ping-pong, thread wait" "ddsperf rt/s"
+printf '|%s|%s|%s|%s|%s|%s|\n' "-----------------" "--------------:" "--------------------:" "------:" "----------------------:" "-------------:"
 for row in "${rows[@]}"; do
-  read -r name ls pp _ <<<"$row"
+  read -r name ls pp _ _ _ _ _ th <<<"$row"
   ratio=$(awk -v a="$ls" -v b="$pp" 'BEGIN { if (a + 0 > 0 && b + 0 > 0) printf "%.0f %%", 100 * a / b; else print "-" }')
-  printf '| %-15s | %13s | %19s | %5s | %12s |\n' "$name" "$ls" "$pp" "$ratio" "$dd_rate"
+  printf '| %-15s | %13s | %19s | %5s | %21s | %12s |\n' "$name" "$ls" "$pp" "$ratio" "$th" "$dd_rate"
 done
 [[ -n "$dd_half" ]] && echo "ddsperf (Cyclone/Cyclone, size 136): median printed latency $dd_half us = RTT/2"
 echo "details (steps, stepping wall s, deadline misses, ping-pong median/p99 RTT us):"
 for row in "${rows[@]}"; do
-  read -r name _ _ steps wall misses med p99 <<<"$row"
+  read -r name _ _ steps wall misses med p99 _ <<<"$row"
   echo "  $name: $steps steps, $wall s, $misses misses; ping-pong RTT median $med us, p99 $p99 us"
 done
 

@@ -58,6 +58,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
     int wait_for_truth_readers = 0;
     std::string safe_mode = "hold";
     double damping = 10.0;
+    double spin_us = 0;
     std::string stats_file;
   };
   auto o = std::make_shared<Options>();
@@ -73,6 +74,10 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--safe-mode", o->safe_mode, "What to do without commands")->check(CLI::IsMember({"hold", "damping"}))
       ->capture_default_str();
   cmd->add_option("--damping", o->damping, "Damping of the damping safe mode [N·m·s/rad]")->check(CLI::PositiveNumber);
+  cmd->add_option("--spin-us", o->spin_us,
+                 "Realtime: busy-wait the last SPIN µs of each period instead of sleeping through it "
+                 "(wake-up latency; costs that share of a core)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   cmd->add_option("--stats", o->stats_file, "Write loop statistics (misses, latency, jitter) as JSON here");
   cmd->callback([o, &run] {
     run = [o] {
@@ -87,6 +92,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       c.wait_for_truth_readers = o->wait_for_truth_readers;
       c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
       c.damping = o->damping;
+      c.spin_s = o->spin_us * 1e-6;
       if (o->stack.has_scenario()) {
         const config::ScenarioConfig sc = o->stack.scenario(c.robot.dof);
         c.initial_q = sc.initial_q;

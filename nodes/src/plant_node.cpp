@@ -1,10 +1,10 @@
 #include "adaptarm/nodes/plant_node.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <condition_variable>
-#include <deque>
 #include <mutex>
 #include <thread>
 
@@ -81,7 +81,11 @@ struct PlantNode::Impl {
   std::size_t schedule_expected = 0, schedule_received = 0;
   std::optional<std::uint64_t> end_seq;
   std::vector<ScheduledFault> faults;
-  std::deque<Eigen::VectorXd> recent_commands;  // for delay faults, newest last
+  // The last kCommandHistory applied commands, for delay faults (a ring: no allocation per step).
+  static constexpr std::size_t kCommandHistory = 4096;
+  std::vector<Eigen::VectorXd> command_ring;
+  std::size_t commands_stored = 0;
+  Eigen::VectorXd command_tau;  // the command being applied, decoded
   Eigen::VectorXd tau, safe_tau;
   msg::JointState state_msg;
   msg::PlantTruth truth_msg;
@@ -116,6 +120,8 @@ struct PlantNode::Impl {
     param_sub = p.create_subscriber<msg::ParamRequest>(stack_qos(kParamRequest, st));
     tau.setZero(runner.dof());
     safe_tau.setZero(runner.dof());
+    command_tau.setZero(runner.dof());
+    command_ring.assign(kCommandHistory, Eigen::VectorXd::Zero(runner.dof()));
     if (cfg.duration) end_seq = seq_of(*cfg.duration);
     if (cfg.scenario) {
       const config::ScenarioConfig sc = config::bind_scenario(*cfg.scenario, runner.dof());
@@ -247,9 +253,9 @@ struct PlantNode::Impl {
     if (active_fault(FaultKind::FreezeState)) return;  // the state stream stops for the fault window
     state_msg.stamp_ns = stamp(seq);
     state_msg.seq = seq;
-    state_msg.q = to_std(runner.q());
-    state_msg.qd = to_std(runner.qd());
-    state_msg.tau = to_std(runner.applied_torque());
+    assign(state_msg.q, runner.q());  // into the message's own buffers: no allocation per step
+    assign(state_msg.qd, runner.qd());
+    assign(state_msg.tau, runner.applied_torque());
     publish_ns_ring[seq % publish_ns_ring.size()] = static_cast<std::int64_t>(monotonic_ns());
     if (auto s = state_pub->publish(state_msg); !s) log->error("joint_state not sent: {}", s.message());
     // The truth costs M, C, G evaluations (finite differences for a URDF arm): only for a reader.
@@ -269,7 +275,11 @@ struct PlantNode::Impl {
     (void)stats;
   }
 
-  void set_safe(bool on, const std::string& why, PlantNodeStats& stats) {
+  static void assign(std::vector<double>& to, const Eigen::VectorXd& from) {
+    to.assign(from.data(), from.data() + from.size());
+  }
+
+  void set_safe(bool on, const char* why, PlantNodeStats& stats) {
     if (on == safe) return;
     safe = on;
     if (on) {
@@ -284,8 +294,7 @@ struct PlantNode::Impl {
   }
 
   // Applies `command` (or safe mode when absent) for one period.
-  void advance(const std::optional<Eigen::VectorXd>& command, const std::string& missing_reason,
-               PlantNodeStats& stats) {
+  void advance(const Eigen::VectorXd* command, const char* missing_reason, PlantNodeStats& stats) {
     if (estop) {
       set_safe(true, "e-stop", stats);
     } else if (command) {
@@ -298,11 +307,13 @@ struct PlantNode::Impl {
       if (const ScheduledFault* delay = active_fault(FaultKind::DelayCommands)) {
         // Apply the command of `lag` steps ago: a transport delay of delay_s.
         const auto lag = static_cast<std::size_t>(std::llround(delay->delay_s / cfg.stack.control_period));
-        tau = recent_commands.size() > lag ? recent_commands[recent_commands.size() - 1 - lag]
-                                           : Eigen::VectorXd::Zero(runner.dof());
+        if (lag < std::min(commands_stored, kCommandHistory)) {
+          tau = command_ring[(commands_stored - 1 - lag) % kCommandHistory];
+        } else {
+          tau.setZero();
+        }
       }
-      recent_commands.push_back(*command);
-      if (recent_commands.size() > 4096) recent_commands.pop_front();
+      command_ring[commands_stored++ % kCommandHistory] = *command;
       runner.clamp_to_effort(tau);
       runner.step(tau);
       ++stats.commands_applied;
@@ -349,12 +360,12 @@ struct PlantNode::Impl {
 
   // One period once the wait for the current state's command is over (loop_mutex held): with the
   // command, or without it (a deadline miss, unless e-stopped); then the next state goes out.
-  void finish_period(std::optional<Eigen::VectorXd> command, PlantNodeStats& stats) {
-    std::string reason = "no joint_command within the deadline";
+  void finish_period(const Eigen::VectorXd* command, PlantNodeStats& stats) {
+    const char* reason = "no joint_command within the deadline";
     if (command) {
       any_command = true;
       if (active_fault(FaultKind::DropCommands)) {
-        command.reset();
+        command = nullptr;
         ++stats.commands_dropped;
         reason = "fault injection: commands dropped";
       }
@@ -397,7 +408,8 @@ struct PlantNode::Impl {
       }
       handle_inputs(stats);  // requests, events and schedule items take effect at the step boundary
       if (free_running() || loop_done()) break;  // the loop thread steps without a command
-      finish_period(to_eigen(c.tau), stats);
+      command_tau = Eigen::Map<const Eigen::VectorXd>(c.tau.data(), runner.dof());
+      finish_period(&command_tau, stats);
     }
     pending_command.reset();
   }
@@ -423,7 +435,7 @@ struct PlantNode::Impl {
     while (!stop && !loop_done()) {
       handle_inputs(stats);
       if (free_running()) {
-        finish_period(std::nullopt, stats);
+        finish_period(nullptr, stats);
         drain_commands(stats);
         continue;
       }
@@ -444,7 +456,7 @@ struct PlantNode::Impl {
         publish_state(stats);
         last_period_end = Clock::now();
       } else {
-        finish_period(std::nullopt, stats);
+        finish_period(nullptr, stats);
       }
       drain_commands(stats);
     }
@@ -461,11 +473,16 @@ struct PlantNode::Impl {
     Eigen::VectorXd held = Eigen::VectorXd::Zero(runner.dof());
     stats.latency_ns.reserve(1 << 17);
     stats.period_error_ns.reserve(1 << 17);
+    const auto spin = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.spin_s));
+    // The default 50 µs timer slack of a normal thread would add to every wake-up.
+    (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
     auto next = Clock::now();
     publish_state(stats);
     while (!stop && !finished() && !run_ended) {
       next += period;
-      std::this_thread::sleep_until(next);
+      std::this_thread::sleep_until(next - spin);
+      while (Clock::now() < next) {
+      }
       stats.period_error_ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - next).count());
       handle_inputs(stats);
       std::optional<msg::JointCommand> cmd;
@@ -486,15 +503,15 @@ struct PlantNode::Impl {
       const std::uint64_t misses = rt_deadline_misses.load();
       const bool missed = misses != seen_misses;
       seen_misses = misses;
-      std::optional<Eigen::VectorXd> command;
-      std::string reason = "no joint_command within the deadline";
-      if (have_command && (!missed || fresh) && !(safe && !fresh)) command = held;
+      const Eigen::VectorXd* command = nullptr;
+      const char* reason = "no joint_command within the deadline";
+      if (have_command && (!missed || fresh) && !(safe && !fresh)) command = &held;
       if (missed) {
         stats.deadline_misses += 1;
         if (!safe) events.publish(msg::EventKind::kDeadlineMissed, stamp(runner.seq()), reason, -1, stats.deadline_misses);
       }
       if (command && active_fault(FaultKind::DropCommands)) {
-        command.reset();
+        command = nullptr;
         ++stats.commands_dropped;
         reason = "fault injection: commands dropped";
       }

@@ -58,6 +58,7 @@ void DisturbanceSet::add(DisturbanceProfile profile) {
 
   if (!profile.id.empty()) remove(profile.id);
   profiles_.push_back(std::move(profile));
+  cache_valid_ = false;
 }
 
 bool DisturbanceSet::remove(const std::string& id) {
@@ -65,12 +66,20 @@ bool DisturbanceSet::remove(const std::string& id) {
                                [&](const DisturbanceProfile& p) { return p.id == id; });
   if (it == profiles_.end()) return false;
   profiles_.erase(it);
+  cache_valid_ = false;
   return true;
 }
 
-void DisturbanceSet::clear() { profiles_.clear(); }
+void DisturbanceSet::clear() {
+  profiles_.clear();
+  cache_valid_ = false;
+}
 
 void DisturbanceSet::evaluate(double t, Eigen::VectorXd& out) const {
+  if (cache_valid_ && t == cached_t_) {
+    out = cached_value_;
+    return;
+  }
   out.resize(dof_);
   out.setZero();
   for (const DisturbanceProfile& p : profiles_) {
@@ -97,6 +106,9 @@ void DisturbanceSet::evaluate(double t, Eigen::VectorXd& out) const {
       }
     }
   }
+  cached_value_ = out;
+  cached_t_ = t;
+  cache_valid_ = true;
 }
 
 }  // namespace adaptarm::plant

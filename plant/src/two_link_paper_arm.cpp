@@ -52,11 +52,20 @@ void TwoLinkPaperArm::coriolis_vector(const Eigen::VectorXd& q, const Eigen::Vec
 }
 
 void TwoLinkPaperArm::gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const {
+  double s1 = 0, c1 = 0, s2 = 0, c2 = 0;
+  ::sincos(q[0], &s1, &c1);
+  ::sincos(q[1], &s2, &c2);
+  gravity_from(s1, c1, s2, c2, G);
+}
+
+// cos(q1 + q2) = c1 c2 − s1 s2: two sincos per evaluation instead of one sincos and two cos
+// (dynamics_terms and gravity share this, so they agree bit for bit).
+void TwoLinkPaperArm::gravity_from(double s1, double c1, double s2, double c2, Eigen::VectorXd& G) const {
   const double m1 = tip_mass1(), m2 = tip_mass2(), l1 = params_.l1, l2 = params_.l2;
   const double g = params_.g;
-  const double c12 = std::cos(q[0] + q[1]);
+  const double c12 = c1 * c2 - s1 * s2;
   // The paper prints cos(q2) here; the Lagrangian of the tip masses gives cos(q1).
-  const double c_first = params_.paper_typo_g1 ? std::cos(q[1]) : std::cos(q[0]);
+  const double c_first = params_.paper_typo_g1 ? c2 : c1;
   G.resize(2);
   G[0] = (m1 + m2) * l1 * g * c_first + m2 * l2 * g * c12;
   G[1] = m2 * l2 * g * c12;
@@ -67,7 +76,6 @@ void TwoLinkPaperArm::dynamics_terms(const Eigen::VectorXd& q, const Eigen::Vect
   // The formulas of mass_matrix, coriolis_vector and gravity, with sin q2 and cos q2 from one
   // sincos: trigonometry is most of the cost of a forward-dynamics stage (SPEC §10 sim speed).
   const double m1 = tip_mass1(), m2 = tip_mass2(), l1 = params_.l1, l2 = params_.l2;
-  const double g = params_.g;
   double s2 = 0, c2 = 0;
   ::sincos(q[1], &s2, &c2);
   const double m12 = m2 * l2 * l2 + m2 * l1 * l2 * c2;
@@ -80,11 +88,9 @@ void TwoLinkPaperArm::dynamics_terms(const Eigen::VectorXd& q, const Eigen::Vect
   cqd.resize(2);
   cqd[0] = -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]);
   cqd[1] = h * qd[0] * qd[0];
-  const double c12 = std::cos(q[0] + q[1]);
-  const double c_first = params_.paper_typo_g1 ? c2 : std::cos(q[0]);
-  G.resize(2);
-  G[0] = (m1 + m2) * l1 * g * c_first + m2 * l2 * g * c12;
-  G[1] = m2 * l2 * g * c12;
+  double s1 = 0, c1 = 0;
+  ::sincos(q[0], &s1, &c1);
+  gravity_from(s1, c1, s2, c2, G);
 }
 
 double TwoLinkPaperArm::potential_energy(const Eigen::VectorXd& q) const {

@@ -126,7 +126,9 @@ std::vector<msg::JointCommand> commands_of_run(int domain, F&& during, std::vect
   Stack stack(domain, paper("paper_nominal", 1.0), false);
   // Keep-all copy of the commands: the stack QoS is keep-last 1, so collect in the callback way:
   // a dedicated reliable keep-all subscriber.
-  transport::TransportConfig t{transport::Vendor::kInMemory, domain};
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kInMemory;
+  t.domain_id = domain;
   auto p = transport::make_participant(t);
   transport::QosProfile all = stack_qos(transport::topics::kJointCommand, StackSettings{});
   all.history = transport::QosProfile::History::kKeepAll;

@@ -197,7 +197,12 @@ class FastSubscriber final : public RawSubscriber, private fdds::DataReaderListe
       fdds::LoanableSequence<CdrSample> samples;
       fdds::SampleInfoSeq infos;
       if (reader->take(samples, infos) != ReturnCode_t::RETCODE_OK) return;
-      for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+      const auto count = infos.length();
+      if (count == 0) {  // never seen, but a loop that cannot end on it must not exist
+        reader->return_loan(samples, infos);
+        return;
+      }
+      for (fdds::LoanableCollection::size_type i = 0; i < count; ++i) {
         const fdds::SampleInfo& info = infos[i];
         if (!info.valid_data) continue;
         const std::int64_t received = info.reception_timestamp.to_ns();

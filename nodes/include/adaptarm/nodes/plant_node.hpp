@@ -38,6 +38,9 @@ struct PlantNodeConfig {
   int wait_for_truth_readers = 0;
   SafeMode safe_mode = SafeMode::Hold;
   double damping = 10.0;  ///< N·m·s/rad, SafeMode::Damping
+  /// Realtime: sleep until spin_s before each period's start, then busy-wait to it. A timer
+  /// wake-up on a stock kernel (or a VM) comes tens of µs to ms late; spinning does not.
+  double spin_s = 0;
   std::string name = "plant";
 };
 

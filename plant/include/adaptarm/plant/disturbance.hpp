@@ -55,6 +55,11 @@ class DisturbanceSet {
  private:
   int dof_;
   std::vector<DisturbanceProfile> profiles_;
+  // The last evaluation: RK4 asks for the same t twice per sub-step (the two midpoint stages,
+  // and one sub-step's end is the next one's start). Reset by every change of profiles_.
+  mutable double cached_t_ = 0;
+  mutable bool cache_valid_ = false;
+  mutable Eigen::VectorXd cached_value_;
 };
 
 }  // namespace adaptarm::plant
