@@ -7,7 +7,8 @@
 #     --repeat N lockstep + ping-pong alternated N times per pairing, best rate of each kept
 #                (a loaded machine slows one phase more than the other; default 1)
 #     --pairings "fast-fast cyclone-cyclone ..." the pairings to run (default: all four)
-# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 205; one fresh domain per run, ~14 used).
+# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 205; one fresh domain per run, ~14 used);
+#      REALTIME_PLANT_ARGS extra plant flags for (d), e.g. "--spin-us 200" or "--rt-priority 80".
 #
 # For every pairing plant/controller = fast/fast, cyclone/cyclone, fast/cyclone, cyclone/fast:
 #  (a) lockstep: `adaptarm controller` + `adaptarm plant --mode lockstep --wait-for-readers 1
@@ -32,7 +33,7 @@ while (($#)); do
   case "$1" in
     --realtime) REALTIME_SECONDS=${2:?--realtime needs seconds}; shift 2 ;;
     --repeat) REPEAT=${2:?--repeat needs a count}; shift 2 ;;
-    --pairings) PAIRINGS=${2:?--pairings needs a list}; shift 2 ;;
+    --pairings) PAIRINGS=${2-}; shift 2 ;;  # "" = none (realtime only)
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) positional+=("$1"); shift ;;
   esac
@@ -202,7 +203,7 @@ if ((REALTIME_SECONDS > 0)); then
   cpid=$!; BG+=("$cpid")
   timeout $((REALTIME_SECONDS + 60)) "$ADAPTARM" plant --run "$RUN_FILE" --mode realtime --period 0.001 \
     --dds cyclonedds --domain "$dom" --duration "$REALTIME_SECONDS" --wait-for-readers 1 --stats "$stats" \
-    >"$WORK/rt.plant.log" 2>&1
+    ${REALTIME_PLANT_ARGS:-} >"$WORK/rt.plant.log" 2>&1
   prc=$?
   wait "$cpid" 2>/dev/null; BG=()
   echo
@@ -211,7 +212,7 @@ if ((REALTIME_SECONDS > 0)); then
   else
     read -r lmed lp99 lmax <<<"$(json_obj "$stats" latency_us)"
     read -r jmed jp99 jmax <<<"$(json_obj "$stats" period_jitter_us)"
-    echo "realtime 1 kHz cyclone-cyclone, ${REALTIME_SECONDS} s: steps $(json_num "$stats" steps)," \
+    echo "realtime 1 kHz cyclone-cyclone, ${REALTIME_SECONDS} s${REALTIME_PLANT_ARGS:+ (plant $REALTIME_PLANT_ARGS)}: steps $(json_num "$stats" steps)," \
          "deadline misses $(json_num "$stats" deadline_misses), safe-mode entries $(json_num "$stats" safe_mode_entries)"
     echo "  state->command latency us: median $lmed, p99 $lp99, max $lmax"
     echo "  period jitter us:          median $jmed, p99 $jp99, max $jmax"

@@ -303,9 +303,11 @@ struct PlantNode::Impl {
       set_safe(true, missing_reason, stats);
     }
     if (!safe) {
+      command_ring[commands_stored++ % kCommandHistory] = *command;
       tau = *command;
       if (const ScheduledFault* delay = active_fault(FaultKind::DelayCommands)) {
-        // Apply the command of `lag` steps ago: a transport delay of delay_s.
+        // Apply the command that answered the state `lag` periods ago: a transport delay of
+        // delay_s (lag 0 is the current command; none that old yet: zero torque).
         const auto lag = static_cast<std::size_t>(std::llround(delay->delay_s / cfg.stack.control_period));
         if (lag < std::min(commands_stored, kCommandHistory)) {
           tau = command_ring[(commands_stored - 1 - lag) % kCommandHistory];
@@ -313,7 +315,6 @@ struct PlantNode::Impl {
           tau.setZero();
         }
       }
-      command_ring[commands_stored++ % kCommandHistory] = *command;
       runner.clamp_to_effort(tau);
       runner.step(tau);
       ++stats.commands_applied;

@@ -3,6 +3,8 @@
 // supervisor's scenario equals the in-process run, safety limits and faults reach safe mode.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <future>
 #include <thread>
 
@@ -259,6 +261,42 @@ TEST(Nodes, DroppedCommandsFaultTripsTheDeadlineSafeModeAndRecovers) {
   }
   EXPECT_EQ(enter, 1);
   EXPECT_EQ(exit, 1);
+}
+
+// A delay fault applies, in its window, the command that answered the state `lag` steps earlier
+// (a transport delay), and the on-time command again after it.
+TEST(Nodes, DelayCommandsFaultAppliesTheCommandOfLagStepsBefore) {
+  auto run = paper("paper_nominal", 0.4);
+  run.scenario.faults.push_back({config::FaultEvent::Kind::DelayCommands, 0.2, 0.05, 0.01});
+  Stack stack(223, run, false);
+  auto p = memory(223);
+  std::mutex m;
+  std::map<std::uint64_t, std::vector<double>> command_for_state, applied_after;
+  transport::SubscriberCallbacks<msg::JointCommand> commands;
+  commands.on_data = [&](const msg::JointCommand& c) {
+    std::lock_guard<std::mutex> lock(m);
+    command_for_state[c.state_seq] = c.tau;
+  };
+  transport::SubscriberCallbacks<msg::JointState> states;
+  states.on_data = [&](const msg::JointState& s) {
+    std::lock_guard<std::mutex> lock(m);
+    if (s.seq > 0) applied_after[s.seq - 1] = s.tau;  // the torque of the period that ended at s
+  };
+  transport::QosProfile all = stack_qos(transport::topics::kJointCommand, StackSettings{});
+  all.history = transport::QosProfile::History::kKeepAll;
+  all.deadline_s.reset();
+  auto command_sub = p->create_subscriber<msg::JointCommand>(all, commands);
+  auto state_sub = p->create_subscriber<msg::JointState>(all, states);
+  stack.start();
+  stack.join();
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_EQ(applied_after.size(), 400u);
+  for (std::uint64_t k = 12; k < 400; ++k) {
+    const bool delayed = k >= 200 && k < 250;
+    const std::uint64_t source = delayed ? k - 10 : k;
+    ASSERT_TRUE(command_for_state.count(source)) << source;
+    EXPECT_EQ(applied_after[k], command_for_state[source]) << "period " << k << (delayed ? " (delayed)" : "");
+  }
 }
 
 }  // namespace
