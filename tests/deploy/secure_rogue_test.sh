@@ -76,35 +76,52 @@ process() {  # NAME VERB ROLE VENDOR ARGS...
   echo "    args: [--dds, $vendor${extra:+, $extra}${*:+, $*}]"
 }
 recording=$work/run.mcap
-{
+write_stack() {  # DOMAIN
+  {
   echo "name: secure_$pairing"
-  echo "defaults: { run: $repo/config/runs/paper_nominal.yaml, domain: \"$domain\", mode: lockstep }"
+  echo "defaults: { run: $repo/config/runs/paper_nominal.yaml, domain: \"$1\", mode: lockstep }"
   echo "processes:"
   process recorder record recorder "$recorder" --output, "$recording"
   process supervisor supervisor supervisor "$supervisor" --expect, '"3"'
   echo "    ends_run: true"
   process plant plant plant "$plant" --wait-for-supervisor, --wait-for-readers, '"3"'
   process controller controller controller "$controller"
-} > "$work/stack.yaml"
-cat "$work/stack.yaml"
+  } > "$work/stack.yaml"
+}
 
-start_rogue() {  # NAME [VENDOR-CONFIG]
-  local name=$1; shift
-  "$rogue" --dds "$rogue_dds" --domain "$domain" --torque "$rogue_torque" "$@" > "$work/$name.out" 2>&1 &
+start_rogue() {  # DOMAIN NAME [VENDOR-CONFIG]
+  local dom=$1 name=$2; shift 2
+  "$rogue" --dds "$rogue_dds" --domain "$dom" --torque "$rogue_torque" "$@" > "$work/$name.out" 2>&1 &
   pids+=($!)
 }
-start_rogue unauthenticated
-if [[ $pairing != insecure ]]; then
-  start_rogue unpermitted --vendor-config "$ids/rogue/$rogue_dds.xml"
-  start_rogue forged --vendor-config "$ids/rogue_forged/$rogue_dds.xml"
+
+# One attempt: the rogues start first, then the stack, all on DOMAIN.
+attempt() {  # DOMAIN
+  write_stack "$1"
+  start_rogue "$1" unauthenticated
+  if [[ $pairing != insecure ]]; then
+    start_rogue "$1" unpermitted --vendor-config "$ids/rogue/$rogue_dds.xml"
+    start_rogue "$1" forged --vendor-config "$ids/rogue_forged/$rogue_dds.xml"
+  fi
+  launch_rc=0
+  timeout --signal=INT --kill-after=10 60 "$adaptarm" launch "$work/stack.yaml" > "$work/launch.log" 2>&1 || launch_rc=$?
+  cat "$work/launch.log"
+  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do wait "$pid" || true; done
+  pids=()
+}
+
+attempt "$domain"
+cat "$work/stack.yaml"
+# Fast DDS 2.9 with security: now and then two legitimate participants never finish their
+# authentication handshake while the rogues' handshakes fail beside them, and the plant waits
+# for its third joint_state reader for ever (docs/security.md). That is start-up, before any
+# torque: retry once on a fresh domain, saying so; a second stall fails.
+if [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$work/launch.log"; then
+  echo "NOTE: the secure Fast DDS stack never started (handshake stall); retrying once on domain $((domain + 60))"
+  rm -f "$recording"
+  attempt $((domain + 60))
 fi
-
-launch_rc=0
-"$adaptarm" launch "$work/stack.yaml" || launch_rc=$?
-
-for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-for pid in "${pids[@]}"; do wait "$pid" || true; done
-pids=()
 for out in "$work"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
 summary=$("$scan" "$recording" "$rogue_torque" || true)
 echo "$summary"

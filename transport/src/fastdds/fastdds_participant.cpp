@@ -130,11 +130,12 @@ void apply_profile(const QosProfile& profile, EndpointQos& qos) {
   qos.data_sharing().off();
 }
 
-// See TransportConfig::bulk_receiver. Transports a vendor config chose are kept; only the
-// socket buffers are raised then.
-void make_bulk_receiver(fdds::DomainParticipantQos& qos) {
+// See TransportConfig::bulk_receiver. With a vendor config its transports are kept (builtin
+// ones included) and only the socket buffers raised: a UDP-only participant among secure
+// SHM+UDP peers made Fast 2.9's authentication handshakes stall far more often (docs/security.md).
+void make_bulk_receiver(fdds::DomainParticipantQos& qos, bool keep_transports) {
   constexpr std::uint32_t kSocketBuffer = 4u << 20;
-  if (qos.transport().use_builtin_transports) {
+  if (qos.transport().use_builtin_transports && !keep_transports) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->receiveBufferSize = kSocketBuffer;
     udp->sendBufferSize = kSocketBuffer;
@@ -251,7 +252,7 @@ class FastParticipant final : public Participant {
       }
     }
     qos.name("adaptarm");
-    if (config.bulk_receiver) make_bulk_receiver(qos);
+    if (config.bulk_receiver) make_bulk_receiver(qos, /*keep_transports=*/!config.vendor_config_file.empty());
     participant_ = factory->create_participant(config.domain_id, qos);
     if (participant_ == nullptr) {
       throw std::runtime_error("fastdds: create_participant failed for domain " +

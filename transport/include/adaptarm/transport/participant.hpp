@@ -57,7 +57,8 @@ struct TransportConfig {
   /// (the recorder). Fast DDS then receives over UDPv4 only, with 4 MiB socket buffers: its
   /// shared-memory ports overflow while the consumer is busy, and a Fast reader that has to
   /// wait for repairs walks its whole history on every take, so it never catches up
-  /// (docs/dds-interop.md, "Recorder"). Cyclone needs nothing: unchanged.
+  /// (docs/dds-interop.md, "Recorder"). With a vendor_config_file its transports are kept and
+  /// only the socket buffers raised. Cyclone needs nothing: unchanged.
   bool bulk_receiver = false;
 };
 
