@@ -26,6 +26,7 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastdds/rtps/transport/SocketTransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 namespace adaptarm::transport::detail {
@@ -130,19 +131,32 @@ void apply_profile(const QosProfile& profile, EndpointQos& qos) {
   qos.data_sharing().off();
 }
 
-// See TransportConfig::bulk_receiver. With a vendor config its transports are kept (builtin
-// ones included) and only the socket buffers raised: a UDP-only participant among secure
-// SHM+UDP peers made Fast 2.9's authentication handshakes stall far more often (docs/security.md).
-void make_bulk_receiver(fdds::DomainParticipantQos& qos, bool keep_transports) {
-  constexpr std::uint32_t kSocketBuffer = 4u << 20;
-  if (qos.transport().use_builtin_transports && !keep_transports) {
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->receiveBufferSize = kSocketBuffer;
-    udp->sendBufferSize = kSocketBuffer;
-    qos.transport().user_transports.push_back(udp);
-    qos.transport().use_builtin_transports = false;
+constexpr std::uint32_t kSocketBuffer = 4u << 20;
+
+// 4 MiB socket buffers for every participant, whatever its transports: with the system's 208 KiB
+// a burst at lockstep speed overflowed them, and a Fast reader that has to wait for repairs falls
+// ever further behind (docs/dds-interop.md, "Recorder"). Memory is all it costs.
+void raise_socket_buffers(fdds::DomainParticipantQos& qos) {
+  auto& transport = qos.transport();
+  if (transport.listen_socket_buffer_size == 0) transport.listen_socket_buffer_size = kSocketBuffer;
+  if (transport.send_socket_buffer_size == 0) transport.send_socket_buffer_size = kSocketBuffer;
+  // A profile's own UDP/TCP descriptors carry their buffer sizes (0: the system default).
+  for (const auto& descriptor : transport.user_transports) {
+    if (auto socket = std::dynamic_pointer_cast<eprosima::fastdds::rtps::SocketTransportDescriptor>(descriptor)) {
+      socket->receiveBufferSize = std::max(socket->receiveBufferSize, kSocketBuffer);
+      socket->sendBufferSize = std::max(socket->sendBufferSize, kSocketBuffer);
+    }
   }
-  if (qos.transport().listen_socket_buffer_size == 0) qos.transport().listen_socket_buffer_size = kSocketBuffer;
+}
+
+// See TransportConfig::bulk_receiver: UDPv4 instead of the builtin SHM + UDPv4. Transports a
+// profile chose are kept: a UDP-only participant among secure SHM+UDP peers made Fast 2.9's
+// authentication handshakes stall far more often (docs/security.md).
+void make_bulk_receiver(fdds::DomainParticipantQos& qos, bool profile_given) {
+  if (!qos.transport().use_builtin_transports || profile_given) return;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  qos.transport().user_transports.push_back(udp);
+  qos.transport().use_builtin_transports = false;
 }
 
 class FastParticipant;
@@ -252,7 +266,8 @@ class FastParticipant final : public Participant {
       }
     }
     qos.name("adaptarm");
-    if (config.bulk_receiver) make_bulk_receiver(qos, /*keep_transports=*/!config.vendor_config_file.empty());
+    if (config.bulk_receiver) make_bulk_receiver(qos, /*profile_given=*/!config.vendor_config_file.empty());
+    raise_socket_buffers(qos);
     participant_ = factory->create_participant(config.domain_id, qos);
     if (participant_ == nullptr) {
       throw std::runtime_error("fastdds: create_participant failed for domain " +

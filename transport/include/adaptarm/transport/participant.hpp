@@ -54,11 +54,10 @@ struct TransportConfig {
   /// participant profile applies) or a Cyclone config (file path, file:// URI or XML text).
   std::string vendor_config_file;
   /// A participant that takes in many topics at loop speed and must not fall behind or lose any
-  /// (the recorder). Fast DDS then receives over UDPv4 only, with 4 MiB socket buffers: its
-  /// shared-memory ports overflow while the consumer is busy, and a Fast reader that has to
-  /// wait for repairs walks its whole history on every take, so it never catches up
-  /// (docs/dds-interop.md, "Recorder"). With a vendor_config_file its transports are kept and
-  /// only the socket buffers raised. Cyclone needs nothing: unchanged.
+  /// (the recorder). Fast DDS then receives over UDPv4 only, off its shared-memory ports, which
+  /// overflow while the consumer is busy; a Fast reader that has to wait for repairs walks its
+  /// whole history on every take and never catches up (docs/dds-interop.md, "Recorder"). With
+  /// a vendor_config_file its transports are kept. Cyclone needs nothing: unchanged.
   bool bulk_receiver = false;
 };
 
