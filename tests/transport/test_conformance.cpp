@@ -232,7 +232,9 @@ TEST_P(Conformance, VolatileReaderDoesNotMatchRequestForTransientLocal) {
   auto tl_reader = reader_side_->create_subscriber<msg::ParamEvent>(tl_qos);
   auto volatile_reader = reader_side_->create_subscriber<msg::ParamEvent>(volatile_qos);
   // The compatible reader matching first shows discovery is done; the other must stay unmatched.
+  // The writer's side too: a volatile sample written before the writer matched is lost.
   ASSERT_TRUE(volatile_reader->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
   ASSERT_TRUE(pub->publish(make_sample<msg::ParamEvent>(1)).ok());
   ASSERT_TRUE(volatile_reader->wait_for_data(kDataTimeout));
   EXPECT_EQ(tl_reader->matched_count(), 0);
@@ -338,6 +340,7 @@ TEST_P(Conformance, PartitionsKeepParticipantsApart) {
   auto sub = reader_side_->create_subscriber<msg::Event>(reliable_keep_all());
   auto pub = writer_side_->create_publisher<msg::Event>(reliable_keep_all());
   ASSERT_TRUE(sub->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));  // volatile: a sample before that is lost
   ASSERT_TRUE(pub->publish(make_sample<msg::Event>(1)).ok());
   ASSERT_EQ(take_n(*sub, 1).size(), 1u);
   EXPECT_EQ(foreign_sub->matched_count(), 0);
