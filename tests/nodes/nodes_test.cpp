@@ -218,7 +218,9 @@ TEST(Nodes, RefusedRequestsLeaveTheRunningParametersUntouched) {
 }
 
 TEST(Nodes, TrackingErrorLimitTripsTheEstopAndThePlantSafeMode) {
-  auto run = paper("paper_nominal", 0.5);
+  // The supervisor's verdict arrives whenever its thread gets to state 0, while the lockstep
+  // loop runs on: 60 s of steps (≥ 0.3 s of wall time in memory) leave it the time.
+  auto run = paper("paper_nominal", 60.0);
   run.robot.safety.tracking_error = {0.05};  // q(0) is 0.1 rad off the reference: trips at once
   Stack stack(221, run, true);
   stack.start();
