@@ -94,6 +94,24 @@ int run_pong(Participant& participant, const Options& options) {
   return 0;
 }
 
+// The ping's one output line (parsed by bench/lockstep/run_lockstep_bench.sh); exit code 3 when
+// no round trip completed.
+int report(const Options& options, const char* wait, std::vector<double>& rtt_us, double elapsed,
+           std::uint64_t timeouts) {
+  if (rtt_us.empty()) {
+    std::fprintf(stderr, "ping: no round trip completed\n");
+    return 3;
+  }
+  std::sort(rtt_us.begin(), rtt_us.end());
+  const auto percentile = [&](double p) {
+    return rtt_us[std::min(rtt_us.size() - 1, std::size_t(p * double(rtt_us.size())))];
+  };
+  std::printf("ping=%s wait=%s round_trips=%zu rate=%.0f/s median_us=%.1f p99_us=%.1f timeouts=%llu\n",
+              std::string(to_string(options.vendor)).c_str(), wait, rtt_us.size(), double(rtt_us.size()) / elapsed,
+              percentile(0.5), percentile(0.99), static_cast<unsigned long long>(timeouts));
+  return 0;
+}
+
 int run_ping(Participant& participant, const Options& options) {
   auto states = participant.create_publisher<msg::JointState>(writer_qos(topics::kJointState));
   auto commands = participant.create_subscriber<msg::JointCommand>(reader_qos(topics::kJointCommand));
@@ -135,19 +153,7 @@ int run_ping(Participant& participant, const Options& options) {
     }
   }
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  if (rtt_us.empty()) {
-    std::fprintf(stderr, "ping: no round trip completed\n");
-    return 3;
-  }
-  std::sort(rtt_us.begin(), rtt_us.end());
-  const auto percentile = [&](double p) {
-    return rtt_us[std::min(rtt_us.size() - 1, std::size_t(p * double(rtt_us.size())))];
-  };
-  std::printf("ping=%s round_trips=%zu rate=%.0f/s median_us=%.1f p99_us=%.1f timeouts=%llu\n",
-              std::string(to_string(options.vendor)).c_str(), rtt_us.size(),
-              double(rtt_us.size()) / elapsed, percentile(0.5), percentile(0.99),
-              static_cast<unsigned long long>(timeouts));
-  return 0;
+  return report(options, "thread", rtt_us, elapsed, timeouts);
 }
 
 // Ping answering from its on_data callback, as the lockstep plant does: the next state is
@@ -208,18 +214,7 @@ int run_ping_callback(Participant& participant, const Options& options) {
   const double elapsed = std::chrono::duration<double>(Clock::now() - measure_from).count();
   lock.unlock();
   commands.reset();
-  if (rtt_us.empty()) {
-    std::fprintf(stderr, "ping: no round trip completed\n");
-    return 3;
-  }
-  std::sort(rtt_us.begin(), rtt_us.end());
-  const auto percentile = [&](double p) {
-    return rtt_us[std::min(rtt_us.size() - 1, std::size_t(p * double(rtt_us.size())))];
-  };
-  std::printf("ping=%s wait=callback round_trips=%zu rate=%.0f/s median_us=%.1f p99_us=%.1f timeouts=%llu\n",
-              std::string(to_string(options.vendor)).c_str(), rtt_us.size(), double(rtt_us.size()) / elapsed,
-              percentile(0.5), percentile(0.99), static_cast<unsigned long long>(timeouts));
-  return 0;
+  return report(options, "callback", rtt_us, elapsed, timeouts);
 }
 
 }  // namespace

@@ -23,8 +23,11 @@ TwoLinkPaperArm::TwoLinkPaperArm(const TwoLinkParams& params)
 }
 
 void TwoLinkPaperArm::mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const {
+  mass_from(std::cos(q[1]), M);
+}
+
+void TwoLinkPaperArm::mass_from(double c2, Eigen::MatrixXd& M) const {
   const double m1 = tip_mass1(), m2 = tip_mass2(), l1 = params_.l1, l2 = params_.l2;
-  const double c2 = std::cos(q[1]);
   const double m12 = m2 * l2 * l2 + m2 * l1 * l2 * c2;
   M.resize(2, 2);
   M(0, 0) = (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2 * m2 * l1 * l2 * c2;
@@ -75,16 +78,10 @@ void TwoLinkPaperArm::dynamics_terms(const Eigen::VectorXd& q, const Eigen::Vect
                                      Eigen::VectorXd& cqd, Eigen::VectorXd& G) const {
   // The formulas of mass_matrix, coriolis_vector and gravity, with sin q2 and cos q2 from one
   // sincos: trigonometry is most of the cost of a forward-dynamics stage (SPEC §10 sim speed).
-  const double m1 = tip_mass1(), m2 = tip_mass2(), l1 = params_.l1, l2 = params_.l2;
   double s2 = 0, c2 = 0;
   ::sincos(q[1], &s2, &c2);
-  const double m12 = m2 * l2 * l2 + m2 * l1 * l2 * c2;
-  M.resize(2, 2);
-  M(0, 0) = (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2 * m2 * l1 * l2 * c2;
-  M(0, 1) = m12;
-  M(1, 0) = m12;
-  M(1, 1) = m2 * l2 * l2;
-  const double h = m2 * l1 * l2 * s2;
+  mass_from(c2, M);
+  const double h = tip_mass2() * params_.l1 * params_.l2 * s2;
   cqd.resize(2);
   cqd[0] = -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]);
   cqd[1] = h * qd[0] * qd[0];

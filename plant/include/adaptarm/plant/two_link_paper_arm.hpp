@@ -52,6 +52,7 @@ class TwoLinkPaperArm final : public ArmModel {
  private:
   double tip_mass1() const { return params_.m1 + payload_[0]; }
   double tip_mass2() const { return params_.m2 + payload_[1]; }
+  void mass_from(double c2, Eigen::MatrixXd& M) const;
   void gravity_from(double s1, double c1, double s2, double c2, Eigen::VectorXd& G) const;
 
   TwoLinkParams params_;
