@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -103,6 +104,41 @@ std::string marker_commands(const std::vector<Marker>& markers) {
   return gp.str();
 }
 
+/// Shaded spans behind the curves: violet where no command answered the state, orange where
+/// the plant was in safe mode. Spans closer than 1/400 of the run merge, so a bad run of
+/// thousands of short gaps stays a drawable figure.
+std::string interval_commands(const std::vector<Interval>& intervals) {
+  std::ostringstream gp;
+  gp << "unset object\n";
+  if (intervals.empty()) return gp.str();
+  const double merge_gap = (intervals.back().to - intervals.front().from) / 400.0;
+  std::vector<Interval> drawn;
+  for (const Interval& i : intervals) {
+    auto same = std::find_if(drawn.rbegin(), drawn.rend(), [&](const Interval& d) { return d.kind == i.kind; });
+    if (same != drawn.rend() && i.from - same->to <= merge_gap) {
+      same->to = std::max(same->to, i.to);
+    } else {
+      drawn.push_back(i);
+    }
+  }
+  int id = 1;
+  for (const Interval& i : drawn) {
+    gp << "set object " << id++ << " rect from " << number(i.from) << ", graph 0 to " << number(i.to)
+       << ", graph 1 behind fc rgb " << quoted(i.kind == IntervalKind::kSafeMode ? "#ffbb78" : "#c5b0d5")
+       << " fs solid 0.5 noborder\n";
+  }
+  return gp.str();
+}
+
+/// What the shading means, for the figure title ("" without shading).
+std::string interval_legend(const std::vector<Interval>& intervals) {
+  bool unanswered = false, safe = false;
+  for (const Interval& i : intervals) (i.kind == IntervalKind::kSafeMode ? safe : unanswered) = true;
+  if (!unanswered && !safe) return "";
+  return std::string(" [shaded:") + (unanswered ? " violet = state not answered" : "") + (unanswered && safe ? "," : "") +
+         (safe ? " orange = safe mode" : "") + "]";
+}
+
 std::string preamble() {
   return "set terminal pngcairo noenhanced size 1200,%H font \"Sans,10\"\n"
          "set datafile separator \",\"\n"
@@ -188,8 +224,9 @@ std::vector<std::string> write_run_figures(const RunSeries& s, const std::string
     const std::string png = s.name + "_" + what + ".png";
     pngs.push_back((fs::path(dir) / png).string());
     gp << terminal(rows) << "set output " << quoted(png) << "\n"
-       << "set multiplot layout " << rows << "," << cols << " title " << quoted(figure_title + ": " + run_title(s)) << "\n"
-       << marker_commands(s.markers);
+       << "set multiplot layout " << rows << "," << cols << " title "
+       << quoted(figure_title + ": " + run_title(s) + interval_legend(s.intervals)) << "\n"
+       << marker_commands(s.markers) << interval_commands(s.intervals);
     for (int j = 0; j < s.dof; ++j) panel(j);
     gp << "unset multiplot\n\n";
   };
@@ -217,8 +254,8 @@ std::vector<std::string> write_run_figures(const RunSeries& s, const std::string
     const char* names[3] = {"M", "C", "G"};
     const char* units[3] = {"[kg m^2]", "[kg m^2/s]", "[N m]"};
     gp << terminal(3) << "set output " << quoted(png) << "\n"
-       << "set multiplot layout 3,1 title " << quoted("Estimated vs true norms: " + run_title(s)) << "\n"
-       << marker_commands(s.markers);
+       << "set multiplot layout 3,1 title " << quoted("Estimated vs true norms: " + run_title(s) + interval_legend(s.intervals)) << "\n"
+       << marker_commands(s.markers) << interval_commands(s.intervals);
     for (int k = 0; k < 3; ++k) {
       const std::string n = names[k];
       gp << "set title "

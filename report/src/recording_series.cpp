@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
+#include <set>
 
 #include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/transport/cdr.hpp"
@@ -23,7 +25,60 @@ void decode_into(const recorder::MessageView& m, const std::string& source, std:
   out.push_back(std::move(msg));
 }
 
-double ns_to_s(std::uint64_t ns) { return static_cast<double>(ns) / 1e9; }
+/// Stack time [s] of a stamp: simulated time as is (origin 0), CLOCK_MONOTONIC from step 0.
+double stack_seconds(std::uint64_t stamp_ns, std::int64_t origin_ns) {
+  return static_cast<double>(static_cast<std::int64_t>(stamp_ns) - origin_ns) / 1e9;
+}
+
+/// The stamp step 0 had. Lockstep stamps are round(seq · period · 1e9) (origin 0); realtime
+/// stamps are CLOCK_MONOTONIC, one period apart, so the first step's stamp less seq periods.
+std::int64_t stamp_origin(const StepSample& first, double period) {
+  const auto origin = static_cast<std::int64_t>(first.stamp_ns) -
+                      static_cast<std::int64_t>(std::llround(static_cast<double>(first.seq) * period * 1e9));
+  return std::abs(static_cast<double>(origin)) < 0.5 * period * 1e9 ? 0 : origin;
+}
+
+/// Least-squares slope of stamp [s] over seq.
+double fitted_period(const std::vector<StepSample>& steps) {
+  const double n = static_cast<double>(steps.size());
+  double mean_k = 0, mean_s = 0;
+  const auto s_of = [&](const StepSample& x) {
+    return static_cast<double>(static_cast<std::int64_t>(x.stamp_ns - steps.front().stamp_ns)) / 1e9;
+  };
+  for (const StepSample& x : steps) {
+    mean_k += static_cast<double>(x.seq) / n;
+    mean_s += s_of(x) / n;
+  }
+  double sxy = 0, sxx = 0;
+  for (const StepSample& x : steps) {
+    const double dk = static_cast<double>(x.seq) - mean_k;
+    sxy += dk * (s_of(x) - mean_s);
+    sxx += dk * dk;
+  }
+  return sxx > 0 ? sxy / sxx : 0.0;
+}
+
+/// Runs of consecutive seqs (in `seqs`, ascending) for which `in_run` holds, as intervals.
+template <class Pred>
+void add_runs(const std::vector<std::pair<std::uint64_t, double>>& seqs, Pred in_run, IntervalKind kind, double period,
+              std::vector<Interval>& out) {
+  std::optional<Interval> open;
+  std::uint64_t last_seq = 0;
+  for (const auto& [seq, t] : seqs) {
+    const bool in = in_run(seq);
+    if (open && (!in || seq != last_seq + 1)) {
+      out.push_back(*open);
+      open.reset();
+    }
+    if (in) {
+      if (!open) open = Interval{t, t, kind, 0};
+      open->to = t + period;
+      ++open->periods;
+    }
+    last_seq = seq;
+  }
+  if (open) out.push_back(*open);
+}
 
 /// The IDL enumerator names, in the order of msg::DisturbanceKind.
 const char* disturbance_kind_name(msg::DisturbanceKind kind) {
@@ -73,14 +128,15 @@ DecodedRecording load_recording(const std::string& path) {
   }
 }
 
-std::vector<Marker> extract_markers(const DecodedRecording& rec, double sample_period) {
+std::vector<Marker> extract_markers(const DecodedRecording& rec, double sample_period, std::int64_t origin_ns) {
+  const auto stack_s = [origin_ns](std::uint64_t stamp) { return stack_seconds(stamp, origin_ns); };
   std::map<std::uint64_t, std::uint64_t> stamp_of_seq;
   for (const msg::JointState& s : rec.joint_states) stamp_of_seq.emplace(s.seq, s.stamp_ns);
   std::vector<Marker> markers;
   for (const msg::ParamEvent& p : rec.param_events) {
     if (!p.accepted || p.request_id == 0) continue;  // 0: the unsolicited current set, not a change
     const auto stamp = stamp_of_seq.find(p.applied_at_seq);
-    const double t = stamp != stamp_of_seq.end() ? ns_to_s(stamp->second)
+    const double t = stamp != stamp_of_seq.end() ? stack_s(stamp->second)
                                                  : static_cast<double>(p.applied_at_seq) * sample_period;
     std::string label = p.name;
     for (const msg::Parameter& param : p.parameters) {
@@ -103,7 +159,7 @@ std::vector<Marker> extract_markers(const DecodedRecording& rec, double sample_p
   std::size_t deadline_marker = 0;
   int deadline_run = 0;
   for (const msg::Event& e : rec.events) {
-    const double t = ns_to_s(e.stamp_ns);
+    const double t = stack_s(e.stamp_ns);
     MarkerKind kind;
     switch (e.kind) {
       case msg::EventKind::kEstop: kind = MarkerKind::kEstop; break;
@@ -164,7 +220,6 @@ RunSeries build_series(const DecodedRecording& rec) {
     }
     StepSample step;
     step.stamp_ns = status->stamp_ns;
-    step.t = ns_to_s(status->stamp_ns);
     step.seq = seq;
     step.q_desired = status->q_desired;
     step.error = status->error;
@@ -196,16 +251,65 @@ RunSeries build_series(const DecodedRecording& rec) {
   if (!(series.sample_period > 0)) {
     throw ReportError(rec.source + ": cannot tell the sample period: fewer than two steps with distinct stamps");
   }
+  series.origin_ns = stamp_origin(first, series.sample_period);
+  series.clock = series.origin_ns == 0 ? StackClock::kSimulated : StackClock::kMonotonic;
+  if (series.clock == StackClock::kMonotonic) {
+    // Wall-clock stamps jitter by a wake-up each: the period is the least-squares slope of
+    // stamp over seq, not the two end points (one late end stamp would skew it).
+    series.sample_period = fitted_period(series.steps);
+    series.origin_ns = stamp_origin(first, series.sample_period);
+  }
+  for (StepSample& step : series.steps) step.t = stack_seconds(step.stamp_ns, series.origin_ns);
   if (series.duration > 0) {
     const double end = series.duration - 0.5 * series.sample_period;
     const auto past_end = std::find_if(series.steps.begin(), series.steps.end(), [&](const StepSample& s) { return s.t >= end; });
     series.steps.erase(past_end, series.steps.end());
   }
-  for (const msg::PlantTruth& p : rec.plant_truths) series.truth.push_back({ns_to_s(p.stamp_ns), p.m_norm, p.c_norm, p.g_norm});
+  const double end = series.duration > 0 ? series.duration - 0.5 * series.sample_period
+                                          : std::numeric_limits<double>::infinity();
+  for (const msg::PlantTruth& p : rec.plant_truths) {
+    series.truth.push_back({stack_seconds(p.stamp_ns, series.origin_ns), p.m_norm, p.c_norm, p.g_norm});
+  }
   std::stable_sort(series.truth.begin(), series.truth.end(), [](const TruthSample& a, const TruthSample& b) { return a.t < b.t; });
 
-  series.markers = extract_markers(rec, series.sample_period);
+  // Control gaps: states nothing answered, periods in safe mode (from the plant's truth).
+  std::vector<std::pair<std::uint64_t, double>> state_times;  // (seq, t) of each recorded state in the run
+  for (const auto& [seq, state] : state_of_seq) {
+    const double t = stack_seconds(state->stamp_ns, series.origin_ns);
+    if (t < end) state_times.emplace_back(seq, t);
+  }
+  series.states = state_times.size();
+  if (!state_times.empty()) series.state_gaps = state_times.back().first - state_times.front().first + 1 - series.states;
+  const auto unanswered = [&](std::uint64_t seq) { return command_of_seq.find(seq) == command_of_seq.end(); };
+  for (const auto& entry : state_times) series.unanswered_states += unanswered(entry.first);
+  add_runs(state_times, unanswered, IntervalKind::kUnanswered, series.sample_period, series.intervals);
+  std::map<std::uint64_t, double> truth_times;
+  std::set<std::uint64_t> safe_seqs;
+  for (const msg::PlantTruth& p : rec.plant_truths) {
+    const double t = stack_seconds(p.stamp_ns, series.origin_ns);
+    if (t >= end || !truth_times.emplace(p.seq, t).second || !p.safe_mode) continue;
+    safe_seqs.insert(p.seq);
+  }
+  series.safe_mode_periods = safe_seqs.size();
+  const std::vector<std::pair<std::uint64_t, double>> truth_seqs(truth_times.begin(), truth_times.end());
+  add_runs(truth_seqs, [&](std::uint64_t seq) { return safe_seqs.count(seq) > 0; }, IntervalKind::kSafeMode,
+           series.sample_period, series.intervals);
+  std::stable_sort(series.intervals.begin(), series.intervals.end(),
+                   [](const Interval& a, const Interval& b) { return a.from < b.from; });
+
+  series.markers = extract_markers(rec, series.sample_period, series.origin_ns);
   return series;
+}
+
+std::string describe_control_gaps(const RunSeries& s) {
+  const bool realtime = s.clock == StackClock::kMonotonic;
+  if (!realtime && s.unanswered_states == 0 && s.state_gaps == 0 && s.safe_mode_periods == 0) return "";
+  std::size_t unanswered_runs = 0, safe_runs = 0;
+  for (const Interval& i : s.intervals) (i.kind == IntervalKind::kUnanswered ? unanswered_runs : safe_runs) += 1;
+  return std::string(realtime ? "realtime" : "lockstep") + " recording: " + std::to_string(s.states) + " states, " +
+         std::to_string(s.unanswered_states) + " unanswered (" + std::to_string(unanswered_runs) + " runs), " +
+         std::to_string(s.safe_mode_periods) + " periods in safe mode (" + std::to_string(safe_runs) + " runs), " +
+         std::to_string(s.state_gaps) + " states not recorded";
 }
 
 metrics::RunMetrics compute_metrics(const RunSeries& series, double window_start) {

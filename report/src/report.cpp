@@ -23,6 +23,7 @@ ReportResult write_report(const std::vector<std::string>& recordings, const Repo
     RunSeries& s = series.back();
     // Two files with the same stem (a.mcap in two folders) must not overwrite each other's figures.
     if (const int uses = name_uses[s.name]++; uses > 0) s.name += "_" + std::to_string(uses + 1);
+    if (const std::string gaps = describe_control_gaps(s); !gaps.empty()) log << "  " << gaps << "\n";
     if (s.unmatched_statuses > 0) {
       log << "  " << s.unmatched_statuses << " controller_status messages have no joint_command of the same state_seq "
           << "(not in the metrics)\n";

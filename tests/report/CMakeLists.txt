@@ -6,7 +6,8 @@ add_executable(test_report
   info_test.cpp
   plots_test.cpp
   replay_test.cpp
-  report_vs_sim_test.cpp)
+  report_vs_sim_test.cpp
+  realtime_series_test.cpp)
 target_link_libraries(test_report PRIVATE adaptarm::report adaptarm::sim adaptarm::config adaptarm::transport_all
   GTest::gtest_main adaptarm_warnings)
 target_compile_definitions(test_report PRIVATE

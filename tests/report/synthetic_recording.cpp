@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -17,7 +18,8 @@ double synthetic_error(int joint, int step) { return (joint + 1) * 0.1 * std::ex
 double synthetic_torque(int joint, int step) { return (joint == 0 ? 10.0 : -4.0) + std::sin(0.1 * step + joint); }
 
 std::uint64_t synthetic_stamp(const SyntheticRun& run, int step) {
-  return static_cast<std::uint64_t>(std::llround(step * run.period * 1e9));
+  const std::int64_t jitter = step == 0 ? 0 : (step % 2 ? run.jitter_ns : -run.jitter_ns);
+  return run.clock_origin_ns + static_cast<std::uint64_t>(std::llround(step * run.period * 1e9) + jitter);
 }
 
 namespace {
@@ -84,7 +86,7 @@ void write_synthetic_recording(const std::string& path, const SyntheticRun& run)
   Writer w(path, run);
   const std::uint64_t us = 1000;
   if (run.with_run_start) {
-    msg::Event start = event(msg::EventKind::kRunStart, 0, "supervisor", run.scenario);
+    msg::Event start = event(msg::EventKind::kRunStart, run.clock_origin_ns, "supervisor", run.scenario);
     start.value = run.announced_duration;
     w.write("event", start, run.log_start_ns - 10 * us);
   }
@@ -110,12 +112,13 @@ void write_synthetic_recording(const std::string& path, const SyntheticRun& run)
       state.tau.push_back(k > 0 ? synthetic_torque(j, k - 1) : 0.0);
     }
     w.write("joint_state", state, log);
+    const bool answered = std::find(run.unanswered.begin(), run.unanswered.end(), k) == run.unanswered.end();
     msg::JointCommand command;
     command.stamp_ns = stamp;
     command.seq = static_cast<std::uint64_t>(k + 1);
     command.state_seq = state.seq;
     for (int j = 0; j < 2; ++j) command.tau.push_back(synthetic_torque(j, k));
-    w.write("joint_command", command, log + 100 * us);
+    if (answered) w.write("joint_command", command, log + 100 * us);
     msg::ControllerStatus status;
     status.stamp_ns = stamp;
     status.seq = command.seq;
@@ -129,13 +132,14 @@ void write_synthetic_recording(const std::string& path, const SyntheticRun& run)
     status.m_hat_norm = 4.0 + 0.001 * k;
     status.c_hat_norm = 0.5;
     status.g_hat_norm = 30.0 - 0.01 * k;
-    w.write("controller_status", status, log + 200 * us);
+    if (answered) w.write("controller_status", status, log + 200 * us);
     msg::PlantTruth truth;
     truth.stamp_ns = stamp;
     truth.seq = state.seq;
     truth.m_norm = 5.0;
     truth.c_norm = 0.8;
     truth.g_norm = 32.0;
+    truth.safe_mode = k >= run.safe_from && k < run.safe_to;
     w.write("plant_truth", truth, log + 300 * us);
     if (k == 50) w.write("param_event", param_event(7, true, 50, 8.0), log + 400 * us);
     if (k == 60) w.write("param_event", param_event(8, false, 0, 8.0), log + 400 * us);

@@ -19,6 +19,12 @@ struct SyntheticRun {
   std::string scenario = "synthetic";
   bool with_run_start = true;
   double announced_duration = 0;  ///< run_start Event value [s]; 0: none announced
+  /// Realtime: stamps are CLOCK_MONOTONIC, origin + k · period ± jitter (step 0 exactly the
+  /// origin); 0: lockstep stamps (k · period).
+  std::uint64_t clock_origin_ns = 0;
+  std::int64_t jitter_ns = 0;
+  std::vector<int> unanswered;  ///< steps whose state no command/status answered
+  int safe_from = -1, safe_to = -1;  ///< PlantTruth.safe_mode for steps [from, to)
   recorder::Compression compression = recorder::Compression::Zstd;
   std::uint64_t chunk_size = 1024 * 1024;
 };
@@ -26,7 +32,7 @@ struct SyntheticRun {
 /// e_j(k) and τ_j(k) of the synthetic run (known closed forms, so tests can recompute metrics).
 double synthetic_error(int joint, int step);
 double synthetic_torque(int joint, int step);
-/// Stack-time stamp of step k: round(k · period · 1e9).
+/// Stamp of step k: round(k · period · 1e9), plus origin and jitter in realtime.
 std::uint64_t synthetic_stamp(const SyntheticRun& run, int step);
 
 /// Writes `path`: per step a JointState, JointCommand, ControllerStatus, PlantTruth; a run_start

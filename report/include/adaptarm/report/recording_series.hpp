@@ -64,6 +64,19 @@ struct Marker {
   std::string label;
 };
 
+/// Periods the arm was not under control, shaded on the figures: states no command answered
+/// (realtime: the controller or the link missed them), and periods the plant was in safe mode.
+enum class IntervalKind { kUnanswered, kSafeMode };
+struct Interval {
+  double from = 0, to = 0;  ///< stack time [s], to ≥ from + one period
+  IntervalKind kind = IntervalKind::kUnanswered;
+  std::uint64_t periods = 0;
+};
+
+/// How the stamps of a recording run: simulated time (lockstep, stamp = seq · period) or
+/// CLOCK_MONOTONIC (realtime), counted from the stamp step 0 had.
+enum class StackClock { kSimulated, kMonotonic };
+
 struct RunSeries {
   std::string name;        ///< file stem: names the figures
   std::string controller;  ///< ControllerStatus.controller
@@ -79,18 +92,34 @@ struct RunSeries {
   std::vector<Marker> markers;     ///< by time
   /// Statuses without a command of the same state_seq (not in `steps`); 0 for a complete lockstep recording.
   std::uint64_t unmatched_statuses = 0;
+  StackClock clock = StackClock::kSimulated;
+  /// The stamp of step 0 [ns] (realtime: extrapolated when it was not recorded); t = (stamp − it) / 1e9.
+  std::int64_t origin_ns = 0;
+  /// Distinct joint_state seqs recorded before the run's end, and those no command answered.
+  std::uint64_t states = 0, unanswered_states = 0;
+  /// Seqs missing between the first and last recorded state (the recorder or the link lost them).
+  std::uint64_t state_gaps = 0;
+  std::uint64_t safe_mode_periods = 0;  ///< PlantTruth.safe_mode set
+  std::vector<Interval> intervals;      ///< by time
 };
 
 /// Pairs statuses and commands by state_seq (first of each, so re-sent commands count once),
-/// adds q from the JointState of that seq, the truth and the markers. Throws ReportError if the
-/// recording has no controller_status/joint_command pair or joint counts disagree.
+/// adds q from the JointState of that seq, the truth, the markers and the intervals. Time is
+/// stack time either way: a realtime recording's CLOCK_MONOTONIC stamps are counted from step 0.
+/// Throws ReportError if the recording has no controller_status/joint_command pair or joint
+/// counts disagree.
 RunSeries build_series(const DecodedRecording& recording);
 
 /// Accepted ParamEvents with request_id ≠ 0 (at the stamp of applied_at_seq), scheduled
 /// disturbances, payloads and faults (at their start_s), and the estop,
 /// safe-mode, deadline-missed and invalid-state Events. Deadline misses repeat once per deadline
 /// while a peer is silent: a run of them within 1 s is one marker "deadline missed ×N".
-std::vector<Marker> extract_markers(const DecodedRecording& recording, double sample_period);
+/// Stamps are taken relative to `origin_ns` (RunSeries::origin_ns).
+std::vector<Marker> extract_markers(const DecodedRecording& recording, double sample_period, std::int64_t origin_ns = 0);
+
+/// "realtime recording: 10001 states, 3 unanswered (2 runs), 0 in safe mode, 0 lost" — the
+/// summary `adaptarm report` prints per run; empty for a complete lockstep recording.
+std::string describe_control_gaps(const RunSeries& series);
 
 /// The metrics `adaptarm sim` computes (metrics::MetricsAccumulator), from e = status.error and
 /// τ = command.tau per step, at series.sample_period; window_start in s.
