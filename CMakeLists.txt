@@ -31,8 +31,13 @@ endif()
 
 # Libraries and processes, one folder per concept (see docs/design.md). ADAPTARM_COMPONENTS
 # restricts the build to some of them (developers working on one library); default: all.
-set(ADAPTARM_ALL_COMPONENTS plant controller config metrics sim transport recorder supervisor nodes report launch cli)
+set(ADAPTARM_ALL_COMPONENTS plant controller config metrics sim transport recorder supervisor nodes bridge report launch cli)
 set(ADAPTARM_COMPONENTS "${ADAPTARM_ALL_COMPONENTS}" CACHE STRING "Components to build")
+# The CLI serves the bridge verb (a build directory configured before bridge/ existed lacks it).
+if("cli" IN_LIST ADAPTARM_COMPONENTS AND NOT "bridge" IN_LIST ADAPTARM_COMPONENTS)
+  list(FIND ADAPTARM_COMPONENTS cli cli_at)
+  list(INSERT ADAPTARM_COMPONENTS ${cli_at} bridge)
+endif()
 foreach(dir ${ADAPTARM_COMPONENTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

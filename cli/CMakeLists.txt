@@ -8,12 +8,13 @@ add_library(adaptarm_cli_verbs STATIC
   src/latency_report.cpp
   src/cmd_launch.cpp
   src/cmd_param.cpp
+  src/cmd_bridge.cpp
   src/cmd_demo.cpp
   src/cmd_info.cpp
   src/cmd_replay.cpp
   src/cmd_report.cpp)
 target_link_libraries(adaptarm_cli_verbs
-  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::report adaptarm::launch adaptarm::transport_all CLI11::CLI11
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::bridge adaptarm::report adaptarm::launch adaptarm::transport_all CLI11::CLI11
   PRIVATE adaptarm_warnings)
 
 target_compile_definitions(adaptarm_cli_verbs PRIVATE ADAPTARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -60,6 +60,19 @@ services:
               --run, config/runs/paper_nominal.yaml, --wait-for-readers, "2", --wait-for-status-readers, "2"]
     depends_on: [plant]
 
+  # Live view (optional): `docker-compose -f docker/compose.yaml --profile live up` adds the Foxglove
+  # bridge, published on the host's loopback only (ws://localhost:8765). Not part of the mirrored stack.
+  bridge:
+    <<: *adaptarm
+    profiles: [live]
+    environment:
+      <<: *dds-environment
+      ADAPTARM_DDS: ${BRIDGE_DDS:-fastdds}
+    command: [bridge, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
+              --run, config/runs/paper_nominal.yaml, --address, 0.0.0.0, --port, "8765"]
+    ports:
+      - "127.0.0.1:8765:8765"
+
 networks:
   dds:
     driver: bridge

@@ -11,6 +11,7 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools libssl-dev default-jre-headless
   cyclonedds-dev cyclonedds-tools
   libzstd-dev liblz4-dev
+  libwebsocketpp-dev libasio-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox nodejs npm iproute2 openssl docker-compose python3-yaml clang libclang-rt-14-dev
 )

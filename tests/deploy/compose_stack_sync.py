@@ -23,6 +23,8 @@ def expected_command(stack, process):
 def main(compose_path, stack_path):
     with open(compose_path) as f:
         services = yaml.safe_load(f)["services"]
+    # Services behind a profile (the live-view bridge) are optional: `up` alone does not start them.
+    services = {name: s for name, s in services.items() if not s.get("profiles")}
     with open(stack_path) as f:
         stack = yaml.safe_load(f)
     problems = []

@@ -1,0 +1,21 @@
+# adaptarm_bridge: the Foxglove WebSocket protocol server over the stack's topics (SPEC §12).
+# Debian 12: libwebsocketpp-dev on standalone Asio (libasio-dev), nlohmann-json3-dev.
+find_package(nlohmann_json 3 REQUIRED)
+find_path(WEBSOCKETPP_INCLUDE websocketpp/server.hpp)
+find_path(ASIO_INCLUDE asio.hpp)
+if(NOT WEBSOCKETPP_INCLUDE OR NOT ASIO_INCLUDE)
+  message(FATAL_ERROR "adaptarm bridge needs libwebsocketpp-dev and libasio-dev (tools/setup.sh installs them)")
+endif()
+
+# The protocol texts and the parameter mapping: no sockets, no DDS (unit-tested alone).
+add_library(adaptarm_bridge_protocol STATIC src/protocol.cpp src/parameter_bridge.cpp)
+add_library(adaptarm::bridge_protocol ALIAS adaptarm_bridge_protocol)
+target_include_directories(adaptarm_bridge_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adaptarm_bridge_protocol PUBLIC adaptarm::transport PRIVATE nlohmann_json::nlohmann_json adaptarm_warnings)
+
+add_library(adaptarm_bridge STATIC src/ws_server.cpp src/bridge_node.cpp)
+add_library(adaptarm::bridge ALIAS adaptarm_bridge)
+target_include_directories(adaptarm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(adaptarm_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})
+target_compile_definitions(adaptarm_bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
+target_link_libraries(adaptarm_bridge PUBLIC adaptarm_bridge_protocol adaptarm::nodes PRIVATE adaptarm_warnings)

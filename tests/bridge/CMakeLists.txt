@@ -1,0 +1,33 @@
+# test_bridge: the protocol texts, the parameter mapping and the client queue (no sockets, no DDS).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(test_bridge test_protocol.cpp test_parameter_bridge.cpp)
+target_link_libraries(test_bridge PRIVATE adaptarm::bridge_protocol nlohmann_json::nlohmann_json GTest::gtest_main adaptarm_warnings)
+gtest_discover_tests(test_bridge DISCOVERY_TIMEOUT 60)
+
+# bridge_ws_client_*: a lockstep stack + `adaptarm bridge` on loopback, driven by Foxglove's own
+# ws-protocol client and decoded with its OMG IDL parser/deserializer (ws_js/, npm).
+find_program(ADAPTARM_NODE node)
+find_program(ADAPTARM_NPM npm)
+if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM OR NOT TARGET adaptarm)
+  message(WARNING "node/npm or the adaptarm CLI not available: the bridge_ws_client tests are not registered")
+  return()
+endif()
+set(ws_js_dir ${CMAKE_CURRENT_BINARY_DIR}/ws_js)
+foreach(file package.json package-lock.json bridge_client_test.mjs)
+  configure_file(ws_js/${file} ${ws_js_dir}/${file} COPYONLY)
+endforeach()
+add_test(NAME bridge_ws_js_npm_ci
+         COMMAND sh -c "test -d node_modules || exec '${ADAPTARM_NPM}' ci --no-audit --no-fund"
+         WORKING_DIRECTORY ${ws_js_dir})
+set_tests_properties(bridge_ws_js_npm_ci PROPERTIES FIXTURES_SETUP bridge_ws_js_modules TIMEOUT 600)
+set(bridge_domain 230)  # + a per-run partition (the script's pid): no other stack can reach it
+foreach(vendor fastdds cyclonedds)
+  add_test(NAME bridge_ws_client_${vendor}
+           COMMAND ${ADAPTARM_NODE} ${ws_js_dir}/bridge_client_test.mjs $<TARGET_FILE:adaptarm>
+                   ${PROJECT_SOURCE_DIR}/config/runs/paper_nominal.yaml ${PROJECT_SOURCE_DIR}/config/foxglove/adaptarm_layout.json
+                   ${CMAKE_CURRENT_BINARY_DIR}/ws_client_${vendor}
+                   ${bridge_domain} ${vendor})
+  set_tests_properties(bridge_ws_client_${vendor} PROPERTIES
+    FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
+  math(EXPR bridge_domain "${bridge_domain} + 1")
+endforeach()
