@@ -14,6 +14,7 @@ PACKAGES=(
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox nodejs npm iproute2 openssl docker-compose python3-yaml clang libclang-rt-14-dev
+  rt-tests nftables  # cyclictest for bench/realtime; nft for the lossy-link tests (tests/netns)
 )
 
 missing=()

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <mutex>
+#include <sched.h>
 #include <thread>
 
 #include "adaptarm/nodes/controller_node.hpp"
@@ -59,6 +60,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
     std::string safe_mode = "hold";
     double damping = 10.0;
     double spin_us = 0;
+    int loop_cpu = -1;
     std::string stats_file;
   };
   auto o = std::make_shared<Options>();
@@ -78,6 +80,9 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
                  "Realtime: busy-wait the last SPIN µs of each period instead of sleeping through it "
                  "(wake-up latency; costs that share of a core)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  cmd->add_option("--loop-cpu", o->loop_cpu,
+                 "Realtime: pin the plant's loop thread to this CPU, apart from the middleware threads (see --cpus)")
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
   cmd->add_option("--stats", o->stats_file, "Write loop statistics (misses, latency, jitter) as JSON here");
   cmd->callback([o, &run] {
     run = [o] {
@@ -102,6 +107,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       }
       auto participant = o->stack.participant();
       auto node = std::make_unique<nodes::PlantNode>(std::move(c), *participant);
+      // After the participant and the node exist: their middleware threads keep --cpus.
+      if (o->loop_cpu >= 0) pin_this_thread(o->loop_cpu, "--loop-cpu");
       const int rc = node->run(nodes::ShutdownFlag::flag());
       if (!o->stats_file.empty()) write_plant_stats(o->stats_file, node->stats(), o->stack.period);
       return bounded_teardown(rc, node, participant);

@@ -4,13 +4,53 @@
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <vector>
 
 #include "adaptarm/config/config_error.hpp"
 #include "adaptarm/transport/builtin_backends.hpp"
 
 namespace adaptarm::cli {
+namespace {
+
+/// "0,2-3" -> {0, 2, 3}; empty on a malformed list or a CPU outside the cpu_set_t.
+std::vector<int> parse_cpu_list(const std::string& text) {
+  std::vector<int> cpus;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    int first = -1, last = -1;
+    char tail = 0;
+    if (std::sscanf(item.c_str(), "%d-%d%c", &first, &last, &tail) == 2 ||
+        (std::sscanf(item.c_str(), "%d%c", &first, &tail) == 1 && (last = first, true))) {
+      if (first < 0 || last < first || last >= CPU_SETSIZE) return {};
+      for (int c = first; c <= last; ++c) cpus.push_back(c);
+    } else {
+      return {};
+    }
+    pos = comma + 1;
+  }
+  return cpus;
+}
+
+void set_affinity(pid_t tid, const std::vector<int>& cpus, const std::string& what) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int c : cpus) CPU_SET(c, &set);
+  if (sched_setaffinity(tid, sizeof set, &set) != 0) {
+    throw std::runtime_error(what + ": sched_setaffinity: " + std::strerror(errno) + " (no such CPU here?)");
+  }
+}
+
+}  // namespace
+
+void pin_this_thread(int cpu, const std::string& flag) {
+  set_affinity(0, {cpu}, flag + " " + std::to_string(cpu));
+}
 
 void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   cmd.add_option("--run", run_file, "Run file giving robot, controller and scenario (config/runs/*.yaml)")
@@ -38,6 +78,9 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
                  "SCHED_FIFO priority 1-99 and mlockall for a realtime loop (needs root or CAP_SYS_NICE); 0 = off")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
+  cmd.add_option("--cpus", cpus,
+                 "CPUs the process runs on, e.g. 2,3 or 2-3 (isolated cores on a realtime host); default: all")
+      ->check([](const std::string& v) { return parse_cpu_list(v).empty() ? "expected a list like 2,3 or 2-3, got '" + v + "'" : std::string(); });
   cmd.add_option("--log-level", log_level, "trace | debug | info | warn | error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
@@ -60,6 +103,7 @@ void StackOptions::start_process() const {
       spdlog::warn("--rt-priority: mlockall failed ({}): page faults may add latency", std::strerror(errno));
     }
   }
+  if (!cpus.empty()) set_affinity(0, parse_cpu_list(cpus), "--cpus " + cpus);
 }
 
 nodes::StackSettings StackOptions::stack() const {

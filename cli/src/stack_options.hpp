@@ -12,6 +12,10 @@
 
 namespace adaptarm::cli {
 
+/// Pins the calling thread to `cpu` (the realtime loop, apart from the middleware threads);
+/// throws std::runtime_error naming the flag and the CPU.
+void pin_this_thread(int cpu, const std::string& flag);
+
 struct StackOptions {
   // run
   std::string run_file, robot_file, controller_file, scenario_file;
@@ -27,11 +31,13 @@ struct StackOptions {
   double lockstep_deadline = 0.5;
   std::string log_level = "info";
   int rt_priority = 0;  ///< > 0: SCHED_FIFO at this priority and locked memory (realtime loops)
+  std::string cpus;     ///< --cpus "2,3" or "2-3": the process (and the middleware threads it starts) runs there
 
   /// `need`: which of robot/controller/scenario this verb needs ("rcs").
   void add_to(CLI::App& cmd, const std::string& need);
 
-  /// Installs the log level and the signal handler; call first in the verb's body.
+  /// Installs the log level and the signal handler, --rt-priority and --cpus; call first in the
+  /// verb's body (threads started later inherit the policy and the CPU set).
   void start_process() const;
   nodes::StackSettings stack() const;
   /// `bulk_receiver`: see TransportConfig::bulk_receiver (the recorder).

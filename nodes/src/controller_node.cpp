@@ -181,6 +181,13 @@ struct ControllerNode::Impl {
       ++stats.resent;
       return;
     }
+    // Lockstep: the plant re-sends an unanswered state, so a late copy of one already answered
+    // can arrive after its successor. Stepping the controller on it again would break the
+    // one-step-per-seq equality with `sim`.
+    if (have_last && s.seq < last_state_seq && cfg.stack.mode == transport::ClockMode::kLockstep) {
+      ++stats.stale_states;
+      return;
+    }
     const std::string invalid = describe_invalid(s, runner.dof());
     if (!invalid.empty()) {
       ++stats.invalid_states;
@@ -289,8 +296,9 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
       !s.status_pub->wait_for_acknowledgments(std::chrono::seconds(1))) {
     s.log->warn("joint_command/controller_status not acknowledged by every reader within 1 s");
   }
-  s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} params accepted, {} refused", s.stats.commands,
-              s.stats.invalid_states, s.stats.resent, s.stats.params_accepted, s.stats.params_refused);
+  s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} stale states, {} params accepted, {} refused",
+              s.stats.commands, s.stats.invalid_states, s.stats.resent, s.stats.stale_states, s.stats.params_accepted,
+              s.stats.params_refused);
   return 0;
 }
 

@@ -6,12 +6,15 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "adaptarm/config/run_config.hpp"
 #include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/sim/closed_loop.hpp"
 #include "adaptarm/transport/cdr.hpp"
 
 extern char** environ;
@@ -111,6 +114,52 @@ std::vector<T> read_topic(const std::string& mcap_path, const std::string& topic
     out.push_back(std::move(msg));
   });
   return out;
+}
+
+std::string SimComparison::summary() const {
+  return "states=" + std::to_string(states) + " expected=" + std::to_string(expected) + " mismatches=" +
+         std::to_string(mismatches) + " missing=" + std::to_string(missing) + " duplicates=" + std::to_string(duplicates) +
+         " beyond=" + std::to_string(beyond) + " first_mismatch=" + first_mismatch;
+}
+
+SimComparison compare_with_sim(const std::string& run_file, const std::string& mcap_path, double duration_s) {
+  config::RunConfig run = config::load_run_config(run_file);
+  run.scenario.duration = duration_s;
+  std::vector<std::vector<double>> q_ref, qd_ref;
+  const sim::RunResult ref = sim::run_closed_loop(run, [&](const sim::StepView& v) {
+    q_ref.emplace_back(v.plant.q().data(), v.plant.q().data() + v.plant.q().size());
+    qd_ref.emplace_back(v.plant.qd().data(), v.plant.qd().data() + v.plant.qd().size());
+  });
+  q_ref.emplace_back(ref.final_q.data(), ref.final_q.data() + ref.final_q.size());
+  qd_ref.emplace_back(ref.final_qd.data(), ref.final_qd.data() + ref.final_qd.size());
+
+  SimComparison r;
+  r.expected = q_ref.size();
+  std::map<std::uint64_t, msg::JointState> states;
+  const recorder::McapReader reader = recorder::McapReader::open(mcap_path);
+  reader.read_messages({}, [&](const recorder::MessageView& m) {
+    if (m.schema == nullptr || m.schema->name != "adaptarm::msg::JointState") return;
+    msg::JointState s;
+    const auto status = transport::cdr_decode(m.data, m.size, s);
+    if (!status) throw std::runtime_error(mcap_path + ": joint_state: " + status.message());
+    const auto [it, fresh] = states.emplace(s.seq, s);
+    if (!fresh) {
+      ++r.duplicates;
+      if (!(it->second == s)) ++r.mismatches;
+    }
+  });
+  r.states = states.size();
+  for (std::uint64_t k = 0; k < q_ref.size(); ++k) {
+    const auto it = states.find(k);
+    if (it == states.end()) {
+      ++r.missing;
+    } else if (it->second.q != q_ref[k] || it->second.qd != qd_ref[k]) {
+      if (r.first_mismatch == "-") r.first_mismatch = std::to_string(k);
+      ++r.mismatches;
+    }
+  }
+  for (auto it = states.lower_bound(q_ref.size()); it != states.end(); ++it) ++r.beyond;
+  return r;
 }
 
 template std::vector<msg::JointState> read_topic(const std::string&, const std::string&);

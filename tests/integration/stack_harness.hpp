@@ -53,6 +53,20 @@ int run_adaptarm(const std::vector<std::string>& args, const std::string& log, d
 
 std::string read_file(const std::string& path);
 
+/// A lockstep recording against `adaptarm sim` of the same run file cut to `duration_s`.
+struct SimComparison {
+  std::size_t states = 0, expected = 0;  ///< distinct recorded seqs; sim steps + 1
+  std::size_t mismatches = 0;            ///< recorded q/q̇ ≠ sim's, or repeated copies that differ
+  std::size_t missing = 0, beyond = 0;   ///< seqs of the run not recorded; recorded past its end
+  std::size_t duplicates = 0;            ///< repeated copies (the plant re-sends an unanswered state)
+  std::string first_mismatch = "-";
+  bool equal() const { return mismatches == 0 && missing == 0 && beyond == 0 && states > 0; }
+  std::string summary() const;
+};
+/// Every JointState of the recording (channels recognised by schema, any prefix) compared bit for
+/// bit with the in-process run.
+SimComparison compare_with_sim(const std::string& run_file, const std::string& mcap_path, double duration_s);
+
 /// Every decoded message of one topic type in a recording, in log-time order.
 template <class T>
 std::vector<T> read_topic(const std::string& mcap_path, const std::string& topic);

@@ -1,0 +1,264 @@
+// The realtime 1 kHz path over real DDS (SPEC §3.2, §10, §11): a stack runs its scenario to the
+// end and `report` gives finite metrics and every figure for the recording (Cyclone, Fast,
+// mixed); a NaN state is never answered; dropped, frozen and delayed
+// streams (fault injection) are counted and recovered from.
+//
+// No bound here depends on an idle machine. This VM stalls for 3–27 ms now and then, so counts
+// are checked against what the scenario forces (a 300 ms drop window is 300 periods) with wide
+// margins, and times against bounds hundreds of ms above the nominal figure.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/report/recording_series.hpp"
+#include "adaptarm/report/report.hpp"
+#include "adaptarm/transport/builtin_backends.hpp"
+#include "stack_harness.hpp"
+
+namespace adaptarm::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kPeriod = 1e-3;
+
+/// A run file for a scenario written into `dir`: the paper arm on q_d = 0.5 sin t under computed
+/// torque. Not RBF-SMC: its adaptive start-up transient (τ1 ≈ 200 N·m within 14 ms in `sim`)
+/// overshoots past the supervisor's 500 N·m limit when a realtime start holds the arm for a few
+/// periods, and an e-stop would end what these tests watch; the loop, not the law, is under test.
+std::string write_run(const TempDir& dir, double duration, const std::string& faults = "") {
+  std::ofstream sc(dir.file("scenario.yaml"));
+  sc << "name: realtime_test\nduration: " << duration << "\n"
+     << "initial: { q: [0.1, -0.1], qd: [0.0, 0.0] }\n"
+     << "trajectory: { type: sine, amplitude: 0.5, omega: 1.0 }\n"
+     << "metrics: { window_start: 1.0 }\n"
+     << faults;
+  std::ofstream run(dir.file("run.yaml"));
+  run << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
+      << "controller: " << config_dir() << "/controllers/computed_torque.yaml\n"
+      << "scenario: " << dir.file("scenario.yaml") << "\ncontrol_period: " << kPeriod << "\n";
+  return dir.file("run.yaml");
+}
+
+/// recorder + supervisor + plant + controller in realtime mode; the plant writes --stats.
+std::string write_stack(const TempDir& dir, int domain, const std::string& plant_dds, const std::string& controller_dds) {
+  const std::string path = dir.file("stack.yaml");
+  std::ofstream g(path);
+  auto env = [](const std::string& dds) { return "env: { ADAPTARM_DDS: " + dds + " }"; };
+  g << "name: realtime_test\n"
+    << "defaults: { run: " << dir.file("run.yaml") << ", domain: \"" << domain << "\", mode: realtime }\n"
+    << "processes:\n"
+    << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "], " << env(plant_dds) << " }\n"
+    << "  - { name: supervisor, verb: supervisor, args: [--expect, \"3\"], ends_run: true, " << env(plant_dds) << " }\n"
+    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor, --wait-for-readers, \"3\", --wait-for-truth-readers, "
+       "\"1\", --stats, "
+    << dir.file("plant.json") << "], " << env(plant_dds) << " }\n"
+    << "  - { name: controller, verb: controller, args: [--wait-for-readers, \"2\", --wait-for-status-readers, \"2\"], "
+    << env(controller_dds) << " }\n";
+  return path;
+}
+
+/// The integer `"key": N` of a stats JSON file; -1 when absent.
+long long json_int(const std::string& text, const std::string& key) {
+  const auto at = text.find("\"" + key + "\":");
+  return at == std::string::npos ? -1 : std::stoll(text.substr(at + key.size() + 3));
+}
+
+bool finite_metrics(const metrics::RunMetrics& m) {
+  if (m.samples <= 0 || m.joints.empty()) return false;
+  for (const auto& j : m.joints) {
+    for (double v : {j.rms_error, j.rms_error_after, j.max_error, j.iae, j.rms_torque, j.torque_tv, j.peak_torque}) {
+      if (!std::isfinite(v)) return false;
+    }
+  }
+  return true;
+}
+
+struct Pairing {
+  std::string plant, controller;
+  int domain;
+};
+std::string pairing_name(const ::testing::TestParamInfo<Pairing>& info) {
+  return info.param.plant + "_" + info.param.controller;
+}
+
+class RealtimeStack : public ::testing::TestWithParam<Pairing> {};
+
+TEST_P(RealtimeStack, RunsTheScenarioToItsEndAndReportsIt) {
+  const Pairing p = GetParam();
+  TempDir dir;
+  constexpr double kDuration = 3.0;
+  write_run(dir, kDuration);
+  const int rc = run_adaptarm({"launch", write_stack(dir, p.domain, p.plant, p.controller), "--grace", "5"},
+                              dir.file("launch.log"), 120);
+  ASSERT_EQ(rc, 0) << read_file(dir.file("launch.log"));
+
+  // The plant ran every period of the scenario (its own count, not the best-effort recording).
+  const std::string stats = read_file(dir.file("plant.json"));
+  const auto steps = json_int(stats, "steps");
+  EXPECT_GE(steps, static_cast<long long>(kDuration / kPeriod)) << stats;
+  // Realtime topics are best-effort keep-last 1: a descheduled recorder loses samples. Half of
+  // the states and a state within 50 periods of the end are far below what it ever loses here.
+  const report::RunSeries series = report::build_series(report::load_recording(dir.file("run.mcap")));
+  EXPECT_EQ(series.clock, report::StackClock::kMonotonic);
+  EXPECT_GE(series.states, static_cast<std::uint64_t>(kDuration / kPeriod / 2)) << report::describe_control_gaps(series);
+  ASSERT_FALSE(series.steps.empty());
+  EXPECT_GE(series.steps.back().t, kDuration - 0.05);
+  EXPECT_LT(series.steps.back().t, kDuration);
+
+  report::ReportOptions options;
+  options.output_dir = dir.file("report");
+  options.window_start = 1.0;
+  std::ostringstream log;
+  const report::ReportResult r = report::write_report({dir.file("run.mcap")}, options, log);
+  ASSERT_EQ(r.runs.size(), 1u);
+  EXPECT_TRUE(finite_metrics(r.runs[0])) << log.str();
+  EXPECT_GE(r.runs[0].samples, static_cast<long>(kDuration / kPeriod / 2));
+  // No bound on the tracking error here: each stall of this VM longer than the grace window
+  // brakes the arm (safe mode), and how many there are is the machine's, not the loop's.
+  for (const std::string figure : {"positions", "errors", "torques", "norms"}) {
+    const std::string png = options.output_dir + "/run_" + figure + ".png";
+    ASSERT_TRUE(std::filesystem::exists(png)) << png << "\n" << log.str();
+    EXPECT_GT(std::filesystem::file_size(png), 10'000u) << png;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Pairings, RealtimeStack,
+                         ::testing::Values(Pairing{"cyclonedds", "cyclonedds", 73}, Pairing{"fastdds", "fastdds", 74},
+                                           Pairing{"fastdds", "cyclonedds", 75}),
+                         pairing_name);
+
+std::unique_ptr<transport::Participant> cyclone_participant(int domain) {
+  transport::register_builtin_backends();
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kCycloneDds;
+  t.domain_id = domain;
+  return transport::make_participant(t);
+}
+
+std::vector<std::string> realtime_process(const std::string& verb, const std::string& run, int domain,
+                                          std::vector<std::string> extra) {
+  std::vector<std::string> a{adaptarm_exe(), verb, "--run", run, "--dds", "cyclonedds", "--domain",
+                             std::to_string(domain), "--mode", "realtime"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+template <class T, class Pred>
+bool wait_for(transport::Subscriber<T>& sub, Pred pred, std::chrono::seconds timeout, std::vector<T>* seen = nullptr) {
+  const auto end = Clock::now() + timeout;
+  while (Clock::now() < end) {
+    sub.wait_for_data(20ms);
+    for (auto& m : sub.take_all()) {
+      if (seen) seen->push_back(m);
+      if (pred(m)) return true;
+    }
+  }
+  return false;
+}
+
+TEST(RealtimeFailure, NanStateGetsNoCommand) {
+  constexpr int kDomain = 77;
+  TempDir dir;
+  const std::string run = write_run(dir, 1000);
+  nodes::StackSettings stack;
+  stack.mode = transport::ClockMode::kRealtime;
+  auto p = cyclone_participant(kDomain);
+  auto fake_plant = p->create_publisher<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+  auto commands = p->create_subscriber<msg::JointCommand>(nodes::stack_qos(transport::topics::kJointCommand, stack));
+  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
+  Child controller(realtime_process("controller", run, kDomain, {}), {}, dir.file("controller.log"));
+  ASSERT_TRUE(fake_plant->wait_for_matched(1, 30000ms));
+  ASSERT_TRUE(commands->wait_for_matched(1, 30000ms));
+  auto state = [](std::uint64_t seq, std::vector<double> q) {
+    msg::JointState s;
+    s.seq = seq;
+    s.stamp_ns = nodes::monotonic_ns();
+    s.qd.assign(q.size(), 0.0);
+    s.q = std::move(q);
+    s.tau.assign(s.q.size(), 0.0);
+    return s;
+  };
+  std::vector<msg::JointCommand> got;
+  // Best-effort: a state can be lost on the way, so each good one is sent until answered.
+  auto answered = [&](std::uint64_t seq, const std::vector<double>& q) {
+    for (int i = 0; i < 100; ++i) {
+      if (!fake_plant->publish(state(seq, q))) return false;
+      if (wait_for(*commands, [&](const msg::JointCommand& c) { return c.state_seq == seq; }, 1s, &got)) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(answered(0, {0.1, -0.1})) << read_file(dir.file("controller.log"));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // The NaN state is sent until its invalid_state event comes (so it surely arrived).
+  bool reported = false;
+  for (int i = 0; i < 50 && !reported; ++i) {
+    ASSERT_TRUE(fake_plant->publish(state(1, {nan, 0.0})));
+    reported = wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kInvalidState; }, 1s);
+  }
+  ASSERT_TRUE(reported) << read_file(dir.file("controller.log"));
+  ASSERT_TRUE(answered(2, {0.1, -0.1}));
+  for (const auto& c : got) {
+    EXPECT_NE(c.state_seq, 1u);
+    for (double v : c.tau) EXPECT_TRUE(std::isfinite(v));
+  }
+  controller.signal(SIGTERM);
+  EXPECT_EQ(controller.wait(20), 0);
+}
+
+// Drop 300 ms of commands and freeze the state stream for 300 ms in one 3 s realtime run
+// (Cyclone): both are counted, brake the arm, and the plant recovers by itself after each.
+// (The delay fault's arithmetic has its unit test in tests/nodes; here it would only be visible
+// as a timing-dependent torque shift.)
+TEST(RealtimeFailure, InjectedFaultsAreCountedAndRecoveredFrom) {
+  constexpr int kDomain = 78;
+  TempDir dir;
+  write_run(dir, 3.0,
+            "faults:\n"
+            "  - { kind: drop_commands, at: 0.5, duration: 0.3 }\n"
+            "  - { kind: freeze_state, at: 1.5, duration: 0.3 }\n");
+  const int rc = run_adaptarm({"launch", write_stack(dir, kDomain, "cyclonedds", "cyclonedds"), "--grace", "5"},
+                              dir.file("launch.log"), 120);
+  ASSERT_EQ(rc, 0) << read_file(dir.file("launch.log"));
+  const std::string stats = read_file(dir.file("plant.json"));
+  // The drop window is 300 periods. The plant drops the command of each one it is not already
+  // braked in: a stall of this VM longer than the grace window can put it in safe mode first,
+  // so at least half, never more than the window.
+  const auto dropped = json_int(stats, "commands_dropped");
+  EXPECT_GE(dropped, 150) << stats;
+  EXPECT_LE(dropped, 301) << stats;
+
+  const report::DecodedRecording rec = report::load_recording(dir.file("run.mcap"));
+  const report::RunSeries series = report::build_series(rec);
+  // Each window brakes the arm (300 ms ≫ the 10 ms grace window), and the plant leaves safe
+  // mode by itself once commands answer states again, before the next window. Stalls may add
+  // entries and exits of their own anywhere: only "at least one" is asserted.
+  auto count = [&](report::MarkerKind kind, double from, double to) {
+    int n = 0;
+    for (const auto& m : series.markers) n += m.kind == kind && m.t >= from && m.t < to;
+    return n;
+  };
+  EXPECT_GE(count(report::MarkerKind::kSafeModeEnter, 0.5, 0.8), 1);
+  EXPECT_GE(count(report::MarkerKind::kSafeModeExit, 0.8, 1.5), 1);
+  EXPECT_GE(count(report::MarkerKind::kSafeModeEnter, 1.5, 1.8), 1);
+  EXPECT_GE(count(report::MarkerKind::kSafeModeExit, 1.8, 3.0), 1);
+  // A frozen state is never answered: no state of the window was published, so none was
+  // recorded and no command answers one.
+  for (const auto& st : rec.joint_states) {
+    const double t = static_cast<double>(static_cast<std::int64_t>(st.stamp_ns) - series.origin_ns) / 1e9;
+    EXPECT_FALSE(t > 1.5 + kPeriod && t < 1.8 - kPeriod) << "state " << st.seq << " at t = " << t;
+  }
+  for (const auto& c : rec.joint_commands) {
+    EXPECT_FALSE(c.state_seq > 1501 && c.state_seq < 1799) << "command for frozen state " << c.state_seq;
+  }
+}
+
+}  // namespace
+}  // namespace adaptarm::testing
