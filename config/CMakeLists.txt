@@ -6,7 +6,8 @@ add_library(adaptarm_config STATIC
   src/scenario_config.cpp
   src/controller_config.cpp
   src/run_config.cpp
-  src/stack_config.cpp)
+  src/stack_config.cpp
+  src/tune_grid.cpp)
 add_library(adaptarm::config ALIAS adaptarm_config)
 target_include_directories(adaptarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adaptarm_config

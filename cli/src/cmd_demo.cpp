@@ -1,13 +1,16 @@
-// adaptarm demo: the main job. Every controller × the paper's three cases as a distributed
-// lockstep DDS run (recorder, supervisor, plant, controller processes), then `adaptarm report`
-// over the recordings: results/metrics.{md,csv}, plots, recordings.
+// adaptarm demo: the main job. Every controller × the shipped cases (run files: the paper's three
+// on its two-link arm by default) as a distributed lockstep DDS run (recorder, supervisor,
+// plant, controller processes), then `adaptarm report` over the recordings: results/metrics.{md,csv},
+// plots, recordings. A failed run (e-stop, divergence) is said so, and its recording is reported
+// (marked) when it is readable.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
-#include "adaptarm/config/config_error.hpp"
+#include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/report/recording_series.hpp"
 #include "commands.hpp"
 #include "launch_stack.hpp"
 
@@ -16,14 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string config_root() {
-  // The build tree does not copy config/: find it next to the sources (ADAPTARM_SOURCE_DIR), or
-  // in the working directory, or installed beside the executable (docker image).
-  for (const fs::path& p : {fs::path(ADAPTARM_SOURCE_DIR) / "config", fs::current_path() / "config",
-                           fs::path(self_executable()).parent_path() / "../share/adaptarm/config"}) {
-    if (fs::exists(p / "runs")) return fs::canonical(p).string();
-  }
-  throw config::ConfigError("adaptarm demo: cannot find the config/ directory (run from the repository root)");
+// A name from the shipped folder (config/<folder>/<name>.yaml) or a path to a file.
+std::string shipped_or_path(const std::string& cfg, const std::string& folder, const std::string& name) {
+  if (name.find('/') != std::string::npos || fs::path(name).extension() == ".yaml") return fs::absolute(name).string();
+  return cfg + "/" + folder + "/" + name + ".yaml";
 }
 
 }  // namespace
@@ -32,15 +31,21 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
   struct Options {
     std::string output = "results";
     std::vector<std::string> controllers{"rbf_smc", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque"};
-    std::vector<std::string> scenarios{"paper_nominal", "paper_payload", "paper_disturbance"};
+    std::vector<std::string> runs{"paper_nominal", "paper_payload", "paper_disturbance"};
     std::string plant_dds = "cyclonedds", controller_dds = "cyclonedds";
     int domain_base = 100;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("demo", "The paper's scenarios × every controller as multi-process DDS runs → results/");
+  auto* cmd = app.add_subcommand(
+      "demo", "Every controller × the shipped cases (run files) as multi-process DDS runs → results/. "
+              "Exit 2 when a run failed (e-stop, divergence), 1 on any other failure");
   cmd->add_option("-o,--output", o->output, "Results directory")->capture_default_str();
-  cmd->add_option("--controllers", o->controllers, "Controller files (config/controllers/<name>.yaml)")->capture_default_str();
-  cmd->add_option("--scenarios", o->scenarios, "Scenario files (config/scenarios/<name>.yaml)")->capture_default_str();
+  cmd->add_option("--controllers", o->controllers, "Controller files (config/controllers/<name>.yaml, or paths)")
+      ->capture_default_str();
+  cmd->add_option("--runs", o->runs,
+                  "Cases: run files (config/runs/<name>.yaml, or paths) whose robot, scenario and timing are used "
+                  "with every controller")
+      ->capture_default_str();
   cmd->add_option("--plant-dds", o->plant_dds, "Vendor of plant, supervisor and recorder")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
   cmd->add_option("--controller-dds", o->controller_dds, "Vendor of the controller")
@@ -53,19 +58,34 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       const std::string cfg = config_root();
       const fs::path out = fs::absolute(o->output);
       for (const char* d : {"recordings", "runs", "logs"}) fs::create_directories(out / d);
+      // Every case and controller file is checked before the first run starts.
+      std::vector<config::RunConfig> cases;
+      for (const auto& r : o->runs) cases.push_back(config::load_run_config(shipped_or_path(cfg, "runs", r)));
+      std::vector<std::string> controller_files;
+      for (const auto& c : o->controllers) {
+        controller_files.push_back(shipped_or_path(cfg, "controllers", c));
+        for (const auto& k : cases) {
+          (void)config::make_run_config(k.robot.source_file, controller_files.back(), k.scenario.source_file,
+                                        k.control_period, k.plant_substep);
+        }
+      }
       const auto t0 = std::chrono::steady_clock::now();
-      const std::size_t total = o->controllers.size() * o->scenarios.size();
+      const std::size_t total = o->controllers.size() * cases.size();
       std::size_t index = 0;
-      int failures = 0;
-      std::vector<std::string> recordings;
-      for (const auto& scenario : o->scenarios) {
-        for (const auto& controller : o->controllers) {
+      std::vector<std::string> recordings, failed_runs, broken_runs;
+      for (std::size_t k = 0; k < cases.size(); ++k) {
+        const config::RunConfig& c = cases[k];
+        const std::string case_name = fs::path(c.source_file).stem().string();
+        for (std::size_t j = 0; j < controller_files.size(); ++j) {
           if (nodes::ShutdownFlag::requested()) return 130;
-          const std::string name = scenario + "__" + controller;
+          const std::string controller = fs::path(controller_files[j]).stem().string();
+          const std::string name = case_name + "__" + controller;
           const fs::path run_file = out / "runs" / (name + ".yaml");
-          std::ofstream(run_file) << "robot: " << cfg << "/robots/two_link_paper.yaml\n"
-                                  << "controller: " << cfg << "/controllers/" << controller << ".yaml\n"
-                                  << "scenario: " << cfg << "/scenarios/" << scenario << ".yaml\n";
+          std::ofstream(run_file) << "robot: " << c.robot.source_file << "\n"
+                                  << "controller: " << controller_files[j] << "\n"
+                                  << "scenario: " << c.scenario.source_file << "\n"
+                                  << "control_period: " << c.control_period << "\n"
+                                  << "plant_substep: " << c.plant_substep << "\n";
           const std::string mcap = (out / "recordings" / (name + ".mcap")).string();
           config::StackConfig stack;
           stack.name = name;
@@ -81,30 +101,46 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
                {{"ADAPTARM_DDS", o->controller_dds}}, false},
           };
           ++index;
-          std::cout << "[demo " << index << "/" << total << "] " << scenario << " × " << controller << " ... " << std::flush;
+          std::cout << "[demo " << index << "/" << total << "] " << case_name << " × " << controller << " ... " << std::flush;
           const auto start = std::chrono::steady_clock::now();
-          std::ofstream log(out / "logs" / (name + ".log"));
-          const int rc = run_stack(stack_processes(stack, {}), log, 5.0);
+          const fs::path log_file = out / "logs" / (name + ".log");
+          std::ofstream log(log_file);
+          const StackOutcome outcome = run_stack(stack_processes(stack, {}), log, 5.0);
           const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          if (rc == 0) {
+          if (outcome.exit_code == 0) {
             std::cout << "done in " << secs << " s\n";
             recordings.push_back(mcap);
-          } else {
-            ++failures;
-            std::cout << "FAILED (see " << (out / "logs" / (name + ".log")).string() << ")\n";
+            continue;
+          }
+          std::cout << "FAILED in " << secs << " s: " << outcome.failure << " (log: " << log_file.string() << ")\n";
+          (outcome.exit_code == launch::kRunFailedExitCode ? failed_runs : broken_runs)
+              .push_back(case_name + " × " + controller + ": " + outcome.failure);
+          // A failed run is reported too (its table row marked), if its recording can be read.
+          try {
+            (void)report::build_series(report::load_recording(mcap));
+            recordings.push_back(mcap);
+          } catch (const std::exception& e) {
+            std::cout << "  not in the report: " << e.what() << '\n';
           }
         }
       }
       std::cout << "[demo] report over " << recordings.size() << " recordings ...\n" << std::flush;
-      std::vector<std::string> argv{self_executable(), "report", "-o", out.string()};
-      argv.insert(argv.end(), recordings.begin(), recordings.end());
-      launch::ProcessSpec report{"report", argv, {}, true};
-      const int report_rc = run_stack({report}, std::cout, 60.0);
+      int report_rc = 0;
+      if (!recordings.empty()) {
+        std::vector<std::string> argv{self_executable(), "report", "-o", out.string()};
+        argv.insert(argv.end(), recordings.begin(), recordings.end());
+        launch::ProcessSpec report{"report", argv, {}, true};
+        report_rc = run_stack({report}, std::cout, 60.0).exit_code;
+      }
       const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::size_t failures = failed_runs.size() + broken_runs.size();
       std::cout << "[demo] " << index - failures << "/" << total << " runs succeeded in " << total_s << " s; results in "
                 << out.string() << " (metrics.md, metrics.csv, plots, recordings/)\n";
       if (fs::exists(out / "metrics.md")) std::cout << std::ifstream(out / "metrics.md").rdbuf();
-      return failures == 0 && report_rc == 0 ? 0 : 1;
+      for (const auto& f : failed_runs) std::cout << "[demo] run failed: " << f << '\n';
+      for (const auto& f : broken_runs) std::cout << "[demo] FAILED: " << f << '\n';
+      if (!broken_runs.empty() || report_rc != 0) return 1;
+      return failed_runs.empty() ? 0 : launch::kRunFailedExitCode;
     };
   });
 }

@@ -1,8 +1,10 @@
 // adaptarm launch STACK.yaml: the stack's processes on this machine, like docker compose up.
 #include <unistd.h>
 
+#include <filesystem>
 #include <iostream>
 
+#include "adaptarm/config/config_error.hpp"
 #include "adaptarm/config/stack_config.hpp"
 #include "adaptarm/launch/process_group.hpp"
 #include "adaptarm/nodes/node_support.hpp"
@@ -16,6 +18,17 @@ std::string self_executable() {
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
   if (n <= 0) throw std::runtime_error("cannot find the adaptarm executable (/proc/self/exe)");
   return std::string(buf, static_cast<std::size_t>(n));
+}
+
+std::string config_root() {
+  namespace fs = std::filesystem;
+  // The build tree does not copy config/: find it next to the sources (ADAPTARM_SOURCE_DIR), or
+  // in the working directory, or installed beside the executable (docker image).
+  for (const fs::path& p : {fs::path(ADAPTARM_SOURCE_DIR) / "config", fs::current_path() / "config",
+                           fs::path(self_executable()).parent_path() / "../share/adaptarm/config"}) {
+    if (fs::exists(p / "runs")) return fs::canonical(p).string();
+  }
+  throw config::ConfigError("cannot find the config/ directory (run from the repository root)");
 }
 
 std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stack,
@@ -41,18 +54,22 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
   return out;
 }
 
-int run_stack(const std::vector<launch::ProcessSpec>& specs, std::ostream& out, double grace_s) {
+StackOutcome run_stack(const std::vector<launch::ProcessSpec>& specs, std::ostream& out, double grace_s) {
   launch::ProcessGroup group(out);
   for (const auto& s : specs) group.start(s);
   const auto results = group.wait(nodes::ShutdownFlag::flag(), std::chrono::milliseconds(std::llround(grace_s * 1e3)));
-  int failed = 0;
+  StackOutcome outcome;
+  std::string verdict, other;  // the run's verdict (e-stop, divergence) explains more than a stopped process
   for (const auto& r : results) {
-    if (!r.ok()) {
-      ++failed;
-      out << "[launch] FAILED " << r.describe() << '\n';
-    }
+    if (r.ok()) continue;
+    out << "[launch] FAILED " << r.describe() << '\n';
+    std::string& slot = r.failure.empty() ? other : verdict;
+    if (slot.empty()) slot = r.describe();
   }
-  return failed == 0 ? 0 : 1;
+  outcome.failure = verdict.empty() ? other : verdict;
+  const bool process_failed = !other.empty(), run_failed = !verdict.empty();
+  outcome.exit_code = process_failed ? 1 : run_failed ? launch::kRunFailedExitCode : 0;
+  return outcome;
 }
 
 void register_launch(CLI::App& app, std::function<int()>& run) {
@@ -78,7 +95,9 @@ void register_launch(CLI::App& app, std::function<int()>& run) {
         overrides[s.substr(0, eq)] = s.substr(eq + 1);
       }
       std::cout << "[launch] stack '" << stack.name << "': " << stack.processes.size() << " processes\n";
-      return run_stack(stack_processes(stack, overrides), std::cout, o->grace);
+      const StackOutcome outcome = run_stack(stack_processes(stack, overrides), std::cout, o->grace);
+      if (outcome.exit_code != 0) std::cout << "[launch] run failed: " << outcome.failure << '\n';
+      return outcome.exit_code;
     };
   });
 }

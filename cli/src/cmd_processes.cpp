@@ -13,6 +13,8 @@
 #include "adaptarm/nodes/plant_node.hpp"
 #include "adaptarm/nodes/recorder_node.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
+#include "adaptarm/launch/process_group.hpp"
+#include "adaptarm/sim/safety.hpp"
 #include "commands.hpp"
 #include "latency_report.hpp"
 #include "stack_options.hpp"
@@ -161,12 +163,18 @@ void register_supervisor(CLI::App& app, std::function<int()>& run) {
       nodes::SupervisorNodeConfig c;
       const config::RobotConfig robot = o->stack.robot();
       c.scenario = o->stack.scenario(robot.dof);
-      c.limits = nodes::safety_limits_for(robot);
+      c.limits = sim::safety_limits_for(robot);
       c.stack = o->stack.stack();
       c.expect_event_readers = o->expect;
       auto participant = o->stack.participant();
       auto node = std::make_unique<nodes::SupervisorNode>(std::move(c), *participant);
-      return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
+      int rc = node->run(nodes::ShutdownFlag::flag());
+      // SPEC §11: a run that ended in an e-stop is a failed run.
+      if (rc == 0 && node->stats().estops > 0) {
+        spdlog::error("{}{}", launch::kRunFailedMarker, node->stats().first_estop);
+        rc = launch::kRunFailedExitCode;
+      }
+      return bounded_teardown(rc, node, participant);
     };
   });
 }

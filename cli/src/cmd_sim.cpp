@@ -17,7 +17,7 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
     bool series = false;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("sim", "Run controller and plant in one process (no DDS): the reference run");
+  auto* cmd = app.add_subcommand("sim", "Run controller and plant in one process (no DDS): the reference run. Exit 2 when the run fails (diverged, or broke a safety limit: what the supervisor would e-stop on)");
   cmd->add_option("config", opt->config, "Run file (config/runs/*.yaml)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--controller", opt->controller, "Controller file overriding the run file's")->check(CLI::ExistingFile);
   cmd->add_option("--scenario", opt->scenario, "Scenario file overriding the run file's")->check(CLI::ExistingFile);
@@ -44,16 +44,16 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
       });
       const std::vector<metrics::RunMetrics> runs{result.metrics};
       std::cout << metrics::to_markdown(runs);
-      if (result.status != control::StepStatus::Ok) {
-        std::cerr << "adaptarm sim: stopped after " << result.steps
-                  << " steps: controller refused the state: " << control::to_string(result.status) << '\n';
+      if (result.failed()) {
+        std::cerr << "adaptarm sim: FAILED: " << cfg.controller.type << " on " << cfg.scenario.name << " ("
+                  << cfg.robot.name << "): " << result.metrics.failure << '\n';
       }
       if (!opt->output.empty()) {
         std::filesystem::create_directories(opt->output);
         std::ofstream(opt->output + "/metrics.csv") << metrics::to_csv(runs);
         std::ofstream(opt->output + "/metrics.md") << metrics::to_markdown(runs);
       }
-      return result.status == control::StepStatus::Ok ? 0 : 2;
+      return result.failed() ? 2 : 0;  // SPEC §11: a diverged or e-stopped run is a failed run
     };
   });
 }

@@ -17,7 +17,7 @@ namespace adaptarm::launch {
 std::string ProcessResult::describe() const {
   if (killed_after_grace) return name + ": did not stop after SIGTERM, killed";
   if (signal != 0) return name + ": killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
-  return name + ": exit code " + std::to_string(exit_code);
+  return name + ": exit code " + std::to_string(exit_code) + (failure.empty() ? "" : ": " + failure);
 }
 
 struct ProcessGroup::Child {
@@ -107,8 +107,11 @@ void ProcessGroup::pump_output(int timeout_ms) {
     if (n > 0) c->pending.append(buf, static_cast<std::size_t>(n));
     std::size_t nl;
     while ((nl = c->pending.find('\n')) != std::string::npos) {
-      out_ << '[' << c->spec.name << std::string(name_width_ - c->spec.name.size(), ' ') << "] "
-           << c->pending.substr(0, nl) << '\n';
+      const std::string line = c->pending.substr(0, nl);
+      out_ << '[' << c->spec.name << std::string(name_width_ - c->spec.name.size(), ' ') << "] " << line << '\n';
+      if (const auto at = line.find(kRunFailedMarker); at != std::string::npos) {
+        c->result.failure = line.substr(at + std::strlen(kRunFailedMarker));
+      }
       c->pending.erase(0, nl + 1);
     }
     if (n <= 0) {  // EOF: flush a last partial line

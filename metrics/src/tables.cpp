@@ -12,13 +12,21 @@ std::string fmt(double v, const char* spec = "%.4g") {
   return buf;
 }
 
+// RFC 4180: quoted when it holds a comma, quote or newline.
+std::string csv_field(const std::string& v) {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string out = "\"";
+  for (char c : v) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + '"';
+}
+
 }  // namespace
 
 std::string to_csv(const std::vector<RunMetrics>& runs) {
   std::ostringstream os;
   os << "controller,scenario,joint,sample_period_s,window_start_s,duration_s,rms_error_rad,"
         "rms_error_after_rad,max_error_rad,max_error_after_rad,iae_rad_s,rms_torque_Nm,"
-        "torque_tv_Nm_per_s,peak_torque_Nm\n";
+        "torque_tv_Nm_per_s,peak_torque_Nm,failure\n";
   for (const auto& r : runs) {
     for (size_t i = 0; i < r.joints.size(); ++i) {
       const auto& j = r.joints[i];
@@ -27,7 +35,7 @@ std::string to_csv(const std::vector<RunMetrics>& runs) {
          << fmt(j.rms_error, "%.9g") << ',' << fmt(j.rms_error_after, "%.9g") << ','
          << fmt(j.max_error, "%.9g") << ',' << fmt(j.max_error_after, "%.9g") << ','
          << fmt(j.iae, "%.9g") << ',' << fmt(j.rms_torque, "%.9g") << ',' << fmt(j.torque_tv, "%.9g")
-         << ',' << fmt(j.peak_torque, "%.9g") << '\n';
+         << ',' << fmt(j.peak_torque, "%.9g") << ',' << csv_field(r.failure) << '\n';
     }
   }
   return os.str();
@@ -43,11 +51,19 @@ std::string to_markdown(const std::vector<RunMetrics>& runs) {
   for (const auto& r : runs) {
     for (size_t i = 0; i < r.joints.size(); ++i) {
       const auto& j = r.joints[i];
-      os << "| " << r.scenario << " | " << r.controller << " | " << i + 1 << " | " << fmt(j.rms_error_after)
+      os << "| " << r.scenario << " | " << r.controller << (r.failed() ? " **FAILED**" : "") << " | " << i + 1 << " | " << fmt(j.rms_error_after)
          << " | " << fmt(j.max_error) << " | " << fmt(j.max_error_after) << " | " << fmt(j.iae) << " | "
          << fmt(j.rms_torque) << " | " << fmt(j.peak_torque) << " | " << fmt(j.torque_tv) << " | "
          << fmt(r.sample_period * 1e3, "%g") << " |\n";
     }
+  }
+  // A failed run's figures cover only what it ran before it failed: say so under the table.
+  bool any_failed = false;
+  for (const auto& r : runs) {
+    if (!r.failed()) continue;
+    if (!any_failed) os << "\n**Failed runs** (diverged or e-stopped; metrics up to the failure):\n";
+    any_failed = true;
+    os << "- " << r.scenario << " × " << r.controller << ": " << r.failure << '\n';
   }
   return os.str();
 }

@@ -13,14 +13,6 @@ namespace adaptarm::nodes {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Eigen::VectorXd pick(const std::vector<double>& configured, const Eigen::VectorXd& model, double none, int n) {
-  if (configured.size() == 1) return Eigen::VectorXd::Constant(n, configured[0]);
-  if (configured.size() == static_cast<std::size_t>(n)) return to_eigen(configured);
-  if (model.size() == n) return model;
-  return Eigen::VectorXd::Constant(n, none);
-}
 
 const std::vector<control::ParameterSpec> kSupervisorParameters = {
     {"torque_limit", control::Constraint::Positive, true},
@@ -30,19 +22,6 @@ const std::vector<control::ParameterSpec> kSupervisorParameters = {
 };
 
 }  // namespace
-
-supervisor::SafetyLimits safety_limits_for(const config::RobotConfig& robot) {
-  const auto model = config::make_arm_model(robot);
-  const auto& m = model->limits();
-  const int n = model->dof();
-  supervisor::SafetyLimits l;
-  l.torque = pick(robot.safety.torque, m.effort, kInf, n);
-  l.position_min = pick(robot.safety.position_min, m.position_min, -kInf, n);
-  l.position_max = pick(robot.safety.position_max, m.position_max, kInf, n);
-  l.velocity = pick(robot.safety.velocity, m.velocity, kInf, n);
-  l.tracking_error = pick(robot.safety.tracking_error, Eigen::VectorXd(), kInf, n);
-  return l;
-}
 
 struct SupervisorNode::Impl {
   SupervisorNodeConfig cfg;
@@ -106,8 +85,9 @@ struct SupervisorNode::Impl {
     if (estop) return;
     estop = true;
     ++stats.estops;
-    const std::string what = b.describe();
+    const std::string what = b.joint < 0 ? "requested (parameter estop = 1)" : b.describe();
     log->error("E-STOP at step {}: {}", seq, what);
+    if (stats.first_estop.empty()) stats.first_estop = "e-stop at step " + std::to_string(seq) + ": " + what;
     events.publish(msg::EventKind::kEstop, stamp(seq), what, b.joint, b.value, b.bound);
   }
 

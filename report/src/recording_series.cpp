@@ -1,6 +1,7 @@
 #include "adaptarm/report/recording_series.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -298,6 +299,15 @@ RunSeries build_series(const DecodedRecording& rec) {
                    [](const Interval& a, const Interval& b) { return a.from < b.from; });
 
   series.markers = extract_markers(rec, series.sample_period, series.origin_ns);
+  // An e-stop (the supervisor's verdict) or a state the controller refused (diverged) fails the run.
+  for (const msg::Event& e : rec.events) {
+    if (e.kind != msg::EventKind::kEstop && e.kind != msg::EventKind::kInvalidState) continue;
+    char at[32];
+    std::snprintf(at, sizeof at, "%.3f s", stack_seconds(e.stamp_ns, series.origin_ns));
+    series.failure = std::string(e.kind == msg::EventKind::kEstop ? "e-stop" : "diverged (invalid state)") + " at " + at +
+                     (e.detail.empty() ? "" : ": " + e.detail);
+    break;
+  }
   return series;
 }
 
@@ -318,7 +328,9 @@ metrics::RunMetrics compute_metrics(const RunSeries& series, double window_start
     acc.add(step.t, Eigen::Map<const Eigen::VectorXd>(step.error.data(), series.dof),
             Eigen::Map<const Eigen::VectorXd>(step.tau.data(), series.dof));
   }
-  return acc.finish(series.controller, series.scenario);
+  metrics::RunMetrics m = acc.finish(series.controller, series.scenario);
+  m.failure = series.failure;
+  return m;
 }
 
 }  // namespace adaptarm::report

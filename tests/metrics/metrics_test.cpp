@@ -71,5 +71,21 @@ TEST(Tables, CsvAndMarkdownHaveOneRowPerJoint) {
   EXPECT_NE(md.find("| paper_nominal | rbf_smc | 1 |"), std::string::npos);
 }
 
+TEST(Tables, AFailedRunIsMarkedAndItsReasonEscapedInCsv) {
+  MetricsAccumulator acc(1, 1e-3, 0);
+  acc.add(0, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1));
+  RunMetrics failed = acc.finish("wavelet", "seven_dof_nominal");
+  failed.failure = "e-stop at step 2: velocity limit on joint 7, \"q̇\"";
+  RunMetrics ok = acc.finish("pd_robust", "seven_dof_nominal");
+  const std::string csv = to_csv({failed, ok});
+  EXPECT_NE(csv.find(",\"e-stop at step 2: velocity limit on joint 7, \"\"q̇\"\"\"\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("pd_robust,seven_dof_nominal,1,"), std::string::npos);
+  EXPECT_EQ(csv.substr(csv.size() - 2), ",\n");  // a completed run: empty failure column
+  const std::string md = to_markdown({failed, ok});
+  EXPECT_NE(md.find("| seven_dof_nominal | wavelet **FAILED** | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| seven_dof_nominal | pd_robust | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("- seven_dof_nominal × wavelet: e-stop at step 2"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace adaptarm::metrics

@@ -12,6 +12,7 @@
 #include "adaptarm/nodes/controller_node.hpp"
 #include "adaptarm/nodes/plant_node.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
+#include "adaptarm/sim/safety.hpp"
 #include "adaptarm/sim/closed_loop.hpp"
 
 namespace adaptarm::nodes {
@@ -52,7 +53,7 @@ class Stack {
       pc.wait_for_readers = 2;
       SupervisorNodeConfig sc;
       sc.scenario = run.scenario;
-      sc.limits = safety_limits_for(run.robot);
+      sc.limits = sim::safety_limits_for(run.robot);
       sc.stack = stack;
       sc.expect_event_readers = 2;
       supervisor_ = std::make_unique<SupervisorNode>(sc, *supervisor_p_);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "adaptarm/metrics/tables.hpp"
 #include "adaptarm/report/recording_series.hpp"
 #include "adaptarm/report/report.hpp"
 #include "synthetic_recording.hpp"
@@ -89,6 +90,49 @@ TEST(Series, ResentCommandsCountOnceAndStatusesWithoutCommandAreReported) {
   EXPECT_EQ(s.steps[1].tau[0], 1.0);
   EXPECT_TRUE(std::isnan(s.steps[0].q[0]));  // no joint_state recorded
   EXPECT_DOUBLE_EQ(s.sample_period, 1e-3);
+}
+
+// SPEC §11: a run with an e-stop (or a state the controller refused) is a failed run; the report
+// says so in its row and under the table, a completed run has no mark.
+TEST(Series, AnEstoppedRunIsMarkedFailedInTheMetricsTable) {
+  auto recording = [](bool with_estop) {
+    DecodedRecording rec;
+    rec.source = "/tmp/failed.mcap";
+    for (std::uint64_t k = 0; k < 4; ++k) {
+      msg::ControllerStatus st;
+      st.stamp_ns = k * 1'000'000;
+      st.state_seq = k;
+      st.controller = "rbf_smc";
+      st.q_desired = st.error = {0.0};
+      rec.controller_statuses.push_back(st);
+      msg::JointCommand c;
+      c.state_seq = k;
+      c.tau = {1.0};
+      rec.joint_commands.push_back(c);
+    }
+    if (with_estop) {
+      msg::Event e;
+      e.kind = msg::EventKind::kEstop;
+      e.stamp_ns = 2'000'000;
+      e.detail = "velocity limit on joint 1: |q̇| = 32 rad/s > 20 rad/s";
+      rec.events.push_back(e);
+    }
+    return rec;
+  };
+  const RunSeries failed = build_series(recording(true));
+  EXPECT_EQ(failed.failure, "e-stop at 0.002 s: velocity limit on joint 1: |q̇| = 32 rad/s > 20 rad/s");
+  const metrics::RunMetrics m = compute_metrics(failed, 0.0);
+  EXPECT_EQ(m.failure, failed.failure);
+  const std::string md = metrics::to_markdown({m});
+  EXPECT_NE(md.find("| rbf_smc **FAILED** |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Failed runs"), std::string::npos) << md;
+  EXPECT_NE(md.find(failed.failure), std::string::npos) << md;
+  EXPECT_NE(metrics::to_csv({m}).find("," + failed.failure + "\n"), std::string::npos);  // the last column
+
+  const RunSeries ok = build_series(recording(false));
+  EXPECT_TRUE(ok.failure.empty());
+  const std::string ok_md = metrics::to_markdown({compute_metrics(ok, 0.0)});
+  EXPECT_EQ(ok_md.find("FAILED"), std::string::npos) << ok_md;
 }
 
 TEST(Markers, AcceptedChangesAndSafetyEventsBecomeMarkers) {

@@ -1,6 +1,8 @@
 // The in-process closed loop: deterministic, events at the right step, the paper cases sane.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/sim/closed_loop.hpp"
 
@@ -67,6 +69,41 @@ TEST(ClosedLoop, UrdfArmGivesTheSameRunAsTheAnalyticArm) {
   const RunResult a = run_closed_loop(analytic), u = run_closed_loop(urdf);
   // Models agree to ~1e-9 (plant tests); over 1000 stable closed-loop steps that stays ≲ 1e-7.
   EXPECT_LT((a.final_q - u.final_q).norm(), 1e-6);
+}
+
+// SPEC §11: what the supervisor of a distributed run would e-stop on fails the in-process run at
+// the same step, naming limit, joint and value.
+TEST(ClosedLoop, ASafetyLimitBreachFailsTheRunAtThatStep) {
+  auto run = paper_run("paper_nominal", "pd_robust");
+  run.robot.safety.tracking_error = {0.05};  // q(0) = [0.1, -0.1] vs q_d(0) = 0: broken at step 0
+  const RunResult r = run_closed_loop(run);
+  ASSERT_TRUE(r.failed());
+  EXPECT_EQ(r.steps, 0u);
+  EXPECT_EQ(r.metrics.failure.rfind("e-stop at step 0: tracking_error limit on joint 1: |e| = 0.1 rad > 0.05 rad", 0), 0u)
+      << r.metrics.failure;
+}
+
+TEST(ClosedLoop, ADivergingLoopFailsNamingStepAndJoint) {
+  auto run = paper_run("paper_nominal", "pd_robust");
+  // No limits to stop it first: the loop must report the divergence itself.
+  const double inf = std::numeric_limits<double>::infinity();
+  run.robot.safety.torque = run.robot.safety.velocity = run.robot.safety.tracking_error = {inf};
+  // K·T/m ≈ 1e5 · 1e-3 / 2 = 50 ≫ 2: the discrete loop is unstable, |q̇| grows ~50× per step.
+  run.controller.frame.K = {1e5};
+  const RunResult r = run_closed_loop(run);
+  ASSERT_TRUE(r.failed());
+  EXPECT_LT(r.steps, 1000u);
+  EXPECT_EQ(r.status, control::StepStatus::NonFiniteState);
+  EXPECT_EQ(r.metrics.failure.rfind("diverged at step " + std::to_string(r.steps) + ": non-finite state on joint ", 0), 0u)
+      << r.metrics.failure;
+}
+
+TEST(ClosedLoop, ACompletedRunHasNoFailure) {
+  auto run = paper_run("paper_nominal", "computed_torque");
+  run.scenario.duration = 0.5;
+  const RunResult r = run_closed_loop(run);
+  EXPECT_FALSE(r.failed()) << r.metrics.failure;
+  EXPECT_EQ(r.steps, 500u);
 }
 
 }  // namespace

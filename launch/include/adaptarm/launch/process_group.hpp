@@ -11,6 +11,12 @@
 
 namespace adaptarm::launch {
 
+/// A process that ends a run as failed (SPEC §11: diverged, e-stopped) prints one line containing
+/// this marker followed by the reason; the launcher keeps the last such reason per process.
+inline constexpr const char* kRunFailedMarker = "run failed: ";
+/// The exit code of a run that failed (an error of the process itself exits 1).
+inline constexpr int kRunFailedExitCode = 2;
+
 struct ProcessSpec {
   std::string name;
   std::vector<std::string> argv;            ///< argv[0] is the executable path
@@ -23,6 +29,7 @@ struct ProcessResult {
   int exit_code = -1;       ///< when it exited normally
   int signal = 0;           ///< when a signal ended it
   bool killed_after_grace = false;  ///< did not stop on SIGTERM in time
+  std::string failure;      ///< the text after its last kRunFailedMarker line, if any
   bool ok() const { return signal == 0 && exit_code == 0 && !killed_after_grace; }
   std::string describe() const;
 };

@@ -27,6 +27,10 @@ struct RunMetrics {
   double duration = 0;          ///< s; time between the first and the last sample
   long samples = 0;
   std::vector<JointMetrics> joints;
+  /// Empty for a run that completed; otherwise why it failed (SPEC §11: diverged or e-stopped),
+  /// e.g. "e-stop at step 2: velocity limit on joint 7: |q̇| = 32 rad/s > 20 rad/s".
+  std::string failure;
+  bool failed() const { return !failure.empty(); }
 };
 
 /// Accumulates samples (t, e, τ) in time order. One sample per control step.

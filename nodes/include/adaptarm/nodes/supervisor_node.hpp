@@ -4,6 +4,7 @@
 // the limit, the joint and the value), and ends the run at the scenario's end time.
 #include <atomic>
 #include <memory>
+#include <string>
 
 #include "adaptarm/config/robot_config.hpp"
 #include "adaptarm/config/scenario_config.hpp"
@@ -22,13 +23,11 @@ struct SupervisorNodeConfig {
   std::string name = "supervisor";
 };
 
-/// The limits of a robot: its safety section, else the model's URDF limits, else none.
-supervisor::SafetyLimits safety_limits_for(const config::RobotConfig& robot);
-
 struct SupervisorNodeStats {
   std::uint64_t states = 0;
   std::uint64_t estops = 0;
   std::uint64_t last_seq = 0;
+  std::string first_estop;  ///< "e-stop at step k: <breach>" of the first e-stop, empty if none
 };
 
 class SupervisorNode {

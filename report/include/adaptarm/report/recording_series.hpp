@@ -101,6 +101,8 @@ struct RunSeries {
   std::uint64_t state_gaps = 0;
   std::uint64_t safe_mode_periods = 0;  ///< PlantTruth.safe_mode set
   std::vector<Interval> intervals;      ///< by time
+  /// Why the run failed (SPEC §11), from its first e-stop or invalid-state Event; empty if neither.
+  std::string failure;
 };
 
 /// Pairs statuses and commands by state_seq (first of each, so re-sent commands count once),
@@ -122,7 +124,7 @@ std::vector<Marker> extract_markers(const DecodedRecording& recording, double sa
 std::string describe_control_gaps(const RunSeries& series);
 
 /// The metrics `adaptarm sim` computes (metrics::MetricsAccumulator), from e = status.error and
-/// τ = command.tau per step, at series.sample_period; window_start in s.
+/// τ = command.tau per step, at series.sample_period; window_start in s. failure = series.failure.
 metrics::RunMetrics compute_metrics(const RunSeries& series, double window_start);
 
 }  // namespace adaptarm::report

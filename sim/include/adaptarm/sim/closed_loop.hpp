@@ -22,14 +22,17 @@ struct StepView {
 using StepObserver = std::function<void(const StepView&)>;
 
 struct RunResult {
-  metrics::RunMetrics metrics;
+  metrics::RunMetrics metrics;  ///< metrics.failure says why a failed run failed
   std::uint64_t steps = 0;
   control::StepStatus status = control::StepStatus::Ok;  ///< first non-Ok status, if the run stopped
   Eigen::VectorXd final_q, final_qd;
+  bool failed() const { return metrics.failed(); }
 };
 
-/// Runs round(duration / period) steps of the scenario. Stops early (status set) if the
-/// controller refuses a state, e.g. the plant diverged to NaN.
+/// Runs round(duration / period) steps of the scenario. A failed run (SPEC §11) stops early
+/// with metrics.failure set: the state of step k breaks the robot's safety limits (what the
+/// supervisor of a distributed run e-stops on, sim::safety_limits_for), the state is non-finite
+/// (diverged), or the controller refuses it (status set, e.g. its estimate went non-finite).
 RunResult run_closed_loop(const config::RunConfig& run, const StepObserver& observer = {});
 
 }  // namespace adaptarm::sim

@@ -1,0 +1,68 @@
+#pragma once
+// Grid files for `adaptarm tune` (config/tune/*.yaml): which controller-file keys to search and on
+// which values, plus optional held-out cases. The format:
+//
+//   params:                        # controller-file key (dotted path) → the values to try
+//     rbf_smc.gain_mass: [1, 10, 100]
+//     rbf_smc.leakage: [0, 0.01]
+//   same_as:                       # optional: keys that take another param's value at every point
+//     rbf_smc.gain_coriolis: rbf_smc.gain_mass
+//   held_out:                      # optional: cases reported beside the tuning score, never ranked on
+//     - { run: ../runs/paper_payload.yaml }                # another run file (its arm, scenario, timing)
+//     - { scenario: ../scenarios/paper_heldout.yaml }      # another scenario on the tuning run's arm
+//     - { name: start_off, initial: { q: [0.3, -0.2] } }   # the tuning scenario from another start state
+//
+// The grid is the Cartesian product of `params` in file order (the last key varies fastest).
+#include <string>
+#include <vector>
+
+
+namespace adaptarm::config {
+
+/// One searched key and its values, each value as YAML flow text ("500", "[20, 20, 10]").
+struct TuneParam {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+/// A key that copies another param's value at every point.
+struct TuneTie {
+  std::string key;
+  std::string same_as;
+};
+
+/// A held-out case: `run` or `scenario` (absolute paths; both empty = the tuning scenario), with
+/// an optional start state replacing the scenario's.
+struct HeldOutCase {
+  std::string name;
+  std::string run_file, scenario_file;
+  std::vector<double> initial_q, initial_qd;
+};
+
+struct TuneGrid {
+  std::string source_file;
+  std::vector<TuneParam> params;
+  std::vector<TuneTie> ties;
+  std::vector<HeldOutCase> held_out;
+};
+
+/// A controller-file key set to a YAML value (flow text).
+struct ControllerSetting {
+  std::string key;
+  std::string value;
+};
+
+/// Loads and checks the grid's form (every list non-empty, no key twice, ties name a param);
+/// errors name the file, the key and the value. Whether a key exists in the controller file's
+/// schema and a value is allowed is the strict controller loader's verdict on each point's file.
+TuneGrid load_tune_grid(const std::string& path);
+
+/// The settings of point `index` (0 ≤ index < grid_size) in the order documented above, ties included.
+std::vector<ControllerSetting> grid_point(const TuneGrid& grid, std::size_t index);
+std::size_t grid_size(const TuneGrid& grid);
+
+/// The YAML text of `controller_file` with `settings` applied (each dotted key created or
+/// replaced). The result is what the strict loader then checks.
+std::string controller_yaml_with(const std::string& controller_file, const std::vector<ControllerSetting>& settings);
+
+}  // namespace adaptarm::config

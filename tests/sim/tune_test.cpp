@@ -1,0 +1,197 @@
+// `adaptarm tune`'s library: the grid file (strict), the points it expands to, the controller files
+// they become, ranking (a failed point never wins), edge notes, determinism over threads, and a
+// constructed case whose best point is known.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <cmath>
+#include <limits>
+
+#include "adaptarm/config/config_error.hpp"
+#include "adaptarm/config/controller_config.hpp"
+#include "adaptarm/config/run_config.hpp"
+#include "adaptarm/config/tune_grid.hpp"
+#include "adaptarm/sim/tune.hpp"
+
+namespace adaptarm::sim {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kDir = ADAPTARM_CONFIG_DIR;
+
+std::string temp_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / ("adaptarm_tune_test_" + std::string(info->name()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string write(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    config::load_tune_grid(path);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TuneGrid, ExpandsTheProductLastKeyFastestWithTies) {
+  const std::string dir = temp_dir();
+  const auto grid = config::load_tune_grid(write(dir, "g.yaml",
+                                                 "params:\n  rbf_smc.gain_mass: [1, 10]\n  rbf_smc.leakage: [0, 0.01, 0.1]\n"
+                                                 "same_as:\n  rbf_smc.gain_coriolis: rbf_smc.gain_mass\n"));
+  ASSERT_EQ(config::grid_size(grid), 6u);
+  const auto p4 = config::grid_point(grid, 4);  // (10, 0.01)
+  ASSERT_EQ(p4.size(), 3u);
+  EXPECT_EQ(p4[0].key, "rbf_smc.gain_mass");
+  EXPECT_EQ(p4[0].value, "10");
+  EXPECT_EQ(p4[1].value, "0.01");
+  EXPECT_EQ(p4[2].key, "rbf_smc.gain_coriolis");
+  EXPECT_EQ(p4[2].value, "10");
+}
+
+TEST(TuneGrid, BadFilesNameTheKeyAndTheValue) {
+  const std::string dir = temp_dir();
+  auto err = [&](const std::string& text) { return error_of(write(dir, "bad.yaml", text)); };
+  EXPECT_NE(err("params:\n  frame.K: []\n").find("key 'params.frame.K': expected a non-empty list of values"), std::string::npos);
+  EXPECT_NE(err("params:\n  frame.K: [1, fast]\n").find("key 'params.frame.K': value 2: expected a number or a list of numbers, got 'fast'"),
+            std::string::npos)
+      << err("params:\n  frame.K: [1, fast]\n");
+  EXPECT_NE(err("params:\n  frame.K: [1, 1]\n").find("a value is listed twice, got '1'"), std::string::npos);
+  EXPECT_NE(err("params:\n  frame..K: [1]\n").find("key 'params.frame..K'"), std::string::npos);
+  EXPECT_NE(err("params:\n  frame.K: [1]\nsame_as:\n  frame.Ks: frame.lambda\n")
+                .find("key 'same_as.frame.Ks': expected the name of a key under params, got 'frame.lambda'"),
+            std::string::npos);
+  EXPECT_NE(err("params:\n  frame.K: [1]\nextra: 1\n").find("key 'extra': unknown key"), std::string::npos);
+  EXPECT_NE(err("params: {}\n").find("expected at least one key"), std::string::npos);
+  EXPECT_NE(err("params:\n  frame.K: [1]\nheld_out:\n  - { name: x }\n").find("needs a run, a scenario or an initial state"),
+            std::string::npos);
+}
+
+TEST(TuneGrid, PointsBecomeControllerFilesTheStrictLoaderChecks) {
+  const std::string dir = temp_dir();
+  const std::string base = kDir + "/controllers/rbf_smc.yaml";
+  const std::string text = config::controller_yaml_with(
+      base, {{"rbf_smc.gain_mass", "42"}, {"frame.K", "[20, 7]"}, {"rbf_smc.mass.widths", "[0.5]"}});
+  const auto c = config::load_controller_config(write(dir, "p.yaml", text), 2);
+  EXPECT_EQ(c.type, "rbf_smc");
+  EXPECT_EQ(c.rbf_structured.gain_mass, 42.0);
+  EXPECT_EQ(c.frame.K, (std::vector<double>{20, 7}));
+  EXPECT_EQ(c.rbf_structured.mass.widths, (std::vector<double>{0.5}));
+  // A key the schema does not know, or a value it refuses, is the loader's error naming both.
+  const std::string typo = write(dir, "typo.yaml", config::controller_yaml_with(base, {{"rbf_smc.gain_mas", "1"}}));
+  EXPECT_THROW(config::load_controller_config(typo, 2), config::ConfigError);
+  const std::string negative = write(dir, "neg.yaml", config::controller_yaml_with(base, {{"rbf_smc.leakage", "-1"}}));
+  try {
+    config::load_controller_config(negative, 2);
+    ADD_FAILURE() << "a negative leakage was accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rbf_smc.leakage"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Tune, AFailedPointRanksLastEvenWithALowerScore) {
+  std::vector<TunePoint> r(3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    r[i].index = i;
+    r[i].cases.resize(1);
+  }
+  r[0].cases[0].worst_rms_after = 0.02;
+  r[1].cases[0].worst_rms_after = 0.0;  // what a run that stopped at once could look like
+  r[1].cases[0].failure = "diverged at step 8";
+  r[2].cases[0].worst_rms_after = 0.01;
+  EXPECT_EQ(rank_points(r), (std::vector<std::size_t>{2, 0, 1}));
+}
+
+TEST(Tune, ScoreIsTheWorstJointAndAFailedRunHasNone) {
+  RunResult ok;
+  ok.metrics.samples = 10;
+  ok.metrics.joints.resize(3);
+  ok.metrics.joints[0].rms_error_after = 0.001;
+  ok.metrics.joints[1].rms_error_after = 0.004;
+  ok.metrics.joints[2].rms_error_after = 0.002;
+  const TuneScore s = score_run(ok, "c");
+  EXPECT_FALSE(s.failed());
+  EXPECT_EQ(s.worst_rms_after, 0.004);
+  EXPECT_EQ(s.worst_joint, 1);
+  RunResult nan = ok;
+  nan.metrics.joints[2].rms_error_after = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(score_run(nan, "c").failed());
+  RunResult failed = ok;
+  failed.metrics.failure = "e-stop at step 3: ...";
+  EXPECT_TRUE(score_run(failed, "c").failed());
+}
+
+TEST(Tune, EdgeNotesSayWhichWayToExtend) {
+  const std::string dir = temp_dir();
+  const auto grid = config::load_tune_grid(write(dir, "g.yaml", "params:\n  a.x: [5, 1, 20]\n  a.y: [0, 1]\n  a.z: [7]\n"));
+  // Point of (x = 20, y = 0): index 2·2 + 0 = 4. 20 is the largest x although listed last-but-none.
+  const auto notes = grid_edge_notes(grid, 4);
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_EQ(notes[0], "a.x = 20 is the largest value tried: the optimum may lie beyond it, extend the grid");
+  EXPECT_NE(notes[1].find("a.y = 0 is the smallest"), std::string::npos);
+  EXPECT_EQ(grid_edge_notes(grid, 1)[0].find("a.x = 5"), std::string::npos);  // x = 5 is interior
+}
+
+// The constructed case: PD + robust on the paper arm, nothing learnt, so the steady error is
+// s ≈ f/K with f the uncompensated dynamics: a larger K tracks better, as long as the discrete loop
+// stays stable (K·T/m ≪ 2; m ≥ 2 kg·m² here, so K = 80 gives 0.04). The best of K ∈ {5, 20, 80}
+// is known before running: 80, on the grid's upper edge. A point whose robust gain is refused by
+// the controller fails and ranks last.
+TEST(Tune, FindsTheKnownBestPointOfAConstructedCaseForAnyThreadCount) {
+  const std::string dir = temp_dir();
+  const auto grid = config::load_tune_grid(write(dir, "g.yaml", "params:\n  frame.K: [20, 80, 5]\n  frame.lambda: [5]\n"));
+  const std::string base = kDir + "/controllers/pd_robust.yaml";
+  std::vector<std::vector<config::RunConfig>> runs;
+  for (std::size_t p = 0; p < config::grid_size(grid); ++p) {
+    const std::string file = write(dir, "p" + std::to_string(p) + ".yaml",
+                                   config::controller_yaml_with(base, config::grid_point(grid, p)));
+    auto run = config::make_run_config(kDir + "/robots/two_link_paper.yaml", file, kDir + "/scenarios/paper_nominal.yaml");
+    run.scenario.duration = 6.0;  // one second of the "after 5 s" window is enough to rank
+    auto held_out = run;
+    held_out.scenario.initial_q = {0.3, -0.3};
+    runs.push_back({run, held_out});
+  }
+  const auto one = evaluate_grid(runs, {"nominal", "start_off"}, 1);
+  const auto three = evaluate_grid(runs, {"nominal", "start_off"}, 3);
+  const auto ranking = rank_points(one);
+  EXPECT_EQ(ranking.front(), 1u);  // K = 80
+  EXPECT_EQ(ranking, (std::vector<std::size_t>{1, 0, 2}));
+  EXPECT_EQ(grid_edge_notes(grid, 1).size(), 1u);
+  // Bit for bit the same whatever the number of threads.
+  ASSERT_EQ(one.size(), three.size());
+  for (std::size_t p = 0; p < one.size(); ++p) {
+    for (std::size_t c = 0; c < 2; ++c) {
+      EXPECT_EQ(one[p].cases[c].worst_rms_after, three[p].cases[c].worst_rms_after) << p << ", " << c;
+      EXPECT_EQ(one[p].cases[c].failure, three[p].cases[c].failure);
+    }
+  }
+  EXPECT_EQ(tune_table_csv(grid, one, ranking), tune_table_csv(grid, three, rank_points(three)));
+  EXPECT_FALSE(one[1].cases[1].failed());
+  EXPECT_TRUE(std::isfinite(one[1].cases[1].worst_rms_after));
+}
+
+TEST(Tune, AControllerThatRefusesItsConfigurationIsAFailedPoint) {
+  auto run = config::make_run_config(kDir + "/robots/two_link_paper.yaml", kDir + "/controllers/pd_robust.yaml",
+                                     kDir + "/scenarios/paper_nominal.yaml");
+  run.scenario.duration = 0.1;
+  auto bad = run;
+  bad.controller.frame.K = {-1.0};  // past the loader: the controller's own validation refuses it
+  const auto r = evaluate_grid({{run}, {bad}}, {"nominal"}, 2);
+  EXPECT_FALSE(r[0].tuning().failed());
+  ASSERT_TRUE(r[1].tuning().failed());
+  EXPECT_EQ(r[1].tuning().failure.rfind("refused: ", 0), 0u) << r[1].tuning().failure;
+  EXPECT_EQ(rank_points(r).front(), 0u);
+}
+
+}  // namespace
+}  // namespace adaptarm::sim
