@@ -26,17 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TuneCase {
-  std::string name;
-  std::string robot_file, scenario_file;
-  double control_period = 1e-3, plant_substep = 1e-4;
-  std::vector<double> initial_q, initial_qd;  ///< replace the scenario's when given
-};
-
-TuneCase case_of_run(const config::RunConfig& run, std::string name) {
-  return {std::move(name), run.robot.source_file, run.scenario.source_file, run.control_period, run.plant_substep, {}, {}};
-}
-
 std::string stem(const std::string& path) { return fs::path(path).stem().string(); }
 
 // "[#########-----------] 12/27  44%  3.1 s elapsed, ETA 4.0 s" on one refreshed line.
@@ -113,23 +102,9 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
       const config::TuneGrid grid = config::load_tune_grid(grid_file);
 
       // The cases: the tuning run first, then the grid's held-out cases, then --held-out runs.
-      std::vector<TuneCase> cases{case_of_run(base, stem(o->run_file))};
-      for (const auto& h : grid.held_out) {
-        TuneCase c = !h.run_file.empty() ? case_of_run(config::load_run_config(h.run_file), h.name) : cases.front();
-        c.name = h.name;
-        if (!h.scenario_file.empty()) c.scenario_file = h.scenario_file;
-        c.initial_q = h.initial_q;
-        c.initial_qd = h.initial_qd;
-        cases.push_back(c);
-      }
-      for (const auto& f : o->held_out) cases.push_back(case_of_run(config::load_run_config(f), stem(f)));
+      const std::vector<config::TuneCase> cases = config::tune_cases(grid, o->run_file, o->held_out);
       std::vector<std::string> case_names;
-      for (const auto& c : cases) {
-        if (std::find(case_names.begin(), case_names.end(), c.name) != case_names.end()) {
-          throw config::ConfigError("two tuning cases are named '" + c.name + "': give the held-out case a name");
-        }
-        case_names.push_back(c.name);
-      }
+      for (const auto& c : cases) case_names.push_back(c.name);
 
       // Every point as a controller file (what the strict loader checks, and what the winner is).
       const fs::path out = o->output;
@@ -145,17 +120,9 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
         std::ofstream(point_files[p]) << "# adaptarm tune, point " << p + 1 << " of " << grid.source_file << ": "
                                       << settings_text(settings) << "\n# on top of " << controller_file << "\n"
                                       << config::controller_yaml_with(controller_file, settings);
-        for (const TuneCase& c : cases) {
+        for (const config::TuneCase& c : cases) {
           try {
-            config::RunConfig r = config::make_run_config(c.robot_file, point_files[p], c.scenario_file,
-                                                          c.control_period, c.plant_substep);
-            if (!c.initial_q.empty() || !c.initial_qd.empty()) {
-              config::ScenarioConfig s = r.scenario;
-              if (!c.initial_q.empty()) s.initial_q = c.initial_q;
-              if (!c.initial_qd.empty()) s.initial_qd = c.initial_qd;
-              r.scenario = config::bind_scenario(s, r.robot.dof);
-            }
-            runs[p].push_back(std::move(r));
+            runs[p].push_back(config::load_tune_run(c, point_files[p]));
           } catch (const config::ConfigError& e) {
             throw config::ConfigError(grid.source_file + ": point " + std::to_string(p + 1) + " (" + settings_text(settings) +
                                       ") on case '" + c.name + "': " + e.what());

@@ -152,6 +152,42 @@ TuneGrid load_tune_grid(const std::string& path) {
   return grid;
 }
 
+std::vector<TuneCase> tune_cases(const TuneGrid& grid, const std::string& run_file,
+                                 const std::vector<std::string>& extra_runs) {
+  const auto stem = [](const std::string& path) {
+    std::string name = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+    if (const auto dot = name.rfind('.'); dot != std::string::npos) name.erase(dot);
+    return name;
+  };
+  std::vector<TuneCase> cases{{stem(run_file), run_file, "", {}, {}}};
+  for (const auto& h : grid.held_out) {
+    cases.push_back({h.name, h.run_file.empty() ? run_file : h.run_file, h.scenario_file, h.initial_q, h.initial_qd});
+  }
+  for (const auto& f : extra_runs) cases.push_back({stem(f), f, "", {}, {}});
+  std::set<std::string> names;
+  for (const auto& c : cases) {
+    if (!names.insert(c.name).second) {
+      throw ConfigError(grid.source_file + ": two tuning cases are named '" + c.name + "': give the held-out case a name");
+    }
+  }
+  return cases;
+}
+
+RunConfig load_tune_run(const TuneCase& c, const std::string& point_controller_file) {
+  const RunConfig base = load_run_config(c.run_file);
+  RunConfig run = make_run_config(base.robot.source_file, point_controller_file,
+                                  c.scenario_file.empty() ? base.scenario.source_file : c.scenario_file,
+                                  base.control_period, base.plant_substep);
+  run.source_file = c.run_file;
+  if (!c.initial_q.empty() || !c.initial_qd.empty()) {
+    ScenarioConfig s = run.scenario;
+    if (!c.initial_q.empty()) s.initial_q = c.initial_q;
+    if (!c.initial_qd.empty()) s.initial_qd = c.initial_qd;
+    run.scenario = bind_scenario(s, run.robot.dof);
+  }
+  return run;
+}
+
 std::size_t grid_size(const TuneGrid& grid) {
   std::size_t n = 1;
   for (const auto& p : grid.params) n *= p.values.size();

@@ -193,5 +193,31 @@ TEST(Tune, AControllerThatRefusesItsConfigurationIsAFailedPoint) {
   EXPECT_EQ(rank_points(r).front(), 0u);
 }
 
+// The paper's defaults are reproducible: the shipped grid, on the case they were chosen on, picks
+// the RBF-SMC gains the paper run uses (whatever they are; the held-out cases are not needed for
+// the ranking and are left out to keep the test short).
+TEST(Tune, ThePaperGridFindsTheShippedRbfSmcGains) {
+  const std::string dir = temp_dir();
+  const auto grid = config::load_tune_grid(kDir + "/tune/paper_rbf_smc.yaml");
+  const std::string run_file = kDir + "/runs/paper_nominal.yaml";
+  const config::TuneCase tuning = config::tune_cases(grid, run_file, {}).front();
+  const config::RunConfig shipped = config::load_run_config(run_file);
+  std::vector<std::vector<config::RunConfig>> runs;
+  for (std::size_t p = 0; p < config::grid_size(grid); ++p) {
+    const std::string file = write(dir, "p" + std::to_string(p) + ".yaml",
+                                   config::controller_yaml_with(shipped.controller_file, config::grid_point(grid, p)));
+    runs.push_back({config::load_tune_run(tuning, file)});
+  }
+  const auto results = evaluate_grid(runs, {tuning.name}, 2);
+  const std::size_t winner = rank_points(results).front();
+  const auto& won = runs[winner].front().controller.rbf_structured;
+  const auto& ours = shipped.controller.rbf_structured;
+  EXPECT_EQ(won.gain_mass, ours.gain_mass);
+  EXPECT_EQ(won.gain_coriolis, ours.gain_coriolis);
+  EXPECT_EQ(won.gain_gravity, ours.gain_gravity);
+  EXPECT_EQ(won.gain_friction, ours.gain_friction);
+  EXPECT_EQ(won.leakage, ours.leakage);
+}
+
 }  // namespace
 }  // namespace adaptarm::sim

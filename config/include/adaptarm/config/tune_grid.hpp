@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/config/run_config.hpp"
+
 
 namespace adaptarm::config {
 
@@ -51,6 +53,24 @@ struct ControllerSetting {
   std::string key;
   std::string value;
 };
+
+/// One case every grid point runs on: a run file's arm, scenario and timing, optionally with
+/// another scenario or start state. The first case of a tuning is the one it ranks on.
+struct TuneCase {
+  std::string name;
+  std::string run_file;
+  std::string scenario_file;                  ///< empty: the run's
+  std::vector<double> initial_q, initial_qd;  ///< empty: the scenario's
+};
+
+/// The cases of tuning `run_file` on `grid`: the run itself (named after the file), the grid's
+/// held-out cases, then `extra_runs`. Names are unique (ConfigError otherwise).
+std::vector<TuneCase> tune_cases(const TuneGrid& grid, const std::string& run_file,
+                                 const std::vector<std::string>& extra_runs);
+
+/// The run of `tuning_case` with `point_controller_file` (a file controller_yaml_with wrote) as
+/// its controller: what `adaptarm sim` runs for that case with `--controller` that file.
+RunConfig load_tune_run(const TuneCase& tuning_case, const std::string& point_controller_file);
 
 /// Loads and checks the grid's form (every list non-empty, no key twice, ties name a param);
 /// errors name the file, the key and the value. Whether a key exists in the controller file's
