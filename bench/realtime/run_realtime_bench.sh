@@ -10,7 +10,8 @@
 #     --variants plain: no flags; spin: plant --spin-us $SPIN_US (default 200); rt: plant and
 #                controller --rt-priority $RT_PRIORITY (default 80, needs root/CAP_SYS_NICE);
 #                spin+rt: both (default "plain spin rt spin+rt")
-# Env: ADAPTARM_BENCH_DOMAIN first domain (default 160; one per loop run); PLANT_ARGS and
+# Env: RUN_FILE (default bench/realtime/run_computed_torque.yaml); ADAPTARM_BENCH_DOMAIN first
+#      domain (default 160; one per loop run); PLANT_ARGS and
 #      CONTROLLER_ARGS extra flags for every loop run (e.g. "--cpus 2 --loop-cpu 3" on a host with
 #      isolated cores, docs/performance.md); CYCLICTEST_ARGS extra cyclictest flags (e.g. "-a 3").
 #
@@ -43,7 +44,7 @@ done
 
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 ADAPTARM="$BUILD/cli/adaptarm"
-RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
+RUN_FILE=${RUN_FILE:-$REPO/bench/realtime/run_computed_torque.yaml}  # paper arm + computed torque (see the file)
 DOMAIN=${ADAPTARM_BENCH_DOMAIN:-160}
 SPIN_US=${SPIN_US:-200}
 RT_PRIORITY=${RT_PRIORITY:-80}
