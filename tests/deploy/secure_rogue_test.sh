@@ -138,7 +138,17 @@ fi
 failed=0
 (( launch_rc == 0 )) || { echo "FAIL: the secure stack did not complete (launch exit $launch_rc)"; failed=1; }
 [[ -n $hits && $hits -eq 0 ]] || { echo "FAIL: the plant applied the rogue's torque in ${hits:-?} states"; failed=1; }
-(( ${last_seq:-0} >= 9999 )) || { echo "FAIL: the recording ends at seq ${last_seq:-?}: the loop did not complete"; failed=1; }
+if (( ${last_seq:-0} < 9999 )); then
+  # Tell a loop that stopped from a recorder that stopped receiving: seen with the secure Fast
+  # DDS recorder under load, its reliable readers stall mid-run while the loop completes.
+  plant_end=$(sed -n 's/.*\[plant\] \[info\] stopped at step \([0-9]*\).*/\1/p' "$work/launch.log" | tail -1)
+  if (( ${plant_end:-0} >= 10000 )); then
+    echo "FAIL: the recording ends at seq ${last_seq:-?} although the loop completed (plant stopped at step $plant_end): the recorder's streams stalled"
+  else
+    echo "FAIL: the recording ends at seq ${last_seq:-?}: the loop did not complete (plant stopped at step ${plant_end:-?})"
+  fi
+  failed=1
+fi
 for name in unauthenticated forged; do
   grep -q 'readers_matched=0 ' "$work/$name.out" || { echo "FAIL: a reader matched the $name rogue's writer"; failed=1; }
 done
