@@ -99,6 +99,20 @@ TEST(TuneGrid, PointsBecomeControllerFilesTheStrictLoaderChecks) {
   }
 }
 
+// Every shipped grid is valid for the shipped controller file of its type: every value of every
+// key passes the strict loader (the last point has every key's last value, the first its first).
+TEST(TuneGrid, ShippedGridsFitTheShippedControllerFiles) {
+  const std::string dir = temp_dir();
+  for (const std::string type : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "paper_rbf_smc"}) {
+    const auto grid = config::load_tune_grid(kDir + "/tune/" + type + ".yaml");
+    const std::string controller = kDir + "/controllers/" + (type == "paper_rbf_smc" ? "rbf_smc" : type) + ".yaml";
+    for (std::size_t p = 0; p < config::grid_size(grid); ++p) {
+      const std::string file = write(dir, type + ".yaml", config::controller_yaml_with(controller, config::grid_point(grid, p)));
+      EXPECT_NO_THROW(config::load_controller_config(file, 2)) << type << " point " << p;
+    }
+  }
+}
+
 TEST(Tune, AFailedPointRanksLastEvenWithALowerScore) {
   std::vector<TunePoint> r(3);
   for (std::size_t i = 0; i < 3; ++i) {
