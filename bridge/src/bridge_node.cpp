@@ -277,10 +277,12 @@ struct BridgeNode::Impl {
 
   std::unique_ptr<transport::RawSubscriber> make_reader(std::uint32_t channel_id) {
     const TopicChannel& tc = channels[channel_id - 1];
-    // The loop's own QoS (what the controller and supervisor read with), volatile: a viewer that
-    // joins mid-run sees the run from now, not a history replay. No deadline: silence is not ours.
+    // The loop's own QoS, volatile: a viewer that joins mid-run sees the run from now, not a
+    // history replay; best-effort unless asked (see BridgeNodeConfig::reliable). No deadline:
+    // silence is not the bridge's business.
     transport::QosProfile qos = nodes::stack_qos(tc.suffix, cfg.stack);
     qos.deadline_s.reset();
+    if (!cfg.reliable) qos.reliability = transport::QosProfile::Reliability::kBestEffort;
     transport::RawCallbacks callbacks;
     callbacks.on_sample = [this, channel_id](const transport::RawSample& sample) { on_sample(channel_id, sample); };
     return participant.create_raw_subscriber(tc.suffix, tc.type_name, qos, std::move(callbacks));

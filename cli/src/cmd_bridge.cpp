@@ -23,6 +23,8 @@ void register_bridge(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--client-queue", o->bridge.client_queue,
                   "Messages queued per client before the oldest are dropped")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_flag("--reliable", o->bridge.reliable,
+                "Read topics reliably: every sample reaches the clients, but a slow bridge slows a lockstep stack");
   cmd->add_option("--param-timeout", o->bridge.param_timeout_s, "Seconds to wait for a parameter target's answer")
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->callback([o, &run] {

@@ -21,13 +21,19 @@ add_test(NAME bridge_ws_js_npm_ci
          WORKING_DIRECTORY ${ws_js_dir})
 set_tests_properties(bridge_ws_js_npm_ci PROPERTIES FIXTURES_SETUP bridge_ws_js_modules TIMEOUT 600)
 set(bridge_domain 230)  # + a per-run partition (the script's pid): no other stack can reach it
-foreach(vendor fastdds cyclonedds)
-  add_test(NAME bridge_ws_client_${vendor}
+# Reliable readers: every state must arrive (deterministic); the default best-effort readers:
+# whatever arrives must be the recorded bytes.
+foreach(variant fastdds:reliable cyclonedds:reliable fastdds:best-effort)
+  string(REPLACE ":" ";" parts ${variant})
+  list(GET parts 0 vendor)
+  list(GET parts 1 reliability)
+  set(name bridge_ws_client_${vendor}_${reliability})
+  string(REPLACE "-" "_" name ${name})
+  add_test(NAME ${name}
            COMMAND ${ADAPTARM_NODE} ${ws_js_dir}/bridge_client_test.mjs $<TARGET_FILE:adaptarm>
                    ${PROJECT_SOURCE_DIR}/config/runs/paper_nominal.yaml ${PROJECT_SOURCE_DIR}/config/foxglove/adaptarm_layout.json
-                   ${CMAKE_CURRENT_BINARY_DIR}/ws_client_${vendor}
-                   ${bridge_domain} ${vendor})
-  set_tests_properties(bridge_ws_client_${vendor} PROPERTIES
+                   ${CMAKE_CURRENT_BINARY_DIR}/${name} ${bridge_domain} ${vendor} ${reliability})
+  set_tests_properties(${name} PROPERTIES
     FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
   math(EXPR bridge_domain "${bridge_domain} + 1")
 endforeach()

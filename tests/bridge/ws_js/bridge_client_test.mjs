@@ -7,11 +7,12 @@
 //      unchanged with the controller's reason; K = [30, 30] is sent before the plant runs
 //   3. plant + recorder run a lockstep run; the controller applies K at step 0 and the reply
 //      carries it (and a parameter update reaches the subscription)
-//   4. every joint_state the recorder recorded reached the client, byte for byte, and decodes
-//      with the advertised schema to the same values; every plotted path of the shipped Foxglove
-//      layout resolves to a number in what arrived
+//   4. what reached the client equals the recording byte for byte and decodes with the
+//      advertised schema to the same values: with `--reliable`, every recorded joint_state; with
+//      the default best-effort readers, those that arrived; every plotted path of the shipped
+//      Foxglove layout resolves to a number in what arrived
 //
-// Usage: node bridge_client_test.mjs ADAPTARM RUN_FILE LAYOUT WORK_DIR DOMAIN DDS
+// Usage: node bridge_client_test.mjs ADAPTARM RUN_FILE LAYOUT WORK_DIR DOMAIN DDS reliable|best-effort
 // Prints a summary (topics, a decoded state, the parameter round trip) and "N passed, M failed".
 import { spawn } from "node:child_process";
 import { mkdirSync, readFileSync, rmSync } from "node:fs";
@@ -24,8 +25,11 @@ import WebSocket from "ws";
 
 const { FoxgloveClient } = wsProtocol;  // a CommonJS package
 
-const [adaptarm, runFile, layoutFile, workDir, domain, dds] = process.argv.slice(2);
-if (!dds) throw new Error("usage: node bridge_client_test.mjs ADAPTARM RUN_FILE LAYOUT WORK_DIR DOMAIN DDS");
+const [adaptarm, runFile, layoutFile, workDir, domain, dds, reliability] = process.argv.slice(2);
+if (!["reliable", "best-effort"].includes(reliability)) {
+  throw new Error("usage: node bridge_client_test.mjs ADAPTARM RUN_FILE LAYOUT WORK_DIR DOMAIN DDS reliable|best-effort");
+}
+const reliable = reliability === "reliable";
 // A partition of its own: nothing else on this domain can reach this stack.
 const stackFlags = ["--domain", domain, "--partition", `bridge_test_${process.pid}`, "--dds", dds, "--log-level", "info"];
 const DURATION_S = "2";
@@ -86,7 +90,8 @@ const sameNumbers = (a, b) => JSON.stringify(Array.from(a ?? [])) === JSON.strin
 
 try {
   // ---- 1. bridge, controller, client ------------------------------------------------------
-  const bridge = start("bridge", ["bridge", ...stackFlags, "--port", "0", "--client-queue", "100000", "--run", runFile]);
+  const bridge = start("bridge", ["bridge", ...stackFlags, "--port", "0", "--client-queue", "100000", "--run", runFile,
+    ...(reliable ? ["--reliable"] : [])]);
   const port = await within(new Promise((resolve) => {
     bridge.stdout.on("data", () => {
       const m = /ws:\/\/127\.0\.0\.1:(\d+)/.exec(bridge.output);
@@ -200,16 +205,21 @@ try {
   console.log(`joint_state: ${received.length} messages at the client (${seen.size} distinct seq), ` +
     `${recorded.size} in the recording, ${mismatches} differing`);
   check(recorded.size === expectedStates, `the recording holds all ${expectedStates} states`);
-  check(seen.size === recorded.size && mismatches === 0, "every recorded joint_state reached the client, byte for byte");
-  const last = seen.get(BigInt(expectedStates - 1));
+  if (reliable) {
+    check(seen.size === recorded.size && mismatches === 0, "every recorded joint_state reached the client, byte for byte");
+  } else {
+    check(seen.size > 0 && mismatches === 0, "every joint_state that reached the client is the recorded one, byte for byte");
+  }
+  const lastSeq = [...seen.keys()].reduce((a, b) => (b > a ? b : a), -1n);
+  const last = seen.get(lastSeq);
   const fmt = (a) => `[${Array.from(a).map((x) => x.toPrecision(6)).join(", ")}]`;
   if (last) {
     console.log(`decoded state: seq ${last.seq} stamp_ns ${last.stamp_ns} q ${fmt(last.q)} qd ${fmt(last.qd)} tau ${fmt(last.tau)}`);
   }
-  const lastRecorded = recorded.get(BigInt(expectedStates - 1));
+  const lastRecorded = recorded.get(lastSeq);
   const fromRecording = lastRecorded && reader.readMessage(lastRecorded);
   check(last && fromRecording && sameNumbers(last.q, fromRecording.q) && sameNumbers(last.qd, fromRecording.qd) &&
-    sameNumbers(last.tau, fromRecording.tau) && last.q.length === 2, "decoded last state equals the recording's");
+    sameNumbers(last.tau, fromRecording.tau) && last.q.length === 2, "the last decoded state equals the recording's");
   check(statuses.filter((s) => s.level === 2).length === 1, "exactly one error status (the refusal)");
 
   // The shipped layout plots fields that exist: "adaptarm/<topic>.<field>[<i>]" -> a number.

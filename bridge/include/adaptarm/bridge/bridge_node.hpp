@@ -21,6 +21,10 @@ struct BridgeNodeConfig {
   std::uint16_t port = 8765;          ///< 0: any free port (logged, and port())
   std::size_t client_queue = 4096;    ///< frames per client before the oldest is dropped
   double param_timeout_s = 10;        ///< a set nobody answered within this gets an error status
+  /// Read the topics reliably (every sample, as the recorder does) instead of best-effort. A
+  /// reliable reader that falls behind makes the stack's writers repair for it, which slows a
+  /// lockstep loop; best-effort never does, and a viewer misses a sample now and then.
+  bool reliable = false;
   nodes::StackSettings stack;
   std::string name = "bridge";
 };
