@@ -13,7 +13,14 @@ add_library(adaptarm::bridge_protocol ALIAS adaptarm_bridge_protocol)
 target_include_directories(adaptarm_bridge_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adaptarm_bridge_protocol PUBLIC adaptarm::transport PRIVATE nlohmann_json::nlohmann_json adaptarm_warnings)
 
-add_library(adaptarm_bridge STATIC src/ws_server.cpp src/bridge_node.cpp)
+# idl/ros2_joint_state.idl as the omgidl schema of the optional rt/joint_states channel.
+set(ROS2_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/ros2_joint_state.idl)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ROS2_IDL_FILE})
+file(READ ${ROS2_IDL_FILE} ROS2_IDL_TEXT)
+configure_file(src/ros2_idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ros2_idl_text.cpp @ONLY)
+
+add_library(adaptarm_bridge STATIC src/ws_server.cpp src/bridge_node.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/ros2_idl_text.cpp)
 add_library(adaptarm::bridge ALIAS adaptarm_bridge)
 target_include_directories(adaptarm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(adaptarm_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})

@@ -3,6 +3,7 @@
 
 add_library(adaptarm_transport
   src/cdr.cpp
+  src/ros2_joint_state.cpp
   src/qos.cpp
   src/participant.cpp
   src/deadline_watchdog.cpp
@@ -57,8 +58,11 @@ if(ADAPTARM_WITH_CYCLONEDDS AND CycloneDDS_FOUND)
   # named differently, so the two generators' headers cannot be confused). The .c is compiled as C.
   idlc_generate(TARGET adaptarm_cyclonedds_idl FILES ${ADAPTARM_IDL}
                 WARNINGS no-implicit-extensibility)
+  # ROS 2's sensor_msgs/JointState (the opt-in rt/joint_states), as ros2_joint_state.h/.c
+  idlc_generate(TARGET adaptarm_cyclonedds_ros2_idl FILES ${PROJECT_SOURCE_DIR}/idl/ros2_joint_state.idl
+                WARNINGS no-implicit-extensibility)
   add_library(adaptarm_cyclonedds_types STATIC)
-  target_link_libraries(adaptarm_cyclonedds_types PRIVATE adaptarm_cyclonedds_idl
+  target_link_libraries(adaptarm_cyclonedds_types PRIVATE adaptarm_cyclonedds_idl adaptarm_cyclonedds_ros2_idl
                         PUBLIC CycloneDDS::ddsc)
   target_include_directories(adaptarm_cyclonedds_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 

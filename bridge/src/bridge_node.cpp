@@ -14,6 +14,7 @@
 #include "adaptarm/bridge/parameter_bridge.hpp"
 #include "adaptarm/bridge/protocol.hpp"
 #include "adaptarm/nodes/recorder_node.hpp"
+#include "adaptarm/nodes/ros2_joint_states.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
 #include "ws_server.hpp"
 
@@ -38,9 +39,12 @@ std::uint64_t random_request_base() {
 struct TopicChannel {
   Channel channel;
   std::string suffix, type_name;
+  bool ros2 = false;  // rt/joint_states: ROS 2's QoS, not the stack's
 };
 
 }  // namespace
+
+std::string_view ros2_joint_state_idl_text();  // generated from idl/ros2_joint_state.idl
 
 struct BridgeNode::Impl {
   BridgeNodeConfig cfg;
@@ -93,6 +97,16 @@ struct BridgeNode::Impl {
       ch.schema = std::string(recorder::adaptarm_idl_text());
       ch.schema_encoding = recorder::kSchemaEncoding;
       channels.push_back({ch, suffix, ch.schema_name});
+    }
+    if (cfg.ros2_joint_states) {
+      Channel ch;
+      ch.id = id++;
+      ch.topic = p.topic_name(ros2::kJointStatesTopic);
+      ch.encoding = recorder::kMessageEncoding;
+      ch.schema_name = std::string(ros2::kJointStateTypeName);
+      ch.schema = std::string(ros2_joint_state_idl_text());
+      ch.schema_encoding = recorder::kSchemaEncoding;
+      channels.push_back({ch, std::string(ros2::kJointStatesTopic), ch.schema_name, true});
     }
     request_pub = p.create_publisher<msg::ParamRequest>(nodes::stack_qos(transport::topics::kParamRequest, cfg.stack));
     transport::SubscriberCallbacks<msg::ParamEvent> on_event;
@@ -280,7 +294,7 @@ struct BridgeNode::Impl {
     // The loop's own QoS, volatile: a viewer that joins mid-run sees the run from now, not a
     // history replay; best-effort unless asked (see BridgeNodeConfig::reliable). No deadline:
     // silence is not the bridge's business.
-    transport::QosProfile qos = nodes::stack_qos(tc.suffix, cfg.stack);
+    transport::QosProfile qos = tc.ros2 ? nodes::ros2_default_qos() : nodes::stack_qos(tc.suffix, cfg.stack);
     qos.deadline_s.reset();
     if (!cfg.reliable) qos.reliability = transport::QosProfile::Reliability::kBestEffort;
     transport::RawCallbacks callbacks;

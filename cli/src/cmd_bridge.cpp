@@ -25,6 +25,8 @@ void register_bridge(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--reliable", o->bridge.reliable,
                 "Read topics reliably: every sample reaches the clients, but a slow bridge slows a lockstep stack");
+  cmd->add_flag("--ros2-joint-states", o->bridge.ros2_joint_states,
+                "Also serve ROS 2's rt/joint_states (the plant's --ros2-joint-states)");
   cmd->add_option("--param-timeout", o->bridge.param_timeout_s, "Seconds to wait for a parameter target's answer")
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->callback([o, &run] {

@@ -36,4 +36,10 @@ double ArmModel::kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd&
   return 0.5 * twice_energy;
 }
 
+std::vector<std::string> ArmModel::joint_names() const {
+  std::vector<std::string> names;
+  for (int i = 1; i <= dof(); ++i) names.push_back("joint_" + std::to_string(i));
+  return names;
+}
+
 }  // namespace adaptarm::plant

@@ -251,6 +251,13 @@ class KdlChainArm final : public ArmModel {
   }
 
   const JointLimits& limits() const override { return limits_; }
+  std::vector<std::string> joint_names() const override {
+    std::vector<std::string> names;
+    for (const KDL::Segment& segment : chain_.segments) {
+      if (segment.getJoint().getType() != KDL::Joint::None) names.push_back(segment.getJoint().getName());
+    }
+    return names;
+  }
 
  private:
   void require_link(int link) const {

@@ -13,7 +13,7 @@ if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM OR NOT TARGET adaptarm)
   return()
 endif()
 set(ws_js_dir ${CMAKE_CURRENT_BINARY_DIR}/ws_js)
-foreach(file package.json package-lock.json bridge_client_test.mjs)
+foreach(file package.json package-lock.json bridge_client_test.mjs ros2_joint_states_test.mjs)
   configure_file(ws_js/${file} ${ws_js_dir}/${file} COPYONLY)
 endforeach()
 add_test(NAME bridge_ws_js_npm_ci
@@ -36,4 +36,17 @@ foreach(variant fastdds:reliable cyclonedds:reliable fastdds:best-effort)
   set_tests_properties(${name} PROPERTIES
     FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
   math(EXPR bridge_domain "${bridge_domain} + 1")
+endforeach()
+
+# bridge_ros2_joint_states_*: the plant's --ros2-joint-states on the wire (rt/joint_states,
+# sensor_msgs::msg::dds_::JointState_), decoded against an IDL written from the ROS 2 field list.
+set(ros2_domain 228)
+foreach(vendor fastdds cyclonedds)
+  add_test(NAME bridge_ros2_joint_states_${vendor}
+           COMMAND ${ADAPTARM_NODE} ${ws_js_dir}/ros2_joint_states_test.mjs $<TARGET_FILE:adaptarm>
+                   ${PROJECT_SOURCE_DIR}/config/runs/paper_nominal.yaml ${PROJECT_SOURCE_DIR}/config/robots/two_link_paper_urdf.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/ros2_${vendor} ${ros2_domain} ${vendor})
+  set_tests_properties(bridge_ros2_joint_states_${vendor} PROPERTIES
+    FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
+  math(EXPR ros2_domain "${ros2_domain} + 1")
 endforeach()

@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 
+#include "adaptarm/transport/ros2_joint_state.hpp"
 #include "message_fields.hpp"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
@@ -296,6 +297,7 @@ const std::vector<std::string_view>& topic_type_names() {
 }
 
 std::optional<std::size_t> cdr_max_encoded_size(std::string_view type_name) {
+  if (type_name == ros2::kJointStateTypeName) return ros2::max_encoded_size();
   // Computed once per type from a bound-filled sample (exact, alignment included).
   static const std::vector<std::pair<std::string_view, std::size_t>> sizes = {
       {TopicTraits<msg::JointState>::kTypeName, max_encoded_size<msg::JointState>()},

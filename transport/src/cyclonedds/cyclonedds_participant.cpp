@@ -15,6 +15,8 @@
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include "adaptarm.h"  // idlc output for idl/adaptarm.idl (C)
+#include "adaptarm/transport/ros2_joint_state.hpp"
+#include "ros2_joint_state.h"  // idlc output for idl/ros2_joint_state.idl
 
 namespace adaptarm::transport::detail {
 namespace {
@@ -38,7 +40,8 @@ const dds_topic_descriptor_t& descriptor_of(const std::string& type_name) {
       {"adaptarm::msg::ParamRequest", &adaptarm_msg_ParamRequest_desc},
       {"adaptarm::msg::ParamEvent", &adaptarm_msg_ParamEvent_desc},
       {"adaptarm::msg::Disturbance", &adaptarm_msg_Disturbance_desc},
-      {"adaptarm::msg::Event", &adaptarm_msg_Event_desc}};
+      {"adaptarm::msg::Event", &adaptarm_msg_Event_desc},
+      {std::string(ros2::kJointStateTypeName), &sensor_msgs_msg_dds__JointState__desc}};
   return *descriptors.at(type_name);  // type names were validated by Participant
 }
 
@@ -260,7 +263,36 @@ class TypedSampleWriter final : public SampleWriter {
   CSample<T> sample_;
 };
 
+/// ROS 2's JointState (unbounded strings and sequences): the C struct points into the decoded
+/// message's buffers.
+class Ros2JointStateSampleWriter final : public SampleWriter {
+ public:
+  Status write(dds_entity_t writer, const std::uint8_t* data, std::size_t size) override {
+    if (Status decoded = ros2::decode(data, size, message_); !decoded) return decoded;
+    sensor_msgs_msg_dds__JointState_ c{};
+    c.header.stamp.sec = message_.sec;
+    c.header.stamp.nanosec = message_.nanosec;
+    c.header.frame_id = const_cast<char*>(message_.frame_id.c_str());  // dds_write only reads
+    names_.clear();
+    for (const std::string& n : message_.name) names_.push_back(const_cast<char*>(n.c_str()));
+    c.name._maximum = c.name._length = static_cast<std::uint32_t>(names_.size());
+    c.name._buffer = names_.data();
+    c.name._release = false;
+    c.position = borrow(message_.position);
+    c.velocity = borrow(message_.velocity);
+    c.effort = borrow(message_.effort);
+    const dds_return_t rc = dds_write(writer, &c);
+    if (rc < 0) return Status::error(cyclone_error("dds_write", rc));
+    return Status::success();
+  }
+
+ private:
+  ros2::JointState message_;
+  std::vector<char*> names_;
+};
+
 std::unique_ptr<SampleWriter> make_sample_writer(const std::string& type_name) {
+  if (type_name == ros2::kJointStateTypeName) return std::make_unique<Ros2JointStateSampleWriter>();
   using TT = std::string_view;
   const TT name = type_name;
   if (name == TopicTraits<msg::JointState>::kTypeName) return std::make_unique<TypedSampleWriter<msg::JointState>>();

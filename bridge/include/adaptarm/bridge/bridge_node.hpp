@@ -25,6 +25,9 @@ struct BridgeNodeConfig {
   /// reliable reader that falls behind makes the stack's writers repair for it, which slows a
   /// lockstep loop; best-effort never does, and a viewer misses a sample now and then.
   bool reliable = false;
+  /// Also advertise ROS 2's rt/joint_states (the plant's --ros2-joint-states), with the
+  /// sensor_msgs/JointState IDL of idl/ros2_joint_state.idl as its schema.
+  bool ros2_joint_states = false;
   nodes::StackSettings stack;
   std::string name = "bridge";
 };

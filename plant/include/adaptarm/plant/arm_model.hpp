@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace adaptarm::plant {
 
@@ -69,6 +71,8 @@ class ArmModel {
 
   /// Joint limits (from the URDF, or infinite); used by the safety monitor and the torque clamp.
   virtual const JointLimits& limits() const = 0;
+  /// One name per joint, base to tip: the URDF's joint names, else "joint_1" … "joint_n".
+  virtual std::vector<std::string> joint_names() const;
 
   /// Kinetic energy ½ q̇ᵀ M(q) q̇ [J], using the caller's n×n workspace `M`.
   double kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,

@@ -37,7 +37,8 @@ Status cdr_decode(const std::vector<std::uint8_t>& bytes, T& out) {
 }
 
 /// Largest encoded size (header included) of a sample of the DDS type `type_name`
-/// ("adaptarm::msg::JointState", ...); nullopt for a type name adaptarm does not define.
+/// ("adaptarm::msg::JointState", ..., and ROS 2's sensor_msgs::msg::dds_::JointState_ of
+/// ros2_joint_state.hpp); nullopt for a type name adaptarm does not define.
 std::optional<std::size_t> cdr_max_encoded_size(std::string_view type_name);
 
 /// The DDS type names of the eight topic types, in SPEC §4 order.

@@ -288,7 +288,10 @@ class Participant {
 
   Vendor vendor() const { return config_.vendor; }
   const TransportConfig& config() const { return config_; }
+  /// A suffix that starts with '/' is absolute: "/rt/joint_states" names the DDS topic
+  /// "rt/joint_states" whatever the prefix (ROS 2's names, ros2_joint_state.hpp).
   std::string topic_name(std::string_view topic_suffix) const {
+    if (!topic_suffix.empty() && topic_suffix.front() == '/') return std::string(topic_suffix.substr(1));
     return config_.topic_prefix + std::string(topic_suffix);
   }
 

@@ -1,0 +1,37 @@
+#pragma once
+// The arm's state as ROS 2's /joint_states (opt-in, --ros2-joint-states): DDS topic
+// rt/joint_states, type sensor_msgs::msg::dds_::JointState_, with the ROS 2 publisher defaults
+// (reliable, volatile, keep-last 10), so ros2 topic echo / rviz2 on the same domain see the arm.
+// Separate from the stack's own joint_state, which keeps its name, type and QoS.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adaptarm/transport/participant.hpp"
+#include "adaptarm/transport/ros2_joint_state.hpp"
+
+namespace adaptarm::nodes {
+
+class Ros2JointStatePublisher {
+ public:
+  /// `joint_names`: ArmModel::joint_names() (the URDF's). Throws std::invalid_argument for more
+  /// than 16 joints or a name the ROS 2 cap refuses.
+  Ros2JointStatePublisher(transport::Participant& participant, std::vector<std::string> joint_names,
+                          std::string frame_id = "base_link");
+  /// header.stamp = stamp_ns (the stack clock), position q, velocity q̇, effort τ.
+  transport::Status publish(std::uint64_t stamp_ns, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                            const Eigen::VectorXd& tau);
+  int matched_count() const { return writer_->matched_count(); }
+
+ private:
+  ros2::JointState message_;
+  std::vector<std::uint8_t> bytes_;
+  std::unique_ptr<transport::RawPublisher> writer_;
+};
+
+/// ROS 2's default publisher QoS (reliable, volatile, keep-last 10).
+transport::QosProfile ros2_default_qos();
+
+}  // namespace adaptarm::nodes
