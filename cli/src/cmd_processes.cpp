@@ -64,6 +64,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
     double spin_us = 0;
     int loop_cpu = -1;
     std::string stats_file;
+    bool ros2_joint_states = false;
+    int wait_for_ros2_readers = 0;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("plant", "The simulated arm on DDS: publishes joint_state, applies joint_command");
@@ -86,6 +88,10 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
                  "Realtime: pin the plant's loop thread to this CPU, apart from the middleware threads (see --cpus)")
       ->check(CLI::Range(0, CPU_SETSIZE - 1));
   cmd->add_option("--stats", o->stats_file, "Write loop statistics (misses, latency, jitter) as JSON here");
+  cmd->add_flag("--ros2-joint-states", o->ros2_joint_states,
+                "Also publish ROS 2's /joint_states (DDS rt/joint_states, sensor_msgs/JointState, URDF joint names)");
+  cmd->add_option("--wait-for-ros2-readers", o->wait_for_ros2_readers, "rt/joint_states readers to wait for")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->callback([o, &run] {
     run = [o] {
       o->stack.start_process();
@@ -100,6 +106,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
       c.damping = o->damping;
       c.spin_s = o->spin_us * 1e-6;
+      c.ros2_joint_states = o->ros2_joint_states;
+      c.wait_for_ros2_readers = o->wait_for_ros2_readers;
       if (o->stack.has_scenario()) {
         const config::ScenarioConfig sc = o->stack.scenario(c.robot.dof);
         c.initial_q = sc.initial_q;

@@ -1,5 +1,7 @@
 #include "adaptarm/nodes/plant_node.hpp"
 
+#include "adaptarm/nodes/ros2_joint_states.hpp"
+
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 
@@ -48,6 +50,7 @@ struct PlantNode::Impl {
 
   std::unique_ptr<transport::Publisher<msg::JointState>> state_pub;
   std::unique_ptr<transport::Publisher<msg::PlantTruth>> truth_pub;
+  std::unique_ptr<Ros2JointStatePublisher> ros2_pub;  // --ros2-joint-states
   std::unique_ptr<transport::Publisher<msg::ParamEvent>> param_pub;
   EventPublisher events;
   std::unique_ptr<transport::Subscriber<msg::JointCommand>> command_sub;
@@ -100,6 +103,7 @@ struct PlantNode::Impl {
     const auto& st = cfg.stack;
     state_pub = p.create_publisher<msg::JointState>(recorded_qos(kJointState, st));
     truth_pub = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));
+    if (cfg.ros2_joint_states) ros2_pub = std::make_unique<Ros2JointStatePublisher>(p, runner.model().joint_names());
     param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
     transport::SubscriberCallbacks<msg::JointCommand> command_callbacks;
     if (st.mode == transport::ClockMode::kLockstep) {
@@ -258,6 +262,11 @@ struct PlantNode::Impl {
     assign(state_msg.tau, runner.applied_torque());
     publish_ns_ring[seq % publish_ns_ring.size()] = static_cast<std::int64_t>(monotonic_ns());
     if (auto s = state_pub->publish(state_msg); !s) log->error("joint_state not sent: {}", s.message());
+    if (ros2_pub) {
+      if (auto s = ros2_pub->publish(state_msg.stamp_ns, runner.q(), runner.qd(), runner.applied_torque()); !s) {
+        log->error("rt/joint_states not sent: {}", s.message());
+      }
+    }
     // The truth costs M, C, G evaluations (finite differences for a URDF arm): only for a reader.
     if (truth_pub->matched_count() == 0) return;
     const plant::PlantTruth truth = runner.truth();
@@ -336,6 +345,7 @@ struct PlantNode::Impl {
       handle_inputs(stats);
       const bool readers = state_pub->matched_count() >= cfg.wait_for_readers &&
                            truth_pub->matched_count() >= cfg.wait_for_truth_readers &&
+                           (!ros2_pub || ros2_pub->matched_count() >= cfg.wait_for_ros2_readers) &&
                            command_sub->matched_count() >= 1;
       const bool supervisor = !cfg.wait_for_supervisor ||
                               (run_started && schedule_received >= schedule_expected);

@@ -36,6 +36,10 @@ struct PlantNodeConfig {
   int wait_for_readers = 1;
   /// …and this many plant_truth readers (the recorder).
   int wait_for_truth_readers = 0;
+  /// Also publish ROS 2's rt/joint_states (Ros2JointStatePublisher), and wait for this many of
+  /// its readers before starting.
+  bool ros2_joint_states = false;
+  int wait_for_ros2_readers = 0;
   SafeMode safe_mode = SafeMode::Hold;
   double damping = 10.0;  ///< N·m·s/rad, SafeMode::Damping
   /// Realtime: sleep until spin_s before each period's start, then busy-wait to it. A timer
