@@ -160,9 +160,19 @@ TEST(Factory, RejectsUnknownTypeAndMissingModel) {
 }
 
 TEST(Controller, FreezeStopsAdaptation) {
-  auto controller = make_controller(ControllerConfig{}, 2);
-  controller->freeze_adaptation(true);
-  Eigen::VectorXd tau(2);
-  controller->step(0, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau);
-  EXPECT_EQ(total_weight_norm(controller->estimator()), 0.0);
+  // The same off-reference step twice: unfrozen the weights move off zero, frozen they stay.
+  for (const bool frozen : {false, true}) {
+    auto controller = make_controller(ControllerConfig{}, 2);
+    controller->freeze_adaptation(frozen);
+    Eigen::VectorXd tau(2);
+    ASSERT_EQ(controller->step(0.0, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau),
+              StepStatus::Ok);
+    ASSERT_EQ(controller->step(1e-3, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau),
+              StepStatus::Ok);
+    if (frozen) {
+      EXPECT_EQ(total_weight_norm(controller->estimator()), 0.0);
+    } else {
+      EXPECT_GT(total_weight_norm(controller->estimator()), 0.0) << "the control case: without freeze it adapts";
+    }
+  }
 }

@@ -71,17 +71,25 @@ TEST(Failure, KilledControllerPutsPlantInSafeModeAndRestartResumesTracking) {
   }
   ASSERT_EQ(misses_before.size(), 1u);
   EXPECT_EQ(misses_before[0], 1.0);
+  // Safe mode began at the state the event is stamped with (lockstep: seq · 1 ms).
+  std::uint64_t safe_from = 0;
+  for (const auto& e : seen) {
+    if (e.kind == msg::EventKind::kSafeModeEnter) safe_from = e.stamp_ns / 1'000'000;
+  }
 
-  // While the controller is gone the brakes hold the arm: every state then has q̇ = 0.
+  // While the controller is gone the brakes hold the arm: every later state has q̇ = 0 and τ = 0.
   std::vector<msg::JointState> held;
   ASSERT_TRUE(wait_for(*states, [](const msg::JointState&) { return true; }, 10s, &held));
   states->take_all();
   ASSERT_TRUE(wait_for(*states, [](const msg::JointState&) { return true; }, 10s, &held));
+  std::size_t braked = 0;
   for (const auto& s : held) {
-    if (s.qd != std::vector<double>{0.0, 0.0}) continue;  // a state written just before the switch
-    EXPECT_EQ(s.tau, (std::vector<double>{0.0, 0.0}));
+    if (s.seq <= safe_from) continue;  // written before the switch
+    ++braked;
+    EXPECT_EQ(s.qd, (std::vector<double>{0.0, 0.0})) << "state " << s.seq;
+    EXPECT_EQ(s.tau, (std::vector<double>{0.0, 0.0})) << "state " << s.seq;
   }
-  EXPECT_EQ(held.back().qd, (std::vector<double>{0.0, 0.0}));
+  EXPECT_GT(braked, 0u) << "no state after the switch to safe mode was seen";
 
   controller = std::make_unique<Child>(process("controller", kDomain, {}), std::map<std::string, std::string>{},
                                        dir.file("controller2.log"));

@@ -179,6 +179,8 @@ TEST_F(ReplayTest, PublishesTheRecordedBytesUnchanged) {
   reader_->read_messages({{"adaptarm/joint_state"}}, [&](const recorder::MessageView& m) {
     recorded.emplace_back(m.data, m.data + m.size);
   });
+  ASSERT_FALSE(recorded.empty()) << "the test recording has joint_state samples";
+  EXPECT_EQ(received.size(), recorded.size());
   EXPECT_EQ(received, recorded);
 }
 
