@@ -378,6 +378,15 @@ TEST_P(MixedVendors, ControlAndParameterTopicsCrossVendors) {
   EXPECT_EQ(events[0], make_sample<msg::ParamEvent>(1));
 }
 
+// The mixed-vendor suite below has no instance without both vendors: say so instead of passing.
+TEST(MixedVendorsBuilt, FastDdsAndCycloneDdsAreBothBuilt) {
+  const auto available = vendors();
+  for (Vendor v : {Vendor::kFastDds, Vendor::kCycloneDds}) {
+    EXPECT_NE(std::find(available.begin(), available.end(), v), available.end())
+        << to_string(v) << " backend not built (tools/setup.sh installs it)";
+  }
+}
+
 std::vector<std::tuple<Vendor, Vendor>> mixed_pairs() {
   const auto available = vendors();
   const auto has = [&](Vendor v) {

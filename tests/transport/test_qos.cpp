@@ -123,10 +123,13 @@ TEST(Vendors, BadParticipantConfigIsRefused) {
 namespace adaptarm::transport {
 namespace {
 
+// A vendor that is not built fails the test (as everywhere else), instead of passing unchecked.
 bool available(Vendor vendor) {
   register_builtin_backends();
   const auto vendors = available_vendors();
-  return std::find(vendors.begin(), vendors.end(), vendor) != vendors.end();
+  const bool built = std::find(vendors.begin(), vendors.end(), vendor) != vendors.end();
+  if (!built) ADD_FAILURE() << to_string(vendor) << " backend not built (tools/setup.sh installs it)";
+  return built;
 }
 
 TEST(VendorConfig, ShippedConfigFilesLoad) {
