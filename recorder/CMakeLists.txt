@@ -14,6 +14,7 @@ endif()
 configure_file(src/adaptarm_idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/adaptarm_idl_text.cpp @ONLY)
 
 add_library(adaptarm_mcap
+  src/build_info.cpp
   src/byte_io.cpp
   src/compression.cpp
   src/crc32.cpp
@@ -31,3 +32,12 @@ target_include_directories(adaptarm_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(adaptarm_mcap PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 adaptarm_warnings
                                     PUBLIC Threads::Threads)
+
+# The version and source revision a recording names (Header.library, the run metadata).
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE ADAPTARM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_rc)
+if(NOT git_rc EQUAL 0)
+  set(ADAPTARM_GIT_DESCRIBE "")
+endif()
+set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ADAPTARM_VERSION=\"${PROJECT_VERSION}\";ADAPTARM_GIT_DESCRIBE=\"${ADAPTARM_GIT_DESCRIBE}\"")

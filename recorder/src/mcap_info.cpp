@@ -18,6 +18,9 @@ McapInfo summarize(const McapReader& reader) {
   info.chunk_count = reader.chunk_indexes().size();
   for (const ChunkIndex& chunk : reader.chunk_indexes()) ++info.chunks_by_compression[chunk.compression];
   info.metadata = reader.metadata();
+  for (const Attachment& a : reader.attachments()) {
+    info.attachments.push_back({a.name, a.media_type, a.data.size(), a.crc, a.log_time});
+  }
 
   std::map<uint16_t, ChannelInfo> channels;
   std::map<uint16_t, SequenceGapCounter> gaps;
@@ -26,6 +29,7 @@ McapInfo summarize(const McapReader& reader) {
     entry.id = id;
     entry.topic = channel.topic;
     entry.message_encoding = channel.message_encoding;
+    entry.metadata = channel.metadata;
     const auto schema = reader.schemas().find(channel.schema_id);
     if (schema != reader.schemas().end()) entry.schema_name = schema->second.name;
   }
@@ -88,6 +92,18 @@ std::string format_info(const McapInfo& info) {
     out << "  " << channel.id << " " << channel.topic << "  [" << channel.schema_name << ", "
         << channel.message_encoding << "]  " << channel.message_count << " msgs, " << channel.bytes
         << " B, missing " << channel.missing << ", reordered " << channel.reordered << "\n";
+    if (!channel.metadata.empty()) {
+      out << "     ";
+      for (const auto& [key, value] : channel.metadata) out << " " << key << "=" << value;
+      out << "\n";
+    }
+  }
+  if (!info.attachments.empty()) out << "attachments:\n";
+  for (const AttachmentInfo& a : info.attachments) {
+    char crc[16];
+    std::snprintf(crc, sizeof crc, "%08x", a.crc);
+    out << "  " << a.name << "  [" << a.media_type << "]  " << a.size << " B, crc "
+        << (a.crc == 0 ? std::string("none") : std::string(crc) + " ok") << "\n";
   }
   for (const Metadata& metadata : info.metadata) {
     out << "metadata '" << metadata.name << "':\n";

@@ -104,6 +104,20 @@ void walk_chunk(const std::vector<uint8_t>& records, uint64_t chunk_offset, Visi
   }
 }
 
+/// Parses the Attachment record `record` and checks its CRC.
+Attachment read_attachment(const Record& record) {
+  ByteReader in = reader_of(record);
+  Attachment attachment = detail::parse_attachment(in);
+  if (attachment.crc != 0) {
+    const uint32_t crc = detail::attachment_crc(attachment);
+    if (crc != attachment.crc) {
+      throw McapError(record.offset, "Attachment '" + attachment.name + "'",
+                      "CRC mismatch: stored " + hex32(attachment.crc) + ", computed " + hex32(crc));
+    }
+  }
+  return attachment;
+}
+
 std::vector<uint8_t> read_whole_file(const std::string& path) {
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) throw std::runtime_error("cannot open MCAP file '" + path + "'");
@@ -159,6 +173,14 @@ void McapReader::forget_records() {
   loose_message_offsets_.clear();
   statistics_.reset();
   metadata_.clear();
+  attachments_.clear();
+}
+
+const Attachment* McapReader::attachment(const std::string& name) const {
+  for (const Attachment& a : attachments_) {
+    if (a.name == name) return &a;
+  }
+  return nullptr;
 }
 
 McapReader McapReader::open(const std::string& path) { return read(read_whole_file(path)); }
@@ -268,6 +290,7 @@ void McapReader::read_summary() {
   const ByteView summary{bytes_.data() + footer.summary_start, summary_end - footer.summary_start,
                          footer.summary_start};
   std::vector<MetadataIndex> metadata_indexes;
+  std::vector<AttachmentIndex> attachment_indexes;
   for (uint64_t pos = 0; pos < summary.size;) {
     const Record record = frame_record(summary, pos, "summary");
     ByteReader in = reader_of(record);
@@ -287,7 +310,8 @@ void McapReader::read_summary() {
       }
       case Opcode::Statistics: statistics_ = detail::parse_statistics(in); break;
       case Opcode::MetadataIndex: metadata_indexes.push_back(detail::parse_metadata_index(in)); break;
-      default: break;  // AttachmentIndex and future records: not needed here
+      case Opcode::AttachmentIndex: attachment_indexes.push_back(detail::parse_attachment_index(in)); break;
+      default: break;  // future records: not needed here
     }
     pos = record.end() - summary.file_offset;
   }
@@ -303,6 +327,19 @@ void McapReader::read_summary() {
     }
     ByteReader in = reader_of(record);
     metadata_.push_back(detail::parse_metadata(in));
+  }
+  for (const AttachmentIndex& index : attachment_indexes) {
+    if (index.offset < sizeof kMagic || index.offset >= data_end_offset) {
+      throw McapError(index.offset, "AttachmentIndex '" + index.name + "'", "offset outside the data section");
+    }
+    const ByteView data{bytes_.data(), data_end_offset, 0};
+    const Record record = frame_record(data, index.offset, "data section");
+    if (record.opcode != static_cast<uint8_t>(Opcode::Attachment) || record.end() - record.offset != index.length) {
+      throw McapError(record.offset, opcode_name(record.opcode) + " record",
+                      "AttachmentIndex '" + index.name + "' does not point at an Attachment record of length " +
+                          std::to_string(index.length));
+    }
+    attachments_.push_back(read_attachment(record));
   }
 }
 
@@ -369,6 +406,9 @@ void McapReader::walk_records() {
         case Opcode::Metadata:
           if (!in_summary) metadata_.push_back(detail::parse_metadata(in));
           break;
+        case Opcode::Attachment:
+          if (!in_summary) attachments_.push_back(read_attachment(record));
+          break;
         case Opcode::DataEnd: {
           const uint32_t stored = detail::parse_data_end(in);
           const uint32_t crc = detail::crc32_update(0, bytes_.data(), record.offset);
@@ -389,7 +429,7 @@ void McapReader::walk_records() {
           recovery_ = RecoveryReport{file.size, true, ""};
           return;
         }
-        default: break;  // summary copies, attachments, private records
+        default: break;  // summary copies, private records
       }
       pos = record.end();
       recovery_.valid_bytes = pos;

@@ -9,8 +9,8 @@
 
 namespace adaptarm::recorder {
 
-FileSink::FileSink(const std::string& path) : path_(path) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+FileSink::FileSink(const std::string& path, bool overwrite) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (overwrite ? O_TRUNC : O_EXCL), 0644);
   if (fd_ < 0) {
     throw std::runtime_error("cannot create MCAP file '" + path + "': " + std::strerror(errno));
   }

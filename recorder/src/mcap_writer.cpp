@@ -53,6 +53,7 @@ struct McapWriter::State {
   std::vector<uint8_t> out;
 
   std::vector<ChunkIndex> chunk_indexes;
+  std::vector<AttachmentIndex> attachment_indexes;
   std::vector<MetadataIndex> metadata_indexes;
   Statistics statistics;
 
@@ -141,6 +142,25 @@ Status McapWriter::add_metadata(const std::string& name, const KeyValueMap& meta
   if (status) {
     s.metadata_indexes.push_back(MetadataIndex{record_offset, s.out.size(), name});
     ++s.statistics.metadata_count;
+  }
+  return status;
+}
+
+Status McapWriter::add_attachment(const std::string& name, const std::string& media_type,
+                                  const std::vector<uint8_t>& data, uint64_t log_time_ns, uint64_t create_time_ns) {
+  State& s = *state_;
+  if (name.empty()) throw std::invalid_argument("add_attachment: empty attachment name");
+  if (s.closed) return Status::error("add_attachment('" + name + "') after close()");
+  Attachment attachment{log_time_ns, create_time_ns, name, media_type, data, 0};
+  attachment.crc = detail::attachment_crc(attachment);
+  s.out.clear();
+  detail::append_attachment(s.out, attachment);
+  const uint64_t record_offset = s.offset;
+  Status status = s.emit(s.out);
+  if (status) {
+    s.attachment_indexes.push_back(
+        AttachmentIndex{record_offset, s.out.size(), log_time_ns, create_time_ns, data.size(), name, media_type});
+    ++s.statistics.attachment_count;
   }
   return status;
 }
@@ -290,6 +310,9 @@ Status McapWriter::close() {
   });
   group(Opcode::ChunkIndex, [&] {
     for (const ChunkIndex& index : s.chunk_indexes) detail::append_chunk_index(summary, index);
+  });
+  group(Opcode::AttachmentIndex, [&] {
+    for (const AttachmentIndex& index : s.attachment_indexes) detail::append_attachment_index(summary, index);
   });
   group(Opcode::MetadataIndex, [&] {
     for (const MetadataIndex& index : s.metadata_indexes) detail::append_metadata_index(summary, index);

@@ -7,7 +7,7 @@
 namespace adaptarm::recorder {
 
 Recording::Recording(const std::string& path, RecordingOptions options)
-    : Recording(std::make_unique<FileSink>(path), std::move(options)) {}
+    : Recording(std::make_unique<FileSink>(path, options.overwrite), std::move(options)) {}
 
 Recording::Recording(std::unique_ptr<McapSink> sink, RecordingOptions options)
     : sink_(std::move(sink)), writer_(*sink_, std::move(options.writer)) {}
@@ -15,7 +15,7 @@ Recording::Recording(std::unique_ptr<McapSink> sink, RecordingOptions options)
 Recording::~Recording() { close(); }
 
 void Recording::add_topic(const std::string& topic, const std::string& type_name,
-                          const std::string& schema_text) {
+                          const std::string& schema_text, const KeyValueMap& channel_metadata) {
   if (topic.empty()) throw std::invalid_argument("Recording::add_topic: empty topic");
   if (type_name.empty()) {
     throw std::invalid_argument("Recording::add_topic('" + topic + "'): empty type name");
@@ -33,9 +33,24 @@ void Recording::add_topic(const std::string& topic, const std::string& type_name
   Topic entry;
   entry.stats.topic = topic;
   entry.stats.type_name = type_name;
-  entry.channel_id = writer_.add_channel(topic, schema->second, kMessageEncoding);
+  entry.channel_id = writer_.add_channel(topic, schema->second, kMessageEncoding, channel_metadata);
   topic_index_.emplace(topic, topics_.size());
   topics_.push_back(std::move(entry));
+}
+
+Status Recording::add_attachment(const std::string& name, const std::string& media_type,
+                                 const std::vector<uint8_t>& data, uint64_t time_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Status status = writer_.add_attachment(name, media_type, data, time_ns, time_ns);
+  if (!status && first_error_.empty()) first_error_ = status.message();
+  return status;
+}
+
+Status Recording::add_metadata(const std::string& name, const KeyValueMap& metadata) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Status status = writer_.add_metadata(name, metadata);
+  if (!status && first_error_.empty()) first_error_ = status.message();
+  return status;
 }
 
 Status Recording::note_failure(Status status) {

@@ -1,5 +1,7 @@
 #include "records.hpp"
 
+#include "crc32.hpp"
+
 namespace adaptarm::recorder::detail {
 namespace {
 
@@ -133,6 +135,45 @@ void append_metadata(std::vector<uint8_t>& out, const Metadata& metadata) {
   });
 }
 
+namespace {
+
+void append_attachment_fields(ByteWriter& w, const Attachment& a) {
+  w.u64(a.log_time);
+  w.u64(a.create_time);
+  w.string(a.name);
+  w.string(a.media_type);
+  w.u64(a.data.size());
+  w.raw(a.data.data(), a.data.size());
+}
+
+}  // namespace
+
+uint32_t attachment_crc(const Attachment& attachment) {
+  std::vector<uint8_t> fields;
+  ByteWriter w(fields);
+  append_attachment_fields(w, attachment);
+  return crc32_update(0, fields.data(), fields.size());
+}
+
+void append_attachment(std::vector<uint8_t>& out, const Attachment& attachment) {
+  append_record(out, Opcode::Attachment, [&](ByteWriter& w) {
+    append_attachment_fields(w, attachment);
+    w.u32(attachment.crc);
+  });
+}
+
+void append_attachment_index(std::vector<uint8_t>& out, const AttachmentIndex& index) {
+  append_record(out, Opcode::AttachmentIndex, [&](ByteWriter& w) {
+    w.u64(index.offset);
+    w.u64(index.length);
+    w.u64(index.log_time);
+    w.u64(index.create_time);
+    w.u64(index.data_size);
+    w.string(index.name);
+    w.string(index.media_type);
+  });
+}
+
 void append_metadata_index(std::vector<uint8_t>& out, const MetadataIndex& index) {
   append_record(out, Opcode::MetadataIndex, [&](ByteWriter& w) {
     w.u64(index.offset);
@@ -257,6 +298,30 @@ Metadata parse_metadata(ByteReader& in) {
   metadata.name = in.string("name");
   metadata.metadata = in.string_map("metadata");
   return metadata;
+}
+
+Attachment parse_attachment(ByteReader& in) {
+  Attachment a;
+  a.log_time = in.u64("log_time");
+  a.create_time = in.u64("create_time");
+  a.name = in.string("name");
+  a.media_type = in.string("media_type");
+  const ByteView data = in.bytes_u64("data");
+  a.data.assign(data.data, data.data + data.size);
+  a.crc = in.u32("crc");
+  return a;
+}
+
+AttachmentIndex parse_attachment_index(ByteReader& in) {
+  AttachmentIndex index;
+  index.offset = in.u64("offset");
+  index.length = in.u64("length");
+  index.log_time = in.u64("log_time");
+  index.create_time = in.u64("create_time");
+  index.data_size = in.u64("data_size");
+  index.name = in.string("name");
+  index.media_type = in.string("media_type");
+  return index;
 }
 
 MetadataIndex parse_metadata_index(ByteReader& in) {

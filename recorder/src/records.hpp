@@ -59,6 +59,11 @@ void append_message_index(std::vector<uint8_t>& out, const MessageIndex& index);
 void append_chunk_index(std::vector<uint8_t>& out, const ChunkIndex& index);
 void append_statistics(std::vector<uint8_t>& out, const Statistics& statistics);
 void append_metadata(std::vector<uint8_t>& out, const Metadata& metadata);
+/// Writes attachment.crc as given (the writer computes it with attachment_crc()).
+void append_attachment(std::vector<uint8_t>& out, const Attachment& attachment);
+void append_attachment_index(std::vector<uint8_t>& out, const AttachmentIndex& index);
+/// CRC-32 of an Attachment record's fields before its crc field (what Attachment.crc covers).
+uint32_t attachment_crc(const Attachment& attachment);
 void append_metadata_index(std::vector<uint8_t>& out, const MetadataIndex& index);
 void append_summary_offset(std::vector<uint8_t>& out, const SummaryOffset& offset);
 void append_data_end(std::vector<uint8_t>& out, uint32_t data_section_crc);
@@ -75,6 +80,8 @@ MessageIndex parse_message_index(ByteReader& in);
 ChunkIndex parse_chunk_index(ByteReader& in);
 Statistics parse_statistics(ByteReader& in);
 Metadata parse_metadata(ByteReader& in);
+Attachment parse_attachment(ByteReader& in);
+AttachmentIndex parse_attachment_index(ByteReader& in);
 MetadataIndex parse_metadata_index(ByteReader& in);
 SummaryOffset parse_summary_offset(ByteReader& in);
 uint32_t parse_data_end(ByteReader& in);

@@ -23,6 +23,27 @@ namespace {
 
 constexpr uint64_t kMessagesPerTopic = 400;
 const char* const kTopics[] = {"adaptarm/joint_state", "adaptarm/joint_command", "adaptarm/event"};
+// What a recorder attaches: a run's files (text here, so the expected JSON can carry them).
+const std::pair<const char*, const char*> kAttachments[] = {
+    {"controller/rbf_smc.yaml", "type: rbf_smc\nframe: { lambda: 5.0, K: 20.0, Ks: 1.0 }\n"},
+    {"robot/two_link_paper.urdf", "<robot name=\"two_link_paper\"><link name=\"base_link\"/></robot>\n"}};
+const rec::KeyValueMap kRunMetadata = {{"mode", "lockstep"}, {"domain", "7"}, {"adaptarm_version", "0.1.0"}};
+const rec::KeyValueMap kChannelMetadata = {{"dds_type", "adaptarm::msg::JointState"}, {"qos.reliability", "reliable"},
+                                           {"qos.durability", "transient_local"}, {"qos.depth", "16384"}};
+
+/// A JSON string literal of `text` (quotes, backslashes and newlines escaped).
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
 
 struct Written {
   std::vector<uint8_t> bytes;
@@ -47,7 +68,14 @@ Written write_sample(rec::Compression compression) {
     const uint16_t state_schema = writer.add_schema(rec::schema_name_of("JointState"), rec::kSchemaEncoding, schema);
     const uint16_t command_schema = writer.add_schema(rec::schema_name_of("JointCommand"), rec::kSchemaEncoding, schema);
     const uint16_t event_schema = writer.add_schema(rec::schema_name_of("Event"), rec::kSchemaEncoding, schema);
-    const uint16_t channels[] = {writer.add_channel(kTopics[0], state_schema, rec::kMessageEncoding),
+    for (const auto& [name, text] : kAttachments) {
+      const std::string body(text);
+      if (!writer.add_attachment(name, "application/yaml", std::vector<uint8_t>(body.begin(), body.end()), 1000, 2000)) {
+        throw std::runtime_error("sample attachment failed");
+      }
+    }
+    if (!writer.add_metadata("adaptarm.run", kRunMetadata)) throw std::runtime_error("sample metadata failed");
+    const uint16_t channels[] = {writer.add_channel(kTopics[0], state_schema, rec::kMessageEncoding, kChannelMetadata),
                                  writer.add_channel(kTopics[1], command_schema, rec::kMessageEncoding),
                                  writer.add_channel(kTopics[2], event_schema, rec::kMessageEncoding)};
     writer.add_metadata("sample", {{"writer", "mcap_sample_writer"}});
@@ -95,7 +123,25 @@ void save_expected(const std::string& path, const Written& written, uint64_t mes
     file << separator << "\"" << topic << "\": " << count;
     separator = ", ";
   }
-  file << "}}\n";
+  file << "}, \"attachments\": {";
+  separator = "";
+  for (const auto& [name, text] : kAttachments) {
+    file << separator << json_string(name) << ": " << json_string(text);
+    separator = ", ";
+  }
+  file << "}, \"metadata\": {\"adaptarm.run\": {";
+  separator = "";
+  for (const auto& [key, value] : kRunMetadata) {
+    file << separator << json_string(key) << ": " << json_string(value);
+    separator = ", ";
+  }
+  file << "}, \"sample\": {\"writer\": \"mcap_sample_writer\"}}, \"channel_metadata\": {" << json_string(kTopics[0]) << ": {";
+  separator = "";
+  for (const auto& [key, value] : kChannelMetadata) {
+    file << separator << json_string(key) << ": " << json_string(value);
+    separator = ", ";
+  }
+  file << "}}}\n";
   if (!file) throw std::runtime_error("cannot write " + path);
 }
 

@@ -64,7 +64,7 @@ TEST_P(Corruption, TruncatedAtEveryOffsetRecoversEveryCompleteChunk) {
     for (const MessageIndex& index : whole.read_message_indexes(chunk)) n += index.records.size();
     messages_in_chunk.push_back(n);
   }
-  const uint64_t header_end = 8 + 9 + 4 + 4 + std::string("adaptarm-mcap").size();  // magic + Header
+  const uint64_t header_end = 8 + 9 + 4 + 4 + mcap_library_string().size();  // magic + Header
   for (uint64_t cut = 0; cut < file.size(); ++cut) {
     const std::vector<uint8_t> truncated(file.begin(), file.begin() + cut);
     if (cut < 8 + 9) {  // not even a Header record prefix

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "adaptarm/recorder/build_info.hpp"
 #include "adaptarm/recorder/mcap_reader.hpp"
 #include "adaptarm/recorder/mcap_writer.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
@@ -100,7 +101,8 @@ TEST_P(RoundTrip, InMemoryEveryRecordReadsBack) {
 
   const McapReader reader = McapReader::read_indexed(sink.bytes());
   EXPECT_EQ(reader.mode(), ReadMode::Indexed);
-  EXPECT_EQ(reader.header().library, "adaptarm-mcap");
+  EXPECT_EQ(reader.header().library, mcap_library_string());
+  EXPECT_EQ(reader.header().library.rfind("adaptarm " + adaptarm_version(), 0), 0u) << reader.header().library;
   expect_sample_read_back(reader, sent);
   ASSERT_TRUE(reader.statistics().has_value());
   const Statistics& stats = *reader.statistics();
@@ -149,6 +151,53 @@ TEST_P(RoundTrip, OnDiskThroughFileSink) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip, testing::kAllCompressions, testing::compression_test_name);
+
+TEST(McapWriter, AttachmentsReadBackIndexedAndRecoveredWithTheirCrc) {
+  MemorySink sink;
+  McapWriterOptions options;
+  options.chunk_size = 4096;
+  McapWriter writer(sink, options);
+  const std::string yaml = "type: rbf_smc\nframe: { lambda: 5.0 }\n";
+  const std::vector<uint8_t> controller(yaml.begin(), yaml.end());
+  const std::vector<uint8_t> urdf(300, 'u');
+  ASSERT_TRUE(writer.add_attachment("controller/rbf_smc.yaml", "application/yaml", controller, 11, 12));
+  const std::vector<Sent> sent = write_sample(writer, 100);  // chunks between the attachments
+  ASSERT_TRUE(writer.add_attachment("robot/arm.urdf", "application/xml", urdf, 21, 22));
+  ASSERT_TRUE(writer.close());
+
+  const McapReader indexed = McapReader::read_indexed(sink.bytes());
+  ASSERT_EQ(indexed.attachments().size(), 2u);
+  const Attachment* a = indexed.attachment("controller/rbf_smc.yaml");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->media_type, "application/yaml");
+  EXPECT_EQ(a->data, controller);
+  EXPECT_EQ(a->log_time, 11u);
+  EXPECT_EQ(a->create_time, 12u);
+  EXPECT_NE(a->crc, 0u);
+  EXPECT_EQ(indexed.attachment("robot/arm.urdf")->data, urdf);
+  EXPECT_EQ(indexed.attachment("nothing"), nullptr);
+  EXPECT_EQ(indexed.statistics()->attachment_count, 2u);
+  expect_sample_read_back(indexed, sent);
+
+  // A file cut before the summary still yields every complete attachment.
+  std::vector<uint8_t> cut = sink.bytes();
+  cut.resize(cut.size() - 40);
+  const McapReader recovered = McapReader::read(cut);
+  EXPECT_EQ(recovered.mode(), ReadMode::Recovered);
+  ASSERT_EQ(recovered.attachments().size(), 2u);
+  EXPECT_EQ(recovered.attachments()[1].data, urdf);
+
+  // A flipped byte in the attachment's data is a CRC error naming it.
+  std::vector<uint8_t> flipped = sink.bytes();
+  const auto at = std::search(flipped.begin(), flipped.end(), controller.begin(), controller.end());
+  ASSERT_NE(at, flipped.end());
+  *at ^= 0x20;
+  const McapReader damaged = McapReader::read_recovering(flipped);
+  EXPECT_TRUE(damaged.attachments().empty());
+  EXPECT_NE(damaged.recovery().stop_reason.find("Attachment 'controller/rbf_smc.yaml'"), std::string::npos)
+      << damaged.recovery().stop_reason;
+  EXPECT_NE(damaged.recovery().stop_reason.find("CRC mismatch"), std::string::npos) << damaged.recovery().stop_reason;
+}
 
 TEST(McapWriter, ChunksCloseAtChunkSizeAndCoverTheirMessages) {
   MemorySink sink;
@@ -247,7 +296,7 @@ TEST(McapWriter, FirstChunkOfAChannelRepeatsItsSchemaAndChannel) {
   // The first chunk alone describes the channel.
   const uint64_t chunk_end = reader.chunk_indexes()[0].chunk_start_offset + reader.chunk_indexes()[0].chunk_length;
   std::vector<uint8_t> header_and_chunk(file.begin(), file.begin() + 8);
-  const uint64_t header_end = 8 + 9 + 4 + 0 + 4 + std::string("adaptarm-mcap").size();
+  const uint64_t header_end = 8 + 9 + 4 + 0 + 4 + mcap_library_string().size();
   header_and_chunk.insert(header_and_chunk.end(), file.begin() + 8, file.begin() + header_end);
   header_and_chunk.insert(header_and_chunk.end(), file.begin() + reader.chunk_indexes()[0].chunk_start_offset,
                           file.begin() + chunk_end);

@@ -96,6 +96,47 @@ TEST(Recording, CountsGapsPerTopicAndStoresThemAtClose) {
   std::remove(path.c_str());
 }
 
+TEST(Recording, AttachmentsMetadataAndChannelMetadataShowInInfo) {
+  const std::string path = temp_path("recording_described.mcap");
+  const std::string yaml = "type: rbf_smc\n";
+  {
+    Recording recording(path);
+    recording.add_topic(kState, "JointState", std::string(adaptarm_idl_text()),
+                        {{"dds_type", "adaptarm::msg::JointState"}, {"qos.reliability", "reliable"}});
+    ASSERT_TRUE(recording.add_attachment("controller/rbf_smc.yaml", "application/yaml",
+                                         std::vector<uint8_t>(yaml.begin(), yaml.end()), 5));
+    ASSERT_TRUE(recording.add_metadata("adaptarm.run", {{"mode", "lockstep"}}));
+    record(recording, kState, 1, 1000);
+    ASSERT_TRUE(recording.close());
+  }
+  const McapReader reader = McapReader::open(path);
+  EXPECT_EQ(reader.mode(), ReadMode::Indexed);
+  const std::string info = format_info(summarize(reader));
+  for (const char* expected : {"attachments:\n  controller/rbf_smc.yaml  [application/yaml]  14 B, crc ",
+                               " ok\n", "metadata 'adaptarm.run':\n  mode = lockstep\n",
+                               "      dds_type=adaptarm::msg::JointState qos.reliability=reliable\n",
+                               "metadata 'adaptarm.recording':"}) {
+    EXPECT_NE(info.find(expected), std::string::npos) << "no '" << expected << "' in\n" << info;
+  }
+}
+
+TEST(Recording, RefusesToReplaceAFileUnlessAskedTo) {
+  const std::string path = temp_path("recording_exists.mcap");
+  { Recording first(path); }
+  RecordingOptions keep;
+  keep.overwrite = false;
+  try {
+    Recording second(path, keep);
+    FAIL() << "an existing file was replaced";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exists"), std::string::npos) << e.what();
+  }
+  RecordingOptions replace;
+  replace.overwrite = true;
+  EXPECT_NO_THROW(Recording(path, replace));
+}
+
 TEST(Recording, RefusesUnknownTopicsAndDuplicateRegistrations) {
   Recording recording(std::make_unique<MemorySink>());
   recording.add_topic(kState, "JointState", "idl");

@@ -1,7 +1,9 @@
 // Reads the files of mcap_sample_writer with the official TypeScript MCAP readers and checks
 // them against <name>.expected.json. Exit code 0 only if every check passes.
 //   complete files: McapIndexedReader (summary, statistics, chunk CRCs) and McapStreamReader
-//                   (every record, CRCs on, must end cleanly) both find every message
+//                   (every record, CRCs on, must end cleanly) both find every message, every
+//                   attachment (through the AttachmentIndexes, CRC checked), every metadata
+//                   record (through the MetadataIndexes) and the channel metadata
 //   killed.mcap:    McapStreamReader yields every message of the complete chunks before it
 //                   stops at the truncation
 // Usage: node validate.mjs SAMPLES_DIR
@@ -60,7 +62,28 @@ async function readIndexed(file, expected) {
     }
     for (const channel of reader.channelsById.values()) {
       check(channel.messageEncoding === "cdr", `${file}: channel ${channel.topic} is cdr`);
+      for (const [key, value] of Object.entries(expected.channel_metadata[channel.topic] ?? {})) {
+        check(channel.metadata.get(key) === value, `${file}: channel ${channel.topic} metadata ${key} = ${channel.metadata.get(key)}`);
+      }
     }
+    const names = Object.keys(expected.attachments);
+    check(reader.attachmentIndexes.length === names.length,
+      `${file}: ${reader.attachmentIndexes.length} attachment indexes, expected ${names.length}`);
+    check(reader.statistics?.attachmentCount === names.length, `${file}: statistics.attachmentCount`);
+    const attachments = {};
+    for await (const a of reader.readAttachments({ validateCrcs: true })) attachments[a.name] = a;
+    for (const name of names) {
+      const a = attachments[name];
+      check(a !== undefined && new TextDecoder().decode(a.data) === expected.attachments[name] && a.mediaType === "application/yaml",
+        `${file}: attachment ${name} read back through its index`);
+    }
+    const metadata = {};
+    for await (const m of reader.readMetadata()) metadata[m.name] = Object.fromEntries(m.metadata);
+    for (const [name, values] of Object.entries(expected.metadata)) {
+      check(JSON.stringify(metadata[name]) === JSON.stringify(values),
+        `${file}: metadata ${name} = ${JSON.stringify(metadata[name])}, expected ${JSON.stringify(values)}`);
+    }
+    check(reader.metadataIndexes.length === Object.keys(expected.metadata).length, `${file}: metadata indexes`);
     console.log(`${path.basename(file)}: indexed ok: ${count} messages, ${reader.chunkIndexes.length} chunks`);
   } finally {
     await handle.close();
@@ -72,6 +95,7 @@ async function readStreaming(file) {
   const reader = new McapStreamReader({ includeChunks: true, decompressHandlers, validateCrcs: true });
   reader.append(new Uint8Array(await readFile(file)));
   const records = {};
+  const attachments = [];
   let messages = 0;
   let error;
   try {
@@ -81,11 +105,12 @@ async function readStreaming(file) {
         messages++;
         checkPayload(file, record);
       }
+      if (record.type === "Attachment") attachments.push(record.name);
     }
   } catch (e) {
     error = e;
   }
-  return { records, messages, error, done: error === undefined && reader.done() };
+  return { records, messages, attachments, error, done: error === undefined && reader.done() };
 }
 
 const names = ["none", "zstd", "lz4"];
@@ -103,6 +128,10 @@ for (const name of names) {
   check(stream.messages === expected.messages, `${file}: stream read ${stream.messages} messages, expected ${expected.messages}`);
   check(stream.records.Chunk === expected.chunks, `${file}: stream read ${stream.records.Chunk} chunks`);
   check(stream.records.DataEnd === 1 && stream.records.Footer === 1, `${file}: DataEnd and Footer present`);
+  check(JSON.stringify(stream.attachments) === JSON.stringify(Object.keys(expected.attachments)),
+    `${file}: stream attachments ${JSON.stringify(stream.attachments)}`);
+  check(stream.records.AttachmentIndex === 2 && stream.records.MetadataIndex === 2 && stream.records.Metadata === 2,
+    `${file}: stream AttachmentIndex/MetadataIndex/Metadata records`);
   console.log(`${name}.mcap: stream records: ${JSON.stringify(stream.records)}`);
 }
 
@@ -111,6 +140,8 @@ for (const name of names) {
   const expected = JSON.parse(await readFile(path.join(dir, "killed.expected.json"), "utf8"));
   const stream = await readStreaming(file);
   check(!stream.done, `${file}: a truncated file must not read as complete`);
+  check(stream.attachments.length === Object.keys(expected.attachments).length,
+    `${file}: the attachments before the truncation are readable (${stream.attachments.length})`);
   check(stream.messages === expected.messages,
     `${file}: stream read ${stream.messages} messages before the truncation, expected ${expected.messages}`);
   console.log(`killed.mcap: stream stopped at the truncation (${stream.error ? stream.error.message : "needs more data"}) ` +

@@ -15,6 +15,7 @@ struct ChannelInfo {
   std::string topic;
   std::string schema_name;  ///< empty for a schemaless channel
   std::string message_encoding;
+  KeyValueMap metadata;  ///< Channel.metadata (the recorder's offered QoS and DDS type)
   uint64_t message_count = 0;
   uint64_t bytes = 0;  ///< message data bytes
   uint64_t start_time = 0;
@@ -23,6 +24,14 @@ struct ChannelInfo {
   /// log-time order as SequenceGapCounter does.
   uint64_t missing = 0;
   uint64_t reordered = 0;
+};
+
+struct AttachmentInfo {
+  std::string name;
+  std::string media_type;
+  uint64_t size = 0;  ///< data bytes
+  uint32_t crc = 0;   ///< verified when the file was read (0: none stored)
+  uint64_t log_time = 0;
 };
 
 struct McapInfo {
@@ -39,6 +48,7 @@ struct McapInfo {
   uint64_t end_time = 0;
   std::vector<ChannelInfo> channels;  ///< by channel id
   std::vector<Metadata> metadata;
+  std::vector<AttachmentInfo> attachments;
   /// A chunk that failed while reading the messages (counts then stop there).
   std::string read_error;
 };

@@ -84,6 +84,11 @@ class McapReader {
   /// The summary's Statistics record, if the file has one (never when recovered).
   const std::optional<Statistics>& statistics() const { return statistics_; }
   const std::vector<Metadata>& metadata() const { return metadata_; }
+  /// Through the AttachmentIndexes, or every complete Attachment record found when recovering;
+  /// each one's CRC checked (McapError if it does not match).
+  const std::vector<Attachment>& attachments() const { return attachments_; }
+  /// The attachment called `name`, or nullptr.
+  const Attachment* attachment(const std::string& name) const;
 
   /// The MessageIndex records of a chunk, read at the offsets in its ChunkIndex.
   std::vector<MessageIndex> read_message_indexes(const ChunkIndex& chunk) const;
@@ -114,6 +119,7 @@ class McapReader {
   std::vector<uint64_t> loose_message_offsets_;  // Message records outside chunks (recovered)
   std::optional<Statistics> statistics_;
   std::vector<Metadata> metadata_;
+  std::vector<Attachment> attachments_;
 };
 
 }  // namespace adaptarm::recorder

@@ -24,8 +24,9 @@ class McapSink {
 /// the kernel at once and survives a SIGKILL of the process.
 class FileSink final : public McapSink {
  public:
-  /// Creates or truncates `path`; throws std::runtime_error naming the path and errno text.
-  explicit FileSink(const std::string& path);
+  /// Creates `path`, truncating an existing file only if `overwrite`; throws std::runtime_error
+  /// naming the path and errno text (an existing file without `overwrite`: "File exists").
+  explicit FileSink(const std::string& path, bool overwrite = true);
   ~FileSink() override;
   FileSink(const FileSink&) = delete;
   FileSink& operator=(const FileSink&) = delete;

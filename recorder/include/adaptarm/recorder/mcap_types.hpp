@@ -98,6 +98,27 @@ struct Metadata {
   KeyValueMap metadata;
 };
 
+/// A file stored beside the messages (a robot file, a run's YAML...). crc: CRC-32 of all the
+/// record's fields before it (0 = not computed).
+struct Attachment {
+  uint64_t log_time = 0;
+  uint64_t create_time = 0;
+  std::string name;
+  std::string media_type;
+  std::vector<uint8_t> data;
+  uint32_t crc = 0;
+};
+
+struct AttachmentIndex {
+  uint64_t offset = 0;  ///< file offset of the Attachment record's opcode
+  uint64_t length = 0;  ///< whole record, opcode and length included
+  uint64_t log_time = 0;
+  uint64_t create_time = 0;
+  uint64_t data_size = 0;
+  std::string name;
+  std::string media_type;
+};
+
 struct MetadataIndex {
   uint64_t offset = 0;
   uint64_t length = 0;

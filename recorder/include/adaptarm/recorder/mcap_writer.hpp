@@ -2,10 +2,10 @@
 // McapWriter: a chunked, indexed MCAP writer.
 //
 // File layout: magic, Header, then in the data section each Schema/Channel when it is added,
-// Metadata when added, and closed Chunks each followed at once by one MessageIndex per channel in
+// Metadata and Attachments when added, and closed Chunks each followed at once by one MessageIndex per channel in
 // the chunk. The first chunk to carry a channel also repeats its Schema and Channel records, so
 // the chunks alone describe the file. close() writes DataEnd (data-section CRC), the
-// summary (Schemas, Channels, ChunkIndexes, MetadataIndexes, Statistics), SummaryOffsets, Footer
+// summary (Schemas, Channels, ChunkIndexes, AttachmentIndexes, MetadataIndexes, Statistics), SummaryOffsets, Footer
 // (summary CRC) and the closing magic.
 //
 // Durability: the open chunk is the only thing held in memory. A closed chunk and its message
@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/recorder/build_info.hpp"
 #include "adaptarm/recorder/mcap_sink.hpp"
 #include "adaptarm/recorder/mcap_types.hpp"
 
@@ -35,7 +36,7 @@ struct McapWriterOptions {
   /// A chunk whose messages span this much log time is closed; 0 disables the age limit.
   uint64_t chunk_max_age_ns = 1'000'000'000;
   std::string profile;
-  std::string library = "adaptarm-mcap";
+  std::string library = mcap_library_string();
 };
 
 class McapWriter {
@@ -59,6 +60,11 @@ class McapWriter {
                        const std::string& message_encoding, const KeyValueMap& metadata = {});
   /// Writes a Metadata record to the data section (indexed in the summary).
   Status add_metadata(const std::string& name, const KeyValueMap& metadata);
+
+  /// Writes an Attachment record (with its CRC) to the data section, indexed in the summary.
+  /// Times in ns; throws std::invalid_argument for an empty name.
+  Status add_attachment(const std::string& name, const std::string& media_type, const std::vector<uint8_t>& data,
+                        uint64_t log_time_ns, uint64_t create_time_ns);
 
   /// Appends one message to the open chunk; may close the chunk (size or age limit).
   Status write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,

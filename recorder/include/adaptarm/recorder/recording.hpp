@@ -21,6 +21,8 @@ inline constexpr char kRecordingMetadataName[] = "adaptarm.recording";
 
 struct RecordingOptions {
   McapWriterOptions writer;
+  /// false: refuse to replace an existing file (the `record` default; --overwrite sets it).
+  bool overwrite = true;
 };
 
 struct TopicStats {
@@ -55,7 +57,17 @@ class Recording {
   /// Registers `topic` with its IDL type name ("JointState") and the omgidl schema text (e.g.
   /// adaptarm_idl_text()); topics of one type share one Schema record. Throws
   /// std::invalid_argument for an empty or already registered topic or an empty type name.
-  void add_topic(const std::string& topic, const std::string& type_name, const std::string& schema_text);
+  /// `channel_metadata` goes into the Channel record (the recorder puts the offered QoS and the DDS
+  /// type there, see nodes/channel_metadata.hpp).
+  void add_topic(const std::string& topic, const std::string& type_name, const std::string& schema_text,
+                 const KeyValueMap& channel_metadata = {});
+
+  /// Stores a file (robot, URDF, run YAML...) as an MCAP Attachment, logged at `time_ns`.
+  /// Thread-safe; a write failure is returned and counted as the first error.
+  Status add_attachment(const std::string& name, const std::string& media_type, const std::vector<uint8_t>& data,
+                        uint64_t time_ns);
+  /// Writes a Metadata record now (the run description); thread-safe.
+  Status add_metadata(const std::string& name, const KeyValueMap& metadata);
 
   /// Records one CDR sample (encapsulation header included). `sequence` is the topic's sample
   /// sequence number (its low 32 bits become Message.sequence), `receive_time_ns` the log time.
