@@ -8,7 +8,8 @@ add_library(adaptarm_nodes STATIC
   src/controller_node.cpp
   src/supervisor_node.cpp
   src/recorder_node.cpp
-  src/ros2_joint_states.cpp)
+  src/ros2_joint_states.cpp
+  src/recording_metadata.cpp)
 add_library(adaptarm::nodes ALIAS adaptarm_nodes)
 target_include_directories(adaptarm_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adaptarm_nodes

@@ -5,9 +5,10 @@ add_library(adaptarm_report STATIC
   src/recording_info.cpp
   src/plots.cpp
   src/replayer.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/rerun.cpp)
 add_library(adaptarm::report ALIAS adaptarm_report)
 target_include_directories(adaptarm_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adaptarm_report
-  PUBLIC adaptarm::mcap adaptarm::metrics adaptarm::transport adaptarm::nodes Eigen3::Eigen
+  PUBLIC adaptarm::mcap adaptarm::metrics adaptarm::transport adaptarm::nodes adaptarm::sim adaptarm::config Eigen3::Eigen
   PRIVATE adaptarm_warnings)

@@ -37,7 +37,7 @@ for ((i = 1; i <= RUNS; i++)); do
 name: recorder_completeness
 defaults: { run: $WORK/run.yaml, domain: "$DOMAIN", mode: lockstep }
 processes:
-  - { name: recorder, verb: record, args: [--output, $WORK/run.mcap ${RECORDER_ARGS:-}], env: { ADAPTARM_DDS: $RECORDER } }
+  - { name: recorder, verb: record, args: [--output, $WORK/run.mcap, --overwrite ${RECORDER_ARGS:-}], env: { ADAPTARM_DDS: $RECORDER } }
   - { name: supervisor, verb: supervisor, args: [--expect, "3"], ends_run: true, env: { ADAPTARM_DDS: $PLANT } }
   - { name: plant, verb: plant, args: [--wait-for-supervisor, --wait-for-readers, "3", --wait-for-truth-readers, "1"], env: { ADAPTARM_DDS: $PLANT } }
   - { name: controller, verb: controller, args: [--wait-for-readers, "2", --wait-for-status-readers, "2"], env: { ADAPTARM_DDS: $CONTROLLER } }

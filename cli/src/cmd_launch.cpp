@@ -8,6 +8,7 @@
 #include "adaptarm/config/stack_config.hpp"
 #include "adaptarm/launch/process_group.hpp"
 #include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/transport/builtin_backends.hpp"
 #include "commands.hpp"
 #include "launch_stack.hpp"
 
@@ -36,6 +37,17 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
   std::map<std::string, std::string> defaults = stack.defaults;
   for (const auto& [k, v] : overrides) defaults[k] = v;
   const std::string exe = self_executable();
+  // Every process learns which vendor each one runs (the recorder writes it into the recording).
+  transport::register_builtin_backends();
+  std::string vendors;
+  for (const auto& p : stack.processes) {
+    std::string vendor = std::string(transport::to_string(transport::default_vendor()));  // $ADAPTARM_DDS or the first built
+    for (const auto* env : {&stack.environment, &p.env}) {
+      if (env->count("ADAPTARM_DDS")) vendor = env->at("ADAPTARM_DDS");
+    }
+    if (defaults.count("dds")) vendor = defaults.at("dds");  // --dds beats $ADAPTARM_DDS
+    vendors += (vendors.empty() ? "" : ",") + p.name + "=" + vendor;
+  }
   std::vector<launch::ProcessSpec> out;
   for (const auto& p : stack.processes) {
     launch::ProcessSpec spec;
@@ -48,6 +60,7 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
     spec.argv.insert(spec.argv.end(), p.args.begin(), p.args.end());
     spec.env = stack.environment;
     for (const auto& [k, v] : p.env) spec.env[k] = v;
+    spec.env["ADAPTARM_STACK_VENDORS"] = vendors;
     spec.ends_run = p.ends_run;
     out.push_back(std::move(spec));
   }

@@ -3,7 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sched.h>
@@ -187,10 +190,71 @@ void register_supervisor(CLI::App& app, std::function<int()>& run) {
   });
 }
 
+namespace {
+
+/// rosbag2's default name pattern, in the working directory: adaptarm_YYYY_MM_DD-HH_MM_SS.mcap.
+std::string timestamped_recording_name() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char name[64];
+  std::strftime(name, sizeof name, "adaptarm_%Y_%m_%d-%H_%M_%S.mcap", &local);
+  return name;
+}
+
+std::string utc_now_iso() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+std::string exact(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+/// The run files this recorder was given (directly or through --run) and the stack settings.
+nodes::RunDescription describe_recorded_run(const StackOptions& o, const nodes::StackSettings& stack,
+                                            const transport::Participant& participant) {
+  nodes::RunFiles files;
+  files.run = o.run_file;
+  if (!o.run_file.empty()) {
+    const config::RunConfig run = config::load_run_config(o.run_file);
+    files.robot = run.robot.source_file;
+    files.controller = run.controller_file;
+    files.scenario = run.scenario.source_file;
+  }
+  if (!o.robot_file.empty()) files.robot = o.robot_file;
+  if (!o.controller_file.empty()) files.controller = o.controller_file;
+  if (!o.scenario_file.empty()) files.scenario = o.scenario_file;
+  recorder::KeyValueMap settings;
+  settings["mode"] = o.mode;
+  settings["control_period"] = exact(stack.control_period);
+  settings["lockstep_deadline_s"] = exact(stack.lockstep_deadline_s);
+  settings["domain"] = std::to_string(participant.config().domain_id);
+  settings["prefix"] = participant.config().topic_prefix;
+  settings["partition"] = participant.config().partition;
+  settings["recorder_vendor"] = std::string(transport::to_string(participant.vendor()));
+  // Set by `adaptarm launch` for every process of a stack: which vendor each one runs.
+  if (const char* vendors = std::getenv("ADAPTARM_STACK_VENDORS")) settings["stack_vendors"] = vendors;
+  settings["started_utc"] = utc_now_iso();
+  if (!o.run_file.empty()) {
+    settings["plant_substep"] = exact(config::load_run_config(o.run_file).plant_substep);
+  }
+  return nodes::describe_run(files, settings);
+}
+
+}  // namespace
+
 void register_recorder(CLI::App& app, std::function<int()>& run) {
   struct Options {
     StackOptions stack;
-    std::string output = "recording.mcap";
+    std::string output;
+    bool overwrite = false;
     std::string compression = "zstd";
     std::uint64_t chunk_size = 1024 * 1024;
     std::vector<std::string> topics;
@@ -199,8 +263,9 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("record", "Records the stack's topics to MCAP (the recorder process)");
   cmd->alias("recorder");
-  o->stack.add_to(*cmd, "");
-  cmd->add_option("-o,--output", o->output, "MCAP file")->capture_default_str();
+  o->stack.add_to(*cmd, "rcs");  // the run's files are attached to the recording
+  cmd->add_option("-o,--output", o->output, "MCAP file (default: adaptarm_YYYY_MM_DD-HH_MM_SS.mcap here)");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace the output file if it exists (default: refuse)");
   cmd->add_option("--compression", o->compression, "Chunk compression")->check(CLI::IsMember({"zstd", "lz4", "none"}))
       ->capture_default_str();
   cmd->add_option("--chunk-size", o->chunk_size, "Uncompressed chunk size [bytes]")->capture_default_str();
@@ -210,7 +275,11 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
     run = [o] {
       o->stack.start_process();
       nodes::RecorderNodeConfig c;
-      c.path = o->output;
+      c.path = o->output.empty() ? timestamped_recording_name() : o->output;
+      if (!o->overwrite && std::filesystem::exists(c.path)) {
+        throw std::runtime_error("record: output '" + c.path + "' exists: pass --overwrite to replace it");
+      }
+      c.options.overwrite = o->overwrite;
       c.topics = o->topics;
       c.options.writer.compression = o->compression == "zstd"  ? recorder::Compression::Zstd
                                      : o->compression == "lz4" ? recorder::Compression::Lz4
@@ -219,6 +288,7 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.stop_on_run_end = !o->keep_running;
       auto participant = o->stack.participant(/*bulk_receiver=*/true);
+      c.run = describe_recorded_run(o->stack, c.stack, *participant);
       auto node = std::make_unique<nodes::RecorderNode>(std::move(c), *participant);
       return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
     };

@@ -33,7 +33,8 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--reader-timeout", o->reader_timeout, "How long --wait-for-readers waits [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  o->stack.add_to(*cmd, "");  // DDS vendor, domain, prefix, partition; mode and period pick each topic's QoS
+  // DDS vendor, domain, prefix, partition; mode and period give the QoS of a file without recorded QoS.
+  o->stack.add_to(*cmd, "");
   cmd->callback([o, &run] {
     run = [o] {
       o->stack.start_process();
@@ -47,8 +48,9 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
       report::Replayer replayer(reader, *participant, o->stack.stack(), o->replay, clock);
       for (const std::string& why : replayer.skipped()) spdlog::warn("not replayed: {}", why);
       for (const report::ReplayTopic& t : replayer.topics()) {
-        spdlog::info("{} -> {} [{}]: {} messages", t.recorded_topic, participant->topic_name(t.suffix), t.type_name,
-                     t.messages);
+        spdlog::info("{} -> {} [{}]: {} messages; offering reliable, transient-local, depth {} ({})", t.recorded_topic,
+                     participant->topic_name(t.suffix), t.type_name, t.messages, t.qos.depth,
+                     t.qos_recorded ? "raised from the recorded QoS" : "no recorded QoS: from the stack defaults");
       }
       const auto& stop = nodes::ShutdownFlag::flag();
       if (o->wait_for_readers) {
@@ -72,6 +74,9 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
                      static_cast<unsigned long long>(p.published));
       });
       std::fprintf(stderr, "\n");
+      if (!stop && !replayer.flush(std::chrono::seconds(5))) {
+        spdlog::warn("not every reader acknowledged the last samples within 5 s");
+      }
       spdlog::info("{} messages published{}", published, stop ? " (stopped)" : "");
       return 0;
     };

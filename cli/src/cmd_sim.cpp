@@ -1,31 +1,90 @@
 // adaptarm sim CONFIG: the closed loop in one process (no DDS), metrics table and optional series.
+// adaptarm sim --from REC.mcap [--controller C.yaml]: re-runs a recording's configuration from its
+// attachments (or a what-if with another controller) and tabulates it beside the recording.
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/metrics/tables.hpp"
+#include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/report/rerun.hpp"
 #include "adaptarm/sim/closed_loop.hpp"
 #include "commands.hpp"
 #include "series_writer.hpp"
 
 namespace adaptarm::cli {
+namespace {
+
+/// `sim --from`: exit 0 when the re-run ran (and, re-running a lockstep recording with its own
+/// controller, reproduced it bit for bit), 1 when that reproduction differs, 2 as a plain sim run.
+int run_from_recording(const std::string& path, const std::string& controller_file, const std::string& output) {
+  const recorder::McapReader reader = recorder::McapReader::open(path);
+  const std::filesystem::path dir = output.empty() ? std::filesystem::temp_directory_path() /
+                                                         ("adaptarm-from-" + std::to_string(::getpid()))
+                                                   : std::filesystem::path(output) / "from_recording";
+  const report::RecordedRun recorded = report::load_recorded_run(reader, path, dir.string(), controller_file);
+  const report::DecodedRecording decoded = report::decode_recording(reader, path);
+  const metrics::RunMetrics recorded_metrics =
+      report::compute_metrics(report::build_series(decoded), recorded.run.scenario.metrics_window_start);
+  std::vector<report::RerunStep> steps;
+  const sim::RunResult result = report::rerun(recorded.run, steps);
+  if (output.empty()) std::filesystem::remove_all(dir);
+
+  const bool what_if = !controller_file.empty();
+  std::cout << path << ": " << recorded.mode << " recording of " << recorded.recorded_controller_file << ", "
+            << recorded.run.scenario.name << "; " << (what_if ? "what-if with " + controller_file : std::string("re-run"))
+            << "\n\n"
+            << report::side_by_side(recorded_metrics, result.metrics, what_if ? "what-if" : "re-run");
+  if (result.failed()) {  // as a plain sim run: exit 2 (SPEC §11)
+    std::cerr << "adaptarm sim: FAILED: " << (what_if ? "what-if" : "re-run") << " after " << result.steps
+              << " steps: " << result.metrics.failure << '\n';
+    return 2;
+  }
+  if (what_if) return 0;
+  const report::RerunComparison c = report::compare_with_recording(decoded, steps);
+  std::cout << "\nstep by step (q, qd, e, s, robust, weight norms, V, tau): " << c.identical << " of the re-run's "
+            << c.rerun_steps << " steps recorded and bit-identical (" << c.recorded_steps << " recorded"
+            << (c.past_end > 0 ? ", " + std::to_string(c.past_end) + " answered state(s) past the run's end not compared" : "")
+            << ")" << (c.first_difference.empty() ? "" : "; first difference: " + c.first_difference) << "\n";
+  if (recorded.mode != "lockstep") {
+    std::cout << "(a " << recorded.mode << " recording: its timing is not reproduced, so differences are expected)\n";
+    return 0;
+  }
+  if (!c.bit_identical()) {
+    std::cerr << "adaptarm sim --from: the re-run does not reproduce the lockstep recording bit for bit\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
 
 void register_sim(CLI::App& app, std::function<int()>& run) {
   struct Options {
-    std::string config, controller, scenario, robot, output;
+    std::string config, controller, scenario, robot, output, from;
     bool series = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("sim", "Run controller and plant in one process (no DDS): the reference run. Exit 2 when the run fails (diverged, or broke a safety limit: what the supervisor would e-stop on)");
-  cmd->add_option("config", opt->config, "Run file (config/runs/*.yaml)")->required()->check(CLI::ExistingFile);
+  auto* config = cmd->add_option("config", opt->config, "Run file (config/runs/*.yaml)")->check(CLI::ExistingFile);
+  auto* from = cmd->add_option("--from", opt->from,
+                               "Re-run a recording's configuration from its attachments and compare (with "
+                               "--controller: a what-if)")
+                   ->check(CLI::ExistingFile)
+                   ->excludes(config);
   cmd->add_option("--controller", opt->controller, "Controller file overriding the run file's")->check(CLI::ExistingFile);
   cmd->add_option("--scenario", opt->scenario, "Scenario file overriding the run file's")->check(CLI::ExistingFile);
   cmd->add_option("--robot", opt->robot, "Robot file overriding the run file's")->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", opt->output, "Directory for metrics.csv, metrics.md (and series.csv)");
   cmd->add_flag("--series", opt->series, "Also write the per-step time series (series.csv)");
+  from->excludes("--scenario")->excludes("--robot")->excludes("--series");
   cmd->callback([opt, &run] {
     run = [opt] {
+      if (!opt->from.empty()) return run_from_recording(opt->from, opt->controller, opt->output);
+      if (opt->config.empty()) throw std::runtime_error("sim: give a run file (CONFIG) or --from REC.mcap");
       config::RunConfig cfg = config::load_run_config(opt->config);
       if (!opt->robot.empty() || !opt->controller.empty() || !opt->scenario.empty()) {
         cfg = config::make_run_config(opt->robot.empty() ? cfg.robot.source_file : opt->robot,

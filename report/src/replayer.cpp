@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include "adaptarm/nodes/recorder_node.hpp"
+#include "adaptarm/nodes/recording_metadata.hpp"
 
 namespace adaptarm::report {
 namespace {
@@ -43,6 +45,22 @@ bool selected(const ReplayOptions& options, const std::string& recorded_topic, c
 }
 
 }  // namespace
+
+transport::QosProfile replay_qos(const recorder::Channel& channel, const std::string& suffix,
+                                 const nodes::StackSettings& stack, bool* recorded) {
+  std::optional<transport::QosProfile> offered;
+  try {
+    offered = nodes::offered_qos_of(channel.metadata);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("channel '" + channel.topic + "': " + e.what());
+  }
+  if (recorded != nullptr) *recorded = offered.has_value();
+  transport::QosProfile qos = offered ? *offered : nodes::stack_qos(suffix, stack);
+  qos.reliability = transport::QosProfile::Reliability::kReliable;
+  qos.durability = transport::QosProfile::Durability::kTransientLocal;
+  qos.depth = std::max(qos.depth, kReplayMinDepth);
+  return qos;
+}
 
 std::int64_t SteadyReplayClock::now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -83,8 +101,10 @@ Replayer::Replayer(const recorder::McapReader& reader, transport::Participant& p
     }
     if (!selected(options_, channel.topic, suffix)) continue;
     publisher_of_channel_[id] = static_cast<int>(topics_.size());
-    topics_.push_back({channel.topic, suffix, type, 0});
-    publishers_.push_back(participant.create_raw_publisher(suffix, type, nodes::stack_qos(suffix, stack)));
+    ReplayTopic topic{channel.topic, suffix, type, 0, {}, false};
+    topic.qos = replay_qos(channel, suffix, stack, &topic.qos_recorded);
+    publishers_.push_back(participant.create_raw_publisher(suffix, type, topic.qos));
+    topics_.push_back(std::move(topic));
   }
   for (std::size_t i = 0; i < options_.topics.size(); ++i) {
     if (filter_used[i]) continue;
@@ -133,6 +153,16 @@ std::vector<std::string> Replayer::wait_for_readers(std::chrono::milliseconds ti
     if (!matched) unmatched.push_back(publisher->topic_name());
   }
   return unmatched;
+}
+
+bool Replayer::flush(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool all = true;
+  for (const auto& publisher : publishers_) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    all = publisher->wait_for_acknowledgments(std::max(left, std::chrono::milliseconds(0))) && all;
+  }
+  return all;
 }
 
 std::uint64_t Replayer::run(const std::atomic<bool>& stop, const std::function<void(const ReplayProgress&)>& on_progress) {

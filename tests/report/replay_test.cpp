@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <stdexcept>
 
@@ -183,6 +184,65 @@ TEST_F(ReplayTest, PublishesTheRecordedBytesUnchanged) {
   EXPECT_EQ(received.size(), recorded.size());
   EXPECT_EQ(received, recorded);
 }
+
+/// A recording of each kind replayed to the two readers users point at it: a default (lockstep)
+/// recorder — reliable, transient-local — and a realtime controller — best-effort, volatile.
+/// Offered ≥ requested: the replay must reach both, whatever the recording's own QoS was.
+class ReplayQos : public ::testing::TestWithParam<std::optional<transport::ClockMode>> {};
+
+TEST_P(ReplayQos, EveryReaderKindGetsEveryState) {
+  testing::SyntheticRun run;
+  run.recorded_mode = GetParam();
+  const std::string path = testing::fresh_test_dir() + "/qos.mcap";
+  testing::write_synthetic_recording(path, run);
+  const recorder::McapReader reader = recorder::McapReader::open(path);
+  transport::TransportConfig config;
+  config.vendor = transport::Vendor::kInMemory;
+  static int next_domain = 120;  // apart from ReplayTest's
+  config.domain_id = next_domain++;
+  auto participant = transport::make_participant(config);
+  FakeClock clock;
+  ReplayOptions options;
+  options.topics = {"joint_state"};
+  nodes::StackSettings replay_stack;  // the replayer's own flags: defaults
+  Replayer replayer(reader, *participant, replay_stack, options, clock);
+  ASSERT_EQ(replayer.topics().size(), 1u);
+  const ReplayTopic& topic = replayer.topics().front();
+  EXPECT_EQ(topic.qos_recorded, GetParam().has_value());
+  EXPECT_EQ(topic.qos.reliability, transport::QosProfile::Reliability::kReliable);
+  EXPECT_EQ(topic.qos.durability, transport::QosProfile::Durability::kTransientLocal);
+  EXPECT_GE(topic.qos.depth, kReplayMinDepth);
+  if (GetParam() == transport::ClockMode::kRealtime) {
+    ASSERT_TRUE(topic.qos.deadline_s.has_value());
+    EXPECT_DOUBLE_EQ(*topic.qos.deadline_s, 2 * run.period);  // the recorded offer's deadline is kept
+  }
+
+  nodes::StackSettings lockstep, realtime;
+  realtime.mode = transport::ClockMode::kRealtime;
+  std::map<std::string, std::size_t> received;
+  auto count = [&](const std::string& who) {
+    transport::RawCallbacks callbacks;
+    callbacks.on_sample = [&received, who](const transport::RawSample&) { ++received[who]; };
+    return callbacks;
+  };
+  auto recorder_reader = participant->create_raw_subscriber("joint_state", "adaptarm::msg::JointState",
+                                                            nodes::recorded_qos("joint_state", lockstep), count("recorder"));
+  auto controller_reader = participant->create_raw_subscriber("joint_state", "adaptarm::msg::JointState",
+                                                              nodes::stack_qos("joint_state", realtime), count("controller"));
+  std::atomic<bool> stop{false};
+  EXPECT_EQ(replayer.run(stop), static_cast<std::uint64_t>(run.steps));
+  EXPECT_EQ(received["recorder"], static_cast<std::size_t>(run.steps));
+  EXPECT_EQ(received["controller"], static_cast<std::size_t>(run.steps));
+}
+
+INSTANTIATE_TEST_SUITE_P(RecordedModes, ReplayQos,
+                         ::testing::Values(std::optional<transport::ClockMode>(transport::ClockMode::kLockstep),
+                                           std::optional<transport::ClockMode>(transport::ClockMode::kRealtime),
+                                           std::optional<transport::ClockMode>()),
+                         [](const auto& param_info) {
+                           return param_info.param ? std::string(*param_info.param == transport::ClockMode::kLockstep ? "lockstep" : "realtime")
+                                             : std::string("no_recorded_qos");
+                         });
 
 TEST_F(ReplayTest, StopBeforeStartPublishesNothing) {
   Replayer replayer(*reader_, *participant_, stack_, {}, clock_);

@@ -75,7 +75,8 @@ TEST(ReportVsSim, LockstepRecordingGivesTheSimMetrics) {
                                          << "control_period: 0.001\nplant_substep: 0.0001\n";
   const int domain = 150 + static_cast<int>(::getpid() % 80);
   const int rc = run_process({ADAPTARM_EXE, "launch", config_dir + "/stacks/paper_lockstep.yaml", "--set",
-                              "domain=" + std::to_string(domain), "--set", "dds=" + dds, "--set",
+                              "domain=" + std::to_string(domain), "--set", "partition=vs_sim" + std::to_string(::getpid()),
+                              "--set", "dds=" + dds, "--set",
                               "run=" + dir + "/short_run.yaml"},
                              dir);
   ASSERT_EQ(rc, 0) << read_text(dir + "/launch.log");

@@ -8,6 +8,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/nodes/recording_metadata.hpp"
 #include "adaptarm/recorder/recording.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
 #include "adaptarm/transport/cdr.hpp"
@@ -16,6 +18,13 @@ namespace adaptarm::report::testing {
 
 double synthetic_error(int joint, int step) { return (joint + 1) * 0.1 * std::exp(-0.02 * step) * std::cos(0.3 * step); }
 double synthetic_torque(int joint, int step) { return (joint == 0 ? 10.0 : -4.0) + std::sin(0.1 * step + joint); }
+
+double synthetic_sliding(int joint, int step) { return 5.0 * synthetic_error(joint, step) + 0.01 * std::sin(0.7 * step); }
+double synthetic_robust(int joint, int step) { return std::tanh(synthetic_sliding(joint, step) / 0.05); }
+double synthetic_weight_norm(int set, int step) { return (set + 1) * (1.0 - std::exp(-0.01 * step)); }
+double synthetic_lyapunov(int step) {
+  return 0.5 * (std::pow(synthetic_sliding(0, step), 2) + std::pow(synthetic_sliding(1, step), 2)) + 1e-4;
+}
 
 std::uint64_t synthetic_stamp(const SyntheticRun& run, int step) {
   const std::int64_t jitter = step == 0 ? 0 : (step % 2 ? run.jitter_ns : -run.jitter_ns);
@@ -32,7 +41,15 @@ class Writer {
           {"joint_state", "JointState"}, {"joint_command", "JointCommand"}, {"controller_status", "ControllerStatus"},
           {"plant_truth", "PlantTruth"}, {"param_event", "ParamEvent"},     {"event", "Event"},
           {"disturbance", "Disturbance"}};
-      recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), std::string(recorder::adaptarm_idl_text()));
+      recorder::KeyValueMap metadata;
+      if (run.recorded_mode) {
+        nodes::StackSettings stack;
+        stack.mode = *run.recorded_mode;
+        stack.control_period = run.period;
+        metadata = nodes::channel_metadata(nodes::recorded_qos(topic, stack), "adaptarm::msg::" + types.at(topic));
+      }
+      recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), std::string(recorder::adaptarm_idl_text()),
+                           metadata);
     }
   }
   template <class T>
@@ -128,7 +145,11 @@ void write_synthetic_recording(const std::string& path, const SyntheticRun& run)
       status.q_desired.push_back(0.5 * std::sin(t));
       status.qd_desired.push_back(0.5 * std::cos(t));
       status.error.push_back(synthetic_error(j, k));
+      status.s.push_back(synthetic_sliding(j, k));
+      status.robust.push_back(synthetic_robust(j, k));
     }
+    for (int i = 0; i < run.weight_sets; ++i) status.weight_norms.push_back(synthetic_weight_norm(i, k));
+    status.lyapunov = synthetic_lyapunov(k);
     status.m_hat_norm = 4.0 + 0.001 * k;
     status.c_hat_norm = 0.5;
     status.g_hat_norm = 30.0 - 0.01 * k;

@@ -2,11 +2,13 @@
 // A small, fully known recording of a 2-joint run, written through recorder::Recording exactly
 // as the recorder process writes one.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "adaptarm/recorder/mcap_writer.hpp"
 #include "adaptarm/transport/messages.hpp"
+#include "adaptarm/transport/qos.hpp"
 
 namespace adaptarm::report::testing {
 
@@ -16,6 +18,7 @@ struct SyntheticRun {
   std::uint64_t log_start_ns = 1'000'000'000;  ///< log time of step 0
   std::uint64_t log_step_ns = 2'000'000;       ///< log-time spacing of the steps (≠ period: wall time)
   std::string controller = "rbf_smc";
+  int weight_sets = 3;  ///< ControllerStatus.weight_norms entries (0: a method without weights)
   std::string scenario = "synthetic";
   bool with_run_start = true;
   double announced_duration = 0;  ///< run_start Event value [s]; 0: none announced
@@ -27,11 +30,19 @@ struct SyntheticRun {
   int safe_from = -1, safe_to = -1;  ///< PlantTruth.safe_mode for steps [from, to)
   recorder::Compression compression = recorder::Compression::Zstd;
   std::uint64_t chunk_size = 1024 * 1024;
+  /// Set: the channels carry the QoS a stack of this mode offers (as the recorder writes it);
+  /// unset: no channel metadata (a file of an older recorder).
+  std::optional<transport::ClockMode> recorded_mode;
 };
 
 /// e_j(k) and τ_j(k) of the synthetic run (known closed forms, so tests can recompute metrics).
 double synthetic_error(int joint, int step);
 double synthetic_torque(int joint, int step);
+/// The recorded s_j(k), robust term, ‖Ŵ_i‖(k) and V(k) (V > 0).
+double synthetic_sliding(int joint, int step);
+double synthetic_robust(int joint, int step);
+double synthetic_weight_norm(int set, int step);
+double synthetic_lyapunov(int step);
 /// Stamp of step k: round(k · period · 1e9), plus origin and jitter in realtime.
 std::uint64_t synthetic_stamp(const SyntheticRun& run, int step);
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/nodes/recording_metadata.hpp"
 #include "adaptarm/recorder/recording.hpp"
 
 namespace adaptarm::nodes {
@@ -16,6 +17,8 @@ struct RecorderNodeConfig {
   std::vector<std::string> topics;  ///< suffixes to record; empty = all eight
   recorder::RecordingOptions options;
   StackSettings stack;
+  /// Attached and written as the "adaptarm.run" metadata when the file is created.
+  RunDescription run;
   bool stop_on_run_end = true;
   std::string name = "recorder";
 };

@@ -54,11 +54,26 @@ struct ReplayTopic {
   std::string suffix;          ///< "joint_state"; published as participant prefix + suffix
   std::string type_name;       ///< "adaptarm::msg::JointState"
   std::uint64_t messages = 0;  ///< in the replayed window
+  transport::QosProfile qos;   ///< what the replayer offers (replay_qos)
+  bool qos_recorded = false;   ///< the recording had the channel's offered QoS (else the stack default)
 };
+
+/// Least writer history the replayer keeps: the lockstep depth, so a reliable reader that
+/// acknowledges late (a recorder at 1 kHz) loses nothing.
+inline constexpr int kReplayMinDepth = 16384;
+
+/// What the replayer offers on a channel: the QoS the recorded writers offered (its
+/// Channel.metadata; for a file without it, the stack's QoS of the topic), raised to reliable,
+/// transient-local and a history of at least kReplayMinDepth. Offered ≥ requested matches, so this
+/// strongest offer matches every reader: a lockstep recorder (reliable, transient-local) as well
+/// as a realtime controller (best-effort, volatile); a best-effort reader is served best-effort.
+/// The recorded deadline and history kind are kept. `recorded` tells whether the metadata had it.
+transport::QosProfile replay_qos(const recorder::Channel& channel, const std::string& suffix,
+                                 const nodes::StackSettings& stack, bool* recorded = nullptr);
 
 class Replayer {
  public:
-  /// Creates one raw publisher per selected channel with stack_qos(suffix, stack). Throws
+  /// Creates one raw publisher per selected channel with replay_qos(). Throws
   /// std::invalid_argument for a bad rate/offset or a --topics entry matching no channel.
   /// Channels of unknown type or topic are skipped (see skipped()).
   Replayer(const recorder::McapReader& reader, transport::Participant& participant, const nodes::StackSettings& stack,
@@ -77,6 +92,10 @@ class Replayer {
   /// every message. Returns the number of messages published. Throws std::runtime_error naming
   /// the topic if the middleware refuses a sample.
   std::uint64_t run(const std::atomic<bool>& stop, const std::function<void(const ReplayProgress&)>& on_progress = {});
+
+  /// Waits until every matched reader acknowledged everything published (reliable readers), at
+  /// most `timeout`; true if all did. Call before exiting, or the last samples die with the writers.
+  bool flush(std::chrono::milliseconds timeout);
 
  private:
   const recorder::McapReader& reader_;

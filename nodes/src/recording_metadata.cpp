@@ -1,0 +1,127 @@
+#include "adaptarm/nodes/recording_metadata.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "adaptarm/config/robot_config.hpp"
+#include "adaptarm/recorder/build_info.hpp"
+
+namespace adaptarm::nodes {
+namespace {
+
+namespace fs = std::filesystem;
+using transport::QosProfile;
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+std::vector<std::uint8_t> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + path + "' to attach it to the recording");
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string media_type_of(const fs::path& path) {
+  const std::string ext = path.extension().string();
+  if (ext == ".yaml" || ext == ".yml") return "application/yaml";
+  if (ext == ".urdf" || ext == ".xml") return "application/xml";
+  return "application/octet-stream";
+}
+
+[[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& expected) {
+  throw std::invalid_argument("channel metadata '" + key + "' = '" + value + "': expected " + expected);
+}
+
+}  // namespace
+
+recorder::KeyValueMap channel_metadata(const QosProfile& offered, const std::string& dds_type) {
+  recorder::KeyValueMap m;
+  m[kDdsTypeKey] = dds_type;
+  m[kQosReliabilityKey] = offered.reliability == QosProfile::Reliability::kReliable ? "reliable" : "best_effort";
+  m[kQosDurabilityKey] = offered.durability == QosProfile::Durability::kTransientLocal ? "transient_local" : "volatile";
+  m[kQosHistoryKey] = offered.history == QosProfile::History::kKeepAll ? "keep_all" : "keep_last";
+  m[kQosDepthKey] = std::to_string(offered.depth);
+  if (offered.deadline_s) m[kQosDeadlineKey] = number(*offered.deadline_s);
+  return m;
+}
+
+std::optional<QosProfile> offered_qos_of(const recorder::KeyValueMap& metadata) {
+  const auto get = [&](const char* key) -> const std::string* {
+    const auto it = metadata.find(key);
+    return it == metadata.end() ? nullptr : &it->second;
+  };
+  const std::string* reliability = get(kQosReliabilityKey);
+  if (reliability == nullptr) return std::nullopt;
+  QosProfile qos;
+  if (*reliability == "reliable") qos.reliability = QosProfile::Reliability::kReliable;
+  else if (*reliability == "best_effort") qos.reliability = QosProfile::Reliability::kBestEffort;
+  else bad(kQosReliabilityKey, *reliability, "reliable or best_effort");
+  if (const std::string* v = get(kQosDurabilityKey)) {
+    if (*v == "volatile") qos.durability = QosProfile::Durability::kVolatile;
+    else if (*v == "transient_local") qos.durability = QosProfile::Durability::kTransientLocal;
+    else bad(kQosDurabilityKey, *v, "volatile or transient_local");
+  }
+  if (const std::string* v = get(kQosHistoryKey)) {
+    if (*v == "keep_last") qos.history = QosProfile::History::kKeepLast;
+    else if (*v == "keep_all") qos.history = QosProfile::History::kKeepAll;
+    else bad(kQosHistoryKey, *v, "keep_last or keep_all");
+  }
+  if (const std::string* v = get(kQosDepthKey)) {
+    std::size_t used = 0;
+    int depth = 0;
+    try {
+      depth = std::stoi(*v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v->size() || depth < 1) bad(kQosDepthKey, *v, "an integer >= 1");
+    qos.depth = depth;
+  }
+  if (const std::string* v = get(kQosDeadlineKey)) {
+    std::size_t used = 0;
+    double deadline = 0;
+    try {
+      deadline = std::stod(*v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v->size() || !(deadline > 0) || !std::isfinite(deadline)) bad(kQosDeadlineKey, *v, "seconds > 0");
+    qos.deadline_s = deadline;
+  }
+  return qos;
+}
+
+RunDescription describe_run(const RunFiles& files, const recorder::KeyValueMap& settings) {
+  RunDescription d;
+  d.metadata = settings;
+  d.metadata["adaptarm_version"] = recorder::adaptarm_version();
+  d.metadata["git_describe"] = recorder::adaptarm_git_describe();
+  const auto attach = [&](const std::string& role, const std::string& path, const std::string& name) {
+    d.files.push_back({role, name, media_type_of(path), read_bytes(path)});
+    d.metadata["file." + role] = name;
+    d.metadata["path." + role] = fs::absolute(path).lexically_normal().string();
+  };
+  const auto by_name = [](const std::string& role, const std::string& path) {
+    return role + "/" + fs::path(path).filename().string();
+  };
+  if (!files.run.empty()) attach("run", files.run, by_name("run", files.run));
+  if (!files.robot.empty()) {
+    attach("robot", files.robot, by_name("robot", files.robot));
+    const config::RobotConfig robot = config::load_robot_config(files.robot);
+    if (!robot.urdf_file.empty()) {
+      const fs::path relative = fs::path(robot.urdf_file).lexically_relative(fs::path(files.robot).parent_path());
+      attach("urdf", robot.urdf_file, "robot/" + (relative.empty() ? fs::path(robot.urdf_file).filename() : relative).string());
+    }
+  }
+  if (!files.controller.empty()) attach("controller", files.controller, by_name("controller", files.controller));
+  if (!files.scenario.empty()) attach("scenario", files.scenario, by_name("scenario", files.scenario));
+  return d;
+}
+
+}  // namespace adaptarm::nodes

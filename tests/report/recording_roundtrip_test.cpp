@@ -1,0 +1,185 @@
+// Self-describing recordings end to end, on recordings made by real stacks (recorder, supervisor,
+// plant and controller processes over DDS): `adaptarm info` shows the attachments, the run
+// metadata and the channel QoS; `sim --from` reproduces a lockstep recording bit for bit and runs
+// a what-if; `replay` of a lockstep and of a realtime recording into a default `record` gives the
+// same messages topic by topic; `record` refuses to overwrite.
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <memory>
+#include <regex>
+
+#include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/transport/builtin_backends.hpp"
+#include "adaptarm/transport/participant.hpp"
+#include "stack_harness.hpp"
+
+namespace adaptarm::report {
+namespace {
+
+using adaptarm::testing::Child;
+using adaptarm::testing::TempDir;
+using adaptarm::testing::adaptarm_exe;
+using adaptarm::testing::config_dir;
+using adaptarm::testing::read_file;
+using adaptarm::testing::run_adaptarm;
+
+/// Each topic's message payloads in log-time order.
+std::map<std::string, std::vector<std::vector<std::uint8_t>>> payloads_by_topic(const std::string& path) {
+  std::map<std::string, std::vector<std::vector<std::uint8_t>>> out;
+  recorder::McapReader::open(path).read_messages({}, [&](const recorder::MessageView& m) {
+    out[m.channel.topic].emplace_back(m.data, m.data + m.size);
+  });
+  return out;
+}
+
+class RecordedStacks : public ::testing::Test {
+ protected:
+  // One lockstep and one realtime run of a 2 s nominal case, shared by the tests.
+  static void SetUpTestSuite() {
+    transport::register_builtin_backends();
+    for (transport::Vendor v : transport::available_vendors()) {
+      if (v != transport::Vendor::kInMemory) dds_ = std::string(transport::to_string(v));
+    }
+    if (dds_.empty()) return;  // each test fails with the reason
+    dir_ = std::make_unique<TempDir>();
+    std::string scenario = read_file(config_dir() + "/scenarios/paper_nominal.yaml");
+    scenario.replace(scenario.find("duration: 10.0"), 14, "duration: 2.0");
+    scenario.replace(scenario.find("window_start: 5.0"), 17, "window_start: 1.0");
+    std::ofstream(dir_->file("short_nominal.yaml")) << scenario;
+    std::ofstream(dir_->file("short_run.yaml")) << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
+                                                << "controller: " << config_dir() << "/controllers/rbf_smc.yaml\n"
+                                                << "scenario: " << dir_->file("short_nominal.yaml") << "\n";
+    for (const std::string mode : {"lockstep", "realtime"}) {
+      // The paper's stack (config/stacks/paper_lockstep.yaml) writing into the test directory.
+      const std::string stack = dir_->file(mode + "_stack.yaml");
+      std::ofstream(stack) << "name: " << mode << "_stack\n"
+                           << "defaults: { run: " << dir_->file("short_run.yaml") << ", domain: \"" << domain(0)
+                           << "\", partition: " << partition() << ", dds: " << dds_ << ", mode: " << mode << " }\n"
+                           << "processes:\n"
+                           << "  - { name: recorder, verb: record, args: [--output, " << dir_->file(mode + ".mcap") << "] }\n"
+                           << "  - { name: supervisor, verb: supervisor, args: [--expect, \"3\"], ends_run: true }\n"
+                           << "  - { name: plant, verb: plant, args: [--wait-for-supervisor, --wait-for-readers, \"3\", "
+                              "--wait-for-truth-readers, \"1\"] }\n"
+                           << "  - { name: controller, verb: controller, args: [--wait-for-readers, \"2\", "
+                              "--wait-for-status-readers, \"2\"] }\n";
+      const std::string log = dir_->file(mode + "_launch.log");
+      const int rc = run_adaptarm({"launch", stack, "--grace", "5"}, log, 120);
+      if (rc != 0) setup_failure_ += mode + " stack failed (rc " + std::to_string(rc) + "): " + read_file(log);
+    }
+  }
+  static void TearDownTestSuite() { dir_.reset(); }
+
+  void SetUp() override {
+    ASSERT_FALSE(dds_.empty()) << "no DDS backend built (tools/setup.sh installs both)";
+    ASSERT_TRUE(setup_failure_.empty()) << setup_failure_;
+  }
+
+  /// This test process's domains (apart from other test runs on the machine) and partition.
+  static std::string domain(int k) { return std::to_string(190 + static_cast<int>(::getpid() % 20) + k * 20); }
+  static std::string partition() { return "roundtrip" + std::to_string(::getpid()); }
+  static std::string file(const std::string& name) { return dir_->file(name); }
+
+  /// `adaptarm args…` to completion; its output.
+  static int run(const std::vector<std::string>& args, const std::string& log, std::string& output) {
+    const int rc = run_adaptarm(args, file(log), 120);
+    output = read_file(file(log));
+    return rc;
+  }
+
+  static inline std::string dds_;
+  static inline std::unique_ptr<TempDir> dir_;
+  static inline std::string setup_failure_;
+};
+
+TEST_F(RecordedStacks, InfoShowsTheAttachmentsTheRunMetadataAndTheChannelQos) {
+  std::string out;
+  ASSERT_EQ(run({"info", file("lockstep.mcap")}, "info_lockstep.log", out), 0) << out;
+  for (const char* expected : {"attachments:", "run/short_run.yaml  [application/yaml]", "robot/two_link_paper.yaml",
+                               "controller/rbf_smc.yaml", "scenario/short_nominal.yaml", "metadata 'adaptarm.run':",
+                               "mode = lockstep", "control_period = 0.001", "adaptarm_version = ",
+                               "stack_vendors = recorder=", "library:     adaptarm ",
+                               "dds_type=adaptarm::msg::JointState", "qos.durability=transient_local",
+                               "qos.reliability=reliable"}) {
+    EXPECT_NE(out.find(expected), std::string::npos) << "no '" << expected << "' in\n" << out;
+  }
+  EXPECT_NE(out.find(" ok\n"), std::string::npos) << "attachment CRCs not verified:\n" << out;
+  EXPECT_NE(out.find(",controller=" + dds_ + "\n"), std::string::npos) << out;
+  ASSERT_EQ(run({"info", file("realtime.mcap")}, "info_realtime.log", out), 0) << out;
+  EXPECT_NE(out.find("mode = realtime"), std::string::npos) << out;
+  EXPECT_NE(out.find("qos.reliability=best_effort"), std::string::npos) << out;
+}
+
+TEST_F(RecordedStacks, SimFromALockstepRecordingIsBitIdentical) {
+  std::string out;
+  ASSERT_EQ(run({"sim", "--from", file("lockstep.mcap")}, "from.log", out), 0) << out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"((\d+) of the re-run's (\d+) steps recorded and bit-identical)")))
+      << out;
+  EXPECT_EQ(m[1].str(), m[2].str()) << out;
+  EXPECT_EQ(m[2].str(), "2000") << out;  // 2 s at 1 kHz: every step recorded and reproduced
+  EXPECT_NE(out.find("| recorded (rbf_smc) | re-run (rbf_smc) |"), std::string::npos) << out;
+  EXPECT_EQ(out.find("first difference"), std::string::npos) << out;
+}
+
+TEST_F(RecordedStacks, SimFromWithAnotherControllerIsAWhatIf) {
+  std::string out;
+  ASSERT_EQ(run({"sim", "--from", file("lockstep.mcap"), "--controller", config_dir() + "/controllers/wavelet.yaml"},
+                "whatif.log", out),
+            0)
+      << out;
+  EXPECT_NE(out.find("| recorded (rbf_smc) | what-if (wavelet) |"), std::string::npos) << out;
+  EXPECT_EQ(out.find("bit-identical"), std::string::npos) << "a what-if is not compared step by step:\n" << out;
+  // The rows carry numbers for both: the what-if's RMS error differs from the recorded one.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(\| RMS e, t≥1 s \[rad\] \| 1 \| ([^ ]+) \| ([^ ]+) \|)"))) << out;
+  EXPECT_NE(m[1].str(), m[2].str()) << out;
+}
+
+TEST_F(RecordedStacks, ReplayIntoADefaultRecordGivesTheSameMessages) {
+  for (const std::string mode : {"lockstep", "realtime"}) {
+    SCOPED_TRACE(mode);
+    const std::string copy = file(mode + "_copy.mcap");
+    // Both with their defaults (lockstep QoS), on a fresh domain.
+    Child recorder({adaptarm_exe(), "record", "-o", copy, "--domain", domain(1), "--partition", partition()}, {},
+                   file(mode + "_record.log"));
+    std::string out;
+    const int replay_rc = run({"replay", file(mode + ".mcap"), "--wait-for-readers", "--domain", domain(1),
+                               "--partition", partition()},
+                              mode + "_replay.log", out);
+    ASSERT_EQ(replay_rc, 0) << out;
+    ASSERT_EQ(recorder.wait(60), 0) << read_file(file(mode + "_record.log"));  // stops after the replayed run_end
+
+    const auto original = payloads_by_topic(file(mode + ".mcap"));
+    const auto copied = payloads_by_topic(copy);
+    ASSERT_GE(original.count("adaptarm/joint_state"), 1u);
+    EXPECT_GT(original.at("adaptarm/joint_state").size(), 500u);  // not an empty pass
+    for (const auto& [topic, messages] : original) {
+      ASSERT_EQ(copied.count(topic), 1u) << topic << " not in the copy";
+      const auto& got = copied.at(topic);
+      EXPECT_EQ(got.size(), messages.size()) << topic;
+      for (std::size_t i = 0; i < std::min(got.size(), messages.size()); ++i) {
+        if (got[i] != messages[i]) {
+          ADD_FAILURE() << topic << ": message " << i << " differs";
+          break;
+        }
+      }
+    }
+  }
+}
+
+TEST_F(RecordedStacks, RecordRefusesAnExistingOutputWithoutOverwrite) {
+  const auto size = std::filesystem::file_size(file("lockstep.mcap"));
+  std::string out;
+  EXPECT_NE(run({"record", "-o", file("lockstep.mcap"), "--domain", domain(1), "--partition", partition()},
+                "refuse.log", out),
+            0);
+  EXPECT_NE(out.find("exists: pass --overwrite to replace it"), std::string::npos) << out;
+  EXPECT_EQ(std::filesystem::file_size(file("lockstep.mcap")), size);
+}
+
+}  // namespace
+}  // namespace adaptarm::report
