@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace adaptarm::report {
@@ -49,6 +50,21 @@ int qd_column(int dof, int j) { return 2 + dof + j; }
 int e_column(int dof, int j) { return 2 + 2 * dof + j; }
 int tau_column(int dof, int j) { return 2 + 3 * dof + j; }
 int norm_column(int dof, int k) { return 2 + 4 * dof + k; }  // k: 0 M̂, 1 Ĉ, 2 Ĝ
+int s_column(int dof, int j) { return 5 + 4 * dof + j; }
+int robust_column(int dof, int j) { return 5 + 5 * dof + j; }
+int lyapunov_column(int dof) { return 5 + 6 * dof; }
+int weight_column(int dof, int k) { return 6 + 6 * dof + k; }  // k: weight set
+
+/// Weight sets recorded: the most any step has (0 for methods without adaptive weights).
+std::size_t weight_set_count(const RunSeries& s) {
+  std::size_t n = 0;
+  for (const StepSample& step : s.steps) n = std::max(n, step.weight_norms.size());
+  return n;
+}
+
+double at_or_nan(const std::vector<double>& v, std::size_t i) {
+  return i < v.size() ? v[i] : std::numeric_limits<double>::quiet_NaN();
+}
 
 void write_series_csv(const RunSeries& s, const fs::path& path) {
   std::ofstream out(path);
@@ -56,13 +72,26 @@ void write_series_csv(const RunSeries& s, const fs::path& path) {
   for (const char* name : {"q", "q_desired", "e", "tau"}) {
     for (int j = 0; j < s.dof; ++j) out << ',' << name << j + 1;
   }
-  out << ",m_hat_norm,c_hat_norm,g_hat_norm\n";
+  out << ",m_hat_norm,c_hat_norm,g_hat_norm";
+  for (const char* name : {"s", "robust"}) {
+    for (int j = 0; j < s.dof; ++j) out << ',' << name << j + 1;
+  }
+  out << ",lyapunov";
+  const std::size_t weight_sets = weight_set_count(s);
+  for (std::size_t k = 0; k < weight_sets; ++k) out << ",weight_norm" << k + 1;
+  out << '\n';
   for (const StepSample& step : s.steps) {
     out << number(step.t);
     for (const auto* v : {&step.q, &step.q_desired, &step.error, &step.tau}) {
       for (double x : *v) out << ',' << number(x);
     }
-    out << ',' << number(step.m_hat_norm) << ',' << number(step.c_hat_norm) << ',' << number(step.g_hat_norm) << '\n';
+    out << ',' << number(step.m_hat_norm) << ',' << number(step.c_hat_norm) << ',' << number(step.g_hat_norm);
+    for (const auto* v : {&step.s, &step.robust}) {
+      for (int j = 0; j < s.dof; ++j) out << ',' << number(at_or_nan(*v, static_cast<std::size_t>(j)));
+    }
+    out << ',' << number(step.lyapunov);
+    for (std::size_t k = 0; k < weight_sets; ++k) out << ',' << number(at_or_nan(step.weight_norms, k));
+    out << '\n';
   }
   if (!out) throw ReportError("cannot write " + path.string());
 }
@@ -243,6 +272,40 @@ std::vector<std::string> write_run_figures(const RunSeries& s, const std::string
     gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel \"tau [N m]\"\n"
        << "plot " << quoted(series_csv) << " using 1:" << tau_column(s.dof, j) << " with lines lw 1 lc rgb \"#2ca02c\" title \"tau commanded\"\n";
   });
+  // What readers of an adaptive-control paper look for: the sliding variable, the robust term,
+  // the weight norms and the Lyapunov function.
+  joint_figure("sliding", "Sliding variable s = de/dt + lambda e", [&](int j) {
+    gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel \"s [rad/s]\"\n"
+       << "plot " << quoted(series_csv) << " using 1:" << s_column(s.dof, j) << " with lines lw 1.2 lc rgb \"#9467bd\" title \"s\"\n";
+  });
+  joint_figure("robust", "Robust term Ks sw(s)", [&](int j) {
+    gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel \"robust [N m]\"\n"
+       << "plot " << quoted(series_csv) << " using 1:" << robust_column(s.dof, j) << " with lines lw 1 lc rgb \"#8c564b\" title \"robust term\"\n";
+  });
+  const std::size_t weight_sets = weight_set_count(s);
+  if (weight_sets > 0) {
+    const std::string png = s.name + "_weights.png";
+    pngs.push_back((fs::path(dir) / png).string());
+    gp << terminal(1) << "set output " << quoted(png) << "\n" << marker_commands(s.markers)
+       << "set title " << quoted("Adaptive weight norms ||W^_i||_F: " + run_title(s)) << "\nset ylabel \"||W^_i||_F\"\nplot ";
+    for (std::size_t k = 0; k < weight_sets; ++k) {
+      gp << (k ? ", \\\n     " : "") << quoted(series_csv) << " using 1:" << weight_column(s.dof, static_cast<int>(k))
+         << " with lines lw 1.2 title " << quoted("||W^_" + std::to_string(k + 1) + "||");
+    }
+    gp << "\n\n";
+  }
+  {
+    // V > 0 spans decades as the run converges: a log axis when every recorded V is positive.
+    bool positive = !s.steps.empty();
+    for (const StepSample& step : s.steps) positive = positive && step.lyapunov > 0;
+    const std::string png = s.name + "_lyapunov.png";
+    pngs.push_back((fs::path(dir) / png).string());
+    gp << terminal(1) << "set output " << quoted(png) << "\n" << marker_commands(s.markers)
+       << (positive ? "set logscale y\n" : "") << "set title " << quoted("Lyapunov function V(t) (paper eq 20): " + run_title(s))
+       << "\nset ylabel \"V\"\nplot " << quoted(series_csv) << " using 1:" << lyapunov_column(s.dof)
+       << " with lines lw 1.5 lc rgb \"#d62728\" title \"V\"\n"
+       << (positive ? "unset logscale y\n" : "") << "\n";
+  }
 
   // ‖M̂‖/‖Ĉ‖/‖Ĝ‖ beside the plant's true norms; a curve only if it has data (PD has no estimates).
   const bool has_estimate[3] = {any_finite(s.steps, &StepSample::m_hat_norm), any_finite(s.steps, &StepSample::c_hat_norm),
@@ -310,23 +373,30 @@ std::vector<std::string> write_scenario_overlay(const std::string& scenario, con
   std::vector<std::string> pngs;
   std::ostringstream gp;
   gp << "# Scenario " << scenario << ": every recorded controller in one figure per quantity.\n";
-  auto overlay = [&](const std::string& what, const std::string& title, const std::string& ylabel, auto&& column) {
+  // `y(j)`: the gnuplot `using` expression of the y value of joint j.
+  auto overlay = [&](const std::string& what, const std::string& title, const std::string& ylabel, auto&& y,
+                     bool log_y = false) {
     const std::string png = file_safe(scenario) + "_compare_" + what + ".png";
     pngs.push_back((fs::path(dir) / png).string());
-    gp << terminal(rows) << "set output " << quoted(png) << "\n"
+    gp << terminal(rows) << "set output " << quoted(png) << "\n" << (log_y ? "set logscale y\n" : "")
        << "set multiplot layout " << rows << "," << cols << " title " << quoted(title + ": scenario " + scenario) << "\n";
     for (int j = 0; j < dof; ++j) {
       gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel " << quoted(ylabel) << "\nplot ";
       for (std::size_t r = 0; r < runs.size(); ++r) {
-        gp << (r ? ", \\\n     " : "") << quoted(runs[r]->name + "_series.csv") << " using 1:" << column(j)
+        gp << (r ? ", \\\n     " : "") << quoted(runs[r]->name + "_series.csv") << " using 1:" << y(j)
            << " with lines lw 1.2 lc rgb " << quoted(palette[r % std::size(palette)]) << " title " << quoted(label(runs[r]));
       }
       gp << "\n";
     }
-    gp << "unset multiplot\n\n";
+    gp << "unset multiplot\n" << (log_y ? "unset logscale y\n" : "") << "\n";
   };
-  overlay("errors", "Tracking errors e = q_d - q", "e [rad]", [&](int j) { return e_column(dof, j); });
-  overlay("torques", "Control torques", "tau [N m]", [&](int j) { return tau_column(dof, j); });
+  const auto column = [](int c) { return std::to_string(c); };
+  overlay("errors", "Tracking errors e = q_d - q", "e [rad]", [&](int j) { return column(e_column(dof, j)); });
+  // On a linear axis the best controllers' sub-mrad errors are one flat line at 0; on a log axis
+  // of |e| they are decades apart.
+  overlay("log_errors", "Tracking error |e| on a log scale", "|e| [rad]",
+          [&](int j) { return "(abs($" + column(e_column(dof, j)) + "))"; }, /*log_y=*/true);
+  overlay("torques", "Control torques", "tau [N m]", [&](int j) { return column(tau_column(dof, j)); });
   const std::string script = file_safe(scenario) + "_compare.gp";
   std::ofstream(fs::path(dir) / script) << gp.str();
   run_gnuplot(gnuplot, dir, script);

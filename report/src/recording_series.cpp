@@ -231,6 +231,10 @@ RunSeries build_series(const DecodedRecording& rec) {
     step.m_hat_norm = status->m_hat_norm;
     step.c_hat_norm = status->c_hat_norm;
     step.g_hat_norm = status->g_hat_norm;
+    step.s = status->s;
+    step.robust = status->robust;
+    step.weight_norms = status->weight_norms;
+    step.lyapunov = status->lyapunov;
     const auto dof = static_cast<std::size_t>(series.dof);
     if (step.error.size() != dof || step.tau.size() != dof || step.q_desired.size() != dof || step.q.size() != dof) {
       throw ReportError(rec.source + ": step " + std::to_string(seq) + ": joint counts disagree (error " +

@@ -99,12 +99,13 @@ bool finite_metrics(const metrics::RunMetrics& m) {
 }
 
 void expect_every_figure(const ReportResult& r, const std::string& dir, const std::string& name) {
-  for (const std::string figure : {"_positions", "_errors", "_torques", "_norms"}) {
+  for (const std::string figure :
+       {"_positions", "_errors", "_torques", "_norms", "_sliding", "_robust", "_weights", "_lyapunov"}) {
     const std::string png = dir + "/" + name + figure + ".png";
     ASSERT_TRUE(fs::exists(png)) << png;
     EXPECT_GT(fs::file_size(png), 10'000u) << png;
   }
-  EXPECT_EQ(r.files.size(), 2u + 4u + 2u);
+  EXPECT_EQ(r.files.size(), 2u + 8u + 3u);  // tables, one run's figures, the scenario overlays
 }
 
 TEST(RealtimeSeries, ReportGivesFiniteMetricsAndEveryFigure) {

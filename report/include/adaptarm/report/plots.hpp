@@ -16,12 +16,15 @@ std::string find_gnuplot();
 /// error output if it fails.
 void run_gnuplot(const std::string& gnuplot, const std::string& dir, const std::string& script);
 
-/// Writes NAME_series.csv (t, q, q_d, e, τ, ‖M̂‖, ‖Ĉ‖, ‖Ĝ‖ per step), NAME_truth.csv, NAME.gp and
-/// NAME_positions.png, NAME_errors.png, NAME_torques.png and (when estimates or truth were
-/// recorded) NAME_norms.png into `dir`, with the markers drawn; NAME = series.name. Returns the PNG paths.
+/// Writes NAME_series.csv (t, q, q_d, e, τ, ‖M̂‖, ‖Ĉ‖, ‖Ĝ‖, s, robust term, V, ‖Ŵ_i‖ per step),
+/// NAME_truth.csv, NAME.gp and NAME_positions.png, NAME_errors.png, NAME_torques.png,
+/// NAME_sliding.png (s), NAME_robust.png, NAME_lyapunov.png (V(t), log axis when V > 0), and
+/// when recorded NAME_weights.png (‖Ŵ_i‖_F) and NAME_norms.png (estimates or truth) into `dir`,
+/// with the markers drawn; NAME = series.name. Returns the PNG paths.
 std::vector<std::string> write_run_figures(const RunSeries& series, const std::string& dir, const std::string& gnuplot);
 
-/// One figure per quantity with a line per run: SCENARIO_compare_errors.png and
+/// One figure per quantity with a line per run: SCENARIO_compare_errors.png,
+/// SCENARIO_compare_log_errors.png (|e| on a log axis, where the best controllers differ) and
 /// SCENARIO_compare_torques.png, from the NAME_series.csv files write_run_figures() wrote into
 /// `dir`. Runs must share the joint count. Returns the PNG paths.
 std::vector<std::string> write_scenario_overlay(const std::string& scenario, const std::vector<const RunSeries*>& runs,

@@ -48,6 +48,9 @@ struct StepSample {
   std::vector<double> q_desired, error;  ///< [rad]
   std::vector<double> tau;               ///< commanded [N·m]
   double m_hat_norm = 0, c_hat_norm = 0, g_hat_norm = 0;  ///< NaN when the method has none
+  std::vector<double> s, robust;      ///< sliding variable [rad/s], robust term [N·m] (ControllerStatus)
+  std::vector<double> weight_norms;   ///< ‖Ŵ_i‖_F per weight set; empty for PD / computed torque
+  double lyapunov = 0;                ///< V of paper eq 20
 };
 
 struct TruthSample {
