@@ -301,10 +301,10 @@ std::vector<std::string> write_run_figures(const RunSeries& s, const std::string
     const std::string png = s.name + "_lyapunov.png";
     pngs.push_back((fs::path(dir) / png).string());
     gp << terminal(1) << "set output " << quoted(png) << "\n" << marker_commands(s.markers)
-       << (positive ? "set logscale y\n" : "") << "set title " << quoted("Lyapunov function V(t) (paper eq 20): " + run_title(s))
+       << (positive ? "set logscale y\nset format y \"%g\"\n" : "") << "set title " << quoted("Lyapunov function V(t) (paper eq 20): " + run_title(s))
        << "\nset ylabel \"V\"\nplot " << quoted(series_csv) << " using 1:" << lyapunov_column(s.dof)
        << " with lines lw 1.5 lc rgb \"#d62728\" title \"V\"\n"
-       << (positive ? "unset logscale y\n" : "") << "\n";
+       << (positive ? "unset logscale y\nset format y\n" : "") << "\n";
   }
 
   // ‖M̂‖/‖Ĉ‖/‖Ĝ‖ beside the plant's true norms; a curve only if it has data (PD has no estimates).
@@ -378,7 +378,7 @@ std::vector<std::string> write_scenario_overlay(const std::string& scenario, con
                      bool log_y = false) {
     const std::string png = file_safe(scenario) + "_compare_" + what + ".png";
     pngs.push_back((fs::path(dir) / png).string());
-    gp << terminal(rows) << "set output " << quoted(png) << "\n" << (log_y ? "set logscale y\n" : "")
+    gp << terminal(rows) << "set output " << quoted(png) << "\n" << (log_y ? "set logscale y\nset format y \"%g\"\n" : "")
        << "set multiplot layout " << rows << "," << cols << " title " << quoted(title + ": scenario " + scenario) << "\n";
     for (int j = 0; j < dof; ++j) {
       gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel " << quoted(ylabel) << "\nplot ";
@@ -388,7 +388,7 @@ std::vector<std::string> write_scenario_overlay(const std::string& scenario, con
       }
       gp << "\n";
     }
-    gp << "unset multiplot\n" << (log_y ? "unset logscale y\n" : "") << "\n";
+    gp << "unset multiplot\n" << (log_y ? "unset logscale y\nset format y\n" : "") << "\n";
   };
   const auto column = [](int c) { return std::to_string(c); };
   overlay("errors", "Tracking errors e = q_d - q", "e [rad]", [&](int j) { return column(e_column(dof, j)); });

@@ -27,11 +27,17 @@ using adaptarm::testing::config_dir;
 using adaptarm::testing::read_file;
 using adaptarm::testing::run_adaptarm;
 
-/// Each topic's message payloads in log-time order.
-std::map<std::string, std::vector<std::vector<std::uint8_t>>> payloads_by_topic(const std::string& path) {
-  std::map<std::string, std::vector<std::vector<std::uint8_t>>> out;
+struct Sample {
+  std::uint32_t sequence;
+  std::uint64_t log_time;
+  std::vector<std::uint8_t> data;
+};
+
+/// Each topic's messages in log-time order.
+std::map<std::string, std::vector<Sample>> samples_by_topic(const std::string& path) {
+  std::map<std::string, std::vector<Sample>> out;
   recorder::McapReader::open(path).read_messages({}, [&](const recorder::MessageView& m) {
-    out[m.channel.topic].emplace_back(m.data, m.data + m.size);
+    out[m.channel.topic].push_back({m.sequence, m.log_time, {m.data, m.data + m.size}});
   });
   return out;
 }
@@ -153,8 +159,8 @@ TEST_F(RecordedStacks, ReplayIntoADefaultRecordGivesTheSameMessages) {
     ASSERT_EQ(replay_rc, 0) << out;
     ASSERT_EQ(recorder.wait(60), 0) << read_file(file(mode + "_record.log"));  // stops after the replayed run_end
 
-    const auto original = payloads_by_topic(file(mode + ".mcap"));
-    const auto copied = payloads_by_topic(copy);
+    const auto original = samples_by_topic(file(mode + ".mcap"));
+    const auto copied = samples_by_topic(copy);
     ASSERT_GE(original.count("adaptarm/joint_state"), 1u);
     EXPECT_GT(original.at("adaptarm/joint_state").size(), 500u);  // not an empty pass
     for (const auto& [topic, messages] : original) {
@@ -162,8 +168,11 @@ TEST_F(RecordedStacks, ReplayIntoADefaultRecordGivesTheSameMessages) {
       const auto& got = copied.at(topic);
       EXPECT_EQ(got.size(), messages.size()) << topic;
       for (std::size_t i = 0; i < std::min(got.size(), messages.size()); ++i) {
-        if (got[i] != messages[i]) {
-          ADD_FAILURE() << topic << ": message " << i << " differs";
+        if (got[i].data != messages[i].data) {
+          ADD_FAILURE() << topic << ": message " << i << " differs: sequence " << got[i].sequence << " at "
+                        << got[i].log_time << ", recorded " << messages[i].sequence << " at " << messages[i].log_time
+                        << "; next " << (i + 1 < got.size() ? got[i + 1].sequence : 0) << " / "
+                        << (i + 1 < messages.size() ? messages[i + 1].sequence : 0);
           break;
         }
       }
