@@ -29,7 +29,7 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--start-offset", o->replay.start_offset_s, "Skip the first S seconds of the recording")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_flag("--wait-for-readers", o->wait_for_readers, "Wait until every replayed topic has a matched reader");
+  cmd->add_flag("--wait-for-readers", o->wait_for_readers, "Wait until every replayed topic has a matched reader, and it acknowledged the topic's first sample");
   cmd->add_option("--reader-timeout", o->reader_timeout, "How long --wait-for-readers waits [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -45,6 +45,8 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
       }
       auto participant = o->stack.participant();
       report::SteadyReplayClock clock;
+      // With --wait-for-readers, also until the readers acknowledged each topic's first sample.
+      if (o->wait_for_readers) o->replay.first_ack_timeout_s = o->reader_timeout;
       report::Replayer replayer(reader, *participant, o->stack.stack(), o->replay, clock);
       for (const std::string& why : replayer.skipped()) spdlog::warn("not replayed: {}", why);
       for (const report::ReplayTopic& t : replayer.topics()) {

@@ -175,6 +175,7 @@ std::uint64_t Replayer::run(const std::atomic<bool>& stop, const std::function<v
   progress.per_loop = per_loop_;
   progress.duration_s = duration_s_;
   const std::uint64_t first_log = window_start_ - static_cast<std::uint64_t>(std::llround(options_.start_offset_s * 1e9));
+  std::vector<bool> first_sent(topics_.size(), false);
   try {
     for (int pass = 0; pass == 0 || options_.loop; ++pass) {
       progress.loop = pass;
@@ -190,6 +191,12 @@ std::uint64_t Replayer::run(const std::atomic<bool>& stop, const std::function<v
         transport::RawPublisher& publisher = *publishers_[static_cast<std::size_t>(publisher_of_channel_[m.channel.id])];
         const transport::Status status = publisher.publish(m.data, m.size);
         if (!status) throw std::runtime_error("replay: " + publisher.topic_name() + ": sample refused: " + status.message());
+        const auto index = static_cast<std::size_t>(publisher_of_channel_[m.channel.id]);
+        if (options_.first_ack_timeout_s > 0 && pass == 0 && !first_sent[index]) {
+          first_sent[index] = true;
+          publisher.wait_for_acknowledgments(
+              std::chrono::milliseconds(std::llround(options_.first_ack_timeout_s * 1e3)));
+        }
         ++progress.published;
         progress.log_time_s = static_cast<double>(m.log_time - first_log) / 1e9;
         if (on_progress) on_progress(progress);

@@ -42,6 +42,14 @@ std::map<std::string, std::vector<Sample>> samples_by_topic(const std::string& p
   return out;
 }
 
+bool complete_recording(const std::string& path) {
+  try {
+    return recorder::McapReader::open(path).mode() == recorder::ReadMode::Indexed;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 class RecordedStacks : public ::testing::Test {
  protected:
   // One lockstep and one realtime run of a 2 s nominal case, shared by the tests.
@@ -74,7 +82,10 @@ class RecordedStacks : public ::testing::Test {
                               "--wait-for-status-readers, \"2\"] }\n";
       const std::string log = dir_->file(mode + "_launch.log");
       const int rc = run_adaptarm({"launch", stack, "--grace", "5"}, log, 120);
-      if (rc != 0) setup_failure_ += mode + " stack failed (rc " + std::to_string(rc) + "): " + read_file(log);
+      // A realtime run on a loaded machine may end in an e-stop (late commands): its recording is
+      // still a realtime recording to replay, as long as the recorder closed it.
+      const bool usable = rc == 0 || (mode == "realtime" && complete_recording(dir_->file(mode + ".mcap")));
+      if (!usable) setup_failure_ += mode + " stack failed (rc " + std::to_string(rc) + "): " + read_file(log);
     }
   }
   static void TearDownTestSuite() { dir_.reset(); }

@@ -38,6 +38,11 @@ struct ReplayOptions {
   /// Topic suffixes ("joint_state") or recorded topic names ("adaptarm/joint_state"); empty = all.
   std::vector<std::string> topics;
   double start_offset_s = 0;  ///< skip the first S seconds of log time (from the first message)
+  /// > 0: after the first sample of each topic, wait up to this long until every matched reader
+  /// acknowledged it. A writer reports a match when it discovered the reader, possibly before
+  /// the reader discovered the writer; samples sent in between were seen lost at the start of a
+  /// replay into a recorder. An acknowledgment means both sides have matched.
+  double first_ack_timeout_s = 0;
 };
 
 struct ReplayProgress {
