@@ -9,6 +9,7 @@
 #include "adaptarm/launch/process_group.hpp"
 #include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/transport/builtin_backends.hpp"
+#include "adaptarm/transport/participant.hpp"
 #include "commands.hpp"
 #include "launch_stack.hpp"
 
@@ -106,6 +107,10 @@ void register_launch(CLI::App& app, std::function<int()>& run) {
         const auto eq = s.find('=');
         if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects KEY=VALUE, got '" + s + "'");
         overrides[s.substr(0, eq)] = s.substr(eq + 1);
+      }
+      // Like a process's --domain: --set domain=N, else $ADAPTARM_DOMAIN_ID, else the stack's.
+      if (const auto env_domain = transport::environment_domain_id(); env_domain && overrides.count("domain") == 0) {
+        overrides["domain"] = std::to_string(*env_domain);
       }
       std::cout << "[launch] stack '" << stack.name << "': " << stack.processes.size() << " processes\n";
       const StackOutcome outcome = run_stack(stack_processes(stack, overrides), std::cout, o->grace);

@@ -63,7 +63,8 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
     cmd.add_option("--scenario", scenario_file, "Scenario file (overrides --run)")->check(CLI::ExistingFile);
   }
   cmd.add_option("--dds", dds, "DDS vendor: fastdds | cyclonedds | inmemory (default: $ADAPTARM_DDS, else the first built)");
-  cmd.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  domain_option_ = cmd.add_option("--domain", domain, "DDS domain id (default: $ADAPTARM_DOMAIN_ID, else 0)")
+                       ->check(CLI::Range(0, 232));
   cmd.add_option("--prefix", prefix, "Topic prefix")->capture_default_str();
   cmd.add_option("--partition", partition, "DDS partition (several stacks on one domain)");
   cmd.add_option("--vendor-config", vendor_config, "Fast DDS XML profile or Cyclone config passed to the vendor");
@@ -121,12 +122,16 @@ std::unique_ptr<transport::Participant> StackOptions::participant(bool bulk_rece
   transport::register_builtin_backends();
   transport::TransportConfig t;
   t.vendor = dds.empty() ? transport::default_vendor() : transport::vendor_from_string(dds);
-  t.domain_id = domain;
+  t.domain_id = domain_id();
   t.topic_prefix = prefix;
   t.partition = partition;
   t.vendor_config_file = vendor_config;
   t.bulk_receiver = bulk_receiver;
   return transport::make_participant(t);
+}
+
+int StackOptions::domain_id() const {
+  return domain_option_ && domain_option_->count() > 0 ? domain : transport::environment_domain_id().value_or(0);
 }
 
 std::string StackOptions::pick(const std::string& flag, const std::string& run_key) const {

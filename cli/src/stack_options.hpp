@@ -21,7 +21,7 @@ struct StackOptions {
   std::string run_file, robot_file, controller_file, scenario_file;
   // transport
   std::string dds;  ///< empty: $ADAPTARM_DDS or the first built vendor
-  int domain = 0;
+  int domain = 0;  ///< the --domain flag; the domain used is domain_id()
   std::string prefix = "adaptarm/";
   std::string partition;
   std::string vendor_config;
@@ -42,6 +42,8 @@ struct StackOptions {
   nodes::StackSettings stack() const;
   /// `bulk_receiver`: see TransportConfig::bulk_receiver (the recorder).
   std::unique_ptr<transport::Participant> participant(bool bulk_receiver = false) const;
+  /// --domain if given, else $ADAPTARM_DOMAIN_ID (transport::environment_domain_id()), else 0.
+  int domain_id() const;
   /// robot/controller/scenario from --run, each overridable by its own flag; the scenario is bound
   /// to the robot. Throws config::ConfigError if a needed file is missing.
   config::RobotConfig robot() const;
@@ -52,6 +54,7 @@ struct StackOptions {
  private:
   std::string pick(const std::string& flag, const std::string& run_key) const;
   CLI::Option* period_option_ = nullptr;  // unset on the command line: the run file's period
+  CLI::Option* domain_option_ = nullptr;  // unset on the command line: $ADAPTARM_DOMAIN_ID
 };
 
 }  // namespace adaptarm::cli

@@ -1,9 +1,12 @@
 #include "adaptarm/transport/participant.hpp"
 
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 #include "adaptarm/transport/backend_registry.hpp"
 #include "deadline_watchdog.hpp"
@@ -78,6 +81,19 @@ Vendor default_vendor() {
     if (factory_of(vendor) != nullptr) return vendor;
   }
   return Vendor::kInMemory;
+}
+
+std::optional<int> environment_domain_id() {
+  const char* env = std::getenv("ADAPTARM_DOMAIN_ID");
+  if (env == nullptr || *env == '\0') return std::nullopt;
+  const std::string_view text(env);
+  int domain = -1;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), domain);
+  if (error != std::errc() || end != text.data() + text.size() || domain < 0 || domain > 232) {
+    throw std::invalid_argument("ADAPTARM_DOMAIN_ID='" + std::string(text) +
+                                "': not a DDS domain id (an integer in 0..232)");
+  }
+  return domain;
 }
 
 std::unique_ptr<Participant> make_participant(const TransportConfig& config) {

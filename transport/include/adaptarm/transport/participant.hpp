@@ -41,6 +41,10 @@ std::vector<Vendor> available_vendors();
 /// Environment ADAPTARM_DDS if set (throws if it names an unknown vendor), else the first
 /// registered DDS backend (Fast DDS, then Cyclone DDS), else in-memory.
 Vendor default_vendor();
+/// Environment ADAPTARM_DOMAIN_ID, nullopt when unset or empty; throws std::invalid_argument
+/// naming the variable and its value unless it is an integer in 0..232. Like ROS_DOMAIN_ID: the
+/// domain of every process started from this shell whose --domain does not say otherwise.
+std::optional<int> environment_domain_id();
 
 struct TransportConfig {
   Vendor vendor = Vendor::kInMemory;
