@@ -23,6 +23,11 @@ target_compile_options(adaptarm_warnings INTERFACE
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
+include(cmake/AdaptarmInstall.cmake)  # adaptarm_install_library(): install rules, find_package(adaptarm)
+include(cmake/AdaptarmVersion.cmake)  # adaptarm::version: --version, git describe
+adaptarm_install_library(adaptarm_warnings)
+adaptarm_install_library(adaptarm_version)
+
 if(ADAPTARM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -48,3 +53,6 @@ foreach(dir bench tests)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+adaptarm_install_package()            # adaptarmConfig.cmake, config/ and docs/ (docs/install.md)
+include(cmake/AdaptarmPackage.cmake)  # `cpack` → adaptarm_<version>_<arch>.deb

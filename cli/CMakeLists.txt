@@ -15,13 +15,14 @@ add_library(adaptarm_cli_verbs STATIC
   src/cmd_replay.cpp
   src/cmd_report.cpp)
 target_link_libraries(adaptarm_cli_verbs
-  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::bridge adaptarm::report adaptarm::launch adaptarm::transport_all CLI11::CLI11
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::bridge adaptarm::report adaptarm::launch adaptarm::transport_all adaptarm::version CLI11::CLI11
   PRIVATE adaptarm_warnings)
 
 target_compile_definitions(adaptarm_cli_verbs PRIVATE ADAPTARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(adaptarm src/main.cpp)
 target_link_libraries(adaptarm PRIVATE adaptarm_cli_verbs adaptarm_warnings)
+install(TARGETS adaptarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(verb plant controller supervisor recorder)
   add_executable(adaptarm-${verb} src/main.cpp)
   set(single_verb ${verb})
@@ -30,4 +31,5 @@ foreach(verb plant controller supervisor recorder)
   endif()
   target_compile_definitions(adaptarm-${verb} PRIVATE ADAPTARM_SINGLE_VERB="${single_verb}")
   target_link_libraries(adaptarm-${verb} PRIVATE adaptarm_cli_verbs adaptarm_warnings)
+  install(TARGETS adaptarm-${verb} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -15,6 +15,7 @@ target_include_directories(adaptarm_controller PUBLIC
 target_link_libraries(adaptarm_controller
   PUBLIC Eigen3::Eigen adaptarm::plant
   PRIVATE adaptarm_warnings)
+adaptarm_install_library(adaptarm_controller DEPENDS "Eigen3 3.4 NO_MODULE")
 
 # Tuning / boundary-layer study of docs/control-law.md (uses the plant simulator).
 add_executable(controller_study tools/controller_study.cpp)

@@ -11,7 +11,8 @@ add_library(adaptarm_nodes STATIC
   src/ros2_joint_states.cpp
   src/recording_metadata.cpp)
 add_library(adaptarm::nodes ALIAS adaptarm_nodes)
-target_include_directories(adaptarm_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(adaptarm_nodes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(adaptarm_nodes
   PUBLIC adaptarm::sim adaptarm::config adaptarm::supervisor adaptarm::transport adaptarm::mcap spdlog::spdlog
   PRIVATE adaptarm_warnings)
+adaptarm_install_library(adaptarm_nodes DEPENDS spdlog)

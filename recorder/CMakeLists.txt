@@ -28,7 +28,7 @@ add_library(adaptarm_mcap
   src/topic_schemas.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/adaptarm_idl_text.cpp)
 add_library(adaptarm::mcap ALIAS adaptarm_mcap)
-target_include_directories(adaptarm_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(adaptarm_mcap PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(adaptarm_mcap PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 adaptarm_warnings
                                     PUBLIC Threads::Threads)
@@ -41,3 +41,4 @@ if(NOT git_rc EQUAL 0)
 endif()
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "ADAPTARM_VERSION=\"${PROJECT_VERSION}\";ADAPTARM_GIT_DESCRIBE=\"${ADAPTARM_GIT_DESCRIBE}\"")
+adaptarm_install_library(adaptarm_mcap DEPENDS Threads PKG_CONFIG "ZSTD libzstd" "LZ4 liblz4")

@@ -15,6 +15,8 @@ endif()
 
 # Deployment (compose, secure mode, rogue publishers) and the libFuzzer harnesses.
 add_subdirectory(deploy)
+# The installed prefix and a project built against it (examples/embed_controller).
+add_subdirectory(install)
 add_subdirectory(fuzz)
 # Two hosts in two network namespaces joined by a veth pair (SPEC §9).
 add_subdirectory(netns)

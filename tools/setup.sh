@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git file
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   liborocos-kdl-dev liburdfdom-dev
   libfastrtps-dev fastddsgen fastdds-tools libssl-dev default-jre-headless

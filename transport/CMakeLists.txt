@@ -9,8 +9,9 @@ add_library(adaptarm_transport
   src/deadline_watchdog.cpp
   src/in_memory.cpp)
 add_library(adaptarm::transport ALIAS adaptarm_transport)
-target_include_directories(adaptarm_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(adaptarm_transport PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(adaptarm_transport PUBLIC Threads::Threads PRIVATE adaptarm_warnings)
+adaptarm_install_library(adaptarm_transport DEPENDS Threads)
 
 set(ADAPTARM_IDL ${PROJECT_SOURCE_DIR}/idl/adaptarm.idl)
 set(ADAPTARM_TRANSPORT_BACKENDS "")
@@ -25,6 +26,7 @@ if(ADAPTARM_WITH_FASTDDS AND fastrtps_FOUND AND fastcdr_FOUND)
   target_link_libraries(adaptarm_transport_fastdds
     PUBLIC adaptarm_transport PRIVATE fastrtps fastcdr adaptarm_warnings)
   list(APPEND ADAPTARM_TRANSPORT_BACKENDS adaptarm_transport_fastdds)
+  adaptarm_install_library(adaptarm_transport_fastdds DEPENDS fastcdr fastrtps)
 
   # fastddsgen's own serializer, generated WITHOUT -typeobject (its TYPE_INFORMATION breaks
   # Cyclone 0.10 discovery). The backend writes our CDR bytes; these generated types are the
@@ -61,15 +63,19 @@ if(ADAPTARM_WITH_CYCLONEDDS AND CycloneDDS_FOUND)
   # ROS 2's sensor_msgs/JointState (the opt-in rt/joint_states), as ros2_joint_state.h/.c
   idlc_generate(TARGET adaptarm_cyclonedds_ros2_idl FILES ${PROJECT_SOURCE_DIR}/idl/ros2_joint_state.idl
                 WARNINGS no-implicit-extensibility)
+  # Installed only as the backend's link dependency: the generated headers stay in the build tree.
   add_library(adaptarm_cyclonedds_types STATIC)
-  target_link_libraries(adaptarm_cyclonedds_types PRIVATE adaptarm_cyclonedds_idl adaptarm_cyclonedds_ros2_idl
+  target_link_libraries(adaptarm_cyclonedds_types
+                        PRIVATE $<BUILD_INTERFACE:adaptarm_cyclonedds_idl> $<BUILD_INTERFACE:adaptarm_cyclonedds_ros2_idl>
                         PUBLIC CycloneDDS::ddsc)
-  target_include_directories(adaptarm_cyclonedds_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(adaptarm_cyclonedds_types SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+  adaptarm_install_library(adaptarm_cyclonedds_types DEPENDS CycloneDDS)
 
   add_library(adaptarm_transport_cyclonedds src/cyclonedds/cyclonedds_participant.cpp)
   target_link_libraries(adaptarm_transport_cyclonedds
     PUBLIC adaptarm_transport PRIVATE adaptarm_cyclonedds_types CycloneDDS::ddsc adaptarm_warnings)
   list(APPEND ADAPTARM_TRANSPORT_BACKENDS adaptarm_transport_cyclonedds)
+  adaptarm_install_library(adaptarm_transport_cyclonedds DEPENDS CycloneDDS)
 elseif(ADAPTARM_WITH_CYCLONEDDS)
   message(STATUS "adaptarm transport: CycloneDDS not found, backend not built")
 endif()
@@ -86,4 +92,5 @@ endif()
 if(TARGET adaptarm_transport_cyclonedds)
   target_compile_definitions(adaptarm_transport_all PRIVATE ADAPTARM_HAVE_CYCLONEDDS)
 endif()
+adaptarm_install_library(adaptarm_transport_all)
 message(STATUS "adaptarm transport backends: inmemory ${ADAPTARM_TRANSPORT_BACKENDS}")

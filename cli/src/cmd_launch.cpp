@@ -24,13 +24,15 @@ std::string self_executable() {
 
 std::string config_root() {
   namespace fs = std::filesystem;
-  // The build tree does not copy config/: find it next to the sources (ADAPTARM_SOURCE_DIR), or
-  // in the working directory, or installed beside the executable (docker image).
-  for (const fs::path& p : {fs::path(ADAPTARM_SOURCE_DIR) / "config", fs::current_path() / "config",
-                           fs::path(self_executable()).parent_path() / "../share/adaptarm/config"}) {
+  // Installed: <prefix>/share/adaptarm/config beside <prefix>/bin (cmake --install, the .deb),
+  // whatever the working directory. A build tree copies nothing: the sources' config/.
+  const fs::path installed = fs::path(self_executable()).parent_path() / "../share/adaptarm/config";
+  const fs::path sources = fs::path(ADAPTARM_SOURCE_DIR) / "config";
+  for (const fs::path& p : {installed, sources}) {
     if (fs::exists(p / "runs")) return fs::canonical(p).string();
   }
-  throw config::ConfigError("cannot find the config/ directory (run from the repository root)");
+  throw config::ConfigError("no config/ directory at " + installed.lexically_normal().string() + " (installed) or " +
+                            sources.string() + " (build tree)");
 }
 
 std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stack,

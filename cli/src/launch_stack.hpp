@@ -12,7 +12,7 @@ namespace adaptarm::cli {
 
 /// This executable's path (children run `adaptarm <verb>` of the same build).
 std::string self_executable();
-/// The shipped config/ directory: beside the sources, in the working directory, or installed.
+/// The shipped config/ directory: <prefix>/share/adaptarm/config when installed, else the sources'.
 std::string config_root();
 /// argv/env of each process: the verb, the stack's shared flags (overridden by `overrides`),
 /// then its own args.

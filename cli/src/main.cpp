@@ -4,6 +4,7 @@
 #include <iostream>
 #include <vector>
 
+#include "adaptarm/version.hpp"
 #include "commands.hpp"
 
 // Built twice: as `adaptarm` (every verb) and, with ADAPTARM_SINGLE_VERB="plant" etc., as the
@@ -11,6 +12,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"adaptarm: adaptive RBF-SMC robot-arm control stack over DDS"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("adaptarm ") + adaptarm::version_string());
+  app.fallthrough();  // before the verbs, which inherit it: `adaptarm plant --version` works too
   std::function<int()> run;
   for (auto reg : adaptarm::cli::kAllVerbs) reg(app, run);
   std::vector<char*> args(argv, argv + argc);

@@ -3,3 +3,21 @@ add_test(NAME cli_failed_run
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failed_run_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR} 185)
 # Two lockstep stacks (launch, demo): alone, like the other multi-process tests.
 set_tests_properties(cli_failed_run PROPERTIES TIMEOUT 240 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
+# Process-wide flags: --version on every executable, ADAPTARM_DOMAIN_ID beside --domain.
+set(version_exes $<TARGET_FILE:adaptarm>)
+foreach(verb plant controller supervisor recorder)
+  list(APPEND version_exes $<TARGET_FILE:adaptarm-${verb}>)
+endforeach()
+add_test(NAME cli_version
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/version_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} ${version_exes})
+set_tests_properties(cli_version PROPERTIES TIMEOUT 60)
+# The describe of a source tree that is not a git checkout (a tarball): no git part, or the
+# ADAPTARM_GIT_DESCRIBE given at configure time.
+add_test(NAME cli_version_without_git
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/version_without_git_test.sh ${CMAKE_COMMAND} ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+set_tests_properties(cli_version_without_git PROPERTIES TIMEOUT 60)
+# Bad values, flag precedence, and the variable really choosing the domain of a process and of
+# `launch` (Cyclone DDS, domains 177 and 178, a partition of its own).
+add_test(NAME cli_domain_environment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/domain_environment_test.sh $<TARGET_FILE:adaptarm> ${PROJECT_SOURCE_DIR} 177 178)
+set_tests_properties(cli_domain_environment PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy)
