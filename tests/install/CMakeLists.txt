@@ -17,6 +17,18 @@ add_test(NAME install_embed_controller
 set_tests_properties(install_embed_controller PROPERTIES FIXTURES_REQUIRED adaptarm_installed TIMEOUT 300
                      RESOURCE_LOCK cpu_heavy)
 
+set(backends "")
+foreach(vendor fastdds cyclonedds)
+  if(TARGET adaptarm_transport_${vendor})
+    list(APPEND backends ${vendor})
+  endif()
+endforeach()
+add_test(NAME install_all_components
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/all_components_test.sh ${CMAKE_COMMAND} ${prefix} ${CMAKE_CXX_COMPILER}
+                 "${CMAKE_CXX_COMPILER_LAUNCHER}" ${backends})
+set_tests_properties(install_all_components PROPERTIES FIXTURES_REQUIRED adaptarm_installed TIMEOUT 300
+                     RESOURCE_LOCK cpu_heavy)
+
 # One demo run (recorder, supervisor, plant, controller over DDS, domain 176) from an empty
 # directory: it must find <prefix>/share/adaptarm/config.
 add_test(NAME install_runs_from_any_directory
