@@ -41,5 +41,5 @@ find_program(ADAPTARM_DPKG_DEB dpkg-deb)
 if(ADAPTARM_DPKG_DEB)
   add_test(NAME install_deb_package
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package_test.sh ${CMAKE_CPACK_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
-  set_tests_properties(install_deb_package PROPERTIES TIMEOUT 300 RESOURCE_LOCK cpu_heavy)
+  set_tests_properties(install_deb_package PROPERTIES TIMEOUT 300 RESOURCE_LOCK cpu_heavy SKIP_RETURN_CODE 77)
 endif()

@@ -4,6 +4,9 @@
 # anywhere, its adaptarm runs and finds its configs.
 set -euo pipefail
 cpack=$1 build=$2 version=$3
+for tool in dpkg-shlibdeps file; do  # CPack's shlibdeps needs both (tools/setup.sh installs them)
+  command -v "$tool" >/dev/null || { echo "SKIPPED: $tool is not installed"; exit 77; }
+done
 work=$(mktemp -d "${TMPDIR:-/tmp}/adaptarm_deb.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 (cd "$build" && "$cpack" -G DEB -B "$work" > "$work/cpack.log") || { cat "$work/cpack.log"; exit 1; }
