@@ -5,11 +5,14 @@
 # package, which pulls in the runtime libraries its Depends name (dpkg-shlibdeps).
 FROM debian:bookworm AS build
 ARG JOBS=2
+# The context has no .git: --build-arg GIT_DESCRIBE=$(git describe --tags --always --dirty) puts
+# it into `adaptarm --version`.
+ARG GIT_DESCRIBE=""
 WORKDIR /src
 COPY . .
 # No tests or benchmarks in the image; a fresh build dir whatever the context holds.
 RUN rm -rf build && BUILD_DIR=build JOBS=${JOBS} \
-      CMAKE_ARGS="-DADAPTARM_BUILD_TESTS=OFF -DADAPTARM_BUILD_BENCH=OFF" tools/setup.sh \
+      CMAKE_ARGS="-DADAPTARM_BUILD_TESTS=OFF -DADAPTARM_BUILD_BENCH=OFF -DADAPTARM_GIT_DESCRIBE=${GIT_DESCRIBE}" tools/setup.sh \
  && cd build && cpack -G DEB && mkdir /out && cp adaptarm_*.deb /out/adaptarm.deb \
  && dpkg-deb --field /out/adaptarm.deb Depends
 
