@@ -1,5 +1,6 @@
 add_library(adaptarm_controller
   src/basis.cpp
+  src/arm_scales.cpp
   src/config.cpp
   src/controller.cpp
   src/estimator.cpp

@@ -1,20 +1,27 @@
-// Controller step time (SPEC §10: RBF-SMC structured ≤ 1 µs median at 2 links, ≤ 10 µs at 7).
+// Controller step time (SPEC §10: RBF-SMC structured ≤ 1 µs median at 2 links, ≤ 2 µs at 7).
+// The controllers are the shipped defaults resolved for the paper arm (2 links) and
+// config/robots/seven_dof.urdf (7 links): derived gains, inertia scaling, M̂ projection.
 // Run: bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
 
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/plant/two_link_paper_arm.hpp"
+#include "adaptarm/plant/urdf_arm.hpp"
 
 using namespace adaptarm::control;
 
 namespace {
 void step_loop(benchmark::State& state, const std::string& type, int n) {
-  const adaptarm::plant::TwoLinkPaperArm arm{adaptarm::plant::TwoLinkParams{}};
+  std::unique_ptr<adaptarm::plant::ArmModel> arm;
+  if (n == 2) arm = std::make_unique<adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
+  else arm = adaptarm::plant::load_urdf_arm(ADAPTARM_CONFIG_DIR "/robots/seven_dof.urdf", "base_link", "flange",
+                                            Eigen::Vector3d(0, 0, -9.81));
   const adaptarm::plant::FrictionModel friction;
   ControllerConfig config;
   config.type = type;
-  auto controller = make_controller(config, n, n == 2 ? &arm : nullptr, n == 2 ? &friction : nullptr);
+  config = resolve_for_arm(config, *arm, &friction, 1e-3);
+  auto controller = make_controller(config, n, arm.get(), &friction);
   const SineTrajectory reference = SineTrajectory::paper(n);
   Reference ref;
   Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), qd = Eigen::VectorXd::Zero(n), tau(n);

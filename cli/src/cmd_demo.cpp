@@ -65,8 +65,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       for (const auto& c : o->controllers) {
         controller_files.push_back(shipped_or_path(cfg, "controllers", c));
         for (const auto& k : cases) {
-          (void)config::make_run_config(k.robot.source_file, controller_files.back(), k.scenario.source_file,
-                                        k.control_period, k.plant_substep);
+          (void)config::load_run_config(k.source_file, {"", controller_files.back(), ""});
         }
       }
       const auto t0 = std::chrono::steady_clock::now();
@@ -81,11 +80,10 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
           const std::string controller = fs::path(controller_files[j]).stem().string();
           const std::string name = case_name + "__" + controller;
           const fs::path run_file = out / "runs" / (name + ".yaml");
-          std::ofstream(run_file) << "robot: " << c.robot.source_file << "\n"
-                                  << "controller: " << controller_files[j] << "\n"
-                                  << "scenario: " << c.scenario.source_file << "\n"
-                                  << "control_period: " << c.control_period << "\n"
-                                  << "plant_substep: " << c.plant_substep << "\n";
+          // The case's run file with this controller: its robot, scenario, timing and the
+          // controller_overrides the case is reported with (the paper's gains) all carry over.
+          std::ofstream(run_file) << "extends: " << fs::absolute(c.source_file).string() << "\n"
+                                  << "controller: " << controller_files[j] << "\n";
           const std::string mcap = (out / "recordings" / (name + ".mcap")).string();
           config::StackConfig stack;
           stack.name = name;

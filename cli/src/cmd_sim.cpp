@@ -85,13 +85,8 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
     run = [opt] {
       if (!opt->from.empty()) return run_from_recording(opt->from, opt->controller, opt->output);
       if (opt->config.empty()) throw std::runtime_error("sim: give a run file (CONFIG) or --from REC.mcap");
-      config::RunConfig cfg = config::load_run_config(opt->config);
-      if (!opt->robot.empty() || !opt->controller.empty() || !opt->scenario.empty()) {
-        cfg = config::make_run_config(opt->robot.empty() ? cfg.robot.source_file : opt->robot,
-                                      opt->controller.empty() ? cfg.controller_file : opt->controller,
-                                      opt->scenario.empty() ? cfg.scenario.source_file : opt->scenario,
-                                      cfg.control_period, cfg.plant_substep);
-      }
+      // Replaced files keep the run's controller_overrides (e.g. the paper's gains).
+      const config::RunConfig cfg = config::load_run_config(opt->config, {opt->robot, opt->controller, opt->scenario});
       std::unique_ptr<SeriesWriter> series;
       if (opt->series) {
         if (opt->output.empty()) throw std::runtime_error("--series needs --output DIR");

@@ -1,7 +1,7 @@
 #include "adaptarm/config/controller_config.hpp"
 
 #include "adaptarm/config/config_error.hpp"
-#include "yaml_reader.hpp"
+#include "controller_reader.hpp"
 
 namespace adaptarm::config {
 namespace {
@@ -13,10 +13,11 @@ const std::vector<std::string> kTypes = {"rbf_smc",  "rbf_global", "adaptive_fuz
                                          "wavelet",  "pd_robust",  "computed_torque"};
 
 control::CentreLayout read_layout(MapReader r, control::CentreLayout layout) {
-  const std::string kind = r.choice_or("layout", "", {"diagonal", "grid", "list"});
+  const std::string kind = r.choice_or("layout", "", {"diagonal", "grid", "list", "per_input"});
   if (kind == "diagonal") layout.kind = control::CentreLayout::Kind::Diagonal;
   if (kind == "grid") layout.kind = control::CentreLayout::Kind::Grid;
   if (kind == "list") layout.kind = control::CentreLayout::Kind::List;
+  if (kind == "per_input") layout.kind = control::CentreLayout::Kind::PerInput;
   if (layout.kind == control::CentreLayout::Kind::List) {
     layout.centres = r.matrix("centres");
   } else {
@@ -41,6 +42,7 @@ void read_frame(MapReader r, control::FrameConfig& f, size_t n) {
   if (bl == "saturation") f.boundary_layer = control::BoundaryLayer::Saturation;
   if (bl == "tanh") f.boundary_layer = control::BoundaryLayer::Tanh;
   f.phi = r.number_or("phi", f.phi, Bound::Positive);
+  f.dead_zone = r.boolean_or("dead_zone", f.dead_zone);
   f.effort_limit = r.numbers_or("effort_limit", f.effort_limit, Bound::Positive, {1, n});
   r.finish();
 }
@@ -61,6 +63,13 @@ void read_rbf_structured(MapReader r, control::RbfStructuredConfig& c) {
   c.width_rate = r.number_or("width_rate", c.width_rate, Bound::NonNegative);
   c.width_min = r.number_or("width_min", c.width_min, Bound::Positive);
   c.centre_margin = r.number_or("centre_margin", c.centre_margin, Bound::NonNegative);
+  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
+  c.normalisation = r.number_or("normalisation", c.normalisation, Bound::NonNegative);
+  c.normalise_inputs = r.boolean_or("normalise_inputs", c.normalise_inputs);
+  c.project_mass = r.boolean_or("project_mass", c.project_mass);
+  c.mass_bound_margin = r.number_or("mass_bound_margin", c.mass_bound_margin, Bound::Positive);
+  if (c.mass_bound_margin < 1) r.fail_value("mass_bound_margin", "expected >= 1", std::to_string(c.mass_bound_margin));
+  c.weight_bound_margin = r.number_or("weight_bound_margin", c.weight_bound_margin, Bound::NonNegative);
   r.finish();
 }
 
@@ -69,6 +78,7 @@ void read_rbf_global(MapReader r, control::RbfGlobalConfig& c) {
   c.gain = r.number_or("gain", c.gain, Bound::NonNegative);
   c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
   c.initial_weight = r.number_or("initial_weight", c.initial_weight);
+  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
   r.finish();
 }
 
@@ -77,6 +87,7 @@ void read_fuzzy(MapReader r, control::FuzzyConfig& c) {
   c.width = r.number_or("width", c.width, Bound::Positive);
   c.gain = r.number_or("gain", c.gain, Bound::NonNegative);
   c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
+  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
   r.finish();
 }
 
@@ -89,34 +100,45 @@ void read_wavelet(MapReader r, control::WaveletConfig& c) {
   c.translation_rate = r.number_or("translation_rate", c.translation_rate, Bound::NonNegative);
   c.dilation_rate = r.number_or("dilation_rate", c.dilation_rate, Bound::NonNegative);
   c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
+  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
   r.finish();
+}
+
+// One section reader per type: what `type: X` may configure under the key X.
+template <class Section>
+void read_section(detail::MapReader& r, const std::string& key, control::ControllerConfig& c,
+                  Section control::ControllerConfig::*member,
+                  void (*reader)(MapReader, Section&), bool any_type) {
+  auto s = r.optional_map(key);
+  if (!s) return;
+  if (c.type == key) {
+    reader(std::move(*s), c.*member);
+  } else if (any_type) {
+    Section unused;  // a run's overrides for another controller type: checked, not applied
+    reader(std::move(*s), unused);
+  } else {
+    s->fail("", "section for type " + key + ", but type is " + c.type);
+  }
 }
 
 }  // namespace
 
+namespace detail {
+void read_controller_sections(MapReader& r, control::ControllerConfig& c, int dof, bool any_type) {
+  if (auto f = r.optional_map("frame")) read_frame(std::move(*f), c.frame, static_cast<size_t>(dof));
+  read_section(r, "rbf_smc", c, &control::ControllerConfig::rbf_structured, &read_rbf_structured, any_type);
+  read_section(r, "rbf_global", c, &control::ControllerConfig::rbf_global, &read_rbf_global, any_type);
+  read_section(r, "adaptive_fuzzy", c, &control::ControllerConfig::fuzzy, &read_fuzzy, any_type);
+  read_section(r, "wavelet", c, &control::ControllerConfig::wavelet, &read_wavelet, any_type);
+}
+}  // namespace detail
+
 control::ControllerConfig load_controller_config(const std::string& path, int dof) {
   MapReader r(detail::load_yaml_file(path), path, "");
   control::ControllerConfig c;
-  const auto n = static_cast<size_t>(dof);
   c.type = r.choice("type", kTypes);
-  if (auto f = r.optional_map("frame")) read_frame(std::move(*f), c.frame, n);
   // Only the section of the chosen type may appear: a section for another type is a mistake.
-  if (auto s = r.optional_map("rbf_smc")) {
-    if (c.type != "rbf_smc") s->fail("", "section for type rbf_smc, but type is " + c.type);
-    read_rbf_structured(std::move(*s), c.rbf_structured);
-  }
-  if (auto s = r.optional_map("rbf_global")) {
-    if (c.type != "rbf_global") s->fail("", "section for type rbf_global, but type is " + c.type);
-    read_rbf_global(std::move(*s), c.rbf_global);
-  }
-  if (auto s = r.optional_map("adaptive_fuzzy")) {
-    if (c.type != "adaptive_fuzzy") s->fail("", "section for type adaptive_fuzzy, but type is " + c.type);
-    read_fuzzy(std::move(*s), c.fuzzy);
-  }
-  if (auto s = r.optional_map("wavelet")) {
-    if (c.type != "wavelet") s->fail("", "section for type wavelet, but type is " + c.type);
-    read_wavelet(std::move(*s), c.wavelet);
-  }
+  detail::read_controller_sections(r, c, dof, false);
   r.allow("name");
   r.allow("description");
   r.finish();

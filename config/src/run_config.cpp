@@ -1,33 +1,103 @@
 #include "adaptarm/config/run_config.hpp"
 
+#include <stdexcept>
+
 #include "adaptarm/config/config_error.hpp"
-#include "yaml_reader.hpp"
+#include "controller_reader.hpp"
 
 namespace adaptarm::config {
+namespace {
 
-RunConfig make_run_config(const std::string& robot_file, const std::string& controller_file,
-                          const std::string& scenario_file, double control_period, double plant_substep) {
+using detail::Bound;
+
+// What a run file (and the files it extends) says, before anything is loaded.
+struct RunSource {
+  std::string robot, controller, scenario;
+  double period = 1e-3, substep = 1e-4;
+  std::vector<std::pair<YAML::Node, std::string>> overrides;  // (controller_overrides, its file), base first
+};
+
+constexpr int kMaxExtendsDepth = 8;
+
+void read_run_file(const std::string& path, RunSource& source, int depth) {
+  detail::MapReader r(detail::load_yaml_file(path), path, "");
+  if (r.has("extends")) {
+    if (depth >= kMaxExtendsDepth) r.fail("extends", "more than " + std::to_string(kMaxExtendsDepth) + " levels (a cycle?)");
+    read_run_file(r.resolve_path(r.string("extends")), source, depth + 1);
+  }
+  if (r.has("robot")) source.robot = r.resolve_path(r.string("robot"));
+  if (r.has("controller")) source.controller = r.resolve_path(r.string("controller"));
+  if (r.has("scenario")) source.scenario = r.resolve_path(r.string("scenario"));
+  for (const char* key : {"robot", "controller", "scenario"}) {
+    const std::string& value = key[0] == 'r' ? source.robot : key[0] == 'c' ? source.controller : source.scenario;
+    if (value.empty()) r.fail(key, "is required but missing");
+  }
+  source.period = r.number_or("control_period", source.period, Bound::Positive);
+  source.substep = r.number_or("plant_substep", source.substep, Bound::Positive);
+  if (source.substep > source.period)
+    r.fail_value("plant_substep", "expected plant_substep <= control_period", std::to_string(source.substep));
+  if (r.has("controller_overrides")) {
+    r.map("controller_overrides");  // must be a mapping; read once the controller type is known
+    source.overrides.emplace_back(r.raw("controller_overrides"), path);
+  }
+  r.finish();
+}
+
+RunConfig assemble(const std::string& robot_file, const std::string& controller_file,
+                   const std::string& scenario_file, double control_period, double plant_substep,
+                   const std::vector<std::pair<YAML::Node, std::string>>& overrides,
+                   bool controller_over_overrides = false) {
   RunConfig run;
   run.robot = load_robot_config(robot_file);
   run.controller_file = controller_file;
   run.controller = load_controller_config(controller_file, run.robot.dof);
+  for (const auto& [node, file] : overrides) {
+    detail::MapReader r(node, file, "controller_overrides");
+    detail::read_controller_sections(r, run.controller, run.robot.dof, true);
+    r.finish();
+  }
+  if (controller_over_overrides && !overrides.empty()) {  // the file's own keys once more, on top
+    detail::MapReader r(detail::load_yaml_file(controller_file), controller_file, "");
+    detail::read_controller_sections(r, run.controller, run.robot.dof, false);
+    for (const char* key : {"type", "name", "description"}) r.allow(key);
+    r.finish();
+  }
+  try {
+    run.controller = controller_for_robot(run.controller, run.robot, control_period);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(controller_file + (overrides.empty() ? "" : " (with the run's controller_overrides)") +
+                      " on robot " + robot_file + ": " + e.what());
+  }
   run.scenario = bind_scenario(load_scenario_config(scenario_file), run.robot.dof);
   run.control_period = control_period;
   run.plant_substep = plant_substep;
   return run;
 }
 
-RunConfig load_run_config(const std::string& path) {
-  using detail::Bound;
-  detail::MapReader r(detail::load_yaml_file(path), path, "");
-  const std::string robot = r.resolve_path(r.string("robot"));
-  const std::string controller = r.resolve_path(r.string("controller"));
-  const std::string scenario = r.resolve_path(r.string("scenario"));
-  const double period = r.number_or("control_period", 1e-3, Bound::Positive);
-  const double substep = r.number_or("plant_substep", 1e-4, Bound::Positive);
-  if (substep > period) r.fail_value("plant_substep", "expected plant_substep <= control_period", std::to_string(substep));
-  r.finish();
-  RunConfig run = make_run_config(robot, controller, scenario, period, substep);
+}  // namespace
+
+control::ControllerConfig controller_for_robot(const control::ControllerConfig& controller,
+                                               const RobotConfig& robot, double control_period) {
+  control::ControllerConfig cfg = controller;
+  // The robot's effort limits clamp the command unless the controller file sets its own.
+  if (cfg.frame.effort_limit.empty() && !robot.effort_limit.empty()) cfg.frame.effort_limit = robot.effort_limit;
+  const auto model = make_arm_model(robot);
+  const plant::FrictionModel friction = make_friction(robot);
+  return control::resolve_for_arm(std::move(cfg), *model, &friction, control_period);
+}
+
+RunConfig make_run_config(const std::string& robot_file, const std::string& controller_file,
+                          const std::string& scenario_file, double control_period, double plant_substep) {
+  return assemble(robot_file, controller_file, scenario_file, control_period, plant_substep, {});
+}
+
+RunConfig load_run_config(const std::string& path, const RunFiles& replace) {
+  RunSource source;
+  read_run_file(path, source, 0);
+  RunConfig run = assemble(replace.robot.empty() ? source.robot : replace.robot,
+                           replace.controller.empty() ? source.controller : replace.controller,
+                           replace.scenario.empty() ? source.scenario : replace.scenario, source.period,
+                           source.substep, source.overrides, replace.controller_over_overrides);
   run.source_file = path;
   return run;
 }

@@ -174,10 +174,9 @@ std::vector<TuneCase> tune_cases(const TuneGrid& grid, const std::string& run_fi
 }
 
 RunConfig load_tune_run(const TuneCase& c, const std::string& point_controller_file) {
-  const RunConfig base = load_run_config(c.run_file);
-  RunConfig run = make_run_config(base.robot.source_file, point_controller_file,
-                                  c.scenario_file.empty() ? base.scenario.source_file : c.scenario_file,
-                                  base.control_period, base.plant_substep);
+  // The case's run (arm, scenario, timing, its controller_overrides such as the paper's frame)
+  // with the point's controller file, whose own keys — the grid's — win over the overrides.
+  RunConfig run = load_run_config(c.run_file, {"", point_controller_file, c.scenario_file, true});
   run.source_file = c.run_file;
   if (!c.initial_q.empty() || !c.initial_qd.empty()) {
     ScenarioConfig s = run.scenario;

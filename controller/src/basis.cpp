@@ -35,6 +35,15 @@ Eigen::MatrixXd build_centres(const CentreLayout& layout, int inputs, const std:
     for (int j = 0; j < levels; ++j) centres.col(j).setConstant(layout.levels[j]);
     return centres;
   }
+  if (layout.kind == CentreLayout::Kind::PerInput) {
+    if (inputs * levels > kMaxNodes)
+      detail::fail(field + ".levels.size", levels, "per-input layout over " + std::to_string(inputs) +
+                                                       " inputs exceeds the node cap " + std::to_string(kMaxNodes));
+    Eigen::MatrixXd centres = Eigen::MatrixXd::Zero(inputs, inputs * levels);
+    for (int a = 0; a < inputs; ++a)
+      for (int l = 0; l < levels; ++l) centres(a, a * levels + l) = layout.levels[l];
+    return centres;
+  }
   double nodes = std::pow(static_cast<double>(levels), inputs);
   if (nodes > kMaxNodes)
     detail::fail(field + ".levels.size", levels,
@@ -64,14 +73,35 @@ Eigen::VectorXd build_widths(const CentreLayout& layout, int nodes, const std::s
   return widths;
 }
 
+Eigen::VectorXi build_axes(const CentreLayout& layout, int inputs, int nodes) {
+  Eigen::VectorXi axes = Eigen::VectorXi::Constant(nodes, -1);
+  if (layout.kind == CentreLayout::Kind::PerInput)
+    for (int j = 0; j < nodes; ++j) axes[j] = j / (nodes / inputs);
+  return axes;
+}
+
 // ---------------------------------------------------------------------------------------------
-GaussianLayer::GaussianLayer(Eigen::MatrixXd centres, Eigen::VectorXd widths) {
+GaussianLayer::GaussianLayer(Eigen::MatrixXd centres, Eigen::VectorXd widths, Eigen::VectorXi axes) {
   if (centres.rows() < 1 || centres.cols() < 1)
     detail::fail("gaussian.centres.shape", std::to_string(centres.rows()) + "x" + std::to_string(centres.cols()), "must be non-empty");
   centres_ = Eigen::MatrixXd::Zero(centres.rows(), centres.cols());
   widths_ = Eigen::VectorXd::Ones(centres.cols());
+  if (axes.size() == 0) axes = Eigen::VectorXi::Constant(centres.cols(), -1);
+  if (axes.size() != centres.cols())
+    detail::fail("gaussian.axes.size", axes.size(), "must equal the node count " + std::to_string(centres.cols()));
+  for (Eigen::Index j = 0; j < axes.size(); ++j)
+    if (axes[j] < -1 || axes[j] >= centres.rows())
+      detail::fail("gaussian.axes[" + std::to_string(j) + "]", axes[j], "must be -1 or an input index");
+  axes_ = std::move(axes);
   set_centres(centres);
   set_widths(widths);
+}
+
+double GaussianLayer::distance2(const Eigen::VectorXd& x, int j) const {
+  const int a = axes_[j];
+  if (a < 0) return (x - centres_.col(j)).squaredNorm();
+  const double d = x[a] - centres_(a, j);
+  return d * d;
 }
 
 void GaussianLayer::set_centres(const Eigen::MatrixXd& centres) {
@@ -91,10 +121,7 @@ void GaussianLayer::set_widths(const Eigen::VectorXd& widths) {
 
 void GaussianLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const {
   h.resize(nodes());
-  for (int j = 0; j < nodes(); ++j) {
-    const double distance2 = (x - centres_.col(j)).squaredNorm();
-    h[j] = std::exp(-distance2 / (2 * widths_[j] * widths_[j]));
-  }
+  for (int j = 0; j < nodes(); ++j) h[j] = std::exp(-distance2(x, j) / (2 * widths_[j] * widths_[j]));
 }
 
 void GaussianLayer::output_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& h,
@@ -105,8 +132,13 @@ void GaussianLayer::output_gradient(const Eigen::VectorXd& x, const Eigen::Vecto
   for (int j = 0; j < nodes(); ++j) {
     const double d2 = widths_[j] * widths_[j];
     const double weight = a[j] * h[j];
-    d_centres.col(j) = (weight / d2) * (x - centres_.col(j));
-    d_widths[j] = weight * (x - centres_.col(j)).squaredNorm() / (d2 * widths_[j]);
+    if (axes_[j] < 0) {
+      d_centres.col(j) = (weight / d2) * (x - centres_.col(j));
+    } else {  // a per-input node moves along its own axis only
+      d_centres.col(j).setZero();
+      d_centres(axes_[j], j) = (weight / d2) * (x[axes_[j]] - centres_(axes_[j], j));
+    }
+    d_widths[j] = weight * distance2(x, j) / (d2 * widths_[j]);
   }
 }
 

@@ -84,6 +84,7 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   if (!f_hat_.allFinite()) return telemetry_.status = StepStatus::NonFiniteEstimate;
   frame_.compute_torque(signals_, f_hat_, robust_, tau_);
   tau = tau_;
+  frame_.adaptation_signal(signals_, tau_);
   if (!frozen_) estimator_->adapt(signals_, dt);
 
   telemetry_.steps += 1;
@@ -179,10 +180,12 @@ std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int do
                                           const plant::FrictionModel* friction) {
   if (dof < 1) detail::fail("dof", dof, "must be >= 1");
   const std::string& type = config.type;
-  if (type == "rbf_smc") return std::make_unique<RbfStructured>(dof, config.rbf_structured);
-  if (type == "rbf_global") return std::make_unique<RbfGlobal>(dof, config.rbf_global);
-  if (type == "adaptive_fuzzy") return std::make_unique<AdaptiveFuzzy>(dof, config.fuzzy);
-  if (type == "wavelet") return std::make_unique<WaveletNetwork>(dof, config.wavelet);
+  if (config.arm.known() && config.arm.dof() != dof)
+    detail::fail("arm.dof", config.arm.dof(), "must equal dof " + std::to_string(dof));
+  if (type == "rbf_smc") return std::make_unique<RbfStructured>(dof, config.rbf_structured, config.arm);
+  if (type == "rbf_global") return std::make_unique<RbfGlobal>(dof, config.rbf_global, config.arm);
+  if (type == "adaptive_fuzzy") return std::make_unique<AdaptiveFuzzy>(dof, config.fuzzy, config.arm);
+  if (type == "wavelet") return std::make_unique<WaveletNetwork>(dof, config.wavelet, config.arm);
   if (type == "pd_robust") return std::make_unique<NoEstimate>(dof);
   if (type == "computed_torque") {
     if (!model) detail::fail("model", "null", "computed_torque needs the arm model");

@@ -1,5 +1,7 @@
 #include "adaptarm/controller/estimator.hpp"
 
+#include <cmath>
+
 #include "validation.hpp"
 
 namespace adaptarm::control {
@@ -38,8 +40,11 @@ void Estimator::set_reference_weights(int index, const Eigen::MatrixXd& referenc
 
 double Estimator::weight_lyapunov() const {
   double total = 0;
-  for (const auto& set : weight_sets_)
-    if (set.gain > 0) total += (set.reference - set.weights).squaredNorm() / set.gain;
+  for (const auto& set : weight_sets_) {
+    if (!(set.gain > 0)) continue;
+    for (Eigen::Index c = 0; c < set.weights.cols(); ++c)
+      total += (set.reference.col(c) - set.weights.col(c)).squaredNorm() / (set.gain * set.column_gain[c]);
+  }
   return 0.5 * total;
 }
 
@@ -53,17 +58,43 @@ int Estimator::add_weight_set(std::string name, int nodes, int outputs, double i
   set.weights = set.initial;
   set.reference = Eigen::MatrixXd::Zero(nodes, outputs);
   set.gain = gain;
+  set.column_gain = Eigen::VectorXd::Ones(outputs);
+  set.column_bound = Eigen::VectorXd::Constant(outputs, INFINITY);
   weight_sets_.push_back(std::move(set));
   return static_cast<int>(weight_sets_.size()) - 1;
 }
 
-void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
-                                  const Eigen::VectorXd& grad, double leak, double dt) {
+void Estimator::set_row_gains(int index, const Eigen::VectorXd& joint_gain, int columns_per_joint) {
   WeightSet& set = weight_sets_[index];
-  const double rate = dt * set.gain;
+  for (Eigen::Index c = 0; c < set.column_gain.size(); ++c) {
+    const double mu = joint_gain[c / columns_per_joint];
+    detail::require_positive(set.name + ".column_gain[" + std::to_string(c) + "]", mu);
+    set.column_gain[c] = mu;
+  }
+}
+
+void Estimator::bound_columns(WeightSet& set) {
+  for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
+    const double norm = set.weights.col(c).norm();
+    if (norm > set.column_bound[c]) set.weights.col(c) *= set.column_bound[c] / norm;
+  }
+}
+
+void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
+                                  const Eigen::VectorXd& grad, double leak, double dt,
+                                  double rate_scale) {
+  WeightSet& set = weight_sets_[index];
+  const double rate = dt * set.gain * rate_scale;
   if (rate == 0) return;
-  if (leak > 0) set.weights *= 1 - rate * leak;
-  set.weights.noalias() += rate * basis * grad.transpose();
+  for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
+    const double column_rate = rate * set.column_gain[c];
+    // Gradient explicit; leakage implicit, Ŵ_{k+1} = (Ŵ_k + dt Φ h g)/(1 + dt Φ leak): a
+    // contraction for every dt Φ leak ≥ 0, where the explicit factor 1 − dt Φ leak flips the
+    // sign of the weights past 1 and amplifies them.
+    set.weights.col(c) += (column_rate * grad[c]) * basis;
+    if (leak > 0) set.weights.col(c) /= 1 + column_rate * leak;
+  }
+  bound_columns(set);
 }
 
 void Estimator::integrate_joint_weights(int index, const Eigen::MatrixXd& basis,
@@ -71,8 +102,12 @@ void Estimator::integrate_joint_weights(int index, const Eigen::MatrixXd& basis,
   WeightSet& set = weight_sets_[index];
   const double rate = dt * set.gain;
   if (rate == 0) return;
-  if (leak > 0) set.weights *= 1 - rate * leak;
-  set.weights.noalias() += rate * basis * s.asDiagonal();
+  for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
+    const double column_rate = rate * set.column_gain[c];
+    set.weights.col(c) += (column_rate * s[c]) * basis.col(c);
+    if (leak > 0) set.weights.col(c) /= 1 + column_rate * leak;  // implicit, as above
+  }
+  bound_columns(set);
 }
 
 }  // namespace adaptarm::control

@@ -4,7 +4,7 @@
 
 namespace adaptarm::control {
 
-RbfGlobal::RbfGlobal(int dof, const RbfGlobalConfig& config)
+RbfGlobal::RbfGlobal(int dof, const RbfGlobalConfig& config, const ArmScales& arm)
     : Estimator(dof), leakage_(config.leakage) {
   detail::require_non_negative("rbf_global.leakage", config.leakage);
   detail::require_non_negative("rbf_global.gain", config.gain);
@@ -12,6 +12,7 @@ RbfGlobal::RbfGlobal(int dof, const RbfGlobalConfig& config)
   Eigen::VectorXd widths = build_widths(config.layout, static_cast<int>(centres.cols()), "rbf_global.layout");
   layer_ = GaussianLayer(std::move(centres), std::move(widths));
   add_weight_set("global", layer_.nodes(), dof, config.initial_weight, config.gain);
+  if (config.scale_by_inertia && arm.known()) set_row_gains(0, arm.effective_inertia, 1);
   input_ = Eigen::VectorXd::Zero(kInputs);
   node_basis_ = Eigen::VectorXd::Zero(layer_.nodes());
   basis_ = Eigen::MatrixXd::Zero(layer_.nodes(), dof);
@@ -27,7 +28,7 @@ void RbfGlobal::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
 }
 
 void RbfGlobal::adapt(const FrameSignals& signals, double dt) {
-  integrate_joint_weights(0, basis_, signals.s, leakage_ * signals.s.norm(), dt);
+  integrate_joint_weights(0, basis_, signals.s_adapt, leakage_ * signals.s_adapt.norm(), dt);
 }
 
 std::vector<ParameterSpec> RbfGlobal::parameter_specs() const {
@@ -44,7 +45,7 @@ void RbfGlobal::apply_parameter(std::string_view name, const std::vector<double>
 }
 
 // ---------------------------------------------------------------------------------------------
-AdaptiveFuzzy::AdaptiveFuzzy(int dof, const FuzzyConfig& config)
+AdaptiveFuzzy::AdaptiveFuzzy(int dof, const FuzzyConfig& config, const ArmScales& arm)
     : Estimator(dof), leakage_(config.leakage) {
   detail::require_non_negative("fuzzy.leakage", config.leakage);
   detail::require_non_negative("fuzzy.gain", config.gain);
@@ -54,6 +55,7 @@ AdaptiveFuzzy::AdaptiveFuzzy(int dof, const FuzzyConfig& config)
   // Product of 1-D memberships exp(−(x_k − c_k)²/(2d²)) = one 2-D Gaussian of width d.
   rule_layer_ = GaussianLayer(std::move(centres), std::move(widths));
   add_weight_set("fuzzy", rule_layer_.nodes(), dof, 0.0, config.gain);
+  if (config.scale_by_inertia && arm.known()) set_row_gains(0, arm.effective_inertia, 1);
   input_ = Eigen::VectorXd::Zero(2);
   rule_strength_ = Eigen::VectorXd::Zero(rule_layer_.nodes());
   basis_ = Eigen::MatrixXd::Zero(rule_layer_.nodes(), dof);
@@ -71,7 +73,7 @@ void AdaptiveFuzzy::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
 }
 
 void AdaptiveFuzzy::adapt(const FrameSignals& signals, double dt) {
-  integrate_joint_weights(0, basis_, signals.s, leakage_, dt);
+  integrate_joint_weights(0, basis_, signals.s_adapt, leakage_, dt);
 }
 
 std::vector<ParameterSpec> AdaptiveFuzzy::parameter_specs() const {
@@ -88,7 +90,7 @@ void AdaptiveFuzzy::apply_parameter(std::string_view name, const std::vector<dou
 }
 
 // ---------------------------------------------------------------------------------------------
-WaveletNetwork::WaveletNetwork(int dof, const WaveletConfig& config)
+WaveletNetwork::WaveletNetwork(int dof, const WaveletConfig& config, const ArmScales& arm)
     : Estimator(dof), config_(config) {
   detail::require_positive("wavelet.dilation", config.dilation);
   detail::require_positive("wavelet.dilation_min", config.dilation_min);
@@ -106,6 +108,7 @@ WaveletNetwork::WaveletNetwork(int dof, const WaveletConfig& config)
   layers_.assign(dof, initial);
   initial_layers_ = layers_;
   add_weight_set("wavelet", static_cast<int>(m), dof, 0.0, config.gain);
+  if (config.scale_by_inertia && arm.known()) set_row_gains(0, arm.effective_inertia, 1);
   input_ = Eigen::VectorXd::Zero(2);
   node_basis_ = Eigen::VectorXd::Zero(m);
   node_gain_ = Eigen::VectorXd::Zero(m);
@@ -130,13 +133,13 @@ void WaveletNetwork::adapt(const FrameSignals& signals, double dt) {
   const bool adapt_shape = translation_rate > 0 || dilation_rate > 0;
   for (int i = 0; i < dof() && adapt_shape; ++i) {
     // Gradient of s_i f̂_i w.r.t. joint i's translations and dilations, with the old weights.
-    node_gain_ = weight_sets_[0].weights.col(i) * signals.s[i];
+    node_gain_ = weight_sets_[0].weights.col(i) * signals.s_adapt[i];
     input_ = inputs_.col(i);
     layers_[i].output_gradient(input_, node_gain_, d_translations_, d_dilations_);
     layers_[i].apply_gradient(d_translations_, d_dilations_, translation_rate, dilation_rate, dt,
                               config_.dilation_min, box_low_, box_high_);
   }
-  integrate_joint_weights(0, basis_, signals.s, config_.leakage * signals.s.norm(), dt);
+  integrate_joint_weights(0, basis_, signals.s_adapt, config_.leakage * signals.s_adapt.norm(), dt);
 }
 
 void WaveletNetwork::reset() {

@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include "adaptarm/controller/estimators.hpp"
 #include "validation.hpp"
 
@@ -5,10 +7,46 @@ namespace adaptarm::control {
 
 namespace {
 constexpr const char* kPartNames[4] = {"mass", "coriolis", "gravity", "friction"};
-}
 
-RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config)
-    : Estimator(dof), config_(config) {
+// Cyclic Jacobi eigen-decomposition of the symmetric `a`: on return a is diagonal (the
+// eigenvalues) and a_in = v diag(a) vᵀ. Allocation-free (Eigen's solver allocates inside
+// compute()); n ≤ 16 and it only runs when M̂ left the band.
+void jacobi_eigen(Eigen::MatrixXd& a, Eigen::MatrixXd& v) {
+  const Eigen::Index n = a.rows();
+  v.setIdentity();
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    double off = 0;
+    for (Eigen::Index p = 0; p < n; ++p)
+      for (Eigen::Index q = p + 1; q < n; ++q) off += a(p, q) * a(p, q);
+    if (off <= 1e-30 * (1 + a.diagonal().squaredNorm())) return;
+    for (Eigen::Index p = 0; p < n; ++p)
+      for (Eigen::Index q = p + 1; q < n; ++q) {
+        if (a(p, q) == 0.0) continue;
+        const double theta = (a(q, q) - a(p, p)) / (2 * a(p, q));
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
+        for (Eigen::Index k = 0; k < n; ++k) {  // a ← a J
+          const double akp = a(k, p), akq = a(k, q);
+          a(k, p) = c * akp - s * akq;
+          a(k, q) = s * akp + c * akq;
+        }
+        for (Eigen::Index k = 0; k < n; ++k) {  // a ← Jᵀ a
+          const double apk = a(p, k), aqk = a(q, k);
+          a(p, k) = c * apk - s * aqk;
+          a(q, k) = s * apk + c * aqk;
+        }
+        for (Eigen::Index k = 0; k < n; ++k) {  // v ← v J
+          const double vkp = v(k, p), vkq = v(k, q);
+          v(k, p) = c * vkp - s * vkq;
+          v(k, q) = s * vkp + c * vkq;
+        }
+      }
+  }
+}
+}  // namespace
+
+RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const ArmScales& arm)
+    : Estimator(dof), config_(config), llt_(dof) {
   const int n = dof;
   const CentreLayout* layouts[4] = {&config.mass, &config.coriolis, &config.gravity, &config.friction};
   const int inputs[4] = {n, 2 * n, n, n};
@@ -20,15 +58,21 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config)
   detail::require_non_negative("rbf_structured.width_rate", config.width_rate);
   detail::require_positive("rbf_structured.width_min", config.width_min);
   detail::require_non_negative("rbf_structured.centre_margin", config.centre_margin);
+  detail::require_non_negative("rbf_structured.normalisation", config.normalisation);
+  detail::require_non_negative("rbf_structured.weight_bound_margin", config.weight_bound_margin);
+  if (!(config.mass_bound_margin >= 1 && std::isfinite(config.mass_bound_margin)))
+    detail::fail("rbf_structured.mass_bound_margin", config.mass_bound_margin, "must be finite and >= 1");
+  if (arm.known() && arm.dof() != n) detail::fail("arm.dof", arm.dof(), "must equal dof " + std::to_string(n));
   for (int p = 0; p < 4; ++p) {
     const std::string field = std::string("rbf_structured.") + kPartNames[p];
     detail::require_non_negative("rbf_structured.gain_" + std::string(kPartNames[p]), gains[p]);
     Eigen::MatrixXd centres = build_centres(*layouts[p], inputs[p], field);
-    Eigen::VectorXd widths = build_widths(*layouts[p], static_cast<int>(centres.cols()), field);
     const int m = static_cast<int>(centres.cols());
+    Eigen::VectorXd widths = build_widths(*layouts[p], m, field);
+    Eigen::VectorXi axes = build_axes(*layouts[p], inputs[p], m);
     box_low_[p] = centres.rowwise().minCoeff().array() - config.centre_margin;
     box_high_[p] = centres.rowwise().maxCoeff().array() + config.centre_margin;
-    layers_[p] = GaussianLayer(std::move(centres), std::move(widths));
+    layers_[p] = GaussianLayer(std::move(centres), std::move(widths), std::move(axes));
     initial_layers_[p] = layers_[p];
     add_weight_set(kPartNames[p], m, outputs[p], config.initial_weight, gains[p]);
     input_[p] = Eigen::VectorXd::Zero(inputs[p]);
@@ -38,6 +82,47 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config)
     d_widths_[p] = Eigen::VectorXd::Zero(m);
     d_centres_[p] = Eigen::MatrixXd::Zero(inputs[p], m);
   }
+
+  // What the arm tells: input ranges, per-row adaptation gains, weight balls, the M̂ band.
+  const bool known = arm.known();
+  const bool normalise = known && config.normalise_inputs;
+  position_centre_ = normalise ? arm.position_centre : Eigen::VectorXd::Zero(n);
+  position_scale_ = normalise ? Eigen::VectorXd(arm.position_range.cwiseInverse()) : Eigen::VectorXd::Ones(n);
+  velocity_scale_ = normalise ? Eigen::VectorXd(arm.velocity_range.cwiseInverse()) : Eigen::VectorXd::Ones(n);
+  if (known && config.scale_by_inertia) {
+    set_row_gains(kMass, arm.effective_inertia, n);
+    set_row_gains(kCoriolis, arm.effective_inertia, n);
+    set_row_gains(kGravity, arm.effective_inertia, 1);
+    set_row_gains(kFriction, arm.effective_inertia, 1);
+  }
+  if (known && config.weight_bound_margin > 0) {
+    const double margin = config.weight_bound_margin;
+    // Column ball radius: margin × (the element's bound + a tenth of its row's largest), so an
+    // element that is zero on the nominal arm can still take what a payload adds.
+    for (int k = 0; k < n; ++k) {
+      const double mass_row = arm.mass_element_max.row(k).maxCoeff();
+      const double coriolis_row = arm.coriolis_element_max.row(k).maxCoeff();
+      const double vector_row = std::max(arm.gravity_max[k], arm.friction_max[k]) + arm.effective_inertia[k];
+      for (int l = 0; l < n; ++l) {
+        weight_sets_[kMass].column_bound[k * n + l] = margin * (arm.mass_element_max(k, l) + 0.1 * mass_row);
+        weight_sets_[kCoriolis].column_bound[k * n + l] =
+            margin * (arm.coriolis_element_max(k, l) + 0.1 * coriolis_row + 0.1 * mass_row);
+      }
+      weight_sets_[kGravity].column_bound[k] = margin * (arm.gravity_max[k] + 0.1 * vector_row);
+      weight_sets_[kFriction].column_bound[k] = margin * (arm.friction_max[k] + 0.1 * vector_row);
+    }
+  }
+  project_mass_ = known && config.project_mass;
+  inverse_sqrt_inertia_ = known ? Eigen::VectorXd(arm.lightest_inertia.cwiseSqrt().cwiseInverse()) : Eigen::VectorXd::Ones(n);
+  sqrt_inertia_ = inverse_sqrt_inertia_.cwiseInverse();
+  if (project_mass_) {
+    mass_low_ = arm.normalised_mass_min / config.mass_bound_margin;
+    mass_high_ = arm.normalised_mass_max * config.mass_bound_margin;
+  }
+  mass_work_ = Eigen::MatrixXd::Zero(n, n);
+  mass_projected_ = Eigen::MatrixXd::Zero(n, n);
+  eigenvalues_ = Eigen::VectorXd::Zero(n);
+  eigenvectors_ = Eigen::MatrixXd::Identity(n, n);
   mass_hat_ = Eigen::MatrixXd::Zero(n, n);
   coriolis_hat_ = Eigen::MatrixXd::Zero(n, n);
   gravity_hat_ = Eigen::VectorXd::Zero(n);
@@ -45,18 +130,58 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config)
   elements_ = Eigen::VectorXd::Zero(n * n);
 }
 
+void RbfStructured::project_mass_estimate() {
+  const int n = dof();
+  // Â = D^{-1/2} sym(M̂) D^{-1/2}; inside the band when both Â − αI and βI − Â factor.
+  mass_projected_ = 0.5 * (mass_hat_ + mass_hat_.transpose());
+  mass_work_.noalias() = inverse_sqrt_inertia_.asDiagonal() * mass_projected_ * inverse_sqrt_inertia_.asDiagonal();
+  mass_work_.diagonal().array() -= mass_low_;
+  llt_.compute(mass_work_);
+  bool inside = llt_.info() == Eigen::Success;
+  if (inside) {
+    mass_work_.diagonal().array() += mass_low_ - mass_high_;
+    mass_work_ *= -1;
+    llt_.compute(mass_work_);
+    inside = llt_.info() == Eigen::Success;
+  }
+  if (!inside) {  // nearest matrix of the band (Frobenius, in the scaled coordinates)
+    mass_work_.noalias() = inverse_sqrt_inertia_.asDiagonal() * mass_projected_ * inverse_sqrt_inertia_.asDiagonal();
+    jacobi_eigen(mass_work_, eigenvectors_);
+    eigenvalues_ = mass_work_.diagonal().cwiseMax(mass_low_).cwiseMin(mass_high_);
+    // V Λ Vᵀ in two plain products (a nested product expression would allocate a temporary).
+    mass_projected_.noalias() = eigenvectors_ * eigenvalues_.asDiagonal();
+    mass_work_.noalias() = mass_projected_ * eigenvectors_.transpose();
+    mass_projected_.noalias() = sqrt_inertia_.asDiagonal() * mass_work_ * sqrt_inertia_.asDiagonal();
+  }
+  // Minimum-norm weight change that makes the network output the projected M̂ at this q:
+  // Ŵ_M[:, c] += h_M Δ_c/‖h_M‖², so the raw estimate cannot wind up outside the band where
+  // the arm is.
+  const double h2 = basis_[kMass].squaredNorm();
+  if (h2 > 1e-12) {
+    auto& weights = weight_sets_[kMass].weights;
+    for (int k = 0; k < n; ++k)
+      for (int l = 0; l < n; ++l) {
+        const double delta = mass_projected_(k, l) - mass_hat_(k, l);
+        if (delta != 0) weights.col(k * n + l) += (delta / h2) * basis_[kMass];
+      }
+  }
+  mass_hat_ = mass_projected_;
+}
+
 void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
   const int n = dof();
-  input_[kMass] = signals.q;
-  input_[kCoriolis] << signals.q, signals.qd;
-  input_[kGravity] = signals.q;
-  input_[kFriction] = signals.qd;
+  // Normalised inputs: (q − centre)/range, q̇/velocity range (identity on an unknown arm).
+  input_[kGravity] = (signals.q - position_centre_).cwiseProduct(position_scale_);
+  input_[kFriction] = signals.qd.cwiseProduct(velocity_scale_);
+  input_[kMass] = input_[kGravity];
+  input_[kCoriolis] << input_[kGravity], input_[kFriction];
   for (int p = 0; p < 4; ++p) layers_[p].evaluate(input_[p], basis_[p]);
 
   // Element (k, l) of M̂ and Ĉ is column k n + l of its weight set.
   elements_.noalias() = weight_sets_[kMass].weights.transpose() * basis_[kMass];
   for (int k = 0; k < n; ++k)
     for (int l = 0; l < n; ++l) mass_hat_(k, l) = elements_[k * n + l];
+  if (project_mass_) project_mass_estimate();
   elements_.noalias() = weight_sets_[kCoriolis].weights.transpose() * basis_[kCoriolis];
   for (int k = 0; k < n; ++k)
     for (int l = 0; l < n; ++l) coriolis_hat_(k, l) = elements_[k * n + l];
@@ -70,22 +195,32 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
 
 void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   const int n = dof();
+  const Eigen::VectorXd& s = signals.s_adapt;
   // ∂(sᵀ f̂)/∂(column k n + l): s_k q̈_r,l for M̂, s_k q̇_r,l for Ĉ, s_k for Ĝ and F̂.
   for (int k = 0; k < n; ++k)
     for (int l = 0; l < n; ++l) {
-      output_grad_[kMass][k * n + l] = signals.s[k] * signals.qdd_r[l];
-      output_grad_[kCoriolis][k * n + l] = signals.s[k] * signals.qd_r[l];
+      output_grad_[kMass][k * n + l] = s[k] * signals.qdd_r[l];
+      output_grad_[kCoriolis][k * n + l] = s[k] * signals.qd_r[l];
     }
-  output_grad_[kGravity] = signals.s;
-  output_grad_[kFriction] = signals.s;
+  output_grad_[kGravity] = s;
+  output_grad_[kFriction] = s;
 
-  const double s_norm = signals.s.norm();
+  // Normalised gradient: N = ‖∂f̂_k/∂Ŵ‖² (the same for every row k), so the step on f̂_k is
+  // Φ μ_k N/(1 + γN) s_k ≤ (Φ/γ) μ_k s_k however large q̈_r gets.
+  double rate_scale = 1;
+  if (config_.normalisation > 0) {
+    const double regressor = basis_[kMass].squaredNorm() * signals.qdd_r.squaredNorm() +
+                             basis_[kCoriolis].squaredNorm() * signals.qd_r.squaredNorm() +
+                             basis_[kGravity].squaredNorm() + basis_[kFriction].squaredNorm();
+    rate_scale = 1 / (1 + config_.normalisation * regressor);
+  }
+  const double s_norm = s.norm();
   for (int p = 0; p < 4; ++p) {
     if (config_.adapt_centres) {  // gradient of sᵀ f̂ w.r.t. centres/widths, with the old Ŵ
       node_gain_[p].noalias() = weight_sets_[p].weights * output_grad_[p];
       layers_[p].output_gradient(input_[p], basis_[p], node_gain_[p], d_centres_[p], d_widths_[p]);
     }
-    integrate_weights(p, basis_[p], output_grad_[p], config_.leakage * s_norm, dt);
+    integrate_weights(p, basis_[p], output_grad_[p], config_.leakage * s_norm, dt, rate_scale);
     if (config_.adapt_centres)
       layers_[p].apply_gradient(d_centres_[p], d_widths_[p], config_.centre_rate,
                                 config_.width_rate, dt, config_.width_min, box_low_[p],
@@ -108,6 +243,7 @@ std::vector<ParameterSpec> RbfStructured::parameter_specs() const {
           {"gain_gravity", Constraint::NonNegative, false},
           {"gain_friction", Constraint::NonNegative, false},
           {"leakage", Constraint::NonNegative, false},
+          {"normalisation", Constraint::NonNegative, false},
           {"adapt_centres", Constraint::Boolean, false},
           {"centre_rate", Constraint::NonNegative, false},
           {"width_rate", Constraint::NonNegative, false},
@@ -120,6 +256,7 @@ std::vector<ParameterValue> RbfStructured::parameter_values() const {
           {"gain_gravity", {weight_sets_[kGravity].gain}},
           {"gain_friction", {weight_sets_[kFriction].gain}},
           {"leakage", {config_.leakage}},
+          {"normalisation", {config_.normalisation}},
           {"adapt_centres", {config_.adapt_centres ? 1.0 : 0.0}},
           {"centre_rate", {config_.centre_rate}},
           {"width_rate", {config_.width_rate}},
@@ -131,6 +268,7 @@ void RbfStructured::apply_parameter(std::string_view name, const std::vector<dou
   for (int p = 0; p < 4; ++p)
     if (name == "gain_" + std::string(kPartNames[p])) weight_sets_[p].gain = value;
   if (name == "leakage") config_.leakage = value;
+  if (name == "normalisation") config_.normalisation = value;
   if (name == "adapt_centres") config_.adapt_centres = value != 0;
   if (name == "centre_rate") config_.centre_rate = value;
   if (name == "width_rate") config_.width_rate = value;

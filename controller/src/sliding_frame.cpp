@@ -12,7 +12,8 @@ FrameSignals::FrameSignals(int dof)
       q_d(Eigen::VectorXd::Zero(dof)), qd_d(Eigen::VectorXd::Zero(dof)),
       qdd_d(Eigen::VectorXd::Zero(dof)), e(Eigen::VectorXd::Zero(dof)),
       ed(Eigen::VectorXd::Zero(dof)), s(Eigen::VectorXd::Zero(dof)),
-      qd_r(Eigen::VectorXd::Zero(dof)), qdd_r(Eigen::VectorXd::Zero(dof)) {}
+      qd_r(Eigen::VectorXd::Zero(dof)), qdd_r(Eigen::VectorXd::Zero(dof)),
+      s_adapt(Eigen::VectorXd::Zero(dof)) {}
 
 void SlidingFrame::validate(int dof, const FrameGains& gains) {
   if (dof < 1) detail::fail("dof", dof, "must be >= 1");
@@ -68,6 +69,20 @@ void SlidingFrame::compute_torque(const FrameSignals& signals, const Eigen::Vect
     robust[i] = gains_.Ks[i] * switching(signals.s[i]);
     const double limit = gains_.effort_limit[i];
     tau[i] = std::clamp(f_hat[i] + gains_.K[i] * signals.s[i] + robust[i], -limit, limit);
+  }
+}
+
+void SlidingFrame::adaptation_signal(FrameSignals& signals, const Eigen::VectorXd& tau) const {
+  for (int i = 0; i < dof_; ++i) {
+    const double s = signals.s[i];
+    const bool saturated = std::abs(tau[i]) >= gains_.effort_limit[i];
+    if (saturated && s * tau[i] > 0) {
+      signals.s_adapt[i] = 0;
+    } else if (gains_.dead_zone) {  // s_Δ = s − φ sat(s/φ)
+      signals.s_adapt[i] = s - gains_.phi * std::clamp(s / gains_.phi, -1.0, 1.0);
+    } else {
+      signals.s_adapt[i] = s;
+    }
   }
 }
 

@@ -34,7 +34,13 @@ study::PaperCaseResult run(const ControllerConfig& config, const study::PaperCas
   adaptarm::plant::JointFriction coulomb;
   coulomb.coulomb = 0.5;
   const auto friction = adaptarm::plant::FrictionModel::uniform(2, coulomb);
-  auto controller = make_controller(config, 2, &arm, &friction);
+  ControllerConfig paper = config;
+  const auto phi = config.frame.phi;
+  const auto layer = config.frame.boundary_layer;
+  study::use_paper_settings(paper);
+  paper.frame.phi = phi;  // the layer study varies these
+  paper.frame.boundary_layer = layer;
+  auto controller = make_controller(paper, 2, &arm, &friction);
   return study::run_paper_case(*controller, c);
 }
 

@@ -33,6 +33,26 @@ struct PaperCaseResult {
   double rms_norm() const { return std::hypot(rms_error[0], rms_error[1]); }
 };
 
+/// The settings the paper table is reported with (as config/runs/paper_*.yaml): λ = 5, K = 20,
+/// K_s = 1, tanh φ = 0.05, adaptation on s; RBF-SMC with diagonal layouts and the plain law;
+/// no inertia scaling. Adaptation gains are left as they are.
+inline void use_paper_settings(ControllerConfig& config) {
+  config.frame.lambda = {5.0};
+  config.frame.K = {20.0};
+  config.frame.Ks = {1.0};
+  config.frame.boundary_layer = BoundaryLayer::Tanh;
+  config.frame.phi = 0.05;
+  config.frame.dead_zone = false;
+  auto& rbf = config.rbf_structured;
+  const CentreLayout diagonal{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
+  rbf.mass = rbf.coriolis = rbf.gravity = rbf.friction = diagonal;
+  rbf.scale_by_inertia = false;
+  rbf.normalisation = 0;
+  rbf.project_mass = false;
+  rbf.weight_bound_margin = 0;
+  config.rbf_global.scale_by_inertia = config.fuzzy.scale_by_inertia = config.wavelet.scale_by_inertia = false;
+}
+
 inline plant::ArmSimulator make_paper_simulator(const PaperCase& c) {
   auto arm = std::make_unique<plant::TwoLinkPaperArm>(plant::TwoLinkParams{});
   plant::JointFriction coulomb;

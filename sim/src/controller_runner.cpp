@@ -14,9 +14,9 @@ ControllerRunner::ControllerRunner(const config::RobotConfig& robot, const contr
   if (!(control_period > 0)) {
     throw std::invalid_argument("ControllerRunner: control_period must be > 0, got " + std::to_string(control_period));
   }
-  control::ControllerConfig cfg = controller;
-  // The robot's effort limits clamp the command unless the controller file sets its own.
-  if (cfg.frame.effort_limit.empty() && !robot.effort_limit.empty()) cfg.frame.effort_limit = robot.effort_limit;
+  // Gains derived for this robot and period where the file gives none (a no-op for a run file's
+  // controller, already resolved at load).
+  const control::ControllerConfig cfg = config::controller_for_robot(controller, robot, control_period);
   controller_ = control::make_controller(cfg, model_->dof(), model_.get(), &friction_);
   controller_->set_lyapunov_model(model_.get());
 }

@@ -150,5 +150,72 @@ TEST(ConfigErrors, RunFileErrors) {
   expect_config_error([&] { load_run_config(g.path()); }, {"scenario", "missing"});
 }
 
+
+// SPEC §10.1: the shipped controller files give no frame numbers; on every shipped arm the
+// derived gains satisfy the discrete-time bound the loader enforces on explicit ones.
+TEST(GainsFollowTheArm, DerivedGainsSatisfyTheDiscreteBoundOnEveryShippedArm) {
+  for (const char* arm : {"two_link_paper", "two_link_paper_urdf", "three_link", "seven_dof"}) {
+    const RobotConfig robot = load_robot_config(kDir + "/robots/" + arm + ".yaml");
+    for (const char* c : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque"}) {
+      const auto file = load_controller_config(kDir + "/controllers/" + c + ".yaml", robot.dof);
+      EXPECT_TRUE(file.frame.K.empty() && file.frame.lambda.empty() && file.frame.Ks.empty()) << c;
+      const auto resolved = controller_for_robot(file, robot, 1e-3);
+      const auto gains = control::make_frame_gains(resolved.frame, robot.dof);
+      for (int i = 0; i < robot.dof; ++i) {
+        const double m = resolved.arm.lightest_inertia[i];
+        EXPECT_LE(gains.K[i] * 1e-3 / m, control::kMaxDiscreteGain) << arm << " " << c << " joint " << i;
+        EXPECT_LE(gains.Ks[i] / gains.phi * 1e-3 / m, control::kMaxDiscreteGain) << arm << " " << c << " joint " << i;
+        // The rule itself: K_i = m_eff,i·ω_s with ω_s = kDerivedDiscreteGain/T.
+        EXPECT_NEAR(gains.K[i], resolved.arm.effective_inertia[i] * control::kDerivedDiscreteGain / 1e-3, 1e-9 * gains.K[i]);
+      }
+    }
+  }
+}
+
+TEST(GainsFollowTheArm, ExplicitUnstableGainIsRefusedWithTheFigure) {
+  TempFile f("type: pd_robust\nframe: { lambda: 5.0, K: 20.0, Ks: 1.0 }\n", "c.yaml");
+  try {
+    make_run_config(kDir + "/robots/seven_dof.yaml", f.path(), kDir + "/scenarios/paper_nominal.yaml");
+    FAIL() << "K = 20 on a 0.001 kg·m² wrist must be refused";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const char* part : {"frame.K = [20 20 20 20 20 20 20]", "joint 7: K·T/m_77 = 20 (m_77 = 0.001", "joint 5: K·T/m_55 = 1.7",
+                             "lightest configuration", "suggested: frame.K = ["})
+      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+  }
+  // The same numbers are fine on the paper arm (K·T/m = 0.01).
+  EXPECT_NO_THROW(make_run_config(kDir + "/robots/two_link_paper.yaml", f.path(), kDir + "/scenarios/paper_nominal.yaml"));
+}
+
+// The paper runs keep the paper's numbers, for whichever controller runs them.
+TEST(RunOverrides, PaperRunsApplyThePaperGainsToEveryController) {
+  for (const char* c : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque"}) {
+    const RunConfig run = load_run_config(kDir + "/runs/paper_nominal.yaml", {"", kDir + "/controllers/" + c + ".yaml", ""});
+    EXPECT_EQ(run.controller.type, c);
+    EXPECT_EQ(run.controller.frame.lambda, (std::vector<double>{5.0})) << c;
+    EXPECT_EQ(run.controller.frame.K, (std::vector<double>{20.0})) << c;
+    EXPECT_EQ(run.controller.frame.Ks, (std::vector<double>{1.0})) << c;
+    EXPECT_FALSE(run.controller.frame.dead_zone) << c;
+  }
+  const RunConfig smc = load_run_config(kDir + "/runs/paper_nominal.yaml");
+  EXPECT_EQ(smc.controller.rbf_structured.gain_mass, 500.0);
+  EXPECT_EQ(smc.controller.rbf_structured.mass.kind, control::CentreLayout::Kind::Diagonal);
+  EXPECT_FALSE(smc.controller.rbf_structured.scale_by_inertia);
+  const RunConfig wn = load_run_config(kDir + "/runs/paper_nominal.yaml", {"", kDir + "/controllers/wavelet.yaml", ""});
+  EXPECT_EQ(wn.controller.wavelet.gain, 200.0);
+}
+
+TEST(RunOverrides, ExtendsAndBadOverridesAreChecked) {
+  TempFile f("extends: " + kDir + "/runs/paper_payload.yaml\ncontroller: " + kDir + "/controllers/wavelet.yaml\n", "r.yaml");
+  const RunConfig run = load_run_config(f.path());
+  EXPECT_EQ(run.scenario.name, "paper_payload");
+  EXPECT_EQ(run.controller.type, "wavelet");
+  EXPECT_EQ(run.controller.frame.K, (std::vector<double>{20.0}));  // the base run's overrides
+  // A misspelt key in a section of another type than the one run is still an error.
+  TempFile g("robot: " + kDir + "/robots/two_link_paper.yaml\ncontroller: " + kDir + "/controllers/pd_robust.yaml\n" +
+             "scenario: " + kDir + "/scenarios/paper_nominal.yaml\ncontroller_overrides: { wavelet: { gian: 3 } }\n", "r.yaml");
+  expect_config_error([&] { load_run_config(g.path()); }, {"controller_overrides.wavelet.gian", "unknown key"});
+}
+
 }  // namespace
 }  // namespace adaptarm::config

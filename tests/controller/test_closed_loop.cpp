@@ -15,6 +15,7 @@ std::unique_ptr<Controller> paper_controller(const std::string& type) {
   static const plant::FrictionModel friction = plant::FrictionModel::uniform(2, coulomb);
   ControllerConfig config;
   config.type = type;
+  study::use_paper_settings(config);  // as config/runs/paper_*.yaml
   return make_controller(config, 2, &arm, &friction);
 }
 }  // namespace
@@ -96,11 +97,13 @@ TEST_P(LyapunovDecrease, VIsNonIncreasingWhenFIsRepresentable) {
   RbfStructuredConfig config;
   // One node of width 1e6 for M̂: h_M = 1 − O(1e-12), so a constant M is representable.
   config.mass = CentreLayout{CentreLayout::Kind::List, {}, {std::vector<double>(n, 0.0)}, {1e6}};
+  config.gravity = CentreLayout{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
   config.gain_mass = 20;
   config.gain_gravity = 20;
   config.gain_coriolis = 0;  // C = 0 and F = 0: those networks stay at their exact value 0
   config.gain_friction = 0;
   config.leakage = 0;
+  config.normalisation = 0;  // the plain gradient: the law whose W̃ terms cancel exactly
   auto estimator = std::make_unique<RbfStructured>(n, config);
 
   Eigen::MatrixXd mass = Eigen::MatrixXd::Identity(n, n) * 2.0 + Eigen::MatrixXd::Constant(n, n, 0.3);
@@ -113,7 +116,11 @@ TEST_P(LyapunovDecrease, VIsNonIncreasingWhenFIsRepresentable) {
   estimator->set_reference_weights(RbfStructured::kGravity, gravity_weights);
   const GaussianLayer gravity_layer = estimator->layer(RbfStructured::kGravity);
 
-  FrameConfig frame;  // paper gains, tanh boundary layer
+  FrameConfig frame;  // paper gains, tanh boundary layer, adaptation on s itself
+  frame.lambda = {5.0};
+  frame.K = {20.0};
+  frame.Ks = {1.0};
+  frame.dead_zone = false;  // inside a dead zone W̃ is not cancelled: V may rise there
   Controller controller(n, frame, std::move(estimator));
   RepresentableArm arm(mass, gravity_layer, gravity_weights);
   controller.set_lyapunov_model(&arm);

@@ -20,6 +20,16 @@ void sample_state(int n, double t, Eigen::VectorXd& q, Eigen::VectorXd& qd) {
   }
 }
 
+// The paper's frame numbers: these tests run without an arm to derive gains from.
+ControllerConfig fixed_gains(const std::string& type = "rbf_smc") {
+  ControllerConfig config;
+  config.type = type;
+  config.frame.lambda = {5.0};
+  config.frame.K = {20.0};
+  config.frame.Ks = {1.0};
+  return config;
+}
+
 double total_weight_norm(const Estimator& estimator) {
   double total = 0;
   for (int i = 0; i < estimator.weight_set_count(); ++i) total += estimator.weight_set(i).weights.norm();
@@ -31,9 +41,7 @@ class EveryTypeAndSize : public ::testing::TestWithParam<std::tuple<const char*,
 
 TEST_P(EveryTypeAndSize, StepsGiveFiniteTorqueAndAdapt) {
   const auto [type, n] = GetParam();
-  ControllerConfig config;
-  config.type = type;
-  auto controller = make_controller(config, n);
+  auto controller = make_controller(fixed_gains(type), n);
   const SineTrajectory reference(Eigen::VectorXd::Constant(n, 0.5), Eigen::VectorXd::Ones(n),
                                  Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n));
   Reference ref;
@@ -57,7 +65,7 @@ INSTANTIATE_TEST_SUITE_P(Controllers, EveryTypeAndSize,
                          ::testing::Combine(::testing::ValuesIn(kLearningTypes), ::testing::Values(1, 2, 7)));
 
 TEST(Controller, BadStateYieldsErrorAndNoTorque) {
-  auto controller = make_controller(ControllerConfig{}, 2);
+  auto controller = make_controller(fixed_gains(), 2);
   const Reference ref(2);
   const Eigen::Vector2d good(0.1, 0.2);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
@@ -80,8 +88,9 @@ TEST(Controller, BadStateYieldsErrorAndNoTorque) {
 }
 
 TEST(Controller, DivergedEstimateYieldsErrorAndNoTorque) {
-  auto controller = make_controller(ControllerConfig{}, 2);
-  Eigen::MatrixXd huge = Eigen::MatrixXd::Constant(5, 2, std::numeric_limits<double>::max());
+  auto controller = make_controller(fixed_gains(), 2);
+  const auto& gravity = controller->estimator().weight_set(RbfStructured::kGravity).weights;
+  Eigen::MatrixXd huge = Eigen::MatrixXd::Constant(gravity.rows(), 2, std::numeric_limits<double>::max());
   controller->estimator().set_weights(RbfStructured::kGravity, huge);  // Σ overflows to inf
   Eigen::VectorXd tau = Eigen::Vector2d(7, 7);
   EXPECT_EQ(controller->step(0, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau),
@@ -98,7 +107,7 @@ std::vector<double> value_of(const Controller& controller, const std::string& na
 }  // namespace
 
 TEST(Parameters, AcceptedUpdatesApply) {
-  auto controller = make_controller(ControllerConfig{}, 2);
+  auto controller = make_controller(fixed_gains(), 2);
   EXPECT_TRUE(controller->set_parameter("K", {30}));
   EXPECT_EQ(value_of(*controller, "K"), (std::vector<double>{30, 30}));
   EXPECT_TRUE(controller->set_parameter("lambda", {4, 6}));
@@ -110,7 +119,7 @@ TEST(Parameters, AcceptedUpdatesApply) {
 }
 
 TEST(Parameters, RefusedUpdatesLeaveEverythingUntouched) {
-  auto controller = make_controller(ControllerConfig{}, 2);
+  auto controller = make_controller(fixed_gains(), 2);
   const auto before = controller->parameters();
   struct Case { std::string name; std::vector<double> values; std::string reason_part; };
   const Case cases[] = {
@@ -134,7 +143,7 @@ TEST(Parameters, RefusedUpdatesLeaveEverythingUntouched) {
 }
 
 TEST(Parameters, ResetWeightsTriggerRestoresInitialWeights) {
-  auto controller = make_controller(ControllerConfig{}, 2);
+  auto controller = make_controller(fixed_gains(), 2);
   Eigen::VectorXd tau(2);
   controller->step(0, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau);
   ASSERT_GT(total_weight_norm(controller->estimator()), 0.0);
@@ -143,7 +152,7 @@ TEST(Parameters, ResetWeightsTriggerRestoresInitialWeights) {
 }
 
 TEST(Factory, RejectsUnknownTypeAndMissingModel) {
-  ControllerConfig config;
+  ControllerConfig config = fixed_gains();
   config.type = "pid";
   try {
     make_controller(config, 2);
@@ -156,13 +165,20 @@ TEST(Factory, RejectsUnknownTypeAndMissingModel) {
   config.type = "rbf_smc";
   config.rbf_structured.gain_mass = -1;
   EXPECT_THROW(make_controller(config, 2), std::invalid_argument);
-  EXPECT_THROW(make_controller(ControllerConfig{}, 0), std::invalid_argument);
+  EXPECT_THROW(make_controller(fixed_gains(), 0), std::invalid_argument);
+  // No numbers and no arm to derive them from: refused, naming the gain.
+  try {
+    make_controller(ControllerConfig{}, 2);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("frame.lambda"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Controller, FreezeStopsAdaptation) {
   // The same off-reference step twice: unfrozen the weights move off zero, frozen they stay.
   for (const bool frozen : {false, true}) {
-    auto controller = make_controller(ControllerConfig{}, 2);
+    auto controller = make_controller(fixed_gains(), 2);
     controller->freeze_adaptation(frozen);
     Eigen::VectorXd tau(2);
     ASSERT_EQ(controller->step(0.0, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau),

@@ -26,7 +26,20 @@ TEST_P(NoAllocation, StepDoesNotAllocate) {
   const auto [type, n] = GetParam();
   ControllerConfig config;
   config.type = type;
+  config.frame.lambda = {5.0};
+  config.frame.K = {20.0};
+  config.frame.Ks = {1.0};
+  config.frame.effort_limit = {0.5};  // the anti-windup branch too
   config.rbf_structured.adapt_centres = true;  // cover the gradient laws too
+  config.rbf_structured.normalisation = 1.0;
+  // An arm whose band the zero initial M̂ lies outside: the projection's eigen path runs.
+  config.arm.lightest_inertia = config.arm.effective_inertia = Eigen::VectorXd::LinSpaced(n, 1.0, 0.01);
+  config.arm.position_centre = Eigen::VectorXd::Zero(n);
+  config.arm.position_range = config.arm.velocity_range = Eigen::VectorXd::Ones(n);
+  config.arm.normalised_mass_min = 0.5;
+  config.arm.normalised_mass_max = 2.0;
+  config.arm.mass_element_max = config.arm.coriolis_element_max = Eigen::MatrixXd::Ones(n, n);
+  config.arm.gravity_max = config.arm.friction_max = Eigen::VectorXd::Ones(n);
   auto controller = make_controller(config, n);
   Reference ref(n);
   ref.q.setConstant(0.2);

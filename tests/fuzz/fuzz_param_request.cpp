@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "adaptarm/config/controller_config.hpp"
+#include "adaptarm/config/run_config.hpp"
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/transport/cdr.hpp"
 #include "adaptarm/transport/messages.hpp"
@@ -17,8 +17,9 @@
 namespace {
 
 std::unique_ptr<adaptarm::control::Controller> make_paper_controller() {
-  const auto config = adaptarm::config::load_controller_config(std::string(ADAPTARM_CONFIG_DIR) + "/controllers/rbf_smc.yaml", 2);
-  return adaptarm::control::make_controller(config, 2);
+  // The paper run's controller: rbf_smc.yaml with the paper's gains, resolved for the paper arm.
+  const auto run = adaptarm::config::load_run_config(std::string(ADAPTARM_CONFIG_DIR) + "/runs/paper_nominal.yaml");
+  return adaptarm::control::make_controller(run.controller, 2);
 }
 
 }  // namespace

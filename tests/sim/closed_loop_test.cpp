@@ -89,7 +89,10 @@ TEST(ClosedLoop, ADivergingLoopFailsNamingStepAndJoint) {
   const double inf = std::numeric_limits<double>::infinity();
   run.robot.safety.torque = run.robot.safety.velocity = run.robot.safety.tracking_error = {inf};
   // K·T/m ≈ 1e5 · 1e-3 / 2 = 50 ≫ 2: the discrete loop is unstable, |q̇| grows ~50× per step.
+  // The controller would refuse that gain for this arm (its discrete-time check), so it is told
+  // the arm is 10⁶ times heavier than it is.
   run.controller.frame.K = {1e5};
+  run.controller.arm.lightest_inertia *= 1e6;
   const RunResult r = run_closed_loop(run);
   ASSERT_TRUE(r.failed());
   EXPECT_LT(r.steps, 1000u);

@@ -19,11 +19,31 @@ struct RunConfig {
   double plant_substep = 1e-4;   ///< s; RK4 step inside a control period
 };
 
+/// Files that replace a run file's own (empty = keep the run's), e.g. `sim --controller`.
+struct RunFiles {
+  std::string robot, controller, scenario;
+  /// The controller file's own keys win over the run's controller_overrides (what `tune` needs:
+  /// a grid point's gains must not be overridden by the case's).
+  bool controller_over_overrides = false;
+};
+
 /// Loads a run file whose `robot`, `controller`, `scenario` entries are paths relative to it.
-RunConfig load_run_config(const std::string& path);
-/// Assembles a run from the three files directly (CLI overrides).
+/// A run may `extends: other_run.yaml` (its keys replace the other's) and carry
+/// `controller_overrides:` — a `frame:` and per-type sections (`rbf_smc:`, `wavelet:`, …) applied
+/// on top of whichever controller file the run uses (the section of its type only; the others
+/// are checked and ignored), so e.g. the paper's gains stay with the paper runs. The controller
+/// is then resolved for the robot (controller_for_robot). `replace` swaps the run's files; the
+/// overrides still apply.
+RunConfig load_run_config(const std::string& path, const RunFiles& replace = {});
+/// Assembles a run from the three files directly (no run file, so no overrides).
 RunConfig make_run_config(const std::string& robot_file, const std::string& controller_file,
                           const std::string& scenario_file, double control_period = 1e-3,
                           double plant_substep = 1e-4);
+
+/// The controller configuration made concrete for `robot` at `control_period`: the robot's effort
+/// limits (if the controller gives none), gains the file leaves out derived from the robot's
+/// nominal model, explicit ones checked (control::resolve_for_arm; throws std::invalid_argument).
+control::ControllerConfig controller_for_robot(const control::ControllerConfig& controller,
+                                               const RobotConfig& robot, double control_period);
 
 }  // namespace adaptarm::config

@@ -18,6 +18,11 @@ struct CentreLayout {
     Diagonal,  ///< node j at (levels_j, …, levels_j): the same row of levels for every input
     Grid,      ///< full tensor grid of `levels` over all inputs: levels.size()^inputs nodes
     List,      ///< explicit `centres`, one vector of size `inputs` per node
+    /// `levels` on each input axis separately: inputs × levels nodes, node (a, l) responds to
+    /// input a alone, h = exp(−(x_a − levels_l)²/(2d²)). Covers the whole box at a cost linear
+    /// in the inputs; a diagonal layout covers only the line x_1 = … = x_D, where in 14-D its
+    /// units underflow as soon as the joints move apart.
+    PerInput,
   };
   Kind kind = Kind::Diagonal;
   std::vector<double> levels = {-1.0, -0.5, 0.0, 0.5, 1.0};
@@ -35,18 +40,23 @@ inline constexpr int kMaxNodes = 4096;
 Eigen::MatrixXd build_centres(const CentreLayout& layout, int inputs, const std::string& field);
 /// Widths (nodes) from a layout: broadcast of one value or one per node, each finite and > 0.
 Eigen::VectorXd build_widths(const CentreLayout& layout, int nodes, const std::string& field);
+/// The input axis each node responds to (PerInput), −1 for the full distance (every other kind).
+Eigen::VectorXi build_axes(const CentreLayout& layout, int inputs, int nodes);
 
 /// m Gaussian units over an input of dimension D.
 class GaussianLayer {
  public:
   GaussianLayer() = default;
-  /// centres: D × m, widths: m, all finite, widths > 0. Throws std::invalid_argument.
-  GaussianLayer(Eigen::MatrixXd centres, Eigen::VectorXd widths);
+  /// centres: D × m, widths: m, all finite, widths > 0; axes: m entries in [−1, D), node j
+  /// measures its distance on input axes_j alone (−1 or empty: on all inputs).
+  /// Throws std::invalid_argument.
+  GaussianLayer(Eigen::MatrixXd centres, Eigen::VectorXd widths, Eigen::VectorXi axes = {});
 
   int inputs() const { return static_cast<int>(centres_.rows()); }
   int nodes() const { return static_cast<int>(centres_.cols()); }
   const Eigen::MatrixXd& centres() const { return centres_; }
   const Eigen::VectorXd& widths() const { return widths_; }
+  const Eigen::VectorXi& axes() const { return axes_; }
   /// Replace the state (same shapes, finite, widths > 0); throws std::invalid_argument otherwise.
   void set_centres(const Eigen::MatrixXd& centres);
   void set_widths(const Eigen::VectorXd& widths);
@@ -68,8 +78,11 @@ class GaussianLayer {
                       const Eigen::VectorXd& box_low, const Eigen::VectorXd& box_high);
 
  private:
+  double distance2(const Eigen::VectorXd& x, int j) const;
+
   Eigen::MatrixXd centres_;  // D × m
   Eigen::VectorXd widths_;   // m
+  Eigen::VectorXi axes_;     // m, −1 = full distance
 };
 
 /// Mexican hat φ(z) = (1 − z²) e^{−z²/2} and its derivative φ'(z) = (z³ − 3z) e^{−z²/2}.

@@ -1,42 +1,64 @@
 #pragma once
 /// @file
 /// Plain configuration aggregates of every controller, with the defaults chosen in
-/// docs/control-law.md (paper gains λ = 5, K = 20; adaptation gains = best of the declared grid
-/// Φ ∈ {1 … 500} × leakage ∈ {0, 0.01, 0.1} by RMS e over 5–10 s, paper nominal case).
+/// docs/control-law.md. Frame gains left empty are derived from the arm (resolve_for_arm());
+/// the paper's numbers (λ = 5, K = 20, …) live in config/runs/paper_*.yaml.
 /// Per-joint vectors are std::vector<double> of size 1 (broadcast to all joints) or n.
 /// Validation happens in the constructors (std::invalid_argument naming field and value).
 
 #include <string>
 #include <vector>
 
+#include "adaptarm/controller/arm_scales.hpp"
 #include "adaptarm/controller/basis.hpp"
 #include "adaptarm/controller/sliding_frame.hpp"
 
 namespace adaptarm::control {
 
 /// The shared frame (SPEC §2.1); identical for every method in a comparison.
+/// Λ, K, K_s empty = derived from the arm's inertia and the control period (derive_frame_gains).
 struct FrameConfig {
-  std::vector<double> lambda = {5.0};  ///< Λ > 0 [1/s] (paper)
-  std::vector<double> K = {20.0};      ///< K > 0 [N·m·s/rad] (paper)
-  /// K_s ≥ 0 [N·m]; ≥ ε0 + bound of T_d (0.5) + Coulomb friction (0.5) no smooth net can fit.
-  std::vector<double> Ks = {1.0};
+  std::vector<double> lambda;          ///< Λ > 0 [1/s]
+  std::vector<double> K;               ///< K > 0 [N·m·s/rad]
+  /// K_s ≥ 0 [N·m]; theory: ≥ ε0 + bound of T_d (+ the Coulomb step no smooth net can fit).
+  std::vector<double> Ks;
   BoundaryLayer boundary_layer = BoundaryLayer::Tanh;
   double phi = 0.05;                   ///< boundary-layer width φ > 0 [rad/s]
-  std::vector<double> effort_limit;    ///< |τ| clamp > 0 [N·m]; empty = no clamp (+inf)
+  /// Adapt on s_Δ = s − φ sat(s/φ) (no adaptation inside the layer, where the robust term and
+  /// the chatter of a discrete loop live) instead of s.
+  bool dead_zone = true;
+  std::vector<double> effort_limit;    ///< |τ| clamp > 0 [N·m]; empty = the arm's (or none)
 };
 
 /// RBF-SMC, structured (paper §4.1): networks for M̂(q), Ĉ(q, q̇), Ĝ(q), F̂(q̇).
 /// Inputs: mass and gravity x = q (n); coriolis x = [q; q̇] (2n); friction x = q̇ (n).
 struct RbfStructuredConfig {
-  CentreLayout mass{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
-  CentreLayout coriolis{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
-  CentreLayout gravity{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
-  CentreLayout friction{CentreLayout::Kind::Diagonal, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {1.0}};
+  /// Per-input layouts on the normalised inputs: 5 levels per joint angle, 3 per velocity.
+  CentreLayout mass{CentreLayout::Kind::PerInput, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {0.5}};
+  CentreLayout coriolis{CentreLayout::Kind::PerInput, {-1.0, 0.0, 1.0}, {}, {0.7}};
+  CentreLayout gravity{CentreLayout::Kind::PerInput, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {0.5}};
+  CentreLayout friction{CentreLayout::Kind::PerInput, {-1.0, 0.0, 1.0}, {}, {0.7}};
   double gain_mass = 500.0;      ///< Φ_M ≥ 0 (0 = that network is frozen)
   double gain_coriolis = 500.0;  ///< Φ_C ≥ 0
   double gain_gravity = 500.0;   ///< Φ_G ≥ 0
   double gain_friction = 500.0;  ///< Φ_F ≥ 0
   double leakage = 0.01;        ///< e-modification k ≥ 0 (Ŵ̇ ∋ −k Φ ‖s‖ Ŵ)
+  /// Row k's columns adapt with Φ·m_k (m_k the joint's effective inertia, ArmScales): the same
+  /// adaptation speed on a 3 kg·m² shoulder and a 0.001 kg·m² wrist. Off: Φ for every row.
+  bool scale_by_inertia = true;
+  /// γ ≥ 0 of the normalised gradient Ŵ̇ = Φ m_k h gᵀ/(1 + γ N), N the regressor's squared norm
+  /// ‖h_M‖²‖q̈_r‖² + ‖h_C‖²‖q̇_r‖² + ‖h_G‖² + ‖h_F‖²; 0 = plain gradient.
+  double normalisation = 1.0;
+  /// Inputs q, q̇ divided by the arm's position/velocity ranges (centred), so the levels ±1 span
+  /// the joint range whatever the arm. Off: raw rad, rad/s.
+  bool normalise_inputs = true;
+  /// M̂ used in f̂ projected onto {α I ⪯ D^{-1/2} M̂ D^{-1/2} ⪯ β I} (symmetric, SPD), α, β the
+  /// arm's normalised eigenvalue range divided/multiplied by mass_bound_margin.
+  bool project_mass = true;
+  double mass_bound_margin = 4.0;  ///< ≥ 1
+  /// Every weight column kept at ‖Ŵ[:, c]‖ ≤ W_max,c = weight_bound_margin × the arm's bound of
+  /// that element (max |M_kl|, |C_kl|, |G_k|, |F_k| over the sample); 0 = no bound.
+  double weight_bound_margin = 4.0;
   double initial_weight = 0.0;  ///< Ŵ(0), every entry (paper §4.2: zero)
   bool adapt_centres = false;   ///< gradient laws on centres and widths (off: measured no merit)
   double centre_rate = 0.5;     ///< Φ_c ≥ 0
@@ -52,6 +74,7 @@ struct RbfGlobalConfig {
   double gain = 500.0;          ///< Φ_w ≥ 0
   double leakage = 0.0;         ///< e-modification k ≥ 0
   double initial_weight = 0.0;  ///< Ŵ(0)
+  bool scale_by_inertia = true; ///< joint i adapts with Φ_w·m_i (as RbfStructuredConfig)
 };
 
 /// Adaptive fuzzy AF-A (SPEC §2.3): normalised Gaussian basis on x_i = [q_i, q̇_i] per joint,
@@ -63,6 +86,7 @@ struct FuzzyConfig {
   double width = 0.354;
   double gain = 200.0;          ///< Γ_f ≥ 0
   double leakage = 0.0;         ///< σ-modification σ ≥ 0 (θ̇ ∋ −σ Γ_f θ)
+  bool scale_by_inertia = true; ///< joint i adapts with Γ_f·m_i
 };
 
 /// Wavelet network (notes §4): per joint, x_i = [q_i, q̇_i], product Mexican hats.
@@ -76,6 +100,7 @@ struct WaveletConfig {
   double translation_rate = 0.5;   ///< Γ_m ≥ 0
   double dilation_rate = 0.5;      ///< Γ_d ≥ 0
   double leakage = 0.0;            ///< e-modification k ≥ 0 on the weights
+  bool scale_by_inertia = true;    ///< joint i's weights adapt with Γ_w·m_i
 };
 
 /// Everything make_controller() needs. `type` selects the estimator:
@@ -87,12 +112,23 @@ struct ControllerConfig {
   RbfGlobalConfig rbf_global;
   FuzzyConfig fuzzy;
   WaveletConfig wavelet;
+  /// The arm the controller drives (resolve_for_arm); unknown = unit scales, no model bounds.
+  ArmScales arm;
 };
 
 /// Per-joint vector from a size-1-or-n list; throws std::invalid_argument naming `field`.
 Eigen::VectorXd broadcast(const std::vector<double>& values, int dof, const std::string& field);
 
-/// FrameGains of a FrameConfig (sizes broadcast; values checked by SlidingFrame).
+/// FrameGains of a FrameConfig (sizes broadcast; values checked by SlidingFrame). Throws
+/// std::invalid_argument if Λ, K or K_s is empty (not resolved for an arm).
 FrameGains make_frame_gains(const FrameConfig& config, int dof);
+
+/// `config` made concrete for one arm at one control period: `arm` sampled from the nominal
+/// model (if not known yet), empty Λ, K, K_s derived (derive_frame_gains), empty effort limits
+/// taken from the model's, every gain checked against the discrete-time bound
+/// (check_discrete_gains). Idempotent. Throws std::invalid_argument with the figure and a
+/// suggested value.
+ControllerConfig resolve_for_arm(ControllerConfig config, const plant::ArmModel& model,
+                                 const plant::FrictionModel* friction, double period);
 
 }  // namespace adaptarm::control

@@ -4,8 +4,10 @@
 /// f = M(q) q̈_r + C(q, q̇) q̇_r + G(q) + F(q̇) (paper eq 15) and its adaptation.
 ///
 /// Step protocol (Controller::step): estimate() at the current signals (caches the basis), the
-/// frame computes τ, then adapt() integrates the laws by explicit Euler over the control period
-/// with that cached basis. Neither call allocates.
+/// frame computes τ, then adapt() integrates the laws over the control period with that cached
+/// basis (gradient terms explicit Euler, leakage implicit). The laws are driven by
+/// FrameSignals::s_adapt, not s: zero on joints whose command is clamped in the direction the
+/// adaptation would push (anti-windup). Neither call allocates.
 
 #include <Eigen/Core>
 #include <limits>
@@ -25,6 +27,10 @@ struct WeightSet {
   Eigen::MatrixXd initial;    ///< Ŵ(0), restored by reset()
   Eigen::MatrixXd reference;  ///< W* used by the Lyapunov diagnostic W̃ = W* − Ŵ (default 0)
   double gain = 0;            ///< Φ ≥ 0 (0 = frozen)
+  /// μ_c > 0 per column: column c adapts with Φ·μ_c (inertia scaling; default 1).
+  Eigen::VectorXd column_gain;
+  /// ‖Ŵ[:, c]‖ ≤ column_bound_c after every step (projection onto the ball; default +inf).
+  Eigen::VectorXd column_bound;
 };
 
 /// Frobenius / Euclidean norms of the estimated model parts; NaN where a method has none.
@@ -62,8 +68,8 @@ class Estimator {
   /// Throws std::invalid_argument on a bad index, a shape mismatch or a non-finite entry.
   void set_weights(int index, const Eigen::MatrixXd& weights);
   void set_reference_weights(int index, const Eigen::MatrixXd& reference);
-  /// Weight part of paper eq 20: ½ Σ_i tr(W̃_iᵀ Φ_i⁻¹ W̃_i) = ½ Σ_i ‖W*_i − Ŵ_i‖²_F / Φ_i,
-  /// over the sets with Φ_i > 0.
+  /// Weight part of paper eq 20: ½ Σ_i tr(W̃_iᵀ Γ_i⁻¹ W̃_i) = ½ Σ_i Σ_c ‖W*_i − Ŵ_i‖²_c/(Φ_i μ_c),
+  /// over the sets with Φ_i > 0 (Γ_i = Φ_i diag(μ)).
   double weight_lyapunov() const;
 
   /// Estimator-specific live parameters (the frame's are the Controller's).
@@ -77,13 +83,22 @@ class Estimator {
   explicit Estimator(int dof);
   /// Adds a nodes × outputs set filled with `initial`; returns its index.
   int add_weight_set(std::string name, int nodes, int outputs, double initial, double gain);
-  /// Ŵ += dt Φ (basis gradᵀ − leak Ŵ): one basis (nodes) shared by all outputs, grad the
-  /// output gradient (outputs). leak = k ‖s‖ (e-modification) or σ (σ-modification).
+  /// Ŵ̇ = Φ (basis gradᵀ − leak Ŵ) over dt, the gradient explicit and the leakage implicit:
+  /// Ŵ ← (Ŵ + dt Φ basis gradᵀ)/(1 + dt Φ leak), stable for any dt Φ leak. One basis (nodes)
+  /// shared by all outputs, grad the output gradient (outputs). leak = k ‖s‖ (e-modification)
+  /// or σ (σ-modification).
+  /// `rate_scale` multiplies Φ this step (the normalised gradient's 1/(1 + γN)); column c uses
+  /// Φ μ_c; columns are then projected onto ‖Ŵ[:, c]‖ ≤ column_bound_c.
   void integrate_weights(int index, const Eigen::VectorXd& basis, const Eigen::VectorXd& grad,
-                         double leak, double dt);
-  /// Ŵ[:, i] += dt Φ (basis[:, i] s_i − leak Ŵ[:, i]): one network per joint i.
+                         double leak, double dt, double rate_scale = 1.0);
+  /// Ŵ̇[:, i] = Φ μ_i (basis[:, i] s_i − leak Ŵ[:, i]), integrated as integrate_weights: one
+  /// network per joint i.
   void integrate_joint_weights(int index, const Eigen::MatrixXd& basis, const Eigen::VectorXd& s,
                                double leak, double dt);
+  /// column_gain of a set from per-joint μ (size n): column c gets μ[c / per_joint].
+  void set_row_gains(int index, const Eigen::VectorXd& joint_gain, int columns_per_joint);
+  /// Projection of column c onto its ball.
+  void bound_columns(WeightSet& set);
 
   std::vector<WeightSet> weight_sets_;
 

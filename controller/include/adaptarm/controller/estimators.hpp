@@ -3,6 +3,7 @@
 /// The estimators: RBF structured (default), RBF global, adaptive fuzzy, wavelet network,
 /// none (PD + robust) and the exact model (computed torque). Laws: docs/control-law.md.
 
+#include <Eigen/Cholesky>
 #include <memory>
 
 #include "adaptarm/controller/basis.hpp"
@@ -16,13 +17,15 @@ namespace adaptarm::control {
 /// Paper §4.1: f̂ = M̂(q) q̈_r + Ĉ(q, q̇) q̇_r + Ĝ(q) + F̂(q̇), one RBF layer per part and one
 /// weight column per matrix/vector element (M̂_kl = Ŵ_M[:, k n + l]ᵀ h_M, …).
 /// Weight sets 0..3: "mass" (m_M × n²), "coriolis" (m_C × n²), "gravity" (m_G × n),
-/// "friction" (m_F × n). Law: Ŵ̇ = Φ (h ⊗ regressor-times-s − k ‖s‖ Ŵ), e.g.
-/// Ŵ̇_M[:, k n + l] = Φ_M (h_M s_k q̈_r,l − k ‖s‖ Ŵ_M[:, k n + l]).
+/// "friction" (m_F × n). Law (docs/control-law.md): Ŵ̇ = Φ μ_k (h gᵀ − k ‖s_Δ‖ Ŵ)/(1 + γN), e.g.
+/// Ŵ̇_M[:, k n + l] = Φ_M μ_k (h_M s_Δ,k q̈_r,l − k ‖s_Δ‖ Ŵ_M[:, k n + l])/(1 + γN), with the
+/// weight columns kept in balls and the M̂ used in f̂ projected onto an SPD band from the arm.
 class RbfStructured final : public Estimator {
  public:
   enum Part { kMass = 0, kCoriolis = 1, kGravity = 2, kFriction = 3 };
-  /// Throws std::invalid_argument naming the field ("rbf_structured.<field>") and value.
-  RbfStructured(int dof, const RbfStructuredConfig& config);
+  /// Throws std::invalid_argument naming the field ("rbf_structured.<field>") and value. `arm`
+  /// (may be unknown) gives the inertia scaling, input ranges and projection bounds.
+  RbfStructured(int dof, const RbfStructuredConfig& config, const ArmScales& arm = {});
 
   std::string_view type() const override { return "rbf_smc"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
@@ -32,7 +35,7 @@ class RbfStructured final : public Estimator {
 
   const GaussianLayer& layer(Part part) const { return layers_[part]; }
   GaussianLayer& layer(Part part) { return layers_[part]; }
-  /// The latest M̂ and Ĉ (n × n), Ĝ and F̂ (n).
+  /// The latest M̂ (after projection) and Ĉ (n × n), Ĝ and F̂ (n).
   const Eigen::MatrixXd& mass_estimate() const { return mass_hat_; }
   const Eigen::MatrixXd& coriolis_estimate() const { return coriolis_hat_; }
   const Eigen::VectorXd& gravity_estimate() const { return gravity_hat_; }
@@ -42,8 +45,24 @@ class RbfStructured final : public Estimator {
   std::vector<ParameterValue> parameter_values() const override;
   void apply_parameter(std::string_view name, const std::vector<double>& values) override;
 
+  /// Eigenvalue band [low, high] of D^{-1/2} M̂ D^{-1/2} the projection keeps (project_mass).
+  double mass_band_low() const { return mass_low_; }
+  double mass_band_high() const { return mass_high_; }
+  /// D^{-1/2} (size n): the scaling of the band (1 on an unknown arm).
+  const Eigen::VectorXd& mass_band_scale() const { return inverse_sqrt_inertia_; }
+
  private:
+  void project_mass_estimate();
+
   RbfStructuredConfig config_;
+  Eigen::VectorXd position_centre_, position_scale_, velocity_scale_;  // input normalisation
+  bool project_mass_ = false;
+  double mass_low_ = 0, mass_high_ = 0;
+  Eigen::VectorXd inverse_sqrt_inertia_, sqrt_inertia_;
+  Eigen::MatrixXd mass_work_, mass_projected_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::MatrixXd eigenvectors_;
+  Eigen::VectorXd eigenvalues_;
   GaussianLayer layers_[4];
   GaussianLayer initial_layers_[4];
   Eigen::VectorXd box_low_[4], box_high_[4];
@@ -59,7 +78,7 @@ class RbfStructured final : public Estimator {
 class RbfGlobal final : public Estimator {
  public:
   static constexpr int kInputs = 5;
-  RbfGlobal(int dof, const RbfGlobalConfig& config);
+  RbfGlobal(int dof, const RbfGlobalConfig& config, const ArmScales& arm = {});
 
   std::string_view type() const override { return "rbf_global"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
@@ -82,7 +101,7 @@ class RbfGlobal final : public Estimator {
 /// Weight set 0 "fuzzy" (rules × n); θ̇[:, i] = Γ_f (ξ(x_i) s_i − σ θ[:, i]).
 class AdaptiveFuzzy final : public Estimator {
  public:
-  AdaptiveFuzzy(int dof, const FuzzyConfig& config);
+  AdaptiveFuzzy(int dof, const FuzzyConfig& config, const ArmScales& arm = {});
 
   std::string_view type() const override { return "adaptive_fuzzy"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
@@ -107,7 +126,7 @@ class AdaptiveFuzzy final : public Estimator {
 /// Weight set 0 "wavelet" (m × n); Ŵ̇[:, i] = Γ_w (ψ s_i − k ‖s‖ Ŵ[:, i]).
 class WaveletNetwork final : public Estimator {
  public:
-  WaveletNetwork(int dof, const WaveletConfig& config);
+  WaveletNetwork(int dof, const WaveletConfig& config, const ArmScales& arm = {});
 
   std::string_view type() const override { return "wavelet"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;

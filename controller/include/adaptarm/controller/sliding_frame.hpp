@@ -25,6 +25,7 @@ struct FrameGains {
   Eigen::VectorXd Ks;            ///< K_s,i ≥ 0 [N·m]
   BoundaryLayer boundary_layer = BoundaryLayer::Tanh;
   double phi = 0.05;             ///< boundary-layer width φ > 0 [rad/s]; unused with Sign
+  bool dead_zone = false;        ///< adaptation on s_Δ = s − φ sat(s/φ) (adaptation_signal)
   Eigen::VectorXd effort_limit;  ///< |τ_i| ≤ effort_limit_i > 0 [N·m]; +inf = no clamp
 };
 
@@ -35,6 +36,9 @@ struct FrameSignals {
   Eigen::VectorXd e, ed;              ///< e = q_d − q [rad], ė [rad/s]
   Eigen::VectorXd s;                  ///< s = ė + Λe [rad/s]
   Eigen::VectorXd qd_r, qdd_r;        ///< q̇_r [rad/s], q̈_r [rad/s²]
+  /// The s the adaptation laws integrate (SlidingFrame::adaptation_signal): s, zeroed on a
+  /// joint whose command is clamped while s pushes it further into the limit (anti-windup).
+  Eigen::VectorXd s_adapt;
 
   explicit FrameSignals(int dof = 0);
 };
@@ -56,6 +60,11 @@ class SlidingFrame {
   /// robust = K_s ⊙ sw(s); tau = clamp(f_hat + K s + robust). All size n, no allocation.
   void compute_torque(const FrameSignals& signals, const Eigen::VectorXd& f_hat,
                       Eigen::VectorXd& robust, Eigen::VectorXd& tau) const;
+
+  /// s_adapt of `signals` from its s and the clamped command `tau` of this step: s_i (s_Δ,i =
+  /// s_i − φ sat(s_i/φ) with dead_zone), or 0 when |τ_i| is at its effort limit and s_i τ_i > 0. Every law here has ∂f̂_i/∂t ∝ +s_i, so
+  /// integrating s_i then would only grow an estimate the actuator cannot deliver (windup).
+  void adaptation_signal(FrameSignals& signals, const Eigen::VectorXd& tau) const;
 
   /// sw(s) for one joint.
   double switching(double s) const;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "adaptarm/config/robot_config.hpp"
+#include "adaptarm/config/run_config.hpp"
 #include "adaptarm/config/scenario_config.hpp"
 #include "adaptarm/controller/controller.hpp"
 
