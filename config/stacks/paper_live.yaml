@@ -16,7 +16,7 @@ processes:
     args: [--address, 127.0.0.1, --port, "8765"]
   - name: recorder
     verb: record
-    args: [--output, paper_live.mcap]
+    args: [--output, paper_live.mcap, --overwrite]   # a re-run of this stack replaces its own recording
   - name: supervisor
     verb: supervisor
     args: [--expect, "3"]                       # event readers: plant, controller, recorder

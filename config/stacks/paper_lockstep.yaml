@@ -10,7 +10,7 @@ defaults:
 processes:
   - name: recorder
     verb: record
-    args: [--output, paper_lockstep.mcap]
+    args: [--output, paper_lockstep.mcap, --overwrite]   # a re-run of this stack replaces its own recording
   - name: supervisor
     verb: supervisor
     args: [--expect, "3"]                       # event readers: plant, controller, recorder
