@@ -9,3 +9,6 @@ disturbances:                                  # T_d = 0.5 sin t on both joints,
 # Supervisor limits (SPEC §8): generous for the paper's experiments, tight enough to catch a
 # diverging controller (the paper's torques stay below ~300 N·m, errors below 1 rad).
 safety: { torque: 500.0, velocity: 20.0, tracking_error: 2.0 }
+# The actuators saturate at the supervisor's torque limit: a controller clamps there (and stops
+# adapting into the limit) instead of commanding more and being e-stopped.
+effort_limit: 500.0
