@@ -9,23 +9,30 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 using namespace adaptarm;
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : ADAPTARM_CONFIG_DIR;
   const config::RobotConfig robot = config::load_robot_config(dir + "/robots/two_link_paper.yaml");
+  const double dt = 1e-3, duration = 10.0;
+  auto model = config::make_arm_model(robot);
+  const plant::FrictionModel friction = config::make_friction(robot);
+  // The file leaves Λ, K, K_s open: they are derived from this arm's inertia at this period
+  // (and explicit ones checked against the discrete-time bound).
   const auto controller = control::make_controller(
-      config::load_controller_config(dir + "/controllers/rbf_smc.yaml", robot.dof), robot.dof);
+      control::resolve_for_arm(config::load_controller_config(dir + "/controllers/rbf_smc.yaml", robot.dof),
+                               *model, &friction, dt),
+      robot.dof);
 
-  plant::ArmSimulator arm(config::make_arm_model(robot), config::make_friction(robot));
+  plant::ArmSimulator arm(std::move(model), friction);
   for (const auto& d : robot.disturbances) arm.disturbances().add(d);  // the paper's T_d
   arm.reset(Eigen::Vector2d(0.3, -0.3), Eigen::Vector2d::Zero());
 
   const auto trajectory = control::SineTrajectory::paper(robot.dof);  // q_d = 0.5 sin t
   control::Reference ref(robot.dof);
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(robot.dof);
-  const double dt = 1e-3, duration = 10.0;
   double sum_sq = 0;  // Σ |e|² over the last 5 s
   int samples = 0;
   for (int k = 0; k * dt < duration; ++k) {

@@ -88,6 +88,8 @@ TEST(ClosedLoop, ADivergingLoopFailsNamingStepAndJoint) {
   // No limits to stop it first: the loop must report the divergence itself.
   const double inf = std::numeric_limits<double>::infinity();
   run.robot.safety.torque = run.robot.safety.velocity = run.robot.safety.tracking_error = {inf};
+  // Nor a torque clamp (the paper arm's 500 N·m would bound the growth to linear).
+  run.robot.effort_limit = run.controller.frame.effort_limit = {inf, inf};
   // K·T/m ≈ 1e5 · 1e-3 / 2 = 50 ≫ 2: the discrete loop is unstable, |q̇| grows ~50× per step.
   // The controller would refuse that gain for this arm (its discrete-time check), so it is told
   // the arm is 10⁶ times heavier than it is.
