@@ -107,7 +107,14 @@ try {
   const byStamp = new Map(ownMessages.map((b) => ownReader.readMessage(b)).map((s) => [s.stamp_ns, s]));
   const decoded = rosMessages.map((b) => rosReader.readMessage(b));
   console.log(`rt/joint_states: ${decoded.length} messages, adaptarm/joint_state: ${byStamp.size} states`);
-  check(decoded.length === 501, "every step on rt/joint_states (reliable, writer matched before the run)");
+  // The plant re-sends state 0 until the first command answers it (start-up handshake), on both
+  // topics; every step must be there, each stamp once besides those re-sends of step 0.
+  const rosStamps = decoded.map((m) => BigInt(m.header.stamp.sec) * 1000000000n + BigInt(m.header.stamp.nanosec));
+  const distinct = new Set(rosStamps);
+  const repeats = rosStamps.length - distinct.size;
+  console.log(`rt/joint_states: ${distinct.size} distinct stamps, ${repeats} re-sent`);
+  check(distinct.size === 501 && rosStamps.filter((t) => t !== 0n).length === 500,
+    "every step on rt/joint_states once (reliable, writer matched before the run; only state 0 re-sent)");
   const d = decoded[decoded.length - 1];
   if (d) {
     console.log(`decoded rt/joint_states: stamp ${d.header.stamp.sec}.${String(d.header.stamp.nanosec).padStart(9, "0")} ` +
