@@ -569,8 +569,9 @@ int PlantNode::run(const std::atomic<bool>& stop) {
   // Samples still unacknowledged (a recorder a few steps behind) die with the writer: flush
   // the per-step topics before going (bounded: a reader that left never acknowledges).
   if (!s.state_pub->wait_for_acknowledgments(std::chrono::seconds(1)) ||
-      !s.truth_pub->wait_for_acknowledgments(std::chrono::seconds(1))) {
-    s.log->warn("joint_state/plant_truth not acknowledged by every reader within 1 s");
+      !s.truth_pub->wait_for_acknowledgments(std::chrono::seconds(1)) ||
+      (s.ros2_pub && !s.ros2_pub->wait_for_acknowledgments(std::chrono::seconds(1)))) {
+    s.log->warn("joint_state/plant_truth/rt/joint_states not acknowledged by every reader within 1 s");
   }
   s.log->info("stopped at step {}: {} commands applied, {} deadline misses, {} safe-mode entries, {} dropped, {} stale",
               s.runner.seq(), stats_.commands_applied, stats_.deadline_misses, stats_.safe_mode_entries,

@@ -1,4 +1,5 @@
 #pragma once
+#include <chrono>
 // The arm's state as ROS 2's /joint_states (opt-in, --ros2-joint-states): DDS topic
 // rt/joint_states, type sensor_msgs::msg::dds_::JointState_, with the ROS 2 publisher defaults
 // (reliable, volatile, keep-last 10), so ros2 topic echo / rviz2 on the same domain see the arm.
@@ -24,6 +25,8 @@ class Ros2JointStatePublisher {
   transport::Status publish(std::uint64_t stamp_ns, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                             const Eigen::VectorXd& tau);
   int matched_count() const { return writer_->matched_count(); }
+  /// Flush before exit: unacknowledged samples (the run's last states) die with the writer.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) { return writer_->wait_for_acknowledgments(timeout); }
 
  private:
   ros2::JointState message_;
