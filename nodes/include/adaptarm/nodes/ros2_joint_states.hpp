@@ -1,10 +1,10 @@
 #pragma once
-#include <chrono>
 // The arm's state as ROS 2's /joint_states (opt-in, --ros2-joint-states): DDS topic
 // rt/joint_states, type sensor_msgs::msg::dds_::JointState_, with the ROS 2 publisher defaults
 // (reliable, volatile, keep-last 10), so ros2 topic echo / rviz2 on the same domain see the arm.
 // Separate from the stack's own joint_state, which keeps its name, type and QoS.
 #include <Eigen/Core>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
