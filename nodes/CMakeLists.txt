@@ -4,7 +4,13 @@ find_package(spdlog REQUIRED)
 add_library(adaptarm_nodes STATIC
   src/node_support.cpp
   src/schedule_codec.cpp
-  src/plant_node.cpp
+  src/arm_backend.cpp
+  src/arm_safety.cpp
+  src/sim_arm.cpp
+  src/arm_core.cpp
+  src/lockstep_loop.cpp
+  src/realtime_loop.cpp
+  src/arm_node.cpp
   src/controller_node.cpp
   src/supervisor_node.cpp
   src/recorder_node.cpp

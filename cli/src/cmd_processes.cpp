@@ -13,8 +13,9 @@
 #include <thread>
 
 #include "adaptarm/nodes/controller_node.hpp"
-#include "adaptarm/nodes/plant_node.hpp"
+#include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/recorder_node.hpp"
+#include "adaptarm/nodes/sim_arm.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
 #include "adaptarm/launch/process_group.hpp"
 #include "adaptarm/sim/safety.hpp"
@@ -64,6 +65,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
     int wait_for_truth_readers = 0;
     std::string safe_mode = "hold";
     double damping = 10.0;
+    std::optional<double> deadline_grace;
     double spin_us = 0;
     int loop_cpu = -1;
     std::string stats_file;
@@ -83,6 +85,10 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--safe-mode", o->safe_mode, "What to do without commands")->check(CLI::IsMember({"hold", "damping"}))
       ->capture_default_str();
   cmd->add_option("--damping", o->damping, "Damping of the damping safe mode [N·m·s/rad]")->check(CLI::PositiveNumber);
+  cmd->add_option("--deadline-grace", o->deadline_grace,
+                  "Realtime: hold the last command this long after a missed deadline before safe mode [s] "
+                  "(default: the run file's deadline_grace, else 0.01; 0 = safe mode at once)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--spin-us", o->spin_us,
                  "Realtime: busy-wait the last SPIN µs of each period instead of sleeping through it "
                  "(wake-up latency; costs that share of a core)")
@@ -98,9 +104,11 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   cmd->callback([o, &run] {
     run = [o] {
       o->stack.start_process();
-      nodes::PlantNodeConfig c;
-      c.robot = o->stack.robot();
-      c.substep = o->substep;
+      nodes::SimArmConfig arm;
+      arm.robot = o->stack.robot();
+      arm.control_period = o->stack.stack().control_period;
+      arm.substep = o->substep;
+      nodes::ArmNodeConfig c;
       c.stack = o->stack.stack();
       c.duration = o->duration;
       c.wait_for_supervisor = o->wait_for_supervisor;
@@ -108,18 +116,19 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       c.wait_for_truth_readers = o->wait_for_truth_readers;
       c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
       c.damping = o->damping;
+      c.deadline_grace_s = o->deadline_grace ? *o->deadline_grace : o->stack.deadline_grace();
       c.spin_s = o->spin_us * 1e-6;
       c.ros2_joint_states = o->ros2_joint_states;
       c.wait_for_ros2_readers = o->wait_for_ros2_readers;
       if (o->stack.has_scenario()) {
-        const config::ScenarioConfig sc = o->stack.scenario(c.robot.dof);
-        c.initial_q = sc.initial_q;
-        c.initial_qd = sc.initial_qd;
-        // With a supervisor the schedule comes over DDS; without one the plant applies it itself.
+        const config::ScenarioConfig sc = o->stack.scenario(arm.robot.dof);
+        arm.initial_q = sc.initial_q;
+        arm.initial_qd = sc.initial_qd;
+        // With a supervisor the schedule comes over DDS; without one the arm node applies it itself.
         if (!o->wait_for_supervisor) c.scenario = sc;
       }
       auto participant = o->stack.participant();
-      auto node = std::make_unique<nodes::PlantNode>(std::move(c), *participant);
+      auto node = std::make_unique<nodes::ArmNode>(std::move(c), std::make_unique<nodes::SimArm>(arm), *participant);
       // After the participant and the node exist: their middleware threads keep --cpus.
       if (o->loop_cpu >= 0) pin_this_thread(o->loop_cpu, "--loop-cpu");
       const int rc = node->run(nodes::ShutdownFlag::flag());

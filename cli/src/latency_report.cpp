@@ -27,7 +27,7 @@ Summary summarize(std::vector<std::int64_t> v) {
 
 }  // namespace
 
-void write_plant_stats(const std::string& path, const nodes::PlantNodeStats& stats, double period) {
+void write_plant_stats(const std::string& path, const nodes::ArmNodeStats& stats, double period) {
   const Summary lat = summarize(stats.latency_ns);
   const Summary jit = summarize(stats.period_error_ns);
   std::ofstream out(path);
@@ -35,12 +35,13 @@ void write_plant_stats(const std::string& path, const nodes::PlantNodeStats& sta
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "{\n  \"period_s\": %g,\n  \"steps\": %llu,\n  \"commands_applied\": %llu,\n  \"deadline_misses\": %llu,\n"
-                "  \"safe_mode_entries\": %llu,\n  \"commands_dropped\": %llu,\n"
+                "  \"held_periods\": %llu,\n  \"safe_mode_entries\": %llu,\n  \"commands_dropped\": %llu,\n"
                 "  \"latency_us\": {\"count\": %zu, \"median\": %.1f, \"p99\": %.1f, \"max\": %.1f},\n"
                 "  \"period_jitter_us\": {\"count\": %zu, \"median\": %.1f, \"p99\": %.1f, \"max\": %.1f}\n}\n",
                 period, static_cast<unsigned long long>(stats.steps),
                 static_cast<unsigned long long>(stats.commands_applied),
                 static_cast<unsigned long long>(stats.deadline_misses),
+                static_cast<unsigned long long>(stats.held_periods),
                 static_cast<unsigned long long>(stats.safe_mode_entries),
                 static_cast<unsigned long long>(stats.commands_dropped), lat.count, lat.median_us, lat.p99_us,
                 lat.max_us, jit.count, jit.median_us, jit.p99_us, jit.max_us);

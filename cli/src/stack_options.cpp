@@ -144,6 +144,10 @@ std::string StackOptions::pick(const std::string& flag, const std::string& run_k
   return run.scenario.source_file;
 }
 
+double StackOptions::deadline_grace() const {
+  return run_file.empty() ? config::RunConfig{}.deadline_grace : config::load_run_config(run_file).deadline_grace;
+}
+
 config::RobotConfig StackOptions::robot() const { return config::load_robot_config(pick(robot_file, "robot")); }
 
 control::ControllerConfig StackOptions::controller(int dof) const {

@@ -49,6 +49,8 @@ struct StackOptions {
   config::RobotConfig robot() const;
   control::ControllerConfig controller(int dof) const;
   config::ScenarioConfig scenario(int dof) const;
+  /// The run file's deadline_grace [s], else its default.
+  double deadline_grace() const;
   bool has_scenario() const { return !scenario_file.empty() || !run_file.empty(); }
 
  private:

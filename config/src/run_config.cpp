@@ -14,6 +14,7 @@ using detail::Bound;
 struct RunSource {
   std::string robot, controller, scenario;
   double period = 1e-3, substep = 1e-4;
+  double deadline_grace = 0.01;  // s, SPEC §11
   std::vector<std::pair<YAML::Node, std::string>> overrides;  // (controller_overrides, its file), base first
 };
 
@@ -36,6 +37,7 @@ void read_run_file(const std::string& path, RunSource& source, int depth) {
   source.substep = r.number_or("plant_substep", source.substep, Bound::Positive);
   if (source.substep > source.period)
     r.fail_value("plant_substep", "expected plant_substep <= control_period", std::to_string(source.substep));
+  source.deadline_grace = r.number_or("deadline_grace", source.deadline_grace, Bound::NonNegative);
   if (r.has("controller_overrides")) {
     r.map("controller_overrides");  // must be a mapping; read once the controller type is known
     source.overrides.emplace_back(r.raw("controller_overrides"), path);
@@ -98,6 +100,7 @@ RunConfig load_run_config(const std::string& path, const RunFiles& replace) {
                            replace.controller.empty() ? source.controller : replace.controller,
                            replace.scenario.empty() ? source.scenario : replace.scenario, source.period,
                            source.substep, source.overrides, replace.controller_over_overrides);
+  run.deadline_grace = source.deadline_grace;
   run.source_file = path;
   return run;
 }

@@ -38,4 +38,37 @@ ParameterResult check_parameter(const ParameterSpec& spec, const std::vector<dou
   return ParameterResult::accepted();
 }
 
+ParameterRegistry& ParameterRegistry::add(ParameterSpec spec, Read read, Apply apply) {
+  entries_.push_back({std::move(spec), std::move(read), std::move(apply)});
+  return *this;
+}
+
+const ParameterRegistry::Entry* ParameterRegistry::find(std::string_view name) const {
+  for (const Entry& e : entries_) {
+    if (e.spec.name == name) return &e;
+  }
+  return nullptr;
+}
+
+ParameterResult ParameterRegistry::check(std::string_view name, const std::vector<double>& values) const {
+  if (const Entry* e = find(name)) return check_parameter(e->spec, values, dof_);
+  std::string known;
+  for (const Entry& e : entries_) known += (known.empty() ? "" : ", ") + e.spec.name;
+  return ParameterResult::refused(std::string(name) + " = " + format_values(values) + ": unknown parameter for " +
+                                  owner_ + " (it has " + known + ")");
+}
+
+ParameterResult ParameterRegistry::set(std::string_view name, const std::vector<double>& values) {
+  ParameterResult result = check(name, values);
+  if (result) find(name)->apply(values);
+  return result;
+}
+
+std::vector<ParameterValue> ParameterRegistry::values() const {
+  std::vector<ParameterValue> out;
+  out.reserve(entries_.size());
+  for (const Entry& e : entries_) out.push_back({e.spec.name, e.read()});
+  return out;
+}
+
 }  // namespace adaptarm::control

@@ -16,8 +16,6 @@ using transport::topics::kControllerStatus;
 using transport::topics::kEvent;
 using transport::topics::kJointCommand;
 using transport::topics::kJointState;
-using transport::topics::kParamEvent;
-using transport::topics::kParamRequest;
 
 std::string describe_invalid(const msg::JointState& s, int dof) {
   if (s.q.size() != static_cast<std::size_t>(dof) || s.qd.size() != static_cast<std::size_t>(dof)) {
@@ -42,17 +40,15 @@ struct ControllerNode::Impl {
 
   std::unique_ptr<transport::Publisher<msg::JointCommand>> command_pub;
   std::unique_ptr<transport::Publisher<msg::ControllerStatus>> status_pub;
-  std::unique_ptr<transport::Publisher<msg::ParamEvent>> param_pub;
   EventPublisher events;
   std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
   std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
-  std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
+  ParameterChannel params;
   std::atomic<std::uint64_t> deadline_misses{0};
   std::atomic<std::uint64_t> states_seen{0};
   std::mutex mutex;       // the controller state: one step at a time, inputs between steps
   bool started = false;   // callbacks before run() (construction) are ignored
 
-  RequestDeduper dedupe;
   bool estop = false, run_ended = false;
   bool have_last = false;
   std::uint64_t last_state_seq = 0;
@@ -69,11 +65,11 @@ struct ControllerNode::Impl {
         participant(p),
         runner(cfg.robot, cfg.controller, cfg.trajectory, cfg.stack.control_period),
         log(spdlog::default_logger()->clone(cfg.name)),
-        events(p, cfg.name, cfg.stack) {
+        events(p, cfg.name, cfg.stack),
+        params(p, cfg.name, cfg.stack) {
     const auto& st = cfg.stack;
     command_pub = p.create_publisher<msg::JointCommand>(recorded_qos(kJointCommand, st));
     status_pub = p.create_publisher<msg::ControllerStatus>(recorded_qos(kControllerStatus, st));
-    param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, st));
     transport::SubscriberCallbacks<msg::JointState> state_callbacks;
     state_callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_misses.fetch_add(1); };
     // Answer on the middleware thread that delivered the state, like a DDS pong: no hand-off to
@@ -87,10 +83,9 @@ struct ControllerNode::Impl {
     };
     state_sub = p.create_subscriber<msg::JointState>(stack_qos(kJointState, st), std::move(state_callbacks));
     event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
-    param_sub = p.create_subscriber<msg::ParamRequest>(stack_qos(kParamRequest, st));
     tau.setZero(runner.dof());
     status.controller = cfg.controller.type;
-    publish_parameters(0, "", true, "", 0);
+    params.announce(runner.controller().parameters());
   }
 
   // Writer-side matched counts: only the writer knows when its samples will be delivered
@@ -101,24 +96,6 @@ struct ControllerNode::Impl {
                         status_pub->matched_count() >= cfg.wait_for_status_readers;
     }
     return readers_matched;
-  }
-
-  void publish_parameters(std::uint64_t request_id, const std::string& name, bool accepted, const std::string& reason,
-                          std::uint64_t applied_at) {
-    msg::ParamEvent ev;
-    ev.request_id = request_id;
-    ev.target = cfg.name;
-    ev.name = name;
-    ev.accepted = accepted;
-    ev.reason = reason.substr(0, msg::kLongStringBound);
-    ev.applied_at_seq = applied_at;
-    for (const auto& v : runner.controller().parameters()) {
-      if (ev.parameters.size() >= msg::kMaxParameters) break;
-      std::vector<double> values = v.values;
-      if (values.size() > msg::kMaxJoints) values.resize(msg::kMaxJoints);
-      ev.parameters.push_back({v.name.substr(0, msg::kNameStringBound), values});
-    }
-    (void)param_pub->publish(ev);
   }
 
   void handle_inputs() {
@@ -133,9 +110,7 @@ struct ControllerNode::Impl {
         log->info("e-stop cleared by {}", e.source);
       }
     }
-    for (msg::ParamRequest& r : param_sub->take_all()) {
-      if (r.target != cfg.name) continue;
-      if (!dedupe.first_time(r.request_id)) continue;
+    for (msg::ParamRequest& r : params.take_requests()) {
       // Refuse at once what can never apply; the rest waits for the next step boundary.
       const auto specs = runner.controller().parameter_specs();
       const auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == r.name; });
@@ -145,7 +120,7 @@ struct ControllerNode::Impl {
       if (!check) {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, check.reason);
-        publish_parameters(r.request_id, r.name, false, check.reason, 0);
+        params.answer(r.request_id, r.name, check, 0, runner.controller().parameters());
       } else {
         pending.push_back(std::move(r));
       }
@@ -165,7 +140,7 @@ struct ControllerNode::Impl {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, result.reason);
       }
-      publish_parameters(r.request_id, r.name, result.ok, result.reason, result ? seq : 0);
+      params.answer(r.request_id, r.name, result, result ? seq : 0, runner.controller().parameters());
     }
   }
 

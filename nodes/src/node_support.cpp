@@ -15,16 +15,14 @@ extern "C" void on_signal(int) { g_shutdown.store(true); }
 
 transport::QosProfile stack_qos(std::string_view topic, const StackSettings& stack) {
   transport::QosProfile qos = transport::default_qos(topic, stack.mode, stack.control_period);
+  const transport::TopicQosTraits& traits = transport::topic_qos_traits(topic);
   if (stack.mode == transport::ClockMode::kLockstep) {
-    if (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand) {
-      qos.deadline_s = stack.lockstep_deadline_s;
-    }
+    if (traits.role == transport::TopicRole::kLoop) qos.deadline_s = stack.lockstep_deadline_s;
     // One sample per step at lockstep speed: a reliable writer keeps only `depth` samples for
     // readers that have not acknowledged yet, so keep-last 1 would let a recorder that acks a
     // little late lose states the controller got. The loop itself pairs on seq, so depth does
     // not change what it uses; it never blocks on it (keep-last overwrites).
-    if (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand ||
-        topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth) {
+    if (traits.per_step()) {
       qos.reliability = transport::QosProfile::Reliability::kReliable;
       qos.depth = 16384;  // a few seconds of lockstep steps of slack for a descheduled recorder
     }
@@ -34,9 +32,7 @@ transport::QosProfile stack_qos(std::string_view topic, const StackSettings& sta
 
 transport::QosProfile recorded_qos(std::string_view topic, const StackSettings& stack) {
   transport::QosProfile qos = stack_qos(topic, stack);
-  const bool per_step = topic == transport::topics::kJointState || topic == transport::topics::kJointCommand ||
-                        topic == transport::topics::kControllerStatus || topic == transport::topics::kPlantTruth;
-  if (stack.mode == transport::ClockMode::kLockstep && per_step) {
+  if (stack.mode == transport::ClockMode::kLockstep && transport::topic_qos_traits(topic).per_step()) {
     qos.durability = transport::QosProfile::Durability::kTransientLocal;
   }
   return qos;
@@ -99,6 +95,37 @@ bool RequestDeduper::first_time(std::uint64_t id) {
     next_ = (next_ + 1) % kCapacity;
   }
   return true;
+}
+
+ParameterChannel::ParameterChannel(transport::Participant& participant, std::string target, const StackSettings& stack)
+    : target_(std::move(target)),
+      pub_(participant.create_publisher<msg::ParamEvent>(stack_qos(transport::topics::kParamEvent, stack))),
+      sub_(participant.create_subscriber<msg::ParamRequest>(stack_qos(transport::topics::kParamRequest, stack))) {}
+
+std::vector<msg::ParamRequest> ParameterChannel::take_requests() {
+  std::vector<msg::ParamRequest> mine;
+  for (msg::ParamRequest& r : sub_->take_all()) {
+    if (r.target == target_ && dedupe_.first_time(r.request_id)) mine.push_back(std::move(r));
+  }
+  return mine;
+}
+
+void ParameterChannel::answer(std::uint64_t request_id, const std::string& name, const control::ParameterResult& result,
+                              std::uint64_t applied_at_seq, const std::vector<control::ParameterValue>& current) {
+  msg::ParamEvent ev;
+  ev.request_id = request_id;
+  ev.target = target_;
+  ev.name = name.substr(0, msg::kNameStringBound);
+  ev.accepted = result.ok;
+  ev.reason = result.reason.substr(0, msg::kLongStringBound);
+  ev.applied_at_seq = applied_at_seq;
+  for (const auto& v : current) {
+    if (ev.parameters.size() >= msg::kMaxParameters) break;
+    std::vector<double> values = v.values;
+    if (values.size() > msg::kMaxJoints) values.resize(msg::kMaxJoints);
+    ev.parameters.push_back({v.name.substr(0, msg::kNameStringBound), std::move(values)});
+  }
+  (void)pub_->publish(ev);  // an answer that cannot be sent is re-asked for by the client
 }
 
 void ShutdownFlag::install() {

@@ -3,9 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstring>
-#include <thread>
+#include <deque>
 #include <mutex>
+#include <thread>
 #include <unordered_map>
 
 #include "adaptarm/recorder/topic_schemas.hpp"
@@ -16,28 +18,93 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Types whose CDR body starts with stamp_ns (u64) then seq (u64): seq sits at bytes 12..20 of
-// the sample (after the 4-byte encapsulation header and the 8-byte stamp).
-bool has_leading_seq(const std::string& type) {
-  return type == "JointState" || type == "JointCommand" || type == "ControllerStatus" || type == "PlantTruth" ||
-         type == "Event";
-}
-
 std::uint64_t read_u64_le(const std::uint8_t* p) {
   std::uint64_t v = 0;
   for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
   return v;
 }
 
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+/// Samples on their way from the DDS callbacks to the writer thread, which compresses and writes
+/// them: the callback only copies. Bounded: when full, a sample is dropped and counted rather
+/// than the middleware blocked. Buffers are recycled, so a warm queue does not allocate.
+class SampleQueue {
+ public:
+  struct Sample {
+    std::size_t topic = 0;  // index into the recorder's topic names
+    std::uint64_t seq = 0, receive_ns = 0, publish_ns = 0;
+    std::vector<std::uint8_t> bytes;
+  };
+
+  explicit SampleQueue(std::size_t capacity) : capacity_(capacity) {}
+
+  void push(std::size_t topic, std::uint64_t seq, std::uint64_t receive_ns, std::uint64_t publish_ns,
+            const std::uint8_t* data, std::size_t size) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (ready_.size() >= capacity_) {
+        ++dropped_;
+        return;
+      }
+      Sample& s = ready_.emplace_back();
+      if (!spare_.empty()) {
+        s.bytes = std::move(spare_.back());
+        spare_.pop_back();
+      }
+      s.topic = topic;
+      s.seq = seq;
+      s.receive_ns = receive_ns;
+      s.publish_ns = publish_ns;
+      s.bytes.assign(data, data + size);
+    }
+    ready_cv_.notify_one();
+  }
+
+  /// Waits up to `timeout` for samples, then hands over every queued one (`out` is replaced).
+  void take_all(std::deque<Sample>& out, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_cv_.wait_for(lock, timeout, [&] { return !ready_.empty(); });
+    for (Sample& done : out) spare_.push_back(std::move(done.bytes));
+    out.clear();
+    std::swap(out, ready_);
+  }
+
+  std::uint64_t dropped() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return dropped_;
+  }
+
+ private:
+  const std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable ready_cv_;
+  std::deque<Sample> ready_;
+  std::vector<std::vector<std::uint8_t>> spare_;
+  std::uint64_t dropped_ = 0;
+};
+
+// ~10 s of lockstep steps of all per-step topics: the writer thread only falls that far behind
+// when the disk or the core is gone.
+constexpr std::size_t kQueueCapacity = 1 << 16;
+
 }  // namespace
 
 const std::vector<std::pair<std::string, std::string>>& recordable_topics() {
-  using namespace transport::topics;
-  static const std::vector<std::pair<std::string, std::string>> topics = {
-      {std::string(kJointState), "JointState"},         {std::string(kJointCommand), "JointCommand"},
-      {std::string(kControllerStatus), "ControllerStatus"}, {std::string(kPlantTruth), "PlantTruth"},
-      {std::string(kParamRequest), "ParamRequest"},     {std::string(kParamEvent), "ParamEvent"},
-      {std::string(kDisturbance), "Disturbance"},       {std::string(kEvent), "Event"}};
+  static const std::vector<std::pair<std::string, std::string>> topics = [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    std::apply(
+        [&](const auto&... sample) {
+          (out.emplace_back(std::string(transport::TopicTraits<std::decay_t<decltype(sample)>>::kTopic),
+                            describe(&sample).name),
+           ...);
+        },
+        msg::TopicTypes{});
+    return out;
+  }();
   return topics;
 }
 
@@ -47,6 +114,10 @@ struct RecorderNode::Impl {
   recorder::Recording recording;
   std::shared_ptr<spdlog::logger> log;
   std::vector<std::unique_ptr<transport::RawSubscriber>> subs;
+  std::vector<std::string> topic_names;  // indexed by SampleQueue::Sample::topic
+  SampleQueue queue{kQueueCapacity};
+  std::atomic<bool> writer_done{false};
+  std::thread writer;  // started last, joined in run()
   std::mutex counter_mutex;
   std::unordered_map<std::string, std::uint64_t> receive_counters;  // topics without a seq field
   std::atomic<bool> run_ended{false};
@@ -66,19 +137,23 @@ struct RecorderNode::Impl {
       // What the stack's writers of this topic offer (they use recorded_qos too).
       recording.add_topic(topic, type, std::string(recorder::adaptarm_idl_text()),
                           channel_metadata(recorded_qos(suffix, cfg.stack), "adaptarm::msg::" + type));
+      const std::size_t topic_index = topic_names.size();
+      topic_names.push_back(topic);
       transport::RawCallbacks callbacks;
-      const bool leading_seq = has_leading_seq(type);
+      // The index seq without decoding: the sample's own seq where the type has one at a fixed
+      // offset, else a per-topic receive counter.
+      const std::optional<std::size_t> seq_at = transport::cdr_seq_offset("adaptarm::msg::" + type);
       const bool is_event = suffix == transport::topics::kEvent;
-      callbacks.on_sample = [this, topic, leading_seq, is_event](const transport::RawSample& s) {
+      callbacks.on_sample = [this, topic, topic_index, seq_at, is_event](const transport::RawSample& s) {
         std::uint64_t seq = 0;
-        if (leading_seq && s.size >= 20) {
-          seq = read_u64_le(s.data + 12);
+        if (seq_at && s.size >= *seq_at + sizeof(std::uint64_t)) {
+          seq = read_u64_le(s.data + *seq_at);
         } else {
           std::lock_guard<std::mutex> lock(counter_mutex);
           seq = ++receive_counters[topic];
         }
-        (void)recording.on_message(topic, seq, static_cast<std::uint64_t>(s.reception_timestamp_ns),
-                                   static_cast<std::uint64_t>(s.source_timestamp_ns), s.data, s.size);
+        queue.push(topic_index, seq, static_cast<std::uint64_t>(s.reception_timestamp_ns),
+                   static_cast<std::uint64_t>(s.source_timestamp_ns), s.data, s.size);
         received.fetch_add(1);
         if (is_event) {
           msg::Event e;
@@ -89,13 +164,47 @@ struct RecorderNode::Impl {
       qos.deadline_s.reset();  // the recorder only listens; the loop's deadlines are not its business
       subs.push_back(p.create_raw_subscriber(suffix, "adaptarm::msg::" + type, qos, std::move(callbacks)));
     }
+    writer = std::thread([this] { write_samples(); });
+  }
+
+  ~Impl() {
+    subs.clear();  // no callback into the queue after this
+    stop_writer();
+  }
+
+  // The writer thread: records what the callbacks queued (compression happens here), and closes
+  // a chunk that got old so a quiet topic's samples reach the file.
+  void write_samples() {
+    std::deque<SampleQueue::Sample> batch;
+    for (;;) {
+      const bool last = writer_done.load();  // one more round after the stop: drains the queue
+      queue.take_all(batch, std::chrono::milliseconds(50));
+      for (const auto& s : batch) {
+        (void)recording.on_message(topic_names[s.topic], s.seq, s.receive_ns, s.publish_ns, s.bytes.data(),
+                                   s.bytes.size());
+      }
+      (void)recording.close_chunk_if_older(wall_ns());
+      if (last && batch.empty()) return;
+    }
+  }
+
+  void stop_writer() {
+    writer_done = true;
+    if (writer.joinable()) writer.join();
   }
 };
 
 RecorderNode::RecorderNode(RecorderNodeConfig config, transport::Participant& participant)
     : impl_(std::make_unique<Impl>(std::move(config), participant)) {}
 RecorderNode::~RecorderNode() = default;
-recorder::RecordingStats RecorderNode::stats() const { return impl_->recording.stats(); }
+recorder::RecordingStats RecorderNode::stats() const {
+  recorder::RecordingStats st = impl_->recording.stats();
+  if (const std::uint64_t full = impl_->queue.dropped(); full > 0) {
+    st.dropped += full;
+    if (st.first_error.empty()) st.first_error = "recorder queue full: " + std::to_string(full) + " samples dropped";
+  }
+  return st;
+}
 
 int RecorderNode::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
@@ -103,9 +212,7 @@ int RecorderNode::run(const std::atomic<bool>& stop) {
   auto last_change = Clock::now();
   std::uint64_t last_count = 0;
   while (!stop) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // housekeeping tick, not a data wait
-    (void)s.recording.close_chunk_if_older(static_cast<std::uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // run-end check tick, not a data wait
     const std::uint64_t n = s.received.load();
     if (n != last_count) {
       last_count = n;
@@ -116,8 +223,9 @@ int RecorderNode::run(const std::atomic<bool>& stop) {
     if (s.cfg.stop_on_run_end && s.run_ended && Clock::now() - last_change > std::chrono::milliseconds(300)) break;
   }
   s.subs.clear();  // no callback runs after this
+  s.stop_writer();  // after it drained the queue
   const auto result = s.recording.close();
-  const auto st = s.recording.stats();
+  const auto st = stats();
   for (const auto& t : st.topics) {
     s.log->info("{}: {} messages, {} missing, {} reordered, {} bytes", t.topic, t.count, t.missing, t.reordered, t.bytes);
   }
@@ -125,6 +233,7 @@ int RecorderNode::run(const std::atomic<bool>& stop) {
     s.log->error("closing {}: {}", s.cfg.path, result.message());
     return 1;
   }
+  if (st.dropped > 0) s.log->warn("{} samples dropped: {}", st.dropped, st.first_error);
   s.log->info("wrote {} ({} bytes, {} chunks)", s.cfg.path, st.file_bytes, st.chunks);
   return 0;
 }

@@ -14,13 +14,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const std::vector<control::ParameterSpec> kSupervisorParameters = {
-    {"torque_limit", control::Constraint::Positive, true},
-    {"velocity_limit", control::Constraint::Positive, true},
-    {"tracking_error_limit", control::Constraint::Positive, true},
-    {"estop", control::Constraint::Boolean, false},  // 1 = e-stop now, 0 = clear
-};
-
 }  // namespace
 
 struct SupervisorNode::Impl {
@@ -32,11 +25,10 @@ struct SupervisorNode::Impl {
 
   EventPublisher events;
   std::unique_ptr<transport::Publisher<msg::Disturbance>> schedule_pub;
-  std::unique_ptr<transport::Publisher<msg::ParamEvent>> param_pub;
   std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
   std::unique_ptr<transport::Subscriber<msg::ControllerStatus>> status_sub;
-  std::unique_ptr<transport::Subscriber<msg::ParamRequest>> param_sub;
-  RequestDeduper dedupe;
+  ParameterChannel params;
+  control::ParameterRegistry registry;  // the limits and the e-stop latch: live
   bool estop = false;
   std::uint64_t end_seq;
 
@@ -46,39 +38,38 @@ struct SupervisorNode::Impl {
         monitor(cfg.limits),
         log(spdlog::default_logger()->clone(cfg.name)),
         events(p, cfg.name, cfg.stack),
+        params(p, cfg.name, cfg.stack),
+        registry(cfg.name, monitor.dof()),
         end_seq(static_cast<std::uint64_t>(std::llround(cfg.scenario.duration / cfg.stack.control_period))) {
     using namespace transport::topics;
     schedule_pub = p.create_publisher<msg::Disturbance>(stack_qos(kDisturbance, cfg.stack));
-    param_pub = p.create_publisher<msg::ParamEvent>(stack_qos(kParamEvent, cfg.stack));
     // Every state matters to the monitor: reliable even in realtime would add latency to the
     // plant's writer; best-effort (the default there) may skip one, never block the loop.
     state_sub = p.create_subscriber<msg::JointState>(stack_qos(kJointState, cfg.stack));
     transport::QosProfile status_qos = stack_qos(kControllerStatus, cfg.stack);
     status_sub = p.create_subscriber<msg::ControllerStatus>(status_qos);
-    param_sub = p.create_subscriber<msg::ParamRequest>(stack_qos(kParamRequest, cfg.stack));
-    publish_parameters(0, "", true, "", 0);
+    using Limits = supervisor::SafetyLimits;
+    const auto limit = [this](const char* name, Eigen::VectorXd Limits::*which) {
+      registry.add(
+          {name, control::Constraint::Positive, true}, [this, which] { return to_std(monitor.limits().*which); },
+          [this, which](const std::vector<double>& v) {
+            Limits l = monitor.limits();
+            l.*which = v.size() == 1 ? Eigen::VectorXd::Constant(monitor.dof(), v[0]) : to_eigen(v);
+            monitor = supervisor::SafetyMonitor(l);
+          });
+    };
+    limit("torque_limit", &Limits::torque);
+    limit("velocity_limit", &Limits::velocity);
+    limit("tracking_error_limit", &Limits::tracking_error);
+    registry.add({"estop", control::Constraint::Boolean, false},  // 1 = e-stop now, 0 = clear
+                 [this] { return std::vector<double>{estop ? 1.0 : 0.0}; },
+                 [this](const std::vector<double>& v) { set_estop(v[0] != 0); });
+    params.announce(registry.values());
   }
 
   std::uint64_t stamp(std::uint64_t seq) const {
     return cfg.stack.mode == transport::ClockMode::kLockstep ? step_stamp_ns(seq, cfg.stack.control_period)
                                                              : monotonic_ns();
-  }
-
-  void publish_parameters(std::uint64_t id, const std::string& name, bool ok, const std::string& reason,
-                          std::uint64_t at) {
-    const auto& l = monitor.limits();
-    msg::ParamEvent ev;
-    ev.request_id = id;
-    ev.target = cfg.name;
-    ev.name = name;
-    ev.accepted = ok;
-    ev.reason = reason.substr(0, msg::kLongStringBound);
-    ev.applied_at_seq = at;
-    ev.parameters = {{"torque_limit", to_std(l.torque)},
-                     {"velocity_limit", to_std(l.velocity)},
-                     {"tracking_error_limit", to_std(l.tracking_error)},
-                     {"estop", {estop ? 1.0 : 0.0}}};
-    (void)param_pub->publish(ev);
   }
 
   void trip(const supervisor::SafetyBreach& b, std::uint64_t seq) {
@@ -91,35 +82,21 @@ struct SupervisorNode::Impl {
     events.publish(msg::EventKind::kEstop, stamp(seq), what, b.joint, b.value, b.bound);
   }
 
+  void set_estop(bool on) {
+    if (on) {
+      trip(supervisor::SafetyBreach::operator_request(), stats.last_seq);
+    } else if (estop) {
+      estop = false;
+      log->info("e-stop cleared by parameter request");
+      events.publish(msg::EventKind::kEstopClear, stamp(stats.last_seq), "cleared by parameter request");
+    }
+  }
+
   void handle_params() {
-    for (const msg::ParamRequest& r : param_sub->take_all()) {
-      if (r.target != cfg.name) continue;
-      if (!dedupe.first_time(r.request_id)) continue;
-      const int n = monitor.dof();
-      const auto spec = std::find_if(kSupervisorParameters.begin(), kSupervisorParameters.end(),
-                                     [&](const auto& s) { return s.name == r.name; });
-      control::ParameterResult res =
-          spec == kSupervisorParameters.end()
-              ? control::ParameterResult::refused("unknown parameter '" + r.name + "'")
-              : control::check_parameter(*spec, r.values, n);
-      if (res) {
-        supervisor::SafetyLimits l = monitor.limits();
-        const Eigen::VectorXd v = r.values.size() == 1 ? Eigen::VectorXd::Constant(n, r.values[0]) : to_eigen(r.values);
-        if (r.name == "torque_limit") l.torque = v;
-        if (r.name == "velocity_limit") l.velocity = v;
-        if (r.name == "tracking_error_limit") l.tracking_error = v;
-        monitor = supervisor::SafetyMonitor(l);
-        if (r.name == "estop") {
-          if (r.values[0] != 0) {
-            trip({supervisor::SafetyBreach::Limit::NonFinite, -1, 0, 0}, stats.last_seq);
-          } else if (estop) {
-            estop = false;
-            log->info("e-stop cleared by request {}", r.request_id);
-            events.publish(msg::EventKind::kEstopClear, stamp(stats.last_seq), "cleared by parameter request");
-          }
-        }
-      }
-      publish_parameters(r.request_id, r.name, res.ok, res.reason, stats.last_seq);
+    for (const msg::ParamRequest& r : params.take_requests()) {
+      const control::ParameterResult result = registry.set(r.name, r.values);
+      if (!result) log->warn("parameter request {} refused: {}", r.request_id, result.reason);
+      params.answer(r.request_id, r.name, result, stats.last_seq, registry.values());
     }
   }
 };

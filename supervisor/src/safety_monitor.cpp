@@ -48,6 +48,7 @@ std::string to_string(SafetyBreach::Limit limit) {
     case SafetyBreach::Limit::Velocity: return "velocity";
     case SafetyBreach::Limit::TrackingError: return "tracking_error";
     case SafetyBreach::Limit::NonFinite: return "non_finite";
+    case SafetyBreach::Limit::Operator: return "operator";
   }
   return "?";
 }
@@ -57,7 +58,10 @@ std::string SafetyBreach::describe() const {
   const char* what = limit == Limit::Torque ? "|τ|" : limit == Limit::Velocity ? "|q̇|"
                      : limit == Limit::TrackingError ? "|e|" : "q";
   const char* cmp = limit == Limit::PositionMin ? "<" : ">";
-  if (limit == Limit::NonFinite) {
+  if (limit == Limit::Operator) return "operator e-stop (estop parameter set to 1)";
+  if (limit == Limit::NonFinite && joint < 0) {
+    std::snprintf(buf, sizeof buf, "wrong-size state: %g values for %g joints", value, bound);
+  } else if (limit == Limit::NonFinite) {
     std::snprintf(buf, sizeof buf, "non-finite state on joint %d: %g", joint + 1, value);
   } else {
     std::snprintf(buf, sizeof buf, "%s limit on joint %d: %s = %.6g %s %s %.6g %s", to_string(limit).c_str(),
@@ -65,6 +69,8 @@ std::string SafetyBreach::describe() const {
   }
   return buf;
 }
+
+SafetyBreach SafetyBreach::operator_request() { return SafetyBreach{Limit::Operator, -1, 0, 0}; }
 
 SafetyMonitor::SafetyMonitor(SafetyLimits limits) : limits_(std::move(limits)) {
   const int n = static_cast<int>(limits_.torque.size());

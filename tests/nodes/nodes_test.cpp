@@ -10,7 +10,8 @@
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
-#include "adaptarm/nodes/plant_node.hpp"
+#include "adaptarm/nodes/arm_node.hpp"
+#include "adaptarm/nodes/sim_arm.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
 #include "adaptarm/sim/safety.hpp"
 #include "adaptarm/sim/closed_loop.hpp"
@@ -43,10 +44,12 @@ class Stack {
     StackSettings stack;
     ControllerNodeConfig cc{run.robot, run.controller, run.scenario.trajectory, stack, "controller"};
     controller_ = std::make_unique<ControllerNode>(cc, *controller_p_);
-    PlantNodeConfig pc;
-    pc.robot = run.robot;
-    pc.initial_q = run.scenario.initial_q;
-    pc.initial_qd = run.scenario.initial_qd;
+    SimArmConfig arm;
+    arm.robot = run.robot;
+    arm.initial_q = run.scenario.initial_q;
+    arm.initial_qd = run.scenario.initial_qd;
+    arm.control_period = stack.control_period;
+    ArmNodeConfig pc;
     pc.stack = stack;
     if (with_supervisor) {
       pc.wait_for_supervisor = true;
@@ -60,7 +63,7 @@ class Stack {
     } else {
       pc.scenario = run.scenario;
     }
-    plant_ = std::make_unique<PlantNode>(pc, *plant_p_);
+    plant_ = std::make_unique<ArmNode>(pc, std::make_unique<SimArm>(arm), *plant_p_);
     events = test_p_->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
     transport::QosProfile every_answer = stack_qos(transport::topics::kParamEvent, stack);
     every_answer.history = transport::QosProfile::History::kKeepAll;  // the test reads them all at the end
@@ -87,7 +90,7 @@ class Stack {
     stop_ = true;
     for (auto& t : threads_) t.join();
   }
-  const PlantNodeStats& plant_stats() const { return plant_->stats(); }
+  const ArmNodeStats& plant_stats() const { return plant_->stats(); }
 
   std::unique_ptr<transport::Subscriber<msg::Event>> events;
   std::unique_ptr<transport::Subscriber<msg::ParamEvent>> param_events;
@@ -97,7 +100,7 @@ class Stack {
  private:
   std::unique_ptr<transport::Participant> plant_p_, controller_p_, supervisor_p_, test_p_;
   std::unique_ptr<ControllerNode> controller_;
-  std::unique_ptr<PlantNode> plant_;
+  std::unique_ptr<ArmNode> plant_;
   std::unique_ptr<SupervisorNode> supervisor_;
   std::atomic<bool> stop_{false};
   std::promise<void> plant_done_;

@@ -82,5 +82,18 @@ TEST(SafetyMonitor, BadLimitsAreRefused) {
   EXPECT_THROW(SafetyMonitor{l}, std::invalid_argument);
 }
 
+// A manual e-stop is the operator's, not a measurement's: never "non-finite state on joint 0".
+TEST(SafetyBreach, OperatorAndWrongSizeStatesSayWhatHappened) {
+  const SafetyBreach manual = SafetyBreach::operator_request();
+  EXPECT_EQ(manual.limit, SafetyBreach::Limit::Operator);
+  EXPECT_EQ(manual.joint, -1);
+  EXPECT_EQ(manual.describe(), "operator e-stop (estop parameter set to 1)");
+  EXPECT_EQ(to_string(SafetyBreach::Limit::Operator), "operator");
+  const SafetyMonitor monitor(SafetyLimits::unbounded(2));
+  const auto wrong_size = monitor.check_state(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3));
+  ASSERT_TRUE(wrong_size);
+  EXPECT_EQ(wrong_size->describe(), "wrong-size state: 3 values for 2 joints");
+}
+
 }  // namespace
 }  // namespace adaptarm::supervisor

@@ -17,6 +17,9 @@ struct RunConfig {
   ScenarioConfig scenario;
   double control_period = 1e-3;  ///< s; controller rate and ZOH period
   double plant_substep = 1e-4;   ///< s; RK4 step inside a control period
+  /// s; realtime: the last command is held this long after a missed deadline before safe mode
+  /// (SPEC §11; 0 = safe mode at once).
+  double deadline_grace = 0.01;
 };
 
 /// Files that replace a run file's own (empty = keep the run's), e.g. `sim --controller`.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/controller/parameters.hpp"
 #include "adaptarm/transport/participant.hpp"
 
 namespace adaptarm::nodes {
@@ -72,6 +73,28 @@ class RequestDeduper {
   std::vector<std::uint64_t> recent_;  // ring of the last kCapacity ids
   std::size_t next_ = 0;
   static constexpr std::size_t kCapacity = 256;
+};
+
+/// A node's end of param_request / param_event: the requests addressed to it (each id once) and
+/// its answers, which always carry the node's full current parameter set.
+class ParameterChannel {
+ public:
+  ParameterChannel(transport::Participant& participant, std::string target, const StackSettings& stack);
+  /// Requests for this node not seen before, in arrival order.
+  std::vector<msg::ParamRequest> take_requests();
+  /// Answers request `request_id` about `name` (0 and "": the unsolicited current set).
+  void answer(std::uint64_t request_id, const std::string& name, const control::ParameterResult& result,
+              std::uint64_t applied_at_seq, const std::vector<control::ParameterValue>& current);
+  /// The unsolicited current set (at start-up, so late joiners see it: transient-local).
+  void announce(const std::vector<control::ParameterValue>& current) {
+    answer(0, "", control::ParameterResult::accepted(), 0, current);
+  }
+
+ private:
+  std::string target_;
+  RequestDeduper dedupe_;
+  std::unique_ptr<transport::Publisher<msg::ParamEvent>> pub_;
+  std::unique_ptr<transport::Subscriber<msg::ParamRequest>> sub_;
 };
 
 /// SIGINT/SIGTERM set this flag (the handler does nothing else). install() once per process.

@@ -19,13 +19,16 @@ struct SafetyLimits {
 };
 
 struct SafetyBreach {
-  enum class Limit { Torque, PositionMin, PositionMax, Velocity, TrackingError, NonFinite };
+  /// Operator: a manual e-stop (`adaptarm param set supervisor estop 1`), no measurement broke a limit.
+  enum class Limit { Torque, PositionMin, PositionMax, Velocity, TrackingError, NonFinite, Operator };
   Limit limit;
-  int joint;     ///< 0-based
+  int joint;     ///< 0-based; -1: not about one joint (wrong-size state, operator)
   double value;  ///< the offending measurement
   double bound;  ///< the limit it crossed
   /// e.g. "velocity limit on joint 2: |q̇| = 3.2 rad/s > 3 rad/s"
   std::string describe() const;
+  /// A manual e-stop (the supervisor's `estop` parameter set to 1).
+  static SafetyBreach operator_request();
 };
 
 std::string to_string(SafetyBreach::Limit limit);

@@ -1,0 +1,96 @@
+#pragma once
+// The arm node's safety pieces, each small and free of I/O so it is tested on its own: safe mode
+// (what the arm does without a usable command), the realtime grace window (SPEC §11: hold the last
+// command a little before braking) and fault injection (scheduled drop/delay/freeze windows).
+#include <Eigen/Core>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "adaptarm/nodes/arm_backend.hpp"
+#include "adaptarm/nodes/schedule_codec.hpp"
+
+namespace adaptarm::nodes {
+
+enum class SafeMode {
+  Hold,     ///< brakes: q held, q̇ = 0 (what an arm's holding brakes do)
+  Damping,  ///< τ = −D q̇: the arm comes to rest but sinks under gravity
+};
+SafeMode safe_mode_from_string(std::string_view name);
+std::string_view to_string(SafeMode mode);
+
+/// Safe mode on or off, and one period of it on an arm.
+class SafeModeState {
+ public:
+  SafeModeState(SafeMode behaviour, double damping) : behaviour_(behaviour), damping_(damping) {}
+
+  bool active() const { return active_; }
+  /// Switches safe mode on or off; true if that changed it (the caller counts and announces it).
+  bool engage(bool on);
+
+  /// One period of safe mode: brake (Hold) or τ = −D q̇ (Damping).
+  void step(ArmBackend& arm);
+
+  SafeMode behaviour() const { return behaviour_; }
+  double damping() const { return damping_; }
+  void set_behaviour(SafeMode behaviour) { behaviour_ = behaviour; }
+  void set_damping(double damping) { damping_ = damping; }
+
+ private:
+  SafeMode behaviour_;
+  double damping_;
+  bool active_ = false;
+  Eigen::VectorXd tau_;  // −D q̇, kept so a damping period does not allocate
+};
+
+/// Realtime grace window: after a missed command deadline the arm keeps the last command
+/// (zero-order hold) for up to `grace` before it brakes; a fresh command ends the miss.
+class GraceWindow {
+ public:
+  /// grace_s ≥ 0 [s] (0: brake at once); period_s > 0. Throws std::invalid_argument otherwise.
+  GraceWindow(double grace_s, double period_s);
+  void set_grace(double grace_s);
+  double grace_s() const { return grace_s_; }
+  std::uint64_t grace_periods() const { return grace_periods_; }
+
+  enum class Action {
+    kApply,  ///< a fresh command, or the last one between commands (no miss): apply it
+    kHold,   ///< within the grace window of a miss: apply the last command, counted as held
+    kBrake,  ///< past the grace window: safe mode
+  };
+  /// One period: `fresh` = a command newer than the last one arrived; `missed` = the command
+  /// deadline passed (again) since the previous period; `safe` = the arm is in safe mode, which
+  /// only a fresh command ends (so a hold never follows a brake).
+  Action next(bool fresh, bool missed, bool safe);
+
+ private:
+  double grace_s_ = 0;
+  double period_s_;
+  std::uint64_t grace_periods_ = 0;
+  bool in_miss_ = false;
+  std::uint64_t held_in_miss_ = 0;
+};
+
+/// Scheduled faults on the arm's time: drop commands, delay them, freeze the state stream.
+class FaultInjector {
+ public:
+  FaultInjector(int dof, double period_s);
+  void add(const ScheduledFault& fault) { faults_.push_back(fault); }
+  /// The fault of `kind` whose window [start, end) holds t, or null.
+  const ScheduledFault* active(FaultKind kind, double t) const;
+
+  /// The command the arm gets at t: `command` itself or, in a delay window, the one recorded
+  /// delay_s earlier (zero torque if none is that old). Records `command` for later delays.
+  const Eigen::VectorXd& delayed(const Eigen::VectorXd& command, double t);
+
+ private:
+  // The last kHistory commands (a ring: no allocation per step).
+  static constexpr std::size_t kHistory = 4096;
+  std::vector<ScheduledFault> faults_;
+  double period_s_;
+  std::vector<Eigen::VectorXd> ring_;
+  std::size_t stored_ = 0;
+  Eigen::VectorXd out_;
+};
+
+}  // namespace adaptarm::nodes

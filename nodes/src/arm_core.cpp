@@ -1,0 +1,280 @@
+#include "arm_core.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+
+namespace adaptarm::nodes {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using transport::topics::kDisturbance;
+using transport::topics::kEvent;
+using transport::topics::kJointState;
+using transport::topics::kPlantTruth;
+
+void assign(std::vector<double>& to, const Eigen::VectorXd& from) {
+  to.assign(from.data(), from.data() + from.size());  // into the message's own buffer: no allocation
+}
+
+ArmBackend& checked(const std::unique_ptr<ArmBackend>& arm) {
+  if (!arm) throw std::invalid_argument("arm node: no arm backend given");
+  return *arm;
+}
+
+}  // namespace
+
+ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Participant& p)
+    : cfg_(std::move(c)),
+      participant_(p),
+      arm_(std::move(arm)),
+      log_(spdlog::default_logger()->clone(cfg_.name)),
+      events_(p, cfg_.name, cfg_.stack),
+      params_(p, cfg_.name, cfg_.stack),
+      safe_(cfg_.safe_mode, cfg_.damping),
+      grace_(cfg_.deadline_grace_s, cfg_.stack.control_period),
+      faults_(checked(arm_).dof(), cfg_.stack.control_period),
+      registry_(cfg_.name, arm_->dof()) {
+  using control::Constraint;
+  registry_
+      .add({"damping", Constraint::Positive, false}, [this] { return std::vector<double>{safe_.damping()}; },
+           [this](const std::vector<double>& v) { safe_.set_damping(v[0]); })
+      .add({"safe_mode", Constraint::Boolean, false},  // 0 = hold (brakes), 1 = damping
+           [this] { return std::vector<double>{safe_.behaviour() == SafeMode::Damping ? 1.0 : 0.0}; },
+           [this](const std::vector<double>& v) { safe_.set_behaviour(v[0] != 0 ? SafeMode::Damping : SafeMode::Hold); })
+      .add({"deadline_grace", Constraint::NonNegative, false},  // s
+           [this] { return std::vector<double>{grace_.grace_s()}; },
+           [this](const std::vector<double>& v) { grace_.set_grace(v[0]); });
+  const auto& st = cfg_.stack;
+  state_pub_ = p.create_publisher<msg::JointState>(recorded_qos(kJointState, st));
+  truth_pub_ = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));
+  disturbance_sub_ = p.create_subscriber<msg::Disturbance>(stack_qos(kDisturbance, st));
+  event_sub_ = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
+  if (cfg_.ros2_joint_states) ros2_pub_ = std::make_unique<Ros2JointStatePublisher>(p, arm_->joint_names());
+  tau_.setZero(arm_->dof());
+  if (cfg_.duration) end_seq_ = seq_of(*cfg_.duration);
+  if (cfg_.scenario) {
+    const config::ScenarioConfig sc = config::bind_scenario(*cfg_.scenario, arm_->dof());
+    for (const auto& d : sc.disturbances) arm_->add_disturbance(d);
+    for (const auto& e : sc.payloads) arm_->add_payload_event(e);
+    for (const auto& f : sc.faults) faults_.add(ScheduledFault{f.kind, f.at, f.at + f.duration, f.delay_s});
+    if (!cfg_.duration) end_seq_ = seq_of(sc.duration);
+  }
+  params_.announce(registry_.values());
+}
+
+std::uint64_t ArmCore::seq_of(double t) const {
+  return static_cast<std::uint64_t>(std::llround(t / cfg_.stack.control_period));
+}
+
+std::uint64_t ArmCore::stamp(std::uint64_t seq) const {
+  return lockstep() ? step_stamp_ns(seq, cfg_.stack.control_period) : monotonic_ns();
+}
+
+// --- inputs at a step boundary ------------------------------------------------------------------
+
+void ArmCore::handle_inputs() {
+  for (const msg::Disturbance& d : disturbance_sub_->take_all()) apply_schedule_item(d);
+  for (const msg::Event& e : event_sub_->take_all()) handle_event(e);
+  for (const msg::ParamRequest& r : params_.take_requests()) handle_param(r);
+}
+
+void ArmCore::apply_schedule_item(const msg::Disturbance& d) {
+  ++schedule_received_;
+  try {
+    const ScheduleItem item = decode_schedule_item(d, arm_->dof());
+    std::visit(
+        [this](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, plant::DisturbanceProfile>) {
+            arm_->add_disturbance(x);
+          } else if constexpr (std::is_same_v<T, config::PayloadEvent>) {
+            arm_->add_payload_event(x);
+          } else if constexpr (std::is_same_v<T, ScheduledFault>) {
+            faults_.add(x);
+          } else {
+            arm_->remove_disturbance(x.id);
+          }
+        },
+        item);
+    log_->debug("schedule item '{}' accepted", d.id);
+  } catch (const std::exception& e) {
+    log_->error("refused disturbance '{}': {}", d.id, e.what());
+    events_.publish(msg::EventKind::kError, stamp(arm_->seq()), "disturbance '" + d.id + "' refused: " + e.what());
+  }
+}
+
+void ArmCore::handle_event(const msg::Event& e) {
+  if (e.source == cfg_.name) return;
+  switch (e.kind) {
+    case msg::EventKind::kRunStart:
+      if (run_started_) break;  // the supervisor repeats it until the run is under way
+      run_started_ = true;
+      if (e.value > 0) end_seq_ = seq_of(e.value);
+      schedule_expected_ = e.limit > 0 ? static_cast<std::size_t>(e.limit) : 0;
+      log_->info("run '{}' started by {}: {} s, {} scheduled items", e.detail, e.source, e.value, schedule_expected_);
+      break;
+    case msg::EventKind::kRunEnd:
+      run_ended_ = true;
+      break;
+    case msg::EventKind::kEstop:
+      if (!estop_) log_->warn("e-stop from {}: {}", e.source, e.detail);
+      estop_ = true;
+      break;
+    case msg::EventKind::kEstopClear:
+      if (estop_) log_->info("e-stop cleared by {}", e.source);
+      estop_ = false;
+      break;
+    default:
+      break;
+  }
+}
+
+void ArmCore::handle_param(const msg::ParamRequest& r) {
+  const control::ParameterResult result = registry_.set(r.name, r.values);
+  if (result) {
+    log_->info("parameter {} = {} applied at step {}", r.name, control::format_values(r.values), arm_->seq());
+  } else {
+    log_->warn("parameter request refused: {}", result.reason);
+  }
+  params_.answer(r.request_id, r.name, result, arm_->seq(), registry_.values());
+}
+
+bool ArmCore::wait_for_start(const std::atomic<bool>& stop) {
+  auto last_log = Clock::now();
+  while (!stop) {
+    handle_inputs();
+    const bool readers = state_pub_->matched_count() >= cfg_.wait_for_readers &&
+                         truth_pub_->matched_count() >= cfg_.wait_for_truth_readers &&
+                         (!ros2_pub_ || ros2_pub_->matched_count() >= cfg_.wait_for_ros2_readers) &&
+                         command_sub->matched_count() >= 1;
+    const bool supervisor = !cfg_.wait_for_supervisor || (run_started_ && schedule_received_ >= schedule_expected_);
+    if (readers && supervisor) return true;
+    if (Clock::now() - last_log > std::chrono::seconds(5)) {
+      log_->info("waiting: joint_state readers {}/{}, controller {}, supervisor {}", state_pub_->matched_count(),
+                 cfg_.wait_for_readers, command_sub->matched_count() >= 1 ? "matched" : "not matched",
+                 supervisor ? "ready" : "waiting for run_start/schedule");
+      last_log = Clock::now();
+    }
+    state_pub_->wait_for_matched(cfg_.wait_for_readers, std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// --- one period ---------------------------------------------------------------------------------
+
+void ArmCore::set_safe(bool on, const char* why, ArmNodeStats& stats) {
+  if (!safe_.engage(on)) return;
+  if (on) {
+    ++stats.safe_mode_entries;
+    log_->warn("safe mode ({}) at t = {:.3f} s: {}", to_string(safe_.behaviour()), arm_->time_s(), why);
+    events_.publish(msg::EventKind::kSafeModeEnter, stamp(arm_->seq()), why, -1,
+                    static_cast<double>(stats.safe_mode_entries));
+  } else {
+    log_->info("safe mode left at t = {:.3f} s: {}", arm_->time_s(), why);
+    events_.publish(msg::EventKind::kSafeModeExit, stamp(arm_->seq()), why);
+  }
+}
+
+void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
+  const double t = arm_->time_s();
+  const char* reason = c.reason;
+  if (c.tau && faults_.active(FaultKind::DropCommands, t)) {
+    c.tau = nullptr;
+    c.held = false;
+    c.deadline_missed = true;  // a dropped command is one that never came
+    ++stats.commands_dropped;
+    reason = "fault injection: commands dropped";
+  }
+  if (c.deadline_missed && !estop_) {
+    ++stats.deadline_misses;
+    if (!safe_.active()) {
+      events_.publish(msg::EventKind::kDeadlineMissed, stamp(arm_->seq()), c.held ? "holding the last joint_command" : reason,
+                      -1, static_cast<double>(stats.deadline_misses));
+    }
+  }
+  if (estop_) {
+    set_safe(true, "e-stop", stats);
+  } else if (c.tau) {
+    set_safe(false, "commands resumed", stats);
+  } else {
+    set_safe(true, reason, stats);
+  }
+  if (!safe_.active()) {
+    tau_ = faults_.delayed(*c.tau, t);
+    arm_->clamp_to_effort(tau_);
+    arm_->apply_torque(tau_);
+    ++stats.commands_applied;
+    if (c.held) ++stats.held_periods;
+  } else {
+    safe_.step(*arm_);
+  }
+  ++stats.steps;
+  publish_state();
+}
+
+void ArmCore::idle_period(ArmNodeStats& stats) {
+  arm_->brake();
+  ++stats.steps;
+  publish_state();
+}
+
+void ArmCore::publish_state() {
+  const std::uint64_t seq = arm_->seq();
+  if (state_frozen()) return;  // the state stream stops for the fault window
+  state_msg_.stamp_ns = stamp(seq);
+  state_msg_.seq = seq;
+  assign(state_msg_.q, arm_->q());
+  assign(state_msg_.qd, arm_->qd());
+  assign(state_msg_.tau, arm_->applied_torque());
+  publish_ns_ring_[seq % publish_ns_ring_.size()] = static_cast<std::int64_t>(monotonic_ns());
+  if (auto s = state_pub_->publish(state_msg_); !s) log_->error("joint_state not sent: {}", s.message());
+  if (ros2_pub_) {
+    if (auto s = ros2_pub_->publish(state_msg_.stamp_ns, arm_->q(), arm_->qd(), arm_->applied_torque()); !s) {
+      log_->error("rt/joint_states not sent: {}", s.message());
+    }
+  }
+  // The truth costs M, C, G evaluations (finite differences for a URDF arm): only for a reader.
+  if (!arm_->has_truth() || truth_pub_->matched_count() == 0) return;
+  const plant::PlantTruth truth = arm_->truth();
+  truth_msg_.stamp_ns = state_msg_.stamp_ns;
+  truth_msg_.seq = seq;
+  truth_msg_.m_norm = truth.mass_norm;
+  truth_msg_.c_norm = truth.coriolis_norm;
+  truth_msg_.g_norm = truth.gravity_norm;
+  truth_msg_.energy = truth.energy;
+  truth_msg_.disturbance = to_std(truth.disturbance);
+  truth_msg_.friction = to_std(truth.friction);
+  truth_msg_.payload = arm_->payloads();
+  truth_msg_.safe_mode = safe_.active();
+  (void)truth_pub_->publish(truth_msg_);
+}
+
+void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
+  // Without a supervisor the arm node ends the run itself; with one, it waits for its run_end.
+  if (finished() && !cfg_.wait_for_supervisor) {
+    events_.publish(msg::EventKind::kRunEnd, stamp(arm_->seq()), "duration reached");
+    if (!events_.flush(std::chrono::seconds(2))) log_->warn("run_end not acknowledged by every reader within 2 s");
+  }
+  const auto end_wait = Clock::now() + std::chrono::seconds(30);
+  while (cfg_.wait_for_supervisor && !run_ended_ && !stop && Clock::now() < end_wait) {
+    event_sub_->wait_for_data(std::chrono::milliseconds(50));
+    handle_inputs();
+  }
+  // Samples still unacknowledged (a recorder a few steps behind) die with the writer: flush
+  // the per-step topics before going (bounded: a reader that left never acknowledges).
+  if (!state_pub_->wait_for_acknowledgments(std::chrono::seconds(1)) ||
+      !truth_pub_->wait_for_acknowledgments(std::chrono::seconds(1)) ||
+      (ros2_pub_ && !ros2_pub_->wait_for_acknowledgments(std::chrono::seconds(1)))) {
+    log_->warn("joint_state/plant_truth/rt/joint_states not acknowledged by every reader within 1 s");
+  }
+  log_->info(
+      "stopped at step {}: {} commands applied, {} deadline misses, {} held, {} safe-mode entries, {} dropped, {} stale",
+      arm_->seq(), stats.commands_applied, stats.deadline_misses, stats.held_periods, stats.safe_mode_entries,
+      stats.commands_dropped, stats.commands_stale);
+}
+
+}  // namespace adaptarm::nodes

@@ -1,0 +1,99 @@
+#pragma once
+// Internal: what both loop drivers of the arm node share — the arm, its topics, the run's
+// state and the safety pieces — and the one advance() of a control period. Not thread-safe: a
+// loop driver calls it from one thread at a time (lockstep_loop.cpp, realtime_loop.cpp).
+#include <spdlog/logger.h>
+
+#include <memory>
+#include <optional>
+
+#include "adaptarm/nodes/arm_node.hpp"
+#include "adaptarm/nodes/ros2_joint_states.hpp"
+
+namespace adaptarm::nodes {
+
+/// One period's command as a loop driver sees it.
+struct PeriodCommand {
+  const Eigen::VectorXd* tau = nullptr;  ///< the command to apply; null: none (safe mode)
+  bool deadline_missed = false;          ///< the command deadline passed: counted, announced
+  bool held = false;                     ///< `tau` is the last command held over a miss (grace window)
+  const char* reason = "no joint_command within the deadline";  ///< why there is none
+};
+
+class ArmCore {
+ public:
+  ArmCore(ArmNodeConfig config, std::unique_ptr<ArmBackend> arm, transport::Participant& participant);
+
+  const ArmNodeConfig& config() const { return cfg_; }
+  ArmBackend& arm() { return *arm_; }
+  const ArmBackend& arm() const { return *arm_; }
+  spdlog::logger& log() { return *log_; }
+  bool lockstep() const { return cfg_.stack.mode == transport::ClockMode::kLockstep; }
+  /// Stack time of state `seq` (lockstep) or now (realtime), in ns.
+  std::uint64_t stamp(std::uint64_t seq) const;
+
+  /// Takes the non-loop topics (schedule, events, parameter requests): at a step boundary.
+  void handle_inputs();
+  /// Blocks until the stack is ready (readers matched, supervisor's run_start); false on stop.
+  bool wait_for_start(const std::atomic<bool>& stop);
+
+  /// One control period: safe mode or the command (through the fault injection), then state k+1
+  /// goes out. The only place the arm moves while a run is under way.
+  void advance(PeriodCommand command, ArmNodeStats& stats);
+  /// Before the first command (realtime): the arm waits on its brakes, not a fault.
+  void idle_period(ArmNodeStats& stats);
+  /// Sends state k (and its truth when read); not while a freeze fault holds the stream.
+  void publish_state();
+
+  bool estop() const { return estop_; }
+  bool safe() const { return safe_.active(); }
+  bool state_frozen() const { return faults_.active(FaultKind::FreezeState, arm_->time_s()) != nullptr; }
+  bool finished() const { return end_seq_ && arm_->seq() >= *end_seq_; }
+  bool run_over() const { return finished() || run_ended_; }
+  std::optional<std::uint64_t> end_seq() const { return end_seq_; }
+  GraceWindow& grace() { return grace_; }
+
+  /// The run's end: run_end when there is no supervisor, then flush the per-step topics.
+  void finish(const std::atomic<bool>& stop, const ArmNodeStats& stats);
+
+  transport::Subscriber<msg::JointCommand>* command_sub = nullptr;  // owned by the loop driver
+  /// Realtime: monotonic ns when state `seq` went out (indexed seq % size), for the latency.
+  std::int64_t published_ns(std::uint64_t seq) const { return publish_ns_ring_[seq % publish_ns_ring_.size()]; }
+
+ private:
+  void apply_schedule_item(const msg::Disturbance& d);
+  void handle_event(const msg::Event& e);
+  void handle_param(const msg::ParamRequest& r);
+  void set_safe(bool on, const char* why, ArmNodeStats& stats);
+  std::uint64_t seq_of(double t) const;
+
+  ArmNodeConfig cfg_;
+  transport::Participant& participant_;
+  std::unique_ptr<ArmBackend> arm_;
+  std::shared_ptr<spdlog::logger> log_;
+
+  std::unique_ptr<transport::Publisher<msg::JointState>> state_pub_;
+  std::unique_ptr<transport::Publisher<msg::PlantTruth>> truth_pub_;
+  EventPublisher events_;
+  std::unique_ptr<transport::Subscriber<msg::Disturbance>> disturbance_sub_;
+  std::unique_ptr<transport::Subscriber<msg::Event>> event_sub_;
+  ParameterChannel params_;
+  std::unique_ptr<Ros2JointStatePublisher> ros2_pub_;  // --ros2-joint-states
+
+  bool run_started_ = false;
+  bool run_ended_ = false;
+  bool estop_ = false;
+  std::size_t schedule_expected_ = 0, schedule_received_ = 0;
+  std::optional<std::uint64_t> end_seq_;
+
+  SafeModeState safe_;
+  GraceWindow grace_;
+  FaultInjector faults_;
+  control::ParameterRegistry registry_;  // damping, safe_mode, deadline_grace: live
+  Eigen::VectorXd tau_;  // the torque being applied
+  msg::JointState state_msg_;
+  msg::PlantTruth truth_msg_;
+  std::vector<std::int64_t> publish_ns_ring_ = std::vector<std::int64_t>(4096, 0);
+};
+
+}  // namespace adaptarm::nodes

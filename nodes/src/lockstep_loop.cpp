@@ -1,0 +1,161 @@
+// Lockstep (SPEC §3.2): one period per command answering the current state. The step runs in the
+// middleware thread that delivers the answer: handing it to the loop thread cost a wake-up per
+// step, ~40 % of the round-trip rate (docs/performance.md). The loop thread only takes over when
+// no answer can come (frozen state stream, e-stop) or none came within the deadline.
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "loop_drivers.hpp"
+
+namespace adaptarm::nodes {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// While no command has ever arrived (discovery still settling), re-send the state this often:
+// a state written before the controller's reader matched is gone (volatile durability).
+constexpr auto kStartupResend = std::chrono::milliseconds(50);
+
+/// Marks the thread holding the loop mutex, so a synchronous delivery on it is recognised.
+class LoopOwner {
+ public:
+  explicit LoopOwner(std::atomic<std::thread::id>& id) : id_(id) { id_.store(std::this_thread::get_id()); }
+  ~LoopOwner() { id_.store(std::thread::id()); }
+  LoopOwner(const LoopOwner&) = delete;
+  LoopOwner& operator=(const LoopOwner&) = delete;
+
+ private:
+  std::atomic<std::thread::id>& id_;
+};
+
+class LockstepLoop final : public LoopDriver {
+ public:
+  LockstepLoop(ArmCore& core, transport::Participant& p) : core_(core) {
+    transport::SubscriberCallbacks<msg::JointCommand> callbacks;
+    callbacks.on_data = [this](const msg::JointCommand& c) { on_command(c); };
+    command_sub_ = p.create_subscriber<msg::JointCommand>(
+        stack_qos(transport::topics::kJointCommand, core.config().stack), std::move(callbacks));
+    core_.command_sub = command_sub_.get();
+    command_tau_.setZero(core_.arm().dof());
+  }
+  ~LockstepLoop() override { command_sub_.reset(); }  // no callback into a half-destroyed loop
+
+  void run(const std::atomic<bool>& stop, ArmNodeStats& stats) override {
+    const auto deadline = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(core_.config().stack.lockstep_deadline_s));
+    std::unique_lock<std::mutex> lock(mutex_);
+    std::optional<LoopOwner> owner(std::in_place, owner_);
+    stats_ = &stats;
+    active_ = true;
+    any_command_ = false;
+    core_.publish_state();
+    last_period_end_ = Clock::now();
+    drain_commands(stats);
+    while (!stop && !core_.run_over()) {
+      core_.handle_inputs();
+      if (free_running()) {
+        finish_period(nullptr, stats);
+        drain_commands(stats);
+        continue;
+      }
+      // Before the first command, re-send state 0 every kStartupResend (discovery may have eaten
+      // it); after it, a period without an answer within the deadline is a miss.
+      const auto due = last_period_end_ + (any_command_ ? deadline : Clock::duration(kStartupResend));
+      const std::uint64_t seq = core_.arm().seq();
+      // Wakes at `due`, on stop (polled each 50 ms: the flag is not ours to notify) or when the
+      // middleware thread hands over; steps made meanwhile move `due` on.
+      owner.reset();
+      wake_.wait_until(lock, std::min(due, Clock::now() + std::chrono::milliseconds(50)),
+                       [&] { return core_.run_over() || free_running() || stop; });
+      owner.emplace(owner_);
+      if (stop || core_.run_over() || core_.arm().seq() != seq || Clock::now() < due) continue;
+      core_.handle_inputs();  // an e-stop that came while waiting is not a deadline miss
+      if (free_running()) continue;
+      if (!any_command_) {
+        core_.publish_state();
+        last_period_end_ = Clock::now();
+      } else {
+        finish_period(nullptr, stats);
+      }
+      drain_commands(stats);
+    }
+    active_ = false;  // no step after this, whatever arrives
+    stats_ = nullptr;
+  }
+
+ private:
+  // Frozen state stream: no state was sent, so no answer can come. E-stop: the controller stopped
+  // commanding and the arm would ignore a command anyway. Neither waits for a command.
+  bool free_running() const { return core_.state_frozen() || core_.estop(); }
+
+  // One period once the wait for the current state's command is over (mutex held): with the
+  // command, or without it (a deadline miss, unless e-stopped); then the next state goes out.
+  void finish_period(const Eigen::VectorXd* command, ArmNodeStats& stats) {
+    if (command) any_command_ = true;
+    PeriodCommand period;
+    period.tau = command;
+    period.deadline_missed = command == nullptr;
+    core_.advance(period, stats);
+    last_period_end_ = Clock::now();
+  }
+
+  // The middleware thread steps the arm on the answer to the current state. The loop thread
+  // is woken only when it has to take over (run over, frozen state, e-stop), not every step.
+  void on_command(const msg::JointCommand& c) {
+    if (owner_.load() == std::this_thread::get_id()) {
+      // Delivered from inside our own publish (in-process delivery is synchronous in the
+      // in-memory backend and in Cyclone): keep it for the drain loop instead of recursing.
+      pending_ = c;
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    const LoopOwner owner(owner_);
+    if (!active_) return;
+    pending_ = c;
+    drain_commands(*stats_);
+    if (free_running() || core_.run_over()) wake_.notify_all();
+  }
+
+  // Applies commands one period each, iteratively: publishing a state can deliver its answer
+  // synchronously, which lands in pending_ again (mutex held by this thread).
+  void drain_commands(ArmNodeStats& stats) {
+    while (pending_ && !core_.run_over()) {
+      const msg::JointCommand c = std::move(*pending_);
+      pending_.reset();
+      if (c.state_seq != core_.arm().seq() || c.tau.size() != static_cast<std::size_t>(core_.arm().dof())) {
+        ++stats.commands_stale;
+        continue;
+      }
+      core_.handle_inputs();  // requests, events and schedule items take effect at the step boundary
+      if (free_running() || core_.run_over()) break;  // the loop thread steps without a command
+      command_tau_ = Eigen::Map<const Eigen::VectorXd>(c.tau.data(), core_.arm().dof());
+      finish_period(&command_tau_, stats);
+    }
+    pending_.reset();
+  }
+
+  ArmCore& core_;
+  std::unique_ptr<transport::Subscriber<msg::JointCommand>> command_sub_;
+  // The loop state is stepped by on_command (middleware thread) and by the loop thread on
+  // deadline misses, frozen states and e-stop; mutex_ serialises them.
+  std::mutex mutex_;
+  std::condition_variable wake_;        // the loop thread must take over (see on_command)
+  Clock::time_point last_period_end_;   // when the newest state went out
+  bool active_ = false;
+  bool any_command_ = false;
+  std::optional<msg::JointCommand> pending_;   // an answer not applied yet
+  std::atomic<std::thread::id> owner_{};       // the thread holding mutex_, if any
+  ArmNodeStats* stats_ = nullptr;              // the run's stats while active_
+  Eigen::VectorXd command_tau_;                // the command being applied, decoded
+};
+
+}  // namespace
+
+std::unique_ptr<LoopDriver> make_lockstep_loop(ArmCore& core, transport::Participant& participant) {
+  return std::make_unique<LockstepLoop>(core, participant);
+}
+
+}  // namespace adaptarm::nodes

@@ -1,0 +1,211 @@
+// The arm seam and the arm node's safety pieces on their own: the grace window period by period
+// (SPEC §11), safe mode, fault injection, and the arm node driving a test-double arm over the
+// in-memory transport in lockstep.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <future>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "adaptarm/config/run_config.hpp"
+#include "adaptarm/nodes/arm_driver_template.hpp"
+#include "adaptarm/nodes/arm_node.hpp"
+#include "adaptarm/nodes/controller_node.hpp"
+#include "fake_arm.hpp"
+
+namespace adaptarm::nodes {
+namespace {
+
+using namespace std::chrono_literals;
+using Action = GraceWindow::Action;
+using testing::FakeArm;
+
+constexpr double kPeriod = 1e-3;
+
+// A controller answering every period until `killed_at`, then silent; the command deadline is
+// `deadline` periods of silence and signals again every `deadline` periods while it lasts (the
+// transport's watchdog). Returns the grace window's action per period.
+std::vector<Action> killed_controller(GraceWindow& grace, int killed_at, int deadline, int periods) {
+  std::vector<Action> actions;
+  bool safe = false;
+  for (int k = 0; k < periods; ++k) {
+    const bool fresh = k < killed_at;
+    const int silent = k - (killed_at - 1);  // periods since the last command
+    const bool missed = !fresh && silent >= deadline && silent % deadline == 0;
+    actions.push_back(grace.next(fresh, missed, safe));
+    safe = actions.back() == Action::kBrake;
+  }
+  return actions;
+}
+
+TEST(GraceWindow, DefaultTenMillisecondsAtOneKilohertzIsTenPeriods) {
+  EXPECT_EQ(GraceWindow(0.01, kPeriod).grace_periods(), 10u);
+  EXPECT_EQ(GraceWindow(0.0, kPeriod).grace_periods(), 0u);
+  EXPECT_EQ(GraceWindow(0.0105, kPeriod).grace_periods(), 10u);  // whole periods only
+}
+
+TEST(GraceWindow, AMissHoldsTheLastCommandForTheGraceThenBrakes) {
+  GraceWindow grace(0.01, kPeriod);
+  EXPECT_EQ(grace.next(true, false, false), Action::kApply);
+  EXPECT_EQ(grace.next(false, false, false), Action::kApply) << "zero-order hold between commands is no miss";
+  EXPECT_EQ(grace.next(false, true, false), Action::kHold);
+  for (int i = 1; i < 10; ++i) EXPECT_EQ(grace.next(false, false, false), Action::kHold) << "held period " << i + 1;
+  EXPECT_EQ(grace.next(false, false, false), Action::kBrake) << "past the grace window";
+  EXPECT_EQ(grace.next(false, true, true), Action::kBrake);
+  EXPECT_EQ(grace.next(true, false, true), Action::kApply) << "a fresh command ends the miss";
+  EXPECT_EQ(grace.next(false, true, false), Action::kHold) << "and a later miss gets the whole window again";
+}
+
+TEST(GraceWindow, ZeroGraceBrakesAtOnce) {
+  GraceWindow grace(0.0, kPeriod);
+  EXPECT_EQ(grace.next(true, false, false), Action::kApply);
+  EXPECT_EQ(grace.next(false, true, false), Action::kBrake);
+}
+
+TEST(GraceWindow, SafeModeIsOnlyLeftOnAFreshCommand) {
+  GraceWindow grace(0.01, kPeriod);
+  EXPECT_EQ(grace.next(false, false, true), Action::kBrake) << "e.g. after an e-stop, without a new command";
+  EXPECT_EQ(grace.next(true, false, true), Action::kApply);
+}
+
+TEST(GraceWindow, AKilledControllerBrakesWithinGracePlusOneDeadline) {
+  for (const double grace_s : {0.0, 0.005, 0.01}) {
+    GraceWindow grace(grace_s, kPeriod);
+    const int killed_at = 100, deadline = 3;  // SPEC §4: joint_command deadline = 3 periods
+    const auto actions = killed_controller(grace, killed_at, deadline, 200);
+    const auto first_brake = std::find(actions.begin(), actions.end(), Action::kBrake) - actions.begin();
+    const auto held = std::count(actions.begin(), actions.end(), Action::kHold);
+    // Silent from period 100 on: the deadline passes at 102, the last command is held over the
+    // whole grace window and not a period longer.
+    EXPECT_EQ(held, static_cast<long>(grace.grace_periods())) << grace_s;
+    EXPECT_EQ(first_brake, killed_at - 1 + deadline + static_cast<long>(grace.grace_periods())) << grace_s;
+    EXPECT_LE(first_brake - (killed_at - 1), deadline + std::llround(grace_s / kPeriod)) << grace_s;
+    EXPECT_TRUE(std::all_of(actions.begin() + first_brake, actions.end(), [](Action a) { return a == Action::kBrake; }))
+        << "no hold after the brake while the controller stays away";
+  }
+}
+
+TEST(GraceWindow, RefusesANegativeOrNonFiniteGraceNamingIt) {
+  try {
+    GraceWindow(-0.001, kPeriod);
+    FAIL() << "a negative grace was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("deadline_grace"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-0.001"), std::string::npos) << e.what();
+  }
+  GraceWindow grace(0.01, kPeriod);
+  EXPECT_THROW(grace.set_grace(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_EQ(grace.grace_periods(), 10u) << "a refused value leaves the window as it was";
+}
+
+TEST(SafeModeState, HoldBrakesAndDampingAppliesMinusDTimesQd) {
+  FakeArm arm(2, kPeriod, 100.0);
+  arm.apply_torque(Eigen::Vector2d(1000.0, -500.0));
+  arm.apply_torque(Eigen::Vector2d::Zero());  // q̇ = (1, -0.5)
+  SafeModeState safe(SafeMode::Damping, 10.0);
+  EXPECT_TRUE(safe.engage(true));
+  EXPECT_FALSE(safe.engage(true)) << "already on: no second entry";
+  safe.step(arm);
+  EXPECT_EQ(arm.periods().back().tau, Eigen::Vector2d(-10.0, 5.0));
+  safe.set_behaviour(SafeMode::Hold);
+  safe.step(arm);
+  EXPECT_TRUE(arm.periods().back().braked);
+  EXPECT_EQ(arm.qd(), Eigen::Vector2d::Zero());
+}
+
+TEST(FaultInjector, DelayReturnsTheCommandOfLagPeriodsBeforeOnlyInItsWindow) {
+  FaultInjector faults(1, kPeriod);
+  faults.add({FaultKind::DelayCommands, 0.010, 0.020, 0.003});
+  faults.add({FaultKind::DropCommands, 0.030, 0.031, 0.0});
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd command = Eigen::VectorXd::Constant(1, k);
+    const double expected = k < 10 ? k : k - 3;
+    EXPECT_EQ(faults.delayed(command, k * kPeriod)[0], expected) << "period " << k;
+  }
+  EXPECT_EQ(faults.delayed(Eigen::VectorXd::Constant(1, 20), 0.020)[0], 20.0) << "the window is [start, end)";
+  EXPECT_NE(faults.active(FaultKind::DropCommands, 0.030), nullptr);
+  EXPECT_EQ(faults.active(FaultKind::DropCommands, 0.031), nullptr);
+  EXPECT_EQ(faults.active(FaultKind::FreezeState, 0.0305), nullptr);
+}
+
+TEST(ArmBackend, ATemplateDriverCompilesAndRefusesSimulationOnlySchedules) {
+  TemplateArmDriver driver(2, kPeriod, Eigen::Vector2d(5.0, 5.0));
+  Eigen::VectorXd tau = Eigen::Vector2d(9.0, -9.0);
+  driver.clamp_to_effort(tau);
+  EXPECT_EQ(tau, Eigen::Vector2d(5.0, -5.0));
+  driver.apply_torque(tau);
+  EXPECT_EQ(driver.seq(), 1u);
+  EXPECT_FALSE(driver.has_truth());
+  plant::DisturbanceProfile profile;
+  profile.id = "gust";
+  try {
+    driver.add_disturbance(profile);
+    FAIL() << "a real arm accepted a simulated torque profile";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gust"), std::string::npos) << e.what();
+  }
+}
+
+// The arm node drives any ArmBackend: with the test double and the paper's controller in
+// lockstep, every period applies exactly the command that answered that period's state.
+TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
+  const std::string dir = ADAPTARM_CONFIG_DIR;
+  const auto run = config::make_run_config(dir + "/robots/two_link_paper.yaml", dir + "/controllers/rbf_smc.yaml",
+                                           dir + "/scenarios/paper_nominal.yaml");
+  auto participant = [](int domain) {
+    transport::TransportConfig t;
+    t.vendor = transport::Vendor::kInMemory;
+    t.domain_id = domain;
+    return transport::make_participant(t);
+  };
+  auto arm_p = participant(231), controller_p = participant(231), test_p = participant(231);
+  StackSettings stack;
+  ControllerNode controller({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *controller_p);
+  auto fake = std::make_unique<FakeArm>(2, stack.control_period, 50.0);
+  const FakeArm& arm = *fake;
+  ArmNodeConfig config;
+  config.stack = stack;
+  config.duration = 0.3;
+  ArmNode node(config, std::move(fake), *arm_p);
+
+  std::mutex m;
+  std::map<std::uint64_t, std::vector<double>> command_for_state;
+  transport::SubscriberCallbacks<msg::JointCommand> commands;
+  commands.on_data = [&](const msg::JointCommand& c) {
+    std::lock_guard<std::mutex> lock(m);
+    command_for_state[c.state_seq] = c.tau;
+  };
+  transport::QosProfile all = stack_qos(transport::topics::kJointCommand, stack);
+  all.history = transport::QosProfile::History::kKeepAll;
+  all.deadline_s.reset();
+  auto command_sub = test_p->create_subscriber<msg::JointCommand>(all, commands);
+  auto truth_sub = test_p->create_subscriber<msg::PlantTruth>(stack_qos(transport::topics::kPlantTruth, stack));
+
+  std::atomic<bool> stop{false};
+  std::thread controller_thread([&] { controller.run(stop); });
+  auto done = std::async(std::launch::async, [&] { return node.run(stop); });
+  const bool ended = done.wait_for(60s) == std::future_status::ready;
+  stop = true;
+  controller_thread.join();
+  ASSERT_TRUE(ended) << "the run did not end";
+  EXPECT_EQ(done.get(), 0);
+
+  ASSERT_EQ(arm.periods().size(), 300u);
+  EXPECT_EQ(node.stats().commands_applied, 300u);
+  EXPECT_EQ(node.stats().deadline_misses, 0u);
+  std::lock_guard<std::mutex> lock(m);
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    ASSERT_TRUE(command_for_state.count(k)) << k;
+    Eigen::VectorXd expected = Eigen::Map<const Eigen::VectorXd>(command_for_state[k].data(), 2);
+    expected = expected.cwiseMax(-50.0).cwiseMin(50.0);
+    EXPECT_FALSE(arm.periods()[k].braked) << k;
+    EXPECT_EQ(arm.periods()[k].tau, expected) << "period " << k;
+  }
+  EXPECT_TRUE(truth_sub->take_all().empty()) << "an arm without ground truth sends no plant_truth";
+}
+
+}  // namespace
+}  // namespace adaptarm::nodes
