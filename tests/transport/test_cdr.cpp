@@ -176,5 +176,49 @@ TEST(CdrTypes, MaxSizesAreKnownForEveryTopicTypeOnly) {
   EXPECT_EQ(topic_type_names().size(), 8u);
 }
 
+// The recorder indexes samples by the seq it reads at this offset without decoding.
+TEST(CdrTypes, SeqOffsetPointsAtTheEncodedSeqWhereItsPlaceIsFixed) {
+  std::vector<std::uint8_t> bytes;
+  const auto state = testing::make_sample<msg::JointState>(4242);
+  ASSERT_TRUE(cdr_encode(state, bytes).ok());
+  const auto at = cdr_seq_offset(TopicTraits<msg::JointState>::kTypeName);
+  ASSERT_TRUE(at.has_value());
+  EXPECT_EQ(*at, 12u);  // header 4 + stamp_ns 8
+  std::uint64_t seq = 0;
+  std::memcpy(&seq, bytes.data() + *at, sizeof seq);
+  EXPECT_EQ(seq, 4242u);
+  for (auto type : {TopicTraits<msg::JointCommand>::kTypeName, TopicTraits<msg::ControllerStatus>::kTypeName,
+                    TopicTraits<msg::PlantTruth>::kTypeName, TopicTraits<msg::Event>::kTypeName}) {
+    EXPECT_EQ(cdr_seq_offset(type), std::optional<std::size_t>(12)) << type;
+  }
+  // No seq field (ParamRequest, ParamEvent) or one behind a string (Disturbance has none either).
+  for (auto type : {TopicTraits<msg::ParamRequest>::kTypeName, TopicTraits<msg::ParamEvent>::kTypeName,
+                    TopicTraits<msg::Disturbance>::kTypeName}) {
+    EXPECT_FALSE(cdr_seq_offset(type).has_value()) << type;
+  }
+  EXPECT_FALSE(cdr_seq_offset("JointState").has_value());
+}
+
+// Equality is derived from the field list: every field takes part.
+TEST(CdrTypes, EqualityComparesEveryDescribedField) {
+  const auto a = testing::make_sample<msg::ControllerStatus>(7);
+  msg::for_each_field<msg::ControllerStatus>([&](const auto& f) {
+    auto b = a;
+    auto& value = b.*f.member;
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      value = !value;
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      value += 1;
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      value += "x";
+    } else {
+      value.push_back(1.0);
+    }
+    EXPECT_FALSE(a == b) << f.name;
+    EXPECT_TRUE(a != b) << f.name;
+  });
+}
+
 }  // namespace
 }  // namespace adaptarm::transport

@@ -288,30 +288,52 @@ ADAPTARM_CDR_INSTANTIATE(Event)
 #undef ADAPTARM_CDR_INSTANTIATE
 
 const std::vector<std::string_view>& topic_type_names() {
-  static const std::vector<std::string_view> names = {
-      TopicTraits<msg::JointState>::kTypeName,   TopicTraits<msg::JointCommand>::kTypeName,
-      TopicTraits<msg::ControllerStatus>::kTypeName, TopicTraits<msg::PlantTruth>::kTypeName,
-      TopicTraits<msg::ParamRequest>::kTypeName, TopicTraits<msg::ParamEvent>::kTypeName,
-      TopicTraits<msg::Disturbance>::kTypeName,  TopicTraits<msg::Event>::kTypeName};
+  static const std::vector<std::string_view> names = [] {
+    std::vector<std::string_view> out;
+    detail::for_each_topic_type([&](const auto* t) { out.push_back(TopicTraits<std::decay_t<decltype(*t)>>::kTypeName); });
+    return out;
+  }();
   return names;
 }
 
 std::optional<std::size_t> cdr_max_encoded_size(std::string_view type_name) {
   if (type_name == ros2::kJointStateTypeName) return ros2::max_encoded_size();
   // Computed once per type from a bound-filled sample (exact, alignment included).
-  static const std::vector<std::pair<std::string_view, std::size_t>> sizes = {
-      {TopicTraits<msg::JointState>::kTypeName, max_encoded_size<msg::JointState>()},
-      {TopicTraits<msg::JointCommand>::kTypeName, max_encoded_size<msg::JointCommand>()},
-      {TopicTraits<msg::ControllerStatus>::kTypeName, max_encoded_size<msg::ControllerStatus>()},
-      {TopicTraits<msg::PlantTruth>::kTypeName, max_encoded_size<msg::PlantTruth>()},
-      {TopicTraits<msg::ParamRequest>::kTypeName, max_encoded_size<msg::ParamRequest>()},
-      {TopicTraits<msg::ParamEvent>::kTypeName, max_encoded_size<msg::ParamEvent>()},
-      {TopicTraits<msg::Disturbance>::kTypeName, max_encoded_size<msg::Disturbance>()},
-      {TopicTraits<msg::Event>::kTypeName, max_encoded_size<msg::Event>()}};
+  static const std::vector<std::pair<std::string_view, std::size_t>> sizes = [] {
+    std::vector<std::pair<std::string_view, std::size_t>> out;
+    detail::for_each_topic_type([&](const auto* t) {
+      using T = std::decay_t<decltype(*t)>;
+      out.emplace_back(TopicTraits<T>::kTypeName, max_encoded_size<T>());
+    });
+    return out;
+  }();
   for (const auto& [name, size] : sizes) {
     if (name == type_name) return size;
   }
   return std::nullopt;
+}
+
+std::optional<std::size_t> cdr_seq_offset(std::string_view type_name) {
+  std::optional<std::size_t> found;
+  detail::for_each_topic_type([&](const auto* t) {
+    using T = std::decay_t<decltype(*t)>;
+    if (TopicTraits<T>::kTypeName != type_name) return;
+    std::size_t pos = 0;  // after the encapsulation header
+    bool fixed = true;    // every field before this one has a fixed size
+    msg::for_each_field<T>([&](const auto& f) {
+      using F = typename std::decay_t<decltype(f)>::Type;
+      constexpr std::size_t size = std::is_enum_v<F> ? 4 : sizeof(F);
+      if (!fixed || found) return;
+      if constexpr (std::is_arithmetic_v<F> || std::is_enum_v<F>) {
+        pos = (pos + size - 1) / size * size;
+        if (std::string_view(f.name) == "seq" && std::is_same_v<F, std::uint64_t>) found = kEncapsulationHeaderSize + pos;
+        pos += size;
+      } else {
+        fixed = false;
+      }
+    });
+  });
+  return found;
 }
 
 }  // namespace adaptarm::transport

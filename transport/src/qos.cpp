@@ -27,6 +27,29 @@ void validate_qos(const QosProfile& qos) {
   require_positive_seconds("lease_s", qos.lease_s);
 }
 
+namespace {
+
+// SPEC §4, one row per topic: everything a topic's QoS depends on besides the clock mode.
+constexpr TopicQosTraits kTopicQos[] = {
+    {topics::kJointState, TopicRole::kLoop, 2.0},
+    {topics::kJointCommand, TopicRole::kLoop, 3.0},
+    {topics::kControllerStatus, TopicRole::kTelemetry, 0.0},
+    {topics::kPlantTruth, TopicRole::kTelemetry, 0.0},
+    {topics::kParamRequest, TopicRole::kEveryMessage, 0.0},
+    {topics::kEvent, TopicRole::kEveryMessage, 0.0},
+    {topics::kParamEvent, TopicRole::kLatestForLateJoiners, 0.0},
+    {topics::kDisturbance, TopicRole::kAllForLateJoiners, 0.0},
+};
+
+}  // namespace
+
+const TopicQosTraits& topic_qos_traits(std::string_view topic_suffix) {
+  for (const TopicQosTraits& t : kTopicQos) {
+    if (t.topic == topic_suffix) return t;
+  }
+  throw std::invalid_argument("default_qos: unknown topic suffix '" + std::string(topic_suffix) + "'");
+}
+
 QosProfile default_qos(std::string_view topic_suffix, ClockMode mode, double period_s) {
   if (!(std::isfinite(period_s) && period_s > 0.0)) {
     throw std::invalid_argument("default_qos: period_s must be finite and > 0, got " +
@@ -35,31 +58,30 @@ QosProfile default_qos(std::string_view topic_suffix, ClockMode mode, double per
   using R = QosProfile::Reliability;
   using D = QosProfile::Durability;
   using H = QosProfile::History;
+  const TopicQosTraits& traits = topic_qos_traits(topic_suffix);
   QosProfile qos;  // reliable, volatile, keep-last 1, no deadline
-  // Lockstep must not lose a state or command (the loop would stall); in realtime the next
-  // sample replaces a lost one, and reliable retransmission would only add latency.
-  const R control_reliability = mode == ClockMode::kLockstep ? R::kReliable : R::kBestEffort;
-  if (topic_suffix == topics::kJointState) {
-    qos.reliability = control_reliability;
-    qos.deadline_s = 2.0 * period_s;
-  } else if (topic_suffix == topics::kJointCommand) {
-    qos.reliability = control_reliability;
-    qos.deadline_s = 3.0 * period_s;
-  } else if (topic_suffix == topics::kControllerStatus || topic_suffix == topics::kPlantTruth) {
-    qos.reliability = R::kBestEffort;
-  } else if (topic_suffix == topics::kParamRequest || topic_suffix == topics::kEvent) {
-    qos.history = H::kKeepAll;
-  } else if (topic_suffix == topics::kParamEvent) {
-    // A late joiner (UI, recorder) gets the current parameter set.
-    qos.durability = D::kTransientLocal;
-  } else if (topic_suffix == topics::kDisturbance) {
-    // A plant that starts after the supervisor still gets the whole schedule: the supervisor
-    // publishes each scheduled disturbance once, so keep all of them for late joiners.
-    qos.durability = D::kTransientLocal;
-    qos.history = H::kKeepAll;
-  } else {
-    throw std::invalid_argument("default_qos: unknown topic suffix '" + std::string(topic_suffix) +
-                                "'");
+  switch (traits.role) {
+    case TopicRole::kLoop:
+      // Lockstep must not lose a state or command (the loop would stall); in realtime the next
+      // sample replaces a lost one, and reliable retransmission would only add latency.
+      qos.reliability = mode == ClockMode::kLockstep ? R::kReliable : R::kBestEffort;
+      qos.deadline_s = traits.deadline_periods * period_s;
+      break;
+    case TopicRole::kTelemetry:
+      qos.reliability = R::kBestEffort;
+      break;
+    case TopicRole::kEveryMessage:
+      qos.history = H::kKeepAll;
+      break;
+    case TopicRole::kLatestForLateJoiners:
+      qos.durability = D::kTransientLocal;  // a late joiner (UI, recorder) gets the current set
+      break;
+    case TopicRole::kAllForLateJoiners:
+      // A plant that starts after the supervisor still gets the whole schedule: the supervisor
+      // publishes each scheduled disturbance once, so keep all of them for late joiners.
+      qos.durability = D::kTransientLocal;
+      qos.history = H::kKeepAll;
+      break;
   }
   return qos;
 }

@@ -6,6 +6,8 @@
 #include "cyclonedds_backend.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstddef>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -29,20 +31,6 @@ std::int64_t wall_clock_ns() {
 
 std::string cyclone_error(const std::string& what, dds_return_t rc) {
   return "cyclonedds: " + what + ": " + dds_strretcode(rc);
-}
-
-const dds_topic_descriptor_t& descriptor_of(const std::string& type_name) {
-  static const std::map<std::string, const dds_topic_descriptor_t*> descriptors = {
-      {"adaptarm::msg::JointState", &adaptarm_msg_JointState_desc},
-      {"adaptarm::msg::JointCommand", &adaptarm_msg_JointCommand_desc},
-      {"adaptarm::msg::ControllerStatus", &adaptarm_msg_ControllerStatus_desc},
-      {"adaptarm::msg::PlantTruth", &adaptarm_msg_PlantTruth_desc},
-      {"adaptarm::msg::ParamRequest", &adaptarm_msg_ParamRequest_desc},
-      {"adaptarm::msg::ParamEvent", &adaptarm_msg_ParamEvent_desc},
-      {"adaptarm::msg::Disturbance", &adaptarm_msg_Disturbance_desc},
-      {"adaptarm::msg::Event", &adaptarm_msg_Event_desc},
-      {std::string(ros2::kJointStateTypeName), &sensor_msgs_msg_dds__JointState__desc}};
-  return *descriptors.at(type_name);  // type names were validated by Participant
 }
 
 /// Owns a dds_qos_t built from a profile. No DEADLINE policy (see QosProfile::deadline_s).
@@ -94,149 +82,152 @@ class Qos {
 
 // ---- plain struct -> idlc C struct (borrowing the message's buffers) ----------------------------
 
-dds_sequence_double borrow(const std::vector<double>& values) {
-  dds_sequence_double sequence{};
-  sequence._maximum = sequence._length = static_cast<std::uint32_t>(values.size());
-  sequence._buffer = const_cast<double*>(values.data());  // dds_write only reads
-  sequence._release = false;
-  return sequence;
-}
-
-template <std::size_t N>
-void copy_string(char (&target)[N], const std::string& value) {
-  const std::size_t n = std::min(value.size(), N - 1);  // bounds already checked by the codec
-  std::memcpy(target, value.data(), n);
-  target[n] = '\0';
-}
-
-/// The C sample of each message type plus what it borrows beyond the message itself.
+/// The idlc C type and descriptor of each topic type (idlc names: module path joined by '_');
+/// the nested Parameter has no descriptor of its own.
 template <class T>
-struct CSample;
+struct CType;
+#define ADAPTARM_C_TYPE(Type)                                                                     \
+  template <>                                                                                     \
+  struct CType<msg::Type> {                                                                       \
+    using C = adaptarm_msg_##Type;                                                                \
+    static const dds_topic_descriptor_t& descriptor() { return adaptarm_msg_##Type##_desc; }      \
+  };
+ADAPTARM_C_TYPE(JointState)
+ADAPTARM_C_TYPE(JointCommand)
+ADAPTARM_C_TYPE(ControllerStatus)
+ADAPTARM_C_TYPE(PlantTruth)
+ADAPTARM_C_TYPE(ParamRequest)
+ADAPTARM_C_TYPE(ParamEvent)
+ADAPTARM_C_TYPE(Disturbance)
+ADAPTARM_C_TYPE(Event)
+#undef ADAPTARM_C_TYPE
 
-template <>
-struct CSample<msg::JointState> {
-  adaptarm_msg_JointState c{};
-  void fill(const msg::JointState& m) {
-    c.stamp_ns = m.stamp_ns;
-    c.seq = m.seq;
-    c.q = borrow(m.q);
-    c.qd = borrow(m.qd);
-    c.tau = borrow(m.tau);
-  }
+// The idlc C layout of a message, from its field list: members in IDL order, each at the next
+// offset aligned for it; string<N> is char[N+1]; a sequence is {uint32 _maximum, uint32 _length,
+// T* _buffer, bool _release}; enums are int-sized. Checked against sizeof of the idlc struct.
+struct CSequence {
+  std::uint32_t maximum;
+  std::uint32_t length;
+  const void* buffer;
+  bool release;
 };
-template <>
-struct CSample<msg::JointCommand> {
-  adaptarm_msg_JointCommand c{};
-  void fill(const msg::JointCommand& m) {
-    c.stamp_ns = m.stamp_ns;
-    c.seq = m.seq;
-    c.state_seq = m.state_seq;
-    c.tau = borrow(m.tau);
+static_assert(sizeof(CSequence) == sizeof(dds_sequence_double) && alignof(CSequence) == alignof(dds_sequence_double));
+
+template <class T>
+struct IsSequence : std::false_type {};
+template <class T>
+struct IsSequence<std::vector<T>> : std::true_type {};
+
+template <class M>
+struct CLayout {
+  static constexpr auto kFields = msg::describe(static_cast<const M*>(nullptr)).fields;
+  static constexpr std::size_t kCount = std::tuple_size_v<decltype(kFields)>;
+
+  template <class F>
+  static constexpr std::size_t size_of(const F& f) {
+    using T = typename F::Type;
+    if constexpr (std::is_same_v<T, std::string>) return f.bound + 1;
+    if constexpr (IsSequence<T>::value) return sizeof(CSequence);
+    if constexpr (std::is_enum_v<T>) return sizeof(std::int32_t);
+    if constexpr (std::is_arithmetic_v<T>) return sizeof(T);
+    return 0;
   }
-};
-template <>
-struct CSample<msg::ControllerStatus> {
-  adaptarm_msg_ControllerStatus c{};
-  void fill(const msg::ControllerStatus& m) {
-    c.stamp_ns = m.stamp_ns;
-    c.seq = m.seq;
-    c.state_seq = m.state_seq;
-    copy_string(c.controller, m.controller);
-    c.q_desired = borrow(m.q_desired);
-    c.qd_desired = borrow(m.qd_desired);
-    c.error = borrow(m.error);
-    c.s = borrow(m.s);
-    c.robust = borrow(m.robust);
-    c.weight_norms = borrow(m.weight_norms);
-    c.lyapunov = m.lyapunov;
-    c.m_hat_norm = m.m_hat_norm;
-    c.c_hat_norm = m.c_hat_norm;
-    c.g_hat_norm = m.g_hat_norm;
-    c.f_hat_norm = m.f_hat_norm;
-    c.compute_ns = m.compute_ns;
-    c.adaptation_frozen = m.adaptation_frozen;
+  template <class F>
+  static constexpr std::size_t align_of(const F&) {
+    using T = typename F::Type;
+    if constexpr (std::is_same_v<T, std::string>) return 1;
+    if constexpr (IsSequence<T>::value) return alignof(CSequence);
+    if constexpr (std::is_enum_v<T>) return alignof(std::int32_t);
+    if constexpr (std::is_arithmetic_v<T>) return alignof(T);
+    return 1;
   }
-};
-template <>
-struct CSample<msg::PlantTruth> {
-  adaptarm_msg_PlantTruth c{};
-  void fill(const msg::PlantTruth& m) {
-    c.stamp_ns = m.stamp_ns;
-    c.seq = m.seq;
-    c.m_norm = m.m_norm;
-    c.c_norm = m.c_norm;
-    c.g_norm = m.g_norm;
-    c.energy = m.energy;
-    c.disturbance = borrow(m.disturbance);
-    c.friction = borrow(m.friction);
-    c.payload = borrow(m.payload);
-    c.safe_mode = m.safe_mode;
+  static constexpr std::size_t align_up(std::size_t n, std::size_t a) { return (n + a - 1) / a * a; }
+
+  struct Result {
+    std::array<std::size_t, kCount> offsets{};
+    std::size_t size = 0;
+    std::size_t align = 1;
+  };
+  static constexpr Result compute() {
+    Result r;
+    std::size_t at = 0, i = 0;
+    std::apply(
+        [&](const auto&... f) {
+          ((at = align_up(at, align_of(f)), r.offsets[i++] = at, at += size_of(f),
+            r.align = r.align > align_of(f) ? r.align : align_of(f)),
+           ...);
+        },
+        kFields);
+    r.size = align_up(at, r.align);
+    return r;
   }
+  static constexpr Result kLayout = compute();
 };
-template <>
-struct CSample<msg::ParamRequest> {
-  adaptarm_msg_ParamRequest c{};
-  void fill(const msg::ParamRequest& m) {
-    c.request_id = m.request_id;
-    copy_string(c.target, m.target);
-    copy_string(c.name, m.name);
-    c.values = borrow(m.values);
+
+template <class... T>
+constexpr bool c_layouts_match(std::tuple<T...>*) {
+  return ((CLayout<T>::kLayout.size == sizeof(typename CType<T>::C) &&
+           CLayout<T>::kLayout.align == alignof(typename CType<T>::C)) &&
+          ...);
+}
+static_assert(c_layouts_match(static_cast<msg::TopicTypes*>(nullptr)) &&
+                  CLayout<msg::Parameter>::kLayout.size == sizeof(adaptarm_msg_Parameter),
+              "a describe() list does not match the idlc C struct: fields missing or out of IDL order");
+
+/// Writes a message as its idlc C struct into raw storage, borrowing the message's sequence
+/// buffers; nested struct sequences go to scratch buffers reused from write to write.
+class CSampleBuilder {
+ public:
+  template <class M>
+  const void* build(const M& m) {
+    used_ = 0;
+    std::byte* c = storage(CLayout<M>::kLayout.size);
+    fill(m, c);
+    return c;
   }
-};
-template <>
-struct CSample<msg::ParamEvent> {
-  adaptarm_msg_ParamEvent c{};
-  std::vector<adaptarm_msg_Parameter> parameters;
-  void fill(const msg::ParamEvent& m) {
-    c.request_id = m.request_id;
-    copy_string(c.target, m.target);
-    copy_string(c.name, m.name);
-    c.accepted = m.accepted;
-    copy_string(c.reason, m.reason);
-    c.applied_at_seq = m.applied_at_seq;
-    parameters.resize(m.parameters.size());
-    for (std::size_t i = 0; i < m.parameters.size(); ++i) {
-      copy_string(parameters[i].name, m.parameters[i].name);
-      parameters[i].values = borrow(m.parameters[i].values);
+
+ private:
+  template <class M>
+  void fill(const M& m, std::byte* c) {
+    std::size_t i = 0;
+    std::apply([&](const auto&... f) { (put(m.*f.member, f.bound, c + CLayout<M>::kLayout.offsets[i++]), ...); },
+               CLayout<M>::kFields);
+  }
+  template <class T>
+  void put(const T& value, std::size_t bound, std::byte* at) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      const std::size_t n = std::min(value.size(), bound);  // bounds already checked by the codec
+      std::memcpy(at, value.data(), n);
+      at[n] = std::byte{0};
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      write(at, CSequence{static_cast<std::uint32_t>(value.size()), static_cast<std::uint32_t>(value.size()),
+                          value.data(), false});
+    } else if constexpr (IsSequence<T>::value) {
+      using E = typename T::value_type;
+      std::byte* elements = storage(CLayout<E>::kLayout.size * value.size());
+      for (std::size_t k = 0; k < value.size(); ++k) fill(value[k], elements + k * CLayout<E>::kLayout.size);
+      write(at, CSequence{static_cast<std::uint32_t>(value.size()), static_cast<std::uint32_t>(value.size()),
+                          elements, false});
+    } else if constexpr (std::is_enum_v<T>) {
+      write(at, static_cast<std::int32_t>(value));
+    } else {
+      write(at, value);
     }
-    c.parameters._maximum = c.parameters._length = static_cast<std::uint32_t>(parameters.size());
-    c.parameters._buffer = parameters.data();
-    c.parameters._release = false;
   }
-};
-template <>
-struct CSample<msg::Disturbance> {
-  adaptarm_msg_Disturbance c{};
-  void fill(const msg::Disturbance& m) {
-    c.stamp_ns = m.stamp_ns;
-    copy_string(c.id, m.id);
-    c.kind = static_cast<adaptarm_msg_DisturbanceKind>(m.kind);
-    c.amplitude = borrow(m.amplitude);
-    c.omega = m.omega;
-    c.omega_end = m.omega_end;
-    c.phase = m.phase;
-    c.start_s = m.start_s;
-    c.end_s = m.end_s;
-    c.sample_period_s = m.sample_period_s;
-    c.seed = m.seed;
-    c.link = m.link;
-    c.mass_kg = m.mass_kg;
-    c.delay_s = m.delay_s;
+  template <class T>
+  static void write(std::byte* at, const T& value) {
+    std::memcpy(at, &value, sizeof(T));
   }
-};
-template <>
-struct CSample<msg::Event> {
-  adaptarm_msg_Event c{};
-  void fill(const msg::Event& m) {
-    c.stamp_ns = m.stamp_ns;
-    c.seq = m.seq;
-    copy_string(c.source, m.source);
-    c.kind = static_cast<adaptarm_msg_EventKind>(m.kind);
-    c.joint = m.joint;
-    c.value = m.value;
-    c.limit = m.limit;
-    copy_string(c.detail, m.detail);
+  /// Zeroed, max-aligned scratch of `bytes`, valid until the next build().
+  std::byte* storage(std::size_t bytes) {
+    if (used_ == buffers_.size()) buffers_.emplace_back();
+    auto& b = buffers_[used_++];
+    b.assign((bytes + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t) + 1, std::max_align_t{});
+    return reinterpret_cast<std::byte*>(b.data());
   }
+
+  std::vector<std::vector<std::max_align_t>> buffers_;
+  std::size_t used_ = 0;
 };
 
 /// Decodes a serialized sample of one type and writes it as the C struct. Scratch objects are
@@ -252,16 +243,23 @@ class TypedSampleWriter final : public SampleWriter {
  public:
   Status write(dds_entity_t writer, const std::uint8_t* data, std::size_t size) override {
     if (Status decoded = cdr_decode(data, size, message_); !decoded) return decoded;
-    sample_.fill(message_);
-    const dds_return_t rc = dds_write(writer, &sample_.c);
+    const dds_return_t rc = dds_write(writer, builder_.build(message_));
     if (rc < 0) return Status::error(cyclone_error("dds_write", rc));
     return Status::success();
   }
 
  private:
   T message_;
-  CSample<T> sample_;
+  CSampleBuilder builder_;
 };
+
+dds_sequence_double borrow(const std::vector<double>& values) {
+  dds_sequence_double sequence{};
+  sequence._maximum = sequence._length = static_cast<std::uint32_t>(values.size());
+  sequence._buffer = const_cast<double*>(values.data());  // dds_write only reads
+  sequence._release = false;
+  return sequence;
+}
 
 /// ROS 2's JointState (unbounded strings and sequences): the C struct points into the decoded
 /// message's buffers.
@@ -291,19 +289,32 @@ class Ros2JointStateSampleWriter final : public SampleWriter {
   std::vector<char*> names_;
 };
 
+template <class F>
+void with_topic_type(const std::string& type_name, F&& f) {
+  bool found = false;
+  std::apply(
+      [&](const auto&... sample) {
+        ((!found && TopicTraits<std::decay_t<decltype(sample)>>::kTypeName == type_name
+              ? (found = true, f(&sample))
+              : void()),
+         ...);
+      },
+      msg::TopicTypes{});
+  if (!found) throw std::invalid_argument("type_name: '" + type_name + "' is not an adaptarm topic type");
+}
+
+const dds_topic_descriptor_t& descriptor_of(const std::string& type_name) {
+  if (type_name == ros2::kJointStateTypeName) return sensor_msgs_msg_dds__JointState__desc;
+  const dds_topic_descriptor_t* descriptor = nullptr;
+  with_topic_type(type_name, [&](const auto* t) { descriptor = &CType<std::decay_t<decltype(*t)>>::descriptor(); });
+  return *descriptor;
+}
+
 std::unique_ptr<SampleWriter> make_sample_writer(const std::string& type_name) {
   if (type_name == ros2::kJointStateTypeName) return std::make_unique<Ros2JointStateSampleWriter>();
-  using TT = std::string_view;
-  const TT name = type_name;
-  if (name == TopicTraits<msg::JointState>::kTypeName) return std::make_unique<TypedSampleWriter<msg::JointState>>();
-  if (name == TopicTraits<msg::JointCommand>::kTypeName) return std::make_unique<TypedSampleWriter<msg::JointCommand>>();
-  if (name == TopicTraits<msg::ControllerStatus>::kTypeName) return std::make_unique<TypedSampleWriter<msg::ControllerStatus>>();
-  if (name == TopicTraits<msg::PlantTruth>::kTypeName) return std::make_unique<TypedSampleWriter<msg::PlantTruth>>();
-  if (name == TopicTraits<msg::ParamRequest>::kTypeName) return std::make_unique<TypedSampleWriter<msg::ParamRequest>>();
-  if (name == TopicTraits<msg::ParamEvent>::kTypeName) return std::make_unique<TypedSampleWriter<msg::ParamEvent>>();
-  if (name == TopicTraits<msg::Disturbance>::kTypeName) return std::make_unique<TypedSampleWriter<msg::Disturbance>>();
-  if (name == TopicTraits<msg::Event>::kTypeName) return std::make_unique<TypedSampleWriter<msg::Event>>();
-  throw std::invalid_argument("type_name: '" + type_name + "' is not an adaptarm topic type");
+  std::unique_ptr<SampleWriter> writer;
+  with_topic_type(type_name, [&](const auto* t) { writer = std::make_unique<TypedSampleWriter<std::decay_t<decltype(*t)>>>(); });
+  return writer;
 }
 
 // ---- domains with an explicit configuration -------------------------------------------------

@@ -41,6 +41,11 @@ Status cdr_decode(const std::vector<std::uint8_t>& bytes, T& out) {
 /// ros2_joint_state.hpp); nullopt for a type name adaptarm does not define.
 std::optional<std::size_t> cdr_max_encoded_size(std::string_view type_name);
 
+/// Byte offset (header included) of the uint64 `seq` field of the DDS type `type_name` when every
+/// field before it has a fixed size, so it can be read without decoding (the recorder's index);
+/// nullopt otherwise or for an unknown type.
+std::optional<std::size_t> cdr_seq_offset(std::string_view type_name);
+
 /// The DDS type names of the eight topic types, in SPEC §4 order.
 const std::vector<std::string_view>& topic_type_names();
 

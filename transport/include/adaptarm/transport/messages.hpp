@@ -1,17 +1,54 @@
 #pragma once
 // The topic types of idl/adaptarm.idl as plain C++ structs: the only message types application code
 // sees. Vendor-generated types never leave the transport backends. Field meanings: docs/topics.md.
+//
+// Each struct is followed by its field list (describe()), in IDL order: equality, the CDR codec,
+// the largest sample size, Cyclone's C sample and the recorder's seq peek all derive from it, so a
+// new field is the IDL line, the member and its describe() entry here (a static_assert catches a
+// member without an entry). A new topic type is added to TopicTypes and given TopicTraits below.
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "adaptarm/transport/qos.hpp"
 
 namespace adaptarm::msg {
+
+/// One field of message M, in IDL order: its IDL name, the member, and the IDL bound of a
+/// string or sequence (0 for scalars and enums).
+template <class M, class T>
+struct Field {
+  using Message = M;
+  using Type = T;
+  const char* name;
+  T M::*member;
+  std::size_t bound;
+};
+template <class M, class T>
+constexpr Field<M, T> field(const char* name, T M::*member, std::size_t bound = 0) {
+  return {name, member, bound};
+}
+
+/// A message's short name ("JointState", for error messages) and its fields.
+template <class... F>
+struct Description {
+  const char* name;
+  std::tuple<F...> fields;
+};
+template <class... F>
+constexpr Description<F...> describe_as(const char* name, F... fields) {
+  return {name, std::tuple<F...>{fields...}};
+}
+
+/// Number of enumerators of an IDL enum (the wire carries the ordinal, checked against it).
+template <class E>
+inline constexpr std::uint32_t kEnumCount = 0;
 
 /// IDL bounds; the CDR encoder refuses samples that exceed them (Fast DDS does not check).
 inline constexpr std::size_t kMaxJoints = 16;          // every sequence<double, 16>
@@ -28,6 +65,15 @@ struct JointState {
   std::vector<double> qd;
   std::vector<double> tau;
 };
+constexpr auto describe(const JointState*) {
+  return describe_as("JointState",
+                     field("stamp_ns", &JointState::stamp_ns),
+                     field("seq", &JointState::seq),
+                     field("q", &JointState::q, kMaxJoints),
+                     field("qd", &JointState::qd, kMaxJoints),
+                     field("tau", &JointState::tau, kMaxJoints));
+}
+
 
 /// controller -> plant. state_seq: the JointState.seq this command answers.
 struct JointCommand {
@@ -36,6 +82,14 @@ struct JointCommand {
   std::uint64_t state_seq = 0;
   std::vector<double> tau;
 };
+constexpr auto describe(const JointCommand*) {
+  return describe_as("JointCommand",
+                     field("stamp_ns", &JointCommand::stamp_ns),
+                     field("seq", &JointCommand::seq),
+                     field("state_seq", &JointCommand::state_seq),
+                     field("tau", &JointCommand::tau, kMaxJoints));
+}
+
 
 /// controller -> recorder/UI: per-step telemetry (SPEC §2.2).
 struct ControllerStatus {
@@ -57,6 +111,27 @@ struct ControllerStatus {
   std::uint64_t compute_ns = 0;
   bool adaptation_frozen = false;
 };
+constexpr auto describe(const ControllerStatus*) {
+  return describe_as("ControllerStatus",
+                     field("stamp_ns", &ControllerStatus::stamp_ns),
+                     field("seq", &ControllerStatus::seq),
+                     field("state_seq", &ControllerStatus::state_seq),
+                     field("controller", &ControllerStatus::controller, kShortStringBound),
+                     field("q_desired", &ControllerStatus::q_desired, kMaxJoints),
+                     field("qd_desired", &ControllerStatus::qd_desired, kMaxJoints),
+                     field("error", &ControllerStatus::error, kMaxJoints),
+                     field("s", &ControllerStatus::s, kMaxJoints),
+                     field("robust", &ControllerStatus::robust, kMaxJoints),
+                     field("weight_norms", &ControllerStatus::weight_norms, kMaxJoints),
+                     field("lyapunov", &ControllerStatus::lyapunov),
+                     field("m_hat_norm", &ControllerStatus::m_hat_norm),
+                     field("c_hat_norm", &ControllerStatus::c_hat_norm),
+                     field("g_hat_norm", &ControllerStatus::g_hat_norm),
+                     field("f_hat_norm", &ControllerStatus::f_hat_norm),
+                     field("compute_ns", &ControllerStatus::compute_ns),
+                     field("adaptation_frozen", &ControllerStatus::adaptation_frozen));
+}
+
 
 /// plant -> recorder: ground truth for comparison plots.
 struct PlantTruth {
@@ -71,6 +146,20 @@ struct PlantTruth {
   std::vector<double> payload;
   bool safe_mode = false;
 };
+constexpr auto describe(const PlantTruth*) {
+  return describe_as("PlantTruth",
+                     field("stamp_ns", &PlantTruth::stamp_ns),
+                     field("seq", &PlantTruth::seq),
+                     field("m_norm", &PlantTruth::m_norm),
+                     field("c_norm", &PlantTruth::c_norm),
+                     field("g_norm", &PlantTruth::g_norm),
+                     field("energy", &PlantTruth::energy),
+                     field("disturbance", &PlantTruth::disturbance, kMaxJoints),
+                     field("friction", &PlantTruth::friction, kMaxJoints),
+                     field("payload", &PlantTruth::payload, kMaxJoints),
+                     field("safe_mode", &PlantTruth::safe_mode));
+}
+
 
 /// CLI -> controller / plant / supervisor; target names the process role.
 struct ParamRequest {
@@ -79,12 +168,26 @@ struct ParamRequest {
   std::string name;
   std::vector<double> values;
 };
+constexpr auto describe(const ParamRequest*) {
+  return describe_as("ParamRequest",
+                     field("request_id", &ParamRequest::request_id),
+                     field("target", &ParamRequest::target, kShortStringBound),
+                     field("name", &ParamRequest::name, kNameStringBound),
+                     field("values", &ParamRequest::values, kMaxJoints));
+}
+
 
 /// One named parameter value (element of ParamEvent.parameters; not a topic of its own).
 struct Parameter {
   std::string name;
   std::vector<double> values;
 };
+constexpr auto describe(const Parameter*) {
+  return describe_as("Parameter",
+                     field("name", &Parameter::name, kNameStringBound),
+                     field("values", &Parameter::values, kMaxJoints));
+}
+
 
 /// Answer to a ParamRequest (request_id 0: unsolicited publication of the current set).
 /// applied_at_seq: first JointState.seq whose command used the new value.
@@ -97,6 +200,17 @@ struct ParamEvent {
   std::uint64_t applied_at_seq = 0;
   std::vector<Parameter> parameters;
 };
+constexpr auto describe(const ParamEvent*) {
+  return describe_as("ParamEvent",
+                     field("request_id", &ParamEvent::request_id),
+                     field("target", &ParamEvent::target, kShortStringBound),
+                     field("name", &ParamEvent::name, kNameStringBound),
+                     field("accepted", &ParamEvent::accepted),
+                     field("reason", &ParamEvent::reason, kLongStringBound),
+                     field("applied_at_seq", &ParamEvent::applied_at_seq),
+                     field("parameters", &ParamEvent::parameters, kMaxParameters));
+}
+
 
 /// Same order and values as the IDL enum (the wire carries the ordinal as uint32).
 enum class DisturbanceKind : std::uint32_t {
@@ -111,6 +225,8 @@ enum class DisturbanceKind : std::uint32_t {
   kFreezeState,
 };
 inline constexpr std::uint32_t kDisturbanceKindCount = 9;
+template <>
+inline constexpr std::uint32_t kEnumCount<DisturbanceKind> = kDisturbanceKindCount;
 
 /// supervisor -> plant: a scheduled torque profile, payload change or fault, on stack time.
 struct Disturbance {
@@ -129,6 +245,24 @@ struct Disturbance {
   double mass_kg = 0.0;
   double delay_s = 0.0;
 };
+constexpr auto describe(const Disturbance*) {
+  return describe_as("Disturbance",
+                     field("stamp_ns", &Disturbance::stamp_ns),
+                     field("id", &Disturbance::id, kShortStringBound),
+                     field("kind", &Disturbance::kind),
+                     field("amplitude", &Disturbance::amplitude, kMaxJoints),
+                     field("omega", &Disturbance::omega),
+                     field("omega_end", &Disturbance::omega_end),
+                     field("phase", &Disturbance::phase),
+                     field("start_s", &Disturbance::start_s),
+                     field("end_s", &Disturbance::end_s),
+                     field("sample_period_s", &Disturbance::sample_period_s),
+                     field("seed", &Disturbance::seed),
+                     field("link", &Disturbance::link),
+                     field("mass_kg", &Disturbance::mass_kg),
+                     field("delay_s", &Disturbance::delay_s));
+}
+
 
 /// Same order and values as the IDL enum.
 enum class EventKind : std::uint32_t {
@@ -145,6 +279,8 @@ enum class EventKind : std::uint32_t {
   kInfo,
 };
 inline constexpr std::uint32_t kEventKindCount = 11;
+template <>
+inline constexpr std::uint32_t kEnumCount<EventKind> = kEventKindCount;
 
 /// any -> all. joint = -1 when not about one joint.
 struct Event {
@@ -157,51 +293,84 @@ struct Event {
   double limit = 0.0;
   std::string detail;
 };
+constexpr auto describe(const Event*) {
+  return describe_as("Event",
+                     field("stamp_ns", &Event::stamp_ns),
+                     field("seq", &Event::seq),
+                     field("source", &Event::source, kShortStringBound),
+                     field("kind", &Event::kind),
+                     field("joint", &Event::joint),
+                     field("value", &Event::value),
+                     field("limit", &Event::limit),
+                     field("detail", &Event::detail, kLongStringBound));
+}
 
-// Field-wise equality (exact, so NaN != NaN): used by tests and by change detection.
-inline bool operator==(const JointState& a, const JointState& b) {
-  return std::tie(a.stamp_ns, a.seq, a.q, a.qd, a.tau) == std::tie(b.stamp_ns, b.seq, b.q, b.qd, b.tau);
+
+/// Calls f(field) for every field of M, in IDL order.
+template <class M, class F>
+void for_each_field(F&& f) {
+  std::apply([&](const auto&... field) { (f(field), ...); }, describe(static_cast<const M*>(nullptr)).fields);
 }
-inline bool operator==(const JointCommand& a, const JointCommand& b) {
-  return std::tie(a.stamp_ns, a.seq, a.state_seq, a.tau) ==
-         std::tie(b.stamp_ns, b.seq, b.state_seq, b.tau);
+
+/// Whether T is a message of this file (has a describe()).
+template <class T, class = void>
+struct IsMessage : std::false_type {};
+template <class T>
+struct IsMessage<T, std::void_t<decltype(describe(static_cast<const T*>(nullptr)))>> : std::true_type {};
+
+/// Field-wise equality (exact, so NaN != NaN): used by tests and by change detection.
+template <class M, std::enable_if_t<IsMessage<M>::value, int> = 0>
+bool operator==(const M& a, const M& b) {
+  bool equal = true;
+  for_each_field<M>([&](const auto& f) { equal = equal && a.*f.member == b.*f.member; });
+  return equal;
 }
-inline bool operator==(const ControllerStatus& a, const ControllerStatus& b) {
-  return std::tie(a.stamp_ns, a.seq, a.state_seq, a.controller, a.q_desired, a.qd_desired, a.error,
-                  a.s, a.robust, a.weight_norms, a.lyapunov, a.m_hat_norm, a.c_hat_norm,
-                  a.g_hat_norm, a.f_hat_norm, a.compute_ns, a.adaptation_frozen) ==
-         std::tie(b.stamp_ns, b.seq, b.state_seq, b.controller, b.q_desired, b.qd_desired, b.error,
-                  b.s, b.robust, b.weight_norms, b.lyapunov, b.m_hat_norm, b.c_hat_norm,
-                  b.g_hat_norm, b.f_hat_norm, b.compute_ns, b.adaptation_frozen);
+template <class M, std::enable_if_t<IsMessage<M>::value, int> = 0>
+bool operator!=(const M& a, const M& b) {
+  return !(a == b);
 }
-inline bool operator==(const PlantTruth& a, const PlantTruth& b) {
-  return std::tie(a.stamp_ns, a.seq, a.m_norm, a.c_norm, a.g_norm, a.energy, a.disturbance,
-                  a.friction, a.payload, a.safe_mode) ==
-         std::tie(b.stamp_ns, b.seq, b.m_norm, b.c_norm, b.g_norm, b.energy, b.disturbance,
-                  b.friction, b.payload, b.safe_mode);
+
+namespace detail {
+// Aggregate member count (brace-initialisation from N convertible placeholders), to check that
+// every member has its describe() entry.
+struct AnyField {
+  template <class T>
+  operator T() const;  // never defined: only used in unevaluated contexts
+};
+template <class T, class Seq, class = void>
+struct BraceConstructible : std::false_type {};
+template <class T, std::size_t... I>
+struct BraceConstructible<T, std::index_sequence<I...>, std::void_t<decltype(T{(void(I), AnyField{})...})>>
+    : std::true_type {};
+template <class T, std::size_t N = 0>
+constexpr std::size_t member_count() {
+  if constexpr (BraceConstructible<T, std::make_index_sequence<N + 1>>::value) {
+    return member_count<T, N + 1>();
+  } else {
+    return N;
+  }
 }
-inline bool operator==(const ParamRequest& a, const ParamRequest& b) {
-  return std::tie(a.request_id, a.target, a.name, a.values) ==
-         std::tie(b.request_id, b.target, b.name, b.values);
+template <class M>
+constexpr bool describes_every_member() {
+  return member_count<M>() == std::tuple_size_v<decltype(describe(static_cast<const M*>(nullptr)).fields)>;
 }
-inline bool operator==(const Parameter& a, const Parameter& b) {
-  return std::tie(a.name, a.values) == std::tie(b.name, b.values);
-}
-inline bool operator==(const ParamEvent& a, const ParamEvent& b) {
-  return std::tie(a.request_id, a.target, a.name, a.accepted, a.reason, a.applied_at_seq,
-                  a.parameters) == std::tie(b.request_id, b.target, b.name, b.accepted, b.reason,
-                                            b.applied_at_seq, b.parameters);
-}
-inline bool operator==(const Disturbance& a, const Disturbance& b) {
-  return std::tie(a.stamp_ns, a.id, a.kind, a.amplitude, a.omega, a.omega_end, a.phase, a.start_s,
-                  a.end_s, a.sample_period_s, a.seed, a.link, a.mass_kg, a.delay_s) ==
-         std::tie(b.stamp_ns, b.id, b.kind, b.amplitude, b.omega, b.omega_end, b.phase, b.start_s,
-                  b.end_s, b.sample_period_s, b.seed, b.link, b.mass_kg, b.delay_s);
-}
-inline bool operator==(const Event& a, const Event& b) {
-  return std::tie(a.stamp_ns, a.seq, a.source, a.kind, a.joint, a.value, a.limit, a.detail) ==
-         std::tie(b.stamp_ns, b.seq, b.source, b.kind, b.joint, b.value, b.limit, b.detail);
-}
+}  // namespace detail
+
+static_assert(detail::describes_every_member<JointState>(), "JointState: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<JointCommand>(), "JointCommand: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<ControllerStatus>(), "ControllerStatus: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<PlantTruth>(), "PlantTruth: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<ParamRequest>(), "ParamRequest: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<Parameter>(), "Parameter: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<ParamEvent>(), "ParamEvent: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<Disturbance>(), "Disturbance: a member lacks its describe() entry");
+static_assert(detail::describes_every_member<Event>(), "Event: a member lacks its describe() entry");
+
+/// The eight topic types, in SPEC §4 order: what every per-type list (type names, sizes, vendor
+/// samples) is generated from.
+using TopicTypes = std::tuple<JointState, JointCommand, ControllerStatus, PlantTruth, ParamRequest, ParamEvent,
+                              Disturbance, Event>;
+
 }  // namespace adaptarm::msg
 
 namespace adaptarm::transport {

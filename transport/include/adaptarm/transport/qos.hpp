@@ -37,6 +37,26 @@ struct QosProfile {
 /// or not finite).
 void validate_qos(const QosProfile& qos);
 
+/// What a topic is for, which decides its QoS (SPEC §4).
+enum class TopicRole {
+  kLoop,                  ///< joint_state, joint_command: the control loop, with a deadline
+  kTelemetry,             ///< controller_status, plant_truth: per step, for the recorder and UIs
+  kEveryMessage,          ///< param_request, event: none may be lost or overwritten (keep-all)
+  kLatestForLateJoiners,  ///< param_event: a late joiner gets the current set
+  kAllForLateJoiners,     ///< disturbance: a late joiner gets the whole schedule
+};
+
+struct TopicQosTraits {
+  std::string_view topic;   ///< suffix ("joint_state")
+  TopicRole role;
+  double deadline_periods;  ///< kLoop: realtime deadline in control periods
+  /// One sample per control step (the loop and telemetry topics).
+  constexpr bool per_step() const { return role == TopicRole::kLoop || role == TopicRole::kTelemetry; }
+};
+
+/// The row of the QoS table for a topic suffix; throws std::invalid_argument for an unknown one.
+const TopicQosTraits& topic_qos_traits(std::string_view topic_suffix);
+
 /// The SPEC §4 default for a topic suffix ("joint_state", ...), for a clock mode and the control
 /// period in seconds (deadlines are multiples of it). Throws std::invalid_argument for an unknown
 /// topic or a period that is not finite and > 0.
