@@ -166,16 +166,16 @@ bool ArmCore::wait_for_start(const std::atomic<bool>& stop) {
 
 // --- one period ---------------------------------------------------------------------------------
 
-void ArmCore::set_safe(bool on, const char* why, ArmNodeStats& stats) {
+void ArmCore::set_safe(bool on, std::string_view why, ArmNodeStats& stats) {
   if (!safe_.engage(on)) return;
   if (on) {
     ++stats.safe_mode_entries;
     log_->warn("safe mode ({}) at t = {:.3f} s: {}", to_string(safe_.behaviour()), arm_->time_s(), why);
-    events_.publish(msg::EventKind::kSafeModeEnter, stamp(arm_->seq()), why, -1,
+    events_.publish(msg::EventKind::kSafeModeEnter, stamp(arm_->seq()), std::string(why), -1,
                     static_cast<double>(stats.safe_mode_entries));
   } else {
     log_->info("safe mode left at t = {:.3f} s: {}", arm_->time_s(), why);
-    events_.publish(msg::EventKind::kSafeModeExit, stamp(arm_->seq()), why);
+    events_.publish(msg::EventKind::kSafeModeExit, stamp(arm_->seq()), std::string(why));
   }
 }
 
@@ -200,9 +200,18 @@ void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
     set_safe(true, "e-stop", stats);
   } else if (c.tau) {
     set_safe(false, "commands resumed", stats);
+  } else if (held_streak_ > 0) {
+    set_safe(true, std::string(reason) + " (" + std::to_string(held_streak_) + " periods held)", stats);
   } else {
     set_safe(true, reason, stats);
   }
+  if (!safe_.active() && !c.held && held_streak_ > 0) {
+    // The controller came back within the grace window: the arm never braked.
+    events_.publish(msg::EventKind::kInfo, stamp(arm_->seq()),
+                    "commands resumed after " + std::to_string(held_streak_) + " periods held (deadline_grace)", -1,
+                    static_cast<double>(held_streak_), static_cast<double>(stats.held_periods));
+  }
+  held_streak_ = c.held && !safe_.active() ? held_streak_ + 1 : 0;
   if (!safe_.active()) {
     tau_ = faults_.delayed(*c.tau, t);
     arm_->clamp_to_effort(tau_);
@@ -214,6 +223,24 @@ void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
   }
   ++stats.steps;
   publish_state();
+}
+
+PeriodCommand ArmCore::realtime_command(const Eigen::VectorXd* last, bool fresh, bool missed) {
+  PeriodCommand c;
+  c.deadline_missed = missed;
+  switch (grace_.next(fresh, missed, safe_.active())) {
+    case GraceWindow::Action::kApply:
+      c.tau = last;
+      break;
+    case GraceWindow::Action::kHold:
+      c.tau = last;  // (a miss before any command can only brake: nothing to hold)
+      c.held = last != nullptr;
+      break;
+    case GraceWindow::Action::kBrake:
+      if (grace_.grace_periods() > 0) c.reason = "no joint_command within the deadline and deadline_grace";
+      break;
+  }
+  return c;
 }
 
 void ArmCore::idle_period(ArmNodeStats& stats) {

@@ -40,6 +40,9 @@ class ArmCore {
   /// One control period: safe mode or the command (through the fault injection), then state k+1
   /// goes out. The only place the arm moves while a run is under way.
   void advance(PeriodCommand command, ArmNodeStats& stats);
+  /// Realtime: the period's command through the grace window. `last`: the newest command (null:
+  /// none yet); `fresh`: it arrived since the previous period; `missed`: the deadline passed.
+  PeriodCommand realtime_command(const Eigen::VectorXd* last, bool fresh, bool missed);
   /// Before the first command (realtime): the arm waits on its brakes, not a fault.
   void idle_period(ArmNodeStats& stats);
   /// Sends state k (and its truth when read); not while a freeze fault holds the stream.
@@ -64,7 +67,7 @@ class ArmCore {
   void apply_schedule_item(const msg::Disturbance& d);
   void handle_event(const msg::Event& e);
   void handle_param(const msg::ParamRequest& r);
-  void set_safe(bool on, const char* why, ArmNodeStats& stats);
+  void set_safe(bool on, std::string_view why, ArmNodeStats& stats);
   std::uint64_t seq_of(double t) const;
 
   ArmNodeConfig cfg_;
@@ -90,6 +93,7 @@ class ArmCore {
   GraceWindow grace_;
   FaultInjector faults_;
   control::ParameterRegistry registry_;  // damping, safe_mode, deadline_grace: live
+  std::uint64_t held_streak_ = 0;  // periods of the current grace-window hold
   Eigen::VectorXd tau_;  // the torque being applied
   msg::JointState state_msg_;
   msg::PlantTruth truth_msg_;

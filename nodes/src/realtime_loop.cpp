@@ -64,7 +64,7 @@ class RealtimeLoop final : public LoopDriver {
         have_command = true;
         const std::int64_t published = core_.published_ns(cmd->state_seq);
         if (published > 0 && arrival >= published) stats.latency_ns.push_back(arrival - published);
-        if (cmd->tau.size() == static_cast<std::size_t>(core_.arm().dof())) held = to_eigen(cmd->tau);
+        if (cmd->tau.size() == static_cast<std::size_t>(held.size())) held = Eigen::Map<const Eigen::VectorXd>(cmd->tau.data(), held.size());
       }
       const std::uint64_t signals = deadline_signals_.load();
       const bool missed = signals != seen_signals;
@@ -73,21 +73,7 @@ class RealtimeLoop final : public LoopDriver {
         core_.idle_period(stats);  // before the first command
         continue;
       }
-      PeriodCommand period_command;  // (a miss before any command can only brake: nothing to hold)
-      period_command.deadline_missed = missed;
-      switch (core_.grace().next(fresh, missed, core_.safe())) {
-        case GraceWindow::Action::kApply:
-          period_command.tau = have_command ? &held : nullptr;
-          break;
-        case GraceWindow::Action::kHold:
-          period_command.tau = have_command ? &held : nullptr;
-          period_command.held = have_command;
-          break;
-        case GraceWindow::Action::kBrake:
-          if (core_.grace().grace_periods() > 0) period_command.reason = "no joint_command within the deadline and deadline_grace";
-          break;
-      }
-      core_.advance(period_command, stats);
+      core_.advance(core_.realtime_command(have_command ? &held : nullptr, fresh, missed), stats);
     }
   }
 

@@ -14,6 +14,7 @@
 #include "adaptarm/nodes/arm_driver_template.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
+#include "arm_core.hpp"
 #include "fake_arm.hpp"
 
 namespace adaptarm::nodes {
@@ -147,6 +148,88 @@ TEST(ArmBackend, ATemplateDriverCompilesAndRefusesSimulationOnlySchedules) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("gust"), std::string::npos) << e.what();
   }
+}
+
+// The realtime period as the realtime loop runs it (ArmCore::realtime_command + advance), period
+// by period without a wall clock: a controller answering each period, then killed (silent from
+// period 100; the transport's deadline signals after 3 silent periods and every 3 after that)
+// and, in the second case, back after `back_after` silent periods.
+struct RealtimeRun {
+  std::vector<FakeArm::Period> periods;
+  ArmNodeStats stats;
+  std::vector<msg::Event> events;
+};
+RealtimeRun run_realtime_periods(int domain, double grace_s, int back_after) {
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kInMemory;
+  t.domain_id = domain;
+  auto p = transport::make_participant(t);
+  StackSettings stack;
+  stack.mode = transport::ClockMode::kRealtime;
+  transport::QosProfile all = stack_qos(transport::topics::kEvent, stack);
+  auto events = p->create_subscriber<msg::Event>(all);
+  ArmNodeConfig config;
+  config.stack = stack;
+  config.deadline_grace_s = grace_s;
+  auto fake = std::make_unique<FakeArm>(2, kPeriod, 50.0);
+  const FakeArm& arm = *fake;
+  ArmCore core(config, std::move(fake), *p);
+  RealtimeRun run;
+  const Eigen::VectorXd command = Eigen::Vector2d(1.0, -1.0);
+  constexpr int kKilledAt = 100, kDeadline = 3;
+  for (int k = 0; k < 200; ++k) {
+    const bool answering = k < kKilledAt || (back_after > 0 && k >= kKilledAt + back_after);
+    const int silent = k - (kKilledAt - 1);
+    const bool missed = !answering && silent >= kDeadline && silent % kDeadline == 0;
+    core.advance(core.realtime_command(&command, answering, missed), run.stats);
+  }
+  run.periods = arm.periods();
+  run.events = events->take_all();
+  return run;
+}
+
+TEST(ArmCoreRealtime, AKilledControllerIsHeldForTheGraceWindowThenBraked) {
+  const RealtimeRun run = run_realtime_periods(232, 0.01, 0);
+  ASSERT_EQ(run.periods.size(), 200u);
+  // Silent from 100: deadline at 102; held 102..111 with the last command; braked from 112 on,
+  // i.e. within grace (10) + one deadline (3) of the last command at 99.
+  for (int k = 0; k < 112; ++k) EXPECT_FALSE(run.periods[k].braked) << "period " << k;
+  for (int k = 102; k < 112; ++k) EXPECT_EQ(run.periods[k].tau, Eigen::Vector2d(1.0, -1.0)) << "held period " << k;
+  for (int k = 112; k < 200; ++k) EXPECT_TRUE(run.periods[k].braked) << "period " << k;
+  EXPECT_EQ(run.stats.held_periods, 10u);
+  EXPECT_EQ(run.stats.safe_mode_entries, 1u);
+  EXPECT_EQ(run.stats.deadline_misses, 33u) << "every deadline signal of the silence is counted";
+  int enters = 0;
+  for (const auto& e : run.events) {
+    if (e.kind != msg::EventKind::kSafeModeEnter) continue;
+    ++enters;
+    EXPECT_NE(e.detail.find("deadline_grace (10 periods held)"), std::string::npos) << e.detail;
+  }
+  EXPECT_EQ(enters, 1);
+}
+
+TEST(ArmCoreRealtime, AControllerBackWithinTheGraceWindowNeverBrakesTheArm) {
+  const RealtimeRun run = run_realtime_periods(233, 0.01, 8);  // back at 108, held 102..107
+  for (const auto& period : run.periods) EXPECT_FALSE(period.braked);
+  EXPECT_EQ(run.stats.held_periods, 6u);
+  EXPECT_EQ(run.stats.safe_mode_entries, 0u);
+  bool resumed = false;
+  for (const auto& e : run.events) {
+    EXPECT_NE(e.kind, msg::EventKind::kSafeModeEnter);
+    if (e.kind == msg::EventKind::kInfo && e.detail.find("after 6 periods held") != std::string::npos) {
+      resumed = true;
+      EXPECT_EQ(e.value, 6.0);
+    }
+  }
+  EXPECT_TRUE(resumed) << "the hold is recorded as an event";
+}
+
+TEST(ArmCoreRealtime, ZeroGraceBrakesAtTheFirstMissedDeadline) {
+  const RealtimeRun run = run_realtime_periods(234, 0.0, 0);
+  for (int k = 0; k < 102; ++k) EXPECT_FALSE(run.periods[k].braked) << "period " << k;
+  for (int k = 102; k < 200; ++k) EXPECT_TRUE(run.periods[k].braked) << "period " << k;
+  EXPECT_EQ(run.stats.held_periods, 0u);
+  EXPECT_EQ(run.stats.safe_mode_entries, 1u);
 }
 
 // The arm node drives any ArmBackend: with the test double and the paper's controller in

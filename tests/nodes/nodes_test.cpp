@@ -221,6 +221,41 @@ TEST(Nodes, RefusedRequestsLeaveTheRunningParametersUntouched) {
   }
 }
 
+// The plant's live parameters come from one registry: deadline_grace is set, listed in the
+// answer, and a bad value or name is refused naming it while the running value stays.
+TEST(Nodes, PlantDeadlineGraceIsALiveParameterAndBadValuesAreRefused) {
+  std::vector<msg::ParamEvent> answers;
+  (void)commands_of_run(215, [](Stack& s) {
+    wait_for_step(s, 200);
+    ASSERT_TRUE(s.requests->publish(msg::ParamRequest{31, "plant", "deadline_grace", {0.02}}));
+    ASSERT_TRUE(s.requests->publish(msg::ParamRequest{32, "plant", "deadline_grace", {-0.5}}));
+    ASSERT_TRUE(s.requests->publish(msg::ParamRequest{33, "plant", "grace", {0.1}}));
+  }, &answers);
+  const auto answer = [&](std::uint64_t id) {
+    const auto a = std::find_if(answers.begin(), answers.end(), [&](const auto& e) { return e.request_id == id; });
+    EXPECT_NE(a, answers.end()) << "request " << id << " acknowledged";
+    return a == answers.end() ? msg::ParamEvent{} : *a;
+  };
+  const auto grace_in = [](const msg::ParamEvent& e) {
+    for (const auto& p : e.parameters) {
+      if (p.name == "deadline_grace") return p.values;
+    }
+    return std::vector<double>{};
+  };
+  const msg::ParamEvent set = answer(31);
+  EXPECT_TRUE(set.accepted) << set.reason;
+  EXPECT_EQ(grace_in(set), std::vector<double>{0.02});
+  const msg::ParamEvent negative = answer(32);
+  EXPECT_FALSE(negative.accepted);
+  EXPECT_NE(negative.reason.find("deadline_grace = [-0.5]"), std::string::npos) << negative.reason;
+  EXPECT_EQ(grace_in(negative), std::vector<double>{0.02}) << "the running value stays";
+  const msg::ParamEvent unknown = answer(33);
+  EXPECT_FALSE(unknown.accepted);
+  EXPECT_NE(unknown.reason.find("unknown parameter for plant (it has damping, safe_mode, deadline_grace)"),
+            std::string::npos)
+      << unknown.reason;
+}
+
 TEST(Nodes, TrackingErrorLimitTripsTheEstopAndThePlantSafeMode) {
   // The supervisor's verdict arrives whenever its thread gets to state 0, while the lockstep
   // loop runs on: 60 s of steps (≥ 0.3 s of wall time in memory) leave it the time.
