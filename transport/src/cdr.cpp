@@ -20,10 +20,41 @@ namespace {
 
 constexpr std::uint8_t kHeader[kEncapsulationHeaderSize] = {0x00, 0x01, 0x00, 0x00};
 
-class CdrWriter {
+/// What the writer and the reader share: the dotted path of the field being visited, and the
+/// first error, named by that path ("ParamEvent.parameters[3].name: ...").
+class FieldPath {
  public:
-  CdrWriter(const char* type_label, std::vector<std::uint8_t>& out)
-      : out_(out), path_(std::string(type_label) + ".") {
+  Status status() const { return ok_ ? Status::success() : Status::error(error_); }
+
+ protected:
+  explicit FieldPath(const char* type_label) : path_(std::string(type_label) + ".") {}
+
+  void fail(const char* name, const std::string& why) {
+    if (!ok_) return;
+    ok_ = false;
+    error_ = path_ + name + ": " + why;
+  }
+  /// Visits each element of a sequence of structs with `visitor`, inside "name[i]." of the path.
+  template <class V, class Sequence>  // std::vector<S>, const or not
+  void visit_elements(V& visitor, const char* name, Sequence& elements) {
+    const std::size_t outer = path_.size();
+    for (std::size_t i = 0; i < elements.size() && ok_; ++i) {
+      path_ += std::string(name) + "[" + std::to_string(i) + "].";
+      detail::visit_fields(elements[i], visitor);
+      if (ok_) path_.resize(outer);
+    }
+  }
+
+  bool ok_ = true;
+
+ private:
+  std::string path_;  // "ParamEvent.parameters[3]." while inside a nested element
+  std::string error_;
+};
+
+class CdrWriter : public FieldPath {
+ public:
+  CdrWriter(const char* type_label, std::vector<std::uint8_t>& out) : FieldPath(type_label), out_(out) {
     out_.assign(std::begin(kHeader), std::end(kHeader));
   }
 
@@ -71,15 +102,8 @@ class CdrWriter {
   void sequence(const char* name, const std::vector<S>& elements, std::size_t bound) {
     if (!check_length(name, elements.size(), bound)) return;
     put(static_cast<std::uint32_t>(elements.size()));
-    const std::size_t outer = path_.size();
-    for (std::size_t i = 0; i < elements.size() && ok_; ++i) {
-      path_ += std::string(name) + "[" + std::to_string(i) + "].";
-      detail::visit_fields(elements[i], *this);
-      if (ok_) path_.resize(outer);
-    }
+    visit_elements(*this, name, elements);
   }
-
-  Status status() const { return ok_ ? Status::success() : Status::error(error_); }
 
  private:
   template <class S>
@@ -99,22 +123,14 @@ class CdrWriter {
     fail(name, "length " + std::to_string(length) + " exceeds bound " + std::to_string(bound));
     return false;
   }
-  void fail(const char* name, const std::string& why) {
-    if (!ok_) return;
-    ok_ = false;
-    error_ = path_ + name + ": " + why;
-  }
 
   std::vector<std::uint8_t>& out_;
-  std::string path_;  // "ParamEvent.parameters[3]." while inside a nested element
-  bool ok_ = true;
-  std::string error_;
 };
 
-class CdrReader {
+class CdrReader : public FieldPath {
  public:
   CdrReader(const char* type_label, const std::uint8_t* data, std::size_t size)
-      : data_(data), size_(size), path_(std::string(type_label) + ".") {
+      : FieldPath(type_label), data_(data), size_(size) {
     if (size < kEncapsulationHeaderSize) {
       fail("encapsulation", "need 4 header bytes, got " + std::to_string(size));
     } else if (data[0] != kHeader[0] || data[1] != kHeader[1]) {
@@ -176,15 +192,8 @@ class CdrReader {
     std::uint32_t length = 0;
     if (!get_length(name, length, bound)) return;
     elements.resize(length);
-    const std::size_t outer = path_.size();
-    for (std::size_t i = 0; i < elements.size() && ok_; ++i) {
-      path_ += std::string(name) + "[" + std::to_string(i) + "].";
-      detail::visit_fields(elements[i], *this);
-      if (ok_) path_.resize(outer);
-    }
+    visit_elements(*this, name, elements);
   }
-
-  Status status() const { return ok_ ? Status::success() : Status::error(error_); }
 
  private:
   template <class S>
@@ -216,18 +225,10 @@ class CdrReader {
                    " bytes, " + std::to_string(size_ - pos_) + " left)");
     return false;
   }
-  void fail(const char* name, const std::string& why) {
-    if (!ok_) return;
-    ok_ = false;
-    error_ = path_ + name + ": " + why;
-  }
 
   const std::uint8_t* data_;
   std::size_t size_;
   std::size_t pos_ = 0;
-  std::string path_;
-  bool ok_ = true;
-  std::string error_;
 };
 
 /// Fills every sequence and string to its bound: the largest sample of a type.

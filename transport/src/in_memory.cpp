@@ -14,14 +14,10 @@
 #include <map>
 #include <tuple>
 
+#include "wall_clock.hpp"
+
 namespace adaptarm::transport::detail {
 namespace {
-
-std::int64_t wall_clock_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 bool offered_satisfies(const QosProfile& offered, const QosProfile& requested) {
   // Enumerators are declared weakest first, so "at least as strong" is >=.

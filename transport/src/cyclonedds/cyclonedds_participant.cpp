@@ -20,14 +20,10 @@
 #include "adaptarm/transport/ros2_joint_state.hpp"
 #include "ros2_joint_state.h"  // idlc output for idl/ros2_joint_state.idl
 
+#include "../wall_clock.hpp"
+
 namespace adaptarm::transport::detail {
 namespace {
-
-std::int64_t wall_clock_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string cyclone_error(const std::string& what, dds_return_t rc) {
   return "cyclonedds: " + what + ": " + dds_strretcode(rc);

@@ -29,6 +29,8 @@
 #include <fastdds/rtps/transport/SocketTransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include "../wall_clock.hpp"
+
 namespace adaptarm::transport::detail {
 namespace {
 
@@ -37,12 +39,6 @@ using eprosima::fastrtps::Duration_t;
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-std::int64_t wall_clock_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 /// What CdrBytesType reads from (write) and fills (take): serialized bytes incl. the header.
 struct CdrSample {
