@@ -189,7 +189,7 @@ RealtimeRun run_realtime_periods(int domain, double grace_s, int back_after) {
 }
 
 TEST(ArmCoreRealtime, AKilledControllerIsHeldForTheGraceWindowThenBraked) {
-  const RealtimeRun run = run_realtime_periods(232, 0.01, 0);
+  const RealtimeRun run = run_realtime_periods(224, 0.01, 0);
   ASSERT_EQ(run.periods.size(), 200u);
   // Silent from 100: deadline at 102; held 102..111 with the last command; braked from 112 on,
   // i.e. within grace (10) + one deadline (3) of the last command at 99.
@@ -209,7 +209,7 @@ TEST(ArmCoreRealtime, AKilledControllerIsHeldForTheGraceWindowThenBraked) {
 }
 
 TEST(ArmCoreRealtime, AControllerBackWithinTheGraceWindowNeverBrakesTheArm) {
-  const RealtimeRun run = run_realtime_periods(233, 0.01, 8);  // back at 108, held 102..107
+  const RealtimeRun run = run_realtime_periods(225, 0.01, 8);  // back at 108, held 102..107
   for (const auto& period : run.periods) EXPECT_FALSE(period.braked);
   EXPECT_EQ(run.stats.held_periods, 6u);
   EXPECT_EQ(run.stats.safe_mode_entries, 0u);
@@ -225,7 +225,7 @@ TEST(ArmCoreRealtime, AControllerBackWithinTheGraceWindowNeverBrakesTheArm) {
 }
 
 TEST(ArmCoreRealtime, ZeroGraceBrakesAtTheFirstMissedDeadline) {
-  const RealtimeRun run = run_realtime_periods(234, 0.0, 0);
+  const RealtimeRun run = run_realtime_periods(226, 0.0, 0);
   for (int k = 0; k < 102; ++k) EXPECT_FALSE(run.periods[k].braked) << "period " << k;
   for (int k = 102; k < 200; ++k) EXPECT_TRUE(run.periods[k].braked) << "period " << k;
   EXPECT_EQ(run.stats.held_periods, 0u);
