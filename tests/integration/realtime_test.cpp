@@ -33,7 +33,8 @@ constexpr double kPeriod = 1e-3;
 /// torque. Not RBF-SMC: its adaptive start-up transient (τ1 ≈ 200 N·m within 14 ms in `sim`)
 /// overshoots past the supervisor's 500 N·m limit when a realtime start holds the arm for a few
 /// periods, and an e-stop would end what these tests watch; the loop, not the law, is under test.
-std::string write_run(const TempDir& dir, double duration, const std::string& faults = "") {
+std::string write_run(const TempDir& dir, double duration, const std::string& faults = "",
+                      const std::string& run_extra = "") {
   std::ofstream sc(dir.file("scenario.yaml"));
   sc << "name: realtime_test\nduration: " << duration << "\n"
      << "initial: { q: [0.1, -0.1], qd: [0.0, 0.0] }\n"
@@ -43,7 +44,8 @@ std::string write_run(const TempDir& dir, double duration, const std::string& fa
   std::ofstream run(dir.file("run.yaml"));
   run << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
       << "controller: " << config_dir() << "/controllers/computed_torque.yaml\n"
-      << "scenario: " << dir.file("scenario.yaml") << "\ncontrol_period: " << kPeriod << "\n";
+      << "scenario: " << dir.file("scenario.yaml") << "\ncontrol_period: " << kPeriod << "\n"
+      << run_extra;
   return dir.file("run.yaml");
 }
 
@@ -223,7 +225,12 @@ TEST(RealtimeFailure, InjectedFaultsAreCountedAndRecoveredFrom) {
   write_run(dir, 3.0,
             "faults:\n"
             "  - { kind: drop_commands, at: 0.5, duration: 0.3 }\n"
-            "  - { kind: freeze_state, at: 1.5, duration: 0.3 }\n");
+            "  - { kind: freeze_state, at: 1.5, duration: 0.3 }\n",
+            // Brake at the first miss: the faults test the safe-mode path (the grace window has its
+            // period-by-period tests in tests/nodes/arm_test.cpp). Holding the last torque through
+            // a VM stall on top of a 300 ms window let computed torque's catch-up exceed the
+            // supervisor's 500 N·m limit once in two runs: an e-stop, which ends what this watches.
+            "deadline_grace: 0\n");
   const int rc = run_adaptarm({"launch", write_stack(dir, kDomain, "cyclonedds", "cyclonedds"), "--grace", "5"},
                               dir.file("launch.log"), 120);
   ASSERT_EQ(rc, 0) << read_file(dir.file("launch.log"));
@@ -238,7 +245,7 @@ TEST(RealtimeFailure, InjectedFaultsAreCountedAndRecoveredFrom) {
 
   const report::DecodedRecording rec = report::load_recording(dir.file("run.mcap"));
   const report::RunSeries series = report::build_series(rec);
-  // Each window brakes the arm (300 ms ≫ the 10 ms grace window), and the plant leaves safe
+  // Each window brakes the arm (no grace window here), and the plant leaves safe
   // mode by itself once commands answer states again, before the next window. Stalls may add
   // entries and exits of their own anywhere: only "at least one" is asserted.
   auto count = [&](report::MarkerKind kind, double from, double to) {

@@ -33,10 +33,6 @@ struct ArmNodeConfig {
   /// its readers before starting.
   bool ros2_joint_states = false;
   int wait_for_ros2_readers = 0;
-  /// Also publish ROS 2's rt/joint_states (Ros2JointStatePublisher), and wait for this many of
-  /// its readers before starting.
-  bool ros2_joint_states = false;
-  int wait_for_ros2_readers = 0;
   SafeMode safe_mode = SafeMode::Hold;
   double damping = 10.0;  ///< N·m·s/rad, SafeMode::Damping
   /// Realtime: after a missed command deadline, hold the last command this long before safe mode
