@@ -72,7 +72,7 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   period_option_ = cmd.add_option("--period", period, "Control period [s] (default: the run file's)")
                        ->check(CLI::PositiveNumber)
                        ->capture_default_str();
-  cmd.add_option("--lockstep-deadline", lockstep_deadline, "Lockstep: peer silence treated as a deadline miss [s]")
+  cmd.add_option("--lockstep-deadline", lockstep_deadline, "Lockstep: a controller answering none of the plant's re-sends for this long is gone (deadline miss, safe mode) [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd.add_option("--rt-priority", rt_priority,

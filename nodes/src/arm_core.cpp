@@ -280,6 +280,11 @@ void ArmCore::publish_state() {
   (void)truth_pub_->publish(truth_msg_);
 }
 
+void ArmCore::resend_state() {
+  if (state_frozen()) return;
+  if (auto s = state_pub_->publish(state_msg_); !s) log_->error("joint_state not re-sent: {}", s.message());
+}
+
 void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
   // Without a supervisor the arm node ends the run itself; with one, it waits for its run_end.
   if (finished() && !cfg_.wait_for_supervisor) {

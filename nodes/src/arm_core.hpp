@@ -47,6 +47,8 @@ class ArmCore {
   void idle_period(ArmNodeStats& stats);
   /// Sends state k (and its truth when read); not while a freeze fault holds the stream.
   void publish_state();
+  /// Lockstep: the current state once more (unanswered: lost on the way, or its command was).
+  void resend_state();
 
   bool estop() const { return estop_; }
   bool safe() const { return safe_.active(); }

@@ -33,6 +33,13 @@ int ArmNode::run(const std::atomic<bool>& stop) {
                   end ? std::to_string(static_cast<double>(*end) * cfg.stack.control_period) + " s" : "none");
   impl_->loop->run(stop, stats_);
   core.finish(stop, stats_);
+  if (core.lockstep() && stats_.deadline_misses > 0) {
+    // A lockstep run is worth its equality with `sim`; one that stepped without a command is
+    // not that run any more, and must not pass for it.
+    core.log().error("the run deviated from lockstep: {} deadline misses, {} safe-mode entries (sim would differ)",
+                     stats_.deadline_misses, stats_.safe_mode_entries);
+    return 3;
+  }
   return 0;
 }
 

@@ -81,7 +81,7 @@ struct ControllerNode::Impl {
       if (!run_ended) process(state);
       states_seen.fetch_add(1);
     };
-    state_sub = p.create_subscriber<msg::JointState>(stack_qos(kJointState, st), std::move(state_callbacks));
+    state_sub = p.create_subscriber<msg::JointState>(loop_reader_qos(kJointState, st), std::move(state_callbacks));
     event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
     tau.setZero(runner.dof());
     status.controller = cfg.controller.type;

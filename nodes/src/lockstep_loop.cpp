@@ -18,6 +18,11 @@ using Clock = std::chrono::steady_clock;
 // While no command has ever arrived (discovery still settling), re-send the state this often:
 // a state written before the controller's reader matched is gone (volatile durability).
 constexpr auto kStartupResend = std::chrono::milliseconds(50);
+// After it, an unanswered state is re-sent after kResendFirst, then at doubling intervals up to
+// kStartupResend: a lost state or command (lossy link) costs about one re-send — the controller
+// answers a repeated state with its cached command — not a reliability repair cycle; and the
+// answers to re-sends are the liveliness heartbeat the lockstep deadline watches.
+constexpr auto kResendFirst = std::chrono::milliseconds(1);
 
 /// Marks the thread holding the loop mutex, so a synchronous delivery on it is recognised.
 class LoopOwner {
@@ -37,7 +42,7 @@ class LockstepLoop final : public LoopDriver {
     transport::SubscriberCallbacks<msg::JointCommand> callbacks;
     callbacks.on_data = [this](const msg::JointCommand& c) { on_command(c); };
     command_sub_ = p.create_subscriber<msg::JointCommand>(
-        stack_qos(transport::topics::kJointCommand, core.config().stack), std::move(callbacks));
+        loop_reader_qos(transport::topics::kJointCommand, core.config().stack), std::move(callbacks));
     core_.command_sub = command_sub_.get();
     command_tau_.setZero(core_.arm().dof());
   }
@@ -52,7 +57,9 @@ class LockstepLoop final : public LoopDriver {
     active_ = true;
     any_command_ = false;
     core_.publish_state();
-    last_period_end_ = Clock::now();
+    last_period_end_ = last_send_ = Clock::now();
+    resend_wait_ = kResendFirst;
+    const auto started = Clock::now();
     drain_commands(stats);
     while (!stop && !core_.run_over()) {
       core_.handle_inputs();
@@ -63,7 +70,8 @@ class LockstepLoop final : public LoopDriver {
       }
       // Before the first command, re-send state 0 every kStartupResend (discovery may have eaten
       // it); after it, a period without an answer within the deadline is a miss.
-      const auto due = last_period_end_ + (any_command_ ? deadline : Clock::duration(kStartupResend));
+      const auto miss_due = last_period_end_ + (any_command_ ? deadline : Clock::duration(kStartupResend));
+      const auto due = any_command_ ? std::min(miss_due, last_send_ + resend_wait_) : miss_due;
       const std::uint64_t seq = core_.arm().seq();
       // Wakes at `due`, on stop (polled each 50 ms: the flag is not ours to notify) or when the
       // middleware thread hands over; steps made meanwhile move `due` on.
@@ -74,6 +82,14 @@ class LockstepLoop final : public LoopDriver {
       if (stop || core_.run_over() || core_.arm().seq() != seq || Clock::now() < due) continue;
       core_.handle_inputs();  // an e-stop that came while waiting is not a deadline miss
       if (free_running()) continue;
+      if (any_command_ && Clock::now() < miss_due) {
+        // Unanswered for now: the state or its command was lost, or the controller is slow.
+        core_.resend_state();
+        ++stats.states_resent;
+        last_send_ = Clock::now();
+        resend_wait_ = std::min<Clock::duration>(2 * resend_wait_, kStartupResend);
+        continue;
+      }
       if (!any_command_) {
         core_.publish_state();
         last_period_end_ = Clock::now();
@@ -84,6 +100,8 @@ class LockstepLoop final : public LoopDriver {
     }
     active_ = false;  // no step after this, whatever arrives
     stats_ = nullptr;
+    core_.log().info("run over at step {} after {:.3f} s of stepping ({} states re-sent)", core_.arm().seq(),
+                     std::chrono::duration<double>(Clock::now() - started).count(), stats.states_resent);
   }
 
  private:
@@ -99,7 +117,8 @@ class LockstepLoop final : public LoopDriver {
     period.tau = command;
     period.deadline_missed = command == nullptr;
     core_.advance(period, stats);
-    last_period_end_ = Clock::now();
+    last_period_end_ = last_send_ = Clock::now();
+    resend_wait_ = kResendFirst;
   }
 
   // The middleware thread steps the arm on the answer to the current state. The loop thread
@@ -144,6 +163,8 @@ class LockstepLoop final : public LoopDriver {
   std::mutex mutex_;
   std::condition_variable wake_;        // the loop thread must take over (see on_command)
   Clock::time_point last_period_end_;   // when the newest state went out
+  Clock::time_point last_send_;         // when it was last (re-)sent
+  Clock::duration resend_wait_{};       // from last_send_ to its next re-send
   bool active_ = false;
   bool any_command_ = false;
   std::optional<msg::JointCommand> pending_;   // an answer not applied yet

@@ -30,6 +30,15 @@ transport::QosProfile stack_qos(std::string_view topic, const StackSettings& sta
   return qos;
 }
 
+transport::QosProfile loop_reader_qos(std::string_view topic, const StackSettings& stack) {
+  transport::QosProfile qos = stack_qos(topic, stack);
+  if (stack.mode == transport::ClockMode::kLockstep &&
+      (topic == transport::topics::kJointState || topic == transport::topics::kJointCommand)) {
+    qos.reliability = transport::QosProfile::Reliability::kBestEffort;
+  }
+  return qos;
+}
+
 transport::QosProfile recorded_qos(std::string_view topic, const StackSettings& stack) {
   transport::QosProfile qos = stack_qos(topic, stack);
   if (stack.mode == transport::ClockMode::kLockstep && transport::topic_qos_traits(topic).per_step()) {

@@ -112,7 +112,9 @@ TEST(Failure, KilledControllerPutsPlantInSafeModeAndRestartResumesTracking) {
   (void)last;
   plant.signal(SIGTERM);
   controller->signal(SIGTERM);
-  EXPECT_EQ(plant.wait(20), 0);
+  // The lockstep run stepped without commands: it deviated from `sim`, and says so.
+  EXPECT_EQ(plant.wait(20), 3) << read_file(dir.file("plant.log"));
+  EXPECT_NE(read_file(dir.file("plant.log")).find("the run deviated from lockstep"), std::string::npos);
   EXPECT_EQ(controller->wait(20), 0);
 }
 

@@ -1,6 +1,7 @@
 // The realtime 1 kHz path over real DDS (SPEC §3.2, §10, §11): a stack runs its scenario to the
 // end and `report` gives finite metrics and every figure for the recording (Cyclone, Fast,
-// mixed); a NaN state is never answered; dropped, frozen and delayed
+// mixed); a killed controller brakes the arm within the grace window plus one deadline and a
+// restarted one resumes tracking; a NaN state is never answered; dropped, frozen and delayed
 // streams (fault injection) are counted and recovered from.
 //
 // No bound here depends on an idle machine. This VM stalls for 3–27 ms now and then, so counts
@@ -28,6 +29,11 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPeriod = 1e-3;
+constexpr double kGrace = 0.010;               // deadline_grace default (SPEC §11)
+constexpr double kCommandDeadline = 3 * kPeriod;  // joint_command deadline (SPEC §4)
+// Scheduling allowance on top of a nominal time: the VM's own stalls reach 27 ms, a loaded CI
+// machine more; 0.5 s still tells "brakes at once" from "brakes after a lease of seconds".
+constexpr double kAllowance = 0.5;
 
 /// A run file for a scenario written into `dir`: the paper arm on q_d = 0.5 sin t under computed
 /// torque. Not RBF-SMC: its adaptive start-up transient (τ1 ≈ 200 N·m within 14 ms in `sim`)
@@ -164,6 +170,87 @@ bool wait_for(transport::Subscriber<T>& sub, Pred pred, std::chrono::seconds tim
     }
   }
   return false;
+}
+
+TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestartResumesTracking) {
+  constexpr int kDomain = 76;
+  TempDir dir;
+  const std::string run = write_run(dir, 1000);
+  nodes::StackSettings stack;
+  stack.mode = transport::ClockMode::kRealtime;
+  auto p = cyclone_participant(kDomain);
+  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
+  auto states = p->create_subscriber<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+
+  Child plant(realtime_process("plant", run, kDomain, {"--wait-for-readers", "2"}), {}, dir.file("plant.log"));
+  auto controller = std::make_unique<Child>(realtime_process("controller", run, kDomain, {}),
+                                            std::map<std::string, std::string>{}, dir.file("controller1.log"));
+  // 2 s of control: the arm tracks (states carry the applied torque, non-zero under control).
+  ASSERT_TRUE(wait_for(*states, [](const msg::JointState& s) { return s.seq >= 2000 && s.tau[0] != 0.0; }, 60s))
+      << read_file(dir.file("plant.log"));
+  events->take_all();  // start-up history (safe mode before the first command, if any)
+
+  const std::uint64_t killed_ns = nodes::monotonic_ns();
+  controller->signal(SIGKILL);
+  controller->wait(10);
+  std::vector<msg::Event> seen;
+  ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kSafeModeEnter; }, 20s, &seen))
+      << read_file(dir.file("plant.log"));
+  const double brake_after = (static_cast<double>(seen.back().stamp_ns) - static_cast<double>(killed_ns)) / 1e9;
+  // The last command came at most a period before the kill (later only if the controller was
+  // descheduled first); the plant holds it for the grace window after the missed deadline, then
+  // brakes: nominally ≤ deadline + grace = 13 ms after the kill, bounded here with the allowance.
+  EXPECT_LE(brake_after, kCommandDeadline + kGrace + kAllowance);
+  // It held the last command through the whole grace window first (the entry names the periods
+  // held; one period of tolerance for where the window edge falls).
+  const std::string& detail = seen.back().detail;
+  const auto held_at = detail.find(" periods held)");
+  ASSERT_NE(held_at, std::string::npos) << detail;
+  const auto open = detail.rfind('(', held_at);
+  ASSERT_NE(open, std::string::npos) << detail;
+  EXPECT_GE(std::stoi(detail.substr(open + 1)), static_cast<int>(std::lround(kGrace / kPeriod)) - 1) << detail;
+  // Order: the deadline miss is reported before the entry, and there is a single entry.
+  bool missed_first = false;
+  for (const auto& e : seen) {
+    if (e.kind == msg::EventKind::kDeadlineMissed) missed_first = true;
+    if (e.kind == msg::EventKind::kSafeModeEnter) break;
+  }
+  EXPECT_TRUE(missed_first);
+
+  // Held by the brakes: q̇ = 0 in every state after the entry.
+  states->take_all();
+  std::vector<msg::JointState> held;
+  ASSERT_TRUE(wait_for(*states, [&](const msg::JointState&) { return held.size() >= 100; }, 10s, &held));
+  for (const auto& s : held) EXPECT_EQ(s.qd, (std::vector<double>{0.0, 0.0})) << "seq " << s.seq;
+
+  controller = std::make_unique<Child>(realtime_process("controller", run, kDomain, {}),
+                                       std::map<std::string, std::string>{}, dir.file("controller2.log"));
+  std::vector<msg::Event> after;
+  ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kSafeModeExit; }, 30s, &after))
+      << read_file(dir.file("plant.log")) << read_file(dir.file("controller2.log"));
+  for (const auto& e : after) EXPECT_NE(e.kind, msg::EventKind::kSafeModeEnter) << "a second entry while the controller was gone";
+  std::uint64_t resumed_at = 0;
+  std::vector<double> errors[2];  // |q_d − q| over the second second after the restart
+  ASSERT_TRUE(wait_for(*states, [&](const msg::JointState& s) {
+    if (!resumed_at) resumed_at = s.seq;
+    if (s.seq >= resumed_at + 1000) {
+      const double t = static_cast<double>(s.seq) * kPeriod;
+      for (int i = 0; i < 2; ++i) errors[i].push_back(std::abs(0.5 * std::sin(t) - s.q[static_cast<std::size_t>(i)]));
+    }
+    return s.seq >= resumed_at + 2000;
+  }, 60s));
+  // Tracking resumed: the hold lasted seconds, so the restart error is up to 1 rad; computed
+  // torque (λ = 5 /s) brings it below 0.05 rad within a second. The median over that second:
+  // a stall-braked period or a lost state (best-effort) does not move it.
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_FALSE(errors[i].empty());
+    std::nth_element(errors[i].begin(), errors[i].begin() + errors[i].size() / 2, errors[i].end());
+    EXPECT_LT(errors[i][errors[i].size() / 2], 0.05) << "joint " << i;
+  }
+  plant.signal(SIGTERM);
+  controller->signal(SIGTERM);
+  EXPECT_EQ(plant.wait(20), 0);
+  EXPECT_EQ(controller->wait(20), 0);
 }
 
 TEST(RealtimeFailure, NanStateGetsNoCommand) {

@@ -52,6 +52,7 @@ struct ArmNodeStats {
   std::uint64_t commands_applied = 0;
   std::uint64_t commands_dropped = 0;  ///< by fault injection
   std::uint64_t commands_stale = 0;    ///< answered an older state (lockstep) — ignored
+  std::uint64_t states_resent = 0;     ///< lockstep: an unanswered state sent again
   // Realtime only: state publish → command arrival, and period jitter, in ns.
   std::vector<std::int64_t> latency_ns;
   std::vector<std::int64_t> period_error_ns;

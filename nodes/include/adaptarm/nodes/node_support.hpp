@@ -17,9 +17,11 @@ namespace adaptarm::nodes {
 struct StackSettings {
   transport::ClockMode mode = transport::ClockMode::kLockstep;
   double control_period = 1e-3;  ///< s
-  /// Lockstep: a peer silent for this long (wall time) is treated as gone (deadline missed).
-  /// Realtime deadlines are multiples of the period (SPEC §4).
-  double lockstep_deadline_s = 0.5;
+  /// Lockstep: a controller that answered none of the plant's re-sends of a state for this long
+  /// (wall time) is gone (deadline missed, safe mode): the loop's heartbeat, not a data gap, so
+  /// lost samples and link cuts shorter than this only make the plant wait. Realtime deadlines
+  /// are multiples of the period (SPEC §4).
+  double lockstep_deadline_s = 2.0;
 };
 
 /// The QoS of `topic` in this stack: SPEC §4 defaults, with the lockstep deadline on the loop
@@ -32,6 +34,14 @@ transport::QosProfile stack_qos(std::string_view topic, const StackSettings& sta
 /// recorder whose reader matched a moment after the writer still gets the run from step 0
 /// (volatile readers — controller, plant, supervisor — never get old samples).
 transport::QosProfile recorded_qos(std::string_view topic, const StackSettings& stack);
+
+/// For the loop's own readers of joint_state (controller) and joint_command (plant): in lockstep
+/// best-effort (matching the reliable writers), because the loop repairs a lost sample itself —
+/// the plant re-sends an unanswered state, the controller answers it with its cached command,
+/// both deduplicated by seq — in about a millisecond, where a reliable reader would hold every
+/// later sample back until the middleware's heartbeat/NACK cycle repaired the gap (tens to
+/// hundreds of ms per lost packet on a lossy link). Recorder and supervisor stay reliable.
+transport::QosProfile loop_reader_qos(std::string_view topic, const StackSettings& stack);
 
 inline Eigen::VectorXd to_eigen(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
