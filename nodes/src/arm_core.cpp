@@ -298,10 +298,9 @@ void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
   }
   // Samples still unacknowledged (a recorder a few steps behind) die with the writer: flush
   // the per-step topics before going (bounded: a reader that left never acknowledges).
-  if (!state_pub_->wait_for_acknowledgments(std::chrono::seconds(1)) ||
-      !truth_pub_->wait_for_acknowledgments(std::chrono::seconds(1)) ||
-      (ros2_pub_ && !ros2_pub_->wait_for_acknowledgments(std::chrono::seconds(1)))) {
-    log_->warn("joint_state/plant_truth/rt/joint_states not acknowledged by every reader within 1 s");
+  if (!flush_writers(state_pub_.get(), truth_pub_.get(), ros2_pub_.get())) {
+    log_->warn("joint_state/plant_truth/rt/joint_states not acknowledged by every reader within {} s",
+               kEndOfRunFlush.count() / 1000.0);
   }
   log_->info(
       "stopped at step {}: {} commands applied, {} deadline misses, {} held, {} safe-mode entries, {} dropped, {} stale",

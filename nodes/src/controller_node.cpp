@@ -267,9 +267,9 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     }
   }
   // As the plant: what a recorder has not acknowledged yet would die with the writers.
-  if (!s.command_pub->wait_for_acknowledgments(std::chrono::seconds(1)) ||
-      !s.status_pub->wait_for_acknowledgments(std::chrono::seconds(1))) {
-    s.log->warn("joint_command/controller_status not acknowledged by every reader within 1 s");
+  if (!flush_writers(s.command_pub.get(), s.status_pub.get())) {
+    s.log->warn("joint_command/controller_status not acknowledged by every reader within {} s",
+                kEndOfRunFlush.count() / 1000.0);
   }
   s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} stale states, {} params accepted, {} refused",
               s.stats.commands, s.stats.invalid_states, s.stats.resent, s.stats.stale_states, s.stats.params_accepted,

@@ -90,6 +90,10 @@ class SampleQueue {
 // ~10 s of lockstep steps of all per-step topics: the writer thread only falls that far behind
 // when the disk or the core is gone.
 constexpr std::size_t kQueueCapacity = 1 << 16;
+// After run_end: stop once every topic was quiet this long and the run's last state is in...
+constexpr auto kQuietAfterRunEnd = std::chrono::milliseconds(300);
+// ...or, short of it, once nothing at all arrived for this long (a writer that left).
+constexpr auto kStalledAfterRunEnd = std::chrono::seconds(3);
 
 }  // namespace
 
@@ -121,6 +125,9 @@ struct RecorderNode::Impl {
   std::mutex counter_mutex;
   std::unordered_map<std::string, std::uint64_t> receive_counters;  // topics without a seq field
   std::atomic<bool> run_ended{false};
+  std::atomic<std::uint64_t> run_last_seq{0};   // run_end's value: the run's last state
+  std::atomic<std::uint64_t> newest_state{0};   // highest joint_state seq received
+  bool records_states = false;
   std::atomic<std::uint64_t> received{0};
 
   Impl(RecorderNodeConfig c, transport::Participant& p)
@@ -144,7 +151,9 @@ struct RecorderNode::Impl {
       // offset, else a per-topic receive counter.
       const std::optional<std::size_t> seq_at = transport::cdr_seq_offset("adaptarm::msg::" + type);
       const bool is_event = suffix == transport::topics::kEvent;
-      callbacks.on_sample = [this, topic, topic_index, seq_at, is_event](const transport::RawSample& s) {
+      const bool is_state = suffix == transport::topics::kJointState;
+      records_states = records_states || is_state;
+      callbacks.on_sample = [this, topic, topic_index, seq_at, is_event, is_state](const transport::RawSample& s) {
         std::uint64_t seq = 0;
         if (seq_at && s.size >= *seq_at + sizeof(std::uint64_t)) {
           seq = read_u64_le(s.data + *seq_at);
@@ -155,9 +164,17 @@ struct RecorderNode::Impl {
         queue.push(topic_index, seq, static_cast<std::uint64_t>(s.reception_timestamp_ns),
                    static_cast<std::uint64_t>(s.source_timestamp_ns), s.data, s.size);
         received.fetch_add(1);
+        if (is_state) {
+          std::uint64_t newest = newest_state.load();
+          while (seq > newest && !newest_state.compare_exchange_weak(newest, seq)) {
+          }
+        }
         if (is_event) {
           msg::Event e;
-          if (transport::cdr_decode(s.data, s.size, e) && e.kind == msg::EventKind::kRunEnd) run_ended = true;
+          if (transport::cdr_decode(s.data, s.size, e) && e.kind == msg::EventKind::kRunEnd) {
+            run_last_seq = e.value > 0 ? static_cast<std::uint64_t>(e.value) : 0;
+            run_ended = true;
+          }
         }
       };
       transport::QosProfile qos = recorded_qos(suffix, cfg.stack);
@@ -219,8 +236,20 @@ int RecorderNode::run(const std::atomic<bool>& stop) {
       last_change = Clock::now();
     }
     // After run_end, keep listening until the topics fall quiet: samples of other topics
-    // published before run_end may still be in flight (no ordering across topics).
-    if (s.cfg.stop_on_run_end && s.run_ended && Clock::now() - last_change > std::chrono::milliseconds(300)) break;
+    // published before run_end may still be in flight (no ordering across topics). A reader
+    // still behind the run's last state (it lost samples and waits for their repair, or it is
+    // slower than a lockstep loop) goes on while samples keep coming.
+    if (s.cfg.stop_on_run_end && s.run_ended) {
+      const auto quiet = Clock::now() - last_change;
+      const bool whole_run = !s.records_states || s.newest_state >= s.run_last_seq;
+      if (quiet > kQuietAfterRunEnd && whole_run) break;
+      if (quiet > kStalledAfterRunEnd) {
+        s.log->warn("run ended at state {}, but the recording has states only up to {}: nothing arrived for {} s",
+                    s.run_last_seq.load(), s.newest_state.load(),
+                    std::chrono::duration_cast<std::chrono::seconds>(kStalledAfterRunEnd).count());
+        break;
+      }
+    }
   }
   s.subs.clear();  // no callback runs after this
   s.stop_writer();  // after it drained the queue

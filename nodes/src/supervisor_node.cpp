@@ -149,7 +149,9 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   if (ended) {
     s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops)", s.cfg.scenario.name, s.stats.last_seq,
                 s.stats.states, s.stats.estops);
-    s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.stats.last_seq), s.cfg.scenario.name);
+    // value: the last state's seq, so a recorder knows when it has the whole run.
+    s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.stats.last_seq), s.cfg.scenario.name, -1,
+                     static_cast<double>(s.stats.last_seq));
     if (!s.events.flush(std::chrono::seconds(2))) s.log->warn("run_end not acknowledged by every reader within 2 s");
   }
   return 0;

@@ -1,6 +1,7 @@
 #pragma once
 // What every node shares: the stack settings, message <-> Eigen conversion, events, shutdown.
 #include <Eigen/Core>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -52,6 +53,24 @@ inline std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), 
 std::uint64_t step_stamp_ns(std::uint64_t seq, double period);
 /// CLOCK_MONOTONIC now, in ns (the realtime stack clock).
 std::uint64_t monotonic_ns();
+
+/// Before a node exits, what its readers have not acknowledged yet dies with its writers: a
+/// recorder thousands of steps behind a lockstep loop on a loaded machine (a secure one decrypts
+/// every sample), or one waiting for a repair. Waits for each writer (null: skipped) within one
+/// shared bound, below `launch`'s 5 s grace; a reader that left never acknowledges. True when
+/// every writer was acknowledged.
+inline constexpr std::chrono::milliseconds kEndOfRunFlush{4000};
+template <class... Writers>
+bool flush_writers(Writers*... writers) {
+  using Clock = std::chrono::steady_clock;
+  const auto end = Clock::now() + kEndOfRunFlush;
+  auto left = [&] {
+    return std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()));
+  };
+  bool all = true;
+  ((all = (writers == nullptr || writers->wait_for_acknowledgments(left())) && all), ...);
+  return all;
+}
 
 /// Publishes events with a per-source sequence number.
 class EventPublisher {
