@@ -117,11 +117,34 @@ void GaussianLayer::set_widths(const Eigen::VectorXd& widths) {
   for (Eigen::Index j = 0; j < widths.size(); ++j)
     detail::require_positive("gaussian.widths[" + std::to_string(j) + "]", widths[j]);
   widths_ = widths;
+  exponent_scale_ = (-0.5 * widths_.array().square().inverse()).matrix();
+}
+
+int GaussianLayer::slice_of(const GaussianLayer& other, int input_offset) const {
+  const auto same_node = [&](int j, int o) {
+    if (widths_[j] != other.widths_[o]) return false;
+    const int a = axes_[j];
+    if (a >= 0)
+      return other.axes_[o] == a + input_offset && centres_(a, j) == other.centres_(a + input_offset, o);
+    return input_offset == 0 && inputs() == other.inputs() && other.axes_[o] == -1 &&
+           centres_.col(j) == other.centres_.col(o);
+  };
+  for (int offset = 0; offset + nodes() <= other.nodes(); ++offset) {
+    int j = 0;
+    while (j < nodes() && same_node(j, offset + j)) ++j;
+    if (j == nodes()) return offset;
+  }
+  return -1;
 }
 
 void GaussianLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const {
   h.resize(nodes());
-  for (int j = 0; j < nodes(); ++j) h[j] = std::exp(-distance2(x, j) / (2 * widths_[j] * widths_[j]));
+  for (int j = 0; j < nodes(); ++j) {
+    const int a = axes_[j];
+    const double d = a >= 0 ? x[a] - centres_(a, j) : 0;
+    h[j] = (a >= 0 ? d * d : (x - centres_.col(j)).squaredNorm()) * exponent_scale_[j];
+  }
+  h = h.array().exp();  // Eigen's packet exp: two units per instruction, within an ulp of std::exp
 }
 
 void GaussianLayer::output_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& h,
@@ -153,6 +176,7 @@ void GaussianLayer::apply_gradient(const Eigen::MatrixXd& d_centres,
     widths_[j] = std::max(widths_[j], width_min);
     centres_.col(j) = centres_.col(j).cwiseMax(box_low).cwiseMin(box_high);
   }
+  exponent_scale_ = (-0.5 * widths_.array().square().inverse()).matrix();
 }
 
 // ---------------------------------------------------------------------------------------------

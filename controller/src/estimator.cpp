@@ -11,7 +11,15 @@ Estimator::Estimator(int dof) : dof_(dof) {
 }
 
 void Estimator::reset() {
-  for (auto& set : weight_sets_) set.weights = set.initial;
+  for (auto& set : weight_sets_) {
+    set.weights = set.initial;
+    refresh_norms(set);
+  }
+}
+
+void Estimator::refresh_norms(WeightSet& set) {
+  set.column_norm2 = set.weights.colwise().squaredNorm().transpose();
+  set.steps_since_refresh = 0;
 }
 
 const WeightSet& Estimator::weight_set(int index) const {
@@ -31,22 +39,30 @@ void check_shape(const WeightSet& set, const Eigen::MatrixXd& m, const char* wha
 void Estimator::set_weights(int index, const Eigen::MatrixXd& weights) {
   check_shape(weight_set(index), weights, "weights");
   weight_sets_[index].weights = weights;
+  refresh_norms(weight_sets_[index]);
 }
 
 void Estimator::set_reference_weights(int index, const Eigen::MatrixXd& reference) {
   check_shape(weight_set(index), reference, "reference");
   weight_sets_[index].reference = reference;
+  weight_sets_[index].reference_is_zero = reference.isZero(0);
 }
 
 double Estimator::weight_lyapunov() const {
   double total = 0;
   for (const auto& set : weight_sets_) {
     if (!(set.gain > 0)) continue;
+    if (set.reference_is_zero) {
+      total += set.column_norm2.cwiseQuotient(set.column_gain).sum() / set.gain;
+      continue;
+    }
     for (Eigen::Index c = 0; c < set.weights.cols(); ++c)
       total += (set.reference.col(c) - set.weights.col(c)).squaredNorm() / (set.gain * set.column_gain[c]);
   }
   return 0.5 * total;
 }
+
+double Estimator::weight_norm(int index) const { return std::sqrt(weight_set(index).column_norm2.sum()); }
 
 int Estimator::add_weight_set(std::string name, int nodes, int outputs, double initial,
                               double gain) {
@@ -60,6 +76,7 @@ int Estimator::add_weight_set(std::string name, int nodes, int outputs, double i
   set.gain = gain;
   set.column_gain = Eigen::VectorXd::Ones(outputs);
   set.column_bound = Eigen::VectorXd::Constant(outputs, INFINITY);
+  refresh_norms(set);
   weight_sets_.push_back(std::move(set));
   return static_cast<int>(weight_sets_.size()) - 1;
 }
@@ -75,26 +92,49 @@ void Estimator::set_row_gains(int index, const Eigen::VectorXd& joint_gain, int 
 
 void Estimator::bound_columns(WeightSet& set) {
   for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
-    const double norm = set.weights.col(c).norm();
-    if (norm > set.column_bound[c]) set.weights.col(c) *= set.column_bound[c] / norm;
+    const double norm2 = set.weights.col(c).squaredNorm();
+    const double bound = set.column_bound[c];
+    if (norm2 > bound * bound) {
+      set.weights.col(c) *= bound / std::sqrt(norm2);
+      set.column_norm2[c] = bound * bound;
+    } else {
+      set.column_norm2[c] = norm2;
+    }
   }
+  set.steps_since_refresh = 0;
 }
 
 void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
-                                  const Eigen::VectorXd& grad, double leak, double dt,
-                                  double rate_scale) {
+                                  const Eigen::VectorXd& grad, const Eigen::VectorXd& projection,
+                                  double leak, double dt, double rate_scale) {
   WeightSet& set = weight_sets_[index];
   const double rate = dt * set.gain * rate_scale;
   if (rate == 0) return;
+  const double basis2 = basis.squaredNorm();
+  const bool refresh = ++set.steps_since_refresh >= kNormRefreshSteps;
   for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
     const double column_rate = rate * set.column_gain[c];
     // Gradient explicit; leakage implicit, Ŵ_{k+1} = (Ŵ_k + dt Φ h g)/(1 + dt Φ leak): a
     // contraction for every dt Φ leak ≥ 0, where the explicit factor 1 − dt Φ leak flips the
     // sign of the weights past 1 and amplifies them.
-    set.weights.col(c) += (column_rate * grad[c]) * basis;
-    if (leak > 0) set.weights.col(c) /= 1 + column_rate * leak;
+    const double step = column_rate * grad[c];
+    const double shrink = 1 / (1 + column_rate * leak);
+    auto column = set.weights.col(c);
+    column = (column + step * basis) * shrink;
+    // ‖shrink (w + step h)‖² = shrink² (‖w‖² + 2 step wᵀh + step² ‖h‖²), wᵀh = projection_c.
+    double& norm2 = set.column_norm2[c];
+    norm2 = std::max(0.0, shrink * shrink * (norm2 + step * (2 * projection[c] + step * basis2)));
+    // The kept norm is exact to ≲ kNormRefreshSteps·4ε relative: a column it places within
+    // 1e-9 of its ball's edge gets the exact norm and, if outside, the projection.
+    const double bound2 = set.column_bound[c] * set.column_bound[c];
+    if (!refresh && !(norm2 > bound2 * (1 - 1e-9))) continue;
+    norm2 = column.squaredNorm();
+    if (norm2 > bound2) {
+      column *= set.column_bound[c] / std::sqrt(norm2);
+      norm2 = bound2;
+    }
   }
-  bound_columns(set);
+  if (refresh) set.steps_since_refresh = 0;
 }
 
 void Estimator::integrate_joint_weights(int index, const Eigen::MatrixXd& basis,

@@ -8,12 +8,12 @@ namespace adaptarm::control {
 namespace {
 constexpr const char* kPartNames[4] = {"mass", "coriolis", "gravity", "friction"};
 
-// Cyclic Jacobi eigen-decomposition of the symmetric `a`: on return a is diagonal (the
-// eigenvalues) and a_in = v diag(a) vᵀ. Allocation-free (Eigen's solver allocates inside
-// compute()); n ≤ 16 and it only runs when M̂ left the band.
+// Cyclic Jacobi eigen-decomposition of the symmetric `a`, accumulating the rotations into `v`
+// (identity for a cold start): on return a is diagonal (the eigenvalues) and
+// v_in a_in v_inᵀ = v diag(a) vᵀ. Allocation-free (Eigen's solver allocates inside compute());
+// n ≤ 16 and it only runs when M̂ straddles an edge of the band.
 void jacobi_eigen(Eigen::MatrixXd& a, Eigen::MatrixXd& v) {
   const Eigen::Index n = a.rows();
-  v.setIdentity();
   for (int sweep = 0; sweep < 64; ++sweep) {
     double off = 0;
     for (Eigen::Index p = 0; p < n; ++p)
@@ -21,7 +21,13 @@ void jacobi_eigen(Eigen::MatrixXd& a, Eigen::MatrixXd& v) {
     if (off <= 1e-30 * (1 + a.diagonal().squaredNorm())) return;
     for (Eigen::Index p = 0; p < n; ++p)
       for (Eigen::Index q = p + 1; q < n; ++q) {
-        if (a(p, q) == 0.0) continue;
+        // An element below the rounding of both diagonal entries cannot change them: drop it
+        // (Numerical Recipes' test) instead of spending a rotation on it.
+        const double small = 100 * std::abs(a(p, q));
+        if (std::abs(a(p, p)) + small == std::abs(a(p, p)) && std::abs(a(q, q)) + small == std::abs(a(q, q))) {
+          a(p, q) = a(q, p) = 0;
+          continue;
+        }
         const double theta = (a(q, q) - a(p, p)) / (2 * a(p, q));
         const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
         const double c = 1 / std::sqrt(t * t + 1), s = t * c;
@@ -41,6 +47,15 @@ void jacobi_eigen(Eigen::MatrixXd& a, Eigen::MatrixXd& v) {
           v(k, q) = s * vkp + c * vkq;
         }
       }
+  }
+}
+
+// Modified Gram-Schmidt on the columns of v: the accumulated rotations of many warm-started
+// solves drift from orthogonality by ~ε per solve; this keeps v orthonormal to rounding.
+void orthonormalise(Eigen::MatrixXd& v) {
+  for (Eigen::Index j = 0; j < v.cols(); ++j) {
+    for (Eigen::Index i = 0; i < j; ++i) v.col(j) -= v.col(i).dot(v.col(j)) * v.col(i);
+    v.col(j).normalize();
   }
 }
 }  // namespace
@@ -78,6 +93,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
     input_[p] = Eigen::VectorXd::Zero(inputs[p]);
     basis_[p] = Eigen::VectorXd::Zero(m);
     output_grad_[p] = Eigen::VectorXd::Zero(outputs[p]);
+    elements_[p] = Eigen::VectorXd::Zero(outputs[p]);
     node_gain_[p] = Eigen::VectorXd::Zero(m);
     d_widths_[p] = Eigen::VectorXd::Zero(m);
     d_centres_[p] = Eigen::MatrixXd::Zero(inputs[p], m);
@@ -120,6 +136,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
     mass_high_ = arm.normalised_mass_max * config.mass_bound_margin;
   }
   mass_work_ = Eigen::MatrixXd::Zero(n, n);
+  mass_scaled_ = Eigen::MatrixXd::Zero(n, n);
   mass_projected_ = Eigen::MatrixXd::Zero(n, n);
   eigenvalues_ = Eigen::VectorXd::Zero(n);
   eigenvectors_ = Eigen::MatrixXd::Identity(n, n);
@@ -127,27 +144,56 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   coriolis_hat_ = Eigen::MatrixXd::Zero(n, n);
   gravity_hat_ = Eigen::VectorXd::Zero(n);
   friction_hat_ = Eigen::VectorXd::Zero(n);
-  elements_ = Eigen::VectorXd::Zero(n * n);
+
+  // Layers with the same nodes on the same inputs (by default Ĝ's and M̂'s, both on q̄; F̂'s
+  // and the q̄̇ half of Ĉ's) share one evaluation: half the exponentials, bit-identical.
+  struct Candidate { int part, source, input_offset; };
+  for (const Candidate c : {Candidate{kGravity, kCoriolis, 0}, Candidate{kMass, kGravity, 0},
+                            Candidate{kMass, kCoriolis, 0}, Candidate{kFriction, kCoriolis, n}}) {
+    if (shared_basis_[c.part].source >= 0) continue;
+    const int offset = layers_[c.part].slice_of(layers_[c.source], c.input_offset);
+    if (offset >= 0) shared_basis_[c.part] = {c.source, offset};
+  }
 }
 
 void RbfStructured::project_mass_estimate() {
   const int n = dof();
-  // Â = D^{-1/2} sym(M̂) D^{-1/2}; inside the band when both Â − αI and βI − Â factor.
+  // Â = D^{-1/2} sym(M̂) D^{-1/2}. Four Cholesky tests (each ≈ n³/3 flops) settle the common
+  // cases without an eigen-solve: inside the band when Â − αI and βI − Â are positive definite;
+  // wholly below (αI − Â ≻ 0: every eigenvalue < α) or wholly above (Â − βI ≻ 0) the projection
+  // is exactly αI or βI. Only a straddling Â needs the eigenvectors.
   mass_projected_ = 0.5 * (mass_hat_ + mass_hat_.transpose());
-  mass_work_.noalias() = inverse_sqrt_inertia_.asDiagonal() * mass_projected_ * inverse_sqrt_inertia_.asDiagonal();
-  mass_work_.diagonal().array() -= mass_low_;
-  llt_.compute(mass_work_);
-  bool inside = llt_.info() == Eigen::Success;
-  if (inside) {
-    mass_work_.diagonal().array() += mass_low_ - mass_high_;
-    mass_work_ *= -1;
+  mass_scaled_.noalias() = inverse_sqrt_inertia_.asDiagonal() * mass_projected_ * inverse_sqrt_inertia_.asDiagonal();
+  const auto positive_definite_shifted = [&](double sign, double shift) {  // sign·Â − shift·I ≻ 0?
+    mass_work_ = sign * mass_scaled_;
+    mass_work_.diagonal().array() -= shift;
     llt_.compute(mass_work_);
-    inside = llt_.info() == Eigen::Success;
+    return llt_.info() == Eigen::Success;
+  };
+  // Gershgorin discs first (O(n²)): every eigenvalue lies in [a_ii − r_i, a_ii + r_i].
+  double disc_low = INFINITY, disc_high = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    const double radius = mass_scaled_.col(i).cwiseAbs().sum() - std::abs(mass_scaled_(i, i));
+    disc_low = std::min(disc_low, mass_scaled_(i, i) - radius);
+    disc_high = std::max(disc_high, mass_scaled_(i, i) + radius);
   }
-  if (!inside) {  // nearest matrix of the band (Frobenius, in the scaled coordinates)
-    mass_work_.noalias() = inverse_sqrt_inertia_.asDiagonal() * mass_projected_ * inverse_sqrt_inertia_.asDiagonal();
-    jacobi_eigen(mass_work_, eigenvectors_);
-    eigenvalues_ = mass_work_.diagonal().cwiseMax(mass_low_).cwiseMin(mass_high_);
+  const bool inside = (disc_low > mass_low_ && disc_high < mass_high_) ||
+                      (disc_high > mass_low_ && disc_low < mass_high_ &&
+                       positive_definite_shifted(1, mass_low_) && positive_definite_shifted(-1, -mass_high_));
+  if (inside) {
+    // P(M̂) = sym(M̂)
+  } else if (disc_high < mass_low_ || positive_definite_shifted(-1, -mass_low_)) {
+    mass_projected_ = (mass_low_ * sqrt_inertia_.array().square()).matrix().asDiagonal();
+  } else if (disc_low > mass_high_ || positive_definite_shifted(1, mass_high_)) {
+    mass_projected_ = (mass_high_ * sqrt_inertia_.array().square()).matrix().asDiagonal();
+  } else {  // nearest matrix of the band (Frobenius, in the scaled coordinates)
+    // Warm start from the last eigenvectors: M̂ moves little per step, so Vᵀ Â V is nearly
+    // diagonal and the sweeps converge in one or two instead of a cold start's six to eight.
+    orthonormalise(eigenvectors_);
+    mass_work_.noalias() = mass_scaled_ * eigenvectors_;
+    mass_scaled_.noalias() = eigenvectors_.transpose() * mass_work_;
+    jacobi_eigen(mass_scaled_, eigenvectors_);
+    eigenvalues_ = mass_scaled_.diagonal().cwiseMax(mass_low_).cwiseMin(mass_high_);
     // V Λ Vᵀ in two plain products (a nested product expression would allocate a temporary).
     mass_projected_.noalias() = eigenvectors_ * eigenvalues_.asDiagonal();
     mass_work_.noalias() = mass_projected_ * eigenvectors_.transpose();
@@ -156,13 +202,19 @@ void RbfStructured::project_mass_estimate() {
   // Minimum-norm weight change that makes the network output the projected M̂ at this q:
   // Ŵ_M[:, c] += h_M Δ_c/‖h_M‖², so the raw estimate cannot wind up outside the band where
   // the arm is.
+  // ‖w + (Δ/‖h‖²) h‖² = ‖w‖² + 2 (Δ/‖h‖²) wᵀh + Δ²/‖h‖² keeps the column norms, and wᵀh
+  // becomes the projected element.
   const double h2 = basis_[kMass].squaredNorm();
   if (h2 > 1e-12) {
-    auto& weights = weight_sets_[kMass].weights;
+    WeightSet& set = weight_sets_[kMass];
     for (int k = 0; k < n; ++k)
       for (int l = 0; l < n; ++l) {
         const double delta = mass_projected_(k, l) - mass_hat_(k, l);
-        if (delta != 0) weights.col(k * n + l) += (delta / h2) * basis_[kMass];
+        if (delta == 0) continue;
+        const int c = k * n + l;
+        set.weights.col(c) += (delta / h2) * basis_[kMass];
+        set.column_norm2[c] = std::max(0.0, set.column_norm2[c] + delta * (2 * elements_[kMass][c] + delta) / h2);
+        elements_[kMass][c] += delta;
       }
   }
   mass_hat_ = mass_projected_;
@@ -175,18 +227,24 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   input_[kFriction] = signals.qd.cwiseProduct(velocity_scale_);
   input_[kMass] = input_[kGravity];
   input_[kCoriolis] << input_[kGravity], input_[kFriction];
-  for (int p = 0; p < 4; ++p) layers_[p].evaluate(input_[p], basis_[p]);
+  for (const int p : {kCoriolis, kGravity, kMass, kFriction}) {  // a shared basis after its source
+    const SharedBasis& shared = shared_basis_[p];
+    if (shared.source >= 0 && !layers_moved_)
+      basis_[p] = basis_[shared.source].segment(shared.node_offset, basis_[p].size());
+    else
+      layers_[p].evaluate(input_[p], basis_[p]);
+  }
 
   // Element (k, l) of M̂ and Ĉ is column k n + l of its weight set.
-  elements_.noalias() = weight_sets_[kMass].weights.transpose() * basis_[kMass];
+  for (int p = 0; p < 4; ++p) elements_[p].noalias() = weight_sets_[p].weights.transpose() * basis_[p];
   for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) mass_hat_(k, l) = elements_[k * n + l];
+    for (int l = 0; l < n; ++l) mass_hat_(k, l) = elements_[kMass][k * n + l];
   if (project_mass_) project_mass_estimate();
-  elements_.noalias() = weight_sets_[kCoriolis].weights.transpose() * basis_[kCoriolis];
   for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) coriolis_hat_(k, l) = elements_[k * n + l];
-  gravity_hat_.noalias() = weight_sets_[kGravity].weights.transpose() * basis_[kGravity];
-  friction_hat_.noalias() = weight_sets_[kFriction].weights.transpose() * basis_[kFriction];
+    for (int l = 0; l < n; ++l) coriolis_hat_(k, l) = elements_[kCoriolis][k * n + l];
+  gravity_hat_ = elements_[kGravity];
+  friction_hat_ = elements_[kFriction];
+  elements_fresh_ = true;
 
   f_hat = gravity_hat_ + friction_hat_;
   f_hat.noalias() += mass_hat_ * signals.qdd_r;
@@ -215,12 +273,18 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
     rate_scale = 1 / (1 + config_.normalisation * regressor);
   }
   const double s_norm = s.norm();
+  // Ŵᵀh of the weights about to be stepped (the column-norm update needs it): estimate()'s,
+  // unless the estimator is driven without one in between.
+  if (!elements_fresh_)
+    for (int p = 0; p < 4; ++p) elements_[p].noalias() = weight_sets_[p].weights.transpose() * basis_[p];
+  elements_fresh_ = false;
+  if (config_.adapt_centres) layers_moved_ = true;
   for (int p = 0; p < 4; ++p) {
     if (config_.adapt_centres) {  // gradient of sᵀ f̂ w.r.t. centres/widths, with the old Ŵ
       node_gain_[p].noalias() = weight_sets_[p].weights * output_grad_[p];
       layers_[p].output_gradient(input_[p], basis_[p], node_gain_[p], d_centres_[p], d_widths_[p]);
     }
-    integrate_weights(p, basis_[p], output_grad_[p], config_.leakage * s_norm, dt, rate_scale);
+    integrate_weights(p, basis_[p], output_grad_[p], elements_[p], config_.leakage * s_norm, dt, rate_scale);
     if (config_.adapt_centres)
       layers_[p].apply_gradient(d_centres_[p], d_widths_[p], config_.centre_rate,
                                 config_.width_rate, dt, config_.width_min, box_low_[p],
@@ -231,6 +295,9 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
 void RbfStructured::reset() {
   Estimator::reset();
   for (int p = 0; p < 4; ++p) layers_[p] = initial_layers_[p];
+  layers_moved_ = false;
+  elements_fresh_ = false;
+  eigenvectors_.setIdentity();  // a reset estimator repeats a fresh one's run
 }
 
 ModelNorms RbfStructured::model_norms() const {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <random>
+#include <utility>
 
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/controller/estimators.hpp"
@@ -187,10 +188,23 @@ TEST(StructuredProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSignals
       signals.s[i] = k < 1000 ? 0.5 * signals.qdd_r[i] : 50 * uniform(random);
     }
     signals.s_adapt = signals.s;
+    // The projection computed independently: a cold eigen-solve of the raw M̂ = Ŵ_Mᵀ h_M(q̄),
+    // q̄ = q/range (centre 0), eigenvalues clamped to the band.
+    Eigen::VectorXd h;
+    std::as_const(estimator).layer(RbfStructured::kMass).evaluate(signals.q.cwiseQuotient(arm.position_range), h);
+    const Eigen::VectorXd raw = estimator.weight_set(RbfStructured::kMass).weights.transpose() * h;
+    Eigen::MatrixXd expected(n, n);
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) expected(r, c) = 0.5 * (raw[r * n + c] + raw[c * n + r]) * scale[r] * scale[c];
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> cold(expected);
+    expected = cold.eigenvectors() * cold.eigenvalues().cwiseMax(low).cwiseMin(high).asDiagonal() *
+               cold.eigenvectors().transpose();
+    expected = scale.cwiseInverse().asDiagonal() * expected * scale.cwiseInverse().asDiagonal();
     estimator.estimate(signals, f_hat);
     ASSERT_TRUE(f_hat.allFinite());
     const Eigen::MatrixXd& m = estimator.mass_estimate();
     ASSERT_LT((m - m.transpose()).norm(), 1e-9 * (1 + m.norm()));
+    ASSERT_LT((m - expected).norm(), 1e-9 * expected.norm()) << "step " << k;
     const Eigen::MatrixXd scaled = scale.asDiagonal() * m * scale.asDiagonal();
     const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled).eigenvalues();
     worst_low = std::min(worst_low, eig.minCoeff());
@@ -200,12 +214,49 @@ TEST(StructuredProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSignals
       const WeightSet& set = estimator.weight_set(p);
       for (Eigen::Index col = 0; col < set.weights.cols(); ++col)
         ASSERT_LE(set.weights.col(col).norm(), set.column_bound[col] * (1 + 1e-12)) << set.name << col;
+      // The incrementally kept column norms (ball test, telemetry) track the weights.
+      const Eigen::VectorXd exact = set.weights.colwise().squaredNorm().transpose();
+      ASSERT_LT((set.column_norm2 - exact).cwiseAbs().maxCoeff(), 1e-9 * (1 + exact.maxCoeff())) << set.name;
     }
   }
   EXPECT_GE(worst_low, low * (1 - 1e-9));
   EXPECT_LE(worst_high, high * (1 + 1e-9));
   // The adversary did push: the band's upper edge was reached (else the test proves nothing).
   EXPECT_GT(worst_high, 0.9 * high);
+}
+
+// The column norms the laws keep incrementally (ball test, telemetry ‖Ŵ‖ and V) follow the
+// weights through leakage, the M̂ projection's weight correction and the balls, past several
+// exact refreshes.
+TEST(StructuredProjection, KeptColumnNormsTrackTheWeights) {
+  const int n = 7;
+  RbfStructuredConfig config;
+  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 2e4;
+  config.leakage = 0.3;
+  RbfStructured estimator(n, config, synthetic_arm(n));
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  FrameSignals signals(n);
+  Eigen::VectorXd f_hat(n);
+  for (int k = 0; k < 3 * Estimator::kNormRefreshSteps + 17; ++k) {
+    for (int i = 0; i < n; ++i) {
+      signals.q[i] = 2 * uniform(random);
+      signals.qd[i] = 3 * uniform(random);
+      signals.qdd_r[i] = 50 * uniform(random);
+      signals.qd_r[i] = 5 * uniform(random);
+      signals.s[i] = 2 * uniform(random);
+    }
+    signals.s_adapt = signals.s;
+    estimator.estimate(signals, f_hat);
+    estimator.adapt(signals, 1e-3);
+    for (int p = 0; p < estimator.weight_set_count(); ++p) {
+      const WeightSet& set = estimator.weight_set(p);
+      const Eigen::VectorXd exact = set.weights.colwise().squaredNorm().transpose();
+      ASSERT_LT((set.column_norm2 - exact).cwiseAbs().maxCoeff(), 1e-9 * (1e-12 + exact.maxCoeff()))
+          << set.name << " step " << k;
+      ASSERT_NEAR(estimator.weight_norm(p), set.weights.norm(), 1e-9 * set.weights.norm());
+    }
+  }
 }
 
 // Per-row inertia scaling: row k of every set adapts with Φ·m_k, so from the same s a joint of

@@ -32,7 +32,7 @@ TEST_P(NoAllocation, StepDoesNotAllocate) {
   config.frame.effort_limit = {0.5};  // the anti-windup branch too
   config.rbf_structured.adapt_centres = true;  // cover the gradient laws too
   config.rbf_structured.normalisation = 1.0;
-  // An arm whose band the zero initial M̂ lies outside: the projection's eigen path runs.
+  // An arm whose band the zero initial M̂ lies below: the projection's clamp path runs.
   config.arm.lightest_inertia = config.arm.effective_inertia = Eigen::VectorXd::LinSpaced(n, 1.0, 0.01);
   config.arm.position_centre = Eigen::VectorXd::Zero(n);
   config.arm.position_range = config.arm.velocity_range = Eigen::VectorXd::Ones(n);
@@ -47,6 +47,15 @@ TEST_P(NoAllocation, StepDoesNotAllocate) {
   Eigen::VectorXd tau(n);
   Eigen::internal::set_is_malloc_allowed(false);
   StepStatus status = StepStatus::Ok;
+  for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(status, StepStatus::Ok);
+
+  // Constant initial weights: M̂ ∝ 11ᵀ (one large eigenvalue, the others 0) straddles the band
+  // on n ≥ 2, so the warm-started eigen-solve runs.
+  config.rbf_structured.initial_weight = 1.0;
+  controller = make_controller(config, n);
+  Eigen::internal::set_is_malloc_allowed(false);
   for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_EQ(status, StepStatus::Ok);

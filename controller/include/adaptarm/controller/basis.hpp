@@ -61,6 +61,11 @@ class GaussianLayer {
   void set_centres(const Eigen::MatrixXd& centres);
   void set_widths(const Eigen::VectorXd& widths);
 
+  /// Where this layer's nodes sit inside `other`'s, when `other`'s inputs from `input_offset`
+  /// on are this layer's inputs: the node offset o such that h(x) = h_other(x_other).segment(o, m)
+  /// exactly (same centres, widths and distance), or −1.
+  int slice_of(const GaussianLayer& other, int input_offset) const;
+
   /// h (size m) at x (size D). No allocation when h already has size m.
   void evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const;
 
@@ -82,6 +87,7 @@ class GaussianLayer {
 
   Eigen::MatrixXd centres_;  // D × m
   Eigen::VectorXd widths_;   // m
+  Eigen::VectorXd exponent_scale_;  // m, −1/(2 d_j²)
   Eigen::VectorXi axes_;     // m, −1 = full distance
 };
 

@@ -31,6 +31,12 @@ struct WeightSet {
   Eigen::VectorXd column_gain;
   /// ‖Ŵ[:, c]‖ ≤ column_bound_c after every step (projection onto the ball; default +inf).
   Eigen::VectorXd column_bound;
+  /// ‖Ŵ[:, c]‖² after the last step, kept by the laws (integrate_weights updates it in O(1) per
+  /// column from Ŵᵀh; exact again every kNormRefreshSteps steps): the ball test and the
+  /// telemetry without a pass over the weights.
+  Eigen::VectorXd column_norm2;
+  bool reference_is_zero = true;  ///< W* = 0: the Lyapunov term needs only column_norm2
+  int steps_since_refresh = 0;
 };
 
 /// Frobenius / Euclidean norms of the estimated model parts; NaN where a method has none.
@@ -71,6 +77,11 @@ class Estimator {
   /// Weight part of paper eq 20: ½ Σ_i tr(W̃_iᵀ Γ_i⁻¹ W̃_i) = ½ Σ_i Σ_c ‖W*_i − Ŵ_i‖²_c/(Φ_i μ_c),
   /// over the sets with Φ_i > 0 (Γ_i = Φ_i diag(μ)).
   double weight_lyapunov() const;
+  /// ‖Ŵ_i‖_F of set `index` from the kept column norms (telemetry; relative error ≲ 1e-12).
+  double weight_norm(int index) const;
+  /// Steps between exact recomputations of the incrementally kept norms (bounds their drift
+  /// to ~kNormRefreshSteps·ε relative).
+  static constexpr int kNormRefreshSteps = 256;
 
   /// Estimator-specific live parameters (the frame's are the Controller's).
   virtual std::vector<ParameterSpec> parameter_specs() const { return {}; }
@@ -85,20 +96,24 @@ class Estimator {
   int add_weight_set(std::string name, int nodes, int outputs, double initial, double gain);
   /// Ŵ̇ = Φ (basis gradᵀ − leak Ŵ) over dt, the gradient explicit and the leakage implicit:
   /// Ŵ ← (Ŵ + dt Φ basis gradᵀ)/(1 + dt Φ leak), stable for any dt Φ leak. One basis (nodes)
-  /// shared by all outputs, grad the output gradient (outputs). leak = k ‖s‖ (e-modification)
-  /// or σ (σ-modification).
+  /// shared by all outputs, grad the output gradient (outputs), `projection` = Ŵᵀ basis before
+  /// the step (what estimate() computed; it keeps column_norm2 without a pass over Ŵ).
+  /// leak = k ‖s‖ (e-modification) or σ (σ-modification).
   /// `rate_scale` multiplies Φ this step (the normalised gradient's 1/(1 + γN)); column c uses
   /// Φ μ_c; columns are then projected onto ‖Ŵ[:, c]‖ ≤ column_bound_c.
   void integrate_weights(int index, const Eigen::VectorXd& basis, const Eigen::VectorXd& grad,
-                         double leak, double dt, double rate_scale = 1.0);
+                         const Eigen::VectorXd& projection, double leak, double dt,
+                         double rate_scale = 1.0);
   /// Ŵ̇[:, i] = Φ μ_i (basis[:, i] s_i − leak Ŵ[:, i]), integrated as integrate_weights: one
   /// network per joint i.
   void integrate_joint_weights(int index, const Eigen::MatrixXd& basis, const Eigen::VectorXd& s,
                                double leak, double dt);
   /// column_gain of a set from per-joint μ (size n): column c gets μ[c / per_joint].
   void set_row_gains(int index, const Eigen::VectorXd& joint_gain, int columns_per_joint);
-  /// Projection of column c onto its ball.
+  /// Projection of every column onto its ball, with exact column norms.
   void bound_columns(WeightSet& set);
+  /// Exact column_norm2 of a set whose weights changed outside the laws.
+  static void refresh_norms(WeightSet& set);
 
   std::vector<WeightSet> weight_sets_;
 

@@ -34,7 +34,11 @@ class RbfStructured final : public Estimator {
   ModelNorms model_norms() const override;
 
   const GaussianLayer& layer(Part part) const { return layers_[part]; }
-  GaussianLayer& layer(Part part) { return layers_[part]; }
+  /// Writable: the layers may then differ from the ones they shared an evaluation with.
+  GaussianLayer& layer(Part part) {
+    layers_moved_ = true;
+    return layers_[part];
+  }
   /// The latest M̂ (after projection) and Ĉ (n × n), Ĝ and F̂ (n).
   const Eigen::MatrixXd& mass_estimate() const { return mass_hat_; }
   const Eigen::MatrixXd& coriolis_estimate() const { return coriolis_hat_; }
@@ -59,9 +63,9 @@ class RbfStructured final : public Estimator {
   bool project_mass_ = false;
   double mass_low_ = 0, mass_high_ = 0;
   Eigen::VectorXd inverse_sqrt_inertia_, sqrt_inertia_;
-  Eigen::MatrixXd mass_work_, mass_projected_;
+  Eigen::MatrixXd mass_work_, mass_scaled_, mass_projected_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::MatrixXd eigenvectors_;
+  Eigen::MatrixXd eigenvectors_;  // of the last eigen-solve: the next one's warm start
   Eigen::VectorXd eigenvalues_;
   GaussianLayer layers_[4];
   GaussianLayer initial_layers_[4];
@@ -70,7 +74,13 @@ class RbfStructured final : public Estimator {
   Eigen::VectorXd input_[4], basis_[4], output_grad_[4], node_gain_[4], d_widths_[4];
   Eigen::MatrixXd d_centres_[4];
   Eigen::MatrixXd mass_hat_, coriolis_hat_;
-  Eigen::VectorXd gravity_hat_, friction_hat_, elements_;
+  Eigen::VectorXd gravity_hat_, friction_hat_;
+  Eigen::VectorXd elements_[4];  // Ŵ_pᵀ h_p (M̂'s after the projection)
+  bool elements_fresh_ = false;  // elements_ are of the current weights and basis
+  // Part p's basis is basis_[source].segment(node_offset, m_p) while no layer has moved.
+  struct SharedBasis { int source = -1, node_offset = 0; };
+  SharedBasis shared_basis_[4];
+  bool layers_moved_ = false;  // centre/width adaptation ran since the last reset
 };
 
 /// Option: f̂_i = Ŵ[:, i]ᵀ h(z_i), z_i = [e_i, ė_i, q_d,i, q̇_d,i, q̈_d,i]; one layer layout
