@@ -136,7 +136,7 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
       ProgressBar bar(std::cerr);
       const auto results = sim::evaluate_grid(runs, case_names, o->jobs, std::ref(bar));
       const double wall = bar.elapsed();
-      const auto ranking = sim::rank_points(results);
+      const auto ranking = sim::rank_points(grid, results);
 
       std::ofstream(out / "tune.csv") << sim::tune_table_csv(grid, results, ranking);
       const sim::TunePoint& best = results[ranking.front()];
@@ -149,6 +149,25 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
               << o->jobs << " threads, " << wall << " s wall\n"
               << "- objective: worst joint's RMS e over t >= " << base.scenario.metrics_window_start
               << " s of the tuning run (lower is better); failed points rank last\n";
+      if (grid.robustness.enabled) {
+        std::size_t robust = 0;
+        for (std::size_t p = 0; p < n; ++p) robust += sim::robustness_failure(grid, results, p).empty() ? 1 : 0;
+        std::string margin;
+        for (const auto& k : grid.robustness.margin) margin += (margin.empty() ? "" : ", ") + k;
+        summary << "- robustness pass: every case completes, held-out worst RMS e <= " << grid.robustness.held_out_limit
+                << " rad" << (margin.empty() ? "" : ", and so does the next larger " + margin) << ": " << robust << " of "
+                << n << " points robust; robust points rank first\n";
+        if (const std::string why = sim::robustness_failure(grid, results, ranking.front()); !why.empty())
+          summary << "- no robust point: the winner below does not pass (" << why << "): extend or change the grid\n";
+        // The point the tuning score alone would pick, when the pass set it aside.
+        const auto by_score = sim::rank_points(results);
+        if (by_score.front() != ranking.front() && !results[by_score.front()].tuning().failed()) {
+          summary << "- set aside by the robustness pass: point " << by_score.front() + 1 << ": "
+                  << settings_text(config::grid_point(grid, by_score.front())) << ": worst-joint RMS e "
+                  << results[by_score.front()].tuning().worst_rms_after << " rad, but "
+                  << sim::robustness_failure(grid, results, by_score.front()) << "\n";
+        }
+      }
       if (have_winner) {
         summary << "- winner: point " << best.index + 1 << ": " << settings_text(config::grid_point(grid, best.index))
                 << ": worst-joint RMS e " << best.tuning().worst_rms_after << " rad (joint " << best.tuning().worst_joint + 1

@@ -1,6 +1,8 @@
 #include "adaptarm/config/tune_grid.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -10,6 +12,7 @@
 namespace adaptarm::config {
 namespace {
 
+using detail::Bound;
 using detail::MapReader;
 
 std::string flow_text(const YAML::Node& n) {
@@ -146,6 +149,23 @@ TuneGrid load_tune_grid(const std::string& path) {
     if (!names.insert(c.name).second) h.fail_value("name", "two held-out cases have the same name", c.name);
     h.finish();
     grid.held_out.push_back(std::move(c));
+  }
+  if (auto rob = r.optional_map("robustness")) {
+    grid.robustness.enabled = true;
+    grid.robustness.held_out_limit = rob->number("held_out_limit", Bound::Positive);
+    const YAML::Node margin = rob->has("margin") ? rob->raw("margin") : YAML::Node();
+    if (margin.IsDefined() && !margin.IsSequence()) rob->fail_value("margin", "expected a list of keys under params", flow_text(margin));
+    for (std::size_t i = 0; margin.IsDefined() && i < margin.size(); ++i) {
+      const std::string key = margin[i].IsScalar() ? margin[i].Scalar() : flow_text(margin[i]);
+      const auto param = std::find_if(grid.params.begin(), grid.params.end(), [&](const TuneParam& p) { return p.key == key; });
+      if (param == grid.params.end()) rob->fail_value("margin", "expected the name of a key under params", key);
+      for (const auto& v : param->values) {
+        if (!YAML::Load(v).IsScalar() || !std::isfinite(YAML::Load(v).as<double>(NAN)))
+          rob->fail_value("margin", "a margin param needs numeric values; " + key + " lists", v);
+      }
+      grid.robustness.margin.push_back(key);
+    }
+    rob->finish();
   }
   r.allow("description");
   r.finish();

@@ -146,6 +146,58 @@ std::vector<std::size_t> rank_points(const std::vector<TunePoint>& results) {
   return order;
 }
 
+namespace {
+// Why `p` does not pass (empty: it passes): a failed case, or a held-out case over the limit.
+std::string pass_failure(const config::TuneGrid& grid, const TunePoint& p) {
+  for (std::size_t c = 0; c < p.cases.size(); ++c) {
+    const TuneScore& s = p.cases[c];
+    if (s.failed()) return s.case_name + ": " + s.failure;
+    if (c > 0 && !(s.worst_rms_after <= grid.robustness.held_out_limit))
+      return s.case_name + ": worst RMS e " + fmt(s.worst_rms_after) + " rad > " + fmt(grid.robustness.held_out_limit);
+  }
+  return "";
+}
+}  // namespace
+
+std::string robustness_failure(const config::TuneGrid& grid, const std::vector<TunePoint>& results, std::size_t point) {
+  if (!grid.robustness.enabled) return "";
+  if (std::string own = pass_failure(grid, results[point]); !own.empty()) return own;
+  for (const std::string& key : grid.robustness.margin) {
+    // Mixed-radix digits, the last param fastest (config::grid_point's order).
+    std::size_t stride = 1, param = 0;
+    for (std::size_t i = grid.params.size(); i-- > 0;) {
+      if (grid.params[i].key == key) {
+        param = i;
+        break;
+      }
+      stride *= grid.params[i].values.size();
+    }
+    const auto& values = grid.params[param].values;
+    const std::size_t digit = (results[point].index / stride) % values.size();
+    const double current = as_number(values[digit]).value_or(NAN);
+    std::optional<std::size_t> next;
+    for (std::size_t j = 0; j < values.size(); ++j) {
+      const double v = as_number(values[j]).value_or(NAN);
+      if (v > current && (!next || v < *as_number(values[*next]))) next = j;
+    }
+    if (!next) return key + " = " + values[digit] + " is the largest value tried: no margin known";
+    const std::size_t neighbour = results[point].index + (*next - digit) * stride;
+    for (const TunePoint& r : results) {
+      if (r.index != neighbour) continue;
+      if (std::string f = pass_failure(grid, r); !f.empty()) return "next larger " + key + " = " + values[*next] + " fails (" + f + ")";
+    }
+  }
+  return "";
+}
+
+std::vector<std::size_t> rank_points(const config::TuneGrid& grid, const std::vector<TunePoint>& results) {
+  std::vector<std::size_t> order = rank_points(results);
+  std::vector<bool> robust(results.size());
+  for (std::size_t i = 0; i < results.size(); ++i) robust[i] = robustness_failure(grid, results, i).empty();
+  std::stable_partition(order.begin(), order.end(), [&](std::size_t i) { return robust[i] && !results[i].tuning().failed(); });
+  return order;
+}
+
 std::vector<std::string> grid_edge_notes(const config::TuneGrid& grid, std::size_t point) {
   std::vector<std::string> notes;
   const auto settings = config::grid_point(grid, point);
@@ -181,7 +233,7 @@ std::string tune_table_csv(const config::TuneGrid& grid, const std::vector<TuneP
   if (!results.empty()) {
     for (std::size_t c = 1; c < results.front().cases.size(); ++c) os << ",held_out_" << results.front().cases[c].case_name << "_rad";
   }
-  os << ",failure\n";
+  os << ",failure" << (grid.robustness.enabled ? ",robustness" : "") << '\n';
   for (std::size_t r = 0; r < ranking.size(); ++r) {
     const TunePoint& pr = results[ranking[r]];
     os << r + 1 << ',' << pr.index + 1;
@@ -195,7 +247,12 @@ std::string tune_table_csv(const config::TuneGrid& grid, const std::vector<TuneP
       os << ',' << (pr.cases[c].failed() ? "FAILED" : fmt(pr.cases[c].worst_rms_after));
       if (failure.empty() && pr.cases[c].failed()) failure = pr.cases[c].case_name + ": " + pr.cases[c].failure;
     }
-    os << ',' << csv_field(failure) << '\n';
+    os << ',' << csv_field(failure);
+    if (grid.robustness.enabled) {
+      const std::string verdict = robustness_failure(grid, results, ranking[r]);
+      os << ',' << csv_field(verdict.empty() ? "robust" : verdict);
+    }
+    os << '\n';
   }
   return os.str();
 }
@@ -208,8 +265,8 @@ std::string tune_table_markdown(const config::TuneGrid& grid, const std::vector<
   os << " worst-joint RMS e, t ≥ window [rad] | joint | peak τ [N·m] |";
   const std::size_t n_cases = results.empty() ? 1 : results.front().cases.size();
   for (std::size_t c = 1; c < n_cases; ++c) os << " held out: " << results.front().cases[c].case_name << " [rad] |";
-  os << " failure |\n|";
-  for (std::size_t i = 0; i < grid.params.size() + 5 + (n_cases - 1) + 1; ++i) os << "---|";
+  os << " failure |" << (grid.robustness.enabled ? " robustness |" : "") << "\n|";
+  for (std::size_t i = 0; i < grid.params.size() + 5 + (n_cases - 1) + 1 + (grid.robustness.enabled ? 1 : 0); ++i) os << "---|";
   os << '\n';
   for (std::size_t r = 0; r < ranking.size(); ++r) {
     const TunePoint& pr = results[ranking[r]];
@@ -224,7 +281,12 @@ std::string tune_table_markdown(const config::TuneGrid& grid, const std::vector<
       os << ' ' << score_text(pr.cases[c]) << " |";
       if (failure.empty() && pr.cases[c].failed()) failure = pr.cases[c].case_name + ": " + pr.cases[c].failure;
     }
-    os << ' ' << md_cell(failure) << " |\n";
+    os << ' ' << md_cell(failure) << " |";
+    if (grid.robustness.enabled) {
+      const std::string verdict = robustness_failure(grid, results, ranking[r]);
+      os << ' ' << md_cell(verdict.empty() ? "robust" : verdict) << " |";
+    }
+    os << '\n';
   }
   return os.str();
 }

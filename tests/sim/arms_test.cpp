@@ -122,6 +122,30 @@ TEST_P(HeldOut, PaperArmTracksTrajectoriesItWasNotTunedOn) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, HeldOut, ::testing::ValuesIn(kControllers));
 
+// The paper runs' RBF-SMC default (Φ = 500, the paper's plain law) from start states it was not
+// tuned on, far ones included (1–1.5 rad off the reference, 2 rad/s): the robustness pass of
+// config/tune/paper_rbf_smc.yaml, as a test. Same bound and reason as above (0.05 rad: it fails on
+// divergence, an e-stop, or the wrong equilibrium a too-high Φ settles on, ≈ 0.135 rad at
+// Φ ≥ 1400; measured at Φ = 500: ≤ 2 mrad).
+TEST(PaperRuns, RbfSmcDefaultTracksFromPerturbedStarts) {
+  const config::RunConfig paper = config::load_run_config(kDir + "/runs/paper_nominal.yaml");
+  ASSERT_EQ(paper.controller.type, "rbf_smc");
+  struct Start { std::vector<double> q, qd; };
+  const Start starts[] = {{{0.3, -0.4}, {0.5, -0.5}}, {{-1.0, -1.0}, {0.0, 0.0}}, {{1.5, 0.0}, {0.0, 0.0}},
+                          {{0.1, -0.1}, {2.0, -2.0}}, {{0.8, 0.8}, {1.0, 1.0}}, {{-0.3, 0.3}, {0.0, 0.0}}};
+  for (const auto& start : starts) {
+    config::RunConfig run = paper;
+    run.scenario.initial_q = start.q;
+    run.scenario.initial_qd = start.qd;
+    const RunResult r = run_closed_loop(run);
+    const std::string label = "q(0) = [" + std::to_string(start.q[0]) + ", " + std::to_string(start.q[1]) + "]";
+    ASSERT_FALSE(r.failed()) << label << ": " << r.metrics.failure;
+    ASSERT_EQ(r.status, control::StepStatus::Ok) << label;
+    ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite()) << label;
+    EXPECT_LT(worst_rms(r), 0.05) << label;
+  }
+}
+
 // SPEC §10.1 target: RBF-SMC structured ≤ 0.01 rad RMS per joint after 5 s on the 7-DOF sine
 // case, also with the payload change on the last link and the disturbance sized to the arm (the
 // shipped runs, shipped controller file unchanged).

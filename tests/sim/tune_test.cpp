@@ -207,23 +207,59 @@ TEST(Tune, AControllerThatRefusesItsConfigurationIsAFailedPoint) {
   EXPECT_EQ(rank_points(r).front(), 0u);
 }
 
-// The paper's defaults are reproducible: the shipped grid, on the case they were chosen on, picks
-// the RBF-SMC gains the paper run uses (whatever they are; the held-out cases are not needed for
-// the ranking and are left out to keep the test short).
+// The robustness pass on constructed scores: x = 4 tracks best but fails a held-out case; x = 2
+// passes, but its next larger value is x = 4: no margin; x = 1 passes and so does x = 2: the
+// winner. Without the pass the ranking is by the tuning score alone.
+TEST(Tune, RobustnessPassSetsAsidePointsWithoutAGainMargin) {
+  const std::string dir = temp_dir();
+  const auto grid = config::load_tune_grid(write(dir, "g.yaml", "params:\n  a.x: [1, 2, 4]\nrobustness:\n"
+                                                                "  held_out_limit: 0.05\n  margin: [a.x]\n"));
+  std::vector<TunePoint> r(3);
+  const double tuning[] = {0.02, 0.01, 0.005}, held_out[] = {0.03, 0.04, 0.2};
+  for (std::size_t i = 0; i < 3; ++i) {
+    r[i].index = i;
+    r[i].cases.resize(2);
+    r[i].cases[0].worst_rms_after = tuning[i];
+    r[i].cases[1].case_name = "start_far";
+    r[i].cases[1].worst_rms_after = held_out[i];
+  }
+  EXPECT_EQ(robustness_failure(grid, r, 0), "");
+  EXPECT_EQ(robustness_failure(grid, r, 1), "next larger a.x = 4 fails (start_far: worst RMS e 0.2 rad > 0.05)");
+  EXPECT_EQ(robustness_failure(grid, r, 2), "start_far: worst RMS e 0.2 rad > 0.05");
+  EXPECT_EQ(rank_points(grid, r), (std::vector<std::size_t>{0, 2, 1}));
+  EXPECT_EQ(rank_points(r), (std::vector<std::size_t>{2, 1, 0}));
+  // The top of a margin param's list has no known margin, even when it passes.
+  r[2].cases[1].worst_rms_after = 0.01;
+  EXPECT_EQ(robustness_failure(grid, r, 2), "a.x = 4 is the largest value tried: no margin known");
+  EXPECT_EQ(rank_points(grid, r), (std::vector<std::size_t>{1, 0, 2}));
+  EXPECT_NE(tune_table_markdown(grid, r, rank_points(grid, r)).find("| robust |"), std::string::npos);
+  EXPECT_NE(error_of(write(dir, "bad.yaml", "params:\n  a.x: [1]\nrobustness:\n  held_out_limit: 0.05\n  margin: [a.y]\n"))
+                .find("a.y"),
+            std::string::npos);
+}
+
+// The paper's defaults are reproducible: the shipped grid, on the case they were chosen on and
+// its held-out cases (the robustness pass), picks the RBF-SMC gains the paper run uses.
 TEST(Tune, ThePaperGridFindsTheShippedRbfSmcGains) {
   const std::string dir = temp_dir();
   const auto grid = config::load_tune_grid(kDir + "/tune/paper_rbf_smc.yaml");
   const std::string run_file = kDir + "/runs/paper_nominal.yaml";
-  const config::TuneCase tuning = config::tune_cases(grid, run_file, {}).front();
+  const auto cases = config::tune_cases(grid, run_file, {});
+  std::vector<std::string> names;
+  for (const auto& c : cases) names.push_back(c.name);
   const config::RunConfig shipped = config::load_run_config(run_file);
   std::vector<std::vector<config::RunConfig>> runs;
   for (std::size_t p = 0; p < config::grid_size(grid); ++p) {
     const std::string file = write(dir, "p" + std::to_string(p) + ".yaml",
                                    config::controller_yaml_with(shipped.controller_file, config::grid_point(grid, p)));
-    runs.push_back({config::load_tune_run(tuning, file)});
+    runs.emplace_back();
+    for (const auto& c : cases) runs.back().push_back(config::load_tune_run(c, file));
   }
-  const auto results = evaluate_grid(runs, {tuning.name}, 2);
-  const std::size_t winner = rank_points(results).front();
+  const auto results = evaluate_grid(runs, names, 2);
+  const std::size_t winner = rank_points(grid, results).front();
+  EXPECT_EQ(robustness_failure(grid, results, winner), "");
+  // The pass matters here: by the tuning score alone a larger Φ would win.
+  EXPECT_NE(rank_points(results).front(), winner);
   const auto& won = runs[winner].front().controller.rbf_structured;
   const auto& ours = shipped.controller.rbf_structured;
   EXPECT_EQ(won.gain_mass, ours.gain_mass);

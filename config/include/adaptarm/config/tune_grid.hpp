@@ -11,6 +11,9 @@
 //     - { run: ../runs/paper_payload.yaml }                # another run file (its arm, scenario, timing)
 //     - { scenario: ../scenarios/paper_heldout.yaml }      # another scenario on the tuning run's arm
 //     - { name: start_off, initial: { q: [0.3, -0.2] } }   # the tuning scenario from another start state
+//   robustness:                    # optional: the pass a point must survive to be the winner
+//     held_out_limit: 0.05         # a held-out case passes when it completes with worst RMS e ≤ this [rad]
+//     margin: [rbf_smc.gain_mass]  # ... and the next larger value of each of these params passes too
 //
 // The grid is the Cartesian product of `params` in file order (the last key varies fastest).
 #include <string>
@@ -41,11 +44,22 @@ struct HeldOutCase {
   std::vector<double> initial_q, initial_qd;
 };
 
+/// The robustness pass (SPEC protocol: no default next to its divergence point). A point passes
+/// when every case completes and every held-out case's worst RMS e is ≤ held_out_limit; it is
+/// robust when it passes and so does the point with the next larger value of each margin param
+/// (a point at the top of such a list has no known margin: not robust). Robust points rank first.
+struct TuneRobustness {
+  bool enabled = false;
+  double held_out_limit = 0;           ///< [rad]
+  std::vector<std::string> margin;     ///< keys under params, numeric lists
+};
+
 struct TuneGrid {
   std::string source_file;
   std::vector<TuneParam> params;
   std::vector<TuneTie> ties;
   std::vector<HeldOutCase> held_out;
+  TuneRobustness robustness;
 };
 
 /// A controller-file key set to a YAML value (flow text).

@@ -48,12 +48,22 @@ std::vector<TunePoint> evaluate_grid(const std::vector<std::vector<config::RunCo
 /// failed ones in index order. A failed point is never ahead of a completed one.
 std::vector<std::size_t> rank_points(const std::vector<TunePoint>& results);
 
+/// The grid's robustness pass (config::TuneRobustness) on `point`: empty when the point is
+/// robust (or the grid has no pass), else why not ("start_far: worst RMS e 0.135 rad > 0.05",
+/// "next larger rbf_smc.gain_mass = 1000: …", "… is the largest value tried: no margin known").
+std::string robustness_failure(const config::TuneGrid& grid, const std::vector<TunePoint>& results, std::size_t point);
+
+/// As rank_points, with the robust points (robustness_failure empty) ahead of the others: the
+/// winner is the best robust point when there is one.
+std::vector<std::size_t> rank_points(const config::TuneGrid& grid, const std::vector<TunePoint>& results);
+
 /// "rbf_smc.gain_mass = 500 is the largest value tried: extend the grid" for every param whose
 /// value at `point` is the smallest or largest of its list (numbers: by value; lists: by position).
 std::vector<std::string> grid_edge_notes(const config::TuneGrid& grid, std::size_t point);
 
 /// Everything tried, in rank order: rank, point, each param's value, the tuning score (worst
-/// joint), peak τ, each held-out case's score, the failure if any.
+/// joint), peak τ, each held-out case's score, the failure if any, and (with a robustness pass)
+/// the robustness verdict.
 std::string tune_table_csv(const config::TuneGrid& grid, const std::vector<TunePoint>& results,
                    const std::vector<std::size_t>& ranking);
 std::string tune_table_markdown(const config::TuneGrid& grid, const std::vector<TunePoint>& results,
