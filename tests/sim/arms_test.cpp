@@ -146,6 +146,26 @@ TEST(PaperRuns, RbfSmcDefaultTracksFromPerturbedStarts) {
   }
 }
 
+// The paper's disturbance case with K_s at the theory's bound (21 N·m) beside K_s = 1: the run file
+// changes K_s alone, for every method, and the case still completes (figures: docs/control-law.md).
+TEST(PaperRuns, KsAtTheTheorysBoundChangesOnlyKs) {
+  for (const char* controller : kControllers) {
+    const config::RunFiles files{"", kDir + "/controllers/" + controller + ".yaml", ""};
+    const config::RunConfig base = config::load_run_config(kDir + "/runs/paper_disturbance.yaml", files);
+    const config::RunConfig bound = config::load_run_config(kDir + "/runs/paper_disturbance_ks_bound.yaml", files);
+    ASSERT_FALSE(bound.controller.frame.Ks.empty());
+    EXPECT_EQ(base.controller.frame.Ks, std::vector<double>(base.controller.frame.Ks.size(), 1.0)) << controller;
+    EXPECT_EQ(bound.controller.frame.Ks, std::vector<double>(bound.controller.frame.Ks.size(), 21.0)) << controller;
+    EXPECT_EQ(bound.controller.frame.K, base.controller.frame.K) << controller;
+    EXPECT_EQ(bound.controller.frame.lambda, base.controller.frame.lambda) << controller;
+    EXPECT_EQ(bound.controller.frame.phi, base.controller.frame.phi) << controller;
+    EXPECT_EQ(bound.scenario.name, base.scenario.name) << controller;
+  }
+  const RunResult r = run_closed_loop(config::load_run_config(kDir + "/runs/paper_disturbance_ks_bound.yaml"));
+  ASSERT_FALSE(r.failed()) << r.metrics.failure;
+  EXPECT_LT(worst_rms(r), 0.05);  // the bound of the tests above
+}
+
 // SPEC §10.1 target: RBF-SMC structured ≤ 0.01 rad RMS per joint after 5 s on the 7-DOF sine
 // case, also with the payload change on the last link and the disturbance sized to the arm (the
 // shipped runs, shipped controller file unchanged).
