@@ -42,39 +42,12 @@ done
 ((${#positional[@]} > 1)) && RUN_SECONDS=${positional[1]}
 
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
-ADAPTARM="$BUILD/cli/adaptarm"
+source "$REPO/tools/lib/script_support.sh"
 PINGPONG="$BUILD/bench/transport/bench_pingpong"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
-DOMAIN=${ADAPTARM_BENCH_DOMAIN:-205}
-for exe in "$ADAPTARM" "$PINGPONG"; do
-  [[ -x "$exe" ]] || { echo "run_lockstep_bench: $exe is not executable (build adaptarm bench_pingpong)" >&2; exit 1; }
-done
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/adaptarm_lockstep_bench.XXXXXX")
-BG=()
-cleanup() {
-  local p
-  for p in "${BG[@]}"; do kill "$p" 2>/dev/null; done
-  for p in "${BG[@]}"; do wait "$p" 2>/dev/null; done
-  [[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
+start_bench run_lockstep_bench 205 "$PINGPONG"
 
 short() { [[ $1 == fastdds ]] && echo fast || echo cyclone; }
-json_num() {  # file key -> first number after "key":
-  sed -n "s/.*\"$2\": *\([0-9.eE+-]*\).*/\1/p" "$1" | head -1
-}
-json_obj() {  # file object key -> "median p99 max"
-  local line
-  line=$(grep "\"$2\"" "$1" | head -1)
-  for k in median p99 max; do
-    sed -n "s/.*\"$k\": *\([0-9.eE+-]*\).*/\1/p" <<<"$line"
-  done | paste -sd' '
-}
-log_ms() {  # plant log, pattern -> ms since midnight of the first matching line
-  grep -m1 "$2" "$1" | sed -n 's/^\[\([0-9]*\):\([0-9]*\):\([0-9.]*\)\].*/\1 \2 \3/p' |
-    awk '{printf "%.0f\n", ($1 * 3600 + $2 * 60 + $3) * 1000}'
-}
 
 # lockstep PLANT_VENDOR CONTROLLER_VENDOR DURATION TAG -> "steps wall_s rate misses" (or "fail")
 lockstep() {

@@ -17,11 +17,8 @@ BUILD=${1:-build}
 RUNS=${2:-5}
 PLANT=${3:-fastdds} CONTROLLER=${4:-fastdds} RECORDER=${5:-fastdds}
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
-ADAPTARM="$BUILD/cli/adaptarm"
-DOMAIN=${ADAPTARM_BENCH_DOMAIN:-177}
-[[ -x "$ADAPTARM" ]] || { echo "run_recorder_completeness: $ADAPTARM is not executable" >&2; exit 1; }
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/adaptarm_recorder_bench.XXXXXX")
-trap '[[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"' EXIT
+source "$REPO/tools/lib/script_support.sh"
+start_bench run_recorder_completeness 177
 
 CFG="$REPO/config"
 cat >"$WORK/run.yaml" <<EOF

@@ -30,29 +30,10 @@ while (($#)); do
   esac
 done
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
-ADAPTARM="$BUILD/cli/adaptarm"
+source "$REPO/tools/lib/script_support.sh"
 EQUALS_SIM="$BUILD/tests/netns/recording_equals_sim"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
-DOMAIN=${ADAPTARM_BENCH_DOMAIN:-150}
-for exe in "$ADAPTARM" "$EQUALS_SIM"; do
-  [[ -x "$exe" ]] || { echo "run_many_arms_bench: $exe is not executable (build adaptarm recording_equals_sim)" >&2; exit 1; }
-done
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/adaptarm_many_arms.XXXXXX")
-BG=()
-cleanup() {
-  local p
-  for p in "${BG[@]}"; do kill "$p" 2>/dev/null; done
-  for p in "${BG[@]}"; do wait "$p" 2>/dev/null; done
-  [[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
-
-log_ms() {  # log pattern -> ms since midnight of the first matching line
-  grep -m1 "$2" "$1" | sed -n 's/^\[\([0-9]*\):\([0-9]*\):\([0-9.]*\)\].*/\1 \2 \3/p' |
-    awk '{printf "%.0f\n", ($1 * 3600 + $2 * 60 + $3) * 1000}'
-}
-json_num() { sed -n "s/.*\"$2\": *\([0-9.eE+-]*\).*/\1/p" "$1" | head -1; }
+start_bench run_many_arms_bench 150 "$EQUALS_SIM"
 
 # stacks N SEPARATION RUN_FILE DURATION -> "total_steps wall_s rate equal_count"
 stacks() {

@@ -43,33 +43,16 @@ while (($#)); do
 done
 
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
-ADAPTARM="$BUILD/cli/adaptarm"
+source "$REPO/tools/lib/script_support.sh"
 RUN_FILE=${RUN_FILE:-$REPO/bench/realtime/run_computed_torque.yaml}  # paper arm + computed torque (see the file)
-DOMAIN=${ADAPTARM_BENCH_DOMAIN:-160}
 SPIN_US=${SPIN_US:-200}
 RT_PRIORITY=${RT_PRIORITY:-80}
-[[ -x "$ADAPTARM" ]] || { echo "run_realtime_bench: $ADAPTARM is not executable (build adaptarm)" >&2; exit 1; }
 command -v cyclictest >/dev/null || { echo "run_realtime_bench: cyclictest not found (Debian: rt-tests)" >&2; exit 1; }
 PERIOD_US=$(awk -v p="$PERIOD" 'BEGIN { printf "%d", p * 1e6 + 0.5 }')
 LATE_US=$((2 * PERIOD_US))  # deadline (3 periods) - period
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/adaptarm_rt_bench.XXXXXX")
-BG=()
-cleanup() {
-  local p
-  for p in "${BG[@]}"; do kill "$p" 2>/dev/null; done
-  for p in "${BG[@]}"; do wait "$p" 2>/dev/null; done
-  [[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
+start_bench run_realtime_bench 160
 
 long() { [[ $1 == fast ]] && echo fastdds || echo cyclonedds; }
-json_num() { sed -n "s/.*\"$2\": *\([0-9.eE+-]*\).*/\1/p" "$1" | head -1; }
-json_obj() {  # file key -> "median p99 max"
-  local line k
-  line=$(grep "\"$2\"" "$1" | head -1)
-  for k in median p99 max; do sed -n "s/.*\"$k\": *\([0-9.eE+-]*\).*/\1/p" <<<"$line"; done | paste -sd' '
-}
 
 # cyclictest_window SECONDS OUT -> "wakeups late median p99 max" (µs) from its histogram
 cyclictest_summary() {  # histogram file

@@ -16,14 +16,8 @@
 set -euo pipefail
 repo=$1 adaptarm=$2 rogue=$3 scan=$4 pairing=$5 domain=$6
 readonly rogue_torque=10000
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
+source "$repo/tools/lib/script_support.sh"
+start_work_dir adaptarm_secure_rogue
 
 case $pairing in
   fastdds)    plant=fastdds    controller=fastdds    supervisor=fastdds    recorder=fastdds    rogue_dds=fastdds ;;
@@ -33,7 +27,7 @@ case $pairing in
   *) echo "unknown pairing $pairing"; exit 2 ;;
 esac
 
-ids=$work/identities
+ids=$WORK/identities
 "$repo/tools/security/make_identities.sh" "$ids"
 
 vendor_config() {  # ROLE VENDOR -> --vendor-config FILE (nothing when insecure)
@@ -75,7 +69,7 @@ process() {  # NAME VERB ROLE VENDOR ARGS...
   echo "    verb: $verb"
   echo "    args: [--dds, $vendor${extra:+, $extra}${*:+, $*}]"
 }
-recording=$work/run.mcap
+recording=$WORK/run.mcap
 write_stack() {  # DOMAIN
   {
   echo "name: secure_$pairing"
@@ -86,13 +80,13 @@ write_stack() {  # DOMAIN
   echo "    ends_run: true"
   process plant plant plant "$plant" --wait-for-supervisor, --wait-for-readers, '"3"'
   process controller controller controller "$controller"
-  } > "$work/stack.yaml"
+  } > "$WORK/stack.yaml"
 }
 
 start_rogue() {  # DOMAIN NAME [VENDOR-CONFIG]
   local dom=$1 name=$2; shift 2
-  "$rogue" --dds "$rogue_dds" --domain "$dom" --torque "$rogue_torque" "$@" > "$work/$name.out" 2>&1 &
-  pids+=($!)
+  "$rogue" --dds "$rogue_dds" --domain "$dom" --torque "$rogue_torque" "$@" > "$WORK/$name.out" 2>&1 &
+  BG+=($!)
 }
 
 # One attempt: the rogues start first, then the stack, all on DOMAIN.
@@ -104,25 +98,25 @@ attempt() {  # DOMAIN
     start_rogue "$1" forged --vendor-config "$ids/rogue_forged/$rogue_dds.xml"
   fi
   launch_rc=0
-  timeout --signal=INT --kill-after=10 60 "$adaptarm" launch "$work/stack.yaml" > "$work/launch.log" 2>&1 || launch_rc=$?
-  cat "$work/launch.log"
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" || true; done
-  pids=()
+  timeout --signal=INT --kill-after=10 60 "$adaptarm" launch "$WORK/stack.yaml" > "$WORK/launch.log" 2>&1 || launch_rc=$?
+  cat "$WORK/launch.log"
+  for pid in "${BG[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${BG[@]}"; do wait "$pid" || true; done
+  BG=()
 }
 
 attempt "$domain"
-cat "$work/stack.yaml"
+cat "$WORK/stack.yaml"
 # Fast DDS 2.9 with security: now and then two legitimate participants never finish their
 # authentication handshake while the rogues' handshakes fail beside them, and the plant waits
 # for its third joint_state reader for ever (docs/security.md). That is start-up, before any
 # torque: retry once on a fresh domain, saying so; a second stall fails.
-if [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$work/launch.log"; then
+if [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$WORK/launch.log"; then
   echo "NOTE: the secure Fast DDS stack never started (handshake stall); retrying once on domain $((domain + 60))"
   rm -f "$recording"
   attempt $((domain + 60))
 fi
-for out in "$work"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
+for out in "$WORK"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
 summary=$("$scan" "$recording" "$rogue_torque" || true)
 echo "$summary"
 hits=$(sed -n 's/.*suspect_hits=\([0-9]*\).*/\1/p' <<<"$summary")
@@ -141,7 +135,7 @@ failed=0
 if (( ${last_seq:-0} < 9999 )); then
   # Tell a loop that stopped from a recorder that stopped receiving: seen with the secure Fast
   # DDS recorder under load, its reliable readers stall mid-run while the loop completes.
-  plant_end=$(sed -n 's/.*\[plant\] \[info\] stopped at step \([0-9]*\).*/\1/p' "$work/launch.log" | tail -1)
+  plant_end=$(sed -n 's/.*\[plant\] \[info\] stopped at step \([0-9]*\).*/\1/p' "$WORK/launch.log" | tail -1)
   if (( ${plant_end:-0} >= 10000 )); then
     echo "FAIL: the recording ends at seq ${last_seq:-?} although the loop completed (plant stopped at step $plant_end): the recorder's streams stalled"
   else
@@ -150,8 +144,8 @@ if (( ${last_seq:-0} < 9999 )); then
   failed=1
 fi
 for name in unauthenticated forged; do
-  grep -q 'readers_matched=0 ' "$work/$name.out" || { echo "FAIL: a reader matched the $name rogue's writer"; failed=1; }
+  grep -q 'readers_matched=0 ' "$WORK/$name.out" || { echo "FAIL: a reader matched the $name rogue's writer"; failed=1; }
 done
-grep -q 'writer=refused' "$work/unpermitted.out" || { echo "FAIL: the unpermitted rogue could create a joint_command writer"; failed=1; }
+grep -q 'writer=refused' "$WORK/unpermitted.out" || { echo "FAIL: the unpermitted rogue could create a joint_command writer"; failed=1; }
 (( failed == 0 )) && echo "secure $pairing: the plant applied only the controller's torque ($states states recorded)"
 exit $failed

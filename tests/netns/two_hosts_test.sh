@@ -27,6 +27,7 @@ EXE=${1:?usage: two_hosts_test.sh ADAPTARM_EXE REPO_DIR DOMAIN}
 REPO=${2:?usage: two_hosts_test.sh ADAPTARM_EXE REPO_DIR DOMAIN}
 DOMAIN=${3:?usage: two_hosts_test.sh ADAPTARM_EXE REPO_DIR DOMAIN}
 EQUALS_SIM=${4:-}
+source "$REPO/tools/lib/script_support.sh"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
 STEPS=2000  # --duration 2 at the run file's 1 ms period
 PROC_TIMEOUT=35
@@ -40,21 +41,13 @@ NS_B="adaptarm_b_$$"
 VETH_A="aa$$"   # interface names <= 15 characters
 VETH_B="ab$$"
 NET="10.0.$(( $$ % 250 + 1 ))"
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/adaptarm_netns.XXXXXX")
-PIDS=()
-
-cleanup() {
-  local pid
-  for pid in "${PIDS[@]}"; do kill "$pid" 2>/dev/null; done
-  for pid in "${PIDS[@]}"; do wait "$pid" 2>/dev/null; done
+start_work_dir adaptarm_netns
+cleanup_more() {  # after the background processes are stopped
   # Deleting a namespace destroys the veth end inside it (and so the pair).
   ip netns del "$NS_A" 2>/dev/null
   ip netns del "$NS_B" 2>/dev/null
   ip link del "$VETH_A" 2>/dev/null  # only if setup failed before moving it
-  rm -rf "$WORK"
 }
-trap cleanup EXIT
-trap 'exit 130' INT TERM
 
 if ! ip netns add "$NS_A" 2>"$WORK/netns.err"; then
   echo "two_hosts: SKIP: cannot create a network namespace ($(cat "$WORK/netns.err")); needs root / CAP_SYS_ADMIN"
@@ -96,16 +89,16 @@ pairing() {  # plant vendor, controller vendor, domain
   ip netns exec "$NS_B" timeout "$PROC_TIMEOUT" "$EXE" controller --run "$RUN_FILE" --mode lockstep \
     --dds "$cv" --domain "$dom" >"$clog" 2>&1 &
   local cpid=$!
-  PIDS+=("$cpid")
+  BG+=("$cpid")
   ip netns exec "$NS_A" timeout "$PROC_TIMEOUT" "$EXE" plant --run "$RUN_FILE" --mode lockstep --duration 2 \
     --dds "$pv" --domain "$dom" --wait-for-readers 1 --stats "$stats" >"$plog" 2>&1 &
   local ppid=$!
-  PIDS+=("$ppid")
+  BG+=("$ppid")
   wait "$ppid"
   local prc=$?
   wait "$cpid"
   local crc=$?
-  PIDS=()
+  BG=()
 
   read -r -a after_a <<<"$(counters "$NS_A" "$VETH_A")"
   read -r -a after_b <<<"$(counters "$NS_B" "$VETH_B")"
@@ -135,10 +128,6 @@ pairing() {  # plant vendor, controller vendor, domain
 
 # Stepping rate of a lockstep run from the plant's log: steps / (first step .. run end), both
 # log lines in ms.
-log_ms() {  # log pattern
-  grep -m1 "$2" "$1" | sed -n 's/^\[\([0-9]*\):\([0-9]*\):\([0-9.]*\)\].*/\1 \2 \3/p' |
-    awk '{printf "%.0f\n", ($1 * 3600 + $2 * 60 + $3) * 1000}'
-}
 declare -A LOSSLESS_RATE
 stepping_rate() {  # plant log, steps
   local t0 t1
@@ -194,7 +183,7 @@ lockstep_fault() {  # plant vendor, controller vendor, domain, loss %, cut (0/1)
   ip netns exec "$NS_B" timeout "$FAULT_TIMEOUT" "$EXE" controller --run "$RUN_FILE" --mode lockstep \
     --dds "$cv" --domain "$dom" --wait-for-readers 2 >"$clog" 2>&1 &
   local cpid=$!
-  PIDS+=("$rpid" "$cpid")
+  BG+=("$rpid" "$cpid")
   local cutpid=""
   if (( cut )); then cut_link "$plog" 0.3 & cutpid=$!; fi
   ip netns exec "$NS_A" timeout "$FAULT_TIMEOUT" "$EXE" plant --run "$RUN_FILE" --mode lockstep \
@@ -204,7 +193,7 @@ lockstep_fault() {  # plant vendor, controller vendor, domain, loss %, cut (0/1)
   wait "$cpid"; local crc=$?
   wait "$rpid"; local rrc=$?
   [[ -n "$cutpid" ]] && wait "$cutpid"
-  PIDS=()
+  BG=()
   set_loss 0
   local equal misses entries rate ref
   equal=$("$EQUALS_SIM" "$RUN_FILE" "$rec" "$FAULT_DURATION" 2>&1)
@@ -242,7 +231,7 @@ realtime_fault() {  # plant vendor, controller vendor, domain
   ip netns exec "$NS_B" timeout "$FAULT_TIMEOUT" "$EXE" controller --run "$RT_RUN_FILE" --mode realtime \
     --dds "$cv" --domain "$dom" >"$clog" 2>&1 &
   local cpid=$!
-  PIDS+=("$cpid")
+  BG+=("$cpid")
   cut_link "$plog" 1.5 &
   local cutpid=$!
   ip netns exec "$NS_A" timeout "$FAULT_TIMEOUT" "$EXE" plant --run "$RT_RUN_FILE" --mode realtime \
@@ -250,7 +239,7 @@ realtime_fault() {  # plant vendor, controller vendor, domain
   local prc=$?
   wait "$cpid"; local crc=$?
   wait "$cutpid"
-  PIDS=()
+  BG=()
   set_loss 0
   local steps applied misses entries held
   steps=$(json_int "$stats" steps)

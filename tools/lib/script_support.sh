@@ -1,0 +1,58 @@
+# Sourced by the bench scripts and the multi-process shell tests (bash): one temporary work
+# directory whose background processes are stopped on exit, and the readers of the plant's
+# stats JSON and of the processes' logs.
+
+# require_executables SCRIPT HINT EXE...: exit 1 naming the first EXE that cannot be run.
+require_executables() {
+  local script=$1 hint=$2 exe
+  shift 2
+  for exe; do
+    [[ -x "$exe" ]] || { echo "$script: $exe is not executable${hint:+ ($hint)}" >&2; exit 1; }
+  done
+}
+
+# start_work_dir NAME: WORK = a fresh directory under TMPDIR. Append the pid of every background
+# process to BG; on exit they are killed and waited for, then the script's own `cleanup_more`
+# runs if it defines one, then WORK is removed (kept when KEEP_WORK is set). Works under set -e.
+start_work_dir() {
+  WORK=$(mktemp -d "${TMPDIR:-/tmp}/$1.XXXXXX")
+  BG=()
+  trap stop_background_and_clean EXIT
+  trap 'exit 130' INT TERM
+}
+stop_background_and_clean() {
+  local p
+  for p in "${BG[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${BG[@]}"; do wait "$p" 2>/dev/null || true; done
+  if declare -F cleanup_more >/dev/null; then cleanup_more || true; fi
+  [[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"
+}
+
+# start_bench NAME DEFAULT_DOMAIN [EXE...]: the start of a bench script NAME once BUILD is set:
+# ADAPTARM=$BUILD/cli/adaptarm, DOMAIN=$ADAPTARM_BENCH_DOMAIN (or DEFAULT_DOMAIN), exit 1 unless
+# ADAPTARM and every EXE can be run, then start_work_dir adaptarm_NAME.
+start_bench() {
+  local name=$1 exe names=""
+  ADAPTARM="$BUILD/cli/adaptarm"
+  DOMAIN=${ADAPTARM_BENCH_DOMAIN:-$2}
+  shift 2
+  for exe in "$ADAPTARM" "$@"; do names+="${names:+ }$(basename "$exe")"; done
+  require_executables "$name" "build $names" "$ADAPTARM" "$@"
+  start_work_dir "adaptarm_$name"
+}
+
+# json_num FILE KEY: the first number after "KEY": in FILE (empty when absent).
+json_num() { sed -n "s/.*\"$2\": *\([0-9.eE+-]*\).*/\1/p" "$1" | head -1; }
+
+# json_obj FILE KEY: "median p99 max" of the first line of FILE that names KEY.
+json_obj() {
+  local line k
+  line=$(grep "\"$2\"" "$1" | head -1)
+  for k in median p99 max; do sed -n "s/.*\"$k\": *\([0-9.eE+-]*\).*/\1/p" <<<"$line"; done | paste -sd' '
+}
+
+# log_ms LOG PATTERN: ms since midnight of the first line of LOG matching PATTERN ("[hh:mm:ss.sss]").
+log_ms() {
+  grep -m1 "$2" "$1" | sed -n 's/^\[\([0-9]*\):\([0-9]*\):\([0-9.]*\)\].*/\1 \2 \3/p' |
+    awk '{printf "%.0f\n", ($1 * 3600 + $2 * 60 + $3) * 1000}'
+}
