@@ -24,6 +24,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 include(cmake/AdaptarmInstall.cmake)  # adaptarm_install_library(): install rules, find_package(adaptarm)
+include(cmake/AdaptarmLibrary.cmake)  # adaptarm_add_library(): one library of a component folder
 include(cmake/AdaptarmVersion.cmake)  # adaptarm::version: --version, git describe
 adaptarm_install_library(adaptarm_warnings)
 adaptarm_install_library(adaptarm_version)
@@ -43,16 +44,7 @@ if("cli" IN_LIST ADAPTARM_COMPONENTS AND NOT "bridge" IN_LIST ADAPTARM_COMPONENT
   list(FIND ADAPTARM_COMPONENTS cli cli_at)
   list(INSERT ADAPTARM_COMPONENTS ${cli_at} bridge)
 endif()
-foreach(dir ${ADAPTARM_COMPONENTS})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
-foreach(dir bench tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+adaptarm_add_subdirectories(${ADAPTARM_COMPONENTS} bench tests)
 
 adaptarm_install_package()            # adaptarmConfig.cmake, config/ and docs/ (docs/install.md)
 include(cmake/AdaptarmPackage.cmake)  # `cpack` → adaptarm_<version>_<arch>.deb

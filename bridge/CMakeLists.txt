@@ -8,10 +8,8 @@ if(NOT WEBSOCKETPP_INCLUDE OR NOT ASIO_INCLUDE)
 endif()
 
 # The protocol texts and the parameter mapping: no sockets, no DDS (unit-tested alone).
-add_library(adaptarm_bridge_protocol STATIC src/protocol.cpp src/parameter_bridge.cpp)
-add_library(adaptarm::bridge_protocol ALIAS adaptarm_bridge_protocol)
-target_include_directories(adaptarm_bridge_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(adaptarm_bridge_protocol PUBLIC adaptarm::transport PRIVATE nlohmann_json::nlohmann_json adaptarm_warnings)
+adaptarm_add_library(bridge_protocol STATIC SOURCES src/protocol.cpp src/parameter_bridge.cpp
+  PUBLIC adaptarm::transport PRIVATE nlohmann_json::nlohmann_json)
 
 # idl/ros2_joint_state.idl as the omgidl schema of the optional rt/joint_states channel.
 set(ROS2_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/ros2_joint_state.idl)
@@ -19,10 +17,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ROS2_IDL_FILE})
 file(READ ${ROS2_IDL_FILE} ROS2_IDL_TEXT)
 configure_file(src/ros2_idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ros2_idl_text.cpp @ONLY)
 
-add_library(adaptarm_bridge STATIC src/ws_server.cpp src/bridge_node.cpp
-            ${CMAKE_CURRENT_BINARY_DIR}/generated/ros2_idl_text.cpp)
-add_library(adaptarm::bridge ALIAS adaptarm_bridge)
-target_include_directories(adaptarm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+adaptarm_add_library(bridge STATIC
+  SOURCES src/ws_server.cpp src/bridge_node.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/ros2_idl_text.cpp
+  PUBLIC adaptarm_bridge_protocol adaptarm::nodes)
 target_include_directories(adaptarm_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})
 target_compile_definitions(adaptarm_bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
-target_link_libraries(adaptarm_bridge PUBLIC adaptarm_bridge_protocol adaptarm::nodes PRIVATE adaptarm_warnings)

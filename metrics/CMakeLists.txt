@@ -1,5 +1,2 @@
-add_library(adaptarm_metrics STATIC src/run_metrics.cpp src/tables.cpp)
-add_library(adaptarm::metrics ALIAS adaptarm_metrics)
-target_include_directories(adaptarm_metrics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(adaptarm_metrics PUBLIC Eigen3::Eigen PRIVATE adaptarm_warnings)
-adaptarm_install_library(adaptarm_metrics DEPENDS "Eigen3 3.4 NO_MODULE")
+adaptarm_add_library(metrics STATIC SOURCES src/run_metrics.cpp src/tables.cpp
+  PUBLIC Eigen3::Eigen DEPENDS "Eigen3 3.4 NO_MODULE")

@@ -13,25 +13,14 @@ if(NOT idl_delimiter_at EQUAL -1)
 endif()
 configure_file(src/adaptarm_idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/adaptarm_idl_text.cpp @ONLY)
 
-add_library(adaptarm_mcap
-  src/build_info.cpp
-  src/byte_io.cpp
-  src/compression.cpp
-  src/crc32.cpp
-  src/mcap_info.cpp
-  src/mcap_reader.cpp
-  src/mcap_sink.cpp
-  src/mcap_types.cpp
-  src/mcap_writer.cpp
-  src/records.cpp
-  src/recording.cpp
-  src/topic_schemas.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/adaptarm_idl_text.cpp)
-add_library(adaptarm::mcap ALIAS adaptarm_mcap)
-target_include_directories(adaptarm_mcap PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(adaptarm_mcap PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 adaptarm_warnings
-                                    PUBLIC Threads::Threads)
+adaptarm_add_library(mcap
+  SOURCES src/build_info.cpp src/byte_io.cpp src/compression.cpp src/crc32.cpp src/mcap_info.cpp
+          src/mcap_reader.cpp src/mcap_sink.cpp src/mcap_types.cpp src/mcap_writer.cpp src/records.cpp
+          src/recording.cpp src/topic_schemas.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/adaptarm_idl_text.cpp
+  PUBLIC Threads::Threads
+  PRIVATE PkgConfig::ZSTD PkgConfig::LZ4
+  DEPENDS Threads PKG_CONFIG "ZSTD libzstd" "LZ4 liblz4")
+target_include_directories(adaptarm_mcap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # The version and source revision a recording names (Header.library, the run metadata).
 execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
@@ -41,4 +30,3 @@ if(NOT git_rc EQUAL 0)
 endif()
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "ADAPTARM_VERSION=\"${PROJECT_VERSION}\";ADAPTARM_GIT_DESCRIBE=\"${ADAPTARM_GIT_DESCRIBE}\"")
-adaptarm_install_library(adaptarm_mcap DEPENDS Threads PKG_CONFIG "ZSTD libzstd" "LZ4 liblz4")

@@ -1,5 +1,2 @@
-add_library(adaptarm_supervisor STATIC src/safety_monitor.cpp)
-add_library(adaptarm::supervisor ALIAS adaptarm_supervisor)
-target_include_directories(adaptarm_supervisor PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(adaptarm_supervisor PUBLIC Eigen3::Eigen PRIVATE adaptarm_warnings)
-adaptarm_install_library(adaptarm_supervisor DEPENDS "Eigen3 3.4 NO_MODULE")
+adaptarm_add_library(supervisor STATIC SOURCES src/safety_monitor.cpp
+  PUBLIC Eigen3::Eigen DEPENDS "Eigen3 3.4 NO_MODULE")

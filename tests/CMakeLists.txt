@@ -2,11 +2,7 @@ if(NOT ADAPTARM_BUILD_TESTS)
   return()
 endif()
 # One suite per component: tests/<component>/, built only when the component is.
-foreach(dir ${ADAPTARM_COMPONENTS})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+adaptarm_add_subdirectories(${ADAPTARM_COMPONENTS})
 
 # Real processes over real DDS on loopback (needs the CLI and every library).
 if("cli" IN_LIST ADAPTARM_COMPONENTS)

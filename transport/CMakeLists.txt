@@ -1,17 +1,11 @@
 # adaptarm transport: vendor-neutral interface + in-memory backend, and one backend library per
 # DDS vendor found. Vendor headers are only seen by src/fastdds and src/cyclonedds.
 
-add_library(adaptarm_transport
-  src/cdr.cpp
-  src/ros2_joint_state.cpp
-  src/qos.cpp
-  src/participant.cpp
-  src/deadline_watchdog.cpp
-  src/in_memory.cpp)
-add_library(adaptarm::transport ALIAS adaptarm_transport)
-target_include_directories(adaptarm_transport PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(adaptarm_transport PUBLIC Threads::Threads PRIVATE adaptarm_warnings)
-adaptarm_install_library(adaptarm_transport DEPENDS Threads)
+adaptarm_add_library(transport
+  SOURCES src/cdr.cpp src/ros2_joint_state.cpp src/qos.cpp src/participant.cpp src/deadline_watchdog.cpp
+          src/in_memory.cpp
+  PUBLIC Threads::Threads
+  DEPENDS Threads)
 
 set(ADAPTARM_IDL ${PROJECT_SOURCE_DIR}/idl/adaptarm.idl)
 set(ADAPTARM_TRANSPORT_BACKENDS "")

@@ -1,0 +1,35 @@
+# adaptarm_add_library(<name> [STATIC] SOURCES <file>... [PUBLIC <lib>...] [PRIVATE <lib>...]
+#                      [INSTALL] [DEPENDS <find_package arguments>...] [PKG_CONFIG ...])
+# The library adaptarm_<name> and its alias adaptarm::<name>: the calling folder's include/ as
+# its public headers, the project's warning policy. INSTALL (implied by DEPENDS or PKG_CONFIG)
+# also installs it as find_package component <name> (adaptarm_install_library, same arguments).
+function(adaptarm_add_library name)
+  cmake_parse_arguments(arg "STATIC;INSTALL" "" "SOURCES;PUBLIC;PRIVATE;DEPENDS;PKG_CONFIG" ${ARGN})
+  if(NOT arg_SOURCES OR arg_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "adaptarm_add_library(${name}): needs SOURCES; unknown arguments: '${arg_UNPARSED_ARGUMENTS}'")
+  endif()
+  set(target adaptarm_${name})
+  if(arg_STATIC)
+    add_library(${target} STATIC ${arg_SOURCES})
+  else()
+    add_library(${target} ${arg_SOURCES})
+  endif()
+  add_library(adaptarm::${name} ALIAS ${target})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  endif()
+  target_link_libraries(${target} PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE} adaptarm_warnings)
+  if(arg_INSTALL OR arg_DEPENDS OR arg_PKG_CONFIG)
+    adaptarm_install_library(${target} DEPENDS ${arg_DEPENDS} PKG_CONFIG ${arg_PKG_CONFIG})
+  endif()
+endfunction()
+
+# adaptarm_add_subdirectories(<dir>...): add_subdirectory for each <dir> of the calling folder
+# that has a CMakeLists.txt (components left out of ADAPTARM_COMPONENTS, folders not yet there).
+macro(adaptarm_add_subdirectories)
+  foreach(_adaptarm_dir ${ARGN})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_adaptarm_dir}/CMakeLists.txt)
+      add_subdirectory(${_adaptarm_dir})
+    endif()
+  endforeach()
+endmacro()
