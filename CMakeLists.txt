@@ -35,6 +35,8 @@ if(ADAPTARM_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+add_subdirectory(common)  # header-only helpers of the libraries' sources (not a component)
+
 # Libraries and processes, one folder per concept (see docs/design.md). ADAPTARM_COMPONENTS
 # restricts the build to some of them (developers working on one library); default: all.
 set(ADAPTARM_ALL_COMPONENTS plant controller config metrics sim transport recorder supervisor nodes bridge report launch cli)

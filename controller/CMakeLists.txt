@@ -15,7 +15,7 @@ target_include_directories(adaptarm_controller PUBLIC
 # adaptarm::plant: only the ArmModel / FrictionModel interfaces (computed torque, Lyapunov M).
 target_link_libraries(adaptarm_controller
   PUBLIC Eigen3::Eigen adaptarm::plant
-  PRIVATE adaptarm_warnings)
+  PRIVATE $<BUILD_INTERFACE:adaptarm::common> adaptarm_warnings)
 adaptarm_install_library(adaptarm_controller DEPENDS "Eigen3 3.4 NO_MODULE")
 
 # Tuning / boundary-layer study of docs/control-law.md (uses the plant simulator).

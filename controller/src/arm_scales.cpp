@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "validation.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 namespace adaptarm::control {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "validation.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 namespace adaptarm::control {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "adaptarm/controller/estimators.hpp"
-#include "validation.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 namespace adaptarm::control {
 

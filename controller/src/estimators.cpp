@@ -1,6 +1,6 @@
 #include "adaptarm/controller/estimators.hpp"
 #include <algorithm>
-#include "validation.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 namespace adaptarm::control {
 

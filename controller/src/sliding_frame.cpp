@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "validation.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 namespace adaptarm::control {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "validation.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 namespace adaptarm::control {
 

@@ -1,6 +1,6 @@
 #include "adaptarm/plant/disturbance.hpp"
 
-#include "check.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,10 +27,6 @@ double hashed_uniform(std::uint64_t seed, std::int64_t sample, Eigen::Index join
   return 2.0 * unit - 1.0;
 }
 
-void require_finite(const std::string& field, double value) {
-  detail::require(std::isfinite(value), field, value, "must be finite");
-}
-
 }  // namespace
 
 DisturbanceSet::DisturbanceSet(int dof) : dof_(dof) {
@@ -41,20 +37,18 @@ void DisturbanceSet::add(DisturbanceProfile profile) {
   const std::string prefix = "disturbance '" + profile.id + "'.";
   detail::require(profile.amplitude.size() == dof_, prefix + "amplitude.size",
                   static_cast<double>(profile.amplitude.size()), "must equal the arm's dof");
-  for (Eigen::Index i = 0; i < profile.amplitude.size(); ++i) {
-    require_finite(prefix + "amplitude[" + std::to_string(i) + "]", profile.amplitude[i]);
-  }
-  require_finite(prefix + "omega", profile.omega);
-  require_finite(prefix + "omega_end", profile.omega_end);
-  require_finite(prefix + "phase", profile.phase);
-  require_finite(prefix + "start", profile.start);
+  detail::require_finite(prefix + "amplitude", profile.amplitude);
+  detail::require_finite(prefix + "omega", profile.omega);
+  detail::require_finite(prefix + "omega_end", profile.omega_end);
+  detail::require_finite(prefix + "phase", profile.phase);
+  detail::require_finite(prefix + "start", profile.start);
   detail::require(!std::isnan(profile.end) && profile.end >= profile.start, prefix + "end",
                   profile.end, "must be >= start");
   if (profile.kind == DisturbanceProfile::Kind::Chirp) {
     detail::require(std::isfinite(profile.end) && profile.end > profile.start, prefix + "end",
                     profile.end, "a chirp needs a finite end > start");
   }
-  detail::require_finite_positive(prefix + "sample_period", profile.sample_period);
+  detail::require_positive(prefix + "sample_period", profile.sample_period);
 
   if (!profile.id.empty()) remove(profile.id);
   profiles_.push_back(std::move(profile));

@@ -1,6 +1,6 @@
 #include "adaptarm/plant/friction.hpp"
 
-#include "check.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 #include <cmath>
 #include <string>
@@ -16,10 +16,10 @@ double sign(double x) { return static_cast<double>((x > 0) - (x < 0)); }
 FrictionModel::FrictionModel(std::vector<JointFriction> joints) : joints_(std::move(joints)) {
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     const std::string prefix = "friction[" + std::to_string(i) + "].";
-    detail::require_finite_nonnegative(prefix + "coulomb", joints_[i].coulomb);
-    detail::require_finite_nonnegative(prefix + "viscous", joints_[i].viscous);
-    detail::require_finite_nonnegative(prefix + "stribeck", joints_[i].stribeck);
-    detail::require_finite_positive(prefix + "stribeck_velocity", joints_[i].stribeck_velocity);
+    detail::require_non_negative(prefix + "coulomb", joints_[i].coulomb);
+    detail::require_non_negative(prefix + "viscous", joints_[i].viscous);
+    detail::require_non_negative(prefix + "stribeck", joints_[i].stribeck);
+    detail::require_positive(prefix + "stribeck_velocity", joints_[i].stribeck_velocity);
   }
 }
 

@@ -1,6 +1,6 @@
 #include "adaptarm/plant/simulator.hpp"
 
-#include "check.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 #include <cassert>
 #include <cmath>
@@ -29,7 +29,7 @@ ArmSimulator::ArmSimulator(std::unique_ptr<ArmModel> model, FrictionModel fricti
   detail::require(friction_.joints().empty() || friction_.joints().size() == std::size_t(n),
                   "ArmSimulator friction.size", static_cast<double>(friction_.joints().size()),
                   "must be 0 or the arm's dof");
-  detail::require_finite_positive("SimulatorOptions.substep", options_.substep);
+  detail::require_positive("SimulatorOptions.substep", options_.substep);
 
   mass_.setZero(n, n);
   mass_llt_ = Eigen::LLT<Eigen::MatrixXd>(n);

@@ -1,6 +1,6 @@
 #include "adaptarm/plant/two_link_paper_arm.hpp"
 
-#include "check.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 #include <cmath>
 #include <string>
@@ -15,11 +15,11 @@ void require_link(int link) {
 
 TwoLinkPaperArm::TwoLinkPaperArm(const TwoLinkParams& params)
     : params_(params), limits_(JointLimits::unbounded(2)) {
-  detail::require_finite_positive("TwoLinkParams.m1", params.m1);
-  detail::require_finite_positive("TwoLinkParams.m2", params.m2);
-  detail::require_finite_positive("TwoLinkParams.l1", params.l1);
-  detail::require_finite_positive("TwoLinkParams.l2", params.l2);
-  detail::require_finite_nonnegative("TwoLinkParams.g", params.g);
+  detail::require_positive("TwoLinkParams.m1", params.m1);
+  detail::require_positive("TwoLinkParams.m2", params.m2);
+  detail::require_positive("TwoLinkParams.l1", params.l1);
+  detail::require_positive("TwoLinkParams.l2", params.l2);
+  detail::require_non_negative("TwoLinkParams.g", params.g);
 }
 
 void TwoLinkPaperArm::mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const {
@@ -98,7 +98,7 @@ double TwoLinkPaperArm::potential_energy(const Eigen::VectorXd& q) const {
 
 void TwoLinkPaperArm::set_payload(int link, double mass_kg) {
   require_link(link);
-  detail::require_finite_nonnegative("payload mass_kg", mass_kg);
+  detail::require_non_negative("payload mass_kg", mass_kg);
   payload_[link] = mass_kg;
 }
 

@@ -1,6 +1,6 @@
 #include "adaptarm/plant/urdf_arm.hpp"
 
-#include "check.hpp"
+#include "adaptarm/detail/validation.hpp"
 
 #include <console_bridge/console.h>
 #include <kdl/chain.hpp>
@@ -221,7 +221,7 @@ class KdlChainArm final : public ArmModel {
 
   void set_payload(int link, double mass_kg) override {
     require_link(link);
-    detail::require_finite_nonnegative("payload mass_kg", mass_kg);
+    detail::require_non_negative("payload mass_kg", mass_kg);
     payload_[static_cast<std::size_t>(link)] = mass_kg;
     const PayloadSite& site = sites_[static_cast<std::size_t>(link)];
     // Several links cannot share a segment (each moving joint starts its own), so the

@@ -18,6 +18,6 @@ add_executable(test_controller_no_malloc test_no_allocation.cpp ${controller_sou
 target_include_directories(test_controller_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/controller/include)
 target_compile_definitions(test_controller_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_controller_no_malloc PRIVATE -UNDEBUG)
-target_link_libraries(test_controller_no_malloc PRIVATE adaptarm::plant Eigen3::Eigen adaptarm_warnings
+target_link_libraries(test_controller_no_malloc PRIVATE adaptarm::plant adaptarm::common Eigen3::Eigen adaptarm_warnings
   GTest::gtest_main)
 gtest_discover_tests(test_controller_no_malloc DISCOVERY_TIMEOUT 60)

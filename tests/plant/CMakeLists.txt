@@ -27,5 +27,5 @@ target_compile_definitions(test_plant_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC
                            ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")
 target_compile_options(test_plant_no_malloc PRIVATE -UNDEBUG)
 target_link_libraries(test_plant_no_malloc PRIVATE Eigen3::Eigen ${orocos_kdl_LIBRARIES}
-                      urdfdom::urdfdom_model GTest::gtest_main adaptarm_warnings)
+                      urdfdom::urdfdom_model adaptarm::common GTest::gtest_main adaptarm_warnings)
 gtest_discover_tests(test_plant_no_malloc DISCOVERY_TIMEOUT 60)
