@@ -1,7 +1,7 @@
 # Real processes over real DDS on loopback: each test runs `adaptarm` children on its own domain.
 add_library(adaptarm_stack_harness STATIC stack_harness.cpp)
 target_link_libraries(adaptarm_stack_harness PUBLIC adaptarm::transport adaptarm::mcap PRIVATE adaptarm::sim adaptarm::config
-  adaptarm_warnings)
+  adaptarm::transport_all adaptarm_warnings)
 target_compile_definitions(adaptarm_stack_harness PRIVATE
   ADAPTARM_EXE="$<TARGET_FILE:adaptarm>" ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
 target_include_directories(adaptarm_stack_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -7,49 +7,24 @@
 #include <cmath>
 
 #include "adaptarm/nodes/node_support.hpp"
-#include "adaptarm/transport/builtin_backends.hpp"
 #include "stack_harness.hpp"
 
 namespace adaptarm::testing {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
-std::unique_ptr<transport::Participant> participant(int domain) {
-  transport::register_builtin_backends();
-  transport::TransportConfig t;
-  t.vendor = transport::Vendor::kCycloneDds;
-  t.domain_id = domain;
-  return transport::make_participant(t);
-}
-
+// A lockstep process of the paper's nominal run on `domain`.
 std::vector<std::string> process(const std::string& verb, int domain, std::vector<std::string> extra) {
-  std::vector<std::string> a{adaptarm_exe(), verb, "--run", config_dir() + "/runs/paper_nominal.yaml", "--dds",
-                             "cyclonedds", "--domain", std::to_string(domain), "--lockstep-deadline", "0.5"};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-
-// Waits (bounded) until `pred` holds on a message of `sub`, feeding every message to `seen`.
-template <class T, class Pred>
-bool wait_for(transport::Subscriber<T>& sub, Pred pred, std::chrono::seconds timeout, std::vector<T>* seen = nullptr) {
-  const auto end = Clock::now() + timeout;
-  while (Clock::now() < end) {
-    sub.wait_for_data(50ms);
-    for (auto& m : sub.take_all()) {
-      if (seen) seen->push_back(m);
-      if (pred(m)) return true;
-    }
-  }
-  return false;
+  extra.insert(extra.begin(), {"--lockstep-deadline", "0.5"});
+  return cyclone_process(verb, config_dir() + "/runs/paper_nominal.yaml", domain, extra);
 }
 
 TEST(Failure, KilledControllerPutsPlantInSafeModeAndRestartResumesTracking) {
   constexpr int kDomain = 71;
   TempDir dir;
   nodes::StackSettings stack;  // lockstep, 1 ms
-  auto p = participant(kDomain);
+  auto p = cyclone_participant(kDomain);
   auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
   auto states = p->create_subscriber<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
 
@@ -122,7 +97,7 @@ TEST(Failure, NanOrWrongSizeStateProducesNoCommand) {
   constexpr int kDomain = 72;
   TempDir dir;
   nodes::StackSettings stack;
-  auto p = participant(kDomain);
+  auto p = cyclone_participant(kDomain);
   auto fake_plant = p->create_publisher<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
   auto commands = p->create_subscriber<msg::JointCommand>(nodes::stack_qos(transport::topics::kJointCommand, stack));
   auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));

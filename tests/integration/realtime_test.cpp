@@ -19,14 +19,12 @@
 #include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/report/recording_series.hpp"
 #include "adaptarm/report/report.hpp"
-#include "adaptarm/transport/builtin_backends.hpp"
 #include "stack_harness.hpp"
 
 namespace adaptarm::testing {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
 constexpr double kPeriod = 1e-3;
 constexpr double kGrace = 0.010;               // deadline_grace default (SPEC §11)
@@ -143,33 +141,10 @@ INSTANTIATE_TEST_SUITE_P(Pairings, RealtimeStack,
                                            Pairing{"fastdds", "cyclonedds", 75}),
                          pairing_name);
 
-std::unique_ptr<transport::Participant> cyclone_participant(int domain) {
-  transport::register_builtin_backends();
-  transport::TransportConfig t;
-  t.vendor = transport::Vendor::kCycloneDds;
-  t.domain_id = domain;
-  return transport::make_participant(t);
-}
-
 std::vector<std::string> realtime_process(const std::string& verb, const std::string& run, int domain,
                                           std::vector<std::string> extra) {
-  std::vector<std::string> a{adaptarm_exe(), verb, "--run", run, "--dds", "cyclonedds", "--domain",
-                             std::to_string(domain), "--mode", "realtime"};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-
-template <class T, class Pred>
-bool wait_for(transport::Subscriber<T>& sub, Pred pred, std::chrono::seconds timeout, std::vector<T>* seen = nullptr) {
-  const auto end = Clock::now() + timeout;
-  while (Clock::now() < end) {
-    sub.wait_for_data(20ms);
-    for (auto& m : sub.take_all()) {
-      if (seen) seen->push_back(m);
-      if (pred(m)) return true;
-    }
-  }
-  return false;
+  extra.insert(extra.begin(), {"--mode", "realtime"});
+  return cyclone_process(verb, run, domain, extra);
 }
 
 TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestartResumesTracking) {

@@ -15,6 +15,7 @@
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/recorder/mcap_reader.hpp"
 #include "adaptarm/sim/closed_loop.hpp"
+#include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/cdr.hpp"
 
 extern char** environ;
@@ -23,6 +24,21 @@ namespace adaptarm::testing {
 
 std::string adaptarm_exe() { return ADAPTARM_EXE; }
 std::string config_dir() { return ADAPTARM_CONFIG_DIR; }
+
+std::unique_ptr<transport::Participant> cyclone_participant(int domain) {
+  transport::register_builtin_backends();
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kCycloneDds;
+  t.domain_id = domain;
+  return transport::make_participant(t);
+}
+
+std::vector<std::string> cyclone_process(const std::string& verb, const std::string& run, int domain,
+                                         const std::vector<std::string>& extra) {
+  std::vector<std::string> args{adaptarm_exe(), verb, "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(domain)};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
 
 TempDir::TempDir() {
   std::random_device rd;

@@ -4,12 +4,15 @@
 #include <signal.h>
 #include <sys/types.h>
 
+#include <chrono>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "adaptarm/transport/messages.hpp"
+#include "adaptarm/transport/participant.hpp"
 
 namespace adaptarm::testing {
 
@@ -52,6 +55,28 @@ int run_adaptarm(const std::vector<std::string>& args, const std::string& log, d
                  const std::map<std::string, std::string>& env = {});
 
 std::string read_file(const std::string& path);
+
+/// A Cyclone DDS participant of the test process itself on `domain` (to watch or feed a stack).
+std::unique_ptr<transport::Participant> cyclone_participant(int domain);
+
+/// `adaptarm VERB --run RUN --dds cyclonedds --domain DOMAIN EXTRA…`: one process of a Cyclone stack.
+std::vector<std::string> cyclone_process(const std::string& verb, const std::string& run, int domain,
+                                         const std::vector<std::string>& extra = {});
+
+/// Waits (bounded) until `pred` holds on a message of `sub`, feeding every message taken to `seen`.
+template <class T, class Pred>
+bool wait_for(transport::Subscriber<T>& sub, Pred pred, std::chrono::seconds timeout, std::vector<T>* seen = nullptr) {
+  using namespace std::chrono_literals;
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    sub.wait_for_data(20ms);
+    for (auto& m : sub.take_all()) {
+      if (seen) seen->push_back(m);
+      if (pred(m)) return true;
+    }
+  }
+  return false;
+}
 
 /// A lockstep recording against `adaptarm sim` of the same run file cut to `duration_s`.
 struct SimComparison {
