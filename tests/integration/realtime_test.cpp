@@ -141,28 +141,47 @@ INSTANTIATE_TEST_SUITE_P(Pairings, RealtimeStack,
                                            Pairing{"fastdds", "cyclonedds", 75}),
                          pairing_name);
 
-std::vector<std::string> realtime_process(const std::string& verb, const std::string& run, int domain,
-                                          std::vector<std::string> extra) {
-  extra.insert(extra.begin(), {"--mode", "realtime"});
-  return cyclone_process(verb, run, domain, extra);
-}
+/// What a RealtimeFailure test drives by hand on its own domain: a 1000 s run file in its own
+/// directory, realtime processes of that run, and a Cyclone participant of the test with the
+/// realtime stack's QoS to watch or feed them.
+struct RealtimeProbe {
+  explicit RealtimeProbe(int domain_id)
+      : domain(domain_id), run(write_run(dir, 1000)), participant(cyclone_participant(domain_id)) {
+    stack.mode = transport::ClockMode::kRealtime;
+  }
+  template <class T>
+  auto subscribe(std::string_view topic) {
+    return participant->create_subscriber<T>(nodes::stack_qos(topic, stack));
+  }
+  template <class T>
+  auto publisher(std::string_view topic) {
+    return participant->create_publisher<T>(nodes::stack_qos(topic, stack));
+  }
+  /// `adaptarm VERB --mode realtime EXTRA…` of the run, its output in the file `log` of dir.
+  std::unique_ptr<Child> start(const std::string& verb, const std::string& log, std::vector<std::string> extra = {}) {
+    extra.insert(extra.begin(), {"--mode", "realtime"});
+    return std::make_unique<Child>(cyclone_process(verb, run, domain, extra), std::map<std::string, std::string>{},
+                                   dir.file(log));
+  }
+  std::string log(const std::string& name) const { return read_file(dir.file(name)); }
+
+  int domain;
+  TempDir dir;
+  std::string run;
+  nodes::StackSettings stack;
+  std::unique_ptr<transport::Participant> participant;
+};
 
 TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestartResumesTracking) {
-  constexpr int kDomain = 76;
-  TempDir dir;
-  const std::string run = write_run(dir, 1000);
-  nodes::StackSettings stack;
-  stack.mode = transport::ClockMode::kRealtime;
-  auto p = cyclone_participant(kDomain);
-  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
-  auto states = p->create_subscriber<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+  RealtimeProbe probe(76);
+  auto events = probe.subscribe<msg::Event>(transport::topics::kEvent);
+  auto states = probe.subscribe<msg::JointState>(transport::topics::kJointState);
 
-  Child plant(realtime_process("plant", run, kDomain, {"--wait-for-readers", "2"}), {}, dir.file("plant.log"));
-  auto controller = std::make_unique<Child>(realtime_process("controller", run, kDomain, {}),
-                                            std::map<std::string, std::string>{}, dir.file("controller1.log"));
+  auto plant = probe.start("plant", "plant.log", {"--wait-for-readers", "2"});
+  auto controller = probe.start("controller", "controller1.log");
   // 2 s of control: the arm tracks (states carry the applied torque, non-zero under control).
   ASSERT_TRUE(wait_for(*states, [](const msg::JointState& s) { return s.seq >= 2000 && s.tau[0] != 0.0; }, 60s))
-      << read_file(dir.file("plant.log"));
+      << probe.log("plant.log");
   events->take_all();  // start-up history (safe mode before the first command, if any)
 
   const std::uint64_t killed_ns = nodes::monotonic_ns();
@@ -170,7 +189,7 @@ TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestart
   controller->wait(10);
   std::vector<msg::Event> seen;
   ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kSafeModeEnter; }, 20s, &seen))
-      << read_file(dir.file("plant.log"));
+      << probe.log("plant.log");
   const double brake_after = (static_cast<double>(seen.back().stamp_ns) - static_cast<double>(killed_ns)) / 1e9;
   // The last command came at most a period before the kill (later only if the controller was
   // descheduled first); the plant holds it for the grace window after the missed deadline, then
@@ -198,11 +217,10 @@ TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestart
   ASSERT_TRUE(wait_for(*states, [&](const msg::JointState&) { return held.size() >= 100; }, 10s, &held));
   for (const auto& s : held) EXPECT_EQ(s.qd, (std::vector<double>{0.0, 0.0})) << "seq " << s.seq;
 
-  controller = std::make_unique<Child>(realtime_process("controller", run, kDomain, {}),
-                                       std::map<std::string, std::string>{}, dir.file("controller2.log"));
+  controller = probe.start("controller", "controller2.log");
   std::vector<msg::Event> after;
   ASSERT_TRUE(wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kSafeModeExit; }, 30s, &after))
-      << read_file(dir.file("plant.log")) << read_file(dir.file("controller2.log"));
+      << probe.log("plant.log") << probe.log("controller2.log");
   for (const auto& e : after) EXPECT_NE(e.kind, msg::EventKind::kSafeModeEnter) << "a second entry while the controller was gone";
   std::uint64_t resumed_at = 0;
   std::vector<double> errors[2];  // |q_d − q| over the second second after the restart
@@ -222,23 +240,18 @@ TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestart
     std::nth_element(errors[i].begin(), errors[i].begin() + errors[i].size() / 2, errors[i].end());
     EXPECT_LT(errors[i][errors[i].size() / 2], 0.05) << "joint " << i;
   }
-  plant.signal(SIGTERM);
+  plant->signal(SIGTERM);
   controller->signal(SIGTERM);
-  EXPECT_EQ(plant.wait(20), 0);
+  EXPECT_EQ(plant->wait(20), 0);
   EXPECT_EQ(controller->wait(20), 0);
 }
 
 TEST(RealtimeFailure, NanStateGetsNoCommand) {
-  constexpr int kDomain = 77;
-  TempDir dir;
-  const std::string run = write_run(dir, 1000);
-  nodes::StackSettings stack;
-  stack.mode = transport::ClockMode::kRealtime;
-  auto p = cyclone_participant(kDomain);
-  auto fake_plant = p->create_publisher<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
-  auto commands = p->create_subscriber<msg::JointCommand>(nodes::stack_qos(transport::topics::kJointCommand, stack));
-  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
-  Child controller(realtime_process("controller", run, kDomain, {}), {}, dir.file("controller.log"));
+  RealtimeProbe probe(77);
+  auto fake_plant = probe.publisher<msg::JointState>(transport::topics::kJointState);
+  auto commands = probe.subscribe<msg::JointCommand>(transport::topics::kJointCommand);
+  auto events = probe.subscribe<msg::Event>(transport::topics::kEvent);
+  auto controller = probe.start("controller", "controller.log");
   ASSERT_TRUE(fake_plant->wait_for_matched(1, 30000ms));
   ASSERT_TRUE(commands->wait_for_matched(1, 30000ms));
   auto state = [](std::uint64_t seq, std::vector<double> q) {
@@ -259,7 +272,7 @@ TEST(RealtimeFailure, NanStateGetsNoCommand) {
     }
     return false;
   };
-  ASSERT_TRUE(answered(0, {0.1, -0.1})) << read_file(dir.file("controller.log"));
+  ASSERT_TRUE(answered(0, {0.1, -0.1})) << probe.log("controller.log");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // The NaN state is sent until its invalid_state event comes (so it surely arrived).
   bool reported = false;
@@ -267,14 +280,14 @@ TEST(RealtimeFailure, NanStateGetsNoCommand) {
     ASSERT_TRUE(fake_plant->publish(state(1, {nan, 0.0})));
     reported = wait_for(*events, [](const msg::Event& e) { return e.kind == msg::EventKind::kInvalidState; }, 1s);
   }
-  ASSERT_TRUE(reported) << read_file(dir.file("controller.log"));
+  ASSERT_TRUE(reported) << probe.log("controller.log");
   ASSERT_TRUE(answered(2, {0.1, -0.1}));
   for (const auto& c : got) {
     EXPECT_NE(c.state_seq, 1u);
     for (double v : c.tau) EXPECT_TRUE(std::isfinite(v));
   }
-  controller.signal(SIGTERM);
-  EXPECT_EQ(controller.wait(20), 0);
+  controller->signal(SIGTERM);
+  EXPECT_EQ(controller->wait(20), 0);
 }
 
 // Drop 300 ms of commands and freeze the state stream for 300 ms in one 3 s realtime run
