@@ -76,13 +76,30 @@ TEST(CdrLayout, JointStateBytesFollowXcdr1Alignment) {
   EXPECT_EQ(tau1, 3.0);
 }
 
-TEST(CdrBounds, SeventeenJointsAreRefusedNamingTheField) {
-  msg::JointState m = make_sample<msg::JointState>(1);
-  m.qd.assign(17, 0.0);
+// The encoder's refusal of make_sample<T>(1) after `spoil` changed it ("accepted" if it encodes).
+template <class T, class Spoil>
+std::string encode_refusal(Spoil spoil) {
+  T m = make_sample<T>(1);
+  spoil(m);
   std::vector<std::uint8_t> bytes;
   const Status status = cdr_encode(m, bytes);
-  ASSERT_FALSE(status.ok());
-  EXPECT_EQ(status.message(), "JointState.qd: length 17 exceeds bound 16");
+  return status.ok() ? "accepted" : status.message();
+}
+
+// The decoder's refusal of make_sample<T>(1)'s encoding after `spoil` changed its bytes.
+template <class T, class Spoil>
+std::string decode_refusal(Spoil spoil) {
+  std::vector<std::uint8_t> bytes;
+  EXPECT_TRUE(cdr_encode(make_sample<T>(1), bytes).ok());
+  spoil(bytes);
+  T decoded;
+  const Status status = cdr_decode(bytes, decoded);
+  return status.ok() ? "accepted" : status.message();
+}
+
+TEST(CdrBounds, SeventeenJointsAreRefusedNamingTheField) {
+  EXPECT_EQ(encode_refusal<msg::JointState>([](auto& m) { m.qd.assign(17, 0.0); }),
+            "JointState.qd: length 17 exceeds bound 16");
 }
 
 TEST(CdrBounds, SixteenJointsAreAccepted) {
@@ -96,63 +113,38 @@ TEST(CdrBounds, SixteenJointsAreAccepted) {
 }
 
 TEST(CdrBounds, TooLongStringIsRefusedNamingTheField) {
-  msg::ControllerStatus m = make_sample<msg::ControllerStatus>(1);
-  m.controller.assign(33, 'c');
-  std::vector<std::uint8_t> bytes;
-  const Status status = cdr_encode(m, bytes);
-  ASSERT_FALSE(status.ok());
-  EXPECT_EQ(status.message(), "ControllerStatus.controller: length 33 exceeds bound 32");
+  EXPECT_EQ(encode_refusal<msg::ControllerStatus>([](auto& m) { m.controller.assign(33, 'c'); }),
+            "ControllerStatus.controller: length 33 exceeds bound 32");
 }
 
 TEST(CdrBounds, NestedFieldErrorsNameTheElement) {
-  msg::ParamEvent m = make_sample<msg::ParamEvent>(1);
-  m.parameters[1].name.assign(65, 'n');
-  std::vector<std::uint8_t> bytes;
-  const Status status = cdr_encode(m, bytes);
-  ASSERT_FALSE(status.ok());
-  EXPECT_EQ(status.message(), "ParamEvent.parameters[1].name: length 65 exceeds bound 64");
+  EXPECT_EQ(encode_refusal<msg::ParamEvent>([](auto& m) { m.parameters[1].name.assign(65, 'n'); }),
+            "ParamEvent.parameters[1].name: length 65 exceeds bound 64");
 }
 
 TEST(CdrBounds, EnumOutOfRangeIsRefused) {
-  msg::Event m = make_sample<msg::Event>(1);
-  m.kind = static_cast<msg::EventKind>(11);
-  std::vector<std::uint8_t> bytes;
-  const Status status = cdr_encode(m, bytes);
-  ASSERT_FALSE(status.ok());
-  EXPECT_EQ(status.message(), "Event.kind: value 11 out of range (11 enumerators)");
+  EXPECT_EQ(encode_refusal<msg::Event>([](auto& m) { m.kind = static_cast<msg::EventKind>(11); }),
+            "Event.kind: value 11 out of range (11 enumerators)");
 }
 
 TEST(CdrBounds, EmbeddedNulInStringIsRefused) {
-  msg::Event m = make_sample<msg::Event>(1);
-  m.source = std::string("pla\0nt", 6);
-  std::vector<std::uint8_t> bytes;
-  EXPECT_EQ(cdr_encode(m, bytes).message(), "Event.source: contains a NUL character");
+  EXPECT_EQ(encode_refusal<msg::Event>([](auto& m) { m.source = std::string("pla\0nt", 6); }),
+            "Event.source: contains a NUL character");
 }
 
 TEST(CdrDecode, OversizeSequenceLengthIsRefused) {
-  msg::JointCommand m = make_sample<msg::JointCommand>(1);
-  std::vector<std::uint8_t> bytes;
-  ASSERT_TRUE(cdr_encode(m, bytes).ok());
-  bytes[4 + 24] = 17;  // tau length field after stamp, seq, state_seq
-  msg::JointCommand decoded;
-  EXPECT_EQ(cdr_decode(bytes, decoded).message(), "JointCommand.tau: length 17 exceeds bound 16");
+  // The tau length field comes after stamp, seq, state_seq.
+  EXPECT_EQ(decode_refusal<msg::JointCommand>([](auto& bytes) { bytes[4 + 24] = 17; }),
+            "JointCommand.tau: length 17 exceeds bound 16");
 }
 
 TEST(CdrDecode, BigEndianEncapsulationIsRefused) {
-  std::vector<std::uint8_t> bytes;
-  ASSERT_TRUE(cdr_encode(make_sample<msg::JointCommand>(1), bytes).ok());
-  bytes[1] = 0x00;  // CDR_BE
-  msg::JointCommand decoded;
-  EXPECT_EQ(cdr_decode(bytes, decoded).message(),
+  EXPECT_EQ(decode_refusal<msg::JointCommand>([](auto& bytes) { bytes[1] = 0x00; }),  // CDR_BE
             "JointCommand.encapsulation: header 00 00 is not CDR_LE (00 01)");
 }
 
 TEST(CdrDecode, InvalidBooleanIsRefused) {
-  std::vector<std::uint8_t> bytes;
-  ASSERT_TRUE(cdr_encode(make_sample<msg::PlantTruth>(1), bytes).ok());
-  bytes.back() = 2;  // safe_mode is the last byte
-  msg::PlantTruth decoded;
-  EXPECT_EQ(cdr_decode(bytes, decoded).message(),
+  EXPECT_EQ(decode_refusal<msg::PlantTruth>([](auto& bytes) { bytes.back() = 2; }),  // safe_mode: the last byte
             "PlantTruth.safe_mode: boolean byte 2 is not 0 or 1");
 }
 

@@ -112,14 +112,7 @@ class Conformance : public ::testing::TestWithParam<Vendor> {
 };
 
 TEST_P(Conformance, EveryMessageTypeArrivesFieldForField) {
-  expect_round_trip<msg::JointState>();
-  expect_round_trip<msg::JointCommand>();
-  expect_round_trip<msg::ControllerStatus>();
-  expect_round_trip<msg::PlantTruth>();
-  expect_round_trip<msg::ParamRequest>();
-  expect_round_trip<msg::ParamEvent>();
-  expect_round_trip<msg::Disturbance>();
-  expect_round_trip<msg::Event>();
+  testing::for_each_topic_type([&](const auto* type) { expect_round_trip<std::decay_t<decltype(*type)>>(); });
 }
 
 TEST_P(Conformance, KeepLastOneQueuesOnlyTheNewestSample) {
@@ -450,14 +443,7 @@ class CycloneSerializer : public ::testing::Test {
 };
 
 TEST_F(CycloneSerializer, BytesEqualOurEncoderForEveryType) {
-  expect_same_bytes<msg::JointState>();
-  expect_same_bytes<msg::JointCommand>();
-  expect_same_bytes<msg::ControllerStatus>();
-  expect_same_bytes<msg::PlantTruth>();
-  expect_same_bytes<msg::ParamRequest>();
-  expect_same_bytes<msg::ParamEvent>();
-  expect_same_bytes<msg::Disturbance>();
-  expect_same_bytes<msg::Event>();
+  testing::for_each_topic_type([&](const auto* type) { expect_same_bytes<std::decay_t<decltype(*type)>>(); });
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "adaptarm/transport/messages.hpp"
@@ -17,6 +18,13 @@ inline std::vector<double> values(std::size_t n, double base) {
 
 template <class T>
 T make_sample(std::uint64_t seq);
+
+/// Calls f(static_cast<T*>(nullptr)) for every topic type T of msg::TopicTypes, in SPEC order:
+/// a new topic type is covered by the suites that use this without a new line there.
+template <class F>
+void for_each_topic_type(F&& f) {
+  std::apply([&](const auto&... sample) { (f(&sample), ...); }, msg::TopicTypes{});
+}
 
 template <>
 inline msg::JointState make_sample<msg::JointState>(std::uint64_t seq) {
