@@ -315,30 +315,31 @@ void McapReader::read_summary() {
     }
     pos = record.end() - summary.file_offset;
   }
+  // The data-section record an index entry (`entry`) points at; `fits` says whether it is the
+  // record `expected` describes.
+  const ByteView data{bytes_.data(), data_end_offset, 0};
+  auto indexed_record = [&](uint64_t offset, const std::string& entry, const std::string& expected, auto fits) {
+    if (offset < sizeof kMagic || offset >= data_end_offset) {
+      throw McapError(offset, entry, "offset outside the data section");
+    }
+    const Record record = frame_record(data, offset, "data section");
+    if (!fits(record)) {
+      throw McapError(record.offset, opcode_name(record.opcode) + " record", entry + " does not point at " + expected);
+    }
+    return record;
+  };
   for (const MetadataIndex& index : metadata_indexes) {
-    if (index.offset < sizeof kMagic || index.offset >= data_end_offset) {
-      throw McapError(index.offset, "MetadataIndex '" + index.name + "'", "offset outside the data section");
-    }
-    const ByteView data{bytes_.data(), data_end_offset, 0};
-    const Record record = frame_record(data, index.offset, "data section");
-    if (record.opcode != static_cast<uint8_t>(Opcode::Metadata)) {
-      throw McapError(record.offset, opcode_name(record.opcode) + " record",
-                      "MetadataIndex '" + index.name + "' does not point at a Metadata record");
-    }
+    const Record record = indexed_record(index.offset, "MetadataIndex '" + index.name + "'", "a Metadata record",
+                                         [](const Record& r) { return r.opcode == static_cast<uint8_t>(Opcode::Metadata); });
     ByteReader in = reader_of(record);
     metadata_.push_back(detail::parse_metadata(in));
   }
   for (const AttachmentIndex& index : attachment_indexes) {
-    if (index.offset < sizeof kMagic || index.offset >= data_end_offset) {
-      throw McapError(index.offset, "AttachmentIndex '" + index.name + "'", "offset outside the data section");
-    }
-    const ByteView data{bytes_.data(), data_end_offset, 0};
-    const Record record = frame_record(data, index.offset, "data section");
-    if (record.opcode != static_cast<uint8_t>(Opcode::Attachment) || record.end() - record.offset != index.length) {
-      throw McapError(record.offset, opcode_name(record.opcode) + " record",
-                      "AttachmentIndex '" + index.name + "' does not point at an Attachment record of length " +
-                          std::to_string(index.length));
-    }
+    const Record record = indexed_record(
+        index.offset, "AttachmentIndex '" + index.name + "'",
+        "an Attachment record of length " + std::to_string(index.length), [&](const Record& r) {
+          return r.opcode == static_cast<uint8_t>(Opcode::Attachment) && r.end() - r.offset == index.length;
+        });
     attachments_.push_back(read_attachment(record));
   }
 }

@@ -56,6 +56,24 @@ std::vector<Sent> write_sample(McapWriter& writer, uint64_t count) {
   return sent;
 }
 
+/// A closed in-memory recording of write_sample(count) and what it wrote.
+struct SampleFile {
+  std::vector<uint8_t> bytes;
+  std::vector<Sent> sent;
+};
+SampleFile sample_file(Compression compression, uint64_t chunk_size, uint64_t count) {
+  MemorySink sink;
+  McapWriterOptions options;
+  options.compression = compression;
+  options.chunk_size = chunk_size;
+  McapWriter writer(sink, options);
+  SampleFile file;
+  file.sent = write_sample(writer, count);
+  EXPECT_TRUE(writer.close());
+  file.bytes = sink.bytes();
+  return file;
+}
+
 std::vector<uint8_t> file_bytes(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(file), {});
@@ -200,24 +218,19 @@ TEST(McapWriter, AttachmentsReadBackIndexedAndRecoveredWithTheirCrc) {
 }
 
 TEST(McapWriter, ChunksCloseAtChunkSizeAndCoverTheirMessages) {
-  MemorySink sink;
-  McapWriterOptions options;
-  options.compression = Compression::Zstd;
-  options.chunk_size = 2000;
-  McapWriter writer(sink, options);
-  const std::vector<Sent> sent = write_sample(writer, 200);
-  ASSERT_TRUE(writer.close());
-  const McapReader reader = McapReader::read_indexed(sink.bytes());
+  constexpr uint64_t kChunkSize = 2000;
+  const SampleFile file = sample_file(Compression::Zstd, kChunkSize, 200);
+  const McapReader reader = McapReader::read_indexed(file.bytes);
   const auto& chunks = reader.chunk_indexes();
   ASSERT_GT(chunks.size(), 5u);
   for (size_t c = 0; c < chunks.size(); ++c) {
     if (c + 1 < chunks.size()) {
-      EXPECT_GE(chunks[c].uncompressed_size, options.chunk_size) << "chunk " << c;
+      EXPECT_GE(chunks[c].uncompressed_size, kChunkSize) << "chunk " << c;
     }
     // Only the message that crosses the limit is added past it (chunks 0 and 1 also carry
     // the first appearance of a 4 kB schema each).
     if (c > 1) {
-      EXPECT_LT(chunks[c].uncompressed_size, options.chunk_size + 200) << "chunk " << c;
+      EXPECT_LT(chunks[c].uncompressed_size, kChunkSize + 200) << "chunk " << c;
     }
     if (c > 0) {
       EXPECT_GT(chunks[c].message_start_time, chunks[c - 1].message_end_time);
@@ -234,15 +247,9 @@ TEST(McapWriter, ChunksCloseAtChunkSizeAndCoverTheirMessages) {
 }
 
 TEST(McapWriter, MessageIndexesPointAtTheirMessages) {
-  MemorySink sink;
-  McapWriterOptions options;
-  options.compression = Compression::Lz4;
-  options.chunk_size = 3000;
-  McapWriter writer(sink, options);
-  const std::vector<Sent> sent = write_sample(writer, 150);
-  ASSERT_TRUE(writer.close());
-  const McapReader reader = McapReader::read_indexed(sink.bytes());
-  const std::vector<uint8_t>& file = sink.bytes();
+  const SampleFile sample = sample_file(Compression::Lz4, 3000, 150);
+  const McapReader reader = McapReader::read_indexed(sample.bytes);
+  const std::vector<uint8_t>& file = sample.bytes;
   size_t entries = 0;
   for (const ChunkIndex& chunk : reader.chunk_indexes()) {
     // Chunk content: the records after the fixed fields and the compression string.
@@ -269,7 +276,7 @@ TEST(McapWriter, MessageIndexesPointAtTheirMessages) {
     }
     EXPECT_EQ(length, chunk.message_index_length);
   }
-  EXPECT_EQ(entries, sent.size());
+  EXPECT_EQ(entries, sample.sent.size());
 }
 
 TEST(McapWriter, FirstChunkOfAChannelRepeatsItsSchemaAndChannel) {
