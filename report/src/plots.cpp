@@ -264,24 +264,23 @@ std::vector<std::string> write_run_figures(const RunSeries& s, const std::string
        << "plot " << quoted(series_csv) << " using 1:" << qd_column(s.dof, j) << " with lines lw 2 lc rgb \"#888888\" title \"q_d desired\", \\\n"
        << "     \"\" using 1:" << q_column(j) << " with lines lw 1.5 lc rgb \"#1f77b4\" title \"q measured\"\n";
   });
-  joint_figure("errors", "Tracking errors e = q_d - q", [&](int j) {
-    gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel \"e [rad]\"\n"
-       << "plot " << quoted(series_csv) << " using 1:" << e_column(s.dof, j) << " with lines lw 1.5 lc rgb \"#d62728\" title \"e\"\n";
-  });
-  joint_figure("torques", "Control torques", [&](int j) {
-    gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel \"tau [N m]\"\n"
-       << "plot " << quoted(series_csv) << " using 1:" << tau_column(s.dof, j) << " with lines lw 1 lc rgb \"#2ca02c\" title \"tau commanded\"\n";
-  });
+  // One line per joint panel: column(dof, j) of the series, drawn in `style`.
+  auto joint_line_figure = [&](const std::string& what, const std::string& figure_title, const std::string& ylabel,
+                               int (*column)(int, int), const std::string& style, const std::string& legend) {
+    joint_figure(what, figure_title, [&](int j) {
+      gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel " << quoted(ylabel) << "\n"
+         << "plot " << quoted(series_csv) << " using 1:" << column(s.dof, j) << " with lines " << style
+         << " title " << quoted(legend) << "\n";
+    });
+  };
+  joint_line_figure("errors", "Tracking errors e = q_d - q", "e [rad]", e_column, "lw 1.5 lc rgb \"#d62728\"", "e");
+  joint_line_figure("torques", "Control torques", "tau [N m]", tau_column, "lw 1 lc rgb \"#2ca02c\"", "tau commanded");
   // What readers of an adaptive-control paper look for: the sliding variable, the robust term,
   // the weight norms and the Lyapunov function.
-  joint_figure("sliding", "Sliding variable s = de/dt + lambda e", [&](int j) {
-    gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel \"s [rad/s]\"\n"
-       << "plot " << quoted(series_csv) << " using 1:" << s_column(s.dof, j) << " with lines lw 1.2 lc rgb \"#9467bd\" title \"s\"\n";
-  });
-  joint_figure("robust", "Robust term Ks sw(s)", [&](int j) {
-    gp << "set title " << quoted("joint " + std::to_string(j + 1)) << "\nset ylabel \"robust [N m]\"\n"
-       << "plot " << quoted(series_csv) << " using 1:" << robust_column(s.dof, j) << " with lines lw 1 lc rgb \"#8c564b\" title \"robust term\"\n";
-  });
+  joint_line_figure("sliding", "Sliding variable s = de/dt + lambda e", "s [rad/s]", s_column,
+                    "lw 1.2 lc rgb \"#9467bd\"", "s");
+  joint_line_figure("robust", "Robust term Ks sw(s)", "robust [N m]", robust_column, "lw 1 lc rgb \"#8c564b\"",
+                    "robust term");
   const std::size_t weight_sets = weight_set_count(s);
   if (weight_sets > 0) {
     const std::string png = s.name + "_weights.png";

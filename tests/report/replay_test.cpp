@@ -61,6 +61,16 @@ class ReplayTest : public ::testing::Test {
     event_sub_ = participant_->create_subscriber<msg::Event>(nodes::stack_qos("event", stack_), events);
   }
 
+  /// Replays the whole recording with `options` to subscribe()'s readers; returns the fake time it
+  /// started at.
+  std::int64_t replay(const ReplayOptions& options) {
+    Replayer replayer(*reader_, *participant_, stack_, options, clock_);
+    subscribe();
+    const std::int64_t start = clock_.now_ns();
+    replayer.run(stop_);
+    return start;
+  }
+
   std::uint64_t first_log_time() const { return run_.log_start_ns - 10'000; }  // the run_start event
 
   static inline int next_domain_ = 100;
@@ -96,10 +106,7 @@ TEST_F(ReplayTest, KeepsTheRecordedSpacing) {
 TEST_F(ReplayTest, RateScalesTheSpacing) {
   ReplayOptions options;
   options.rate = 4.0;
-  Replayer replayer(*reader_, *participant_, stack_, options, clock_);
-  subscribe();
-  const std::int64_t start = clock_.now_ns();
-  replayer.run(stop_);
+  const std::int64_t start = replay(options);
   const auto& states = arrivals_["joint_state"];
   ASSERT_EQ(states.size(), static_cast<std::size_t>(run_.steps));
   const auto log = run_.log_start_ns + 100 * run_.log_step_ns;
@@ -133,10 +140,7 @@ TEST_F(ReplayTest, UnknownTopicInTheFilterIsAnError) {
 TEST_F(ReplayTest, StartOffsetSkipsTheBeginning) {
   ReplayOptions options;
   options.start_offset_s = 0.1;
-  Replayer replayer(*reader_, *participant_, stack_, options, clock_);
-  subscribe();
-  const std::int64_t start = clock_.now_ns();
-  replayer.run(stop_);
+  const std::int64_t start = replay(options);
   // The window opens at first_log + 100 ms: the first state in it is step 50 (log_start + 100 ms).
   const auto& states = arrivals_["joint_state"];
   ASSERT_EQ(states.size(), static_cast<std::size_t>(run_.steps - 50));

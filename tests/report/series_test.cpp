@@ -16,6 +16,23 @@ namespace {
 
 using testing::SyntheticRun;
 
+/// One 1-joint step k of a hand-made recording (1 ms apart): the controller's status, and its
+/// command `tau` unless `tau` is empty (a lost command).
+void add_step(DecodedRecording& rec, std::uint64_t k, const std::string& controller, double q_desired,
+              std::vector<double> tau) {
+  msg::ControllerStatus st;
+  st.stamp_ns = k * 1'000'000;
+  st.state_seq = k;
+  st.controller = controller;
+  st.q_desired = st.error = {q_desired};
+  rec.controller_statuses.push_back(st);
+  if (tau.empty()) return;
+  msg::JointCommand c;
+  c.state_seq = k;
+  c.tau = std::move(tau);
+  rec.joint_commands.push_back(c);
+}
+
 TEST(Series, DecodesEveryStepOnStackTime) {
   const std::string path = testing::fresh_test_dir() + "/run_a.mcap";
   const SyntheticRun run;
@@ -68,20 +85,17 @@ TEST(Series, ResentCommandsCountOnceAndStatusesWithoutCommandAreReported) {
   DecodedRecording rec;
   rec.source = "/tmp/x.mcap";
   for (std::uint64_t k = 0; k < 4; ++k) {
-    msg::ControllerStatus st;
-    st.stamp_ns = k * 1'000'000;
-    st.state_seq = k;
-    st.controller = "pd_robust";
-    st.q_desired = st.error = {0.1 * static_cast<double>(k)};
-    rec.controller_statuses.push_back(st);
-    if (k == 2) continue;  // this step's command was lost
-    msg::JointCommand c;
-    c.state_seq = k;
-    c.tau = {static_cast<double>(k)};
-    rec.joint_commands.push_back(c);
+    const double q_desired = 0.1 * static_cast<double>(k);
+    if (k == 2) {
+      add_step(rec, k, "pd_robust", q_desired, {});  // this step's command was lost
+      continue;
+    }
+    add_step(rec, k, "pd_robust", q_desired, {static_cast<double>(k)});
     if (k == 1) {
-      c.tau = {99.0};  // a re-sent answer: the first one counts
-      rec.joint_commands.push_back(c);
+      msg::JointCommand resent;  // a re-sent answer: the first one counts
+      resent.state_seq = k;
+      resent.tau = {99.0};
+      rec.joint_commands.push_back(resent);
     }
   }
   const RunSeries s = build_series(rec);
@@ -98,18 +112,7 @@ TEST(Series, AnEstoppedRunIsMarkedFailedInTheMetricsTable) {
   auto recording = [](bool with_estop) {
     DecodedRecording rec;
     rec.source = "/tmp/failed.mcap";
-    for (std::uint64_t k = 0; k < 4; ++k) {
-      msg::ControllerStatus st;
-      st.stamp_ns = k * 1'000'000;
-      st.state_seq = k;
-      st.controller = "rbf_smc";
-      st.q_desired = st.error = {0.0};
-      rec.controller_statuses.push_back(st);
-      msg::JointCommand c;
-      c.state_seq = k;
-      c.tau = {1.0};
-      rec.joint_commands.push_back(c);
-    }
+    for (std::uint64_t k = 0; k < 4; ++k) add_step(rec, k, "rbf_smc", 0.0, {1.0});
     if (with_estop) {
       msg::Event e;
       e.kind = msg::EventKind::kEstop;
