@@ -73,21 +73,26 @@ void read_rbf_structured(MapReader r, control::RbfStructuredConfig& c) {
   r.finish();
 }
 
-void read_rbf_global(MapReader r, control::RbfGlobalConfig& c) {
-  c.layout = layout_or(r, "layout", c.layout);
+// The weight update terms the global-basis estimators (RBF, fuzzy, wavelet) share: adaptation
+// gain, leakage, and whether the update is scaled by the inertia estimate.
+template <class Config>
+void read_weight_update(MapReader& r, Config& c) {
   c.gain = r.number_or("gain", c.gain, Bound::NonNegative);
   c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
-  c.initial_weight = r.number_or("initial_weight", c.initial_weight);
   c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
+}
+
+void read_rbf_global(MapReader r, control::RbfGlobalConfig& c) {
+  c.layout = layout_or(r, "layout", c.layout);
+  c.initial_weight = r.number_or("initial_weight", c.initial_weight);
+  read_weight_update(r, c);
   r.finish();
 }
 
 void read_fuzzy(MapReader r, control::FuzzyConfig& c) {
   c.levels = r.numbers_or("levels", c.levels);
   c.width = r.number_or("width", c.width, Bound::Positive);
-  c.gain = r.number_or("gain", c.gain, Bound::NonNegative);
-  c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
-  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
+  read_weight_update(r, c);
   r.finish();
 }
 
@@ -96,11 +101,9 @@ void read_wavelet(MapReader r, control::WaveletConfig& c) {
   c.dilation = r.number_or("dilation", c.dilation, Bound::Positive);
   c.dilation_min = r.number_or("dilation_min", c.dilation_min, Bound::Positive);
   c.translation_margin = r.number_or("translation_margin", c.translation_margin, Bound::NonNegative);
-  c.gain = r.number_or("gain", c.gain, Bound::NonNegative);
   c.translation_rate = r.number_or("translation_rate", c.translation_rate, Bound::NonNegative);
   c.dilation_rate = r.number_or("dilation_rate", c.dilation_rate, Bound::NonNegative);
-  c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
-  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
+  read_weight_update(r, c);
   r.finish();
 }
 

@@ -258,28 +258,30 @@ std::string MapReader::resolve_path(const std::string& relative) const {
   return (fs::path(file_).parent_path() / p).lexically_normal().string();
 }
 
-YAML::Node load_yaml_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": file not found");
-  if (!std::filesystem::is_regular_file(path)) throw ConfigError(path + ": not a regular file");
+namespace {
+// `load()`, its failures as a ConfigError naming `name` (and the line of a syntax error).
+template <class Load>
+YAML::Node parse_yaml(const std::string& name, Load load) {
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": cannot read YAML: " + e.what());
-  } catch (const std::ios_base::failure& e) {
-    throw ConfigError(path + ": cannot read: " + e.what());
-  }
-}
-
-YAML::Node load_yaml_string(const std::string& text, const std::string& name) {
-  try {
-    return YAML::Load(text);
+    return load();
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw ConfigError(name + ": cannot read YAML: " + e.what());
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(name + ": cannot read: " + e.what());
   }
+}
+}  // namespace
+
+YAML::Node load_yaml_file(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw ConfigError(path + ": file not found");
+  if (!std::filesystem::is_regular_file(path)) throw ConfigError(path + ": not a regular file");
+  return parse_yaml(path, [&] { return YAML::LoadFile(path); });
+}
+
+YAML::Node load_yaml_string(const std::string& text, const std::string& name) {
+  return parse_yaml(name, [&] { return YAML::Load(text); });
 }
 
 }  // namespace adaptarm::config::detail

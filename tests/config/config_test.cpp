@@ -44,6 +44,13 @@ void expect_config_error(F&& f, std::initializer_list<std::string> parts) {
   }
 }
 
+// `load` of a file holding `yaml` throws a ConfigError containing every one of `parts`.
+template <class Load>
+void expect_file_error(const std::string& yaml, Load&& load, std::initializer_list<std::string> parts) {
+  TempFile f(yaml);
+  expect_config_error([&] { load(f.path()); }, parts);
+}
+
 TEST(ShippedConfigs, PaperRunsLoadWithEveryController) {
   for (const char* scenario : {"paper_nominal", "paper_payload", "paper_disturbance"}) {
     const RunConfig run = load_run_config(kDir + "/runs/" + scenario + ".yaml");
@@ -126,28 +133,26 @@ TEST(ConfigErrors, ScenarioSizesAreCheckedAgainstTheArm) {
 }
 
 TEST(ConfigErrors, ScenarioValuesAreChecked) {
-  TempFile f("name: s\nduration: -1\n");
-  expect_config_error([&] { load_scenario_config(f.path()); }, {"duration", "'-1'"});
-  TempFile g("name: s\nduration: 1\ndisturbances: [ { id: d, kind: chirp, amplitude: 1 } ]\n");
-  expect_config_error([&] { load_scenario_config(g.path()); }, {"disturbances[0].end", "chirp"});
-  TempFile h("name: s\nduration: 1\ndisturbances: [ { id: d, kind: sine, amplitude: 1, start: 2, end: 1 } ]\n");
-  expect_config_error([&] { load_scenario_config(h.path()); }, {"disturbances[0].end", "end > start"});
+  expect_file_error("name: s\nduration: -1\n", load_scenario_config, {"duration", "'-1'"});
+  expect_file_error("name: s\nduration: 1\ndisturbances: [ { id: d, kind: chirp, amplitude: 1 } ]\n",
+                    load_scenario_config, {"disturbances[0].end", "chirp"});
+  expect_file_error("name: s\nduration: 1\ndisturbances: [ { id: d, kind: sine, amplitude: 1, start: 2, end: 1 } ]\n",
+                    load_scenario_config, {"disturbances[0].end", "end > start"});
 }
 
 TEST(ConfigErrors, RobotErrors) {
-  TempFile f("model: two_link_paper\ntwo_link: { m1: 0 }\n");
-  expect_config_error([&] { load_robot_config(f.path()); }, {"two_link.m1", "positive", "'0'"});
-  TempFile g("model: urdf\nurdf: { file: missing.urdf, base_link: a, tip_link: b }\n");
-  expect_config_error([&] { load_robot_config(g.path()); }, {"urdf.file", "missing.urdf"});
-  TempFile h("model: two_link_paper\nfriction: [ {coulomb: 1}, {coulomb: 1}, {coulomb: 1} ]\n");
-  expect_config_error([&] { load_robot_config(h.path()); }, {"friction", "1 or 2"});
+  expect_file_error("model: two_link_paper\ntwo_link: { m1: 0 }\n", load_robot_config, {"two_link.m1", "positive", "'0'"});
+  expect_file_error("model: urdf\nurdf: { file: missing.urdf, base_link: a, tip_link: b }\n", load_robot_config,
+                    {"urdf.file", "missing.urdf"});
+  expect_file_error("model: two_link_paper\nfriction: [ {coulomb: 1}, {coulomb: 1}, {coulomb: 1} ]\n", load_robot_config,
+                    {"friction", "1 or 2"});
 }
 
 TEST(ConfigErrors, RunFileErrors) {
-  TempFile f("robot: r.yaml\ncontroller: c.yaml\nscenario: s.yaml\ncontrol_period: 0.001\nplant_substep: 0.01\n");
-  expect_config_error([&] { load_run_config(f.path()); }, {"plant_substep", "<= control_period"});
-  TempFile g("robot: r.yaml\ncontroller: c.yaml\n");
-  expect_config_error([&] { load_run_config(g.path()); }, {"scenario", "missing"});
+  const auto load_run = [](const std::string& path) { return load_run_config(path); };
+  expect_file_error("robot: r.yaml\ncontroller: c.yaml\nscenario: s.yaml\ncontrol_period: 0.001\nplant_substep: 0.01\n",
+                    load_run, {"plant_substep", "<= control_period"});
+  expect_file_error("robot: r.yaml\ncontroller: c.yaml\n", load_run, {"scenario", "missing"});
 }
 
 
