@@ -25,9 +25,14 @@ const json& field(const json& object, const char* name, const std::string& op) {
   return *it;
 }
 
-std::vector<std::string> string_list(const json& object, const char* name, const std::string& op) {
+const json& array_field(const json& object, const char* name, const std::string& op) {
   const json& list = field(object, name, op);
   if (!list.is_array()) throw ProtocolError(op + "." + name + ": expected an array, got " + list.dump());
+  return list;
+}
+
+std::vector<std::string> string_list(const json& object, const char* name, const std::string& op) {
+  const json& list = array_field(object, name, op);
   std::vector<std::string> out;
   for (const json& item : list) {
     if (!item.is_string()) throw ProtocolError(op + "." + name + ": expected strings, got " + item.dump());
@@ -141,9 +146,7 @@ ClientMessage parse_client_message(std::string_view text) {
   const std::string op = op_field.get<std::string>();
   if (op == "subscribe") {
     Subscribe s;
-    const json& subs = field(j, "subscriptions", op);
-    if (!subs.is_array()) throw ProtocolError("subscribe.subscriptions: expected an array, got " + subs.dump());
-    for (const json& sub : subs) {
+    for (const json& sub : array_field(j, "subscriptions", op)) {
       if (!sub.is_object()) throw ProtocolError("subscribe.subscriptions: expected objects, got " + sub.dump());
       s.subscriptions.push_back({id_field(sub, "id", "subscribe"), id_field(sub, "channelId", "subscribe")});
     }
@@ -151,9 +154,7 @@ ClientMessage parse_client_message(std::string_view text) {
   }
   if (op == "unsubscribe") {
     Unsubscribe u;
-    const json& ids = field(j, "subscriptionIds", op);
-    if (!ids.is_array()) throw ProtocolError("unsubscribe.subscriptionIds: expected an array, got " + ids.dump());
-    for (const json& id : ids) {
+    for (const json& id : array_field(j, "subscriptionIds", op)) {
       if (!id.is_number_unsigned()) throw ProtocolError("unsubscribe.subscriptionIds: expected integers, got " + id.dump());
       u.subscription_ids.push_back(id.get<std::uint32_t>());
     }
@@ -162,9 +163,7 @@ ClientMessage parse_client_message(std::string_view text) {
   if (op == "getParameters") return GetParameters{string_list(j, "parameterNames", op), optional_id(j, op)};
   if (op == "setParameters") {
     SetParameters s;
-    const json& params = field(j, "parameters", op);
-    if (!params.is_array()) throw ProtocolError("setParameters.parameters: expected an array, got " + params.dump());
-    for (const json& p : params) s.parameters.push_back(set_item(p));
+    for (const json& p : array_field(j, "parameters", op)) s.parameters.push_back(set_item(p));
     s.id = optional_id(j, op);
     return s;
   }

@@ -13,7 +13,7 @@ if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM OR NOT TARGET adaptarm)
   return()
 endif()
 set(ws_js_dir ${CMAKE_CURRENT_BINARY_DIR}/ws_js)
-foreach(file package.json package-lock.json bridge_client_test.mjs ros2_joint_states_test.mjs)
+foreach(file package.json package-lock.json harness.mjs bridge_client_test.mjs ros2_joint_states_test.mjs)
   configure_file(ws_js/${file} ${ws_js_dir}/${file} COPYONLY)
 endforeach()
 add_test(NAME bridge_ws_js_npm_ci

@@ -14,14 +14,14 @@
 //
 // Usage: node bridge_client_test.mjs ADAPTARM RUN_FILE LAYOUT WORK_DIR DOMAIN DDS reliable|best-effort
 // Prints a summary (topics, a decoded state, the parameter round trip) and "N passed, M failed".
-import { spawn } from "node:child_process";
-import { mkdirSync, readFileSync, rmSync } from "node:fs";
+import { readFileSync } from "node:fs";
 import path from "node:path";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import wsProtocol from "@foxglove/ws-protocol";
 import { McapIndexedReader } from "@mcap/core";
 import WebSocket from "ws";
+import { listeningPort, sameNumbers, testRun, within } from "./harness.mjs";
 
 const { FoxgloveClient } = wsProtocol;  // a CommonJS package
 
@@ -33,46 +33,8 @@ const reliable = reliability === "reliable";
 // A partition of its own: nothing else on this domain can reach this stack.
 const stackFlags = ["--domain", domain, "--partition", `bridge_test_${process.pid}`, "--dds", dds, "--log-level", "info"];
 const DURATION_S = "2";
-const TIMEOUT_MS = 60000;
 
-let passed = 0;
-let failed = 0;
-function check(condition, what) {
-  if (condition) {
-    passed++;
-    console.log(`PASS ${what}`);
-  } else {
-    failed++;
-    console.log(`FAIL ${what}`);
-  }
-}
-
-rmSync(workDir, { recursive: true, force: true });
-mkdirSync(workDir, { recursive: true });
-const children = [];
-function start(name, args) {
-  const child = spawn(adaptarm, args, { cwd: workDir, stdio: ["ignore", "pipe", "pipe"] });
-  child.output = "";
-  const exited = new Promise((resolve) => child.on("exit", (code, signal) => resolve({ code, signal })));
-  child.exited = exited;
-  for (const stream of [child.stdout, child.stderr]) {
-    stream.on("data", (chunk) => {
-      child.output += chunk;
-      for (const line of String(chunk).split("\n")) if (line) console.log(`[${name}] ${line}`);
-    });
-  }
-  children.push(child);
-  return child;
-}
-function within(promise, what, ms = TIMEOUT_MS) {
-  let timer;
-  return Promise.race([
-    promise,
-    new Promise((_, reject) => {
-      timer = setTimeout(() => reject(new Error(`timed out waiting for ${what}`)), ms);
-    }),
-  ]).finally(() => clearTimeout(timer));
-}
+const { check, start, finish } = testRun(adaptarm, workDir);
 // Resolves with the first event `name` for which `accept` holds.
 function next(client, name, accept = () => true) {
   return new Promise((resolve) => {
@@ -86,18 +48,12 @@ function next(client, name, accept = () => true) {
   });
 }
 const valueOf = (reply, name) => reply.parameters.find((p) => p.name === name)?.value;
-const sameNumbers = (a, b) => JSON.stringify(Array.from(a ?? [])) === JSON.stringify(Array.from(b ?? []));
 
-try {
+await finish(async () => {
   // ---- 1. bridge, controller, client ------------------------------------------------------
   const bridge = start("bridge", ["bridge", ...stackFlags, "--port", "0", "--client-queue", "100000", "--run", runFile,
     ...(reliable ? ["--reliable"] : [])]);
-  const port = await within(new Promise((resolve) => {
-    bridge.stdout.on("data", () => {
-      const m = /ws:\/\/127\.0\.0\.1:(\d+)/.exec(bridge.output);
-      if (m) resolve(Number(m[1]));
-    });
-  }), "the bridge's listening line");
+  const port = await listeningPort(bridge);
   const controller = start("controller", ["controller", ...stackFlags, "--run", runFile, "--wait-for-readers", "2",
     "--wait-for-status-readers", "1"]);
 
@@ -242,11 +198,4 @@ try {
   const { code } = await within(bridge.exited, "the bridge to stop");
   check(code === 0, "bridge stops cleanly on SIGTERM");
   check(/1 clients/.test(bridge.output) && /0 dropped/.test(bridge.output), "bridge counted one client, nothing dropped");
-} catch (e) {
-  failed++;
-  console.log(`FAIL ${e.message}`);
-} finally {
-  for (const c of children) if (c.exitCode === null) c.kill("SIGKILL");
-}
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+});

@@ -5,12 +5,11 @@
 // Each decoded message must be the arm's joint_state of the same step (names from the URDF).
 //
 // Usage: node ros2_joint_states_test.mjs ADAPTARM RUN_FILE ROBOT_FILE WORK_DIR DOMAIN DDS
-import { spawn } from "node:child_process";
-import { mkdirSync, rmSync } from "node:fs";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import wsProtocol from "@foxglove/ws-protocol";
 import WebSocket from "ws";
+import { listeningPort, sameNumbers, testRun, within } from "./harness.mjs";
 
 const { FoxgloveClient } = wsProtocol;  // a CommonJS package
 const [adaptarm, runFile, robotFile, workDir, domain, dds] = process.argv.slice(2);
@@ -36,43 +35,12 @@ module sensor_msgs { module msg { module dds_ {
 }; }; };
 `;
 
-let passed = 0;
-let failed = 0;
-function check(condition, what) {
-  if (condition) passed++; else failed++;
-  console.log(`${condition ? "PASS" : "FAIL"} ${what}`);
-}
-rmSync(workDir, { recursive: true, force: true });
-mkdirSync(workDir, { recursive: true });
-const children = [];
-function start(name, args) {
-  const child = spawn(adaptarm, args, { cwd: workDir, stdio: ["ignore", "pipe", "pipe"] });
-  child.output = "";
-  child.exited = new Promise((resolve) => child.on("exit", (code) => resolve(code)));
-  for (const stream of [child.stdout, child.stderr]) {
-    stream.on("data", (chunk) => {
-      child.output += chunk;
-      for (const line of String(chunk).split("\n")) if (line) console.log(`[${name}] ${line}`);
-    });
-  }
-  children.push(child);
-  return child;
-}
-function within(promise, what, ms = 60000) {
-  let timer;
-  return Promise.race([promise, new Promise((_, reject) => {
-    timer = setTimeout(() => reject(new Error(`timed out waiting for ${what}`)), ms);
-  })]).finally(() => clearTimeout(timer));
-}
-const same = (a, b) => JSON.stringify(Array.from(a)) === JSON.stringify(Array.from(b));
+const { check, start, finish } = testRun(adaptarm, workDir);
 
-try {
+await finish(async () => {
   const bridge = start("bridge", ["bridge", ...stackFlags, "--port", "0", "--reliable", "--ros2-joint-states",
     "--client-queue", "100000"]);
-  const port = await within(new Promise((resolve) => bridge.stdout.on("data", () => {
-    const m = /ws:\/\/127\.0\.0\.1:(\d+)/.exec(bridge.output);
-    if (m) resolve(Number(m[1]));
-  })), "the bridge's listening line");
+  const port = await listeningPort(bridge);
   const client = new FoxgloveClient({ ws: new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
   const channels = await within(new Promise((resolve) => client.on("advertise", resolve)), "advertise");
   const ros = channels.find((c) => c.topic === "rt/joint_states");
@@ -95,7 +63,7 @@ try {
   const plant = start("plant", ["plant", ...stackFlags, "--run", runFile, "--robot", robotFile, "--duration", "0.5",
     "--ros2-joint-states", "--wait-for-readers", "2", "--wait-for-ros2-readers", "1"]);
   for (const [name, child] of [["plant", plant], ["controller", controller]]) {
-    check(await within(child.exited, `${name} to finish`) === 0, `${name} exits 0`);
+    check((await within(child.exited, `${name} to finish`)).code === 0, `${name} exits 0`);
   }
   await within(new Promise((resolve) => {
     const poll = () => (rosMessages.length >= 501 && ownMessages.length >= 501 ? resolve() : setTimeout(poll, 20));
@@ -121,22 +89,15 @@ try {
       `frame_id "${d.header.frame_id}" name ${JSON.stringify(d.name)} position ${JSON.stringify(Array.from(d.position))} ` +
       `velocity ${JSON.stringify(Array.from(d.velocity))} effort ${JSON.stringify(Array.from(d.effort))}`);
   }
-  check(decoded.every((m) => same(m.name, ["shoulder", "elbow"])), "names are the URDF's joints (shoulder, elbow)");
+  check(decoded.every((m) => sameNumbers(m.name, ["shoulder", "elbow"])), "names are the URDF's joints (shoulder, elbow)");
   check(decoded.every((m) => m.header.frame_id === "base_link"), "frame_id base_link");
   const mismatched = decoded.filter((m) => {
     const s = byStamp.get(BigInt(m.header.stamp.sec) * 1000000000n + BigInt(m.header.stamp.nanosec));
-    return !s || !same(m.position, s.q) || !same(m.velocity, s.qd) || !same(m.effort, s.tau);
+    return !s || !sameNumbers(m.position, s.q) || !sameNumbers(m.velocity, s.qd) || !sameNumbers(m.effort, s.tau);
   });
   check(decoded.length > 0 && mismatched.length === 0,
     "each message equals adaptarm/joint_state of the same stamp (position = q, velocity = qd, effort = tau)");
   client.close();
   bridge.kill("SIGTERM");
-  check(await within(bridge.exited, "the bridge to stop") === 0, "bridge stops cleanly");
-} catch (e) {
-  failed++;
-  console.log(`FAIL ${e.message}`);
-} finally {
-  for (const c of children) if (c.exitCode === null) c.kill("SIGKILL");
-}
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+  check((await within(bridge.exited, "the bridge to stop")).code === 0, "bridge stops cleanly");
+});
