@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "adaptarm/metrics/tables.hpp"
@@ -144,21 +145,21 @@ TEST(Markers, AcceptedChangesAndSafetyEventsBecomeMarkers) {
   testing::write_synthetic_recording(path, run);
   const RunSeries s = build_series(load_recording(path));
   // request 0 (current set) and the refused request 8 are no markers; 3 deadline misses are one.
-  ASSERT_EQ(s.markers.size(), 5u);
-  EXPECT_EQ(s.markers[0].kind, MarkerKind::kParamChange);
-  EXPECT_DOUBLE_EQ(s.markers[0].t, 50 * run.period);
-  EXPECT_EQ(s.markers[0].label, "lambda = [8, 8]");
-  EXPECT_EQ(s.markers[1].kind, MarkerKind::kDisturbance);
-  EXPECT_DOUBLE_EQ(s.markers[1].t, 80 * run.period);
-  EXPECT_EQ(s.markers[1].label, "sine (d1)");
-  EXPECT_EQ(s.markers[2].kind, MarkerKind::kEstop);
-  EXPECT_DOUBLE_EQ(s.markers[2].t, 100 * run.period);
-  EXPECT_EQ(s.markers[2].label, "estop: joint 1 speed");
-  EXPECT_EQ(s.markers[3].kind, MarkerKind::kDeadlineMissed);
-  EXPECT_DOUBLE_EQ(s.markers[3].t, 120 * run.period);
-  EXPECT_EQ(s.markers[3].label, "deadline missed x3");
-  EXPECT_EQ(s.markers[4].kind, MarkerKind::kSafeModeEnter);
-  EXPECT_EQ(s.markers[4].label, "safe_mode_enter: controller silent");
+  const struct {
+    MarkerKind kind;
+    int step;  // -1: not checked
+    std::string label;
+  } expected[] = {{MarkerKind::kParamChange, 50, "lambda = [8, 8]"},
+                  {MarkerKind::kDisturbance, 80, "sine (d1)"},
+                  {MarkerKind::kEstop, 100, "estop: joint 1 speed"},
+                  {MarkerKind::kDeadlineMissed, 120, "deadline missed x3"},
+                  {MarkerKind::kSafeModeEnter, -1, "safe_mode_enter: controller silent"}};
+  ASSERT_EQ(s.markers.size(), std::size(expected));
+  for (std::size_t i = 0; i < std::size(expected); ++i) {
+    EXPECT_EQ(s.markers[i].kind, expected[i].kind) << "marker " << i;
+    if (expected[i].step >= 0) EXPECT_DOUBLE_EQ(s.markers[i].t, expected[i].step * run.period) << "marker " << i;
+    EXPECT_EQ(s.markers[i].label, expected[i].label) << "marker " << i;
+  }
 }
 
 TEST(Markers, ParamChangeWithoutItsStateUsesSeqTimesPeriod) {
