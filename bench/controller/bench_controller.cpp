@@ -13,7 +13,7 @@ using namespace adaptarm::control;
 
 namespace {
 void step_loop(benchmark::State& state, const std::string& type, int n) {
-  std::unique_ptr<adaptarm::plant::ArmModel> arm;
+  std::shared_ptr<const adaptarm::plant::ArmModel> arm;
   if (n == 2) arm = std::make_unique<adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
   else arm = adaptarm::plant::load_urdf_arm(ADAPTARM_CONFIG_DIR "/robots/seven_dof.urdf", "base_link", "flange",
                                             Eigen::Vector3d(0, 0, -9.81));
@@ -21,7 +21,7 @@ void step_loop(benchmark::State& state, const std::string& type, int n) {
   ControllerConfig config;
   config.type = type;
   config = resolve_for_arm(config, *arm, &friction, 1e-3);
-  auto controller = make_controller(config, n, arm.get(), &friction);
+  auto controller = make_controller(config, n, arm, &friction);
   const SineTrajectory reference = SineTrajectory::paper(n);
   Reference ref;
   Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), qd = Eigen::VectorXd::Zero(n), tau(n);

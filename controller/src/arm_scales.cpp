@@ -57,14 +57,15 @@ ArmScales sample_arm(const plant::ArmModel& model, const plant::FrictionModel* f
   std::vector<Eigen::MatrixXd> masses;
   Eigen::VectorXd q(n), qd(n), g(n);
   Eigen::MatrixXd M(n, n), C(n, n);
+  plant::ArmData data = model.make_data();  // nominal: no payload
   for (int k = 0; k < samples; ++k) {
     for (int i = 0; i < n; ++i) {
       q[i] = low[i] + (high[i] - low[i]) * halton(k + 1, prime(i));
       qd[i] = a.velocity_range[i] * (2 * halton(k + 1, prime(n + i)) - 1);
     }
-    model.mass_matrix(q, M);
-    model.coriolis_matrix(q, qd, C);
-    model.gravity(q, g);
+    model.mass_matrix(data, q, M);
+    model.coriolis_matrix(data, q, qd, C);
+    model.gravity(data, q, g);
     const Eigen::MatrixXd inverse = M.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
     for (int i = 0; i < n; ++i) {
       a.lightest_inertia[i] = std::min(a.lightest_inertia[i], M(i, i));

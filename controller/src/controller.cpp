@@ -47,12 +47,14 @@ void Controller::reset() {
   telemetry_.lyapunov_uses_model = lyapunov_model_ != nullptr;
 }
 
-void Controller::set_lyapunov_model(const plant::ArmModel* model) {
+void Controller::set_lyapunov_model(std::shared_ptr<const plant::ArmModel> model) {
   if (model && model->dof() != dof())
     detail::fail("lyapunov_model.dof", model->dof(), "must equal dof " + std::to_string(dof()));
-  lyapunov_model_ = model ? model->clone() : nullptr;
-  telemetry_.lyapunov_uses_model = model != nullptr;
-  if (!model) mass_.setIdentity();
+  lyapunov_data_.reset();
+  if (model) lyapunov_data_.emplace(model->make_data());
+  lyapunov_model_ = std::move(model);
+  telemetry_.lyapunov_uses_model = lyapunov_model_ != nullptr;
+  if (!lyapunov_model_) mass_.setIdentity();
 }
 
 StepStatus Controller::check_inputs(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -94,7 +96,7 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   telemetry_.f_hat = f_hat_;
   telemetry_.robust = robust_;
   telemetry_.tau = tau_;
-  if (lyapunov_model_) lyapunov_model_->mass_matrix(q, mass_);
+  if (lyapunov_model_) lyapunov_model_->mass_matrix(*lyapunov_data_, q, mass_);
   mass_times_s_.noalias() = mass_ * signals_.s;
   telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(mass_times_s_);
   telemetry_.lyapunov_weights = estimator_->weight_lyapunov();
@@ -176,7 +178,7 @@ ParameterResult Controller::set_parameter(std::string_view name, const std::vect
 
 // ---------------------------------------------------------------------------------------------
 std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int dof,
-                                          const plant::ArmModel* model,
+                                          std::shared_ptr<const plant::ArmModel> model,
                                           const plant::FrictionModel* friction) {
   if (dof < 1) detail::fail("dof", dof, "must be >= 1");
   const std::string& type = config.type;
@@ -191,16 +193,16 @@ std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int do
     if (!model) detail::fail("model", "null", "computed_torque needs the arm model");
     if (!friction) detail::fail("friction", "null", "computed_torque needs the friction model");
     if (model->dof() != dof) detail::fail("model.dof", model->dof(), "must equal dof " + std::to_string(dof));
-    return std::make_unique<ExactModel>(*model, *friction);
+    return std::make_unique<ExactModel>(std::move(model), *friction);
   }
   detail::fail("type", type,
                "must be one of rbf_smc, rbf_global, adaptive_fuzzy, wavelet, pd_robust, computed_torque");
 }
 
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config, int dof,
-                                            const plant::ArmModel* model,
+                                            std::shared_ptr<const plant::ArmModel> model,
                                             const plant::FrictionModel* friction) {
-  return std::make_unique<Controller>(dof, config.frame, make_estimator(config, dof, model, friction));
+  return std::make_unique<Controller>(dof, config.frame, make_estimator(config, dof, std::move(model), friction));
 }
 
 }  // namespace adaptarm::control

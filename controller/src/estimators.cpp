@@ -175,9 +175,16 @@ void WaveletNetwork::apply_parameter(std::string_view name, const std::vector<do
 // ---------------------------------------------------------------------------------------------
 void NoEstimate::estimate(const FrameSignals&, Eigen::VectorXd& f_hat) { f_hat.setZero(); }
 
-ExactModel::ExactModel(const plant::ArmModel& model, const plant::FrictionModel& friction)
-    : Estimator(model.dof()), model_(model.clone()), friction_(friction) {
-  const int n = model.dof();
+namespace {
+const plant::ArmModel& non_null(const std::shared_ptr<const plant::ArmModel>& model) {
+  if (!model) detail::fail("computed_torque.model", "null", "needs the arm model");
+  return *model;
+}
+}  // namespace
+
+ExactModel::ExactModel(std::shared_ptr<const plant::ArmModel> model, const plant::FrictionModel& friction)
+    : Estimator(non_null(model).dof()), model_(std::move(model)), data_(model_->make_data()), friction_(friction) {
+  const int n = model_->dof();
   if (!friction.joints().empty() && friction.joints().size() != static_cast<std::size_t>(n))
     detail::fail("computed_torque.friction.joints", friction.joints().size(), "must be 0 or dof " + std::to_string(n));
   mass_ = Eigen::MatrixXd::Zero(n, n);
@@ -187,9 +194,9 @@ ExactModel::ExactModel(const plant::ArmModel& model, const plant::FrictionModel&
 }
 
 void ExactModel::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
-  model_->mass_matrix(signals.q, mass_);
-  model_->coriolis_matrix(signals.q, signals.qd, coriolis_);
-  model_->gravity(signals.q, gravity_);
+  model_->mass_matrix(data_, signals.q, mass_);
+  model_->coriolis_matrix(data_, signals.q, signals.qd, coriolis_);
+  model_->gravity(data_, signals.q, gravity_);
   friction_.evaluate(signals.qd, friction_torque_);
   f_hat = gravity_ + friction_torque_;
   f_hat.noalias() += mass_ * signals.qdd_r;

@@ -30,7 +30,7 @@ void set_adaptation(ControllerConfig& config, double gain, double leakage) {
 }
 
 study::PaperCaseResult run(const ControllerConfig& config, const study::PaperCase& c) {
-  adaptarm::plant::TwoLinkPaperArm arm{adaptarm::plant::TwoLinkParams{}};
+  const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
   adaptarm::plant::JointFriction coulomb;
   coulomb.coulomb = 0.5;
   const auto friction = adaptarm::plant::FrictionModel::uniform(2, coulomb);
@@ -40,7 +40,7 @@ study::PaperCaseResult run(const ControllerConfig& config, const study::PaperCas
   study::use_paper_settings(paper);
   paper.frame.phi = phi;  // the layer study varies these
   paper.frame.boundary_layer = layer;
-  auto controller = make_controller(paper, 2, &arm, &friction);
+  auto controller = make_controller(paper, 2, arm, &friction);
   return study::run_paper_case(*controller, c);
 }
 

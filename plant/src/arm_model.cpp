@@ -1,6 +1,9 @@
 #include "adaptarm/plant/arm_model.hpp"
 
+#include "adaptarm/detail/validation.hpp"
+
 #include <limits>
+#include <utility>
 
 namespace adaptarm::plant {
 
@@ -14,23 +17,49 @@ JointLimits JointLimits::unbounded(int dof) {
   return limits;
 }
 
-void ArmModel::coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+namespace {
+void require_link(int link, Eigen::Index dof) {
+  detail::require(link >= 0 && link < dof, "link", link, "must be in [0, " + std::to_string(dof) + ")");
+}
+}  // namespace
+
+ArmData::ArmData(const ArmModel& model, std::unique_ptr<Workspace> workspace)
+    : model_(&model), payload_(Eigen::VectorXd::Zero(model.dof())), workspace_(std::move(workspace)) {}
+
+double ArmData::payload(int link) const {
+  require_link(link, payload_.size());
+  return payload_[link];
+}
+
+ArmData ArmModel::make_data() const { return ArmData(*this, make_workspace()); }
+
+void ArmModel::set_payload(ArmData& data, int link, double mass_kg) const {
+  assert(data.model_ == this && "ArmData of another model");
+  require_link(link, data.payload_.size());
+  detail::require_non_negative("payload mass_kg", mass_kg);
+  data.payload_[link] = mass_kg;
+  payload_changed(data, link);
+}
+
+void ArmModel::payload_changed(ArmData&, int) const {}
+
+void ArmModel::coriolis_vector(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                Eigen::VectorXd& cqd) const {
   Eigen::MatrixXd C;
-  coriolis_matrix(q, qd, C);
+  coriolis_matrix(data, q, qd, C);
   cqd.noalias() = C * qd;
 }
 
-void ArmModel::dynamics_terms(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
-                              Eigen::VectorXd& cqd, Eigen::VectorXd& G) const {
-  mass_matrix(q, M);
-  coriolis_vector(q, qd, cqd);
-  gravity(q, G);
+void ArmModel::dynamics_terms(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                              Eigen::MatrixXd& M, Eigen::VectorXd& cqd, Eigen::VectorXd& G) const {
+  mass_matrix(data, q, M);
+  coriolis_vector(data, q, qd, cqd);
+  gravity(data, q, G);
 }
 
-double ArmModel::kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+double ArmModel::kinetic_energy(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                 Eigen::MatrixXd& M) const {
-  mass_matrix(q, M);
+  mass_matrix(data, q, M);
   double twice_energy = 0;  // column by column: q̇ᵀ M q̇ without a temporary vector
   for (Eigen::Index j = 0; j < qd.size(); ++j) twice_energy += qd[j] * M.col(j).dot(qd);
   return 0.5 * twice_energy;

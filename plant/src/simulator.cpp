@@ -13,18 +13,19 @@ namespace {
 // Relative tolerance under which period / substep counts as a whole number (header contract).
 constexpr double kWholeMultipleTolerance = 1e-9;
 
-int checked_dof(const std::unique_ptr<ArmModel>& model) {
+const ArmModel& checked(const std::shared_ptr<const ArmModel>& model) {
   if (!model) throw std::invalid_argument("ArmSimulator model: must not be null");
-  return model->dof();
+  return *model;
 }
 }  // namespace
 
-ArmSimulator::ArmSimulator(std::unique_ptr<ArmModel> model, FrictionModel friction,
+ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, FrictionModel friction,
                            SimulatorOptions options)
     : model_(std::move(model)),
+      data_(checked(model_).make_data()),
       friction_(std::move(friction)),
       options_(options),
-      disturbances_(checked_dof(model_)) {
+      disturbances_(model_->dof()) {
   const int n = model_->dof();
   detail::require(friction_.joints().empty() || friction_.joints().size() == std::size_t(n),
                   "ArmSimulator friction.size", static_cast<double>(friction_.joints().size()),
@@ -60,7 +61,7 @@ void ArmSimulator::reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0, 
 
 void ArmSimulator::acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                 const Eigen::VectorXd& tau, Eigen::VectorXd& qdd) {
-  model_->dynamics_terms(q, qd, mass_, cqd_, gravity_);
+  model_->dynamics_terms(data_, q, qd, mass_, cqd_, gravity_);
   friction_.evaluate(qd, friction_torque_);
   disturbances_.evaluate(t, disturbance_);
   rhs_ = tau - disturbance_ - cqd_ - gravity_ - friction_torque_;
@@ -124,21 +125,21 @@ void ArmSimulator::step(const Eigen::VectorXd& tau, double period) {
 }
 
 void ArmSimulator::set_payload(int link, double mass_kg) {
-  model_->set_payload(link, mass_kg);
+  model_->set_payload(data_, link, mass_kg);
   acceleration(t_, q_, qd_, tau_held_, qdd_);
 }
 
 double ArmSimulator::energy() const {
-  return model_->kinetic_energy(q_, qd_, scratch_matrix_) + model_->potential_energy(q_);
+  return model_->kinetic_energy(data_, q_, qd_, scratch_matrix_) + model_->potential_energy(data_, q_);
 }
 
 PlantTruth ArmSimulator::truth() const {
   PlantTruth truth;
-  truth.energy = model_->kinetic_energy(q_, qd_, scratch_matrix_) + model_->potential_energy(q_);
+  truth.energy = model_->kinetic_energy(data_, q_, qd_, scratch_matrix_) + model_->potential_energy(data_, q_);
   truth.mass_norm = scratch_matrix_.norm();  // kinetic_energy() left M(q) in the workspace
-  model_->coriolis_matrix(q_, qd_, scratch_matrix_);
+  model_->coriolis_matrix(data_, q_, qd_, scratch_matrix_);
   truth.coriolis_norm = scratch_matrix_.norm();
-  model_->gravity(q_, scratch_vector_);
+  model_->gravity(data_, q_, scratch_vector_);
   truth.gravity_norm = scratch_vector_.norm();
   disturbances_.evaluate(t_, truth.disturbance);
   friction_.evaluate(qd_, truth.friction);

@@ -138,6 +138,29 @@ struct PayloadSite {
   KDL::Vector position;
 };
 
+// The KDL solver and its arrays, per ArmData. ChainDynParam keeps a reference to its chain
+// (which carries the payloads as segment inertias), so a workspace never moves.
+struct KdlWorkspace final : ArmData::Workspace {
+  KdlWorkspace(const KDL::Chain& nominal, const KDL::Vector& gravity)
+      : chain(nominal),
+        dynamics(std::make_unique<KDL::ChainDynParam>(chain, gravity)),
+        q(chain.getNrOfJoints()),
+        qd(chain.getNrOfJoints()),
+        out(chain.getNrOfJoints()),
+        mass(chain.getNrOfJoints()),
+        mass_rate(chain.getNrOfJoints(), Eigen::MatrixXd::Zero(chain.getNrOfJoints(), chain.getNrOfJoints())),
+        velocity_terms(Eigen::MatrixXd::Zero(chain.getNrOfJoints(), chain.getNrOfJoints())) {}
+  KdlWorkspace(const KdlWorkspace&) = delete;
+  KdlWorkspace& operator=(const KdlWorkspace&) = delete;
+
+  KDL::Chain chain;  // the model's, plus this data's payloads
+  std::unique_ptr<KDL::ChainDynParam> dynamics;  // refers to chain
+  KDL::JntArray q, qd, out;
+  KDL::JntSpaceInertiaMatrix mass;
+  std::vector<Eigen::MatrixXd> mass_rate;  // ∂M/∂q_k
+  Eigen::MatrixXd velocity_terms;
+};
+
 class KdlChainArm final : public ArmModel {
  public:
   KdlChainArm(KDL::Chain chain, std::vector<PayloadSite> sites, JointLimits limits,
@@ -146,108 +169,71 @@ class KdlChainArm final : public ArmModel {
         sites_(std::move(sites)),
         limits_(std::move(limits)),
         gravity_(gravity.x(), gravity.y(), gravity.z()),
-        dof_(static_cast<int>(chain_.getNrOfJoints())),
-        payload_(static_cast<std::size_t>(dof_), 0.0),
-        q_kdl_(chain_.getNrOfJoints()),
-        qd_kdl_(chain_.getNrOfJoints()),
-        out_kdl_(chain_.getNrOfJoints()),
-        mass_kdl_(chain_.getNrOfJoints()),
-        mass_rate_(static_cast<std::size_t>(dof_), Eigen::MatrixXd::Zero(dof_, dof_)),
-        velocity_terms_(Eigen::MatrixXd::Zero(dof_, dof_)) {
-    for (const KDL::Segment& segment : chain_.segments) nominal_inertia_.push_back(segment.getInertia());
-    dynamics_ = std::make_unique<KDL::ChainDynParam>(chain_, gravity_);
-  }
+        dof_(static_cast<int>(chain_.getNrOfJoints())) {}
 
   int dof() const override { return dof_; }
 
-  void mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const override {
-    q_kdl_.data = q;
-    dynamics_->JntToMass(q_kdl_, mass_kdl_);
-    M = mass_kdl_.data;
+  void mass_matrix(ArmData& data, const Eigen::VectorXd& q, Eigen::MatrixXd& M) const override {
+    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
+    ws.q.data = q;
+    ws.dynamics->JntToMass(ws.q, ws.mass);
+    M = ws.mass.data;
   }
 
-  void coriolis_matrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  void coriolis_matrix(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::MatrixXd& C) const override {
+    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
     // D_k = ∂M/∂q_k; C = ½(Σ_k q̇_k D_k + A − Aᵀ) with column j of A = D_j q̇, which is the
     // Christoffel sum ½ Σ_k (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k.
     for (int k = 0; k < dof_; ++k) {
-      q_kdl_.data = q;
-      q_kdl_.data[k] += kMassDerivativeStep;
-      dynamics_->JntToMass(q_kdl_, mass_kdl_);
-      Eigen::MatrixXd& rate = mass_rate_[static_cast<std::size_t>(k)];
-      rate = mass_kdl_.data;
-      q_kdl_.data[k] = q[k] - kMassDerivativeStep;
-      dynamics_->JntToMass(q_kdl_, mass_kdl_);
-      rate = (rate - mass_kdl_.data) / (2 * kMassDerivativeStep);
+      ws.q.data = q;
+      ws.q.data[k] += kMassDerivativeStep;
+      ws.dynamics->JntToMass(ws.q, ws.mass);
+      Eigen::MatrixXd& rate = ws.mass_rate[static_cast<std::size_t>(k)];
+      rate = ws.mass.data;
+      ws.q.data[k] = q[k] - kMassDerivativeStep;
+      ws.dynamics->JntToMass(ws.q, ws.mass);
+      rate = (rate - ws.mass.data) / (2 * kMassDerivativeStep);
     }
     C.setZero(dof_, dof_);
     for (int k = 0; k < dof_; ++k) {
-      const Eigen::MatrixXd& rate = mass_rate_[static_cast<std::size_t>(k)];
+      const Eigen::MatrixXd& rate = ws.mass_rate[static_cast<std::size_t>(k)];
       C += qd[k] * rate;
-      velocity_terms_.col(k).noalias() = rate * qd;
+      ws.velocity_terms.col(k).noalias() = rate * qd;
     }
-    C += velocity_terms_;
-    C -= velocity_terms_.transpose();
+    C += ws.velocity_terms;
+    C -= ws.velocity_terms.transpose();
     C *= 0.5;
   }
 
-  void coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  void coriolis_vector(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::VectorXd& cqd) const override {
-    q_kdl_.data = q;
-    qd_kdl_.data = qd;
-    dynamics_->JntToCoriolis(q_kdl_, qd_kdl_, out_kdl_);
-    cqd = out_kdl_.data;
+    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
+    ws.q.data = q;
+    ws.qd.data = qd;
+    ws.dynamics->JntToCoriolis(ws.q, ws.qd, ws.out);
+    cqd = ws.out.data;
   }
 
-  void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
-    q_kdl_.data = q;
-    dynamics_->JntToGravity(q_kdl_, out_kdl_);
+  void gravity(ArmData& data, const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
+    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
+    ws.q.data = q;
+    ws.dynamics->JntToGravity(ws.q, ws.out);
     // KDL's gravity term is the holding torque (inverse dynamics at rest): paper eq 3's G.
-    G = out_kdl_.data;
+    G = ws.out.data;
   }
 
-  double potential_energy(const Eigen::VectorXd& q) const override {
+  double potential_energy(ArmData& data, const Eigen::VectorXd& q) const override {
     KDL::Frame base_to_tip = KDL::Frame::Identity();
     double energy = 0;
     int joint = 0;
-    for (const KDL::Segment& segment : chain_.segments) {
+    for (const KDL::Segment& segment : workspace<KdlWorkspace>(data).chain.segments) {
       const bool moving = segment.getJoint().getType() != KDL::Joint::None;
       base_to_tip = base_to_tip * segment.pose(moving ? q[joint++] : 0.0);
       const KDL::RigidBodyInertia& inertia = segment.getInertia();
       energy -= inertia.getMass() * KDL::dot(gravity_, base_to_tip * inertia.getCOG());
     }
     return energy;
-  }
-
-  void set_payload(int link, double mass_kg) override {
-    require_link(link);
-    detail::require_non_negative("payload mass_kg", mass_kg);
-    payload_[static_cast<std::size_t>(link)] = mass_kg;
-    const PayloadSite& site = sites_[static_cast<std::size_t>(link)];
-    // Several links cannot share a segment (each moving joint starts its own), so the
-    // segment's inertia is its nominal one plus this link's payload.
-    chain_.segments[site.segment].setInertia(
-        nominal_inertia_[site.segment] +
-        KDL::RigidBodyInertia(mass_kg, site.position, KDL::RotationalInertia::Zero()));
-    dynamics_ = std::make_unique<KDL::ChainDynParam>(chain_, gravity_);  // it caches the chain
-  }
-
-  double payload(int link) const override {
-    require_link(link);
-    return payload_[static_cast<std::size_t>(link)];
-  }
-
-  std::unique_ptr<ArmModel> clone() const override {
-    KDL::Chain nominal = chain_;
-    for (std::size_t s = 0; s < nominal.segments.size(); ++s) {
-      nominal.segments[s].setInertia(nominal_inertia_[s]);
-    }
-    auto copy = std::make_unique<KdlChainArm>(nominal, sites_, limits_,
-                                              Eigen::Vector3d(gravity_.x(), gravity_.y(), gravity_.z()));
-    for (int link = 0; link < dof_; ++link) {
-      if (payload(link) > 0) copy->set_payload(link, payload(link));
-    }
-    return copy;
   }
 
   const JointLimits& limits() const override { return limits_; }
@@ -259,25 +245,28 @@ class KdlChainArm final : public ArmModel {
     return names;
   }
 
- private:
-  void require_link(int link) const {
-    detail::require(link >= 0 && link < dof_, "link", link, "must be in [0, dof)");
+ protected:
+  std::unique_ptr<ArmData::Workspace> make_workspace() const override {
+    return std::make_unique<KdlWorkspace>(chain_, gravity_);
   }
 
-  KDL::Chain chain_;
-  std::vector<KDL::RigidBodyInertia> nominal_inertia_;  // per segment, without payload
-  std::vector<PayloadSite> sites_;                      // per moving link
+  void payload_changed(ArmData& data, int link) const override {
+    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
+    const PayloadSite& site = sites_[static_cast<std::size_t>(link)];
+    // Several links cannot share a segment (each moving joint starts its own), so the
+    // segment's inertia is its nominal one plus this link's payload.
+    ws.chain.segments[site.segment].setInertia(
+        chain_.segments[site.segment].getInertia() +
+        KDL::RigidBodyInertia(payloads(data)[link], site.position, KDL::RotationalInertia::Zero()));
+    ws.dynamics = std::make_unique<KDL::ChainDynParam>(ws.chain, gravity_);  // rebuilt: KDL may cache what it derives from the chain
+  }
+
+ private:
+  KDL::Chain chain_;                // nominal: no payload
+  std::vector<PayloadSite> sites_;  // per moving link
   JointLimits limits_;
   KDL::Vector gravity_;
   int dof_;
-  std::vector<double> payload_;
-  std::unique_ptr<KDL::ChainDynParam> dynamics_;  // refers to chain_
-
-  // Workspaces: KDL's solver API is non-const, the model's queries are const.
-  mutable KDL::JntArray q_kdl_, qd_kdl_, out_kdl_;
-  mutable KDL::JntSpaceInertiaMatrix mass_kdl_;
-  mutable std::vector<Eigen::MatrixXd> mass_rate_;  // ∂M/∂q_k
-  mutable Eigen::MatrixXd velocity_terms_;
 };
 
 double limit_or_infinity(double value) { return value > 0 ? value : kInf; }
@@ -362,8 +351,9 @@ std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::stri
   auto arm = std::make_unique<KdlChainArm>(std::move(chain), std::move(sites), std::move(limits),
                                            gravity);
   // A joint that moves no mass makes M singular: the simulator could not solve for q̈.
+  ArmData data = arm->make_data();
   Eigen::MatrixXd M;
-  arm->mass_matrix(Eigen::VectorXd::Zero(dof), M);
+  arm->mass_matrix(data, Eigen::VectorXd::Zero(dof), M);
   const double scale = M.diagonal().cwiseAbs().maxCoeff();
   for (int i = 0; i < dof; ++i) {
     if (!(M(i, i) > 1e-12 * scale) || !(scale > 0)) {

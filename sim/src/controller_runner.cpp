@@ -17,8 +17,8 @@ ControllerRunner::ControllerRunner(const config::RobotConfig& robot, const contr
   // Gains derived for this robot and period where the file gives none (a no-op for a run file's
   // controller, already resolved at load).
   const control::ControllerConfig cfg = config::controller_for_robot(controller, robot, control_period);
-  controller_ = control::make_controller(cfg, model_->dof(), model_.get(), &friction_);
-  controller_->set_lyapunov_model(model_.get());
+  controller_ = control::make_controller(cfg, model_->dof(), model_, &friction_);
+  controller_->set_lyapunov_model(model_);
 }
 
 control::StepStatus ControllerRunner::step(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,

@@ -74,7 +74,7 @@ void PlantRunner::clamp_to_effort(Eigen::VectorXd& tau) const {
 
 std::vector<double> PlantRunner::payloads() const {
   std::vector<double> out(static_cast<size_t>(dof()));
-  for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_.model().payload(i);
+  for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_.payload(i);
   return out;
 }
 

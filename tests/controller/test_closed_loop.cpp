@@ -9,14 +9,14 @@ using namespace adaptarm::control;
 
 namespace {
 std::unique_ptr<Controller> paper_controller(const std::string& type) {
-  static const plant::TwoLinkPaperArm arm{plant::TwoLinkParams{}};
+  static const auto arm = std::make_shared<const plant::TwoLinkPaperArm>(plant::TwoLinkParams{});
   plant::JointFriction coulomb;
   coulomb.coulomb = 0.5;
   static const plant::FrictionModel friction = plant::FrictionModel::uniform(2, coulomb);
   ControllerConfig config;
   config.type = type;
   study::use_paper_settings(config);  // as config/runs/paper_*.yaml
-  return make_controller(config, 2, &arm, &friction);
+  return make_controller(config, 2, arm, &friction);
 }
 }  // namespace
 
@@ -64,29 +64,35 @@ class RepresentableArm final : public plant::ArmModel {
       : mass_(std::move(mass)), layer_(std::move(layer)), weights_(std::move(gravity_weights)),
         limits_(plant::JointLimits::unbounded(static_cast<int>(mass_.rows()))) {}
   int dof() const override { return static_cast<int>(mass_.rows()); }
-  void mass_matrix(const Eigen::VectorXd&, Eigen::MatrixXd& M) const override { M = mass_; }
-  void coriolis_matrix(const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::MatrixXd& C) const override {
+  void mass_matrix(plant::ArmData&, const Eigen::VectorXd&, Eigen::MatrixXd& M) const override { M = mass_; }
+  void coriolis_matrix(plant::ArmData&, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                       Eigen::MatrixXd& C) const override {
     C.setZero(dof(), dof());
   }
-  void coriolis_vector(const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::VectorXd& cqd) const override {
+  void coriolis_vector(plant::ArmData&, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                       Eigen::VectorXd& cqd) const override {
     cqd.setZero(dof());
   }
-  void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
-    layer_.evaluate(q, h_);
-    G = weights_.transpose() * h_;
+  void gravity(plant::ArmData& data, const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
+    Eigen::VectorXd& h = workspace<Scratch>(data).h;
+    layer_.evaluate(q, h);
+    G = weights_.transpose() * h;
   }
-  double potential_energy(const Eigen::VectorXd&) const override { return 0; }
-  void set_payload(int, double) override {}
-  double payload(int) const override { return 0; }
-  std::unique_ptr<plant::ArmModel> clone() const override { return std::make_unique<RepresentableArm>(*this); }
+  double potential_energy(plant::ArmData&, const Eigen::VectorXd&) const override { return 0; }
   const plant::JointLimits& limits() const override { return limits_; }
 
+ protected:
+  std::unique_ptr<plant::ArmData::Workspace> make_workspace() const override { return std::make_unique<Scratch>(); }
+
  private:
+  struct Scratch final : plant::ArmData::Workspace {
+    Eigen::VectorXd h;  // the gravity layer's activations
+  };
+
   Eigen::MatrixXd mass_;
   GaussianLayer layer_;
   Eigen::MatrixXd weights_;
   plant::JointLimits limits_;
-  mutable Eigen::VectorXd h_;
 };
 }  // namespace
 
@@ -122,9 +128,9 @@ TEST_P(LyapunovDecrease, VIsNonIncreasingWhenFIsRepresentable) {
   frame.Ks = {1.0};
   frame.dead_zone = false;  // inside a dead zone W̃ is not cancelled: V may rise there
   Controller controller(n, frame, std::move(estimator));
-  RepresentableArm arm(mass, gravity_layer, gravity_weights);
-  controller.set_lyapunov_model(&arm);
-  plant::ArmSimulator sim(arm.clone(), plant::FrictionModel{}, {});
+  const auto arm = std::make_shared<const RepresentableArm>(mass, gravity_layer, gravity_weights);
+  controller.set_lyapunov_model(arm);
+  plant::ArmSimulator sim(arm, plant::FrictionModel{}, {});
   sim.reset(Eigen::VectorXd::Constant(n, 0.1), Eigen::VectorXd::Zero(n), 0);
 
   const SineTrajectory reference = SineTrajectory::paper(n);

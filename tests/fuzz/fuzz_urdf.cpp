@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // A model that loads must also evaluate: M, C, G at a non-trivial state.
     Eigen::VectorXd q = Eigen::VectorXd::Constant(arm->dof(), 0.3);
     Eigen::MatrixXd m(arm->dof(), arm->dof());
-    arm->mass_matrix(q, m);
+    adaptarm::plant::ArmData arm_data = arm->make_data();
+    arm->mass_matrix(arm_data, q, m);
   } catch (const std::exception&) {
   }
   return 0;

@@ -56,7 +56,8 @@ TEST(ArmSimulator, GravityTorqueHoldsTheArmStill) {
   const Eigen::Vector2d q0(0.7, -0.4);
   sim.reset(q0, Eigen::Vector2d::Zero());
   Eigen::VectorXd hold;
-  sim.model().gravity(q0, hold);
+  ArmData data = sim.model().make_data();
+  sim.model().gravity(data, q0, hold);
   for (int k = 0; k < 1000; ++k) sim.step(hold, 1e-3);
   // τ − G is computed from the same G(q0) bits, so q̈ is exactly 0 and nothing moves.
   EXPECT_EQ(sim.q(), q0);
@@ -75,9 +76,10 @@ TEST(ArmSimulator, AccelerationSatisfiesEquationOfMotion) {
   sim.step(tau, 1e-3);
   Eigen::MatrixXd M;
   Eigen::VectorXd cqd, G, F;
-  sim.model().mass_matrix(sim.q(), M);
-  sim.model().coriolis_vector(sim.q(), sim.qd(), cqd);
-  sim.model().gravity(sim.q(), G);
+  ArmData data = sim.model().make_data();
+  sim.model().mass_matrix(data, sim.q(), M);
+  sim.model().coriolis_vector(data, sim.q(), sim.qd(), cqd);
+  sim.model().gravity(data, sim.q(), G);
   sim.friction().evaluate(sim.qd(), F);
   const Eigen::VectorXd residual = M * sim.qdd() + cqd + G + F - (tau - step.amplitude);
   EXPECT_LT(residual.norm(), 1e-10);  // a 2×2 Cholesky solve of O(50) N·m: rounding only
@@ -109,7 +111,7 @@ TEST(ArmSimulator, PayloadKeepsStateAndChangesDynamics) {
   sim.set_payload(1, 1.0);
   EXPECT_EQ(sim.q(), Eigen::Vector2d(0.3, 0.3));
   EXPECT_GT((sim.qdd() - before).norm(), 1e-3);  // 50 % more tip mass changes q̈ by O(1) rad/s²
-  EXPECT_DOUBLE_EQ(sim.model().payload(1), 1.0);
+  EXPECT_DOUBLE_EQ(sim.payload(1), 1.0);
 }
 
 TEST(ArmSimulator, RejectsBadConstructionAndState) {

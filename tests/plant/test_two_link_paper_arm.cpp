@@ -15,10 +15,11 @@ constexpr int kRandomStates = 200;
 
 TEST(TwoLinkPaperArm, MassMatrixIsSymmetricPositiveDefinite) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
+  ArmData data = arm.make_data();
   std::mt19937_64 rng(42);
   Eigen::MatrixXd M;
   for (int trial = 0; trial < kRandomStates; ++trial) {
-    arm.mass_matrix(test::random_vector(rng, 2, M_PI), M);
+    arm.mass_matrix(data, test::random_vector(rng, 2, M_PI), M);
     EXPECT_EQ((M - M.transpose()).norm(), 0.0);  // the off-diagonals are one computed value
     // det M = m2 l2² l1² (m1 + m2 s2²) ≥ m1 m2 l1² l2² = 3.84 > 0: far from 0, so 1e-3 is safe.
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 1e-3);
@@ -27,8 +28,9 @@ TEST(TwoLinkPaperArm, MassMatrixIsSymmetricPositiveDefinite) {
 
 TEST(TwoLinkPaperArm, MassMatrixMatchesPaperAtZero) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
+  ArmData data = arm.make_data();
   Eigen::MatrixXd M;
-  arm.mass_matrix(Eigen::Vector2d::Zero(), M);
+  arm.mass_matrix(data, Eigen::Vector2d::Zero(), M);
   // (3+2)·0.64 + 2·1 + 2·2·0.8 = 8.4; 2 + 1.6 = 3.6; m2 l2² = 2. Exact in binary to ~1 ulp.
   EXPECT_NEAR(M(0, 0), 8.4, 1e-12);
   EXPECT_NEAR(M(0, 1), 3.6, 1e-12);
@@ -37,28 +39,30 @@ TEST(TwoLinkPaperArm, MassMatrixMatchesPaperAtZero) {
 
 TEST(TwoLinkPaperArm, MassRateMinusTwoCoriolisIsSkewSymmetric) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
+  ArmData data = arm.make_data();
   std::mt19937_64 rng(7);
   Eigen::MatrixXd C;
   for (int trial = 0; trial < kRandomStates; ++trial) {
     const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
     const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
-    arm.coriolis_matrix(q, qd, C);
+    arm.coriolis_matrix(data, q, qd, C);
     // ε = 1e-5: truncation ε²·|M'''|·|q̇|³ ≈ 1e-10·3.2·27 ≈ 1e-8, rounding 1e-16·8/1e-5 ≈ 1e-10.
-    const Eigen::MatrixXd N = test::mass_matrix_rate(arm, q, qd, 1e-5) - 2 * C;
+    const Eigen::MatrixXd N = test::mass_matrix_rate(arm, data, q, qd, 1e-5) - 2 * C;
     EXPECT_LT((N + N.transpose()).norm(), 1e-7) << "q = " << q.transpose();
   }
 }
 
 TEST(TwoLinkPaperArm, CoriolisVectorIsMatrixTimesVelocity) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
+  ArmData data = arm.make_data();
   std::mt19937_64 rng(11);
   Eigen::MatrixXd C;
   Eigen::VectorXd cqd;
   for (int trial = 0; trial < kRandomStates; ++trial) {
     const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
     const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
-    arm.coriolis_matrix(q, qd, C);
-    arm.coriolis_vector(q, qd, cqd);
+    arm.coriolis_matrix(data, q, qd, C);
+    arm.coriolis_vector(data, q, qd, cqd);
     // Same products in another order: a few ulp of |h q̇²| ≤ 1.6·9·2.
     EXPECT_LT((C * qd - cqd).norm(), 1e-12);
   }
@@ -66,13 +70,14 @@ TEST(TwoLinkPaperArm, CoriolisVectorIsMatrixTimesVelocity) {
 
 TEST(TwoLinkPaperArm, GravityIsGradientOfPotentialEnergy) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
+  ArmData data = arm.make_data();
   std::mt19937_64 rng(3);
   Eigen::VectorXd G;
   for (int trial = 0; trial < kRandomStates; ++trial) {
     const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
-    arm.gravity(q, G);
+    arm.gravity(data, q, G);
     // ε = 1e-6: truncation ε²·|V'''| ≈ 1e-12·70, rounding 1e-16·70/1e-6 ≈ 1e-8.
-    EXPECT_LT((G - test::potential_gradient(arm, q, 1e-6)).norm(), 1e-7);
+    EXPECT_LT((G - test::potential_gradient(arm, data, q, 1e-6)).norm(), 1e-7);
   }
 }
 
@@ -84,17 +89,18 @@ TEST(TwoLinkPaperArm, DynamicsTermsEqualTheSeparateFunctionsBitForBit) {
   for (const bool typo : {false, true}) {
     TwoLinkParams params;
     params.paper_typo_g1 = typo;
-    TwoLinkPaperArm arm(params);
-    arm.set_payload(1, 0.7);
+    const TwoLinkPaperArm arm(params);
+    ArmData data = arm.make_data();
+    arm.set_payload(data, 1, 0.7);
     Eigen::MatrixXd M, M_ref;
     Eigen::VectorXd cqd, cqd_ref, G, G_ref;
     for (int trial = 0; trial < kRandomStates; ++trial) {
       const Eigen::VectorXd q = test::random_vector(rng, 2, 4 * M_PI);
       const Eigen::VectorXd qd = test::random_vector(rng, 2, 5.0);
-      arm.dynamics_terms(q, qd, M, cqd, G);
-      arm.mass_matrix(q, M_ref);
-      arm.coriolis_vector(q, qd, cqd_ref);
-      arm.gravity(q, G_ref);
+      arm.dynamics_terms(data, q, qd, M, cqd, G);
+      arm.mass_matrix(data, q, M_ref);
+      arm.coriolis_vector(data, q, qd, cqd_ref);
+      arm.gravity(data, q, G_ref);
       EXPECT_EQ(M, M_ref);
       EXPECT_EQ(cqd, cqd_ref);
       EXPECT_EQ(G, G_ref);
@@ -109,8 +115,9 @@ TEST(TwoLinkPaperArm, TypoFlagReproducesPrintedG1) {
   const TwoLinkPaperArm corrected{TwoLinkParams{}};
   const Eigen::Vector2d q(0.3, -1.1);
   Eigen::VectorXd G_printed, G_corrected;
-  printed.gravity(q, G_printed);
-  corrected.gravity(q, G_corrected);
+  ArmData printed_data = printed.make_data(), corrected_data = corrected.make_data();
+  printed.gravity(printed_data, q, G_printed);
+  corrected.gravity(corrected_data, q, G_corrected);
   const double c12 = std::cos(q[0] + q[1]);
   // The printed formula: (m1 + m2) l1 g cos(q2) + m2 l2 g cos(q1 + q2); rounding only.
   EXPECT_NEAR(G_printed[0], 5 * 0.8 * 10 * std::cos(q[1]) + 2 * 10 * c12, 1e-12);
@@ -119,35 +126,36 @@ TEST(TwoLinkPaperArm, TypoFlagReproducesPrintedG1) {
 }
 
 TEST(TwoLinkPaperArm, PayloadAddsToTipMass) {
-  TwoLinkPaperArm loaded{TwoLinkParams{}};
-  loaded.set_payload(1, 5.0);
-  loaded.set_payload(1, 1.5);  // sets, does not add
+  const TwoLinkPaperArm arm{TwoLinkParams{}};
+  ArmData loaded = arm.make_data();
+  arm.set_payload(loaded, 1, 5.0);
+  arm.set_payload(loaded, 1, 1.5);  // sets, does not add
   TwoLinkParams heavier;
   heavier.m2 += 1.5;
   const TwoLinkPaperArm reference(heavier);
+  ArmData reference_data = reference.make_data();
 
   const Eigen::Vector2d q(0.4, 0.9), qd(-1.0, 2.0);
   Eigen::MatrixXd M_loaded, M_reference, M_nominal;
   Eigen::VectorXd G_loaded, G_reference;
-  loaded.mass_matrix(q, M_loaded);
-  reference.mass_matrix(q, M_reference);
-  loaded.gravity(q, G_loaded);
-  reference.gravity(q, G_reference);
+  arm.mass_matrix(loaded, q, M_loaded);
+  reference.mass_matrix(reference_data, q, M_reference);
+  arm.gravity(loaded, q, G_loaded);
+  reference.gravity(reference_data, q, G_reference);
   EXPECT_DOUBLE_EQ(loaded.payload(1), 1.5);
   EXPECT_LT((M_loaded - M_reference).norm(), 1e-12);  // same formula, rounding only
   EXPECT_LT((G_loaded - G_reference).norm(), 1e-12);
 
-  // Link 0's payload sits at the elbow: M gains m l1² in the top-left entry only.
-  TwoLinkPaperArm elbow{TwoLinkParams{}};
-  elbow.set_payload(0, 2.0);
-  elbow.mass_matrix(q, M_loaded);
-  TwoLinkPaperArm{TwoLinkParams{}}.mass_matrix(q, M_nominal);
+  // Link 0's payload sits at the elbow: M gains m l1² in the top-left entry only. The payload
+  // is the data's: a second data of the same model stays nominal.
+  ArmData elbow = arm.make_data(), nominal = arm.make_data();
+  arm.set_payload(elbow, 0, 2.0);
+  arm.mass_matrix(elbow, q, M_loaded);
+  arm.mass_matrix(nominal, q, M_nominal);
   Eigen::Matrix2d expected_change = Eigen::Matrix2d::Zero();
   expected_change(0, 0) = 2.0 * 0.8 * 0.8;
   EXPECT_LT((M_loaded - M_nominal - expected_change).norm(), 1e-12);
-
-  // clone() keeps the payload.
-  EXPECT_DOUBLE_EQ(elbow.clone()->payload(0), 2.0);
+  EXPECT_EQ(nominal.payload(0), 0.0);
 }
 
 TEST(TwoLinkPaperArm, RejectsBadParametersAndPayloads) {
@@ -163,10 +171,17 @@ TEST(TwoLinkPaperArm, RejectsBadParametersAndPayloads) {
   params.l2 = std::nan("");
   EXPECT_THROW(TwoLinkPaperArm{params}, std::invalid_argument);
 
-  TwoLinkPaperArm arm{TwoLinkParams{}};
-  EXPECT_THROW(arm.set_payload(2, 1.0), std::invalid_argument);
-  EXPECT_THROW(arm.set_payload(0, -0.1), std::invalid_argument);
-  EXPECT_THROW(arm.payload(-1), std::invalid_argument);
+  const TwoLinkPaperArm arm{TwoLinkParams{}};
+  ArmData data = arm.make_data();
+  try {
+    arm.set_payload(data, 2, 1.0);
+    FAIL() << "link 2 accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("link = 2: must be in [0, 2)"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(arm.set_payload(data, 0, -0.1), std::invalid_argument);
+  EXPECT_EQ(data.payload(0), 0.0);  // a refused payload leaves the data as it was
+  EXPECT_THROW(data.payload(-1), std::invalid_argument);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@ std::unique_ptr<ArmModel> paper_urdf() {
 TEST(UrdfArm, TwoLinkMatchesAnalyticModel) {
   const auto urdf = paper_urdf();
   const TwoLinkPaperArm analytic{TwoLinkParams{}};
+  ArmData u = urdf->make_data(), a = analytic.make_data();
   ASSERT_EQ(urdf->dof(), 2);
   std::mt19937_64 rng(5);
   Eigen::MatrixXd M_u, M_a, C_u, C_a;
@@ -32,52 +33,59 @@ TEST(UrdfArm, TwoLinkMatchesAnalyticModel) {
   for (int trial = 0; trial < 100; ++trial) {
     const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
     const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
-    urdf->mass_matrix(q, M_u);
-    analytic.mass_matrix(q, M_a);
-    urdf->coriolis_vector(q, qd, c_u);
-    analytic.coriolis_vector(q, qd, c_a);
-    urdf->gravity(q, G_u);
-    analytic.gravity(q, G_a);
+    urdf->mass_matrix(u, q, M_u);
+    analytic.mass_matrix(a, q, M_a);
+    urdf->coriolis_vector(u, q, qd, c_u);
+    analytic.coriolis_vector(a, q, qd, c_a);
+    urdf->gravity(u, q, G_u);
+    analytic.gravity(a, q, G_a);
     // The spec's 1e-9; the URDF's 1e-12 point-mass inertias add ≤ 3e-12 to M.
     EXPECT_LT((M_u - M_a).cwiseAbs().maxCoeff(), 1e-9);
     EXPECT_LT((c_u - c_a).cwiseAbs().maxCoeff(), 1e-9);
     EXPECT_LT((G_u - G_a).cwiseAbs().maxCoeff(), 1e-9);
     // The differenced C: ~2e-11·|M|·|q̇| ≈ 1e-9 (kMassDerivativeStep analysis), bound 1e-7.
-    urdf->coriolis_matrix(q, qd, C_u);
-    analytic.coriolis_matrix(q, qd, C_a);
+    urdf->coriolis_matrix(u, q, qd, C_u);
+    analytic.coriolis_matrix(a, q, qd, C_a);
     EXPECT_LT((C_u - C_a).cwiseAbs().maxCoeff(), 1e-7);
     // Potential energies agree up to the constant (both are 0 at q = 0).
-    EXPECT_NEAR(urdf->potential_energy(q), analytic.potential_energy(q), 1e-9);
+    EXPECT_NEAR(urdf->potential_energy(u, q), analytic.potential_energy(a, q), 1e-9);
   }
 }
 
 TEST(UrdfArm, TwoLinkPayloadMatchesAnalyticPayload) {
   const auto urdf = paper_urdf();
-  TwoLinkPaperArm analytic{TwoLinkParams{}};
-  urdf->set_payload(0, 0.7);
-  urdf->set_payload(1, 1.5);
-  analytic.set_payload(0, 0.7);
-  analytic.set_payload(1, 1.5);
-  const auto copy = urdf->clone();
+  const TwoLinkPaperArm analytic{TwoLinkParams{}};
+  ArmData u = urdf->make_data(), a = analytic.make_data();
+  ArmData nominal = urdf->make_data();  // evaluated in between: the payloads stay in their data
+  urdf->set_payload(u, 0, 0.7);
+  urdf->set_payload(u, 1, 1.5);
+  analytic.set_payload(a, 0, 0.7);
+  analytic.set_payload(a, 1, 1.5);
   const Eigen::Vector2d q(0.3, -0.8);
-  Eigen::MatrixXd M_u, M_a, M_c;
-  Eigen::VectorXd G_u, G_a;
-  urdf->mass_matrix(q, M_u);
-  copy->mass_matrix(q, M_c);
-  analytic.mass_matrix(q, M_a);
-  urdf->gravity(q, G_u);
-  analytic.gravity(q, G_a);
+  Eigen::MatrixXd M_u, M_a, M_n, M_n_ref;
+  Eigen::VectorXd G_u, G_a, G_n, G_n_ref;
+  ArmData a_nominal = analytic.make_data();
+  analytic.mass_matrix(a_nominal, q, M_n_ref);
+  analytic.gravity(a_nominal, q, G_n_ref);
+  urdf->mass_matrix(u, q, M_u);
+  urdf->mass_matrix(nominal, q, M_n);
+  analytic.mass_matrix(a, q, M_a);
+  urdf->gravity(u, q, G_u);
+  urdf->gravity(nominal, q, G_n);
+  analytic.gravity(a, q, G_a);
   EXPECT_LT((M_u - M_a).cwiseAbs().maxCoeff(), 1e-9);  // as in the nominal comparison
   EXPECT_LT((G_u - G_a).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_EQ(M_c, M_u);  // clone() keeps payloads
-  EXPECT_DOUBLE_EQ(copy->payload(1), 1.5);
-  urdf->set_payload(1, 0.0);  // sets, not adds: back to nominal on link 2
-  analytic.set_payload(1, 0.0);
-  urdf->mass_matrix(q, M_u);
-  analytic.mass_matrix(q, M_a);
+  EXPECT_LT((M_n - M_n_ref).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((G_n - G_n_ref).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_DOUBLE_EQ(u.payload(1), 1.5);
+  EXPECT_DOUBLE_EQ(nominal.payload(1), 0.0);
+  urdf->set_payload(u, 1, 0.0);  // sets, not adds: back to nominal on link 2
+  analytic.set_payload(a, 1, 0.0);
+  urdf->mass_matrix(u, q, M_u);
+  analytic.mass_matrix(a, q, M_a);
   EXPECT_LT((M_u - M_a).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_THROW(urdf->set_payload(2, 1.0), std::invalid_argument);
-  EXPECT_THROW(urdf->set_payload(0, -1.0), std::invalid_argument);
+  EXPECT_THROW(urdf->set_payload(u, 2, 1.0), std::invalid_argument);
+  EXPECT_THROW(urdf->set_payload(u, 0, -1.0), std::invalid_argument);
 }
 
 // Independent model of config/robots/three_link.urdf: forward kinematics by hand and
@@ -159,15 +167,16 @@ TEST(UrdfArm, ThreeLinkMatchesIndependentLagrangian) {
   const auto urdf = load_urdf_arm(kRobots + "/three_link.urdf", "base_link", "tool");
   const ThreeLinkReference reference;
   ASSERT_EQ(urdf->dof(), 3);
+  ArmData data = urdf->make_data();
   std::mt19937_64 rng(9);
   Eigen::MatrixXd M;
   Eigen::VectorXd cqd, G;
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Vector3d q = test::random_vector(rng, 3, 2.0);
     const Eigen::Vector3d qd = test::random_vector(rng, 3, 2.0);
-    urdf->mass_matrix(q, M);
-    urdf->coriolis_vector(q, qd, cqd);
-    urdf->gravity(q, G);
+    urdf->mass_matrix(data, q, M);
+    urdf->coriolis_vector(data, q, qd, cqd);
+    urdf->gravity(data, q, G);
     EXPECT_LT((M - reference.mass(q)).cwiseAbs().maxCoeff(), 1e-12);  // both exact up to rounding
     EXPECT_LT((G - reference.gravity_torque(q)).cwiseAbs().maxCoeff(), 1e-12);
     // ε = 1e-6 differences: rounding 1e-16·|M q̇²| / 1e-6 ≈ 1e-9, truncation ε²·… ≈ 1e-11.
@@ -191,25 +200,26 @@ class UrdfRobot : public ::testing::TestWithParam<const char*> {
 TEST_P(UrdfRobot, MassMatrixSymmetricPositiveDefiniteAndSkewProperty) {
   const auto arm = load();
   const int n = arm->dof();
+  ArmData data = arm->make_data();
   std::mt19937_64 rng(21);
   Eigen::MatrixXd M, C;
   Eigen::VectorXd cqd;
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::VectorXd q = test::random_vector(rng, n, 2.0);
     const Eigen::VectorXd qd = test::random_vector(rng, n, 2.0);
-    arm->mass_matrix(q, M);
+    arm->mass_matrix(data, q, M);
     EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);  // KDL fills both triangles
     // The lightest distal body (0.3 kg, 1e-3 kg·m²) bounds the smallest eigenvalue well above 1e-5.
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 1e-5);
-    arm->coriolis_matrix(q, qd, C);
-    arm->coriolis_vector(q, qd, cqd);
+    arm->coriolis_matrix(data, q, qd, C);
+    arm->coriolis_vector(data, q, qd, cqd);
     // ε = 1e-5 for Ṁ along q̇: ~1e-9 error, like the 2e-11·|M| of C's own differences.
-    const Eigen::MatrixXd N = test::mass_matrix_rate(*arm, q, qd, 1e-5) - 2 * C;
+    const Eigen::MatrixXd N = test::mass_matrix_rate(*arm, data, q, qd, 1e-5) - 2 * C;
     EXPECT_LT((N + N.transpose()).cwiseAbs().maxCoeff(), 1e-7);
     EXPECT_LT((C * qd - cqd).cwiseAbs().maxCoeff(), 1e-7);  // differenced C vs KDL's RNE C q̇
     Eigen::VectorXd G;
-    arm->gravity(q, G);
-    EXPECT_LT((G - test::potential_gradient(*arm, q, 1e-6)).cwiseAbs().maxCoeff(), 1e-6);  // ε² + 1e-16·V/ε
+    arm->gravity(data, q, G);
+    EXPECT_LT((G - test::potential_gradient(*arm, data, q, 1e-6)).cwiseAbs().maxCoeff(), 1e-6);  // ε² + 1e-16·V/ε
   }
 }
 
@@ -236,9 +246,10 @@ TEST(UrdfArm, SevenDofLimitsAndPayloadAtFlange) {
   // flange, so G2 = ∂V/∂q2 = −m g L sin q2.
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7), G0, G1;
   q[1] = 0.5;
-  arm->gravity(q, G0);
-  arm->set_payload(6, 2.0);
-  arm->gravity(q, G1);
+  ArmData data = arm->make_data();
+  arm->gravity(data, q, G0);
+  arm->set_payload(data, 6, 2.0);
+  arm->gravity(data, q, G1);
   const double arm_above_joint2 = 0.2045 + 0.2155 + 0.1845 + 0.2155 + 0.081 + 0.045;
   EXPECT_NEAR(G1[1] - G0[1], -2.0 * 9.81 * arm_above_joint2 * std::sin(0.5), 1e-9);  // rounding only
 }

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -69,9 +70,9 @@ class Controller {
   void freeze_adaptation(bool frozen) { frozen_ = frozen; }
   bool adaptation_frozen() const { return frozen_; }
 
-  /// Model whose M(q) is used in the Lyapunov diagnostic (cloned; nullptr = identity).
-  /// Throws std::invalid_argument if its dof differs.
-  void set_lyapunov_model(const plant::ArmModel* model);
+  /// Model whose M(q) is used in the Lyapunov diagnostic (shared, evaluated with the
+  /// controller's own ArmData; nullptr = identity). Throws std::invalid_argument if its dof differs.
+  void set_lyapunov_model(std::shared_ptr<const plant::ArmModel> model);
 
   /// Live parameters: frame "lambda", "K", "Ks", "phi", "effort_limit" (per joint),
   /// "freeze_adaptation" (0/1), "reset_weights" (trigger), plus the estimator's.
@@ -91,7 +92,8 @@ class Controller {
 
   SlidingFrame frame_;
   std::unique_ptr<Estimator> estimator_;
-  std::unique_ptr<plant::ArmModel> lyapunov_model_;
+  std::shared_ptr<const plant::ArmModel> lyapunov_model_;
+  std::optional<plant::ArmData> lyapunov_data_;  // set with lyapunov_model_
   bool frozen_ = false;
   FrameSignals signals_;
   Eigen::VectorXd f_hat_, robust_, tau_;
@@ -100,16 +102,16 @@ class Controller {
   Telemetry telemetry_;
 };
 
-/// Builds the controller of `config.type` for n = dof joints. `model` and `friction` are used
-/// (cloned/copied) only by "computed_torque", which requires both; others may pass nullptr.
+/// Builds the controller of `config.type` for n = dof joints. `model` (shared) and `friction`
+/// (copied) are used only by "computed_torque", which requires both; others may pass nullptr.
 /// Throws std::invalid_argument naming the field and value on any bad configuration.
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config, int dof,
-                                            const plant::ArmModel* model = nullptr,
+                                            std::shared_ptr<const plant::ArmModel> model = nullptr,
                                             const plant::FrictionModel* friction = nullptr);
 
 /// The estimator alone (same rules as make_controller).
 std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int dof,
-                                          const plant::ArmModel* model = nullptr,
+                                          std::shared_ptr<const plant::ArmModel> model = nullptr,
                                           const plant::FrictionModel* friction = nullptr);
 
 }  // namespace adaptarm::control

@@ -169,10 +169,11 @@ class NoEstimate final : public Estimator {
 };
 
 /// Computed torque: f̂ = M q̈_r + C q̇_r + G + F from the true model (the ideal).
-/// Keeps its own deep copy of `model` (clone(), payloads included) and of `friction`.
+/// Shares the (immutable) `model` with its own ArmData, without payload; copies `friction`.
+/// Throws std::invalid_argument if `model` is null.
 class ExactModel final : public Estimator {
  public:
-  ExactModel(const plant::ArmModel& model, const plant::FrictionModel& friction);
+  ExactModel(std::shared_ptr<const plant::ArmModel> model, const plant::FrictionModel& friction);
   std::string_view type() const override { return "computed_torque"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
   void adapt(const FrameSignals&, double) override {}
@@ -180,7 +181,8 @@ class ExactModel final : public Estimator {
   const plant::ArmModel& model() const { return *model_; }
 
  private:
-  std::unique_ptr<plant::ArmModel> model_;
+  std::shared_ptr<const plant::ArmModel> model_;
+  plant::ArmData data_;
   plant::FrictionModel friction_;
   Eigen::MatrixXd mass_, coriolis_;
   Eigen::VectorXd gravity_, friction_torque_;

@@ -6,6 +6,7 @@
 /// Units: q [rad or m], q̇ [rad/s or m/s], torques [N·m or N], masses [kg].
 
 #include <Eigen/Core>
+#include <cassert>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,10 +24,39 @@ struct JointLimits {
   static JointLimits unbounded(int dof);
 };
 
-/// Dynamics of an n-joint serial arm. Every output argument is resized to its documented
-/// dimension (a no-op, hence allocation-free, when it already has it).
-/// Implementations may keep mutable workspaces: one instance is not safe to use from two
-/// threads at once; clone() one per thread.
+class ArmModel;
+
+/// What evaluating an ArmModel needs besides the model itself (Pinocchio's Data, Drake's
+/// Context): the payload masses, a parameter of the simulated world that a scenario changes
+/// during a run, and the model's scratch space. Made by ArmModel::make_data() and valid only
+/// with that model; the caller owns it, one per thread. Move-only.
+class ArmData {
+ public:
+  /// Base of a model's scratch space (the URDF arm's KDL solver and arrays; the two-link arm
+  /// has none).
+  class Workspace {
+   public:
+    virtual ~Workspace() = default;
+  };
+
+  /// The extra point mass on `link` [kg]: 0 until ArmModel::set_payload(). Throws
+  /// std::invalid_argument on a bad link.
+  double payload(int link) const;
+
+ private:
+  friend class ArmModel;
+  ArmData(const ArmModel& model, std::unique_ptr<Workspace> workspace);
+
+  const ArmModel* model_;  // the model that made it: queries assert they get their own data
+  Eigen::VectorXd payload_;
+  std::unique_ptr<Workspace> workspace_;
+};
+
+/// Dynamics of an n-joint serial arm. A model is immutable: every method is const and keeps no
+/// hidden state, so one model can be shared (std::shared_ptr<const ArmModel>) by any number of
+/// threads. What a query needs besides q and q̇ (payloads, scratch space) is the caller's
+/// ArmData. Every output argument is resized to its documented dimension (a no-op, hence
+/// allocation-free, when it already has it).
 class ArmModel {
  public:
   virtual ~ArmModel() = default;
@@ -34,40 +64,38 @@ class ArmModel {
   /// Number of actuated joints n.
   virtual int dof() const = 0;
 
+  /// Data for this model: no payload, workspaces sized.
+  ArmData make_data() const;
+
+  /// Sets (does not add) an extra point mass `mass_kg` ≥ 0 at the distal end of link `link`
+  /// (0-based, link i is moved by joint i) in `data`. Throws std::invalid_argument on a bad link
+  /// or mass, leaving `data` unchanged. An event, not a per-step call (it may allocate).
+  void set_payload(ArmData& data, int link, double mass_kg) const;
+
   /// Joint-space inertia matrix M(q), n×n symmetric positive definite [kg·m²].
-  virtual void mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const = 0;
+  virtual void mass_matrix(ArmData& data, const Eigen::VectorXd& q, Eigen::MatrixXd& M) const = 0;
 
   /// Coriolis/centrifugal matrix C(q, q̇), n×n, in Christoffel form
   /// C_ij = Σ_k ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k, so Ṁ − 2C is skew-symmetric.
-  virtual void coriolis_matrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  virtual void coriolis_matrix(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                Eigen::MatrixXd& C) const = 0;
 
   /// Coriolis/centrifugal torque C(q, q̇) q̇, size n [N·m]. The default multiplies the
   /// matrix and allocates a temporary; the models of this library override it allocation-free.
-  virtual void coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  virtual void coriolis_vector(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                Eigen::VectorXd& cqd) const;
 
   /// Gravity torque G(q), size n [N·m].
-  virtual void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const = 0;
+  virtual void gravity(ArmData& data, const Eigen::VectorXd& q, Eigen::VectorXd& G) const = 0;
 
   /// M(q), C(q, q̇) q̇ and G(q) in one call: what forward dynamics needs at every integration
   /// stage. The default calls the three functions above; a model that shares work between them
   /// (the two-link arm's sines and cosines) overrides it. Same results as the three calls.
-  virtual void dynamics_terms(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
-                              Eigen::VectorXd& cqd, Eigen::VectorXd& G) const;
+  virtual void dynamics_terms(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                              Eigen::MatrixXd& M, Eigen::VectorXd& cqd, Eigen::VectorXd& G) const;
 
   /// Potential energy of the arm (and payloads) in the gravity field [J], up to a constant.
-  virtual double potential_energy(const Eigen::VectorXd& q) const = 0;
-
-  /// Sets (does not add) an extra point mass `mass_kg` ≥ 0 at the distal end of link `link`
-  /// (0-based, link i is moved by joint i). Throws std::invalid_argument on a bad link or mass.
-  virtual void set_payload(int link, double mass_kg) = 0;
-
-  /// The payload mass currently set on `link` [kg]. Throws std::invalid_argument on a bad link.
-  virtual double payload(int link) const = 0;
-
-  /// Deep copy, including payloads.
-  virtual std::unique_ptr<ArmModel> clone() const = 0;
+  virtual double potential_energy(ArmData& data, const Eigen::VectorXd& q) const = 0;
 
   /// Joint limits (from the URDF, or infinite); used by the safety monitor and the torque clamp.
   virtual const JointLimits& limits() const = 0;
@@ -75,8 +103,27 @@ class ArmModel {
   virtual std::vector<std::string> joint_names() const;
 
   /// Kinetic energy ½ q̇ᵀ M(q) q̇ [J], using the caller's n×n workspace `M`.
-  double kinetic_energy(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  double kinetic_energy(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                         Eigen::MatrixXd& M) const;
+
+ protected:
+  /// This model's scratch space for make_data(); none by default.
+  virtual std::unique_ptr<ArmData::Workspace> make_workspace() const { return nullptr; }
+  /// Called by set_payload() once `data` holds the new payload of `link` (a model that caches
+  /// inertias in its workspace updates them here).
+  virtual void payload_changed(ArmData& data, int link) const;
+
+  /// The payload masses of `data`, one per link [kg].
+  const Eigen::VectorXd& payloads(const ArmData& data) const {
+    assert(data.model_ == this && "ArmData of another model");
+    return data.payload_;
+  }
+  /// The workspace this model's make_workspace() put into `data`.
+  template <typename W>
+  W& workspace(ArmData& data) const {
+    assert(data.model_ == this && "ArmData of another model");
+    return static_cast<W&>(*data.workspace_);
+  }
 };
 
 }  // namespace adaptarm::plant

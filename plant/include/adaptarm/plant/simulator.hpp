@@ -27,12 +27,14 @@ struct PlantTruth {
   Eigen::VectorXd friction;     ///< F(q̇) [N·m]
 };
 
-/// Not thread-safe (one simulator per thread).
+/// Not thread-safe (one simulator per thread). It shares the immutable model; its own ArmData
+/// holds the payloads and the model's scratch space.
 class ArmSimulator {
  public:
   /// Throws std::invalid_argument if `model` is null, friction has joints but not dof() of
-  /// them, or options.substep is not positive and finite. State starts at q = q̇ = 0, t = 0.
-  ArmSimulator(std::unique_ptr<ArmModel> model, FrictionModel friction,
+  /// them, or options.substep is not positive and finite. State starts at q = q̇ = 0, t = 0,
+  /// without payload.
+  ArmSimulator(std::shared_ptr<const ArmModel> model, FrictionModel friction,
                SimulatorOptions options = {});
 
   /// Sets the state. Throws std::invalid_argument on a wrong size or non-finite value.
@@ -53,10 +55,11 @@ class ArmSimulator {
   DisturbanceSet& disturbances() { return disturbances_; }
   const DisturbanceSet& disturbances() const { return disturbances_; }
   const FrictionModel& friction() const { return friction_; }
-  /// Forwards to ArmModel::set_payload; the state (q, q̇) is kept, q̈ is recomputed.
+  /// ArmModel::set_payload on the simulator's data; the state (q, q̇) is kept, q̈ is recomputed.
   void set_payload(int link, double mass_kg);
+  /// The payload currently on `link` [kg] (ArmData::payload).
+  double payload(int link) const { return data_.payload(link); }
 
-  ArmModel& model() { return *model_; }
   const ArmModel& model() const { return *model_; }
   const SimulatorOptions& options() const { return options_; }
 
@@ -71,7 +74,10 @@ class ArmSimulator {
                     const Eigen::VectorXd& tau, Eigen::VectorXd& qdd);
   void rk4_substep(double h, const Eigen::VectorXd& tau);
 
-  std::unique_ptr<ArmModel> model_;
+  std::shared_ptr<const ArmModel> model_;
+  // mutable: the const diagnostics (energy, truth) use its scratch space too; the payloads in
+  // it change only through set_payload().
+  mutable ArmData data_;
   FrictionModel friction_;
   SimulatorOptions options_;
   DisturbanceSet disturbances_;

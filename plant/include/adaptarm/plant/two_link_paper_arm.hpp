@@ -24,39 +24,41 @@ struct TwoLinkParams {
   bool paper_typo_g1 = false;
 };
 
+/// The paper's arm. A payload on link i (ArmModel::set_payload) adds to the tip mass m_{i+1}.
 class TwoLinkPaperArm final : public ArmModel {
  public:
   /// Throws std::invalid_argument naming the field and value if a parameter is out of range.
   explicit TwoLinkPaperArm(const TwoLinkParams& params);
 
   int dof() const override { return 2; }
-  void mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const override;
-  void coriolis_matrix(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  void mass_matrix(ArmData& data, const Eigen::VectorXd& q, Eigen::MatrixXd& M) const override;
+  void coriolis_matrix(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::MatrixXd& C) const override;
-  void coriolis_vector(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  void coriolis_vector(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::VectorXd& cqd) const override;
-  void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& G) const override;
-  void dynamics_terms(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
-                      Eigen::VectorXd& cqd, Eigen::VectorXd& G) const override;
+  void gravity(ArmData& data, const Eigen::VectorXd& q, Eigen::VectorXd& G) const override;
+  void dynamics_terms(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                      Eigen::MatrixXd& M, Eigen::VectorXd& cqd, Eigen::VectorXd& G) const override;
   /// m1 g l1 s1 + m2 g (l1 s1 + l2 s12) with the payloads included; always the physical one.
-  double potential_energy(const Eigen::VectorXd& q) const override;
-  /// A payload on link i adds to the tip mass m_{i+1}.
-  void set_payload(int link, double mass_kg) override;
-  double payload(int link) const override;
-  std::unique_ptr<ArmModel> clone() const override;
+  double potential_energy(ArmData& data, const Eigen::VectorXd& q) const override;
   const JointLimits& limits() const override { return limits_; }
 
-  /// The nominal parameters (without payload).
+  /// The parameters (payloads are in ArmData).
   const TwoLinkParams& params() const { return params_; }
 
  private:
-  double tip_mass1() const { return params_.m1 + payload_[0]; }
-  double tip_mass2() const { return params_.m2 + payload_[1]; }
-  void mass_from(double c2, Eigen::MatrixXd& M) const;
-  void gravity_from(double s1, double c1, double s2, double c2, Eigen::VectorXd& G) const;
+  /// The tip masses with `data`'s payloads: m1 + payload 0, m2 + payload 1 [kg].
+  struct TipMasses {
+    double m1, m2;
+  };
+  TipMasses tip_masses(const ArmData& data) const {
+    const Eigen::VectorXd& payload = payloads(data);
+    return {params_.m1 + payload[0], params_.m2 + payload[1]};
+  }
+  void mass_from(const TipMasses& m, double c2, Eigen::MatrixXd& M) const;
+  void gravity_from(const TipMasses& m, double s1, double c1, double s2, double c2, Eigen::VectorXd& G) const;
 
   TwoLinkParams params_;
-  double payload_[2] = {0, 0};
   JointLimits limits_;
 };
 

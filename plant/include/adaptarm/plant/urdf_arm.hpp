@@ -11,7 +11,8 @@
 /// A payload on link i is a point mass at the origin of joint i+1 (for the last link: at the
 /// origin of tip_link), i.e. at the link's distal end.
 ///
-/// The returned model is not thread-safe (KDL solvers keep workspaces); clone() one per thread.
+/// KDL's solver and arrays live in each ArmData (make_data()): the model itself is immutable and
+/// shared across threads like any ArmModel. A payload change rebuilds the data's KDL solver.
 
 #include "adaptarm/plant/arm_model.hpp"
 

@@ -32,7 +32,7 @@ class ControllerRunner {
   int dof() const { return controller_->dof(); }
 
  private:
-  std::unique_ptr<plant::ArmModel> model_;
+  std::shared_ptr<const plant::ArmModel> model_;
   plant::FrictionModel friction_;
   std::unique_ptr<control::Trajectory> trajectory_;
   std::unique_ptr<control::Controller> controller_;
