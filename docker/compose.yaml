@@ -18,6 +18,9 @@ x-adaptarm: &adaptarm
 x-dds-environment: &dds-environment
   FASTRTPS_DEFAULT_PROFILES_FILE: config/qos/fastdds_udp_only.xml
   CYCLONEDDS_URI: file://config/qos/cyclonedds.xml
+  # Who is in the stack (what `launch` derives from a stack file's process list): each process
+  # waits for the readers of its topics among these, and names the missing ones if they never come.
+  ADAPTARM_ROSTER: plant,controller,supervisor,recorder
 
 services:
   recorder:
@@ -38,7 +41,7 @@ services:
       <<: *dds-environment
       ADAPTARM_DDS: ${SUPERVISOR_DDS:-cyclonedds}
     command: [supervisor, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
-              --run, config/runs/paper_nominal.yaml, --expect, "3"]
+              --run, config/runs/paper_nominal.yaml]
     depends_on: [recorder]
 
   plant:
@@ -47,8 +50,7 @@ services:
       <<: *dds-environment
       ADAPTARM_DDS: ${PLANT_DDS:-cyclonedds}
     command: [plant, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
-              --run, config/runs/paper_nominal.yaml, --wait-for-supervisor, --wait-for-readers, "3",
-              --wait-for-truth-readers, "1"]
+              --run, config/runs/paper_nominal.yaml, --wait-for-supervisor]
     depends_on: [supervisor]
 
   controller:
@@ -57,7 +59,7 @@ services:
       <<: *dds-environment
       ADAPTARM_DDS: ${CONTROLLER_DDS:-fastdds}
     command: [controller, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
-              --run, config/runs/paper_nominal.yaml, --wait-for-readers, "2", --wait-for-status-readers, "2"]
+              --run, config/runs/paper_nominal.yaml]
     depends_on: [plant]
 
   # Live view (optional): `docker-compose -f docker/compose.yaml --profile live up` adds the Foxglove

@@ -3,6 +3,7 @@ find_package(spdlog REQUIRED)
 # adaptarm::transport only; executables add adaptarm::transport_all.
 add_library(adaptarm_nodes STATIC
   src/node_support.cpp
+  src/roster.cpp
   src/schedule_codec.cpp
   src/arm_backend.cpp
   src/arm_safety.cpp

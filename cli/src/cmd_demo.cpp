@@ -95,9 +95,9 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
           const std::map<std::string, std::string> plant_env{{"ADAPTARM_DDS", o->plant_dds}};
           stack.processes = {
               {"recorder", "record", {"--output", mcap, "--overwrite"}, plant_env, false},
-              {"supervisor", "supervisor", {"--expect", "3"}, plant_env, true},
-              {"plant", "plant", {"--wait-for-supervisor", "--wait-for-readers", "3", "--wait-for-truth-readers", "1"}, plant_env, false},
-              {"controller", "controller", {"--wait-for-readers", "2", "--wait-for-status-readers", "2"},
+              {"supervisor", "supervisor", {}, plant_env, true},
+              {"plant", "plant", {"--wait-for-supervisor"}, plant_env, false},
+              {"controller", "controller", {},
                {{"ADAPTARM_DDS", o->controller_dds}}, false},
           };
           ++index;

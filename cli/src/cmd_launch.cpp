@@ -51,6 +51,12 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
     if (defaults.count("dds")) vendor = defaults.at("dds");  // --dds beats $ADAPTARM_DDS
     vendors += (vendors.empty() ? "" : ",") + p.name + "=" + vendor;
   }
+  // The stack's roster, from its process list: what each process waits for derives from it.
+  nodes::Roster roster;
+  for (const auto& p : stack.processes) {
+    nodes::Role role;
+    if (nodes::Roster::role_of_verb(p.verb, role)) roster.add(role);
+  }
   std::vector<launch::ProcessSpec> out;
   for (const auto& p : stack.processes) {
     launch::ProcessSpec spec;
@@ -64,6 +70,7 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
     spec.env = stack.environment;
     for (const auto& [k, v] : p.env) spec.env[k] = v;
     spec.env["ADAPTARM_STACK_VENDORS"] = vendors;
+    if (!spec.env.count(nodes::kRosterEnv)) spec.env[nodes::kRosterEnv] = roster.to_string();
     spec.ends_run = p.ends_run;
     out.push_back(std::move(spec));
   }

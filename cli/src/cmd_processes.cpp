@@ -53,6 +53,12 @@ int bounded_teardown(int rc, std::unique_ptr<Node>& node, std::unique_ptr<transp
   return rc;
 }
 
+/// A wait's reader count: the roster's readers of `topic` when the stack has a roster, else the
+/// option's default.
+int roster_readers(const nodes::StackSettings& stack, std::string_view topic, int fallback) {
+  return stack.roster.empty() ? fallback : stack.roster.readers_of(topic);
+}
+
 }  // namespace
 
 void register_plant(CLI::App& app, std::function<int()>& run) {
@@ -78,10 +84,12 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--substep", o->substep, "RK4 step [s]")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--duration", o->duration, "Run end [s] (default: scenario duration or the supervisor's run_start)");
   cmd->add_flag("--wait-for-supervisor", o->wait_for_supervisor, "Start only after the supervisor's run_start and schedule");
-  cmd->add_option("--wait-for-readers", o->wait_for_readers, "joint_state readers to wait for before starting")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--wait-for-truth-readers", o->wait_for_truth_readers, "plant_truth readers (recorder) to wait for")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  auto* readers_opt = cmd->add_option("--wait-for-readers", o->wait_for_readers,
+                                      "joint_state readers to wait for before starting (default: the roster's, else 1)")
+                          ->check(CLI::NonNegativeNumber);
+  auto* truth_readers_opt = cmd->add_option("--wait-for-truth-readers", o->wait_for_truth_readers,
+                                            "plant_truth readers (recorder) to wait for (default: the roster's, else 0)")
+                                ->check(CLI::NonNegativeNumber);
   cmd->add_option("--safe-mode", o->safe_mode, "What to do without commands")->check(CLI::IsMember({"hold", "damping"}))
       ->capture_default_str();
   cmd->add_option("--damping", o->damping, "Damping of the damping safe mode [N·m·s/rad]")->check(CLI::PositiveNumber);
@@ -101,8 +109,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
                 "Also publish ROS 2's /joint_states (DDS rt/joint_states, sensor_msgs/JointState, URDF joint names)");
   cmd->add_option("--wait-for-ros2-readers", o->wait_for_ros2_readers, "rt/joint_states readers to wait for")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->callback([o, &run] {
-    run = [o] {
+  cmd->callback([o, readers_opt, truth_readers_opt, &run] {
+    run = [o, from_roster = readers_opt->count() == 0, truth_from_roster = truth_readers_opt->count() == 0] {
       o->stack.start_process();
       nodes::SimArmConfig arm;
       arm.robot = o->stack.robot();
@@ -112,8 +120,11 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.duration = o->duration;
       c.wait_for_supervisor = o->wait_for_supervisor;
-      c.wait_for_readers = o->wait_for_readers;
-      c.wait_for_truth_readers = o->wait_for_truth_readers;
+      c.wait_for_readers = from_roster ? roster_readers(c.stack, transport::topics::kJointState, o->wait_for_readers)
+                                       : o->wait_for_readers;
+      c.wait_for_truth_readers = truth_from_roster
+                                     ? roster_readers(c.stack, transport::topics::kPlantTruth, o->wait_for_truth_readers)
+                                     : o->wait_for_truth_readers;
       c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
       c.damping = o->damping;
       c.deadline_grace_s = o->deadline_grace ? *o->deadline_grace : o->stack.deadline_grace();
@@ -146,20 +157,25 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("controller", "The controller on DDS: answers each joint_state with a joint_command");
   o->stack.add_to(*cmd, "rcs");
-  cmd->add_option("--wait-for-readers", o->command_readers, "joint_command readers (plant, recorder) before answering")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--wait-for-status-readers", o->status_readers, "controller_status readers (recorder, supervisor)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->callback([o, &run] {
-    run = [o] {
+  auto* readers_opt = cmd->add_option("--wait-for-readers", o->command_readers,
+                                      "joint_command readers (plant, recorder) before answering (default: the roster's, else 1)")
+                          ->check(CLI::NonNegativeNumber);
+  auto* status_readers_opt = cmd->add_option("--wait-for-status-readers", o->status_readers,
+                                             "controller_status readers (recorder, supervisor) (default: the roster's, else 0)")
+                                 ->check(CLI::NonNegativeNumber);
+  cmd->callback([o, readers_opt, status_readers_opt, &run] {
+    run = [o, from_roster = readers_opt->count() == 0, status_from_roster = status_readers_opt->count() == 0] {
       o->stack.start_process();
       nodes::ControllerNodeConfig c;
       c.robot = o->stack.robot();
       c.controller = o->stack.controller(c.robot.dof);
       c.trajectory = o->stack.scenario(c.robot.dof).trajectory;
       c.stack = o->stack.stack();
-      c.wait_for_command_readers = o->command_readers;
-      c.wait_for_status_readers = o->status_readers;
+      c.wait_for_command_readers =
+          from_roster ? roster_readers(c.stack, transport::topics::kJointCommand, o->command_readers) : o->command_readers;
+      c.wait_for_status_readers = status_from_roster
+                                      ? roster_readers(c.stack, transport::topics::kControllerStatus, o->status_readers)
+                                      : o->status_readers;
       auto participant = o->stack.participant();
       auto node = std::make_unique<nodes::ControllerNode>(std::move(c), *participant);
       return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
@@ -175,17 +191,19 @@ void register_supervisor(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("supervisor", "Runs the scenario timeline and the safety monitor; ends the run");
   o->stack.add_to(*cmd, "rs");
-  cmd->add_option("--expect", o->expect, "Event readers (plant, controller, recorder…) to wait for before run_start")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->callback([o, &run] {
-    run = [o] {
+  auto* expect_opt = cmd->add_option("--expect", o->expect,
+                                     "Event readers (plant, controller, recorder…) to wait for before run_start "
+                                     "(default: the roster's, else 2)")
+                         ->check(CLI::PositiveNumber);
+  cmd->callback([o, expect_opt, &run] {
+    run = [o, from_roster = expect_opt->count() == 0] {
       o->stack.start_process();
       nodes::SupervisorNodeConfig c;
       const config::RobotConfig robot = o->stack.robot();
       c.scenario = o->stack.scenario(robot.dof);
       c.limits = sim::safety_limits_for(robot);
       c.stack = o->stack.stack();
-      c.expect_event_readers = o->expect;
+      c.expect_event_readers = from_roster ? roster_readers(c.stack, transport::topics::kEvent, o->expect) : o->expect;
       auto participant = o->stack.participant();
       auto node = std::make_unique<nodes::SupervisorNode>(std::move(c), *participant);
       int rc = node->run(nodes::ShutdownFlag::flag());

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -75,6 +76,21 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   cmd.add_option("--lockstep-deadline", lockstep_deadline, "Lockstep: a controller answering none of the plant's re-sends for this long is gone (deadline miss, safe mode) [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--roster", roster,
+                 "The stack's processes by role, e.g. recorder,supervisor,plant,controller: the readers to wait for "
+                 "derive from it (default: $ADAPTARM_ROSTER, which `launch` sets; explicit --wait-for-*/--expect win)")
+      ->check([](const std::string& v) {
+        try {
+          (void)nodes::Roster::parse(v);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
+  cmd.add_option("--start-timeout", start_timeout,
+                 "Give up (exit 4) when the stack has not assembled after this long, naming who is missing [s]; 0 = wait forever")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--rt-priority", rt_priority,
                  "SCHED_FIFO priority 1-99 and mlockall for a realtime loop (needs root or CAP_SYS_NICE); 0 = off")
       ->check(CLI::Range(0, 99))
@@ -115,6 +131,16 @@ nodes::StackSettings StackOptions::stack() const {
     s.control_period = config::load_run_config(run_file).control_period;
   }
   s.lockstep_deadline_s = lockstep_deadline;
+  s.start_timeout_s = start_timeout;
+  std::string list = roster;
+  if (list.empty()) {
+    if (const char* env = std::getenv(nodes::kRosterEnv)) list = env;
+  }
+  try {
+    s.roster = nodes::Roster::parse(list);
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(std::string("$") + nodes::kRosterEnv + ": " + e.what());
+  }
   return s;
 }
 

@@ -29,6 +29,8 @@ struct StackOptions {
   std::string mode = "lockstep";
   double period = 1e-3;  ///< --period, else the run file's control_period, else 1 ms
   double lockstep_deadline = 2.0;
+  std::string roster;  ///< --roster, else $ADAPTARM_ROSTER
+  double start_timeout = static_cast<double>(nodes::kDefaultStartTimeout.count());
   std::string log_level = "info";
   int rt_priority = 0;  ///< > 0: SCHED_FIFO at this priority and locked memory (realtime loops)
   std::string cpus;     ///< --cpus "2,3" or "2-3": the process (and the middleware threads it starts) runs there

@@ -17,14 +17,14 @@ processes:
     env: { ADAPTARM_DDS: fastdds }
   - name: supervisor
     verb: supervisor
-    args: [--run, config/runs/paper_nominal.yaml, --expect, "3"]   # event readers: plant, controller, recorder
+    args: [--run, config/runs/paper_nominal.yaml]
     env: { ADAPTARM_DDS: cyclonedds }
     ends_run: true
   - name: plant
     verb: plant
-    args: [--run, config/runs/paper_nominal.yaml, --wait-for-supervisor, --wait-for-readers, "3", --wait-for-truth-readers, "1"]
+    args: [--run, config/runs/paper_nominal.yaml, --wait-for-supervisor]
     env: { ADAPTARM_DDS: cyclonedds }
   - name: controller
     verb: controller
-    args: [--run, config/runs/paper_nominal.yaml, --wait-for-readers, "2", --wait-for-status-readers, "2"]
+    args: [--run, config/runs/paper_nominal.yaml]
     env: { ADAPTARM_DDS: fastdds }

@@ -19,11 +19,9 @@ processes:
     args: [--output, paper_live.mcap, --overwrite]   # a re-run of this stack replaces its own recording
   - name: supervisor
     verb: supervisor
-    args: [--expect, "3"]                       # event readers: plant, controller, recorder
     ends_run: true
   - name: plant
     verb: plant
-    args: [--wait-for-supervisor, --wait-for-readers, "3", --wait-for-truth-readers, "1"]
+    args: [--wait-for-supervisor]
   - name: controller
     verb: controller
-    args: [--wait-for-readers, "2", --wait-for-status-readers, "2"]

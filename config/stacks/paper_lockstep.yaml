@@ -13,13 +13,9 @@ processes:
     args: [--output, paper_lockstep.mcap, --overwrite]   # a re-run of this stack replaces its own recording
   - name: supervisor
     verb: supervisor
-    args: [--expect, "3"]                       # event readers: plant, controller, recorder
     ends_run: true
   - name: plant
     verb: plant
-    # joint_state readers: controller, supervisor, recorder; plant_truth: recorder
-    args: [--wait-for-supervisor, --wait-for-readers, "3", --wait-for-truth-readers, "1"]
+    args: [--wait-for-supervisor]
   - name: controller
     verb: controller
-    # joint_command readers: plant, recorder; controller_status: recorder, supervisor
-    args: [--wait-for-readers, "2", --wait-for-status-readers, "2"]

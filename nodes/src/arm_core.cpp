@@ -143,8 +143,10 @@ void ArmCore::handle_param(const msg::ParamRequest& r) {
   params_.answer(r.request_id, r.name, result, arm_->seq(), registry_.values());
 }
 
-bool ArmCore::wait_for_start(const std::atomic<bool>& stop) {
-  auto last_log = Clock::now();
+ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
+  const auto started = Clock::now();
+  const auto timeout = std::chrono::duration<double>(cfg_.stack.start_timeout_s);
+  auto last_log = started;
   while (!stop) {
     handle_inputs();
     const bool readers = state_pub_->matched_count() >= cfg_.wait_for_readers &&
@@ -152,16 +154,28 @@ bool ArmCore::wait_for_start(const std::atomic<bool>& stop) {
                          (!ros2_pub_ || ros2_pub_->matched_count() >= cfg_.wait_for_ros2_readers) &&
                          command_sub->matched_count() >= 1;
     const bool supervisor = !cfg_.wait_for_supervisor || (run_started_ && schedule_received_ >= schedule_expected_);
-    if (readers && supervisor) return true;
-    if (Clock::now() - last_log > std::chrono::seconds(5)) {
-      log_->info("waiting: joint_state readers {}/{}, controller {}, supervisor {}", state_pub_->matched_count(),
-                 cfg_.wait_for_readers, command_sub->matched_count() >= 1 ? "matched" : "not matched",
-                 supervisor ? "ready" : "waiting for run_start/schedule");
+    if (readers && supervisor) return Start::kReady;
+    const bool timed_out = cfg_.stack.start_timeout_s > 0 && Clock::now() - started > timeout;
+    if (timed_out || Clock::now() - last_log > std::chrono::seconds(5)) {
+      std::string missing;
+      auto lacks = [&](std::string_view topic, int matched, int wanted) {
+        if (matched < wanted) missing += (missing.empty() ? "" : "; ") + readers_missing(topic, matched, wanted, cfg_.stack);
+      };
+      lacks(transport::topics::kJointState, state_pub_->matched_count(), cfg_.wait_for_readers);
+      lacks(transport::topics::kPlantTruth, truth_pub_->matched_count(), cfg_.wait_for_truth_readers);
+      if (ros2_pub_) lacks("rt/joint_states", ros2_pub_->matched_count(), cfg_.wait_for_ros2_readers);
+      if (command_sub->matched_count() < 1) missing += std::string(missing.empty() ? "" : "; ") + "no joint_command writer (controller)";
+      if (!supervisor) missing += std::string(missing.empty() ? "" : "; ") + "no run_start and schedule yet (supervisor)";
+      if (timed_out) {
+        log_->error("the stack did not assemble within {} s (--start-timeout): {}", cfg_.stack.start_timeout_s, missing);
+        return Start::kTimedOut;
+      }
+      log_->info("waiting: {}", missing);
       last_log = Clock::now();
     }
     state_pub_->wait_for_matched(cfg_.wait_for_readers, std::chrono::milliseconds(20));
   }
-  return false;
+  return Start::kStopped;
 }
 
 // --- one period ---------------------------------------------------------------------------------

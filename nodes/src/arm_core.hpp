@@ -34,8 +34,10 @@ class ArmCore {
 
   /// Takes the non-loop topics (schedule, events, parameter requests): at a step boundary.
   void handle_inputs();
-  /// Blocks until the stack is ready (readers matched, supervisor's run_start); false on stop.
-  bool wait_for_start(const std::atomic<bool>& stop);
+  enum class Start { kReady, kStopped, kTimedOut };
+  /// Blocks until the stack is ready (readers matched, supervisor's run_start), the process is
+  /// stopped, or the stack's start timeout passed (logged as an error naming what is missing).
+  Start wait_for_start(const std::atomic<bool>& stop);
 
   /// One control period: safe mode or the command (through the fault injection), then state k+1
   /// goes out. The only place the arm moves while a run is under way.

@@ -27,7 +27,11 @@ int ArmNode::run(const std::atomic<bool>& stop) {
   core.log().info("{}, {} joints, {} mode, period {} ms, deadline grace {} ms, vendor {}", core.arm().describe(),
                   core.arm().dof(), core.lockstep() ? "lockstep" : "realtime", cfg.stack.control_period * 1e3,
                   core.grace().grace_s() * 1e3, transport::to_string(impl_->participant.vendor()));
-  if (!core.wait_for_start(stop)) return 0;
+  switch (core.wait_for_start(stop)) {
+    case ArmCore::Start::kReady: break;
+    case ArmCore::Start::kStopped: return 0;
+    case ArmCore::Start::kTimedOut: return kStartTimeoutExitCode;
+  }
   const auto end = core.end_seq();
   core.log().info("starting at t = 0 (run end: {})",
                   end ? std::to_string(static_cast<double>(*end) * cfg.stack.control_period) + " s" : "none");

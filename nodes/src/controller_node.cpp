@@ -242,6 +242,7 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   }
   std::uint64_t reported_misses = 0, last_seen = 0;
   bool silent = false;
+  auto last_wait_log = std::chrono::steady_clock::now();
   for (;;) {
     // The work happens in the state callback; this thread only notices the end and silences.
     s.event_sub->wait_for_data(std::chrono::milliseconds(20));
@@ -251,6 +252,13 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
       if (stop || s.run_ended) {
         s.started = false;
         break;
+      }
+      if (!s.readers_ready() && std::chrono::steady_clock::now() - last_wait_log > std::chrono::seconds(5)) {
+        s.log->info("waiting before answering: {}; {}",
+                    readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers, s.cfg.stack),
+                    readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers,
+                                    s.cfg.stack));
+        last_wait_log = std::chrono::steady_clock::now();
       }
     }
     const std::uint64_t seen = s.states_seen.load();

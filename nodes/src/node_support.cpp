@@ -13,6 +13,12 @@ extern "C" void on_signal(int) { g_shutdown.store(true); }
 
 }  // namespace
 
+std::string readers_missing(std::string_view topic, int matched, int wanted, const StackSettings& stack) {
+  std::string out = std::string(topic) + " " + std::to_string(matched) + " of " + std::to_string(wanted) + " readers";
+  if (!stack.roster.empty()) out += " (roster: " + stack.roster.reader_roles(topic) + ")";
+  return out;
+}
+
 transport::QosProfile stack_qos(std::string_view topic, const StackSettings& stack) {
   transport::QosProfile qos = transport::default_qos(topic, stack.mode, stack.control_period);
   const transport::TopicQosTraits& traits = transport::topic_qos_traits(topic);

@@ -115,7 +115,20 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   s.log->info("scenario '{}': {} s, {} scheduled items; waiting for {} event readers", s.cfg.scenario.name,
               s.cfg.scenario.duration, schedule.size(), s.cfg.expect_event_readers);
   // The supervisor has no event reader of its own, so every matched reader is another process.
+  const auto waiting_since = Clock::now();
+  auto last_log = waiting_since;
   while (!stop && !s.events.wait_for_matched(s.cfg.expect_event_readers, std::chrono::milliseconds(100))) {
+    const std::string missing =
+        readers_missing(transport::topics::kEvent, s.events.matched_count(), s.cfg.expect_event_readers, s.cfg.stack);
+    if (s.cfg.stack.start_timeout_s > 0 &&
+        Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.start_timeout_s)) {
+      s.log->error("the stack did not assemble within {} s (--start-timeout): {}", s.cfg.stack.start_timeout_s, missing);
+      return kStartTimeoutExitCode;
+    }
+    if (Clock::now() - last_log > std::chrono::seconds(5)) {
+      s.log->info("waiting: {}", missing);
+      last_log = Clock::now();
+    }
   }
   if (stop) return 0;
   auto announce = [&] {

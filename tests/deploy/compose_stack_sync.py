@@ -12,6 +12,15 @@ import sys
 import yaml
 
 
+ROLES = ["plant", "controller", "supervisor", "recorder"]  # nodes::Roster::to_string order
+
+
+def launch_roster(stack):
+    """The ADAPTARM_ROSTER launch gives every process: the roles of the stack's processes."""
+    verbs = ["recorder" if p["verb"] == "record" else p["verb"] for p in stack["processes"]]
+    return ",".join(role for role in ROLES for verb in verbs if verb == role)
+
+
 def expected_command(stack, process):
     defaults = stack.get("defaults") or {}
     argv = [process["verb"]]
@@ -45,6 +54,7 @@ def main(compose_path, stack_path):
             problems.append(f"{name}: compose command {command}\n    != stack argv {expected_command(stack, process)}")
         env = {k: str(v) for k, v in (stack.get("environment") or {}).items()}
         env.update({k: str(v) for k, v in (process.get("env") or {}).items()})
+        env.setdefault("ADAPTARM_ROSTER", launch_roster(stack))
         service_env = {k: str(v) for k, v in (service.get("environment") or {}).items()}
         if service_env != env:
             problems.append(f"{name}: compose environment {service_env}\n    != stack environment {env}")

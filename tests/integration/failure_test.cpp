@@ -93,6 +93,41 @@ TEST(Failure, KilledControllerPutsPlantInSafeModeAndRestartResumesTracking) {
   EXPECT_EQ(controller->wait(20), 0);
 }
 
+// A stack whose processes never all come does not hang: the plant and the supervisor give up
+// after --start-timeout with exit 4, naming the roles of the roster they are still waiting for.
+// Alone on their domain, nobody can ever join them: the timeout is certain, whatever the load.
+TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
+  constexpr int kDomain = 79;
+  TempDir dir;
+  const std::string run = config_dir() + "/runs/paper_nominal.yaml";
+  const std::map<std::string, std::string> roster{{"ADAPTARM_ROSTER", "recorder,supervisor,plant,controller"}};
+  const int plant_rc = run_adaptarm({"plant", "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
+                                     "--wait-for-supervisor", "--start-timeout", "1"},
+                                    dir.file("plant.log"), 60, roster);
+  const std::string plant_log = read_file(dir.file("plant.log"));
+  EXPECT_EQ(plant_rc, nodes::kStartTimeoutExitCode) << plant_log;
+  EXPECT_NE(plant_log.find("the stack did not assemble within 1 s"), std::string::npos) << plant_log;
+  EXPECT_NE(plant_log.find("joint_state 0 of 3 readers (roster: controller, supervisor, recorder)"), std::string::npos)
+      << plant_log;
+  EXPECT_NE(plant_log.find("plant_truth 0 of 1 readers (roster: recorder)"), std::string::npos) << plant_log;
+  EXPECT_NE(plant_log.find("no run_start and schedule yet (supervisor)"), std::string::npos) << plant_log;
+
+  // The supervisor on its own, the roster given on the command line.
+  const int supervisor_rc =
+      run_adaptarm({"supervisor", "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
+                    "--roster", "supervisor,plant,controller", "--start-timeout", "1"},
+                   dir.file("supervisor.log"), 60);
+  const std::string supervisor_log = read_file(dir.file("supervisor.log"));
+  EXPECT_EQ(supervisor_rc, nodes::kStartTimeoutExitCode) << supervisor_log;
+  EXPECT_NE(supervisor_log.find("event 0 of 2 readers (roster: plant, controller)"), std::string::npos) << supervisor_log;
+
+  // A roster entry that is no role is refused by name.
+  const int bad_rc = run_adaptarm({"plant", "--run", run, "--domain", std::to_string(kDomain), "--roster", "plant,robot"},
+                                  dir.file("bad.log"), 60);
+  EXPECT_NE(bad_rc, 0);
+  EXPECT_NE(read_file(dir.file("bad.log")).find("'robot' is no role"), std::string::npos) << read_file(dir.file("bad.log"));
+}
+
 TEST(Failure, NanOrWrongSizeStateProducesNoCommand) {
   constexpr int kDomain = 72;
   TempDir dir;

@@ -35,11 +35,11 @@ std::string write_stack(const TempDir& dir, const Case& c) {
     << "processes:\n"
     << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "], env: { ADAPTARM_DDS: "
     << c.plant_dds << " } }\n"
-    << "  - { name: supervisor, verb: supervisor, args: [--expect, \"3\"], ends_run: true, env: { ADAPTARM_DDS: "
+    << "  - { name: supervisor, verb: supervisor, args: [], ends_run: true, env: { ADAPTARM_DDS: "
     << c.plant_dds << " } }\n"
-    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor, --wait-for-readers, \"3\", --wait-for-truth-readers, \"1\"], env: { ADAPTARM_DDS: "
+    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor], env: { ADAPTARM_DDS: "
     << c.plant_dds << " } }\n"
-    << "  - { name: controller, verb: controller, args: [--wait-for-readers, \"2\", --wait-for-status-readers, \"2\"], env: { ADAPTARM_DDS: " << c.controller_dds << " } }\n";
+    << "  - { name: controller, verb: controller, args: [], env: { ADAPTARM_DDS: " << c.controller_dds << " } }\n";
   std::ofstream run(dir.file("run.yaml"));
   run << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
       << "controller: " << config_dir() << "/controllers/" << c.controller << ".yaml\n"

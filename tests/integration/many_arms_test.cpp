@@ -32,14 +32,16 @@ TEST_P(ManyArms, TwoStacksOnOneDomainEachEqualTheirSim) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const std::string arm = "arm" + std::to_string(i);
       const std::string split = sep.mode == "partition" ? "--partition, " + arm : "--prefix, " + arm + "/";
-      // One arm on each vendor, so the separation holds for both and across them.
-      const std::string env = i == 0 ? "{ ADAPTARM_DDS: cyclonedds }" : "{ ADAPTARM_DDS: fastdds }";
+      // One arm on each vendor, so the separation holds for both and across them. Each arm is a
+      // stack of its own: its roster, not the file's process list, says whom its processes wait for.
+      const std::string env = std::string("{ ADAPTARM_DDS: ") + (i == 0 ? "cyclonedds" : "fastdds") +
+                              ", ADAPTARM_ROSTER: \"plant,controller,recorder\" }";
       g << "  - { name: recorder" << i << ", verb: record, args: [--run, " << runs[i] << ", " << split << ", --output, "
         << dir.file(arm + ".mcap") << "], env: " << env << " }\n"
         << "  - { name: plant" << i << ", verb: plant, args: [--run, " << runs[i] << ", " << split
-        << ", --duration, \"2\", --wait-for-readers, \"2\", --wait-for-truth-readers, \"1\"], env: " << env << " }\n"
+        << ", --duration, \"2\"], env: " << env << " }\n"
         << "  - { name: controller" << i << ", verb: controller, args: [--run, " << runs[i] << ", " << split
-        << ", --wait-for-readers, \"2\"], env: " << env << " }\n";
+        << "], env: " << env << " }\n";
     }
   }
   const int rc = run_adaptarm({"launch", stack, "--grace", "5"}, dir.file("launch.log"), 150);

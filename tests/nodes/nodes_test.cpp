@@ -10,6 +10,7 @@
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
+#include "adaptarm/nodes/roster.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/sim_arm.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
@@ -337,6 +338,34 @@ TEST(Nodes, DelayCommandsFaultAppliesTheCommandOfLagStepsBefore) {
     const std::uint64_t source = delayed ? k - 10 : k;
     ASSERT_TRUE(command_for_state.count(source)) << source;
     EXPECT_EQ(applied_after[k], command_for_state[source]) << "period " << k << (delayed ? " (delayed)" : "");
+  }
+}
+
+TEST(Roster, ReaderCountsDeriveFromTheRoles) {
+  const Roster roster = Roster::parse("recorder, supervisor,plant,controller");
+  EXPECT_EQ(roster.readers_of(transport::topics::kJointState), 3);  // controller, supervisor, recorder
+  EXPECT_EQ(roster.readers_of(transport::topics::kPlantTruth), 1);
+  EXPECT_EQ(roster.readers_of(transport::topics::kJointCommand), 2);      // plant, recorder
+  EXPECT_EQ(roster.readers_of(transport::topics::kControllerStatus), 2);  // supervisor, recorder
+  EXPECT_EQ(roster.readers_of(transport::topics::kEvent), 3);             // not the supervisor itself
+  EXPECT_EQ(roster.reader_roles(transport::topics::kJointState), "controller, supervisor, recorder");
+  EXPECT_EQ(roster.to_string(), "plant,controller,supervisor,recorder");
+  EXPECT_EQ(Roster::parse(roster.to_string()).to_string(), roster.to_string());
+
+  // Without a recorder nobody reads plant_truth; two recorders are two readers.
+  const Roster lean = Roster::parse("plant,controller,supervisor");
+  EXPECT_EQ(lean.readers_of(transport::topics::kPlantTruth), 0);
+  EXPECT_EQ(lean.reader_roles(transport::topics::kPlantTruth), "none");
+  EXPECT_EQ(Roster::parse("record,recorder,plant").readers_of(transport::topics::kJointState), 2);
+  EXPECT_TRUE(Roster::parse("").empty());
+}
+
+TEST(Roster, AnUnknownRoleIsRefusedByName) {
+  try {
+    (void)Roster::parse("plant,robot");
+    FAIL() << "parsed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'robot' is no role"), std::string::npos) << e.what();
   }
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/nodes/roster.hpp"
 #include "adaptarm/transport/participant.hpp"
 
 namespace adaptarm::nodes {
@@ -23,7 +24,18 @@ struct StackSettings {
   /// lost samples and link cuts shorter than this only make the plant wait. Realtime deadlines
   /// are multiples of the period (SPEC §4).
   double lockstep_deadline_s = 2.0;
+  /// Who is in the stack (empty: not known, the processes' own reader counts apply).
+  Roster roster;
+  /// How long a process waits for its peers before it fails naming who is missing (0: forever).
+  double start_timeout_s = static_cast<double>(kDefaultStartTimeout.count());
 };
+
+/// "joint_state 2 of 3 readers (roster: controller, supervisor, recorder)": what a wait for
+/// `topic`'s readers still lacks, for the log line or the error of a start that timed out.
+std::string readers_missing(std::string_view topic, int matched, int wanted, const StackSettings& stack);
+
+/// A process whose stack did not assemble within StackSettings::start_timeout_s exits with this.
+inline constexpr int kStartTimeoutExitCode = 4;
 
 /// The QoS of `topic` in this stack: SPEC §4 defaults, with the lockstep deadline on the loop
 /// topics and the telemetry topics reliable in lockstep, so a recording of a deterministic run
