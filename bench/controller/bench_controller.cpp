@@ -9,7 +9,7 @@
 #include "adaptarm/plant/two_link_paper_arm.hpp"
 #include "adaptarm/plant/urdf_arm.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 void step_loop(benchmark::State& state, const std::string& type, int n) {

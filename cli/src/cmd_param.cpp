@@ -20,7 +20,7 @@ std::string format_parameters(const msg::ParamEvent& ev, const std::string& only
   std::ostringstream os;
   for (const auto& p : ev.parameters) {
     if (!only.empty() && p.name != only) continue;
-    os << "  " << p.name << " = " << control::format_values(p.values) << '\n';
+    os << "  " << p.name << " = " << controller::format_values(p.values) << '\n';
   }
   return os.str();
 }
@@ -98,7 +98,7 @@ void register_param(CLI::App& app, std::function<int()>& run) {
         for (auto& ev : events->take_all()) {
           if (ev.target != o->target || ev.request_id != req.request_id) continue;
           if (ev.accepted) {
-            std::cout << "accepted: " << o->target << "." << o->name << " = " << control::format_values(o->values)
+            std::cout << "accepted: " << o->target << "." << o->name << " = " << controller::format_values(o->values)
                       << ", applied at step " << ev.applied_at_seq << '\n';
             return 0;
           }

@@ -90,7 +90,7 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
     run = [o]() -> int {
       const config::RunConfig base = config::load_run_config(o->run_file);
       const std::string controller_file = fs::absolute(o->controller.empty() ? base.controller_file : o->controller).string();
-      const control::ControllerConfig controller = config::load_controller_config(controller_file, base.robot.dof);
+      const controller::ControllerConfig controller = config::load_controller_config(controller_file, base.robot.dof);
       std::string grid_file = o->grid;
       if (grid_file.empty()) {
         grid_file = config_root() + "/tune/" + controller.type + ".yaml";

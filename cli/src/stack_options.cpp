@@ -176,7 +176,7 @@ double StackOptions::deadline_grace() const {
 
 config::RobotConfig StackOptions::robot() const { return config::load_robot_config(pick(robot_file, "robot")); }
 
-control::ControllerConfig StackOptions::controller(int dof) const {
+controller::ControllerConfig StackOptions::controller(int dof) const {
   // Through the run file when there is one: its controller_overrides apply to any controller.
   if (!run_file.empty()) return config::load_run_config(run_file, {robot_file, controller_file, scenario_file}).controller;
   return config::load_controller_config(pick(controller_file, "controller"), dof);

@@ -49,7 +49,7 @@ struct StackOptions {
   /// robot/controller/scenario from --run, each overridable by its own flag; the scenario is bound
   /// to the robot. Throws config::ConfigError if a needed file is missing.
   config::RobotConfig robot() const;
-  control::ControllerConfig controller(int dof) const;
+  controller::ControllerConfig controller(int dof) const;
   config::ScenarioConfig scenario(int dof) const;
   /// The run file's deadline_grace [s], else its default.
   double deadline_grace() const;

@@ -12,13 +12,13 @@ using detail::MapReader;
 const std::vector<std::string> kTypes = {"rbf_smc",  "rbf_global", "adaptive_fuzzy",
                                          "wavelet",  "pd_robust",  "computed_torque"};
 
-control::CentreLayout read_layout(MapReader r, control::CentreLayout layout) {
+controller::CentreLayout read_layout(MapReader r, controller::CentreLayout layout) {
   const std::string kind = r.choice_or("layout", "", {"diagonal", "grid", "list", "per_input"});
-  if (kind == "diagonal") layout.kind = control::CentreLayout::Kind::Diagonal;
-  if (kind == "grid") layout.kind = control::CentreLayout::Kind::Grid;
-  if (kind == "list") layout.kind = control::CentreLayout::Kind::List;
-  if (kind == "per_input") layout.kind = control::CentreLayout::Kind::PerInput;
-  if (layout.kind == control::CentreLayout::Kind::List) {
+  if (kind == "diagonal") layout.kind = controller::CentreLayout::Kind::Diagonal;
+  if (kind == "grid") layout.kind = controller::CentreLayout::Kind::Grid;
+  if (kind == "list") layout.kind = controller::CentreLayout::Kind::List;
+  if (kind == "per_input") layout.kind = controller::CentreLayout::Kind::PerInput;
+  if (layout.kind == controller::CentreLayout::Kind::List) {
     layout.centres = r.matrix("centres");
   } else {
     layout.levels = r.numbers_or("levels", layout.levels);
@@ -28,26 +28,26 @@ control::CentreLayout read_layout(MapReader r, control::CentreLayout layout) {
   return layout;
 }
 
-control::CentreLayout layout_or(MapReader& r, const std::string& key, const control::CentreLayout& fallback) {
+controller::CentreLayout layout_or(MapReader& r, const std::string& key, const controller::CentreLayout& fallback) {
   auto m = r.optional_map(key);
   return m ? read_layout(std::move(*m), fallback) : fallback;
 }
 
-void read_frame(MapReader r, control::FrameConfig& f, size_t n) {
+void read_frame(MapReader r, controller::FrameConfig& f, size_t n) {
   f.lambda = r.numbers_or("lambda", f.lambda, Bound::Positive, {1, n});
   f.K = r.numbers_or("K", f.K, Bound::Positive, {1, n});
   f.Ks = r.numbers_or("Ks", f.Ks, Bound::NonNegative, {1, n});
   const std::string bl = r.choice_or("boundary_layer", "", {"sign", "saturation", "tanh"});
-  if (bl == "sign") f.boundary_layer = control::BoundaryLayer::Sign;
-  if (bl == "saturation") f.boundary_layer = control::BoundaryLayer::Saturation;
-  if (bl == "tanh") f.boundary_layer = control::BoundaryLayer::Tanh;
+  if (bl == "sign") f.boundary_layer = controller::BoundaryLayer::Sign;
+  if (bl == "saturation") f.boundary_layer = controller::BoundaryLayer::Saturation;
+  if (bl == "tanh") f.boundary_layer = controller::BoundaryLayer::Tanh;
   f.phi = r.number_or("phi", f.phi, Bound::Positive);
   f.dead_zone = r.boolean_or("dead_zone", f.dead_zone);
   f.effort_limit = r.numbers_or("effort_limit", f.effort_limit, Bound::Positive, {1, n});
   r.finish();
 }
 
-void read_rbf_structured(MapReader r, control::RbfStructuredConfig& c) {
+void read_rbf_structured(MapReader r, controller::RbfStructuredConfig& c) {
   c.mass = layout_or(r, "mass", c.mass);
   c.coriolis = layout_or(r, "coriolis", c.coriolis);
   c.gravity = layout_or(r, "gravity", c.gravity);
@@ -82,21 +82,21 @@ void read_weight_update(MapReader& r, Config& c) {
   c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
 }
 
-void read_rbf_global(MapReader r, control::RbfGlobalConfig& c) {
+void read_rbf_global(MapReader r, controller::RbfGlobalConfig& c) {
   c.layout = layout_or(r, "layout", c.layout);
   c.initial_weight = r.number_or("initial_weight", c.initial_weight);
   read_weight_update(r, c);
   r.finish();
 }
 
-void read_fuzzy(MapReader r, control::FuzzyConfig& c) {
+void read_fuzzy(MapReader r, controller::FuzzyConfig& c) {
   c.levels = r.numbers_or("levels", c.levels);
   c.width = r.number_or("width", c.width, Bound::Positive);
   read_weight_update(r, c);
   r.finish();
 }
 
-void read_wavelet(MapReader r, control::WaveletConfig& c) {
+void read_wavelet(MapReader r, controller::WaveletConfig& c) {
   c.levels = r.numbers_or("levels", c.levels);
   c.dilation = r.number_or("dilation", c.dilation, Bound::Positive);
   c.dilation_min = r.number_or("dilation_min", c.dilation_min, Bound::Positive);
@@ -109,8 +109,8 @@ void read_wavelet(MapReader r, control::WaveletConfig& c) {
 
 // One section reader per type: what `type: X` may configure under the key X.
 template <class Section>
-void read_section(detail::MapReader& r, const std::string& key, control::ControllerConfig& c,
-                  Section control::ControllerConfig::*member,
+void read_section(detail::MapReader& r, const std::string& key, controller::ControllerConfig& c,
+                  Section controller::ControllerConfig::*member,
                   void (*reader)(MapReader, Section&), bool any_type) {
   auto s = r.optional_map(key);
   if (!s) return;
@@ -127,18 +127,18 @@ void read_section(detail::MapReader& r, const std::string& key, control::Control
 }  // namespace
 
 namespace detail {
-void read_controller_sections(MapReader& r, control::ControllerConfig& c, int dof, bool any_type) {
+void read_controller_sections(MapReader& r, controller::ControllerConfig& c, int dof, bool any_type) {
   if (auto f = r.optional_map("frame")) read_frame(std::move(*f), c.frame, static_cast<size_t>(dof));
-  read_section(r, "rbf_smc", c, &control::ControllerConfig::rbf_structured, &read_rbf_structured, any_type);
-  read_section(r, "rbf_global", c, &control::ControllerConfig::rbf_global, &read_rbf_global, any_type);
-  read_section(r, "adaptive_fuzzy", c, &control::ControllerConfig::fuzzy, &read_fuzzy, any_type);
-  read_section(r, "wavelet", c, &control::ControllerConfig::wavelet, &read_wavelet, any_type);
+  read_section(r, "rbf_smc", c, &controller::ControllerConfig::rbf_structured, &read_rbf_structured, any_type);
+  read_section(r, "rbf_global", c, &controller::ControllerConfig::rbf_global, &read_rbf_global, any_type);
+  read_section(r, "adaptive_fuzzy", c, &controller::ControllerConfig::fuzzy, &read_fuzzy, any_type);
+  read_section(r, "wavelet", c, &controller::ControllerConfig::wavelet, &read_wavelet, any_type);
 }
 }  // namespace detail
 
-control::ControllerConfig load_controller_config(const std::string& path, int dof) {
+controller::ControllerConfig load_controller_config(const std::string& path, int dof) {
   MapReader r(detail::load_yaml_file(path), path, "");
-  control::ControllerConfig c;
+  controller::ControllerConfig c;
   c.type = r.choice("type", kTypes);
   // Only the section of the chosen type may appear: a section for another type is a mistake.
   detail::read_controller_sections(r, c, dof, false);

@@ -78,14 +78,14 @@ RunConfig assemble(const std::string& robot_file, const std::string& controller_
 
 }  // namespace
 
-control::ControllerConfig controller_for_robot(const control::ControllerConfig& controller,
+controller::ControllerConfig controller_for_robot(const controller::ControllerConfig& controller,
                                                const RobotConfig& robot, double control_period) {
-  control::ControllerConfig cfg = controller;
+  controller::ControllerConfig cfg = controller;
   // The robot's effort limits clamp the command unless the controller file sets its own.
   if (cfg.frame.effort_limit.empty() && !robot.effort_limit.empty()) cfg.frame.effort_limit = robot.effort_limit;
   const auto model = make_arm_model(robot);
   const plant::FrictionModel friction = make_friction(robot);
-  return control::resolve_for_arm(std::move(cfg), *model, &friction, control_period);
+  return controller::resolve_for_arm(std::move(cfg), *model, &friction, control_period);
 }
 
 RunConfig make_run_config(const std::string& robot_file, const std::string& controller_file,

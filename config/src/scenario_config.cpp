@@ -113,17 +113,17 @@ ScenarioConfig bind_scenario(const ScenarioConfig& in, int dof) {
   return s;
 }
 
-std::unique_ptr<control::Trajectory> make_trajectory(const TrajectoryConfig& t, int dof) {
+std::unique_ptr<controller::Trajectory> make_trajectory(const TrajectoryConfig& t, int dof) {
   auto vec = [dof](const std::vector<double>& v) {
     return v.size() == 1 ? Eigen::VectorXd::Constant(dof, v[0])
                          : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
   };
   if (t.type == "sine") {
-    return std::make_unique<control::SineTrajectory>(vec(t.amplitude), vec(t.omega), vec(t.phase), vec(t.offset));
+    return std::make_unique<controller::SineTrajectory>(vec(t.amplitude), vec(t.omega), vec(t.phase), vec(t.offset));
   }
   std::vector<Eigen::VectorXd> waypoints;
   for (const auto& w : t.waypoints) waypoints.push_back(vec(w));
-  return std::make_unique<control::MinimumJerkTrajectory>(std::move(waypoints), t.durations);
+  return std::make_unique<controller::MinimumJerkTrajectory>(std::move(waypoints), t.durations);
 }
 
 }  // namespace adaptarm::config

@@ -7,7 +7,7 @@
 
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -140,4 +140,4 @@ void check_discrete_gains(const FrameGains& gains, const ArmScales& scales, doub
   check("frame.Ks", "(Ks/phi)", gains.Ks, ks_figures.cwiseQuotient(scales.lightest_inertia), gains.K.cwiseMin(derived.K) * gains.phi);
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

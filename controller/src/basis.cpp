@@ -5,7 +5,7 @@
 
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 Eigen::MatrixXd build_centres(const CentreLayout& layout, int inputs, const std::string& field) {
   if (inputs < 1) detail::fail(field + ".inputs", inputs, "must be >= 1");
@@ -247,4 +247,4 @@ void WaveletLayer::apply_gradient(const Eigen::MatrixXd& d_translations,
     translations_.col(j) = translations_.col(j).cwiseMax(box_low).cwiseMin(box_high);
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -4,7 +4,7 @@
 
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 Eigen::VectorXd broadcast(const std::vector<double>& values, int dof, const std::string& field) {
   if (values.size() == 1) return Eigen::VectorXd::Constant(dof, values.front());
@@ -61,4 +61,4 @@ ControllerConfig resolve_for_arm(ControllerConfig config, const plant::ArmModel&
   return config;
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -7,7 +7,7 @@
 #include "adaptarm/controller/estimators.hpp"
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 std::string_view to_string(StepStatus status) {
   switch (status) {
@@ -205,4 +205,4 @@ std::unique_ptr<Controller> make_controller(const ControllerConfig& config, int 
   return std::make_unique<Controller>(dof, config.frame, make_estimator(config, dof, std::move(model), friction));
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

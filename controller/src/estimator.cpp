@@ -4,7 +4,7 @@
 
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 Estimator::Estimator(int dof) : dof_(dof) {
   if (dof < 1) detail::fail("dof", dof, "must be >= 1");
@@ -150,4 +150,4 @@ void Estimator::integrate_joint_weights(int index, const Eigen::MatrixXd& basis,
   bound_columns(set);
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -2,7 +2,7 @@
 #include <algorithm>
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 RbfGlobal::RbfGlobal(int dof, const RbfGlobalConfig& config, const ArmScales& arm)
     : Estimator(dof), leakage_(config.leakage) {
@@ -207,4 +207,4 @@ ModelNorms ExactModel::model_norms() const {
   return {mass_.norm(), coriolis_.norm(), gravity_.norm(), friction_torque_.norm()};
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

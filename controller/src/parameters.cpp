@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 std::string format_values(const std::vector<double>& values) {
   std::ostringstream out;
@@ -71,4 +71,4 @@ std::vector<ParameterValue> ParameterRegistry::values() const {
   return out;
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -3,7 +3,7 @@
 #include "adaptarm/controller/estimators.hpp"
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 namespace {
 constexpr const char* kPartNames[4] = {"mass", "coriolis", "gravity", "friction"};
@@ -342,4 +342,4 @@ void RbfStructured::apply_parameter(std::string_view name, const std::vector<dou
   if (name == "width_min") config_.width_min = value;
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

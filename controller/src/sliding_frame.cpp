@@ -5,7 +5,7 @@
 
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 FrameSignals::FrameSignals(int dof)
     : q(Eigen::VectorXd::Zero(dof)), qd(Eigen::VectorXd::Zero(dof)),
@@ -86,4 +86,4 @@ void SlidingFrame::adaptation_signal(FrameSignals& signals, const Eigen::VectorX
   }
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

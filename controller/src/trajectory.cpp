@@ -4,7 +4,7 @@
 
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 Reference::Reference(int dof)
     : q(Eigen::VectorXd::Zero(dof)), qd(Eigen::VectorXd::Zero(dof)), qdd(Eigen::VectorXd::Zero(dof)) {}
@@ -97,4 +97,4 @@ void MinimumJerkTrajectory::evaluate(double t, Reference& out) const {
   out.qdd = shape_dd * (end - start);
 }
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

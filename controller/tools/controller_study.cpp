@@ -7,7 +7,7 @@
 
 #include "paper_case.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include "adaptarm/plant/simulator.hpp"
 #include "adaptarm/plant/two_link_paper_arm.hpp"
 
-namespace adaptarm::control::study {
+namespace adaptarm::controller::study {
 
 struct PaperCase {
   double duration = 10;         ///< [s]
@@ -117,4 +117,4 @@ inline PaperCaseResult run_paper_case(Controller& controller, const PaperCase& c
   return result;
 }
 
-}  // namespace adaptarm::control::study
+}  // namespace adaptarm::controller::study

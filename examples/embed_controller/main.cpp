@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   const plant::FrictionModel friction = config::make_friction(robot);
   // The file leaves Λ, K, K_s open: they are derived from this arm's inertia at this period
   // (and explicit ones checked against the discrete-time bound).
-  const auto controller = control::make_controller(
-      control::resolve_for_arm(config::load_controller_config(dir + "/controllers/rbf_smc.yaml", robot.dof),
+  const auto controller = controller::make_controller(
+      controller::resolve_for_arm(config::load_controller_config(dir + "/controllers/rbf_smc.yaml", robot.dof),
                                *model, &friction, dt),
       robot.dof);
 
@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
   for (const auto& d : robot.disturbances) arm.disturbances().add(d);  // the paper's T_d
   arm.reset(Eigen::Vector2d(0.3, -0.3), Eigen::Vector2d::Zero());
 
-  const auto trajectory = control::SineTrajectory::paper(robot.dof);  // q_d = 0.5 sin t
-  control::Reference ref(robot.dof);
+  const auto trajectory = controller::SineTrajectory::paper(robot.dof);  // q_d = 0.5 sin t
+  controller::Reference ref(robot.dof);
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(robot.dof);
   double sum_sq = 0;  // Σ |e|² over the last 5 s
   int samples = 0;
@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     const double t = k * dt;
     trajectory.evaluate(t, ref);
     const auto status = controller->step(t, arm.q(), arm.qd(), ref, dt, tau);
-    if (status != control::StepStatus::Ok) {
+    if (status != controller::StepStatus::Ok) {
       std::fprintf(stderr, "controller step at t = %g s: %s\n", t, std::string(to_string(status)).c_str());
       return 1;
     }

@@ -38,7 +38,7 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Pa
       grace_(cfg_.deadline_grace_s, cfg_.stack.control_period),
       faults_(checked(arm_).dof(), cfg_.stack.control_period),
       registry_(cfg_.name, arm_->dof()) {
-  using control::Constraint;
+  using controller::Constraint;
   registry_
       .add({"damping", Constraint::Positive, false}, [this] { return std::vector<double>{safe_.damping()}; },
            [this](const std::vector<double>& v) { safe_.set_damping(v[0]); })
@@ -134,9 +134,9 @@ void ArmCore::handle_event(const msg::Event& e) {
 }
 
 void ArmCore::handle_param(const msg::ParamRequest& r) {
-  const control::ParameterResult result = registry_.set(r.name, r.values);
+  const controller::ParameterResult result = registry_.set(r.name, r.values);
   if (result) {
-    log_->info("parameter {} = {} applied at step {}", r.name, control::format_values(r.values), arm_->seq());
+    log_->info("parameter {} = {} applied at step {}", r.name, controller::format_values(r.values), arm_->seq());
   } else {
     log_->warn("parameter request refused: {}", result.reason);
   }

@@ -96,7 +96,7 @@ class ArmCore {
   SafeModeState safe_;
   GraceWindow grace_;
   FaultInjector faults_;
-  control::ParameterRegistry registry_;  // damping, safe_mode, deadline_grace: live
+  controller::ParameterRegistry registry_;  // damping, safe_mode, deadline_grace: live
   std::uint64_t held_streak_ = 0;  // periods of the current grace-window hold
   Eigen::VectorXd tau_;  // the torque being applied
   msg::JointState state_msg_;

@@ -114,9 +114,9 @@ struct ControllerNode::Impl {
       // Refuse at once what can never apply; the rest waits for the next step boundary.
       const auto specs = runner.controller().parameter_specs();
       const auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == r.name; });
-      control::ParameterResult check =
-          spec == specs.end() ? control::ParameterResult::refused("unknown parameter '" + r.name + "'")
-                              : control::check_parameter(*spec, r.values, runner.dof());
+      controller::ParameterResult check =
+          spec == specs.end() ? controller::ParameterResult::refused("unknown parameter '" + r.name + "'")
+                              : controller::check_parameter(*spec, r.values, runner.dof());
       if (!check) {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, check.reason);
@@ -131,11 +131,11 @@ struct ControllerNode::Impl {
     while (!pending.empty()) {
       const msg::ParamRequest r = std::move(pending.front());
       pending.pop_front();
-      const control::ParameterResult result = runner.controller().set_parameter(r.name, r.values);
+      const controller::ParameterResult result = runner.controller().set_parameter(r.name, r.values);
       if (result) {
         ++stats.params_accepted;
-        log->info("parameter {} = {} applied from step {}", r.name, control::format_values(r.values), seq);
-        events.publish(msg::EventKind::kParamChanged, step_stamp(seq), r.name + " = " + control::format_values(r.values));
+        log->info("parameter {} = {} applied from step {}", r.name, controller::format_values(r.values), seq);
+        events.publish(msg::EventKind::kParamChanged, step_stamp(seq), r.name + " = " + controller::format_values(r.values));
       } else {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, result.reason);
@@ -173,12 +173,12 @@ struct ControllerNode::Impl {
       return;
     }
     apply_pending(s.seq);
-    const control::StepStatus st = runner.step(s.seq, to_eigen(s.q), to_eigen(s.qd), tau);
-    if (st != control::StepStatus::Ok) {
+    const controller::StepStatus st = runner.step(s.seq, to_eigen(s.q), to_eigen(s.qd), tau);
+    if (st != controller::StepStatus::Ok) {
       ++stats.invalid_states;
       if (invalid_streak++ == 0) {
         const std::string why = "joint_state " + std::to_string(s.seq) + ": controller refused: " +
-                                std::string(control::to_string(st));
+                                std::string(controller::to_string(st));
         log->error("no command: {}", why);
         events.publish(msg::EventKind::kInvalidState, s.stamp_ns, why);
       }

@@ -28,7 +28,7 @@ struct SupervisorNode::Impl {
   std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
   std::unique_ptr<transport::Subscriber<msg::ControllerStatus>> status_sub;
   ParameterChannel params;
-  control::ParameterRegistry registry;  // the limits and the e-stop latch: live
+  controller::ParameterRegistry registry;  // the limits and the e-stop latch: live
   bool estop = false;
   std::uint64_t end_seq;
 
@@ -51,7 +51,7 @@ struct SupervisorNode::Impl {
     using Limits = supervisor::SafetyLimits;
     const auto limit = [this](const char* name, Eigen::VectorXd Limits::*which) {
       registry.add(
-          {name, control::Constraint::Positive, true}, [this, which] { return to_std(monitor.limits().*which); },
+          {name, controller::Constraint::Positive, true}, [this, which] { return to_std(monitor.limits().*which); },
           [this, which](const std::vector<double>& v) {
             Limits l = monitor.limits();
             l.*which = v.size() == 1 ? Eigen::VectorXd::Constant(monitor.dof(), v[0]) : to_eigen(v);
@@ -61,7 +61,7 @@ struct SupervisorNode::Impl {
     limit("torque_limit", &Limits::torque);
     limit("velocity_limit", &Limits::velocity);
     limit("tracking_error_limit", &Limits::tracking_error);
-    registry.add({"estop", control::Constraint::Boolean, false},  // 1 = e-stop now, 0 = clear
+    registry.add({"estop", controller::Constraint::Boolean, false},  // 1 = e-stop now, 0 = clear
                  [this] { return std::vector<double>{estop ? 1.0 : 0.0}; },
                  [this](const std::vector<double>& v) { set_estop(v[0] != 0); });
     params.announce(registry.values());
@@ -94,7 +94,7 @@ struct SupervisorNode::Impl {
 
   void handle_params() {
     for (const msg::ParamRequest& r : params.take_requests()) {
-      const control::ParameterResult result = registry.set(r.name, r.values);
+      const controller::ParameterResult result = registry.set(r.name, r.values);
       if (!result) log->warn("parameter request {} refused: {}", r.request_id, result.reason);
       params.answer(r.request_id, r.name, result, stats.last_seq, registry.values());
     }

@@ -44,18 +44,18 @@ RunResult run_closed_loop(const config::RunConfig& run, const StepObserver& obse
     // to reach it), the controller answers it, the supervisor checks its tracking error.
     failure = describe_non_finite(k, plant.q(), plant.qd());
     if (!failure.empty()) {
-      result.status = control::StepStatus::NonFiniteState;  // what the controller would answer
+      result.status = controller::StepStatus::NonFiniteState;  // what the controller would answer
       break;
     }
     if (auto breach = safety.check_state(plant.q(), plant.qd(), plant.applied_torque())) {
       failure = "e-stop at step " + std::to_string(k) + ": " + breach->describe();
       break;
     }
-    const control::StepStatus status = controller.step(plant.seq(), plant.q(), plant.qd(), tau);
-    if (status != control::StepStatus::Ok) {
+    const controller::StepStatus status = controller.step(plant.seq(), plant.q(), plant.qd(), tau);
+    if (status != controller::StepStatus::Ok) {
       result.status = status;
       failure = "diverged at step " + std::to_string(k) + ": controller refused the state: " +
-                std::string(control::to_string(status));
+                std::string(controller::to_string(status));
       break;
     }
     const Eigen::VectorXd& e = controller.controller().telemetry().e;

@@ -4,7 +4,7 @@
 
 namespace adaptarm::sim {
 
-ControllerRunner::ControllerRunner(const config::RobotConfig& robot, const control::ControllerConfig& controller,
+ControllerRunner::ControllerRunner(const config::RobotConfig& robot, const controller::ControllerConfig& controller,
                                    const config::TrajectoryConfig& trajectory, double control_period)
     : model_(config::make_arm_model(robot)),
       friction_(config::make_friction(robot)),
@@ -16,12 +16,12 @@ ControllerRunner::ControllerRunner(const config::RobotConfig& robot, const contr
   }
   // Gains derived for this robot and period where the file gives none (a no-op for a run file's
   // controller, already resolved at load).
-  const control::ControllerConfig cfg = config::controller_for_robot(controller, robot, control_period);
-  controller_ = control::make_controller(cfg, model_->dof(), model_, &friction_);
+  const controller::ControllerConfig cfg = config::controller_for_robot(controller, robot, control_period);
+  controller_ = controller::make_controller(cfg, model_->dof(), model_, &friction_);
   controller_->set_lyapunov_model(model_);
 }
 
-control::StepStatus ControllerRunner::step(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+controller::StepStatus ControllerRunner::step(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                            Eigen::VectorXd& tau) {
   const double t = static_cast<double>(seq) * period_;
   trajectory_->evaluate(t, reference_);

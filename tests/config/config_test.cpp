@@ -165,13 +165,13 @@ TEST(GainsFollowTheArm, DerivedGainsSatisfyTheDiscreteBoundOnEveryShippedArm) {
       const auto file = load_controller_config(kDir + "/controllers/" + c + ".yaml", robot.dof);
       EXPECT_TRUE(file.frame.K.empty() && file.frame.lambda.empty() && file.frame.Ks.empty()) << c;
       const auto resolved = controller_for_robot(file, robot, 1e-3);
-      const auto gains = control::make_frame_gains(resolved.frame, robot.dof);
+      const auto gains = controller::make_frame_gains(resolved.frame, robot.dof);
       for (int i = 0; i < robot.dof; ++i) {
         const double m = resolved.arm.lightest_inertia[i];
-        EXPECT_LE(gains.K[i] * 1e-3 / m, control::kMaxDiscreteGain) << arm << " " << c << " joint " << i;
-        EXPECT_LE(gains.Ks[i] / gains.phi * 1e-3 / m, control::kMaxDiscreteGain) << arm << " " << c << " joint " << i;
+        EXPECT_LE(gains.K[i] * 1e-3 / m, controller::kMaxDiscreteGain) << arm << " " << c << " joint " << i;
+        EXPECT_LE(gains.Ks[i] / gains.phi * 1e-3 / m, controller::kMaxDiscreteGain) << arm << " " << c << " joint " << i;
         // The rule itself: K_i = m_eff,i·ω_s with ω_s = kDerivedDiscreteGain/T.
-        EXPECT_NEAR(gains.K[i], resolved.arm.effective_inertia[i] * control::kDerivedDiscreteGain / 1e-3, 1e-9 * gains.K[i]);
+        EXPECT_NEAR(gains.K[i], resolved.arm.effective_inertia[i] * controller::kDerivedDiscreteGain / 1e-3, 1e-9 * gains.K[i]);
       }
     }
   }
@@ -204,7 +204,7 @@ TEST(RunOverrides, PaperRunsApplyThePaperGainsToEveryController) {
   }
   const RunConfig smc = load_run_config(kDir + "/runs/paper_nominal.yaml");
   EXPECT_EQ(smc.controller.rbf_structured.gain_mass, 500.0);
-  EXPECT_EQ(smc.controller.rbf_structured.mass.kind, control::CentreLayout::Kind::Diagonal);
+  EXPECT_EQ(smc.controller.rbf_structured.mass.kind, controller::CentreLayout::Kind::Diagonal);
   EXPECT_FALSE(smc.controller.rbf_structured.scale_by_inertia);
   const RunConfig wn = load_run_config(kDir + "/runs/paper_nominal.yaml", {"", kDir + "/controllers/wavelet.yaml", ""});
   EXPECT_EQ(wn.controller.wavelet.gain, 200.0);

@@ -9,7 +9,7 @@
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/controller/estimators.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 

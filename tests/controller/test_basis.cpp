@@ -3,7 +3,7 @@
 #include "adaptarm/controller/basis.hpp"
 #include "adaptarm/controller/estimators.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 // Central differences with h = 1e-6 on functions with O(1) second derivatives: truncation

@@ -5,7 +5,7 @@
 #include "paper_case.hpp"
 
 using namespace adaptarm;
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 std::unique_ptr<Controller> paper_controller(const std::string& type) {

@@ -5,7 +5,7 @@
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/controller/estimators.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 const char* kLearningTypes[] = {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust"};

@@ -4,7 +4,7 @@
 
 #include "adaptarm/controller/controller.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "this test needs EIGEN_RUNTIME_NO_MALLOC"

@@ -3,7 +3,7 @@
 #include "adaptarm/controller/config.hpp"
 #include "adaptarm/controller/sliding_frame.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 FrameGains gains(BoundaryLayer layer, double phi = 0.1) {

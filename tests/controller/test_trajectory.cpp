@@ -4,7 +4,7 @@
 
 #include "adaptarm/controller/trajectory.hpp"
 
-using namespace adaptarm::control;
+using namespace adaptarm::controller;
 
 namespace {
 // Central differences of q and q̇ against the analytic q̇ and q̈. With h = 1e-5 the truncation

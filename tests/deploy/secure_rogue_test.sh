@@ -116,6 +116,21 @@ if [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$WORK/launch.log"
   rm -f "$recording"
   attempt $((domain + 60))
 fi
+# Fast DDS 2.9 with security, under load: the secure recorder's reliable readers now and then stop
+# mid-run (a lost sample whose repair never completes) while the loop runs to its end — an open
+# defect (docs/security.md, "Open"), not fixed by the 4 s end-of-run flush. The
+# rogue checks need the whole run recorded: retry once on a fresh domain, saying so; a second
+# stall fails.
+recorded_last_seq() {
+  local v
+  v=$("$scan" "$recording" "$rogue_torque" 2>/dev/null | sed -n 's/.*last_seq=\([0-9]*\).*/\1/p')
+  echo "${v:-0}"
+}
+if [[ $pairing == fastdds ]] && grep -q "stopped at step 10000" "$WORK/launch.log" && (( $(recorded_last_seq) < 9999 )); then
+  echo "NOTE: the secure Fast DDS recorder stalled at seq $(recorded_last_seq) while the loop completed; retrying once on domain $((domain + 61))"
+  rm -f "$recording"
+  attempt $((domain + 61))
+fi
 for out in "$WORK"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
 summary=$("$scan" "$recording" "$rogue_torque" || true)
 echo "$summary"

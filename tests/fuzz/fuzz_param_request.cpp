@@ -16,10 +16,10 @@
 
 namespace {
 
-std::unique_ptr<adaptarm::control::Controller> make_paper_controller() {
+std::unique_ptr<adaptarm::controller::Controller> make_paper_controller() {
   // The paper run's controller: rbf_smc.yaml with the paper's gains, resolved for the paper arm.
   const auto run = adaptarm::config::load_run_config(std::string(ADAPTARM_CONFIG_DIR) + "/runs/paper_nominal.yaml");
-  return adaptarm::control::make_controller(run.controller, 2);
+  return adaptarm::controller::make_controller(run.controller, 2);
 }
 
 }  // namespace
@@ -34,11 +34,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Eigen::VectorXd q(2), qd(2), tau(2);
   q << 0.1, -0.1;
   qd << 0.0, 0.0;
-  control::Reference ref;
+  controller::Reference ref;
   ref.q = Eigen::VectorXd::Constant(2, 0.2);
   ref.qd = Eigen::VectorXd::Zero(2);
   ref.qdd = Eigen::VectorXd::Zero(2);
-  if (controller->step(0.0, q, qd, ref, 1e-3, tau) == control::StepStatus::Ok && !tau.allFinite()) {
+  if (controller->step(0.0, q, qd, ref, 1e-3, tau) == controller::StepStatus::Ok && !tau.allFinite()) {
     std::fprintf(stderr, "accepted parameter '%s' gives a non-finite torque\n", request.name.c_str());
     std::abort();
   }

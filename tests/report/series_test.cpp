@@ -157,7 +157,9 @@ TEST(Markers, AcceptedChangesAndSafetyEventsBecomeMarkers) {
   ASSERT_EQ(s.markers.size(), std::size(expected));
   for (std::size_t i = 0; i < std::size(expected); ++i) {
     EXPECT_EQ(s.markers[i].kind, expected[i].kind) << "marker " << i;
-    if (expected[i].step >= 0) EXPECT_DOUBLE_EQ(s.markers[i].t, expected[i].step * run.period) << "marker " << i;
+    if (expected[i].step >= 0) {
+      EXPECT_DOUBLE_EQ(s.markers[i].t, expected[i].step * run.period) << "marker " << i;
+    }
     EXPECT_EQ(s.markers[i].label, expected[i].label) << "marker " << i;
   }
 }

@@ -73,7 +73,7 @@ TEST_P(EveryArm, ShippedFileTracksASineWithOffsets) {
   const config::RunConfig run = arm_run(arm, controller);
   const RunResult r = run_closed_loop(run);
   ASSERT_FALSE(r.failed()) << arm << " × " << controller << ": " << r.metrics.failure;
-  ASSERT_EQ(r.status, control::StepStatus::Ok) << arm << " × " << controller << " stopped after " << r.steps;
+  ASSERT_EQ(r.status, controller::StepStatus::Ok) << arm << " × " << controller << " stopped after " << r.steps;
   ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite());
   // The PD + robust floor has no model of gravity: its error is the static deflection
   // G/(KΛ) ≈ G/(m_eff ω_s²/4), up to ~0.5 rad on these arms; 1 rad (the robot files' tracking
@@ -113,7 +113,7 @@ TEST_P(HeldOut, PaperArmTracksTrajectoriesItWasNotTunedOn) {
     run.scenario = config::bind_scenario(s, 2);
     const RunResult r = run_closed_loop(run);
     ASSERT_FALSE(r.failed()) << controller << " amplitude×" << c.amplitude << ": " << r.metrics.failure;
-    ASSERT_EQ(r.status, control::StepStatus::Ok) << controller << " amplitude×" << c.amplitude;
+    ASSERT_EQ(r.status, controller::StepStatus::Ok) << controller << " amplitude×" << c.amplitude;
     // Same bounds and reasons as the shipped-arm test.
     const double bound = std::string(controller) == "pd_robust" ? 1.0 : 0.05;
     EXPECT_LT(worst_rms(r), bound) << controller << " amplitude×" << c.amplitude << " ω×" << c.omega;
@@ -140,7 +140,7 @@ TEST(PaperRuns, RbfSmcDefaultTracksFromPerturbedStarts) {
     const RunResult r = run_closed_loop(run);
     const std::string label = "q(0) = [" + std::to_string(start.q[0]) + ", " + std::to_string(start.q[1]) + "]";
     ASSERT_FALSE(r.failed()) << label << ": " << r.metrics.failure;
-    ASSERT_EQ(r.status, control::StepStatus::Ok) << label;
+    ASSERT_EQ(r.status, controller::StepStatus::Ok) << label;
     ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite()) << label;
     EXPECT_LT(worst_rms(r), 0.05) << label;
   }

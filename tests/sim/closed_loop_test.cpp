@@ -29,7 +29,7 @@ TEST(ClosedLoop, IsDeterministic) {
 
 TEST(ClosedLoop, ComputedTorqueTracksThePaperCase) {
   const RunResult r = run_closed_loop(paper_run("paper_nominal", "computed_torque"));
-  EXPECT_EQ(r.status, control::StepStatus::Ok);
+  EXPECT_EQ(r.status, controller::StepStatus::Ok);
   // With the exact model only T_d = 0.5 sin t and the ZOH remain; K = 20, Λ = 5 reduce a
   // 0.5 N·m disturbance on M ≈ 2..8 kg·m² to well below 10 mrad after the transient.
   for (const auto& j : r.metrics.joints) EXPECT_LT(j.rms_error_after, 1e-2);
@@ -98,7 +98,7 @@ TEST(ClosedLoop, ADivergingLoopFailsNamingStepAndJoint) {
   const RunResult r = run_closed_loop(run);
   ASSERT_TRUE(r.failed());
   EXPECT_LT(r.steps, 1000u);
-  EXPECT_EQ(r.status, control::StepStatus::NonFiniteState);
+  EXPECT_EQ(r.status, controller::StepStatus::NonFiniteState);
   EXPECT_EQ(r.metrics.failure.rfind("diverged at step " + std::to_string(r.steps) + ": non-finite state on joint ", 0), 0u)
       << r.metrics.failure;
 }

@@ -12,7 +12,7 @@ namespace adaptarm::config {
 struct RunConfig {
   std::string source_file;
   RobotConfig robot;
-  control::ControllerConfig controller;
+  controller::ControllerConfig controller;
   std::string controller_file;
   ScenarioConfig scenario;
   double control_period = 1e-3;  ///< s; controller rate and ZOH period
@@ -45,8 +45,8 @@ RunConfig make_run_config(const std::string& robot_file, const std::string& cont
 
 /// The controller configuration made concrete for `robot` at `control_period`: the robot's effort
 /// limits (if the controller gives none), gains the file leaves out derived from the robot's
-/// nominal model, explicit ones checked (control::resolve_for_arm; throws std::invalid_argument).
-control::ControllerConfig controller_for_robot(const control::ControllerConfig& controller,
+/// nominal model, explicit ones checked (controller::resolve_for_arm; throws std::invalid_argument).
+controller::ControllerConfig controller_for_robot(const controller::ControllerConfig& controller,
                                                const RobotConfig& robot, double control_period);
 
 }  // namespace adaptarm::config

@@ -50,6 +50,6 @@ ScenarioConfig load_scenario_config(const std::string& path);
 /// The scenario for an arm of `dof` joints: size-1 amplitudes and initial states broadcast, every
 /// size and link index checked; throws ConfigError naming the scenario file and key.
 ScenarioConfig bind_scenario(const ScenarioConfig& scenario, int dof);
-std::unique_ptr<control::Trajectory> make_trajectory(const TrajectoryConfig& config, int dof);
+std::unique_ptr<controller::Trajectory> make_trajectory(const TrajectoryConfig& config, int dof);
 
 }  // namespace adaptarm::config

@@ -11,7 +11,7 @@
 #include "adaptarm/plant/arm_model.hpp"
 #include "adaptarm/plant/friction.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// Per-joint figures of an arm; every vector of size n. Empty (n = 0) = unknown arm: estimators
 /// then use unit scales and no model bounds.
@@ -56,4 +56,4 @@ FrameGains derive_frame_gains(const ArmScales& scales, double period, const Fram
 /// when K_i·T/m_ii or (K_s,i/φ)·T/m_ii exceeds kMaxDiscreteGain.
 void check_discrete_gains(const FrameGains& gains, const ArmScales& scales, double period);
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// Where the nodes of a layer sit, as configured (plain aggregate, mapped from YAML).
 struct CentreLayout {
@@ -130,4 +130,4 @@ class WaveletLayer {
   Eigen::MatrixXd dilations_;     // D × m
 };
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

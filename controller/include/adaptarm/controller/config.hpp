@@ -13,7 +13,7 @@
 #include "adaptarm/controller/basis.hpp"
 #include "adaptarm/controller/sliding_frame.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// The shared frame (SPEC §2.1); identical for every method in a comparison.
 /// Λ, K, K_s empty = derived from the arm's inertia and the control period (derive_frame_gains).
@@ -131,4 +131,4 @@ FrameGains make_frame_gains(const FrameConfig& config, int dof);
 ControllerConfig resolve_for_arm(ControllerConfig config, const plant::ArmModel& model,
                                  const plant::FrictionModel* friction, double period);
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

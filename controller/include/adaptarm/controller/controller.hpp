@@ -17,7 +17,7 @@
 #include "adaptarm/plant/arm_model.hpp"
 #include "adaptarm/plant/friction.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// Outcome of one step. Anything but Ok: τ was not written and nothing adapted.
 enum class StepStatus {
@@ -114,4 +114,4 @@ std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int do
                                           std::shared_ptr<const plant::ArmModel> model = nullptr,
                                           const plant::FrictionModel* friction = nullptr);
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

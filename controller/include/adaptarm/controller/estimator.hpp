@@ -18,7 +18,7 @@
 #include "adaptarm/controller/parameters.hpp"
 #include "adaptarm/controller/sliding_frame.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// One adaptive weight matrix Ŵ (nodes × outputs) and its adaptation gain Φ.
 struct WeightSet {
@@ -121,4 +121,4 @@ class Estimator {
   int dof_;
 };
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

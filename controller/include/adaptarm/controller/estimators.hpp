@@ -12,7 +12,7 @@
 #include "adaptarm/plant/arm_model.hpp"
 #include "adaptarm/plant/friction.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// Paper §4.1: f̂ = M̂(q) q̈_r + Ĉ(q, q̇) q̇_r + Ĝ(q) + F̂(q̇), one RBF layer per part and one
 /// weight column per matrix/vector element (M̂_kl = Ŵ_M[:, k n + l]ᵀ h_M, …).
@@ -188,4 +188,4 @@ class ExactModel final : public Estimator {
   Eigen::VectorXd gravity_, friction_torque_;
 };
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// What values a parameter accepts (besides being finite).
 enum class Constraint {
@@ -80,4 +80,4 @@ class ParameterRegistry {
   std::vector<Entry> entries_;
 };
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

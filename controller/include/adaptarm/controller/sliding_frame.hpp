@@ -9,7 +9,7 @@
 
 #include "adaptarm/controller/trajectory.hpp"
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// The switching function sw(s) of the robust term.
 enum class BoundaryLayer {
@@ -75,4 +75,4 @@ class SlidingFrame {
   FrameGains gains_;
 };
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace adaptarm::control {
+namespace adaptarm::controller {
 
 /// Desired position, velocity and acceleration at one instant, each of size n.
 struct Reference {
@@ -66,4 +66,4 @@ class MinimumJerkTrajectory final : public Trajectory {
   std::vector<double> segment_start_;  // size segments + 1; last entry = total duration
 };
 
-}  // namespace adaptarm::control
+}  // namespace adaptarm::controller

@@ -15,7 +15,7 @@ namespace adaptarm::nodes {
 
 struct ControllerNodeConfig {
   config::RobotConfig robot;  ///< nominal model (computed torque, Lyapunov diagnostic), dof
-  control::ControllerConfig controller;
+  controller::ControllerConfig controller;
   config::TrajectoryConfig trajectory;
   StackSettings stack;
   std::string name = "controller";  ///< also the param_request target it answers

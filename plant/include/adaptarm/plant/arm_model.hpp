@@ -47,7 +47,7 @@ class ArmData {
   friend class ArmModel;
   ArmData(const ArmModel& model, std::unique_ptr<Workspace> workspace);
 
-  const ArmModel* model_;  // the model that made it: queries assert they get their own data
+  [[maybe_unused]] const ArmModel* model_;  // the model that made it: queries assert they get their own data
   Eigen::VectorXd payload_;
   std::unique_ptr<Workspace> workspace_;
 };

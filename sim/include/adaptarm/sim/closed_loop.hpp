@@ -24,7 +24,7 @@ using StepObserver = std::function<void(const StepView&)>;
 struct RunResult {
   metrics::RunMetrics metrics;  ///< metrics.failure says why a failed run failed
   std::uint64_t steps = 0;
-  control::StepStatus status = control::StepStatus::Ok;  ///< first non-Ok status, if the run stopped
+  controller::StepStatus status = controller::StepStatus::Ok;  ///< first non-Ok status, if the run stopped
   Eigen::VectorXd final_q, final_qd;
   bool failed() const { return metrics.failed(); }
 };

@@ -17,26 +17,26 @@ class ControllerRunner {
  public:
   /// The controller gets the *nominal* model of `robot` (computed torque, Lyapunov diagnostic):
   /// it never sees the plant's payload changes or disturbances.
-  ControllerRunner(const config::RobotConfig& robot, const control::ControllerConfig& controller,
+  ControllerRunner(const config::RobotConfig& robot, const controller::ControllerConfig& controller,
                    const config::TrajectoryConfig& trajectory, double control_period);
 
   /// Torque for the state of step `seq` (time seq·period). On a bad state (NaN, wrong size) the
   /// status says why and `tau` is left untouched: the caller must not send anything.
-  control::StepStatus step(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  controller::StepStatus step(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                            Eigen::VectorXd& tau);
 
-  control::Controller& controller() { return *controller_; }
-  const control::Controller& controller() const { return *controller_; }
-  const control::Reference& reference() const { return reference_; }  ///< of the last step
+  controller::Controller& controller() { return *controller_; }
+  const controller::Controller& controller() const { return *controller_; }
+  const controller::Reference& reference() const { return reference_; }  ///< of the last step
   double period() const { return period_; }
   int dof() const { return controller_->dof(); }
 
  private:
   std::shared_ptr<const plant::ArmModel> model_;
   plant::FrictionModel friction_;
-  std::unique_ptr<control::Trajectory> trajectory_;
-  std::unique_ptr<control::Controller> controller_;
-  control::Reference reference_;
+  std::unique_ptr<controller::Trajectory> trajectory_;
+  std::unique_ptr<controller::Controller> controller_;
+  controller::Reference reference_;
   double period_;
 };
 
