@@ -38,6 +38,19 @@ std::string media_type_of(const fs::path& path) {
   throw std::invalid_argument("channel metadata '" + key + "' = '" + value + "': expected " + expected);
 }
 
+/// `text` read by `parse` (std::stoi, std::stod…) when it is a number from its first to its last
+/// character; nullopt otherwise ("12x", "", out of range).
+template <class T, class Parse>
+std::optional<T> whole_number(const std::string& text, Parse parse) {
+  std::size_t used = 0;
+  try {
+    const T value = parse(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 recorder::KeyValueMap channel_metadata(const QosProfile& offered, const std::string& dds_type) {
@@ -73,26 +86,18 @@ std::optional<QosProfile> offered_qos_of(const recorder::KeyValueMap& metadata) 
     else bad(kQosHistoryKey, *v, "keep_last or keep_all");
   }
   if (const std::string* v = get(kQosDepthKey)) {
-    std::size_t used = 0;
-    int depth = 0;
-    try {
-      depth = std::stoi(*v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v->size() || depth < 1) bad(kQosDepthKey, *v, "an integer >= 1");
-    qos.depth = depth;
+    const std::optional<int> depth = whole_number<int>(*v, [](const std::string& t, std::size_t* used) {
+      return std::stoi(t, used);
+    });
+    if (!depth || *depth < 1) bad(kQosDepthKey, *v, "an integer >= 1");
+    qos.depth = *depth;
   }
   if (const std::string* v = get(kQosDeadlineKey)) {
-    std::size_t used = 0;
-    double deadline = 0;
-    try {
-      deadline = std::stod(*v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v->size() || !(deadline > 0) || !std::isfinite(deadline)) bad(kQosDeadlineKey, *v, "seconds > 0");
-    qos.deadline_s = deadline;
+    const std::optional<double> deadline = whole_number<double>(*v, [](const std::string& t, std::size_t* used) {
+      return std::stod(t, used);
+    });
+    if (!deadline || !(*deadline > 0) || !std::isfinite(*deadline)) bad(kQosDeadlineKey, *v, "seconds > 0");
+    qos.deadline_s = *deadline;
   }
   return qos;
 }

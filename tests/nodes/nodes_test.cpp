@@ -10,6 +10,7 @@
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
+#include "adaptarm/nodes/recording_metadata.hpp"
 #include "adaptarm/nodes/roster.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/sim_arm.hpp"
@@ -366,6 +367,37 @@ TEST(Roster, AnUnknownRoleIsRefusedByName) {
     FAIL() << "parsed";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'robot' is no role"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ChannelMetadata, OfferedQosRoundTripsAndABadNumberIsRefusedByKey) {
+  transport::QosProfile offered;
+  offered.reliability = transport::QosProfile::Reliability::kReliable;
+  offered.depth = 16384;
+  offered.deadline_s = 0.002;
+  recorder::KeyValueMap m = channel_metadata(offered, "adaptarm::msg::JointState");
+  const std::optional<transport::QosProfile> read = offered_qos_of(m);
+  ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(read->depth, 16384);
+  ASSERT_TRUE(read->deadline_s.has_value());
+  EXPECT_DOUBLE_EQ(*read->deadline_s, 0.002);
+
+  auto refusal = [&](const char* key, const std::string& value) {
+    recorder::KeyValueMap bad = m;
+    bad[key] = value;
+    try {
+      (void)offered_qos_of(bad);
+      return std::string("accepted");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+  };
+  // Only a number from its first to its last character, in range.
+  for (const std::string v : {"12x", "", "0", "-3", "99999999999"}) {
+    EXPECT_EQ(refusal(kQosDepthKey, v), "channel metadata 'qos.depth' = '" + v + "': expected an integer >= 1");
+  }
+  for (const std::string v : {"0.5s", "0", "nan", "inf", "-1"}) {
+    EXPECT_EQ(refusal(kQosDeadlineKey, v), "channel metadata 'qos.deadline_s' = '" + v + "': expected seconds > 0");
   }
 }
 
