@@ -299,6 +299,10 @@ void ArmCore::resend_state() {
   if (auto s = state_pub_->publish(state_msg_); !s) log_->error("joint_state not re-sent: {}", s.message());
 }
 
+bool ArmCore::wait_for_state_readers(std::chrono::milliseconds bound) {
+  return wait_for_writers(bound, state_pub_.get(), truth_pub_.get());
+}
+
 void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
   // Without a supervisor the arm node ends the run itself; with one, it waits for its run_end.
   if (finished() && !cfg_.wait_for_supervisor) {

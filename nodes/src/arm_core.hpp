@@ -2,8 +2,10 @@
 // Internal: what both loop drivers of the arm node share — the arm, its topics, the run's
 // state and the safety pieces — and the one advance() of a control period. Not thread-safe: a
 // loop driver calls it from one thread at a time (lockstep_loop.cpp, realtime_loop.cpp).
+
 #include <spdlog/logger.h>
 
+#include <chrono>
 #include <memory>
 #include <optional>
 
@@ -51,6 +53,14 @@ class ArmCore {
   void publish_state();
   /// Lockstep: the current state once more (unanswered: lost on the way, or its command was).
   void resend_state();
+  /// Lockstep: waits (up to `bound`) until every reliable reader of joint_state and plant_truth
+  /// acknowledged all of them; false when one did not (it stays behind, or it left).
+  bool wait_for_state_readers(std::chrono::milliseconds bound);
+  /// The middleware makes the state writers wait for slow reliable readers by itself (Cyclone);
+  /// otherwise (Fast DDS) a lockstep loop paces itself with wait_for_state_readers.
+  bool state_writers_pace_to_readers() const {
+    return state_pub_->paces_to_slow_readers() && truth_pub_->paces_to_slow_readers();
+  }
 
   bool estop() const { return estop_; }
   bool safe() const { return safe_.active(); }

@@ -23,6 +23,15 @@ constexpr auto kStartupResend = std::chrono::milliseconds(50);
 // answers a repeated state with its cached command — not a reliability repair cycle; and the
 // answers to re-sends are the liveliness heartbeat the lockstep deadline watches.
 constexpr auto kResendFirst = std::chrono::milliseconds(1);
+// Flow control: every kAckWindow steps the loop waits (up to kAckWait) until every reliable
+// reader of joint_state and plant_truth (recorder, supervisor) acknowledged all of them. Nothing
+// else throttles a lockstep loop: a Fast DDS keep-last writer never waits for a slow reader, so
+// a recorder starved of CPU (a secure one decrypts every sample twice) fell behind, overflowed
+// its socket, and drowned in repairs it could no longer catch up with (docs/dds-interop.md,
+// "Flow control"). The window bounds how far behind a reader can fall; the wait is one
+// heartbeat round trip when it keeps up, and a reader that left costs kAckWait per window.
+constexpr std::uint64_t kAckWindow = 1024;
+constexpr auto kAckWait = std::chrono::milliseconds(1000);
 
 /// Marks the thread holding the loop mutex, so a synchronous delivery on it is recognised.
 class LoopOwner {
@@ -38,7 +47,8 @@ class LoopOwner {
 
 class LockstepLoop final : public LoopDriver {
  public:
-  LockstepLoop(ArmCore& core, transport::Participant& p) : core_(core) {
+  LockstepLoop(ArmCore& core, transport::Participant& p)
+      : core_(core), pace_to_readers_(!core.state_writers_pace_to_readers()) {
     transport::SubscriberCallbacks<msg::JointCommand> callbacks;
     callbacks.on_data = [this](const msg::JointCommand& c) { on_command(c); };
     command_sub_ = p.create_subscriber<msg::JointCommand>(
@@ -53,6 +63,7 @@ class LockstepLoop final : public LoopDriver {
         std::chrono::duration<double>(core_.config().stack.lockstep_deadline_s));
     std::unique_lock<std::mutex> lock(mutex_);
     std::optional<LoopOwner> owner(std::in_place, owner_);
+    loop_thread_ = std::this_thread::get_id();
     stats_ = &stats;
     active_ = true;
     any_command_ = false;
@@ -77,8 +88,13 @@ class LockstepLoop final : public LoopDriver {
       // middleware thread hands over; steps made meanwhile move `due` on.
       owner.reset();
       wake_.wait_until(lock, std::min(due, Clock::now() + std::chrono::milliseconds(50)),
-                       [&] { return core_.run_over() || free_running() || stop; });
+                       [&] { return core_.run_over() || free_running() || stop || ack_checkpoint_; });
       owner.emplace(owner_);
+      if (ack_checkpoint_) {
+        wait_for_state_readers(lock, owner, stats);
+        drain_commands(stats);
+        continue;
+      }
       if (stop || core_.run_over() || core_.arm().seq() != seq || Clock::now() < due) continue;
       core_.handle_inputs();  // an e-stop that came while waiting is not a deadline miss
       if (free_running()) continue;
@@ -100,14 +116,44 @@ class LockstepLoop final : public LoopDriver {
     }
     active_ = false;  // no step after this, whatever arrives
     stats_ = nullptr;
-    core_.log().info("run over at step {} after {:.3f} s of stepping ({} states re-sent)", core_.arm().seq(),
-                     std::chrono::duration<double>(Clock::now() - started).count(), stats.states_resent);
+    core_.log().info("run over at step {} after {:.3f} s of stepping ({} states re-sent, {} reader waits, {} timed out)",
+                     core_.arm().seq(), std::chrono::duration<double>(Clock::now() - started).count(),
+                     stats.states_resent, stats.ack_waits, stats.ack_waits_timed_out);
   }
 
  private:
   // Frozen state stream: no state was sent, so no answer can come. E-stop: the controller stopped
   // commanding and the arm would ignore a command anyway. Neither waits for a command.
   bool free_running() const { return core_.state_frozen() || core_.estop(); }
+
+  // The current state closes a flow-control window (see kAckWindow) not waited for yet.
+  bool at_ack_checkpoint() const {
+    const std::uint64_t seq = core_.arm().seq();
+    return pace_to_readers_ && seq > 0 && seq % kAckWindow == 0 && seq != acked_checkpoint_;
+  }
+
+  // Loop thread, at a checkpoint: waits without the mutex (the middleware thread that processes
+  // the acknowledgements must not block on it: on_command only parks its command meanwhile).
+  void wait_for_state_readers(std::unique_lock<std::mutex>& lock, std::optional<LoopOwner>& owner,
+                              ArmNodeStats& stats) {
+    const auto started = Clock::now();
+    owner.reset();
+    lock.unlock();
+    const bool acknowledged = core_.wait_for_state_readers(kAckWait);
+    lock.lock();
+    owner.emplace(owner_);
+    ack_checkpoint_ = false;
+    acked_checkpoint_ = core_.arm().seq();
+    ++stats.ack_waits;
+    if (!acknowledged) {
+      ++stats.ack_waits_timed_out;
+      core_.log().warn("step {}: a reliable reader of joint_state/plant_truth is still behind after {} ms",
+                       acked_checkpoint_, kAckWait.count());
+    }
+    // The answer waited too: it does not count against the command deadline.
+    last_period_end_ += Clock::now() - started;
+    last_send_ = Clock::now();
+  }
 
   // One period once the wait for the current state's command is over (mutex held): with the
   // command, or without it (a deadline miss, unless e-stopped); then the next state goes out.
@@ -134,6 +180,7 @@ class LockstepLoop final : public LoopDriver {
     const LoopOwner owner(owner_);
     if (!active_) return;
     pending_ = c;
+    if (ack_checkpoint_) return;  // the loop thread applies it after its wait
     drain_commands(*stats_);
     if (free_running() || core_.run_over()) wake_.notify_all();
   }
@@ -148,6 +195,13 @@ class LockstepLoop final : public LoopDriver {
         ++stats.commands_stale;
         continue;
       }
+      if (at_ack_checkpoint() && std::this_thread::get_id() != loop_thread_) {
+        pending_ = c;  // the loop thread waits for the readers, then applies it
+        ack_checkpoint_ = true;
+        wake_.notify_all();
+        return;
+      }
+      if (at_ack_checkpoint()) acked_checkpoint_ = core_.arm().seq();  // loop thread: no answer is waited on here
       core_.handle_inputs();  // requests, events and schedule items take effect at the step boundary
       if (free_running() || core_.run_over()) break;  // the loop thread steps without a command
       command_tau_ = Eigen::Map<const Eigen::VectorXd>(c.tau.data(), core_.arm().dof());
@@ -157,6 +211,7 @@ class LockstepLoop final : public LoopDriver {
   }
 
   ArmCore& core_;
+  const bool pace_to_readers_;  // the middleware does not (see kAckWindow)
   std::unique_ptr<transport::Subscriber<msg::JointCommand>> command_sub_;
   // The loop state is stepped by on_command (middleware thread) and by the loop thread on
   // deadline misses, frozen states and e-stop; mutex_ serialises them.
@@ -167,6 +222,9 @@ class LockstepLoop final : public LoopDriver {
   Clock::duration resend_wait_{};       // from last_send_ to its next re-send
   bool active_ = false;
   bool any_command_ = false;
+  bool ack_checkpoint_ = false;               // the loop thread must wait for the state readers
+  std::uint64_t acked_checkpoint_ = 0;        // the last checkpoint seq waited for
+  std::thread::id loop_thread_;
   std::optional<msg::JointCommand> pending_;   // an answer not applied yet
   std::atomic<std::thread::id> owner_{};       // the thread holding mutex_, if any
   ArmNodeStats* stats_ = nullptr;              // the run's stats while active_

@@ -116,21 +116,6 @@ if [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$WORK/launch.log"
   rm -f "$recording"
   attempt $((domain + 60))
 fi
-# Fast DDS 2.9 with security, under load: the secure recorder's reliable readers now and then stop
-# mid-run (a lost sample whose repair never completes) while the loop runs to its end — an open
-# defect (docs/security.md, "Open"), not fixed by the 4 s end-of-run flush. The
-# rogue checks need the whole run recorded: retry once on a fresh domain, saying so; a second
-# stall fails.
-recorded_last_seq() {
-  local v
-  v=$("$scan" "$recording" "$rogue_torque" 2>/dev/null | sed -n 's/.*last_seq=\([0-9]*\).*/\1/p')
-  echo "${v:-0}"
-}
-if [[ $pairing == fastdds ]] && grep -q "stopped at step 10000" "$WORK/launch.log" && (( $(recorded_last_seq) < 9999 )); then
-  echo "NOTE: the secure Fast DDS recorder stalled at seq $(recorded_last_seq) while the loop completed; retrying once on domain $((domain + 61))"
-  rm -f "$recording"
-  attempt $((domain + 61))
-fi
 for out in "$WORK"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
 summary=$("$scan" "$recording" "$rogue_torque" || true)
 echo "$summary"
@@ -148,8 +133,8 @@ failed=0
 (( launch_rc == 0 )) || { echo "FAIL: the secure stack did not complete (launch exit $launch_rc)"; failed=1; }
 [[ -n $hits && $hits -eq 0 ]] || { echo "FAIL: the plant applied the rogue's torque in ${hits:-?} states"; failed=1; }
 if (( ${last_seq:-0} < 9999 )); then
-  # Tell a loop that stopped from a recorder that stopped receiving: seen with the secure Fast
-  # DDS recorder under load, its reliable readers stall mid-run while the loop completes.
+  # Tell a loop that stopped from a recorder that stopped receiving (a secure Fast recorder did
+  # under load, before the lockstep plant paced itself to its readers: docs/dds-interop.md).
   plant_end=$(sed -n 's/.*\[plant\] \[info\] stopped at step \([0-9]*\).*/\1/p' "$WORK/launch.log" | tail -1)
   if (( ${plant_end:-0} >= 10000 )); then
     echo "FAIL: the recording ends at seq ${last_seq:-?} although the loop completed (plant stopped at step $plant_end): the recorder's streams stalled"

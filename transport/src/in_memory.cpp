@@ -81,6 +81,7 @@ class InMemoryPublisher final : public RawPublisher {
   Status publish(const std::uint8_t* data, std::size_t size) override;
   // Delivery is synchronous: whatever publish() returned from has reached every reader.
   bool wait_for_acknowledgments(std::chrono::milliseconds) override { return true; }
+  bool paces_to_slow_readers() const override { return true; }
   void matched_changed(int readers) { set_matched_count(readers); }
 
  private:

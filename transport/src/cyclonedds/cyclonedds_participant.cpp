@@ -404,6 +404,7 @@ class CyclonePublisher final : public RawPublisher {
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
     return dds_wait_for_acks(writer_, DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
   }
+  bool paces_to_slow_readers() const override { return true; }
 
  private:
   static void on_publication_matched(dds_entity_t, const dds_publication_matched_status_t status,

@@ -181,6 +181,7 @@ class FastPublisher final : public RawPublisher, private fdds::DataWriterListene
                                               static_cast<std::uint32_t>((ms % 1000) * 1000000))) ==
            ReturnCode_t::RETCODE_OK;
   }
+  bool paces_to_slow_readers() const override { return false; }  // keep-last overwrites, never waits
 
  private:
   void on_publication_matched(fdds::DataWriter*,
@@ -366,8 +367,10 @@ FastPublisher::FastPublisher(FastParticipant& owner, const std::string& topic_na
   topic_ = owner_.acquire_topic(topic_name, type_name);
   fdds::DataWriterQos writer_qos = owner_.publisher()->get_default_datawriter_qos();
   apply_profile(qos, writer_qos);
-  // Fast's default 3 s heartbeat leaves a lost sample unrepaired for > 1 s (notes §2.7).
-  writer_qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(0.05);
+  // Fast's default 3 s heartbeat leaves a lost sample unrepaired for > 1 s (notes §2.7); it also
+  // paces how fast a lockstep loop's flow-control wait sees its readers' acknowledgements.
+  // Heartbeats stop once everything is acknowledged, so an idle writer sends none.
+  writer_qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(0.01);
   writer_ = owner_.publisher()->create_datawriter(topic_, writer_qos, this);
   if (writer_ == nullptr) {
     owner_.release_topic(topic_);

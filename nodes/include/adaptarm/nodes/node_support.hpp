@@ -66,22 +66,28 @@ std::uint64_t step_stamp_ns(std::uint64_t seq, double period);
 /// CLOCK_MONOTONIC now, in ns (the realtime stack clock).
 std::uint64_t monotonic_ns();
 
-/// Before a node exits, what its readers have not acknowledged yet dies with its writers: a
-/// recorder thousands of steps behind a lockstep loop on a loaded machine (a secure one decrypts
-/// every sample), or one waiting for a repair. Waits for each writer (null: skipped) within one
-/// shared bound, below `launch`'s 5 s grace; a reader that left never acknowledges. True when
-/// every writer was acknowledged.
-inline constexpr std::chrono::milliseconds kEndOfRunFlush{4000};
+/// Waits until every matched reliable reader acknowledged everything each writer (null: skipped)
+/// wrote, within one shared `bound`; a reader that left never acknowledges. True when every
+/// writer was acknowledged.
 template <class... Writers>
-bool flush_writers(Writers*... writers) {
+bool wait_for_writers(std::chrono::milliseconds bound, Writers*... writers) {
   using Clock = std::chrono::steady_clock;
-  const auto end = Clock::now() + kEndOfRunFlush;
+  const auto end = Clock::now() + bound;
   auto left = [&] {
     return std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()));
   };
   bool all = true;
   ((all = (writers == nullptr || writers->wait_for_acknowledgments(left())) && all), ...);
   return all;
+}
+
+/// Before a node exits, what its readers have not acknowledged yet dies with its writers: a
+/// recorder thousands of steps behind a lockstep loop on a loaded machine (a secure one decrypts
+/// every sample), or one waiting for a repair. The bound is below `launch`'s 5 s grace.
+inline constexpr std::chrono::milliseconds kEndOfRunFlush{4000};
+template <class... Writers>
+bool flush_writers(Writers*... writers) {
+  return wait_for_writers(kEndOfRunFlush, writers...);
 }
 
 /// Publishes events with a per-source sequence number.

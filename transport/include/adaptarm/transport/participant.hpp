@@ -108,6 +108,11 @@ class RawPublisher {
   /// `timeout`; true if acknowledged. A process that writes a last sample (run_end) and exits
   /// calls this first, or the sample may die with its participant.
   virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
+  /// True when the middleware itself makes writes wait for reliable readers that fall behind:
+  /// Cyclone's writers block at their history cache's high-water mark (WhcHigh), in-memory
+  /// delivery is synchronous. A Fast DDS keep-last writer never waits, so a loop that must not
+  /// outrun its readers paces itself over it (docs/dds-interop.md, "Flow control").
+  virtual bool paces_to_slow_readers() const = 0;
 
   int matched_count() const;
   /// Blocks until at least `count` readers are matched or `timeout` passes; true if matched.
@@ -193,6 +198,7 @@ class Publisher {
     return raw_->wait_for_matched(count, timeout);
   }
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) { return raw_->wait_for_acknowledgments(timeout); }
+  bool paces_to_slow_readers() const { return raw_->paces_to_slow_readers(); }
   const std::string& topic_name() const { return raw_->topic_name(); }
 
  private:
