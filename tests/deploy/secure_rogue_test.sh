@@ -62,12 +62,15 @@ forge_rogue() {
 }
 [[ $pairing == insecure ]] || forge_rogue
 
+# A stack that has not assembled within this long gave up on a handshake (Fast DDS 2.9, below):
+# secure handshakes here take under 2 s; every process exits 4 naming who is missing.
+readonly start_timeout=20
 process() {  # NAME VERB ROLE VENDOR ARGS...
   local name=$1 verb=$2 role=$3 vendor=$4; shift 4
   local extra; extra=$(vendor_config "$role" "$vendor")
   echo "  - name: $name"
   echo "    verb: $verb"
-  echo "    args: [--dds, $vendor${extra:+, $extra}${*:+, $*}]"
+  echo "    args: [--dds, $vendor${extra:+, $extra}, --start-timeout, \"$start_timeout\"${*:+, $*}]"
 }
 recording=$WORK/run.mcap
 write_stack() {  # DOMAIN
@@ -108,14 +111,15 @@ attempt() {  # DOMAIN
 attempt "$domain"
 cat "$WORK/stack.yaml"
 # Fast DDS 2.9 with security: now and then two legitimate participants never finish their
-# authentication handshake while the rogues' handshakes fail beside them, and the plant waits
-# for its third joint_state reader for ever (docs/security.md). That is start-up, before any
-# torque: retry once on a fresh domain, saying so; a second stall fails.
-if [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$WORK/launch.log"; then
-  echo "NOTE: the secure Fast DDS stack never started (handshake stall); retrying once on domain $((domain + 60))"
+# authentication handshake while the rogues' handshakes fail beside them, and the stack never
+# assembles (docs/security.md). That is start-up, before any torque: retry on a fresh domain, at
+# most twice, saying so; a third stall fails.
+for retry in 1 2; do
+  [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$WORK/launch.log" || break
+  echo "NOTE: the secure Fast DDS stack never started (handshake stall); retry $retry on domain $((domain + 59 + retry))"
   rm -f "$recording"
-  attempt $((domain + 60))
-fi
+  attempt $((domain + 59 + retry))
+done
 for out in "$WORK"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
 summary=$("$scan" "$recording" "$rogue_torque" || true)
 echo "$summary"
