@@ -33,7 +33,9 @@ Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estima
     : frame_(dof, make_frame_gains(frame, dof)), estimator_(checked(std::move(estimator), dof)),
       signals_(dof), f_hat_(Eigen::VectorXd::Zero(dof)), robust_(Eigen::VectorXd::Zero(dof)),
       tau_(Eigen::VectorXd::Zero(dof)), mass_(Eigen::MatrixXd::Identity(dof, dof)),
-      mass_times_s_(Eigen::VectorXd::Zero(dof)) {
+      mass_times_s_(Eigen::VectorXd::Zero(dof)),
+      parameters_("controller " + std::string(estimator_->type()), dof) {
+  declare_parameters();
   reset();
 }
 
@@ -110,70 +112,27 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
 }
 
 // ---------------------------------------------------------------------------------------------
-namespace {
-const std::vector<ParameterSpec> kFrameParameters = {
-    {"lambda", Constraint::Positive, true},        // Λ > 0: the sliding surface must be stable
-    {"K", Constraint::Positive, true},             // K > 0: V̇ ≤ −sᵀKs needs K positive definite
-    {"Ks", Constraint::NonNegative, true},         // K_s ≥ 0 (0 = no robust term)
-    {"phi", Constraint::Positive, false},          // boundary-layer width
-    {"effort_limit", Constraint::Positive, true},  // torque clamp
-    {"freeze_adaptation", Constraint::Boolean, false},
-    {"reset_weights", Constraint::Trigger, false},
-};
-
-std::vector<double> as_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-}  // namespace
-
-std::vector<ParameterSpec> Controller::parameter_specs() const {
-  std::vector<ParameterSpec> specs = kFrameParameters;
-  for (auto& spec : estimator_->parameter_specs()) specs.push_back(std::move(spec));
-  return specs;
+template <typename T>
+void Controller::set_gain(T FrameGains::*which, const T& value) {
+  FrameGains gains = frame_.gains();
+  gains.*which = value;
+  frame_.set_gains(std::move(gains));  // the registry checked the value: cannot throw
 }
 
-std::vector<ParameterValue> Controller::parameters() const {
-  const FrameGains& g = frame_.gains();
-  std::vector<ParameterValue> values = {
-      {"lambda", as_std(g.lambda)},
-      {"K", as_std(g.K)},
-      {"Ks", as_std(g.Ks)},
-      {"phi", {g.phi}},
-      {"effort_limit", as_std(g.effort_limit)},
-      {"freeze_adaptation", {frozen_ ? 1.0 : 0.0}},
-      {"reset_weights", {0.0}},
+void Controller::declare_parameters() {
+  const auto gain = [this](const char* name, Constraint constraint, const char* units,
+                           Eigen::VectorXd FrameGains::*which) {
+    parameters_.add_per_joint(name, constraint, units, [this, which] { return frame_.gains().*which; },
+                              [this, which](const Eigen::VectorXd& v) { set_gain(which, v); });
   };
-  for (auto& value : estimator_->parameter_values()) values.push_back(std::move(value));
-  return values;
-}
-
-ParameterResult Controller::set_parameter(std::string_view name, const std::vector<double>& values) {
-  const auto specs = parameter_specs();
-  const auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == name; });
-  if (spec == specs.end())
-    return ParameterResult::refused(std::string(name) + " = " + format_values(values) +
-                                    ": unknown parameter for controller " + std::string(estimator_->type()));
-  if (auto check = check_parameter(*spec, values, dof()); !check) return check;
-
-  const bool frame_parameter = spec - specs.begin() < static_cast<std::ptrdiff_t>(kFrameParameters.size());
-  if (!frame_parameter) {
-    estimator_->apply_parameter(name, values);
-    return ParameterResult::accepted();
-  }
-  if (name == "freeze_adaptation") {
-    frozen_ = values.front() != 0;
-  } else if (name == "reset_weights") {
-    estimator_->reset();
-  } else {
-    FrameGains gains = frame_.gains();
-    const Eigen::VectorXd v = values.size() == 1 ? Eigen::VectorXd::Constant(dof(), values.front())
-                                                 : Eigen::Map<const Eigen::VectorXd>(values.data(), dof()).eval();
-    if (name == "lambda") gains.lambda = v;
-    if (name == "K") gains.K = v;
-    if (name == "Ks") gains.Ks = v;
-    if (name == "phi") gains.phi = v[0];
-    if (name == "effort_limit") gains.effort_limit = v;
-    frame_.set_gains(std::move(gains));  // already checked: cannot throw
-  }
-  return ParameterResult::accepted();
+  gain("lambda", Constraint::Positive, "1/s", &FrameGains::lambda);  // Λ > 0: a stable sliding surface
+  gain("K", Constraint::Positive, "N·m·s/rad", &FrameGains::K);     // V̇ ≤ −sᵀKs needs K > 0
+  gain("Ks", Constraint::NonNegative, "N·m", &FrameGains::Ks);       // 0 = no robust term
+  parameters_.add_number("phi", Constraint::Positive, "rad/s", [this] { return frame_.gains().phi; },
+                         [this](double phi) { set_gain(&FrameGains::phi, phi); });  // boundary-layer width
+  gain("effort_limit", Constraint::Positive, "N·m", &FrameGains::effort_limit);  // the torque clamp
+  parameters_.add_flag("freeze_adaptation", frozen_).add_trigger("reset_weights", [this] { estimator_->reset(); });
+  estimator_->declare_parameters(parameters_);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -31,17 +31,9 @@ void RbfGlobal::adapt(const FrameSignals& signals, double dt) {
   integrate_joint_weights(0, basis_, signals.s_adapt, leakage_ * signals.s_adapt.norm(), dt);
 }
 
-std::vector<ParameterSpec> RbfGlobal::parameter_specs() const {
-  return {{"gain", Constraint::NonNegative, false}, {"leakage", Constraint::NonNegative, false}};
-}
-
-std::vector<ParameterValue> RbfGlobal::parameter_values() const {
-  return {{"gain", {weight_sets_[0].gain}}, {"leakage", {leakage_}}};
-}
-
-void RbfGlobal::apply_parameter(std::string_view name, const std::vector<double>& values) {
-  if (name == "gain") weight_sets_[0].gain = values.front();
-  if (name == "leakage") leakage_ = values.front();
+void RbfGlobal::declare_parameters(ParameterRegistry& registry) {
+  registry.add_number("gain", Constraint::NonNegative, "", weight_sets_[0].gain)
+      .add_number("leakage", Constraint::NonNegative, "", leakage_);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -76,17 +68,9 @@ void AdaptiveFuzzy::adapt(const FrameSignals& signals, double dt) {
   integrate_joint_weights(0, basis_, signals.s_adapt, leakage_, dt);
 }
 
-std::vector<ParameterSpec> AdaptiveFuzzy::parameter_specs() const {
-  return {{"gain", Constraint::NonNegative, false}, {"leakage", Constraint::NonNegative, false}};
-}
-
-std::vector<ParameterValue> AdaptiveFuzzy::parameter_values() const {
-  return {{"gain", {weight_sets_[0].gain}}, {"leakage", {leakage_}}};
-}
-
-void AdaptiveFuzzy::apply_parameter(std::string_view name, const std::vector<double>& values) {
-  if (name == "gain") weight_sets_[0].gain = values.front();
-  if (name == "leakage") leakage_ = values.front();
+void AdaptiveFuzzy::declare_parameters(ParameterRegistry& registry) {
+  registry.add_number("gain", Constraint::NonNegative, "", weight_sets_[0].gain)
+      .add_number("leakage", Constraint::NonNegative, "", leakage_);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -147,29 +131,12 @@ void WaveletNetwork::reset() {
   layers_ = initial_layers_;
 }
 
-std::vector<ParameterSpec> WaveletNetwork::parameter_specs() const {
-  return {{"gain", Constraint::NonNegative, false},
-          {"translation_rate", Constraint::NonNegative, false},
-          {"dilation_rate", Constraint::NonNegative, false},
-          {"dilation_min", Constraint::Positive, false},
-          {"leakage", Constraint::NonNegative, false}};
-}
-
-std::vector<ParameterValue> WaveletNetwork::parameter_values() const {
-  return {{"gain", {weight_sets_[0].gain}},
-          {"translation_rate", {config_.translation_rate}},
-          {"dilation_rate", {config_.dilation_rate}},
-          {"dilation_min", {config_.dilation_min}},
-          {"leakage", {config_.leakage}}};
-}
-
-void WaveletNetwork::apply_parameter(std::string_view name, const std::vector<double>& values) {
-  const double value = values.front();
-  if (name == "gain") weight_sets_[0].gain = value;
-  if (name == "translation_rate") config_.translation_rate = value;
-  if (name == "dilation_rate") config_.dilation_rate = value;
-  if (name == "dilation_min") config_.dilation_min = value;
-  if (name == "leakage") config_.leakage = value;
+void WaveletNetwork::declare_parameters(ParameterRegistry& registry) {
+  registry.add_number("gain", Constraint::NonNegative, "", weight_sets_[0].gain)
+      .add_number("translation_rate", Constraint::NonNegative, "", config_.translation_rate)
+      .add_number("dilation_rate", Constraint::NonNegative, "", config_.dilation_rate)
+      .add_number("dilation_min", Constraint::Positive, "", config_.dilation_min)
+      .add_number("leakage", Constraint::NonNegative, "", config_.leakage);
 }
 
 // ---------------------------------------------------------------------------------------------

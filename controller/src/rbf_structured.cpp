@@ -304,42 +304,15 @@ ModelNorms RbfStructured::model_norms() const {
   return {mass_hat_.norm(), coriolis_hat_.norm(), gravity_hat_.norm(), friction_hat_.norm()};
 }
 
-std::vector<ParameterSpec> RbfStructured::parameter_specs() const {
-  return {{"gain_mass", Constraint::NonNegative, false},
-          {"gain_coriolis", Constraint::NonNegative, false},
-          {"gain_gravity", Constraint::NonNegative, false},
-          {"gain_friction", Constraint::NonNegative, false},
-          {"leakage", Constraint::NonNegative, false},
-          {"normalisation", Constraint::NonNegative, false},
-          {"adapt_centres", Constraint::Boolean, false},
-          {"centre_rate", Constraint::NonNegative, false},
-          {"width_rate", Constraint::NonNegative, false},
-          {"width_min", Constraint::Positive, false}};
-}
-
-std::vector<ParameterValue> RbfStructured::parameter_values() const {
-  return {{"gain_mass", {weight_sets_[kMass].gain}},
-          {"gain_coriolis", {weight_sets_[kCoriolis].gain}},
-          {"gain_gravity", {weight_sets_[kGravity].gain}},
-          {"gain_friction", {weight_sets_[kFriction].gain}},
-          {"leakage", {config_.leakage}},
-          {"normalisation", {config_.normalisation}},
-          {"adapt_centres", {config_.adapt_centres ? 1.0 : 0.0}},
-          {"centre_rate", {config_.centre_rate}},
-          {"width_rate", {config_.width_rate}},
-          {"width_min", {config_.width_min}}};
-}
-
-void RbfStructured::apply_parameter(std::string_view name, const std::vector<double>& values) {
-  const double value = values.front();
+void RbfStructured::declare_parameters(ParameterRegistry& registry) {
   for (int p = 0; p < 4; ++p)
-    if (name == "gain_" + std::string(kPartNames[p])) weight_sets_[p].gain = value;
-  if (name == "leakage") config_.leakage = value;
-  if (name == "normalisation") config_.normalisation = value;
-  if (name == "adapt_centres") config_.adapt_centres = value != 0;
-  if (name == "centre_rate") config_.centre_rate = value;
-  if (name == "width_rate") config_.width_rate = value;
-  if (name == "width_min") config_.width_min = value;
+    registry.add_number("gain_" + std::string(kPartNames[p]), Constraint::NonNegative, "", weight_sets_[p].gain);
+  registry.add_number("leakage", Constraint::NonNegative, "", config_.leakage)
+      .add_number("normalisation", Constraint::NonNegative, "", config_.normalisation)
+      .add_flag("adapt_centres", config_.adapt_centres)
+      .add_number("centre_rate", Constraint::NonNegative, "", config_.centre_rate)
+      .add_number("width_rate", Constraint::NonNegative, "", config_.width_rate)
+      .add_number("width_min", Constraint::Positive, "", config_.width_min);
 }
 
 }  // namespace adaptarm::controller

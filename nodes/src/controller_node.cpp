@@ -85,7 +85,7 @@ struct ControllerNode::Impl {
     event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
     tau.setZero(runner.dof());
     status.controller = cfg.controller.type;
-    params.announce(runner.controller().parameters());
+    params.announce(runner.controller().parameters().values());
   }
 
   // Writer-side matched counts: only the writer knows when its samples will be delivered
@@ -112,15 +112,11 @@ struct ControllerNode::Impl {
     }
     for (msg::ParamRequest& r : params.take_requests()) {
       // Refuse at once what can never apply; the rest waits for the next step boundary.
-      const auto specs = runner.controller().parameter_specs();
-      const auto spec = std::find_if(specs.begin(), specs.end(), [&](const auto& s) { return s.name == r.name; });
-      controller::ParameterResult check =
-          spec == specs.end() ? controller::ParameterResult::refused("unknown parameter '" + r.name + "'")
-                              : controller::check_parameter(*spec, r.values, runner.dof());
+      const controller::ParameterResult check = runner.controller().parameters().check(r.name, r.values);
       if (!check) {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, check.reason);
-        params.answer(r.request_id, r.name, check, 0, runner.controller().parameters());
+        params.answer(r.request_id, r.name, check, 0, runner.controller().parameters().values());
       } else {
         pending.push_back(std::move(r));
       }
@@ -131,7 +127,7 @@ struct ControllerNode::Impl {
     while (!pending.empty()) {
       const msg::ParamRequest r = std::move(pending.front());
       pending.pop_front();
-      const controller::ParameterResult result = runner.controller().set_parameter(r.name, r.values);
+      const controller::ParameterResult result = runner.controller().parameters().set(r.name, r.values);
       if (result) {
         ++stats.params_accepted;
         log->info("parameter {} = {} applied from step {}", r.name, controller::format_values(r.values), seq);
@@ -140,7 +136,7 @@ struct ControllerNode::Impl {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, result.reason);
       }
-      params.answer(r.request_id, r.name, result, result ? seq : 0, runner.controller().parameters());
+      params.answer(r.request_id, r.name, result, result ? seq : 0, runner.controller().parameters().values());
     }
   }
 

@@ -4,7 +4,8 @@ add_executable(test_controller
   test_basis.cpp
   test_controller.cpp
   test_closed_loop.cpp
-  test_adaptive_laws.cpp)
+  test_adaptive_laws.cpp
+  test_parameters.cpp)
 target_include_directories(test_controller PRIVATE ${PROJECT_SOURCE_DIR}/controller/tools)
 target_link_libraries(test_controller PRIVATE adaptarm::controller adaptarm::plant adaptarm_warnings
   GTest::gtest_main)

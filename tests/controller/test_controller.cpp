@@ -100,7 +100,7 @@ TEST(Controller, DivergedEstimateYieldsErrorAndNoTorque) {
 
 namespace {
 std::vector<double> value_of(const Controller& controller, const std::string& name) {
-  for (const auto& p : controller.parameters())
+  for (const auto& p : controller.parameters().values())
     if (p.name == name) return p.values;
   return {};
 }
@@ -108,19 +108,19 @@ std::vector<double> value_of(const Controller& controller, const std::string& na
 
 TEST(Parameters, AcceptedUpdatesApply) {
   auto controller = make_controller(fixed_gains(), 2);
-  EXPECT_TRUE(controller->set_parameter("K", {30}));
+  EXPECT_TRUE(controller->parameters().set("K", {30}));
   EXPECT_EQ(value_of(*controller, "K"), (std::vector<double>{30, 30}));
-  EXPECT_TRUE(controller->set_parameter("lambda", {4, 6}));
+  EXPECT_TRUE(controller->parameters().set("lambda", {4, 6}));
   EXPECT_EQ(controller->frame().gains().lambda, Eigen::Vector2d(4, 6));
-  EXPECT_TRUE(controller->set_parameter("gain_gravity", {50}));
+  EXPECT_TRUE(controller->parameters().set("gain_gravity", {50}));
   EXPECT_EQ(controller->estimator().weight_set(RbfStructured::kGravity).gain, 50);
-  EXPECT_TRUE(controller->set_parameter("freeze_adaptation", {1}));
+  EXPECT_TRUE(controller->parameters().set("freeze_adaptation", {1}));
   EXPECT_TRUE(controller->adaptation_frozen());
 }
 
 TEST(Parameters, RefusedUpdatesLeaveEverythingUntouched) {
   auto controller = make_controller(fixed_gains(), 2);
-  const auto before = controller->parameters();
+  const auto before = controller->parameters().values();
   struct Case { std::string name; std::vector<double> values; std::string reason_part; };
   const Case cases[] = {
       {"K", {-1}, "K = [-1]: must be > 0"},
@@ -133,11 +133,11 @@ TEST(Parameters, RefusedUpdatesLeaveEverythingUntouched) {
       {"gain_mass", {-3}, "gain_mass = [-3]"},
   };
   for (const auto& c : cases) {
-    const ParameterResult result = controller->set_parameter(c.name, c.values);
+    const ParameterResult result = controller->parameters().set(c.name, c.values);
     EXPECT_FALSE(result) << c.name;
     EXPECT_NE(result.reason.find(c.reason_part), std::string::npos) << result.reason;
   }
-  const auto after = controller->parameters();
+  const auto after = controller->parameters().values();
   ASSERT_EQ(after.size(), before.size());
   for (std::size_t i = 0; i < after.size(); ++i) EXPECT_EQ(after[i].values, before[i].values) << after[i].name;
 }
@@ -147,7 +147,7 @@ TEST(Parameters, ResetWeightsTriggerRestoresInitialWeights) {
   Eigen::VectorXd tau(2);
   controller->step(0, Eigen::Vector2d(0.1, 0), Eigen::Vector2d(0, 0), Reference(2), 1e-3, tau);
   ASSERT_GT(total_weight_norm(controller->estimator()), 0.0);
-  EXPECT_TRUE(controller->set_parameter("reset_weights", {1}));
+  EXPECT_TRUE(controller->parameters().set("reset_weights", {1}));
   EXPECT_EQ(total_weight_norm(controller->estimator()), 0.0);
 }
 

@@ -1,6 +1,6 @@
 // libFuzzer target: the controller's parameter path as a remote peer drives it: raw
-// adaptarm/param_request bytes -> cdr_decode<ParamRequest> -> Controller::set_parameter on the
-// paper's RBF-SMC, then one control step. The decoder must reject bad bytes, set_parameter must
+// adaptarm/param_request bytes -> cdr_decode<ParamRequest> -> Controller::parameters().set on the
+// paper's RBF-SMC, then one control step. The decoder must reject bad bytes, the registry must
 // refuse bad values (SPEC §11) — so the step after an accepted change must still give a finite,
 // clamped torque. A crash, a sanitizer report, an exception or a non-finite torque is a finding.
 #include <cmath>
@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!transport::cdr_decode(data, size, request)) return 0;
   // A fresh controller per input keeps runs reproducible (no state carried between inputs).
   auto controller = make_paper_controller();
-  controller->set_parameter(request.name, request.values);
+  controller->parameters().set(request.name, request.values);
   Eigen::VectorXd q(2), qd(2), tau(2);
   q << 0.1, -0.1;
   qd << 0.0, 0.0;

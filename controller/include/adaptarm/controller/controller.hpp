@@ -54,6 +54,9 @@ class Controller {
  public:
   /// Throws std::invalid_argument if `estimator` is null, of another dof, or a gain is bad.
   Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator);
+  // The parameter registry is bound to this controller.
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
 
   int dof() const { return frame_.dof(); }
 
@@ -74,20 +77,23 @@ class Controller {
   /// controller's own ArmData; nullptr = identity). Throws std::invalid_argument if its dof differs.
   void set_lyapunov_model(std::shared_ptr<const plant::ArmModel> model);
 
-  /// Live parameters: frame "lambda", "K", "Ks", "phi", "effort_limit" (per joint),
-  /// "freeze_adaptation" (0/1), "reset_weights" (trigger), plus the estimator's.
-  std::vector<ParameterSpec> parameter_specs() const;
-  std::vector<ParameterValue> parameters() const;
-  /// Applies atomically or refuses (unknown name, wrong size, NaN/Inf, constraint) with a reason
-  /// naming name and value; on refusal nothing changes. Call between steps.
-  ParameterResult set_parameter(std::string_view name, const std::vector<double>& values);
+  /// The live parameters, declared once: the frame's "lambda", "K", "Ks" (per joint), "phi",
+  /// "effort_limit" (per joint), "freeze_adaptation" (flag), "reset_weights" (trigger), then the
+  /// estimator's. A set applies atomically or is refused naming name and value (nothing
+  /// changes). Set between steps.
+  ParameterRegistry& parameters() { return parameters_; }
+  const ParameterRegistry& parameters() const { return parameters_; }
 
   const SlidingFrame& frame() const { return frame_; }
   Estimator& estimator() { return *estimator_; }
   const Estimator& estimator() const { return *estimator_; }
 
  private:
-  StepStatus check_inputs(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  void declare_parameters();
+  /// The frame gains with one of them replaced (set_gains keeps them checked).
+  template <typename T>
+  void set_gain(T FrameGains::*which, const T& value);
+    StepStatus check_inputs(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                           const Reference& ref, double dt) const;
 
   SlidingFrame frame_;
@@ -100,6 +106,7 @@ class Controller {
   Eigen::MatrixXd mass_;  // workspaces of the Lyapunov diagnostic
   Eigen::VectorXd mass_times_s_;
   Telemetry telemetry_;
+  ParameterRegistry parameters_;
 };
 
 /// Builds the controller of `config.type` for n = dof joints. `model` (shared) and `friction`

@@ -83,12 +83,9 @@ class Estimator {
   /// to ~kNormRefreshSteps·ε relative).
   static constexpr int kNormRefreshSteps = 256;
 
-  /// Estimator-specific live parameters (the frame's are the Controller's).
-  virtual std::vector<ParameterSpec> parameter_specs() const { return {}; }
-  virtual std::vector<ParameterValue> parameter_values() const { return {}; }
-  /// Applies a value already checked against its spec by check_parameter(); unknown names are
-  /// ignored (the Controller only passes names from parameter_specs()).
-  virtual void apply_parameter(std::string_view /*name*/, const std::vector<double>& /*values*/) {}
+  /// Declares the estimator-specific live parameters (gains, leakage, ...) in the Controller's
+  /// registry, after the frame's; the entries are bound to this estimator. Default: none.
+  virtual void declare_parameters(ParameterRegistry& /*registry*/) {}
 
  protected:
   explicit Estimator(int dof);

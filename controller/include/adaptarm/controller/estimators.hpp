@@ -45,9 +45,7 @@ class RbfStructured final : public Estimator {
   const Eigen::VectorXd& gravity_estimate() const { return gravity_hat_; }
   const Eigen::VectorXd& friction_estimate() const { return friction_hat_; }
 
-  std::vector<ParameterSpec> parameter_specs() const override;
-  std::vector<ParameterValue> parameter_values() const override;
-  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+  void declare_parameters(ParameterRegistry& registry) override;
 
   /// Eigenvalue band [low, high] of D^{-1/2} M̂ D^{-1/2} the projection keeps (project_mass).
   double mass_band_low() const { return mass_low_; }
@@ -95,9 +93,7 @@ class RbfGlobal final : public Estimator {
   void adapt(const FrameSignals& signals, double dt) override;
   const GaussianLayer& layer() const { return layer_; }
 
-  std::vector<ParameterSpec> parameter_specs() const override;
-  std::vector<ParameterValue> parameter_values() const override;
-  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+  void declare_parameters(ParameterRegistry& registry) override;
 
  private:
   double leakage_;
@@ -120,9 +116,7 @@ class AdaptiveFuzzy final : public Estimator {
   const Eigen::MatrixXd& basis() const { return basis_; }
   int rules() const { return rule_layer_.nodes(); }
 
-  std::vector<ParameterSpec> parameter_specs() const override;
-  std::vector<ParameterValue> parameter_values() const override;
-  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+  void declare_parameters(ParameterRegistry& registry) override;
 
  private:
   double leakage_;
@@ -145,9 +139,7 @@ class WaveletNetwork final : public Estimator {
   const WaveletLayer& layer(int joint) const { return layers_[joint]; }
   WaveletLayer& layer(int joint) { return layers_[joint]; }
 
-  std::vector<ParameterSpec> parameter_specs() const override;
-  std::vector<ParameterValue> parameter_values() const override;
-  void apply_parameter(std::string_view name, const std::vector<double>& values) override;
+  void declare_parameters(ParameterRegistry& registry) override;
 
  private:
   WaveletConfig config_;
