@@ -1,6 +1,7 @@
 #include "stack_harness.hpp"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -63,8 +64,13 @@ Child::Child(const std::vector<std::string>& args, const std::map<std::string, s
   argv.push_back(nullptr);
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot create " + log);
+  const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ == 0) {
+    // A test killed by ctest's timeout takes its stack with it: orphaned processes would stay on
+    // the test's domain and partition and disturb the next run there.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the test died before prctl
     ::dup2(fd, 1);
     ::dup2(fd, 2);
     ::execve(argv[0], argv.data(), envp.data());
