@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -64,9 +65,15 @@ void ProcessGroup::start(const ProcessSpec& spec) {
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
 
+  const pid_t launcher = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("launch: fork for '" + spec.name + "': " + strerror(errno));
   if (pid == 0) {
+    // A launcher killed outright (SIGKILL, a caller's timeout) still stops its stack: orphans
+    // would stay on the domain and disturb the next run there. SIGTERM: a clean stop (the
+    // recorder closes its file). The launcher forks from its main thread, which lives until it exits.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != launcher) ::_exit(127);  // the launcher died before prctl
     ::dup2(fds[1], STDOUT_FILENO);
     ::dup2(fds[1], STDERR_FILENO);
     ::setpgid(0, 0);  // own group: a terminal Ctrl-C reaches the launcher, which stops children in order
