@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "loop_drivers.hpp"
+#include "resend_timer.hpp"
 
 namespace adaptarm::nodes {
 namespace {
@@ -18,11 +19,11 @@ using Clock = std::chrono::steady_clock;
 // While no command has ever arrived (discovery still settling), re-send the state this often:
 // a state written before the controller's reader matched is gone (volatile durability).
 constexpr auto kStartupResend = std::chrono::milliseconds(50);
-// After it, an unanswered state is re-sent after kResendFirst, then at doubling intervals up to
-// kStartupResend: a lost state or command (lossy link) costs about one re-send — the controller
-// answers a repeated state with its cached command — not a reliability repair cycle; and the
-// answers to re-sends are the liveliness heartbeat the lockstep deadline watches.
-constexpr auto kResendFirst = std::chrono::milliseconds(1);
+// After it, an unanswered state is re-sent after the ResendTimer's wait (from the measured round
+// trip), doubling while it stays unanswered: a lost state or command (lossy link) costs about one
+// round-trip timeout — the controller answers a repeated state with its cached command — not a
+// reliability repair cycle; and the answers to re-sends are the liveliness heartbeat the
+// lockstep deadline watches.
 // Flow control: every kAckWindow steps the loop waits (up to kAckWait) until every reliable
 // reader of joint_state and plant_truth (recorder, supervisor) acknowledged all of them. Nothing
 // else throttles a lockstep loop: a Fast DDS keep-last writer never waits for a slow reader, so
@@ -59,7 +60,7 @@ class LockstepLoop final : public LoopDriver {
   ~LockstepLoop() override { command_sub_.reset(); }  // no callback into a half-destroyed loop
 
   void run(const std::atomic<bool>& stop, ArmNodeStats& stats) override {
-    const auto deadline = std::chrono::duration_cast<Clock::duration>(
+    deadline_ = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(core_.config().stack.lockstep_deadline_s));
     std::unique_lock<std::mutex> lock(mutex_);
     std::optional<LoopOwner> owner(std::in_place, owner_);
@@ -68,8 +69,7 @@ class LockstepLoop final : public LoopDriver {
     active_ = true;
     any_command_ = false;
     core_.publish_state();
-    last_period_end_ = last_send_ = Clock::now();
-    resend_wait_ = kResendFirst;
+    state_sent(Clock::now());
     const auto started = Clock::now();
     drain_commands(stats);
     while (!stop && !core_.run_over()) {
@@ -79,36 +79,45 @@ class LockstepLoop final : public LoopDriver {
         drain_commands(stats);
         continue;
       }
-      // Before the first command, re-send state 0 every kStartupResend (discovery may have eaten
-      // it); after it, a period without an answer within the deadline is a miss.
-      const auto miss_due = last_period_end_ + (any_command_ ? deadline : Clock::duration(kStartupResend));
-      const auto due = any_command_ ? std::min(miss_due, last_send_ + resend_wait_) : miss_due;
-      const std::uint64_t seq = core_.arm().seq();
-      // Wakes at `due`, on stop (polled each 50 ms: the flag is not ours to notify) or when the
-      // middleware thread hands over; steps made meanwhile move `due` on.
+      // Steps made meanwhile by the middleware thread move the due time on; the wait follows it
+      // without taking mutex_, so these wake-ups do not hold up a healthy loop.
       owner.reset();
-      wake_.wait_until(lock, std::min(due, Clock::now() + std::chrono::milliseconds(50)),
-                       [&] { return core_.run_over() || free_running() || stop || ack_checkpoint_; });
+      lock.unlock();
+      wait_until_due(stop);
+      lock.lock();
       owner.emplace(owner_);
+      {
+        const std::lock_guard<std::mutex> wake_lock(wake_mutex_);
+        handover_ = false;  // what it announced is read below, under mutex_
+      }
       if (ack_checkpoint_) {
         wait_for_state_readers(lock, owner, stats);
         drain_commands(stats);
         continue;
       }
-      if (stop || core_.run_over() || core_.arm().seq() != seq || Clock::now() < due) continue;
+      if (stop || core_.run_over() || free_running()) continue;
+      const auto now = Clock::now();
+      if (now < resend_due() && now < miss_due()) continue;
       core_.handle_inputs();  // an e-stop that came while waiting is not a deadline miss
       if (free_running()) continue;
-      if (any_command_ && Clock::now() < miss_due) {
+      if (any_command_ && now < miss_due()) {
         // Unanswered for now: the state or its command was lost, or the controller is slow.
+        // Twice: Cyclone DDS 0.10 does not deliver the first sample after a lost one from a
+        // reliable writer to a best-effort reader (traced: two re-sends per loss); the
+        // controller answers each copy, so its command stream gets the same second chance.
+        core_.resend_state();
         core_.resend_state();
         ++stats.states_resent;
-        last_send_ = Clock::now();
-        resend_wait_ = std::min<Clock::duration>(2 * resend_wait_, kStartupResend);
+        resent_ = true;
+        timer_.on_resend();
+        last_send_ = now;
+        resend_wait_ = ResendTimer::backoff(resend_wait_);
+        publish_due();
         continue;
       }
       if (!any_command_) {
         core_.publish_state();
-        last_period_end_ = Clock::now();
+        state_sent(Clock::now());
       } else {
         finish_period(nullptr, stats);
       }
@@ -153,18 +162,56 @@ class LockstepLoop final : public LoopDriver {
     // The answer waited too: it does not count against the command deadline.
     last_period_end_ += Clock::now() - started;
     last_send_ = Clock::now();
+    publish_due();
   }
 
   // One period once the wait for the current state's command is over (mutex held): with the
   // command, or without it (a deadline miss, unless e-stopped); then the next state goes out.
   void finish_period(const Eigen::VectorXd* command, ArmNodeStats& stats) {
-    if (command) any_command_ = true;
+    if (command) {
+      if (any_command_ && !resent_) timer_.on_round_trip(Clock::now() - last_period_end_);
+      any_command_ = true;
+    }
     PeriodCommand period;
     period.tau = command;
     period.deadline_missed = command == nullptr;
     core_.advance(period, stats);
-    last_period_end_ = last_send_ = Clock::now();
-    resend_wait_ = kResendFirst;
+    state_sent(Clock::now());
+  }
+
+  // A new state went out at `now` (mutex held).
+  void state_sent(Clock::time_point now) {
+    last_period_end_ = last_send_ = now;
+    resend_wait_ = timer_.first_wait();
+    resent_ = false;
+    publish_due();
+  }
+  // Before the first command, state 0 is re-sent every kStartupResend (discovery may have eaten
+  // it); after it, a period without an answer within the deadline is a miss.
+  Clock::time_point miss_due() const {
+    return last_period_end_ + (any_command_ ? deadline_ : Clock::duration(kStartupResend));
+  }
+  Clock::time_point resend_due() const { return any_command_ ? last_send_ + resend_wait_ : miss_due(); }
+  void publish_due() {
+    due_.store(std::min(resend_due(), miss_due()).time_since_epoch().count(), std::memory_order_relaxed);
+  }
+
+  // Sleeps until the loop thread is due (re-read at each wake-up: steps move it on), a hand-over
+  // or stop (polled each 50 ms: the flag is not ours to notify). mutex_ not held.
+  void wait_until_due(const std::atomic<bool>& stop) {
+    std::unique_lock<std::mutex> wake_lock(wake_mutex_);
+    for (;;) {
+      const Clock::time_point due{Clock::duration(due_.load(std::memory_order_relaxed))};
+      const auto now = Clock::now();
+      if (now >= due || handover_ || stop) return;
+      wake_.wait_until(wake_lock, std::min(due, now + std::chrono::milliseconds(50)));
+    }
+  }
+  // The loop thread must take over (run over, frozen state, e-stop, a flow-control checkpoint).
+  void hand_over() {
+    const std::lock_guard<std::mutex> wake_lock(wake_mutex_);
+    handover_ = true;
+    wake_.notify_all();
   }
 
   // The middleware thread steps the arm on the answer to the current state. The loop thread
@@ -182,7 +229,7 @@ class LockstepLoop final : public LoopDriver {
     pending_ = c;
     if (ack_checkpoint_) return;  // the loop thread applies it after its wait
     drain_commands(*stats_);
-    if (free_running() || core_.run_over()) wake_.notify_all();
+    if (free_running() || core_.run_over()) hand_over();
   }
 
   // Applies commands one period each, iteratively: publishing a state can deliver its answer
@@ -198,7 +245,7 @@ class LockstepLoop final : public LoopDriver {
       if (at_ack_checkpoint() && std::this_thread::get_id() != loop_thread_) {
         pending_ = c;  // the loop thread waits for the readers, then applies it
         ack_checkpoint_ = true;
-        wake_.notify_all();
+        hand_over();
         return;
       }
       if (at_ack_checkpoint()) acked_checkpoint_ = core_.arm().seq();  // loop thread: no answer is waited on here
@@ -216,10 +263,18 @@ class LockstepLoop final : public LoopDriver {
   // The loop state is stepped by on_command (middleware thread) and by the loop thread on
   // deadline misses, frozen states and e-stop; mutex_ serialises them.
   std::mutex mutex_;
-  std::condition_variable wake_;        // the loop thread must take over (see on_command)
   Clock::time_point last_period_end_;   // when the newest state went out
   Clock::time_point last_send_;         // when it was last (re-)sent
   Clock::duration resend_wait_{};       // from last_send_ to its next re-send
+  Clock::duration deadline_{};          // lockstep deadline: no answer within it is a miss
+  ResendTimer timer_;
+  bool resent_ = false;                 // the newest state was re-sent (its round trip is ambiguous)
+  // The loop thread waits for the earlier of resend_due() and miss_due(): due_, written under
+  // mutex_, read without it. wake_ (with wake_mutex_) signals a hand-over (see on_command).
+  std::atomic<Clock::rep> due_{0};
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  bool handover_ = false;               // guarded by wake_mutex_
   bool active_ = false;
   bool any_command_ = false;
   bool ack_checkpoint_ = false;               // the loop thread must wait for the state readers

@@ -1,5 +1,5 @@
 // The arm seam and the arm node's safety pieces on their own: the grace window period by period
-// (SPEC §11), safe mode, fault injection, and the arm node driving a test-double arm over the
+// (SPEC §11), safe mode, fault injection, the lockstep re-send timer, and the arm node driving a test-double arm over the
 // in-memory transport in lockstep.
 #include <gtest/gtest.h>
 
@@ -16,6 +16,7 @@
 #include "adaptarm/nodes/controller_node.hpp"
 #include "arm_core.hpp"
 #include "fake_arm.hpp"
+#include "resend_timer.hpp"
 
 namespace adaptarm::nodes {
 namespace {
@@ -130,6 +131,39 @@ TEST(FaultInjector, DelayReturnsTheCommandOfLagPeriodsBeforeOnlyInItsWindow) {
   EXPECT_NE(faults.active(FaultKind::DropCommands, 0.030), nullptr);
   EXPECT_EQ(faults.active(FaultKind::DropCommands, 0.031), nullptr);
   EXPECT_EQ(faults.active(FaultKind::FreezeState, 0.0305), nullptr);
+}
+
+TEST(ResendTimer, WaitsOneMillisecondUntilARoundTripIsMeasured) {
+  ResendTimer timer;
+  EXPECT_EQ(timer.first_wait(), 1ms);
+}
+
+TEST(ResendTimer, FollowsTheRoundTripAsSrttPlusFourRttvarWithinItsFloors) {
+  ResendTimer timer;
+  timer.on_round_trip(300us);  // SRTT 300, RTTVAR 150
+  EXPECT_EQ(timer.first_wait(), 1ms) << "no loss seen: the quiet floor";
+  timer.on_resend();
+  EXPECT_EQ(timer.first_wait(), 900us);
+  timer.on_round_trip(100us);  // RTTVAR (3·150 + 200) / 4 = 162.5, SRTT (7·300 + 100) / 8 = 275
+  EXPECT_EQ(timer.first_wait(), 925us);
+  for (int i = 0; i < 200; ++i) timer.on_round_trip(50us);  // steady: RTTVAR → 0, SRTT → 50
+  EXPECT_EQ(timer.first_wait(), ResendTimer::kFloor);
+  timer.on_round_trip(100ms);
+  EXPECT_EQ(timer.first_wait(), ResendTimer::kCap);
+}
+
+TEST(ResendTimer, TheShortFloorLastsTheLossMemoryThenTheQuietOneReturns) {
+  ResendTimer timer;
+  timer.on_resend();
+  for (std::uint32_t i = 0; i + 1 < ResendTimer::kLossMemory; ++i) timer.on_round_trip(50us);
+  EXPECT_EQ(timer.first_wait(), ResendTimer::kFloor);
+  timer.on_round_trip(50us);
+  EXPECT_EQ(timer.first_wait(), ResendTimer::kQuietFloor);
+}
+
+TEST(ResendTimer, BackoffDoublesUpToTheCap) {
+  EXPECT_EQ(ResendTimer::backoff(200us), 400us);
+  EXPECT_EQ(ResendTimer::backoff(40ms), ResendTimer::kCap);
 }
 
 TEST(ArmBackend, ATemplateDriverCompilesAndRefusesSimulationOnlySchedules) {
