@@ -1,25 +1,10 @@
 find_package(spdlog REQUIRED)
 # The processes' logic: each node wires one library to the transport. Vendor-neutral: it links
 # adaptarm::transport only; executables add adaptarm::transport_all.
-add_library(adaptarm_nodes STATIC
-  src/node_support.cpp
-  src/roster.cpp
-  src/schedule_codec.cpp
-  src/arm_backend.cpp
-  src/arm_safety.cpp
-  src/sim_arm.cpp
-  src/arm_core.cpp
-  src/lockstep_loop.cpp
-  src/realtime_loop.cpp
-  src/arm_node.cpp
-  src/controller_node.cpp
-  src/supervisor_node.cpp
-  src/recorder_node.cpp
-  src/ros2_joint_states.cpp
-  src/recording_metadata.cpp)
-add_library(adaptarm::nodes ALIAS adaptarm_nodes)
-target_include_directories(adaptarm_nodes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(adaptarm_nodes
+adaptarm_add_library(nodes STATIC
+  SOURCES src/node_support.cpp src/roster.cpp src/schedule_codec.cpp src/arm_backend.cpp src/arm_safety.cpp
+          src/sim_arm.cpp src/arm_core.cpp src/lockstep_loop.cpp src/realtime_loop.cpp src/arm_node.cpp
+          src/controller_node.cpp src/supervisor_node.cpp src/recorder_node.cpp src/ros2_joint_states.cpp
+          src/recording_metadata.cpp
   PUBLIC adaptarm::sim adaptarm::config adaptarm::supervisor adaptarm::transport adaptarm::mcap spdlog::spdlog
-  PRIVATE adaptarm_warnings)
-adaptarm_install_library(adaptarm_nodes DEPENDS spdlog)
+  DEPENDS spdlog)
