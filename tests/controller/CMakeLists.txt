@@ -13,12 +13,5 @@ gtest_discover_tests(test_controller DISCOVERY_TIMEOUT 60)
 
 # The no-allocation check needs Eigen's malloc guard active in the controller code itself, so this
 # executable compiles the controller sources again with EIGEN_RUNTIME_NO_MALLOC and assertions on.
-get_target_property(controller_sources adaptarm_controller SOURCES)
-list(TRANSFORM controller_sources PREPEND ${PROJECT_SOURCE_DIR}/controller/)
-add_executable(test_controller_no_malloc test_no_allocation.cpp ${controller_sources})
-target_include_directories(test_controller_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/controller/include)
-target_compile_definitions(test_controller_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(test_controller_no_malloc PRIVATE -UNDEBUG)
-target_link_libraries(test_controller_no_malloc PRIVATE adaptarm::plant adaptarm::common Eigen3::Eigen adaptarm_warnings
-  GTest::gtest_main)
-gtest_discover_tests(test_controller_no_malloc DISCOVERY_TIMEOUT 60)
+adaptarm_add_no_malloc_test(test_controller_no_malloc SOURCES test_no_allocation.cpp
+  REBUILD adaptarm_controller LINK adaptarm::plant)

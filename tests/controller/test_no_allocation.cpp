@@ -1,24 +1,14 @@
 // Compiled with EIGEN_RUNTIME_NO_MALLOC (and assertions on), like the controller sources of this
-// executable: any Eigen heap allocation while malloc is disallowed aborts the test.
+// executable: any Eigen heap allocation under a NoEigenMalloc aborts the test.
 #include <gtest/gtest.h>
 
 #include "adaptarm/controller/controller.hpp"
+#include "eigen_no_malloc.hpp"
 
 using namespace adaptarm::controller;
+using adaptarm::testing::NoEigenMalloc;
 
-#ifndef EIGEN_RUNTIME_NO_MALLOC
-#error "this test needs EIGEN_RUNTIME_NO_MALLOC"
-#endif
-
-TEST(NoAllocationGuard, DetectsAnAllocation) {
-  EXPECT_DEATH(
-      {
-        Eigen::internal::set_is_malloc_allowed(false);
-        Eigen::VectorXd v(16);
-        v.setZero();
-      },
-      "heap allocation is forbidden");
-}
+TEST(NoAllocationGuard, DetectsAnAllocation) { adaptarm::testing::expect_guard_aborts_an_allocation(); }
 
 class NoAllocation : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
 
@@ -45,19 +35,21 @@ TEST_P(NoAllocation, StepDoesNotAllocate) {
   ref.q.setConstant(0.2);
   Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), qd = Eigen::VectorXd::Constant(n, -0.3);
   Eigen::VectorXd tau(n);
-  Eigen::internal::set_is_malloc_allowed(false);
   StepStatus status = StepStatus::Ok;
-  for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
-  Eigen::internal::set_is_malloc_allowed(true);
+  {
+    const NoEigenMalloc guard;
+    for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
+  }
   EXPECT_EQ(status, StepStatus::Ok);
 
   // Constant initial weights: M̂ ∝ 11ᵀ (one large eigenvalue, the others 0) straddles the band
   // on n ≥ 2, so the warm-started eigen-solve runs.
   config.rbf_structured.initial_weight = 1.0;
   controller = make_controller(config, n);
-  Eigen::internal::set_is_malloc_allowed(false);
-  for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
-  Eigen::internal::set_is_malloc_allowed(true);
+  {
+    const NoEigenMalloc guard;
+    for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
+  }
   EXPECT_EQ(status, StepStatus::Ok);
 }
 

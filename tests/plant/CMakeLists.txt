@@ -13,19 +13,6 @@ gtest_discover_tests(test_plant DISCOVERY_TIMEOUT 60)
 # assertions on), so step() allocating anything through Eigen aborts the test.
 find_package(orocos_kdl CONFIG REQUIRED)  # imported targets are directory-scoped
 find_package(urdfdom CONFIG REQUIRED)
-set(plant_dir ${PROJECT_SOURCE_DIR}/plant)
-add_executable(test_plant_no_malloc
-  test_no_malloc.cpp
-  ${plant_dir}/src/arm_model.cpp
-  ${plant_dir}/src/two_link_paper_arm.cpp
-  ${plant_dir}/src/friction.cpp
-  ${plant_dir}/src/disturbance.cpp
-  ${plant_dir}/src/simulator.cpp
-  ${plant_dir}/src/urdf_arm.cpp)
-target_include_directories(test_plant_no_malloc PRIVATE ${plant_dir}/include)
-target_compile_definitions(test_plant_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC
-                           ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")
-target_compile_options(test_plant_no_malloc PRIVATE -UNDEBUG)
-target_link_libraries(test_plant_no_malloc PRIVATE Eigen3::Eigen ${orocos_kdl_LIBRARIES}
-                      urdfdom::urdfdom_model adaptarm::common GTest::gtest_main adaptarm_warnings)
-gtest_discover_tests(test_plant_no_malloc DISCOVERY_TIMEOUT 60)
+adaptarm_add_no_malloc_test(test_plant_no_malloc SOURCES test_no_malloc.cpp
+  REBUILD adaptarm_plant adaptarm_plant_urdf LINK ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
+target_compile_definitions(test_plant_no_malloc PRIVATE ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")

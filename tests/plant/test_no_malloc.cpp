@@ -7,9 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#ifndef EIGEN_RUNTIME_NO_MALLOC
-#error "this test needs EIGEN_RUNTIME_NO_MALLOC"
-#endif
+#include "eigen_no_malloc.hpp"
 
 namespace adaptarm::plant {
 namespace {
@@ -22,11 +20,13 @@ void expect_step_allocation_free(ArmSimulator& sim) {
   sim.disturbances().add(noise);
   sim.reset(Eigen::VectorXd::Constant(n, 0.2), Eigen::VectorXd::Constant(n, -0.1));
   const Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 1.0);
-  Eigen::internal::set_is_malloc_allowed(false);
-  for (int k = 0; k < 10; ++k) sim.step(tau, 1e-3);
-  sim.step(tau, 1.05e-3);  // the shortened-last-substep path too
-  const double energy = sim.energy();
-  Eigen::internal::set_is_malloc_allowed(true);
+  double energy = 0;
+  {
+    const testing::NoEigenMalloc guard;
+    for (int k = 0; k < 10; ++k) sim.step(tau, 1e-3);
+    sim.step(tau, 1.05e-3);  // the shortened-last-substep path too
+    energy = sim.energy();
+  }
   EXPECT_TRUE(std::isfinite(energy));
   EXPECT_TRUE(sim.q().allFinite());
 }
@@ -43,16 +43,7 @@ TEST(NoMalloc, SevenDofUrdfStep) {
   expect_step_allocation_free(sim);
 }
 
-TEST(NoMalloc, GuardIsActive) {
-  // The check must be able to fail: an allocation with the guard on aborts.
-  EXPECT_DEATH(
-      {
-        Eigen::internal::set_is_malloc_allowed(false);
-        Eigen::VectorXd v(100);
-        v.setZero();
-      },
-      "");
-}
+TEST(NoMalloc, GuardIsActive) { testing::expect_guard_aborts_an_allocation(); }
 
 }  // namespace
 }  // namespace adaptarm::plant
