@@ -23,12 +23,7 @@ plant::JointFriction read_friction(MapReader r) {
   return f;
 }
 
-}  // namespace
-
-RobotConfig load_robot_config(const std::string& path) {
-  MapReader r(detail::load_yaml_file(path), path, "");
-  RobotConfig robot;
-  robot.source_file = path;
+void read_robot(MapReader& r, RobotConfig& robot) {
   robot.name = r.string_or("name", "robot");
   robot.model = r.choice("model", {"two_link_paper", "urdf"});
   if (robot.model == "two_link_paper") {
@@ -53,7 +48,7 @@ RobotConfig load_robot_config(const std::string& path) {
     try {
       robot.dof = make_arm_model(robot)->dof();
     } catch (const std::exception& e) {
-      throw ConfigError(path + ": key 'urdf.file': cannot load '" + robot.urdf_file + "': " + e.what());
+      throw ConfigError(robot.source_file + ": key 'urdf.file': cannot load '" + robot.urdf_file + "': " + e.what());
     }
   }
   const auto n = static_cast<size_t>(robot.dof);
@@ -81,8 +76,12 @@ RobotConfig load_robot_config(const std::string& path) {
     robot.safety.tracking_error = sr->numbers_or("tracking_error", {}, Bound::Positive, {1, n});
     sr->finish();
   }
-  r.finish();
-  return robot;
+}
+
+}  // namespace
+
+RobotConfig load_robot_config(const std::string& path) {
+  return detail::read_config_file<RobotConfig>(path, read_robot);
 }
 
 std::unique_ptr<plant::ArmModel> make_arm_model(const RobotConfig& robot) {

@@ -39,12 +39,7 @@ std::vector<double> sized(const std::vector<double>& v, int n, const std::string
   return v;
 }
 
-}  // namespace
-
-ScenarioConfig load_scenario_config(const std::string& path) {
-  MapReader r(detail::load_yaml_file(path), path, "");
-  ScenarioConfig s;
-  s.source_file = path;
+void read_scenario(MapReader& r, ScenarioConfig& s) {
   s.name = r.string("name");
   s.duration = r.number("duration", Bound::Positive);
   if (auto init = r.optional_map("initial")) {
@@ -78,8 +73,12 @@ ScenarioConfig load_scenario_config(const std::string& path) {
     s.metrics_window_start = m->number_or("window_start", s.metrics_window_start, Bound::NonNegative);
     m->finish();
   }
-  r.finish();
-  return s;
+}
+
+}  // namespace
+
+ScenarioConfig load_scenario_config(const std::string& path) {
+  return detail::read_config_file<ScenarioConfig>(path, read_scenario);
 }
 
 ScenarioConfig bind_scenario(const ScenarioConfig& in, int dof) {

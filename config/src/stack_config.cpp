@@ -29,12 +29,7 @@ std::map<std::string, std::string> read_string_map(MapReader& parent, const std:
   return out;
 }
 
-}  // namespace
-
-StackConfig load_stack_config(const std::string& path) {
-  MapReader r(detail::load_yaml_file(path), path, "");
-  StackConfig s;
-  s.source_file = path;
+void read_stack(MapReader& r, StackConfig& s) {
   s.name = r.string("name");
   s.environment = read_string_map(r, "environment");
   s.defaults = read_string_map(r, "defaults");
@@ -67,8 +62,12 @@ StackConfig load_stack_config(const std::string& path) {
     s.processes.push_back(std::move(proc));
   }
   if (s.processes.empty()) r.fail("processes", "a stack needs at least one process");
-  r.finish();
-  return s;
+}
+
+}  // namespace
+
+StackConfig load_stack_config(const std::string& path) {
+  return detail::read_config_file<StackConfig>(path, read_stack);
 }
 
 }  // namespace adaptarm::config

@@ -81,4 +81,16 @@ class MapReader {
 YAML::Node load_yaml_file(const std::string& path);
 YAML::Node load_yaml_string(const std::string& text, const std::string& name);
 
+/// Reads the config file `path` into a Config: `read(reader, config)` fills it from the file's
+/// top-level mapping, every key of which must be read (finish()); Config::source_file names the file.
+template <class Config, class Read>
+Config read_config_file(const std::string& path, Read&& read) {
+  MapReader r(load_yaml_file(path), path, "");
+  Config config;
+  config.source_file = path;
+  read(r, config);
+  r.finish();
+  return config;
+}
+
 }  // namespace adaptarm::config::detail
