@@ -11,30 +11,17 @@
 #include <sstream>
 #include <thread>
 
+#include "adaptarm/metrics/tables.hpp"
+
 namespace adaptarm::sim {
 namespace {
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+using metrics::csv_field;
+using metrics::markdown_cell;
+
+std::string fmt(double v) { return metrics::format_number(v); }
 
 std::string score_text(const TuneScore& s) { return s.failed() ? "FAILED" : fmt(s.worst_rms_after); }
-
-// A table cell: '|' (as in "|τ|") would end it.
-std::string md_cell(const std::string& v) {
-  std::string out;
-  for (char c : v) out += c == '|' ? std::string("\\|") : std::string(1, c);
-  return out;
-}
-
-std::string csv_field(const std::string& v) {
-  if (v.find_first_of(",\"\n") == std::string::npos) return v;
-  std::string out = "\"";
-  for (char c : v) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + '"';
-}
 
 std::optional<double> as_number(const std::string& text) {
   std::istringstream is(text);
@@ -281,10 +268,10 @@ std::string tune_table_markdown(const config::TuneGrid& grid, const std::vector<
       os << ' ' << score_text(pr.cases[c]) << " |";
       if (failure.empty() && pr.cases[c].failed()) failure = pr.cases[c].case_name + ": " + pr.cases[c].failure;
     }
-    os << ' ' << md_cell(failure) << " |";
+    os << ' ' << markdown_cell(failure) << " |";
     if (grid.robustness.enabled) {
       const std::string verdict = robustness_failure(grid, results, ranking[r]);
-      os << ' ' << md_cell(verdict.empty() ? "robust" : verdict) << " |";
+      os << ' ' << markdown_cell(verdict.empty() ? "robust" : verdict) << " |";
     }
     os << '\n';
   }
