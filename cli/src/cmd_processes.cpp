@@ -53,11 +53,24 @@ int bounded_teardown(int rc, std::unique_ptr<Node>& node, std::unique_ptr<transp
   return rc;
 }
 
-/// A wait's reader count: the roster's readers of `topic` when the stack has a roster, else the
-/// option's default.
-int roster_readers(const nodes::StackSettings& stack, std::string_view topic, int fallback) {
-  return stack.roster.empty() ? fallback : stack.roster.readers_of(topic);
-}
+/// A wait's reader count (`--wait-for-*`): as given on the command line, else the stack roster's
+/// readers of `topic`, else (no roster) the default.
+class ReaderCount {
+ public:
+  ReaderCount(std::string_view topic, int fallback) : topic_(topic), count_(fallback) {}
+  void add_to(CLI::App& cmd, const std::string& flag, const std::string& help,
+              const CLI::Validator& check = CLI::NonNegativeNumber) {
+    option_ = cmd.add_option(flag, count_, help)->check(check);
+  }
+  int resolve(const nodes::StackSettings& stack) const {
+    return option_->count() > 0 || stack.roster.empty() ? count_ : stack.roster.readers_of(topic_);
+  }
+
+ private:
+  std::string_view topic_;
+  int count_;
+  CLI::Option* option_ = nullptr;
+};
 
 }  // namespace
 
@@ -67,8 +80,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
     double substep = 1e-4;
     std::optional<double> duration;
     bool wait_for_supervisor = false;
-    int wait_for_readers = 1;
-    int wait_for_truth_readers = 0;
+    ReaderCount state_readers{transport::topics::kJointState, 1};
+    ReaderCount truth_readers{transport::topics::kPlantTruth, 0};
     std::string safe_mode = "hold";
     double damping = 10.0;
     std::optional<double> deadline_grace;
@@ -84,12 +97,10 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--substep", o->substep, "RK4 step [s]")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--duration", o->duration, "Run end [s] (default: scenario duration or the supervisor's run_start)");
   cmd->add_flag("--wait-for-supervisor", o->wait_for_supervisor, "Start only after the supervisor's run_start and schedule");
-  auto* readers_opt = cmd->add_option("--wait-for-readers", o->wait_for_readers,
-                                      "joint_state readers to wait for before starting (default: the roster's, else 1)")
-                          ->check(CLI::NonNegativeNumber);
-  auto* truth_readers_opt = cmd->add_option("--wait-for-truth-readers", o->wait_for_truth_readers,
-                                            "plant_truth readers (recorder) to wait for (default: the roster's, else 0)")
-                                ->check(CLI::NonNegativeNumber);
+  o->state_readers.add_to(*cmd, "--wait-for-readers",
+                          "joint_state readers to wait for before starting (default: the roster's, else 1)");
+  o->truth_readers.add_to(*cmd, "--wait-for-truth-readers",
+                          "plant_truth readers (recorder) to wait for (default: the roster's, else 0)");
   cmd->add_option("--safe-mode", o->safe_mode, "What to do without commands")->check(CLI::IsMember({"hold", "damping"}))
       ->capture_default_str();
   cmd->add_option("--damping", o->damping, "Damping of the damping safe mode [N·m·s/rad]")->check(CLI::PositiveNumber);
@@ -109,8 +120,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
                 "Also publish ROS 2's /joint_states (DDS rt/joint_states, sensor_msgs/JointState, URDF joint names)");
   cmd->add_option("--wait-for-ros2-readers", o->wait_for_ros2_readers, "rt/joint_states readers to wait for")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->callback([o, readers_opt, truth_readers_opt, &run] {
-    run = [o, from_roster = readers_opt->count() == 0, truth_from_roster = truth_readers_opt->count() == 0] {
+  cmd->callback([o, &run] {
+    run = [o] {
       o->stack.start_process();
       nodes::SimArmConfig arm;
       arm.robot = o->stack.robot();
@@ -120,11 +131,8 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.duration = o->duration;
       c.wait_for_supervisor = o->wait_for_supervisor;
-      c.wait_for_readers = from_roster ? roster_readers(c.stack, transport::topics::kJointState, o->wait_for_readers)
-                                       : o->wait_for_readers;
-      c.wait_for_truth_readers = truth_from_roster
-                                     ? roster_readers(c.stack, transport::topics::kPlantTruth, o->wait_for_truth_readers)
-                                     : o->wait_for_truth_readers;
+      c.wait_for_readers = o->state_readers.resolve(c.stack);
+      c.wait_for_truth_readers = o->truth_readers.resolve(c.stack);
       c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
       c.damping = o->damping;
       c.deadline_grace_s = o->deadline_grace ? *o->deadline_grace : o->stack.deadline_grace();
@@ -152,30 +160,26 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
 void register_controller(CLI::App& app, std::function<int()>& run) {
   struct Options {
     StackOptions stack;
-    int command_readers = 1, status_readers = 0;
+    ReaderCount command_readers{transport::topics::kJointCommand, 1};
+    ReaderCount status_readers{transport::topics::kControllerStatus, 0};
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("controller", "The controller on DDS: answers each joint_state with a joint_command");
   o->stack.add_to(*cmd, "rcs");
-  auto* readers_opt = cmd->add_option("--wait-for-readers", o->command_readers,
-                                      "joint_command readers (plant, recorder) before answering (default: the roster's, else 1)")
-                          ->check(CLI::NonNegativeNumber);
-  auto* status_readers_opt = cmd->add_option("--wait-for-status-readers", o->status_readers,
-                                             "controller_status readers (recorder, supervisor) (default: the roster's, else 0)")
-                                 ->check(CLI::NonNegativeNumber);
-  cmd->callback([o, readers_opt, status_readers_opt, &run] {
-    run = [o, from_roster = readers_opt->count() == 0, status_from_roster = status_readers_opt->count() == 0] {
+  o->command_readers.add_to(*cmd, "--wait-for-readers",
+                            "joint_command readers (plant, recorder) before answering (default: the roster's, else 1)");
+  o->status_readers.add_to(*cmd, "--wait-for-status-readers",
+                           "controller_status readers (recorder, supervisor) (default: the roster's, else 0)");
+  cmd->callback([o, &run] {
+    run = [o] {
       o->stack.start_process();
       nodes::ControllerNodeConfig c;
       c.robot = o->stack.robot();
       c.controller = o->stack.controller(c.robot.dof);
       c.trajectory = o->stack.scenario(c.robot.dof).trajectory;
       c.stack = o->stack.stack();
-      c.wait_for_command_readers =
-          from_roster ? roster_readers(c.stack, transport::topics::kJointCommand, o->command_readers) : o->command_readers;
-      c.wait_for_status_readers = status_from_roster
-                                      ? roster_readers(c.stack, transport::topics::kControllerStatus, o->status_readers)
-                                      : o->status_readers;
+      c.wait_for_command_readers = o->command_readers.resolve(c.stack);
+      c.wait_for_status_readers = o->status_readers.resolve(c.stack);
       auto participant = o->stack.participant();
       auto node = std::make_unique<nodes::ControllerNode>(std::move(c), *participant);
       return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
@@ -186,24 +190,24 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
 void register_supervisor(CLI::App& app, std::function<int()>& run) {
   struct Options {
     StackOptions stack;
-    int expect = 2;
+    ReaderCount event_readers{transport::topics::kEvent, 2};
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("supervisor", "Runs the scenario timeline and the safety monitor; ends the run");
   o->stack.add_to(*cmd, "rs");
-  auto* expect_opt = cmd->add_option("--expect", o->expect,
-                                     "Event readers (plant, controller, recorder…) to wait for before run_start "
-                                     "(default: the roster's, else 2)")
-                         ->check(CLI::PositiveNumber);
-  cmd->callback([o, expect_opt, &run] {
-    run = [o, from_roster = expect_opt->count() == 0] {
+  o->event_readers.add_to(*cmd, "--expect",
+                          "Event readers (plant, controller, recorder…) to wait for before run_start "
+                          "(default: the roster's, else 2)",
+                          CLI::PositiveNumber);
+  cmd->callback([o, &run] {
+    run = [o] {
       o->stack.start_process();
       nodes::SupervisorNodeConfig c;
       const config::RobotConfig robot = o->stack.robot();
       c.scenario = o->stack.scenario(robot.dof);
       c.limits = sim::safety_limits_for(robot);
       c.stack = o->stack.stack();
-      c.expect_event_readers = from_roster ? roster_readers(c.stack, transport::topics::kEvent, o->expect) : o->expect;
+      c.expect_event_readers = o->event_readers.resolve(c.stack);
       auto participant = o->stack.participant();
       auto node = std::make_unique<nodes::SupervisorNode>(std::move(c), *participant);
       int rc = node->run(nodes::ShutdownFlag::flag());
