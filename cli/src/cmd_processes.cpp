@@ -223,24 +223,24 @@ void register_supervisor(CLI::App& app, std::function<int()>& run) {
 
 namespace {
 
-/// rosbag2's default name pattern, in the working directory: adaptarm_YYYY_MM_DD-HH_MM_SS.mcap.
-std::string timestamped_recording_name() {
+/// The current time as strftime writes it with `format`, in local time or UTC.
+std::string now_as(const char* format, bool local) {
   const std::time_t now = std::time(nullptr);
-  std::tm local{};
-  localtime_r(&now, &local);
-  char name[64];
-  std::strftime(name, sizeof name, "adaptarm_%Y_%m_%d-%H_%M_%S.mcap", &local);
-  return name;
-}
-
-std::string utc_now_iso() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  std::tm time{};
+  if (local) {
+    localtime_r(&now, &time);
+  } else {
+    gmtime_r(&now, &time);
+  }
+  char text[64];
+  std::strftime(text, sizeof text, format, &time);
   return text;
 }
+
+/// rosbag2's default name pattern, in the working directory: adaptarm_YYYY_MM_DD-HH_MM_SS.mcap.
+std::string timestamped_recording_name() { return now_as("adaptarm_%Y_%m_%d-%H_%M_%S.mcap", true); }
+
+std::string utc_now_iso() { return now_as("%Y-%m-%dT%H:%M:%SZ", false); }
 
 std::string exact(double v) {
   char text[32];
