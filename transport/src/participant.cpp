@@ -139,6 +139,26 @@ std::unique_ptr<RawPublisher> Participant::create_raw_publisher(std::string topi
   return make_raw_publisher(topic_name(topic_suffix), type_name, qos);
 }
 
+// ---- MatchedCount ------------------------------------------------------------------------
+
+int detail::MatchedCount::get() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return count_;
+}
+
+bool detail::MatchedCount::wait_for(int count, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] { return count_ >= count; });
+}
+
+void detail::MatchedCount::set(int count) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    count_ = count;
+  }
+  changed_.notify_all();
+}
+
 // ---- RawPublisher ------------------------------------------------------------------------
 
 RawPublisher::RawPublisher(std::string topic_name, std::string type_name)
@@ -146,23 +166,13 @@ RawPublisher::RawPublisher(std::string topic_name, std::string type_name)
 
 RawPublisher::~RawPublisher() = default;
 
-int RawPublisher::matched_count() const {
-  std::lock_guard<std::mutex> lock(matched_mutex_);
-  return matched_count_;
-}
+int RawPublisher::matched_count() const { return matched_.get(); }
 
 bool RawPublisher::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
-  std::unique_lock<std::mutex> lock(matched_mutex_);
-  return matched_changed_.wait_for(lock, timeout, [&] { return matched_count_ >= count; });
+  return matched_.wait_for(count, timeout);
 }
 
-void RawPublisher::set_matched_count(int count) {
-  {
-    std::lock_guard<std::mutex> lock(matched_mutex_);
-    matched_count_ = count;
-  }
-  matched_changed_.notify_all();
-}
+void RawPublisher::set_matched_count(int count) { matched_.set(count); }
 
 // ---- RawSubscriber -----------------------------------------------------------------------
 
@@ -207,11 +217,7 @@ std::uint64_t RawSubscriber::deadline_missed_count() const {
 }
 
 void RawSubscriber::set_matched_count(int count) {
-  {
-    std::lock_guard<std::mutex> lock(matched_mutex_);
-    matched_count_ = count;
-  }
-  matched_changed_.notify_all();
+  matched_.set(count);
   std::lock_guard<std::recursive_mutex> lock(callback_mutex_);
   if (!closed_ && callbacks_.on_matched_changed) callbacks_.on_matched_changed(count);
 }
@@ -223,14 +229,10 @@ void RawSubscriber::report_liveliness(int alive_writers, int not_alive_writers) 
   }
 }
 
-int RawSubscriber::matched_count() const {
-  std::lock_guard<std::mutex> lock(matched_mutex_);
-  return matched_count_;
-}
+int RawSubscriber::matched_count() const { return matched_.get(); }
 
 bool RawSubscriber::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
-  std::unique_lock<std::mutex> lock(matched_mutex_);
-  return matched_changed_.wait_for(lock, timeout, [&] { return matched_count_ >= count; });
+  return matched_.wait_for(count, timeout);
 }
 
 }  // namespace adaptarm::transport

@@ -95,6 +95,23 @@ struct RawCallbacks : ReaderStatusCallbacks {
   std::function<void(const RawSample&)> on_sample;
 };
 
+namespace detail {
+/// How many remote endpoints an endpoint is matched with: set from the backend's matched
+/// notification, waited on by whoever needs its peers.
+class MatchedCount {
+ public:
+  int get() const;
+  /// Blocks until at least `count` are matched or `timeout` passes; true if matched.
+  bool wait_for(int count, std::chrono::milliseconds timeout) const;
+  void set(int count);
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  int count_ = 0;
+};
+}  // namespace detail
+
 /// Writes serialized samples of one topic. Implemented by each backend.
 class RawPublisher {
  public:
@@ -128,9 +145,7 @@ class RawPublisher {
  private:
   std::string topic_name_;
   std::string type_name_;
-  mutable std::mutex matched_mutex_;
-  mutable std::condition_variable matched_changed_;
-  int matched_count_ = 0;
+  detail::MatchedCount matched_;
 };
 
 namespace detail {
@@ -173,9 +188,7 @@ class RawSubscriber {
   mutable std::recursive_mutex callback_mutex_;
   bool closed_ = false;
   std::uint64_t deadline_missed_ = 0;
-  mutable std::mutex matched_mutex_;
-  mutable std::condition_variable matched_changed_;
-  int matched_count_ = 0;
+  detail::MatchedCount matched_;
   std::unique_ptr<detail::DeadlineWatchdog> watchdog_;  // last: stopped first
 };
 
