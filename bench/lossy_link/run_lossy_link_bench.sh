@@ -41,18 +41,11 @@ cleanup_more() { ip netns del "$NS_A" 2>/dev/null; ip netns del "$NS_B" 2>/dev/n
 set -e
 ip netns add "$NS_A"
 ip netns add "$NS_B"
-ip link add "$VETH_A" type veth peer name "$VETH_B"
-ip link set "$VETH_A" netns "$NS_A"
-ip link set "$VETH_B" netns "$NS_B"
-ip -n "$NS_A" addr add "$NET.1/24" dev "$VETH_A"
-ip -n "$NS_B" addr add "$NET.2/24" dev "$VETH_B"
+join_namespaces "$NS_A" "$NS_B" "$VETH_A" "$VETH_B" "$NET"
 for ns in "$NS_A" "$NS_B"; do
-  ip -n "$ns" link set lo up
   ip netns exec "$ns" nft add table inet adaptarm_fault
   ip netns exec "$ns" nft add chain inet adaptarm_fault in '{ type filter hook input priority 0 ; policy accept ; }'
 done
-ip -n "$NS_A" link set "$VETH_A" up
-ip -n "$NS_B" link set "$VETH_B" up
 set +e
 
 rule_both() {  # nft rule text after "iifname <veth>", or "" to clear

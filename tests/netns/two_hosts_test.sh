@@ -55,15 +55,7 @@ if ! ip netns add "$NS_A" 2>"$WORK/netns.err"; then
 fi
 set -e
 ip netns add "$NS_B"
-ip link add "$VETH_A" type veth peer name "$VETH_B"
-ip link set "$VETH_A" netns "$NS_A"
-ip link set "$VETH_B" netns "$NS_B"
-ip -n "$NS_A" addr add "$NET.1/24" dev "$VETH_A"
-ip -n "$NS_B" addr add "$NET.2/24" dev "$VETH_B"
-ip -n "$NS_A" link set lo up
-ip -n "$NS_B" link set lo up
-ip -n "$NS_A" link set "$VETH_A" up
-ip -n "$NS_B" link set "$VETH_B" up
+join_namespaces "$NS_A" "$NS_B" "$VETH_A" "$VETH_B" "$NET"
 set +e
 echo "two_hosts: $NS_A ($VETH_A $NET.1) <-> $NS_B ($VETH_B $NET.2)"
 ip -n "$NS_A" link show "$VETH_A" | head -1

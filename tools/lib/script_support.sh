@@ -41,6 +41,20 @@ start_bench() {
   start_work_dir "adaptarm_$name"
 }
 
+# join_namespaces NS_A NS_B VETH_A VETH_B NET: a veth pair between two existing network
+# namespaces, VETH_A = NET.1/24 in NS_A and VETH_B = NET.2/24 in NS_B, both ends and both
+# loopbacks up (two "hosts" on one machine: the netns test and the lossy-link bench).
+join_namespaces() {
+  local ns_a=$1 ns_b=$2 veth_a=$3 veth_b=$4 net=$5
+  ip link add "$veth_a" type veth peer name "$veth_b" &&
+    ip link set "$veth_a" netns "$ns_a" &&
+    ip link set "$veth_b" netns "$ns_b" &&
+    ip -n "$ns_a" addr add "$net.1/24" dev "$veth_a" &&
+    ip -n "$ns_b" addr add "$net.2/24" dev "$veth_b" &&
+    ip -n "$ns_a" link set lo up && ip -n "$ns_b" link set lo up &&
+    ip -n "$ns_a" link set "$veth_a" up && ip -n "$ns_b" link set "$veth_b" up
+}
+
 # json_num FILE KEY: the first number after "KEY": in FILE (empty when absent).
 json_num() { sed -n "s/.*\"$2\": *\([0-9.eE+-]*\).*/\1/p" "$1" | head -1; }
 
