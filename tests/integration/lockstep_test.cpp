@@ -37,8 +37,8 @@ std::string write_stack(const TempDir& dir, const Case& c) {
     << c.plant_dds << " } }\n"
     << "  - { name: supervisor, verb: supervisor, args: [], ends_run: true, env: { ADAPTARM_DDS: "
     << c.plant_dds << " } }\n"
-    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor], env: { ADAPTARM_DDS: "
-    << c.plant_dds << " } }\n"
+    << "  - { name: plant, verb: plant, args: [--wait-for-supervisor, --stats, " << dir.file("plant.json")
+    << "], env: { ADAPTARM_DDS: " << c.plant_dds << " } }\n"
     << "  - { name: controller, verb: controller, args: [], env: { ADAPTARM_DDS: " << c.controller_dds << " } }\n";
   std::ofstream run(dir.file("run.yaml"));
   run << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
@@ -104,6 +104,13 @@ TEST_P(LockstepEqualsSim, RecordedStatesEqualTheInProcessRun) {
   EXPECT_EQ(mismatches, 0u);
   EXPECT_EQ(q_ref.size() - states.size(), 0u) << "states not recorded";
   EXPECT_EQ(states.back().q, q_ref.back());
+
+  // Flow control (docs/dds-interop.md): a Fast DDS plant waits for its reliable readers at every
+  // 1024th state, a Cyclone one never (its writers pace themselves). Counted, not timed.
+  const std::string stats = read_file(dir.file("plant.json"));
+  const long long steps = json_int(stats, "steps");
+  ASSERT_GT(steps, 1024) << stats;
+  EXPECT_EQ(json_int(stats, "reader_waits"), c.plant_dds == "fastdds" ? (steps - 1) / 1024 : 0) << stats;
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -71,12 +71,6 @@ std::string write_stack(const TempDir& dir, int domain, const std::string& plant
   return path;
 }
 
-/// The integer `"key": N` of a stats JSON file; -1 when absent.
-long long json_int(const std::string& text, const std::string& key) {
-  const auto at = text.find("\"" + key + "\":");
-  return at == std::string::npos ? -1 : std::stoll(text.substr(at + key.size() + 3));
-}
-
 bool finite_metrics(const metrics::RunMetrics& m) {
   if (m.samples <= 0 || m.joints.empty()) return false;
   for (const auto& j : m.joints) {

@@ -116,6 +116,11 @@ int run_adaptarm(const std::vector<std::string>& args, const std::string& log, d
   return rc;
 }
 
+long long json_int(const std::string& text, const std::string& key) {
+  const auto at = text.find("\"" + key + "\":");
+  return at == std::string::npos ? -1 : std::stoll(text.substr(at + key.size() + 3));
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;

@@ -55,6 +55,8 @@ int run_adaptarm(const std::vector<std::string>& args, const std::string& log, d
                  const std::map<std::string, std::string>& env = {});
 
 std::string read_file(const std::string& path);
+/// The integer `"key": N` of a stats JSON text (the plant's --stats); -1 when absent.
+long long json_int(const std::string& text, const std::string& key);
 
 /// A Cyclone DDS participant of the test process itself on `domain` (to watch or feed a stack).
 std::unique_ptr<transport::Participant> cyclone_participant(int domain);
