@@ -35,6 +35,7 @@ std::string format_values(const std::vector<double>& values) {
 namespace {
 ParameterResult check_values(const ParameterSpec& spec, const std::vector<double>& values, int dof) {
   const std::string subject = spec.name + " = " + format_values(values);
+  const std::string in_units = spec.units.empty() ? "" : " (" + spec.units + ")";  // "must be > 0 (N·m)"
   const bool size_ok = values.size() == 1 || (spec.per_joint && values.size() == static_cast<std::size_t>(dof));
   if (!size_ok)
     return ParameterResult::refused(subject + ": expected " +
@@ -43,10 +44,10 @@ ParameterResult check_values(const ParameterSpec& spec, const std::vector<double
     if (!std::isfinite(value)) return ParameterResult::refused(subject + ": values must be finite");
     switch (spec.constraint) {
       case Constraint::Positive:
-        if (!(value > 0)) return ParameterResult::refused(subject + ": must be > 0");
+        if (!(value > 0)) return ParameterResult::refused(subject + ": must be > 0" + in_units);
         break;
       case Constraint::NonNegative:
-        if (!(value >= 0)) return ParameterResult::refused(subject + ": must be >= 0");
+        if (!(value >= 0)) return ParameterResult::refused(subject + ": must be >= 0" + in_units);
         break;
       case Constraint::Boolean:
         if (value != 0 && value != 1) return ParameterResult::refused(subject + ": must be 0 or 1");
@@ -150,7 +151,7 @@ ParameterResult ParameterRegistry::set(std::string_view name, const std::vector<
 std::vector<ParameterValue> ParameterRegistry::values() const {
   std::vector<ParameterValue> out;
   out.reserve(entries_.size());
-  for (const Entry& e : entries_) out.push_back({e.spec.name, e.read()});
+  for (const Entry& e : entries_) out.push_back({e.spec.name, e.read(), e.spec.units});
   return out;
 }
 

@@ -40,14 +40,13 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Pa
       registry_(cfg_.name, arm_->dof()) {
   using controller::Constraint;
   registry_
-      .add({"damping", Constraint::Positive, false}, [this] { return std::vector<double>{safe_.damping()}; },
-           [this](const std::vector<double>& v) { safe_.set_damping(v[0]); })
-      .add({"safe_mode", Constraint::Boolean, false},  // 0 = hold (brakes), 1 = damping
-           [this] { return std::vector<double>{safe_.behaviour() == SafeMode::Damping ? 1.0 : 0.0}; },
-           [this](const std::vector<double>& v) { safe_.set_behaviour(v[0] != 0 ? SafeMode::Damping : SafeMode::Hold); })
-      .add({"deadline_grace", Constraint::NonNegative, false},  // s
-           [this] { return std::vector<double>{grace_.grace_s()}; },
-           [this](const std::vector<double>& v) { grace_.set_grace(v[0]); });
+      .add_number("damping", Constraint::Positive, "N·m·s/rad",  // safe mode's τ = −D q̇
+                  [this] { return safe_.damping(); }, [this](double d) { safe_.set_damping(d); })
+      .add_flag("safe_mode",  // 0 = hold (brakes), 1 = damping
+                [this] { return safe_.behaviour() == SafeMode::Damping; },
+                [this](bool damping) { safe_.set_behaviour(damping ? SafeMode::Damping : SafeMode::Hold); })
+      .add_number("deadline_grace", Constraint::NonNegative, "s",
+                  [this] { return grace_.grace_s(); }, [this](double s) { grace_.set_grace(s); });
   const auto& st = cfg_.stack;
   state_pub_ = p.create_publisher<msg::JointState>(recorded_qos(kJointState, st));
   truth_pub_ = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));

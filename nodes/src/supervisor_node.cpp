@@ -49,21 +49,18 @@ struct SupervisorNode::Impl {
     transport::QosProfile status_qos = stack_qos(kControllerStatus, cfg.stack);
     status_sub = p.create_subscriber<msg::ControllerStatus>(status_qos);
     using Limits = supervisor::SafetyLimits;
-    const auto limit = [this](const char* name, Eigen::VectorXd Limits::*which) {
-      registry.add(
-          {name, controller::Constraint::Positive, true}, [this, which] { return to_std(monitor.limits().*which); },
-          [this, which](const std::vector<double>& v) {
-            Limits l = monitor.limits();
-            l.*which = v.size() == 1 ? Eigen::VectorXd::Constant(monitor.dof(), v[0]) : to_eigen(v);
-            monitor = supervisor::SafetyMonitor(l);
-          });
+    const auto limit = [this](const char* name, const char* units, Eigen::VectorXd Limits::*which) {
+      registry.add_per_joint(name, controller::Constraint::Positive, units, [this, which] { return monitor.limits().*which; },
+                             [this, which](const Eigen::VectorXd& v) {
+                               Limits l = monitor.limits();
+                               l.*which = v;
+                               monitor = supervisor::SafetyMonitor(l);
+                             });
     };
-    limit("torque_limit", &Limits::torque);
-    limit("velocity_limit", &Limits::velocity);
-    limit("tracking_error_limit", &Limits::tracking_error);
-    registry.add({"estop", controller::Constraint::Boolean, false},  // 1 = e-stop now, 0 = clear
-                 [this] { return std::vector<double>{estop ? 1.0 : 0.0}; },
-                 [this](const std::vector<double>& v) { set_estop(v[0] != 0); });
+    limit("torque_limit", "N·m", &Limits::torque);
+    limit("velocity_limit", "rad/s", &Limits::velocity);
+    limit("tracking_error_limit", "rad", &Limits::tracking_error);
+    registry.add_flag("estop", [this] { return estop; }, [this](bool on) { set_estop(on); });  // 1 = e-stop now, 0 = clear
     params.announce(registry.values());
   }
 

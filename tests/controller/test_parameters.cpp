@@ -65,6 +65,9 @@ TEST(ParameterRegistry, WireFormBroadcastsOneValueAndListsEveryParameterInOrder)
   EXPECT_EQ(values[1].values, (std::vector<double>{7, 7}));
   EXPECT_EQ(values[2].values, std::vector<double>{1});
   EXPECT_EQ(values[3].values, std::vector<double>{0}) << "a trigger reads as 0";
+  EXPECT_EQ(values[0].units, "N·m·s/rad") << "each value carries its declared units";
+  EXPECT_EQ(values[1].units, "N·m");
+  EXPECT_EQ(values[2].units, "") << "a flag has none";
   ASSERT_NE(o.registry.spec("limit"), nullptr);
   EXPECT_EQ(o.registry.spec("limit")->units, "N·m");
   EXPECT_EQ(type_of(*o.registry.spec("limit")), ParameterType::PerJoint);
@@ -78,14 +81,14 @@ TEST(ParameterRegistry, RefusalNamesTheFieldAndTheValueAndChangesNothing) {
   struct Case {
     std::string name;
     std::vector<double> values;
-    std::string reason;  // the whole message: field, value, why
+    std::string reason;  // the whole message: field, value, why (a bound with its units)
   };
   const Case cases[] = {
-      {"damping", {-1}, "damping = [-1]: must be > 0"},
-      {"damping", {0}, "damping = [0]: must be > 0"},
+      {"damping", {-1}, "damping = [-1]: must be > 0 (N·m·s/rad)"},
+      {"damping", {0}, "damping = [0]: must be > 0 (N·m·s/rad)"},
       {"damping", {1, 2}, "damping = [1, 2]: expected 1 value"},
       {"damping", {nan}, "damping = [nan]: values must be finite"},
-      {"limit", {1, -0.5}, "limit = [1, -0.5]: must be >= 0"},
+      {"limit", {1, -0.5}, "limit = [1, -0.5]: must be >= 0 (N·m)"},
       {"limit", {1, 2, 3}, "limit = [1, 2, 3]: expected 1 or 2 values"},
       {"limit", {}, "limit = []: expected 1 or 2 values"},
       {"hold", {0.5}, "hold = [0.5]: must be 0 or 1"},
@@ -159,7 +162,7 @@ TEST(ParameterRegistry, ControllerGainsAreTypedEntries) {
   EXPECT_TRUE(parameters.set_as("freeze_adaptation", true));
   EXPECT_TRUE(controller->adaptation_frozen());
   const ParameterResult refused = parameters.set("lambda", {-3});
-  EXPECT_EQ(refused.reason, "lambda = [-3]: must be > 0");
+  EXPECT_EQ(refused.reason, "lambda = [-3]: must be > 0 (1/s)");
   const std::vector<std::string> expected = {"lambda", "K", "Ks", "phi", "effort_limit", "freeze_adaptation",
                                              "reset_weights"};
   std::vector<std::string> names;

@@ -249,13 +249,43 @@ TEST(Nodes, PlantDeadlineGraceIsALiveParameterAndBadValuesAreRefused) {
   EXPECT_EQ(grace_in(set), std::vector<double>{0.02});
   const msg::ParamEvent negative = answer(32);
   EXPECT_FALSE(negative.accepted);
-  EXPECT_NE(negative.reason.find("deadline_grace = [-0.5]"), std::string::npos) << negative.reason;
+  EXPECT_NE(negative.reason.find("deadline_grace = [-0.5]: must be >= 0 (s)"), std::string::npos) << negative.reason;
   EXPECT_EQ(grace_in(negative), std::vector<double>{0.02}) << "the running value stays";
   const msg::ParamEvent unknown = answer(33);
   EXPECT_FALSE(unknown.accepted);
   EXPECT_NE(unknown.reason.find("unknown parameter for plant (it has damping, safe_mode, deadline_grace)"),
             std::string::npos)
       << unknown.reason;
+}
+
+// The supervisor's limits are typed per-joint entries of the same registry: one value is
+// broadcast to every joint, a bad one is refused naming the limit, the value and its units.
+// Sent before the start: the supervisor answers them in its first loop pass, before any state.
+TEST(Nodes, SupervisorLimitsAreLiveParametersWithUnits) {
+  const auto run = paper("paper_nominal", 0.2);
+  const Eigen::VectorXd tracking_limit = sim::safety_limits_for(run.robot).tracking_error;
+  Stack stack(216, run, true);
+  ASSERT_TRUE(stack.requests->publish(msg::ParamRequest{51, "supervisor", "velocity_limit", {50.0}}));
+  ASSERT_TRUE(stack.requests->publish(msg::ParamRequest{52, "supervisor", "tracking_error_limit", {-1.0}}));
+  stack.start();
+  stack.join();
+  std::map<std::uint64_t, msg::ParamEvent> answers;
+  for (auto& e : stack.param_events->take_all()) {
+    if (e.target == "supervisor") answers[e.request_id] = e;
+  }
+  ASSERT_EQ(answers.count(51), 1u);
+  ASSERT_EQ(answers.count(52), 1u);
+  EXPECT_TRUE(answers[51].accepted) << answers[51].reason;
+  const auto value_of = [](const msg::ParamEvent& e, const std::string& name) {
+    for (const auto& p : e.parameters) {
+      if (p.name == name) return p.values;
+    }
+    return std::vector<double>{};
+  };
+  EXPECT_EQ(value_of(answers[51], "velocity_limit"), (std::vector<double>{50.0, 50.0}));
+  EXPECT_FALSE(answers[52].accepted);
+  EXPECT_EQ(answers[52].reason, "tracking_error_limit = [-1]: must be > 0 (rad)");
+  EXPECT_EQ(value_of(answers[52], "tracking_error_limit"), to_std(tracking_limit)) << "the running limit stays";
 }
 
 TEST(Nodes, TrackingErrorLimitTripsTheEstopAndThePlantSafeMode) {

@@ -40,10 +40,11 @@ enum class ParameterType { Number, PerJoint, Flag, Trigger };
 ParameterType type_of(const ParameterSpec& spec);
 std::string_view to_string(ParameterType type);
 
-/// Current value of one parameter (per-joint ones listed with n values).
+/// Current value of one parameter (per-joint ones listed with n values), with its spec's units.
 struct ParameterValue {
   std::string name;
   std::vector<double> values;
+  std::string units = "";
 };
 
 /// Outcome of a set: ok, or refused with a human-readable reason naming name and value.
@@ -70,9 +71,7 @@ class ParameterRegistry {
   /// `owner` names the registry in refusals ("plant"); `dof` sizes per-joint parameters.
   ParameterRegistry(std::string owner, int dof) : owner_(std::move(owner)), dof_(dof) {}
 
-  // Declarations. Throws std::invalid_argument on a name declared twice or empty.
-  /// In the wire form: values as a list of doubles.
-  ParameterRegistry& add(ParameterSpec spec, Read read, Apply apply);
+  // Declarations, one per type. Throws std::invalid_argument on a name declared twice or empty.
   /// A number (size 1), constraint Positive or NonNegative.
   ParameterRegistry& add_number(std::string name, Constraint constraint, std::string units,
                                 std::function<double()> get, std::function<void(double)> set);
@@ -137,6 +136,8 @@ class ParameterRegistry {
     Read read;
     Apply apply;
   };
+  /// Every typed declaration ends here, in the wire form (values as a list of doubles).
+  ParameterRegistry& add(ParameterSpec spec, Read read, Apply apply);
   const Entry* find(std::string_view name) const;
   ParameterResult set_typed(std::string_view name, const std::vector<double>& values,
                             std::initializer_list<ParameterType> accepted);
