@@ -53,6 +53,9 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
         spdlog::info("{} -> {} [{}]: {} messages; offering reliable, transient-local, depth {} ({})", t.recorded_topic,
                      participant->topic_name(t.suffix), t.type_name, t.messages, t.qos.depth,
                      t.qos_recorded ? "raised from the recorded QoS" : "no recorded QoS: from the stack defaults");
+        for (const std::string& field : t.absent_fields) {
+          spdlog::info("{}: recorded by an older build without {}: re-encoded with it empty", t.recorded_topic, field);
+        }
       }
       const auto& stop = nodes::ShutdownFlag::flag();
       if (o->wait_for_readers) {

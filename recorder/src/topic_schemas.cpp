@@ -1,9 +1,15 @@
 #include "adaptarm/recorder/topic_schemas.hpp"
 
+#include "adaptarm/recorder/mcap_types.hpp"
+
 namespace adaptarm::recorder {
 
 std::string schema_name_of(std::string_view type_name) {
   return "adaptarm::msg::" + std::string(type_name);
+}
+
+std::string_view schema_text(const Schema& schema) {
+  return {reinterpret_cast<const char*>(schema.data.data()), schema.data.size()};
 }
 
 }  // namespace adaptarm::recorder

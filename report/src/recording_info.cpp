@@ -7,27 +7,29 @@
 
 #include "adaptarm/recorder/recording.hpp"
 #include "adaptarm/transport/cdr.hpp"
+#include "recorded_layouts.hpp"
 
 namespace adaptarm::report {
 namespace {
 
 template <class T>
-std::optional<std::uint64_t> decoded_stamp(const recorder::MessageView& m) {
+std::optional<std::uint64_t> decoded_stamp(const recorder::MessageView& m, const transport::AbsentFields& absent) {
   T msg;
-  if (!transport::cdr_decode(m.data, m.size, msg)) return std::nullopt;
+  if (!transport::cdr_decode_without(m.data, m.size, absent, msg)) return std::nullopt;
   return msg.stamp_ns;
 }
 
-/// stamp_ns of a message whose type has one (ParamRequest and ParamEvent have none).
-std::optional<std::uint64_t> stamp_of(const recorder::MessageView& m) {
+/// stamp_ns of a message whose type has one (ParamRequest and ParamEvent have none); `absent`:
+/// the fields its schema (an older build's IDL) lacks.
+std::optional<std::uint64_t> stamp_of(const recorder::MessageView& m, const transport::AbsentFields& absent) {
   if (m.schema == nullptr) return std::nullopt;
   const std::string& type = m.schema->name;
-  if (type == "adaptarm::msg::JointState") return decoded_stamp<msg::JointState>(m);
-  if (type == "adaptarm::msg::JointCommand") return decoded_stamp<msg::JointCommand>(m);
-  if (type == "adaptarm::msg::ControllerStatus") return decoded_stamp<msg::ControllerStatus>(m);
-  if (type == "adaptarm::msg::PlantTruth") return decoded_stamp<msg::PlantTruth>(m);
-  if (type == "adaptarm::msg::Disturbance") return decoded_stamp<msg::Disturbance>(m);
-  if (type == "adaptarm::msg::Event") return decoded_stamp<msg::Event>(m);
+  if (type == "adaptarm::msg::JointState") return decoded_stamp<msg::JointState>(m, absent);
+  if (type == "adaptarm::msg::JointCommand") return decoded_stamp<msg::JointCommand>(m, absent);
+  if (type == "adaptarm::msg::ControllerStatus") return decoded_stamp<msg::ControllerStatus>(m, absent);
+  if (type == "adaptarm::msg::PlantTruth") return decoded_stamp<msg::PlantTruth>(m, absent);
+  if (type == "adaptarm::msg::Disturbance") return decoded_stamp<msg::Disturbance>(m, absent);
+  if (type == "adaptarm::msg::Event") return decoded_stamp<msg::Event>(m, absent);
   return std::nullopt;
 }
 
@@ -51,9 +53,11 @@ RecordingInfo inspect_recording(const recorder::McapReader& reader) {
   RecordingInfo info;
   info.mcap = recorder::summarize(reader);
   info.complete_chunks = reader.chunk_indexes().size();
+  RecordedLayouts layouts;
   try {
     reader.read_messages({}, [&](const recorder::MessageView& m) {
-      const std::optional<std::uint64_t> stamp = stamp_of(m);
+      if (m.schema == nullptr) return;
+      const std::optional<std::uint64_t> stamp = stamp_of(m, layouts.absent_in(*m.schema));
       if (!stamp) return;
       StackTimeRange& range = info.stack_time[m.channel.topic];
       range.first_ns = range.messages == 0 ? *stamp : std::min(range.first_ns, *stamp);

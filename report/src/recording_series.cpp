@@ -11,14 +11,17 @@
 
 #include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/transport/cdr.hpp"
+#include "recorded_layouts.hpp"
 
 namespace adaptarm::report {
 namespace {
 
+/// `absent`: the fields today's types have and the recording's schema does not (an older build).
 template <class T>
-void decode_into(const recorder::MessageView& m, const std::string& source, std::vector<T>& out) {
+void decode_into(const recorder::MessageView& m, const std::string& source, const transport::AbsentFields& absent,
+                 std::vector<T>& out) {
   T msg;
-  const transport::Status status = transport::cdr_decode(m.data, m.size, msg);
+  const transport::Status status = transport::cdr_decode_without(m.data, m.size, absent, msg);
   if (!status) {
     throw ReportError(source + ": " + m.channel.topic + " message at log time " + std::to_string(m.log_time) +
                       " ns does not decode: " + status.message());
@@ -101,17 +104,19 @@ DecodedRecording decode_recording(const recorder::McapReader& reader, const std:
                         std::to_string(reader.recovery().valid_bytes) + " of " + std::to_string(reader.file_size()) +
                         " bytes" + (reader.recovery().stop_reason.empty() ? "" : ": " + reader.recovery().stop_reason);
   }
+  RecordedLayouts layouts;
   try {
     reader.read_messages({}, [&](const recorder::MessageView& m) {
       if (m.schema == nullptr) return;
       const std::string& type = m.schema->name;
-      if (type == "adaptarm::msg::JointState") decode_into(m, source, rec.joint_states);
-      else if (type == "adaptarm::msg::JointCommand") decode_into(m, source, rec.joint_commands);
-      else if (type == "adaptarm::msg::ControllerStatus") decode_into(m, source, rec.controller_statuses);
-      else if (type == "adaptarm::msg::PlantTruth") decode_into(m, source, rec.plant_truths);
-      else if (type == "adaptarm::msg::ParamEvent") decode_into(m, source, rec.param_events);
-      else if (type == "adaptarm::msg::Disturbance") decode_into(m, source, rec.disturbances);
-      else if (type == "adaptarm::msg::Event") decode_into(m, source, rec.events);
+      const transport::AbsentFields& absent = layouts.absent_in(*m.schema);
+      if (type == "adaptarm::msg::JointState") decode_into(m, source, absent, rec.joint_states);
+      else if (type == "adaptarm::msg::JointCommand") decode_into(m, source, absent, rec.joint_commands);
+      else if (type == "adaptarm::msg::ControllerStatus") decode_into(m, source, absent, rec.controller_statuses);
+      else if (type == "adaptarm::msg::PlantTruth") decode_into(m, source, absent, rec.plant_truths);
+      else if (type == "adaptarm::msg::ParamEvent") decode_into(m, source, absent, rec.param_events);
+      else if (type == "adaptarm::msg::Disturbance") decode_into(m, source, absent, rec.disturbances);
+      else if (type == "adaptarm::msg::Event") decode_into(m, source, absent, rec.events);
     });
   } catch (const recorder::McapError& e) {
     throw ReportError(source + ": corrupt recording: " + e.what());

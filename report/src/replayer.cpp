@@ -9,6 +9,7 @@
 
 #include "adaptarm/nodes/recorder_node.hpp"
 #include "adaptarm/nodes/recording_metadata.hpp"
+#include "recorded_layouts.hpp"
 
 namespace adaptarm::report {
 namespace {
@@ -84,6 +85,7 @@ Replayer::Replayer(const recorder::McapReader& reader, transport::Participant& p
   for (const auto& [id, channel] : reader_.channels()) max_id = std::max(max_id, id);
   publisher_of_channel_.assign(static_cast<std::size_t>(max_id) + 1, -1);
   std::vector<bool> filter_used(options_.topics.size(), false);
+  RecordedLayouts layouts;
   for (const auto& [id, channel] : reader_.channels()) {
     const std::string suffix = suffix_of(channel.topic);
     const auto schema = reader_.schemas().find(channel.schema_id);
@@ -101,8 +103,9 @@ Replayer::Replayer(const recorder::McapReader& reader, transport::Participant& p
     }
     if (!selected(options_, channel.topic, suffix)) continue;
     publisher_of_channel_[id] = static_cast<int>(topics_.size());
-    ReplayTopic topic{channel.topic, suffix, type, 0, {}, false};
+    ReplayTopic topic{channel.topic, suffix, type, 0, {}, false, {}};
     topic.qos = replay_qos(channel, suffix, stack, &topic.qos_recorded);
+    topic.absent_fields = layouts.absent_in(schema->second);
     publishers_.push_back(participant.create_raw_publisher(suffix, type, topic.qos));
     topics_.push_back(std::move(topic));
   }
@@ -176,6 +179,7 @@ std::uint64_t Replayer::run(const std::atomic<bool>& stop, const std::function<v
   progress.duration_s = duration_s_;
   const std::uint64_t first_log = window_start_ - static_cast<std::uint64_t>(std::llround(options_.start_offset_s * 1e9));
   std::vector<bool> first_sent(topics_.size(), false);
+  std::vector<std::uint8_t> upgraded;  // a sample of an older layout in today's
   try {
     for (int pass = 0; pass == 0 || options_.loop; ++pass) {
       progress.loop = pass;
@@ -188,10 +192,18 @@ std::uint64_t Replayer::run(const std::atomic<bool>& stop, const std::function<v
           clock_.sleep_until_ns(std::min(due_ns, now + kMaxSleepSliceNs));
         }
         if (stop.load()) throw ReplayStopped{};
-        transport::RawPublisher& publisher = *publishers_[static_cast<std::size_t>(publisher_of_channel_[m.channel.id])];
-        const transport::Status status = publisher.publish(m.data, m.size);
-        if (!status) throw std::runtime_error("replay: " + publisher.topic_name() + ": sample refused: " + status.message());
         const auto index = static_cast<std::size_t>(publisher_of_channel_[m.channel.id]);
+        transport::RawPublisher& publisher = *publishers_[index];
+        const transport::AbsentFields& absent = topics_[index].absent_fields;
+        if (!absent.empty()) {
+          if (auto s = transport::cdr_upgrade(topics_[index].type_name, absent, m.data, m.size, upgraded); !s) {
+            throw std::runtime_error("replay: " + topics_[index].recorded_topic + ": recorded sample does not decode: " +
+                                     s.message());
+          }
+        }
+        const transport::Status status =
+            absent.empty() ? publisher.publish(m.data, m.size) : publisher.publish(upgraded.data(), upgraded.size());
+        if (!status) throw std::runtime_error("replay: " + publisher.topic_name() + ": sample refused: " + status.message());
         if (options_.first_ack_timeout_s > 0 && pass == 0 && !first_sent[index]) {
           first_sent[index] = true;
           publisher.wait_for_acknowledgments(

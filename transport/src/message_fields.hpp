@@ -6,6 +6,7 @@
 //   v.enumeration(name, value, count)      enums (uint32 on the wire, ordinal < count)
 //   v.string(name, value, bound)           bounded strings
 //   v.sequence(name, vector, bound)        bounded sequences (of double or of a struct)
+// except the fields for which v.skips(type label, name) holds (not in bytes of an older writer).
 // `M` is the message type, const or not, so one list serves reading and writing.
 
 #include <string>
@@ -23,8 +24,10 @@ struct IsVector<std::vector<T>> : std::true_type {};
 
 template <class M, class V, std::enable_if_t<msg::IsMessage<std::remove_const_t<M>>::value, int> = 0>
 void visit_fields(M& m, V& v) {
-  msg::for_each_field<std::remove_const_t<M>>([&](const auto& f) {
+  using Message = std::remove_const_t<M>;
+  msg::for_each_field<Message>([&](const auto& f) {
     using T = typename std::decay_t<decltype(f)>::Type;
+    if (v.skips(describe(static_cast<const Message*>(nullptr)).name, f.name)) return;
     auto& value = m.*f.member;
     if constexpr (std::is_same_v<T, std::string>) {
       v.string(f.name, value, f.bound);

@@ -18,4 +18,9 @@ std::string_view adaptarm_idl_text();
 /// "adaptarm::msg::JointState".
 std::string schema_name_of(std::string_view type_name);
 
+struct Schema;
+/// A schema record's data as text: for an adaptarm recording, the IDL of the build that wrote it
+/// (transport::cdr_fields_absent_from tells what its types lack).
+std::string_view schema_text(const Schema& schema);
+
 }  // namespace adaptarm::recorder

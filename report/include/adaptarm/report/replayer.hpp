@@ -12,6 +12,7 @@
 
 #include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/transport/cdr.hpp"
 #include "adaptarm/transport/participant.hpp"
 
 namespace adaptarm::report {
@@ -61,6 +62,9 @@ struct ReplayTopic {
   std::uint64_t messages = 0;  ///< in the replayed window
   transport::QosProfile qos;   ///< what the replayer offers (replay_qos)
   bool qos_recorded = false;   ///< the recording had the channel's offered QoS (else the stack default)
+  /// Fields today's type has and the recording's schema lacks (an older build wrote it): each
+  /// sample is re-encoded in today's layout, the fields empty, so today's readers decode it.
+  transport::AbsentFields absent_fields;
 };
 
 /// Least writer history the replayer keeps: the lockstep depth, so a reliable reader that

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -35,6 +36,27 @@ template <class T>
 Status cdr_decode(const std::vector<std::uint8_t>& bytes, T& out) {
   return cdr_decode(bytes.data(), bytes.size(), out);
 }
+
+/// Fields of the current types ("Parameter.units") that the writer of some bytes did not have:
+/// an older build, or a recording made by one. XCDR1 @final types carry no member ids or lengths,
+/// so such bytes decode only by the writer's field list, the current one less these fields.
+using AbsentFields = std::vector<std::string>;
+
+/// The fields of the current topic types (and the nested Parameter) that `idl_text` — an
+/// idl/adaptarm.idl of another version, e.g. a recording's schema — does not declare. A struct it
+/// does not declare at all adds none.
+AbsentFields cdr_fields_absent_from(std::string_view idl_text);
+
+/// cdr_decode of bytes written without the `absent` fields: those stay at their defaults.
+template <class T>
+Status cdr_decode_without(const std::uint8_t* data, std::size_t size, const AbsentFields& absent, T& out);
+/// cdr_encode as a writer without the `absent` fields would (bytes of an older build).
+template <class T>
+Status cdr_encode_without(const T& msg, const AbsentFields& absent, std::vector<std::uint8_t>& out);
+/// Re-encodes a sample of the DDS type `type_name` written without `absent` in today's layout
+/// (replaying an older recording to today's readers).
+Status cdr_upgrade(std::string_view type_name, const AbsentFields& absent, const std::uint8_t* data, std::size_t size,
+                   std::vector<std::uint8_t>& out);
 
 /// Largest encoded size (header included) of a sample of the DDS type `type_name`
 /// ("adaptarm::msg::JointState", ..., and ROS 2's sensor_msgs::msg::dds_::JointState_ of
