@@ -16,11 +16,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// "[30, 30] N·m·s/rad": the values and, if it has any, their units.
+std::string with_units(const std::vector<double>& values, const std::string& units) {
+  return controller::format_values(values) + (units.empty() ? "" : " " + units);
+}
+
+/// The units of parameter `name` in the target's set ("" if none or unknown).
+std::string units_of(const msg::ParamEvent& ev, const std::string& name) {
+  for (const auto& p : ev.parameters) {
+    if (p.name == name) return p.units;
+  }
+  return "";
+}
+
 std::string format_parameters(const msg::ParamEvent& ev, const std::string& only) {
   std::ostringstream os;
   for (const auto& p : ev.parameters) {
     if (!only.empty() && p.name != only) continue;
-    os << "  " << p.name << " = " << controller::format_values(p.values) << '\n';
+    os << "  " << p.name << " = " << with_units(p.values, p.units) << '\n';
   }
   return os.str();
 }
@@ -98,8 +111,8 @@ void register_param(CLI::App& app, std::function<int()>& run) {
         for (auto& ev : events->take_all()) {
           if (ev.target != o->target || ev.request_id != req.request_id) continue;
           if (ev.accepted) {
-            std::cout << "accepted: " << o->target << "." << o->name << " = " << controller::format_values(o->values)
-                      << ", applied at step " << ev.applied_at_seq << '\n';
+            std::cout << "accepted: " << o->target << "." << o->name << " = "
+                      << with_units(o->values, units_of(ev, o->name)) << ", applied at step " << ev.applied_at_seq << '\n';
             return 0;
           }
           std::cout << "refused: " << ev.reason << '\n';

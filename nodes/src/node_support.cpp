@@ -138,7 +138,8 @@ void ParameterChannel::answer(std::uint64_t request_id, const std::string& name,
     if (ev.parameters.size() >= msg::kMaxParameters) break;
     std::vector<double> values = v.values;
     if (values.size() > msg::kMaxJoints) values.resize(msg::kMaxJoints);
-    ev.parameters.push_back({v.name.substr(0, msg::kNameStringBound), std::move(values)});
+    ev.parameters.push_back(
+        {v.name.substr(0, msg::kNameStringBound), std::move(values), v.units.substr(0, msg::kShortStringBound)});
   }
   (void)pub_->publish(ev);  // an answer that cannot be sent is re-asked for by the client
 }

@@ -19,7 +19,7 @@ msg::ParamEvent controller_set(std::vector<double> K, std::uint64_t request_id =
   ev.name = request_id == 0 ? "" : "K";
   ev.accepted = accepted;
   ev.reason = std::move(reason);
-  ev.parameters = {{"K", std::move(K)}, {"lambda", {5, 5}}};
+  ev.parameters = {{"K", std::move(K), "N·m·s/rad"}, {"lambda", {5, 5}, "1/s"}};
   return ev;
 }
 

@@ -17,7 +17,8 @@ add_test(NAME cli_version_without_git
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/version_without_git_test.sh ${CMAKE_COMMAND} ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
 set_tests_properties(cli_version_without_git PROPERTIES TIMEOUT 60)
 # Bad values, flag precedence, and the variable really choosing the domain of a process and of
-# `launch` (Cyclone DDS, domains 177 and 178, a partition of its own).
+# `launch` (Cyclone DDS, domains 177 and 178, a partition of its own); `adaptarm param list/get/set`
+# against a waiting lockstep controller, plant and supervisor shows each value with its units.
 add_test(NAME cli_domain_environment
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/domain_environment_test.sh $<TARGET_FILE:adaptarm> ${PROJECT_SOURCE_DIR} 177 178)
 set_tests_properties(cli_domain_environment PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy)

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/report/recording_series.hpp"
 #include "adaptarm/report/replayer.hpp"
 #include "synthetic_recording.hpp"
 
@@ -187,6 +188,45 @@ TEST_F(ReplayTest, PublishesTheRecordedBytesUnchanged) {
   ASSERT_FALSE(recorded.empty()) << "the test recording has joint_state samples";
   EXPECT_EQ(received.size(), recorded.size());
   EXPECT_EQ(received, recorded);
+}
+
+// A recording of a build before Parameter.units: its param_events go out in today's layout, so
+// today's readers decode them (units empty, everything else as recorded).
+TEST(ReplayOfAnOlderBuild, ReEncodesItsSamplesInTodaysLayout) {
+  const std::string dir = testing::fresh_test_dir();
+  testing::SyntheticRun older;
+  older.before_parameter_units = true;
+  testing::write_synthetic_recording(dir + "/older.mcap", older);
+  testing::write_synthetic_recording(dir + "/today.mcap", testing::SyntheticRun{});
+  const recorder::McapReader reader = recorder::McapReader::open(dir + "/older.mcap");
+  transport::TransportConfig config;
+  config.vendor = transport::Vendor::kInMemory;
+  config.domain_id = 99;
+  auto participant = transport::make_participant(config);
+  const nodes::StackSettings stack;
+  ReplayOptions options;
+  options.topics = {"param_event"};
+  FakeClock clock;
+  Replayer replayer(reader, *participant, stack, options, clock);
+  ASSERT_EQ(replayer.topics().size(), 1u);
+  EXPECT_EQ(replayer.topics()[0].absent_fields, transport::AbsentFields{"Parameter.units"});
+  std::mutex mutex;
+  std::vector<msg::ParamEvent> received;
+  transport::SubscriberCallbacks<msg::ParamEvent> callbacks;
+  callbacks.on_data = [&](const msg::ParamEvent& e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    received.push_back(e);
+  };
+  auto sub = participant->create_subscriber<msg::ParamEvent>(nodes::stack_qos("param_event", stack), callbacks);
+  const std::atomic<bool> stop{false};
+  replayer.run(stop);
+  std::vector<msg::ParamEvent> expected = load_recording(dir + "/today.mcap").param_events;
+  ASSERT_EQ(expected.size(), 3u);
+  for (msg::ParamEvent& e : expected) {
+    for (msg::Parameter& p : e.parameters) p.units.clear();
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(received, expected);
 }
 
 /// A recording of each kind replayed to the two readers users point at it: a default (lockstep)

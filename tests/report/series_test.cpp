@@ -164,6 +164,33 @@ TEST(Markers, AcceptedChangesAndSafetyEventsBecomeMarkers) {
   }
 }
 
+// A recording made before Parameter.units was added is still read: its own schema says its
+// ParamEvents lack the field, so they decode by that layout (units empty), the markers unchanged.
+TEST(Series, ARecordingOfAnOlderBuildWithoutParameterUnitsIsRead) {
+  const std::string dir = testing::fresh_test_dir();
+  SyntheticRun older;
+  older.before_parameter_units = true;
+  testing::write_synthetic_recording(dir + "/older.mcap", older);
+  testing::write_synthetic_recording(dir + "/today.mcap", SyntheticRun{});
+  const DecodedRecording old_rec = load_recording(dir + "/older.mcap");
+  const DecodedRecording new_rec = load_recording(dir + "/today.mcap");
+  ASSERT_EQ(old_rec.param_events.size(), 3u);
+  ASSERT_EQ(new_rec.param_events.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    msg::ParamEvent expected = new_rec.param_events[i];
+    ASSERT_EQ(expected.parameters.size(), 2u);
+    EXPECT_EQ(expected.parameters[0].units, "1/s") << "today's recording carries the units";
+    for (msg::Parameter& p : expected.parameters) p.units.clear();
+    EXPECT_EQ(old_rec.param_events[i], expected) << "param_event " << i;
+  }
+  EXPECT_EQ(old_rec.joint_states.size(), new_rec.joint_states.size());
+  const RunSeries old_series = build_series(old_rec), new_series = build_series(new_rec);
+  ASSERT_EQ(old_series.markers.size(), new_series.markers.size());
+  for (std::size_t i = 0; i < old_series.markers.size(); ++i) {
+    EXPECT_EQ(old_series.markers[i].label, new_series.markers[i].label) << "marker " << i;
+  }
+}
+
 TEST(Markers, ParamChangeWithoutItsStateUsesSeqTimesPeriod) {
   DecodedRecording rec;
   msg::ParamEvent p;

@@ -33,9 +33,21 @@ std::uint64_t synthetic_stamp(const SyntheticRun& run, int step) {
 
 namespace {
 
+/// The IDL as it was before Parameter.units.
+std::string idl_before_parameter_units() {
+  std::string idl(recorder::adaptarm_idl_text());
+  const std::size_t at = idl.find("string<32> units;");
+  if (at == std::string::npos) throw std::logic_error("the IDL has no Parameter.units line");
+  const std::size_t line = idl.rfind('\n', at) + 1;
+  return idl.erase(line, idl.find('\n', at) + 1 - line);
+}
+
 class Writer {
  public:
   Writer(const std::string& path, const SyntheticRun& run) : recording_(path, options(run)) {
+    const std::string schema = run.before_parameter_units ? idl_before_parameter_units()
+                                                          : std::string(recorder::adaptarm_idl_text());
+    if (run.before_parameter_units) absent_ = {"Parameter.units"};
     for (const char* topic : {"joint_state", "joint_command", "controller_status", "plant_truth", "param_event", "disturbance", "event"}) {
       static const std::map<std::string, std::string> types = {
           {"joint_state", "JointState"}, {"joint_command", "JointCommand"}, {"controller_status", "ControllerStatus"},
@@ -48,14 +60,13 @@ class Writer {
         stack.control_period = run.period;
         metadata = nodes::channel_metadata(nodes::recorded_qos(topic, stack), "adaptarm::msg::" + types.at(topic));
       }
-      recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), std::string(recorder::adaptarm_idl_text()),
-                           metadata);
+      recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), schema, metadata);
     }
   }
   template <class T>
   void write(const std::string& suffix, const T& msg, std::uint64_t log_time) {
     std::vector<std::uint8_t> bytes;
-    if (!transport::cdr_encode(msg, bytes)) throw std::runtime_error("synthetic message does not encode");
+    if (!transport::cdr_encode_without(msg, absent_, bytes)) throw std::runtime_error("synthetic message does not encode");
     const std::string topic = "adaptarm/" + suffix;
     const recorder::Status status =
         recording_.on_message(topic, ++sequence_[topic], log_time, log_time, bytes.data(), bytes.size());
@@ -73,6 +84,7 @@ class Writer {
     return o;
   }
   recorder::Recording recording_;
+  transport::AbsentFields absent_;  // the fields the simulated build did not have
   std::map<std::string, std::uint64_t> sequence_;
 };
 
@@ -93,7 +105,7 @@ msg::ParamEvent param_event(std::uint64_t request_id, bool accepted, std::uint64
   p.accepted = accepted;
   p.reason = accepted ? "" : "lambda must be > 0";
   p.applied_at_seq = applied_at;
-  p.parameters = {{"lambda", {lambda, lambda}}, {"k", {20, 20}}};
+  p.parameters = {{"lambda", {lambda, lambda}, "1/s"}, {"k", {20, 20}, "N·m·s/rad"}};
   return p;
 }
 

@@ -33,6 +33,9 @@ struct SyntheticRun {
   /// Set: the channels carry the QoS a stack of this mode offers (as the recorder writes it);
   /// unset: no channel metadata (a file of an older recorder).
   std::optional<transport::ClockMode> recorded_mode;
+  /// A recording of a build before Parameter.units: its schema (the IDL) lacks the field and its
+  /// ParamEvents were written without it.
+  bool before_parameter_units = false;
 };
 
 /// e_j(k) and τ_j(k) of the synthetic run (known closed forms, so tests can recompute metrics).

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "adaptarm/transport/cdr.hpp"
 #include "test_samples.hpp"
@@ -50,6 +52,51 @@ TYPED_TEST(CdrRoundTrip, EveryTruncationIsRefusedWithTheField) {
                              status.message().find("need 4 header bytes") != std::string::npos;
     EXPECT_TRUE(names_cause) << status.message();
   }
+}
+
+// A field added to a @final type (Parameter.units): bytes of the older layout — a recording or a
+// process of an older build — decode only by that writer's field list, read from its IDL.
+std::string today_idl() {
+  std::ifstream in(std::string(ADAPTARM_SOURCE_DIR) + "/idl/adaptarm.idl");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(CdrSchemaEvolution, AnOlderIdlLacksTheFieldsAddedSince) {
+  const std::string idl = today_idl();
+  ASSERT_FALSE(idl.empty());
+  EXPECT_EQ(cdr_fields_absent_from(idl), AbsentFields{}) << "today's IDL declares every field";
+  std::string older = idl;  // the IDL before Parameter.units: that line removed
+  const std::size_t at = older.find("string<32> units;");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t line = older.rfind('\n', at) + 1;
+  older.erase(line, older.find('\n', at) + 1 - line);
+  EXPECT_EQ(cdr_fields_absent_from(older), AbsentFields{"Parameter.units"});
+}
+
+TEST(CdrSchemaEvolution, OlderBytesDecodeWithoutTheFieldAndUpgradeToTodaysLayout) {
+  msg::ParamEvent sample = make_sample<msg::ParamEvent>(3);  // its parameters have units
+  const AbsentFields absent{"Parameter.units"};
+  std::vector<std::uint8_t> older, today;
+  ASSERT_TRUE(cdr_encode_without(sample, absent, older).ok());
+  ASSERT_TRUE(cdr_encode(sample, today).ok());
+  EXPECT_LT(older.size(), today.size());
+  msg::ParamEvent misread;
+  EXPECT_FALSE(cdr_decode(older, misread).ok() && misread == sample) << "today's field list misreads older bytes";
+
+  msg::ParamEvent decoded;
+  const Status status = cdr_decode_without(older.data(), older.size(), absent, decoded);
+  ASSERT_TRUE(status.ok()) << status.message();
+  for (msg::Parameter& p : sample.parameters) p.units.clear();
+  EXPECT_EQ(decoded, sample) << "every other field as written, the units empty";
+
+  std::vector<std::uint8_t> upgraded, expected;
+  ASSERT_TRUE(cdr_upgrade("adaptarm::msg::ParamEvent", absent, older.data(), older.size(), upgraded).ok());
+  ASSERT_TRUE(cdr_encode(sample, expected).ok());
+  EXPECT_EQ(upgraded, expected);
+  EXPECT_EQ(cdr_upgrade("adaptarm::msg::Nothing", absent, older.data(), older.size(), upgraded).message(),
+            "no adaptarm type named 'adaptarm::msg::Nothing'");
 }
 
 TEST(CdrLayout, JointStateBytesFollowXcdr1Alignment) {

@@ -88,6 +88,7 @@ gen::ParamEvent to_fast(const msg::ParamEvent& m) {
     gen::Parameter gp;
     gp.name() = p.name;
     gp.values(p.values);
+    gp.units() = p.units;
     g.parameters().push_back(gp);
   }
   return g;

@@ -100,7 +100,7 @@ inline msg::ParamEvent make_sample<msg::ParamEvent>(std::uint64_t seq) {
   m.accepted = false;
   m.reason = "gains.k: must be > 0, got -1";
   m.applied_at_seq = 4242 + seq;
-  m.parameters = {{"gains.lambda", values(2, 25.0)}, {"gains.k", values(2, 30.0)}, {"empty", {}}};
+  m.parameters = {{"gains.lambda", values(2, 25.0), "1/s"}, {"gains.k", values(2, 30.0), "N·m·s/rad"}, {"empty", {}, ""}};
   return m;
 }
 template <>
@@ -137,7 +137,7 @@ inline msg::Event make_sample<msg::Event>(std::uint64_t seq) {
 }
 template <>
 inline msg::Parameter make_sample<msg::Parameter>(std::uint64_t seq) {
-  return msg::Parameter{"p" + std::to_string(seq), values(3, 1.0)};
+  return msg::Parameter{"p" + std::to_string(seq), values(3, 1.0), "rad/s"};
 }
 
 }  // namespace adaptarm::transport::testing

@@ -52,7 +52,7 @@ inline constexpr std::uint32_t kEnumCount = 0;
 
 /// IDL bounds; the CDR encoder refuses samples that exceed them (Fast DDS does not check).
 inline constexpr std::size_t kMaxJoints = 16;          // every sequence<double, 16>
-inline constexpr std::size_t kShortStringBound = 32;   // string<32>: controller, target, id, source
+inline constexpr std::size_t kShortStringBound = 32;   // string<32>: controller, target, id, source, units
 inline constexpr std::size_t kNameStringBound = 64;    // string<64>: parameter names
 inline constexpr std::size_t kLongStringBound = 256;   // string<256>: reason, detail
 inline constexpr std::size_t kMaxParameters = 64;      // ParamEvent.parameters
@@ -177,15 +177,18 @@ constexpr auto describe(const ParamRequest*) {
 }
 
 
-/// One named parameter value (element of ParamEvent.parameters; not a topic of its own).
+/// One named parameter value (element of ParamEvent.parameters; not a topic of its own) and the
+/// units of its values ("N·m", "rad/s"; "" for flags, triggers and pure numbers).
 struct Parameter {
   std::string name;
   std::vector<double> values;
+  std::string units;
 };
 constexpr auto describe(const Parameter*) {
   return describe_as("Parameter",
                      field("name", &Parameter::name, kNameStringBound),
-                     field("values", &Parameter::values, kMaxJoints));
+                     field("values", &Parameter::values, kMaxJoints),
+                     field("units", &Parameter::units, kShortStringBound));
 }
 
 
