@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "adaptarm/controller/estimators.hpp"
 #include "adaptarm/detail/validation.hpp"
@@ -61,7 +63,7 @@ void orthonormalise(Eigen::MatrixXd& v) {
 }  // namespace
 
 RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const ArmScales& arm)
-    : Estimator(dof), config_(config), llt_(dof) {
+    : Estimator(dof), config_(config), llt_(dof), lu_(dof) {
   const int n = dof;
   const CentreLayout* layouts[4] = {&config.mass, &config.coriolis, &config.gravity, &config.friction};
   const int inputs[4] = {n, 2 * n, n, n};
@@ -140,6 +142,8 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   mass_projected_ = Eigen::MatrixXd::Zero(n, n);
   eigenvalues_ = Eigen::VectorXd::Zero(n);
   eigenvectors_ = Eigen::MatrixXd::Identity(n, n);
+  edge_vector_ = Eigen::VectorXd::Zero(n);
+  edge_work_ = Eigen::VectorXd::Zero(n);
   mass_hat_ = Eigen::MatrixXd::Zero(n, n);
   coriolis_hat_ = Eigen::MatrixXd::Zero(n, n);
   gravity_hat_ = Eigen::VectorXd::Zero(n);
@@ -156,20 +160,73 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   }
 }
 
+bool RbfStructured::positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift) {
+  mass_work_ = sign * a;  // sign·a − shift·I ≻ 0?
+  mass_work_.diagonal().array() -= shift;
+  llt_.compute(mass_work_);
+  return llt_.info() == Eigen::Success;
+}
+
+// M̂ that sits on the band's edge (the adaptation pushes one direction out, the projection puts
+// it back, step after step: 70 % of the 7-DOF run's steps) has one eigenvalue out of the band,
+// along nearly the direction clamped at the last step. Rayleigh quotient iteration from that
+// vector converges cubically (one or two n³/3 LU solves from the last step's vector, against
+// two to four Jacobi sweeps); then Π(Â) = Â + (clamp(ρ) − ρ) v vᵀ exactly when the rest of the
+// spectrum is inside, which two Cholesky tests check with v's eigenvalue moved to mid-band.
+// Returns false (nothing changed but edge_vector_) when any of that fails: the caller solves.
+bool RbfStructured::project_single_edge() {
+  if (!edge_known_) return false;
+  const int n = dof();
+  Eigen::VectorXd& v = edge_vector_;
+  Eigen::VectorXd& w = edge_work_;
+  // A residual of a few ε‖Â‖ is what the Jacobi solve leaves too (its backward error).
+  const double tolerance = 32 * std::numeric_limits<double>::epsilon() * mass_scaled_.norm();
+  double rho = 0;
+  for (int iteration = 0;; ++iteration) {
+    w.noalias() = mass_scaled_ * v;
+    rho = v.dot(w);
+    w -= rho * v;
+    if (w.norm() <= tolerance) break;
+    if (iteration == 3) return false;
+    // Â − ρI may be exactly singular in floating point (a zero pivot, an infinite solution):
+    // then the shift moves by the tolerance, still far closer to λ than to any other eigenvalue.
+    double norm = 0;
+    for (const double shift : {rho, rho + tolerance}) {
+      mass_work_ = mass_scaled_;
+      mass_work_.diagonal().array() -= shift;
+      lu_.compute(mass_work_);
+      w.noalias() = lu_.solve(v);
+      norm = w.norm();
+      if (norm > 0 && std::isfinite(norm)) break;
+    }
+    if (!(norm > 0 && std::isfinite(norm))) return false;
+    v = w / norm;
+  }
+  const double clamped = std::clamp(rho, mass_low_, mass_high_);
+  if (clamped == rho) return false;  // v's eigenvalue is inside: another one is out
+  const auto add_along_edge = [&](double delta) {  // mass_projected_ = Â + delta v vᵀ
+    for (int c = 0; c < n; ++c)
+      for (int r = 0; r < n; ++r) mass_projected_(r, c) = mass_scaled_(r, c) + delta * v[r] * v[c];
+  };
+  add_along_edge(0.5 * (mass_low_ + mass_high_) - rho);
+  if (!positive_definite_shifted(mass_projected_, 1, mass_low_) ||
+      !positive_definite_shifted(mass_projected_, -1, -mass_high_))
+    return false;
+  add_along_edge(clamped - rho);
+  mass_work_.noalias() = sqrt_inertia_.asDiagonal() * mass_projected_ * sqrt_inertia_.asDiagonal();
+  mass_projected_ = mass_work_;
+  return true;
+}
+
 void RbfStructured::project_mass_estimate() {
   const int n = dof();
   // Â = D^{-1/2} sym(M̂) D^{-1/2}. Four Cholesky tests (each ≈ n³/3 flops) settle the common
   // cases without an eigen-solve: inside the band when Â − αI and βI − Â are positive definite;
   // wholly below (αI − Â ≻ 0: every eigenvalue < α) or wholly above (Â − βI ≻ 0) the projection
-  // is exactly αI or βI. Only a straddling Â needs the eigenvectors.
+  // is exactly αI or βI. One eigenvalue out along the last clamped direction: project_single_edge().
+  // Only the rest needs all the eigenvectors.
   mass_projected_ = 0.5 * (mass_hat_ + mass_hat_.transpose());
   mass_scaled_.noalias() = inverse_sqrt_inertia_.asDiagonal() * mass_projected_ * inverse_sqrt_inertia_.asDiagonal();
-  const auto positive_definite_shifted = [&](double sign, double shift) {  // sign·Â − shift·I ≻ 0?
-    mass_work_ = sign * mass_scaled_;
-    mass_work_.diagonal().array() -= shift;
-    llt_.compute(mass_work_);
-    return llt_.info() == Eigen::Success;
-  };
   // Gershgorin discs first (O(n²)): every eigenvalue lies in [a_ii − r_i, a_ii + r_i].
   double disc_low = INFINITY, disc_high = -INFINITY;
   for (int i = 0; i < n; ++i) {
@@ -179,14 +236,21 @@ void RbfStructured::project_mass_estimate() {
   }
   const bool inside = (disc_low > mass_low_ && disc_high < mass_high_) ||
                       (disc_high > mass_low_ && disc_low < mass_high_ &&
-                       positive_definite_shifted(1, mass_low_) && positive_definite_shifted(-1, -mass_high_));
+                       positive_definite_shifted(mass_scaled_, 1, mass_low_) &&
+                       positive_definite_shifted(mass_scaled_, -1, -mass_high_));
   if (inside) {
     // P(M̂) = sym(M̂)
-  } else if (disc_high < mass_low_ || positive_definite_shifted(-1, -mass_low_)) {
+    ++projection_counts_.inside;
+  } else if (disc_high < mass_low_ || positive_definite_shifted(mass_scaled_, -1, -mass_low_)) {
     mass_projected_ = (mass_low_ * sqrt_inertia_.array().square()).matrix().asDiagonal();
-  } else if (disc_low > mass_high_ || positive_definite_shifted(1, mass_high_)) {
+    ++projection_counts_.uniform;
+  } else if (disc_low > mass_high_ || positive_definite_shifted(mass_scaled_, 1, mass_high_)) {
     mass_projected_ = (mass_high_ * sqrt_inertia_.array().square()).matrix().asDiagonal();
+    ++projection_counts_.uniform;
+  } else if (project_single_edge()) {
+    ++projection_counts_.single_edge;
   } else {  // nearest matrix of the band (Frobenius, in the scaled coordinates)
+    ++projection_counts_.eigen_solve;
     // Warm start from the last eigenvectors: M̂ moves little per step, so Vᵀ Â V is nearly
     // diagonal and the sweeps converge in one or two instead of a cold start's six to eight.
     orthonormalise(eigenvectors_);
@@ -194,6 +258,13 @@ void RbfStructured::project_mass_estimate() {
     mass_scaled_.noalias() = eigenvectors_.transpose() * mass_work_;
     jacobi_eigen(mass_scaled_, eigenvectors_);
     eigenvalues_ = mass_scaled_.diagonal().cwiseMax(mass_low_).cwiseMin(mass_high_);
+    int clamped = 0;
+    for (int i = 0; i < n; ++i)
+      if (eigenvalues_[i] != mass_scaled_(i, i)) {
+        ++clamped;
+        edge_vector_ = eigenvectors_.col(i);
+      }
+    edge_known_ = clamped == 1;
     // V Λ Vᵀ in two plain products (a nested product expression would allocate a temporary).
     mass_projected_.noalias() = eigenvectors_ * eigenvalues_.asDiagonal();
     mass_work_.noalias() = mass_projected_ * eigenvectors_.transpose();
@@ -298,6 +369,8 @@ void RbfStructured::reset() {
   layers_moved_ = false;
   elements_fresh_ = false;
   eigenvectors_.setIdentity();  // a reset estimator repeats a fresh one's run
+  edge_known_ = false;
+  projection_counts_ = {};
 }
 
 ModelNorms RbfStructured::model_norms() const {

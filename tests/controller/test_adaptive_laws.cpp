@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <random>
 #include <utility>
 
@@ -112,7 +113,7 @@ TEST(AntiWindup, NoAdaptationGrowthWhileClamped) {
   config.type = "rbf_global";
   config.frame = plain_frame(n);
   config.frame.effort_limit = {1.0};
-  config.rbf_global.gain = 10;
+  config.rbf_global.gain = 0.1;
   auto controller = make_controller(config, n);
   ConstantCase c(n);
   c.ref.q << 1.0, -1.0;  // s_1 > 0, s_2 < 0: τ = K s ≈ ±100 N·m, clamped at ±1
@@ -157,6 +158,24 @@ ArmScales synthetic_arm(int n) {
 }
 }  // namespace
 
+// The projection computed independently: a cold eigen-solve of the raw M̂ = Ŵ_Mᵀ h_M(q̄) at q,
+// q̄ = q/range (centre 0), eigenvalues of D^{-1/2} sym(M̂) D^{-1/2} clamped to the band.
+Eigen::MatrixXd cold_projection(const RbfStructured& estimator, const ArmScales& arm, const Eigen::VectorXd& q) {
+  const Eigen::Index n = q.size();
+  const Eigen::VectorXd scale = estimator.mass_band_scale();
+  Eigen::VectorXd h;
+  estimator.layer(RbfStructured::kMass).evaluate(q.cwiseQuotient(arm.position_range), h);
+  const Eigen::VectorXd raw = estimator.weight_set(RbfStructured::kMass).weights.transpose() * h;
+  Eigen::MatrixXd expected(n, n);
+  for (Eigen::Index r = 0; r < n; ++r)
+    for (Eigen::Index c = 0; c < n; ++c) expected(r, c) = 0.5 * (raw[r * n + c] + raw[c * n + r]) * scale[r] * scale[c];
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> cold(expected);
+  expected = cold.eigenvectors() *
+             cold.eigenvalues().cwiseMax(estimator.mass_band_low()).cwiseMin(estimator.mass_band_high()).asDiagonal() *
+             cold.eigenvectors().transpose();
+  return scale.cwiseInverse().asDiagonal() * expected * scale.cwiseInverse().asDiagonal();
+}
+
 // Adversarial signals: s_k q̈_r,l > 0 (the chatter rectification that drove M̂ up without bound)
 // and random large s, q̈_r, at a gain far above any tuned value. The M̂ used in f̂ must stay
 // symmetric with D^{-1/2} M̂ D^{-1/2} inside the band, and every weight column inside its ball.
@@ -188,18 +207,7 @@ TEST(StructuredProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSignals
       signals.s[i] = k < 1000 ? 0.5 * signals.qdd_r[i] : 50 * uniform(random);
     }
     signals.s_adapt = signals.s;
-    // The projection computed independently: a cold eigen-solve of the raw M̂ = Ŵ_Mᵀ h_M(q̄),
-    // q̄ = q/range (centre 0), eigenvalues clamped to the band.
-    Eigen::VectorXd h;
-    std::as_const(estimator).layer(RbfStructured::kMass).evaluate(signals.q.cwiseQuotient(arm.position_range), h);
-    const Eigen::VectorXd raw = estimator.weight_set(RbfStructured::kMass).weights.transpose() * h;
-    Eigen::MatrixXd expected(n, n);
-    for (int r = 0; r < n; ++r)
-      for (int c = 0; c < n; ++c) expected(r, c) = 0.5 * (raw[r * n + c] + raw[c * n + r]) * scale[r] * scale[c];
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> cold(expected);
-    expected = cold.eigenvectors() * cold.eigenvalues().cwiseMax(low).cwiseMin(high).asDiagonal() *
-               cold.eigenvectors().transpose();
-    expected = scale.cwiseInverse().asDiagonal() * expected * scale.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd expected = cold_projection(estimator, arm, signals.q);
     estimator.estimate(signals, f_hat);
     ASSERT_TRUE(f_hat.allFinite());
     const Eigen::MatrixXd& m = estimator.mass_estimate();
@@ -223,6 +231,47 @@ TEST(StructuredProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSignals
   EXPECT_LE(worst_high, high * (1 + 1e-9));
   // The adversary did push: the band's upper edge was reached (else the test proves nothing).
   EXPECT_GT(worst_high, 0.9 * high);
+}
+
+// M̂ held on the band's lower edge: from mid-band, s = −q̈_r/4 with a slowly turning q̈_r pushes
+// M̂ down along q̈_r step after step, so the projection clamps nearly the same direction again
+// and again — the case the Rayleigh-quotient shortcut serves instead of the eigen-solve. Every
+// step's M̂ must equal the cold eigen-solve's projection, and the shortcut must have served most
+// steps (one never taken, or taken wrongly, fails).
+TEST(StructuredProjection, SingleEdgeShortcutEqualsTheEigenSolve) {
+  const int n = 7;
+  const ArmScales arm = synthetic_arm(n);
+  RbfStructuredConfig config;
+  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 0.1;
+  config.leakage = 0;
+  config.normalisation = 0;
+  config.scale_by_inertia = false;  // the same rate on every row: sym(ΔM̂) = −c q̈_r q̈_rᵀ pushes down only
+  RbfStructured estimator(n, config, arm);
+  FrameSignals signals(n);
+  signals.q = Eigen::VectorXd::LinSpaced(n, -0.6, 0.6);  // constant: one basis h_M
+  Eigen::VectorXd h;
+  estimator.layer(RbfStructured::kMass).evaluate(signals.q.cwiseQuotient(arm.position_range), h);
+  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), n * n);
+  const double middle = 0.5 * (estimator.mass_band_low() + estimator.mass_band_high());
+  for (int k = 0; k < n; ++k) mass_weights.col(k * n + k) = h * (middle * arm.lightest_inertia[k] / h.squaredNorm());
+  estimator.set_weights(RbfStructured::kMass, mass_weights);
+  Eigen::VectorXd f_hat(n);
+  for (int k = 0; k < 3000; ++k) {
+    for (int i = 0; i < n; ++i) {
+      signals.q[i] = 0.2 * i - 0.6 + 0.1 * std::sin(1e-3 * k + i);
+      signals.qdd_r[i] = (10 + 5 * std::sin(3e-3 * k)) * (1 + 0.3 * std::sin(0.9 * i));
+      signals.s[i] = -0.25 * signals.qdd_r[i];
+    }
+    signals.s_adapt = signals.s;
+    const Eigen::MatrixXd expected = cold_projection(estimator, arm, signals.q);
+    estimator.estimate(signals, f_hat);
+    ASSERT_LT((estimator.mass_estimate() - expected).norm(), 1e-10 * expected.norm()) << "step " << k;
+    estimator.adapt(signals, 1e-3);
+  }
+  const RbfStructured::ProjectionCounts& counts = estimator.projection_counts();
+  EXPECT_EQ(counts.inside + counts.uniform + counts.single_edge + counts.eigen_solve, 3000);
+  EXPECT_GT(counts.single_edge, 1000);
+  EXPECT_GT(counts.eigen_solve, 0);
 }
 
 // The column norms the laws keep incrementally (ball test, telemetry ‖Ŵ‖ and V) follow the

@@ -2,7 +2,10 @@
 // executable: any Eigen heap allocation under a NoEigenMalloc aborts the test.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "adaptarm/controller/controller.hpp"
+#include "adaptarm/controller/estimators.hpp"
 #include "eigen_no_malloc.hpp"
 
 using namespace adaptarm::controller;
@@ -57,3 +60,45 @@ INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation,
                          ::testing::Combine(::testing::Values("rbf_smc", "rbf_global", "adaptive_fuzzy",
                                                               "wavelet", "pd_robust"),
                                             ::testing::Values(1, 2, 7)));
+
+// M̂ held on the band's lower edge (as in StructuredProjection.SingleEdgeShortcutEqualsTheEigenSolve:
+// from mid-band, s = −q̈_r/4 along a fixed direction pushes it down every step): the first clamp's
+// eigen-solve and the Rayleigh-quotient shortcut after it both run under the guard.
+TEST(NoAllocation, MassProjectionOnTheBandEdge) {
+  const int n = 7;
+  ArmScales arm;
+  arm.lightest_inertia = Eigen::VectorXd::LinSpaced(n, 2.0, 0.02);
+  arm.effective_inertia = 0.8 * arm.lightest_inertia;
+  arm.position_centre = Eigen::VectorXd::Zero(n);
+  arm.position_range = arm.velocity_range = Eigen::VectorXd::Ones(n);
+  arm.normalised_mass_min = 0.4;
+  arm.normalised_mass_max = 1.6;
+  RbfStructuredConfig config;
+  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 0.1;
+  config.normalisation = 0;
+  config.scale_by_inertia = false;
+  config.weight_bound_margin = 0;  // no element bounds in this ArmScales
+  RbfStructured estimator(n, config, arm);
+  FrameSignals signals(n);
+  signals.q = Eigen::VectorXd::LinSpaced(n, -0.6, 0.6);
+  Eigen::VectorXd h;
+  estimator.layer(RbfStructured::kMass).evaluate(signals.q, h);
+  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), n * n);
+  const double middle = 0.5 * (estimator.mass_band_low() + estimator.mass_band_high());
+  for (int k = 0; k < n; ++k) mass_weights.col(k * n + k) = h * (middle * arm.lightest_inertia[k] / h.squaredNorm());
+  estimator.set_weights(RbfStructured::kMass, mass_weights);
+  Eigen::VectorXd f_hat(n);
+  {
+    const NoEigenMalloc guard;
+    for (int k = 0; k < 300; ++k) {
+      for (int i = 0; i < n; ++i) {
+        signals.qdd_r[i] = (10 + 5 * std::sin(3e-3 * k)) * (1 + 0.3 * std::sin(0.9 * i));
+        signals.s[i] = signals.s_adapt[i] = -0.25 * signals.qdd_r[i];
+      }
+      estimator.estimate(signals, f_hat);
+      estimator.adapt(signals, 1e-3);
+    }
+  }
+  EXPECT_GT(estimator.projection_counts().single_edge, 0);
+  EXPECT_GT(estimator.projection_counts().eigen_solve, 0);
+}

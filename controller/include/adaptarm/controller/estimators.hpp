@@ -4,6 +4,7 @@
 /// none (PD + robust) and the exact model (computed torque). Laws: docs/control-law.md.
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <memory>
 
 #include "adaptarm/controller/basis.hpp"
@@ -53,8 +54,19 @@ class RbfStructured final : public Estimator {
   /// D^{-1/2} (size n): the scaling of the band (1 on an unknown arm).
   const Eigen::VectorXd& mass_band_scale() const { return inverse_sqrt_inertia_; }
 
+  /// How the M̂ projection settled each estimate() since construction or reset().
+  struct ProjectionCounts {
+    long inside = 0;       ///< already in the band (Gershgorin discs or two Cholesky tests)
+    long uniform = 0;      ///< wholly below or above: αD or βD
+    long single_edge = 0;  ///< one eigenvalue out, along the last clamped direction (Rayleigh quotient)
+    long eigen_solve = 0;  ///< the full (warm-started Jacobi) eigen-decomposition
+  };
+  const ProjectionCounts& projection_counts() const { return projection_counts_; }
+
  private:
   void project_mass_estimate();
+  bool project_single_edge();
+  bool positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift);
 
   RbfStructuredConfig config_;
   Eigen::VectorXd position_centre_, position_scale_, velocity_scale_;  // input normalisation
@@ -63,8 +75,14 @@ class RbfStructured final : public Estimator {
   Eigen::VectorXd inverse_sqrt_inertia_, sqrt_inertia_;
   Eigen::MatrixXd mass_work_, mass_scaled_, mass_projected_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::MatrixXd eigenvectors_;  // of the last eigen-solve: the next one's warm start
   Eigen::VectorXd eigenvalues_;
+  // The eigenvector of the one eigenvalue the last projection clamped (edge_known_): the start
+  // of the next projection's Rayleigh quotient iteration.
+  Eigen::VectorXd edge_vector_, edge_work_;
+  bool edge_known_ = false;
+  ProjectionCounts projection_counts_;
   GaussianLayer layers_[4];
   GaussianLayer initial_layers_[4];
   Eigen::VectorXd box_low_[4], box_high_[4];
