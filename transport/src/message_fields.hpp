@@ -6,7 +6,8 @@
 //   v.enumeration(name, value, count)      enums (uint32 on the wire, ordinal < count)
 //   v.string(name, value, bound)           bounded strings
 //   v.sequence(name, vector, bound)        bounded sequences (of double or of a struct)
-// except the fields for which v.skips(type label, name) holds (not in bytes of an older writer).
+// except, when V::kMaySkip, the fields for which v.skips(type label, name) holds (not in the bytes
+// of an older writer).
 // `M` is the message type, const or not, so one list serves reading and writing.
 
 #include <string>
@@ -27,7 +28,9 @@ void visit_fields(M& m, V& v) {
   using Message = std::remove_const_t<M>;
   msg::for_each_field<Message>([&](const auto& f) {
     using T = typename std::decay_t<decltype(f)>::Type;
-    if (v.skips(describe(static_cast<const Message*>(nullptr)).name, f.name)) return;
+    if constexpr (V::kMaySkip) {
+      if (v.skips(describe(static_cast<const Message*>(nullptr)).name, f.name)) return;
+    }
     auto& value = m.*f.member;
     if constexpr (std::is_same_v<T, std::string>) {
       v.string(f.name, value, f.bound);
