@@ -54,15 +54,7 @@ Status cdr_decode(const std::uint8_t* data, std::size_t size, T& out) {
 #define ADAPTARM_CDR_INSTANTIATE(Type)                                                        \
   template Status cdr_encode<msg::Type>(const msg::Type&, std::vector<std::uint8_t>&);       \
   template Status cdr_decode<msg::Type>(const std::uint8_t*, std::size_t, msg::Type&);
-ADAPTARM_CDR_INSTANTIATE(JointState)
-ADAPTARM_CDR_INSTANTIATE(JointCommand)
-ADAPTARM_CDR_INSTANTIATE(ControllerStatus)
-ADAPTARM_CDR_INSTANTIATE(PlantTruth)
-ADAPTARM_CDR_INSTANTIATE(ParamRequest)
-ADAPTARM_CDR_INSTANTIATE(Parameter)
-ADAPTARM_CDR_INSTANTIATE(ParamEvent)
-ADAPTARM_CDR_INSTANTIATE(Disturbance)
-ADAPTARM_CDR_INSTANTIATE(Event)
+ADAPTARM_FOR_EACH_CDR_TYPE(ADAPTARM_CDR_INSTANTIATE)
 #undef ADAPTARM_CDR_INSTANTIATE
 
 const std::vector<std::string_view>& topic_type_names() {

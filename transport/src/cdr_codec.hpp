@@ -15,6 +15,10 @@
 #include "adaptarm/transport/cdr.hpp"
 #include "message_fields.hpp"
 
+/// X(Type) for every struct of messages.hpp the codec is instantiated for (both translation units).
+#define ADAPTARM_FOR_EACH_CDR_TYPE(X) \
+  X(JointState) X(JointCommand) X(ControllerStatus) X(PlantTruth) X(ParamRequest) X(Parameter) X(ParamEvent) X(Disturbance) X(Event)
+
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
               "the CDR codec copies native little-endian values");
 

@@ -25,15 +25,7 @@ Status cdr_encode_without(const T& msg, const AbsentFields& absent, std::vector<
 #define ADAPTARM_CDR_INSTANTIATE(Type)                                                                          \
   template Status cdr_decode_without<msg::Type>(const std::uint8_t*, std::size_t, const AbsentFields&, msg::Type&); \
   template Status cdr_encode_without<msg::Type>(const msg::Type&, const AbsentFields&, std::vector<std::uint8_t>&);
-ADAPTARM_CDR_INSTANTIATE(JointState)
-ADAPTARM_CDR_INSTANTIATE(JointCommand)
-ADAPTARM_CDR_INSTANTIATE(ControllerStatus)
-ADAPTARM_CDR_INSTANTIATE(PlantTruth)
-ADAPTARM_CDR_INSTANTIATE(ParamRequest)
-ADAPTARM_CDR_INSTANTIATE(Parameter)
-ADAPTARM_CDR_INSTANTIATE(ParamEvent)
-ADAPTARM_CDR_INSTANTIATE(Disturbance)
-ADAPTARM_CDR_INSTANTIATE(Event)
+ADAPTARM_FOR_EACH_CDR_TYPE(ADAPTARM_CDR_INSTANTIATE)
 #undef ADAPTARM_CDR_INSTANTIATE
 
 namespace {
