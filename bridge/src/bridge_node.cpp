@@ -291,10 +291,15 @@ struct BridgeNode::Impl {
 
   std::unique_ptr<transport::RawSubscriber> make_reader(std::uint32_t channel_id) {
     const TopicChannel& tc = channels[channel_id - 1];
-    // The loop's own QoS, volatile: a viewer that joins mid-run sees the run from now, not a
-    // history replay; best-effort unless asked (see BridgeNodeConfig::reliable). No deadline:
-    // silence is not the bridge's business.
-    transport::QosProfile qos = tc.ros2 ? nodes::ros2_default_qos() : nodes::stack_qos(tc.suffix, cfg.stack);
+    // A viewer: the loop's own QoS, volatile (one that joins mid-run sees the run from now, not
+    // a history replay), best-effort. --reliable in lockstep: the recorder's QoS (transient-local
+    // on the per-step topics), so every step reaches the clients even when this side of
+    // discovery completed a moment after the writer's (the plant starts on the writer's match).
+    // No deadline: silence is not the bridge's business.
+    const bool every_step = cfg.reliable && cfg.stack.mode == transport::ClockMode::kLockstep;
+    transport::QosProfile qos = tc.ros2 ? (every_step ? nodes::ros2_joint_states_qos(cfg.stack) : nodes::ros2_default_qos())
+                                        : (every_step ? nodes::recorded_qos(tc.suffix, cfg.stack)
+                                                      : nodes::stack_qos(tc.suffix, cfg.stack));
     qos.deadline_s.reset();
     if (!cfg.reliable) qos.reliability = transport::QosProfile::Reliability::kBestEffort;
     transport::RawCallbacks callbacks;

@@ -52,7 +52,7 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Pa
   truth_pub_ = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));
   disturbance_sub_ = p.create_subscriber<msg::Disturbance>(stack_qos(kDisturbance, st));
   event_sub_ = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
-  if (cfg_.ros2_joint_states) ros2_pub_ = std::make_unique<Ros2JointStatePublisher>(p, arm_->joint_names());
+  if (cfg_.ros2_joint_states) ros2_pub_ = std::make_unique<Ros2JointStatePublisher>(p, arm_->joint_names(), st);
   tau_.setZero(arm_->dof());
   if (cfg_.duration) end_seq_ = seq_of(*cfg_.duration);
   if (cfg_.scenario) {

@@ -30,7 +30,7 @@ transport::QosProfile stack_qos(std::string_view topic, const StackSettings& sta
     // not change what it uses; it never blocks on it (keep-last overwrites).
     if (traits.per_step()) {
       qos.reliability = transport::QosProfile::Reliability::kReliable;
-      qos.depth = 16384;  // a few seconds of lockstep steps of slack for a descheduled recorder
+      qos.depth = kLockstepHistoryDepth;
     }
   }
   return qos;

@@ -13,15 +13,25 @@ transport::QosProfile ros2_default_qos() {
   return qos;
 }
 
+transport::QosProfile ros2_joint_states_qos(const StackSettings& stack) {
+  transport::QosProfile qos = ros2_default_qos();
+  if (stack.mode == transport::ClockMode::kLockstep) {
+    qos.durability = transport::QosProfile::Durability::kTransientLocal;
+    qos.depth = kLockstepHistoryDepth;
+  }
+  return qos;
+}
+
 Ros2JointStatePublisher::Ros2JointStatePublisher(transport::Participant& participant,
-                                                 std::vector<std::string> joint_names, std::string frame_id) {
+                                                 std::vector<std::string> joint_names, const StackSettings& stack,
+                                                 std::string frame_id) {
   message_.name = std::move(joint_names);
   message_.frame_id = std::move(frame_id);
   message_.position.assign(message_.name.size(), 0.0);
   message_.velocity = message_.effort = message_.position;
   if (auto s = ros2::encode(message_, bytes_); !s) throw std::invalid_argument("--ros2-joint-states: " + s.message());
   writer_ = participant.create_raw_publisher(std::string(ros2::kJointStatesTopic), std::string(ros2::kJointStateTypeName),
-                                             ros2_default_qos());
+                                             ros2_joint_states_qos(stack));
 }
 
 transport::Status Ros2JointStatePublisher::publish(std::uint64_t stamp_ns, const Eigen::VectorXd& q,

@@ -21,9 +21,11 @@ struct BridgeNodeConfig {
   std::uint16_t port = 8765;          ///< 0: any free port (logged, and port())
   std::size_t client_queue = 4096;    ///< frames per client before the oldest is dropped
   double param_timeout_s = 10;        ///< a set nobody answered within this gets an error status
-  /// Read the topics reliably (every sample, as the recorder does) instead of best-effort. A
-  /// reliable reader that falls behind makes the stack's writers repair for it, which slows a
-  /// lockstep loop; best-effort never does, and a viewer misses a sample now and then.
+  /// Read the topics reliably (every sample, as the recorder does: in lockstep also
+  /// transient-local, so a client subscribing mid-run first gets the writer's kept history)
+  /// instead of best-effort. A reliable reader that falls behind makes the stack's writers repair
+  /// for it, which slows a lockstep loop; best-effort never does, and a viewer misses a sample
+  /// now and then.
   bool reliable = false;
   /// Also advertise ROS 2's rt/joint_states (the plant's --ros2-joint-states), with the
   /// sensor_msgs/JointState IDL of idl/ros2_joint_state.idl as its schema.

@@ -37,6 +37,10 @@ std::string readers_missing(std::string_view topic, int matched, int wanted, con
 /// A process whose stack did not assemble within StackSettings::start_timeout_s exits with this.
 inline constexpr int kStartTimeoutExitCode = 4;
 
+/// History depth of the per-step topics' writers in lockstep: a few seconds of lockstep steps
+/// of slack for a descheduled recorder (a reliable keep-last writer can repair only what it keeps).
+inline constexpr int kLockstepHistoryDepth = 16384;
+
 /// The QoS of `topic` in this stack: SPEC §4 defaults, with the lockstep deadline on the loop
 /// topics and the telemetry topics reliable in lockstep, so a recording of a deterministic run
 /// is complete.
