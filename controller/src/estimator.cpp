@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "adaptarm/detail/validation.hpp"
+#include "weight_kernels.hpp"
 
 namespace adaptarm::controller {
 
@@ -78,6 +79,10 @@ int Estimator::add_weight_set(std::string name, int nodes, int outputs, double i
   set.column_bound = Eigen::VectorXd::Constant(outputs, INFINITY);
   refresh_norms(set);
   weight_sets_.push_back(std::move(set));
+  if (column_step_.size() < outputs) {  // integrate_weights' per-column workspaces
+    column_step_ = Eigen::VectorXd::Zero(outputs);
+    column_shrink_ = Eigen::VectorXd::Zero(outputs);
+  }
   return static_cast<int>(weight_sets_.size()) - 1;
 }
 
@@ -112,15 +117,19 @@ void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
   if (rate == 0) return;
   const double basis2 = basis.squaredNorm();
   const bool refresh = ++set.steps_since_refresh >= kNormRefreshSteps;
-  for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
+  const auto columns = static_cast<int>(set.weights.cols());
+  for (int c = 0; c < columns; ++c) {
     const double column_rate = rate * set.column_gain[c];
     // Gradient explicit; leakage implicit, Ŵ_{k+1} = (Ŵ_k + dt Φ h g)/(1 + dt Φ leak): a
     // contraction for every dt Φ leak ≥ 0, where the explicit factor 1 − dt Φ leak flips the
     // sign of the weights past 1 and amplifies them.
-    const double step = column_rate * grad[c];
-    const double shrink = 1 / (1 + column_rate * leak);
-    auto column = set.weights.col(c);
-    column = (column + step * basis) * shrink;
+    column_step_[c] = column_rate * grad[c];
+    column_shrink_[c] = 1 / (1 + column_rate * leak);
+  }
+  kernels::rank_one_step(set.weights.data(), static_cast<int>(set.weights.rows()), columns, basis.data(),
+                         column_step_.data(), column_shrink_.data());
+  for (int c = 0; c < columns; ++c) {
+    const double step = column_step_[c], shrink = column_shrink_[c];
     // ‖shrink (w + step h)‖² = shrink² (‖w‖² + 2 step wᵀh + step² ‖h‖²), wᵀh = projection_c.
     double& norm2 = set.column_norm2[c];
     norm2 = std::max(0.0, shrink * shrink * (norm2 + step * (2 * projection[c] + step * basis2)));
@@ -128,6 +137,7 @@ void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
     // 1e-9 of its ball's edge gets the exact norm and, if outside, the projection.
     const double bound2 = set.column_bound[c] * set.column_bound[c];
     if (!refresh && !(norm2 > bound2 * (1 - 1e-9))) continue;
+    auto column = set.weights.col(c);
     norm2 = column.squaredNorm();
     if (norm2 > bound2) {
       column *= set.column_bound[c] / std::sqrt(norm2);

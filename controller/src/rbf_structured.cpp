@@ -4,6 +4,7 @@
 
 #include "adaptarm/controller/estimators.hpp"
 #include "adaptarm/detail/validation.hpp"
+#include "weight_kernels.hpp"
 
 namespace adaptarm::controller {
 
@@ -144,6 +145,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   eigenvectors_ = Eigen::MatrixXd::Identity(n, n);
   edge_vector_ = Eigen::VectorXd::Zero(n);
   edge_work_ = Eigen::VectorXd::Zero(n);
+  correction_step_ = Eigen::VectorXd::Zero(n * n);
   mass_hat_ = Eigen::MatrixXd::Zero(n, n);
   coriolis_hat_ = Eigen::MatrixXd::Zero(n, n);
   gravity_hat_ = Eigen::VectorXd::Zero(n);
@@ -280,13 +282,15 @@ void RbfStructured::project_mass_estimate() {
     WeightSet& set = weight_sets_[kMass];
     for (int k = 0; k < n; ++k)
       for (int l = 0; l < n; ++l) {
-        const double delta = mass_projected_(k, l) - mass_hat_(k, l);
-        if (delta == 0) continue;
         const int c = k * n + l;
-        set.weights.col(c) += (delta / h2) * basis_[kMass];
+        const double delta = mass_projected_(k, l) - mass_hat_(k, l);
+        correction_step_[c] = delta / h2;  // 0 leaves the column's values as they are
+        if (delta == 0) continue;
         set.column_norm2[c] = std::max(0.0, set.column_norm2[c] + delta * (2 * elements_[kMass][c] + delta) / h2);
         elements_[kMass][c] += delta;
       }
+    kernels::rank_one_add(set.weights.data(), static_cast<int>(set.weights.rows()), n * n, basis_[kMass].data(),
+                          correction_step_.data());
   }
   mass_hat_ = mass_projected_;
 }

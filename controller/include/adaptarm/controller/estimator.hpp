@@ -116,6 +116,7 @@ class Estimator {
 
  private:
   int dof_;
+  Eigen::VectorXd column_step_, column_shrink_;  // integrate_weights(): per column dt Φ μ_c g_c, 1/(1 + dt Φ μ_c leak)
 };
 
 }  // namespace adaptarm::controller

@@ -83,6 +83,7 @@ class RbfStructured final : public Estimator {
   Eigen::VectorXd edge_vector_, edge_work_;
   bool edge_known_ = false;
   ProjectionCounts projection_counts_;
+  Eigen::VectorXd correction_step_;  // n²: the projection's weight change per M̂ column, Δ_c/‖h_M‖²
   GaussianLayer layers_[4];
   GaussianLayer initial_layers_[4];
   Eigen::VectorXd box_low_[4], box_high_[4];
