@@ -176,8 +176,9 @@ bool RbfStructured::positive_definite_shifted(const Eigen::MatrixXd& a, double s
 // two to four Jacobi sweeps); then Π(Â) = Â + (clamp(ρ) − ρ) v vᵀ exactly when the rest of the
 // spectrum is inside, which two Cholesky tests check with v's eigenvalue moved to mid-band.
 // Returns false (nothing changed but edge_vector_) when any of that fails: the caller solves.
+// Not at n ≤ 2, where the Jacobi solve is a single rotation (measured: cheaper than the LU solves).
 bool RbfStructured::project_single_edge() {
-  if (!edge_known_) return false;
+  if (!edge_known_ || dof() < 3) return false;
   const int n = dof();
   Eigen::VectorXd& v = edge_vector_;
   Eigen::VectorXd& w = edge_work_;
