@@ -12,6 +12,7 @@
 #include "adaptarm/nodes/controller_node.hpp"
 #include "adaptarm/nodes/recording_metadata.hpp"
 #include "adaptarm/nodes/roster.hpp"
+#include "adaptarm/nodes/ros2_joint_states.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/sim_arm.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
@@ -109,6 +110,32 @@ class Stack {
   std::future<void> plant_done_future_ = plant_done_.get_future();
   std::vector<std::thread> threads_;
 };
+
+// rt/joint_states: ROS 2's publisher defaults in realtime; in lockstep the recorded topics' QoS
+// (a transient-local reader that matched late still gets step 0, and a lost sample can be
+// repaired at lockstep speed), offered to any ROS 2 subscriber since reliable/transient-local
+// satisfy every request.
+TEST(Nodes, Ros2JointStatesKeepEveryLockstepStepForLateReaders) {
+  using Q = transport::QosProfile;
+  StackSettings lockstep;
+  lockstep.mode = transport::ClockMode::kLockstep;
+  const Q l = ros2_joint_states_qos(lockstep);
+  const Q recorded = recorded_qos(transport::topics::kJointState, lockstep);
+  EXPECT_EQ(l.reliability, Q::Reliability::kReliable);
+  EXPECT_EQ(l.durability, Q::Durability::kTransientLocal);
+  EXPECT_EQ(l.durability, recorded.durability);
+  EXPECT_EQ(l.history, Q::History::kKeepLast);
+  EXPECT_EQ(l.depth, kLockstepHistoryDepth);
+  EXPECT_EQ(l.depth, recorded.depth);
+
+  StackSettings realtime;
+  realtime.mode = transport::ClockMode::kRealtime;
+  const Q r = ros2_joint_states_qos(realtime);
+  const Q ros = ros2_default_qos();
+  EXPECT_EQ(r.reliability, ros.reliability);
+  EXPECT_EQ(r.durability, Q::Durability::kVolatile);
+  EXPECT_EQ(r.depth, 10);
+}
 
 TEST(Nodes, SupervisedLockstepEqualsSimForPayloadAndDisturbance) {
   int domain = 201;
