@@ -9,7 +9,7 @@ adaptarm_add_library(controller
 
 # The per-weight loops: vectorised (-O3, AVX2 clone) and never contracted to FMA, so every clone
 # gives the same bits (src/weight_kernels.hpp).
-set_source_files_properties(src/weight_kernels.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")
+set_source_files_properties(src/weight_kernels.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off;-fno-math-errno;-Wno-psabi")
 
 # Tuning / boundary-layer study of docs/control-law.md (uses the plant simulator).
 add_executable(controller_study tools/controller_study.cpp)

@@ -81,7 +81,7 @@ int Estimator::add_weight_set(std::string name, int nodes, int outputs, double i
   weight_sets_.push_back(std::move(set));
   if (column_step_.size() < outputs) {  // integrate_weights' per-column workspaces
     column_step_ = Eigen::VectorXd::Zero(outputs);
-    column_shrink_ = Eigen::VectorXd::Zero(outputs);
+    column_scale_ = Eigen::VectorXd::Zero(outputs);
   }
   return static_cast<int>(weight_sets_.size()) - 1;
 }
@@ -111,40 +111,29 @@ void Estimator::bound_columns(WeightSet& set) {
 
 void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
                                   const Eigen::VectorXd& grad, const Eigen::VectorXd& projection,
-                                  double leak, double dt, double rate_scale) {
+                                  double leak, double dt, double rate_scale, const double* extra_step) {
   WeightSet& set = weight_sets_[index];
   const double rate = dt * set.gain * rate_scale;
-  if (rate == 0) return;
-  const double basis2 = basis.squaredNorm();
-  const bool refresh = ++set.steps_since_refresh >= kNormRefreshSteps;
-  const auto columns = static_cast<int>(set.weights.cols());
+  if (rate == 0 && extra_step == nullptr) return;
+  const auto rows = static_cast<int>(set.weights.rows()), columns = static_cast<int>(set.weights.cols());
+  // Per column: the step, the leakage and (where the kept norm leaves the ball) the rescale onto
+  // it, all from O(1) figures; then one pass over the weights.
+  kernels::step_coefficients(columns, rate, set.column_gain.data(), grad.data(), extra_step, leak, projection.data(),
+                             basis.squaredNorm(), set.column_bound.data(), set.column_norm2.data(),
+                             column_step_.data(), column_scale_.data());
+  kernels::rank_one_step(set.weights.data(), rows, columns, basis.data(), column_step_.data(), column_scale_.data());
+  if (++set.steps_since_refresh < kNormRefreshSteps) return;
+  // Every kNormRefreshSteps steps the exact norms replace the kept ones (whose error grows by a
+  // few ε per step), and a column the kept norm had placed just inside its ball is put on it.
+  kernels::column_squared_norms(set.weights.data(), rows, columns, set.column_norm2.data());
   for (int c = 0; c < columns; ++c) {
-    const double column_rate = rate * set.column_gain[c];
-    // Gradient explicit; leakage implicit, Ŵ_{k+1} = (Ŵ_k + dt Φ h g)/(1 + dt Φ leak): a
-    // contraction for every dt Φ leak ≥ 0, where the explicit factor 1 − dt Φ leak flips the
-    // sign of the weights past 1 and amplifies them.
-    column_step_[c] = column_rate * grad[c];
-    column_shrink_[c] = 1 / (1 + column_rate * leak);
-  }
-  kernels::rank_one_step(set.weights.data(), static_cast<int>(set.weights.rows()), columns, basis.data(),
-                         column_step_.data(), column_shrink_.data());
-  for (int c = 0; c < columns; ++c) {
-    const double step = column_step_[c], shrink = column_shrink_[c];
-    // ‖shrink (w + step h)‖² = shrink² (‖w‖² + 2 step wᵀh + step² ‖h‖²), wᵀh = projection_c.
-    double& norm2 = set.column_norm2[c];
-    norm2 = std::max(0.0, shrink * shrink * (norm2 + step * (2 * projection[c] + step * basis2)));
-    // The kept norm is exact to ≲ kNormRefreshSteps·4ε relative: a column it places within
-    // 1e-9 of its ball's edge gets the exact norm and, if outside, the projection.
-    const double bound2 = set.column_bound[c] * set.column_bound[c];
-    if (!refresh && !(norm2 > bound2 * (1 - 1e-9))) continue;
-    auto column = set.weights.col(c);
-    norm2 = column.squaredNorm();
-    if (norm2 > bound2) {
-      column *= set.column_bound[c] / std::sqrt(norm2);
-      norm2 = bound2;
+    const double bound = set.column_bound[c];
+    if (set.column_norm2[c] > bound * bound) {
+      set.weights.col(c) *= bound / std::sqrt(set.column_norm2[c]);
+      set.column_norm2[c] = bound * bound;
     }
   }
-  if (refresh) set.steps_since_refresh = 0;
+  set.steps_since_refresh = 0;
 }
 
 void Estimator::integrate_joint_weights(int index, const Eigen::MatrixXd& basis,

@@ -4,6 +4,7 @@
 
 #include "adaptarm/controller/estimators.hpp"
 #include "adaptarm/detail/validation.hpp"
+#include "small_dense.hpp"
 #include "weight_kernels.hpp"
 
 namespace adaptarm::controller {
@@ -64,7 +65,7 @@ void orthonormalise(Eigen::MatrixXd& v) {
 }  // namespace
 
 RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const ArmScales& arm)
-    : Estimator(dof), config_(config), llt_(dof), lu_(dof) {
+    : Estimator(dof), config_(config) {
   const int n = dof;
   const CentreLayout* layouts[4] = {&config.mass, &config.coriolis, &config.gravity, &config.friction};
   const int inputs[4] = {n, 2 * n, n, n};
@@ -163,10 +164,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
 }
 
 bool RbfStructured::positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift) {
-  mass_work_ = sign * a;  // sign·a − shift·I ≻ 0?
-  mass_work_.diagonal().array() -= shift;
-  llt_.compute(mass_work_);
-  return llt_.info() == Eigen::Success;
+  return small_dense::positive_definite_shifted(a, sign, shift, mass_work_);
 }
 
 // M̂ that sits on the band's edge (the adaptation pushes one direction out, the projection puts
@@ -195,10 +193,7 @@ bool RbfStructured::project_single_edge() {
     // then the shift moves by the tolerance, still far closer to λ than to any other eigenvalue.
     double norm = 0;
     for (const double shift : {rho, rho + tolerance}) {
-      mass_work_ = mass_scaled_;
-      mass_work_.diagonal().array() -= shift;
-      lu_.compute(mass_work_);
-      w.noalias() = lu_.solve(v);
+      small_dense::solve_shifted(mass_scaled_, shift, v, mass_work_, w);
       norm = w.norm();
       if (norm > 0 && std::isfinite(norm)) break;
     }
@@ -228,8 +223,17 @@ void RbfStructured::project_mass_estimate() {
   // wholly below (αI − Â ≻ 0: every eigenvalue < α) or wholly above (Â − βI ≻ 0) the projection
   // is exactly αI or βI. One eigenvalue out along the last clamped direction: project_single_edge().
   // Only the rest needs all the eigenvectors.
-  mass_projected_ = 0.5 * (mass_hat_ + mass_hat_.transpose());
-  mass_scaled_.noalias() = inverse_sqrt_inertia_.asDiagonal() * mass_projected_ * inverse_sqrt_inertia_.asDiagonal();
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < n; ++r)
+      mass_scaled_(r, c) = 0.5 * (mass_hat_(r, c) + mass_hat_(c, r)) * inverse_sqrt_inertia_[r] * inverse_sqrt_inertia_[c];
+  // M̂ on the band's edge stays there for many steps: then the last step's case comes first.
+  const bool edge_tried = single_edge_last_;
+  single_edge_last_ = edge_tried && project_single_edge();
+  if (single_edge_last_) {
+    ++projection_counts_.single_edge;
+    correct_mass_weights();
+    return;
+  }
   // Gershgorin discs first (O(n²)): every eigenvalue lies in [a_ii − r_i, a_ii + r_i].
   double disc_low = INFINITY, disc_high = -INFINITY;
   for (int i = 0; i < n; ++i) {
@@ -242,7 +246,7 @@ void RbfStructured::project_mass_estimate() {
                        positive_definite_shifted(mass_scaled_, 1, mass_low_) &&
                        positive_definite_shifted(mass_scaled_, -1, -mass_high_));
   if (inside) {
-    // P(M̂) = sym(M̂)
+    mass_projected_ = 0.5 * (mass_hat_ + mass_hat_.transpose());  // P(M̂) = sym(M̂)
     ++projection_counts_.inside;
   } else if (disc_high < mass_low_ || positive_definite_shifted(mass_scaled_, -1, -mass_low_)) {
     mass_projected_ = (mass_low_ * sqrt_inertia_.array().square()).matrix().asDiagonal();
@@ -250,8 +254,9 @@ void RbfStructured::project_mass_estimate() {
   } else if (disc_low > mass_high_ || positive_definite_shifted(mass_scaled_, 1, mass_high_)) {
     mass_projected_ = (mass_high_ * sqrt_inertia_.array().square()).matrix().asDiagonal();
     ++projection_counts_.uniform;
-  } else if (project_single_edge()) {
+  } else if (!edge_tried && project_single_edge()) {
     ++projection_counts_.single_edge;
+    single_edge_last_ = true;
   } else {  // nearest matrix of the band (Frobenius, in the scaled coordinates)
     ++projection_counts_.eigen_solve;
     // Warm start from the last eigenvectors: M̂ moves little per step, so Vᵀ Â V is nearly
@@ -273,26 +278,20 @@ void RbfStructured::project_mass_estimate() {
     mass_work_.noalias() = mass_projected_ * eigenvectors_.transpose();
     mass_projected_.noalias() = sqrt_inertia_.asDiagonal() * mass_work_ * sqrt_inertia_.asDiagonal();
   }
+  correct_mass_weights();
+}
+
+void RbfStructured::correct_mass_weights() {
+  const int n = dof();
   // Minimum-norm weight change that makes the network output the projected M̂ at this q:
   // Ŵ_M[:, c] += h_M Δ_c/‖h_M‖², so the raw estimate cannot wind up outside the band where
-  // the arm is.
-  // ‖w + (Δ/‖h‖²) h‖² = ‖w‖² + 2 (Δ/‖h‖²) wᵀh + Δ²/‖h‖² keeps the column norms, and wᵀh
-  // becomes the projected element.
+  // the arm is. It is part of the adaptation step: adapt() applies it in the same pass as the
+  // gradient step (integrate_weights' extra step; a frozen adaptation leaves the weights alone).
   const double h2 = basis_[kMass].squaredNorm();
-  if (h2 > 1e-12) {
-    WeightSet& set = weight_sets_[kMass];
+  mass_correction_pending_ = h2 > 1e-12;
+  if (mass_correction_pending_)
     for (int k = 0; k < n; ++k)
-      for (int l = 0; l < n; ++l) {
-        const int c = k * n + l;
-        const double delta = mass_projected_(k, l) - mass_hat_(k, l);
-        correction_step_[c] = delta / h2;  // 0 leaves the column's values as they are
-        if (delta == 0) continue;
-        set.column_norm2[c] = std::max(0.0, set.column_norm2[c] + delta * (2 * elements_[kMass][c] + delta) / h2);
-        elements_[kMass][c] += delta;
-      }
-    kernels::rank_one_add(set.weights.data(), static_cast<int>(set.weights.rows()), n * n, basis_[kMass].data(),
-                          correction_step_.data());
-  }
+      for (int l = 0; l < n; ++l) correction_step_[k * n + l] = (mass_projected_(k, l) - mass_hat_(k, l)) / h2;
   mass_hat_ = mass_projected_;
 }
 
@@ -312,7 +311,7 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   }
 
   // Element (k, l) of M̂ and Ĉ is column k n + l of its weight set.
-  for (int p = 0; p < 4; ++p) elements_[p].noalias() = weight_sets_[p].weights.transpose() * basis_[p];
+  compute_elements();
   for (int k = 0; k < n; ++k)
     for (int l = 0; l < n; ++l) mass_hat_(k, l) = elements_[kMass][k * n + l];
   if (project_mass_) project_mass_estimate();
@@ -351,8 +350,10 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   const double s_norm = s.norm();
   // Ŵᵀh of the weights about to be stepped (the column-norm update needs it): estimate()'s,
   // unless the estimator is driven without one in between.
-  if (!elements_fresh_)
-    for (int p = 0; p < 4; ++p) elements_[p].noalias() = weight_sets_[p].weights.transpose() * basis_[p];
+  if (!elements_fresh_) {
+    compute_elements();
+    mass_correction_pending_ = false;  // (no estimate(), no projection)
+  }
   elements_fresh_ = false;
   if (config_.adapt_centres) layers_moved_ = true;
   for (int p = 0; p < 4; ++p) {
@@ -360,21 +361,34 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
       node_gain_[p].noalias() = weight_sets_[p].weights * output_grad_[p];
       layers_[p].output_gradient(input_[p], basis_[p], node_gain_[p], d_centres_[p], d_widths_[p]);
     }
-    integrate_weights(p, basis_[p], output_grad_[p], elements_[p], config_.leakage * s_norm, dt, rate_scale);
+    const bool correct = p == kMass && mass_correction_pending_;
+    integrate_weights(p, basis_[p], output_grad_[p], elements_[p], config_.leakage * s_norm, dt, rate_scale,
+                      correct ? correction_step_.data() : nullptr);
     if (config_.adapt_centres)
       layers_[p].apply_gradient(d_centres_[p], d_widths_[p], config_.centre_rate,
                                 config_.width_rate, dt, config_.width_min, box_low_[p],
                                 box_high_[p]);
   }
+  mass_correction_pending_ = false;
+}
+
+void RbfStructured::compute_elements() {
+  for (int p = 0; p < 4; ++p) {
+    const Eigen::MatrixXd& w = weight_sets_[p].weights;
+    kernels::column_dots(w.data(), static_cast<int>(w.rows()), static_cast<int>(w.cols()), basis_[p].data(),
+                         elements_[p].data());
+  }
 }
 
 void RbfStructured::reset() {
   Estimator::reset();
+  mass_correction_pending_ = false;
   for (int p = 0; p < 4; ++p) layers_[p] = initial_layers_[p];
   layers_moved_ = false;
   elements_fresh_ = false;
   eigenvectors_.setIdentity();  // a reset estimator repeats a fresh one's run
   edge_known_ = false;
+  single_edge_last_ = false;
   projection_counts_ = {};
 }
 

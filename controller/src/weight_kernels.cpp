@@ -1,34 +1,192 @@
 #include "weight_kernels.hpp"
 
+#include <cmath>
 #include <cstddef>
 
 // An AVX2 clone beside the baseline ISA, chosen at load time (GCC on x86-64; elsewhere one plain
 // function). "avx2" does not enable FMA, and this file is compiled with -ffp-contract=off anyway.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define ADAPTARM_ELEMENTWISE_CLONES __attribute__((target_clones("avx2", "default")))
+#define ADAPTARM_INLINE inline __attribute__((always_inline))  // compiled into each clone
 #else
 #define ADAPTARM_ELEMENTWISE_CLONES
+#define ADAPTARM_INLINE inline
 #endif
 
 namespace adaptarm::controller::kernels {
 
-ADAPTARM_ELEMENTWISE_CLONES
-void rank_one_step(double* w, int rows, int cols, const double* h, const double* step, const double* shrink) {
-  for (int c = 0; c < cols; ++c) {
-    double* __restrict column = w + static_cast<std::ptrdiff_t>(c) * rows;
-    const double* __restrict basis = h;
-    const double a = step[c], b = shrink[c];
-    for (int j = 0; j < rows; ++j) column[j] = (column[j] + a * basis[j]) * b;
+namespace {
+// Four doubles as one value (GCC/Clang vector extension): one AVX2 register in the avx2 clone,
+// two SSE2 registers in the baseline one; every operation is elementwise, so both give the same
+// bits. Loaded and stored unaligned, and may alias double.
+typedef double Vec4 __attribute__((vector_size(32), aligned(8), may_alias));
+
+constexpr int kLanes = 8;  // partial sums per column: two Vec4
+constexpr int kBlock = 4;  // columns per pass: independent chains, each load of h serves all four
+
+ADAPTARM_INLINE Vec4 load(const double* p) { return *reinterpret_cast<const Vec4*>(p); }
+ADAPTARM_INLINE void store(double* p, Vec4 v) { *reinterpret_cast<Vec4*>(p) = v; }
+ADAPTARM_INLINE Vec4 splat(double x) { return Vec4{x, x, x, x}; }
+
+// The fixed combination of a column's eight partial sums (lanes 0–3 in lo, 4–7 in hi).
+ADAPTARM_INLINE double combine(Vec4 lo, Vec4 hi) {
+  const Vec4 pair = lo + hi;  // lanes l and l + 4
+  return (pair[0] + pair[2]) + (pair[1] + pair[3]);
+}
+
+// Which row goes into which partial sum: rows 8g … 8g + 7 of the full groups into lanes 0 … 7;
+// the r = rows mod 8 rows after them into lanes 8 − r … 7, read as the column's last eight rows
+// with the first 8 − r lanes masked (rows ≥ 8: no copy, no read past the column).
+struct Rows {
+  int full = 0, rest = 0, last = 0;  // rows in full groups, rows after them, first of the last eight
+  Vec4 keep_lo, keep_hi;             // 1 in the lanes of the last eight that are rest rows, else 0
+  Vec4 h_lo, h_hi;                   // h of the last eight rows × keep
+  Rows(int rows, const double* h) : full(rows / kLanes * kLanes), rest(rows % kLanes), last(rows - kLanes) {
+    for (int l = 0; l < 4; ++l) {
+      keep_lo[l] = l >= kLanes - rest ? 1.0 : 0.0;
+      keep_hi[l] = l + 4 >= kLanes - rest ? 1.0 : 0.0;
+      h_lo[l] = keep_lo[l] != 0 ? h[last + l] : 0.0;
+      h_hi[l] = keep_hi[l] != 0 ? h[last + l + 4] : 0.0;
+    }
   }
+};
+
+template <int Columns>
+ADAPTARM_INLINE void dots_block(const double* w, int rows, const double* h, const Rows& r, double* out) {
+  Vec4 lo[Columns], hi[Columns];
+  for (int q = 0; q < Columns; ++q) lo[q] = hi[q] = splat(0);
+  const int full = r.full;
+  for (int j = 0; j < full; j += kLanes) {
+    const Vec4 h_lo = load(h + j), h_hi = load(h + j + 4);
+    for (int q = 0; q < Columns; ++q) {
+      lo[q] += load(w + q * rows + j) * h_lo;
+      hi[q] += load(w + q * rows + j + 4) * h_hi;
+    }
+  }
+  if (r.rest > 0)
+    for (int q = 0; q < Columns; ++q) {  // masked lanes add w·0 = ±0: the sums do not change
+      lo[q] += load(w + q * rows + r.last) * r.h_lo;
+      hi[q] += load(w + q * rows + r.last + 4) * r.h_hi;
+    }
+  for (int q = 0; q < Columns; ++q) out[q] = combine(lo[q], hi[q]);
+}
+
+// w[:, c] ← (w[:, c] + a_c h)·b_c on `Columns` columns. Elementwise: the rest rows run scalar
+// (a masked vector over the last eight would load what the group before just stored, a
+// store-forwarding stall).
+template <int Columns>
+ADAPTARM_INLINE void step_block(double* __restrict w, int rows, const double* __restrict h, int full,
+                                const double* step, const double* scale) {
+  Vec4 a[Columns], b[Columns];
+  for (int q = 0; q < Columns; ++q) a[q] = splat(step[q]), b[q] = splat(scale[q]);
+  for (int j = 0; j < full; j += kLanes) {
+    const Vec4 h_lo = load(h + j), h_hi = load(h + j + 4);
+    for (int q = 0; q < Columns; ++q) {
+      double* x = w + q * rows + j;
+      const Vec4 u_lo = (load(x) + a[q] * h_lo) * b[q], u_hi = (load(x + 4) + a[q] * h_hi) * b[q];
+      store(x, u_lo);
+      store(x + 4, u_hi);
+    }
+  }
+  for (int j = full; j < rows; ++j)
+    for (int q = 0; q < Columns; ++q) w[q * rows + j] = (w[q * rows + j] + a[q][0] * h[j]) * b[q][0];
+}
+
+template <int Columns>
+ADAPTARM_INLINE void squared_norms_block(const double* w, int rows, const Rows& r, double* out) {
+  Vec4 lo[Columns], hi[Columns];
+  for (int q = 0; q < Columns; ++q) lo[q] = hi[q] = splat(0);
+  const int full = r.full;
+  for (int j = 0; j < full; j += kLanes)
+    for (int q = 0; q < Columns; ++q) {
+      const Vec4 x_lo = load(w + q * rows + j), x_hi = load(w + q * rows + j + 4);
+      lo[q] += x_lo * x_lo;
+      hi[q] += x_hi * x_hi;
+    }
+  if (r.rest > 0)
+    for (int q = 0; q < Columns; ++q) {
+      const Vec4 x_lo = load(w + q * rows + r.last) * r.keep_lo;  // x·0 = ±0 squares to 0
+      const Vec4 x_hi = load(w + q * rows + r.last + 4) * r.keep_hi;
+      lo[q] += x_lo * x_lo;
+      hi[q] += x_hi * x_hi;
+    }
+  for (int q = 0; q < Columns; ++q) out[q] = combine(lo[q], hi[q]);
+}
+
+// Fewer than eight rows (small arms' layers): the same lanes (row j into lane 8 − rows + j), scalar.
+inline double short_dot(const double* x, const double* y, int rows) {
+  alignas(32) double lanes[kLanes] = {};
+  for (int j = 0; j < rows; ++j) lanes[kLanes - rows + j] += x[j] * y[j];
+  return combine(load(lanes), load(lanes + 4));
+}
+}  // namespace
+
+ADAPTARM_ELEMENTWISE_CLONES
+void column_dots(const double* w, int rows, int cols, const double* h, double* out) {
+  if (rows < kLanes) {
+    for (int c = 0; c < cols; ++c) out[c] = short_dot(w + static_cast<std::ptrdiff_t>(c) * rows, h, rows);
+    return;
+  }
+  const Rows r(rows, h);
+  int c = 0;
+  for (; c + kBlock <= cols; c += kBlock)
+    dots_block<kBlock>(w + static_cast<std::ptrdiff_t>(c) * rows, rows, h, r, out + c);
+  for (; c < cols; ++c) dots_block<1>(w + static_cast<std::ptrdiff_t>(c) * rows, rows, h, r, out + c);
 }
 
 ADAPTARM_ELEMENTWISE_CLONES
-void rank_one_add(double* w, int rows, int cols, const double* h, const double* step) {
+void rank_one_step(double* w, int rows, int cols, const double* h, const double* step, const double* scale) {
+  const int full = rows / kLanes * kLanes;
+  int c = 0;
+  for (; c + kBlock <= cols; c += kBlock)
+    step_block<kBlock>(w + static_cast<std::ptrdiff_t>(c) * rows, rows, h, full, step + c, scale + c);
+  for (; c < cols; ++c) step_block<1>(w + static_cast<std::ptrdiff_t>(c) * rows, rows, h, full, step + c, scale + c);
+}
+
+ADAPTARM_ELEMENTWISE_CLONES
+void column_squared_norms(const double* w, int rows, int cols, double* out) {
+  if (rows < kLanes) {
+    for (int c = 0; c < cols; ++c) {
+      const double* x = w + static_cast<std::ptrdiff_t>(c) * rows;
+      out[c] = short_dot(x, x, rows);
+    }
+    return;
+  }
+  const Rows r(rows, w);  // (only its row split and masks are used)
+  int c = 0;
+  for (; c + kBlock <= cols; c += kBlock)
+    squared_norms_block<kBlock>(w + static_cast<std::ptrdiff_t>(c) * rows, rows, r, out + c);
+  for (; c < cols; ++c) squared_norms_block<1>(w + static_cast<std::ptrdiff_t>(c) * rows, rows, r, out + c);
+}
+
+ADAPTARM_ELEMENTWISE_CLONES
+void step_coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,
+                       double leak, const double* projection, double basis2, const double* bound, double* norm2,
+                       double* step, double* scale) {
+  double last_gain = NAN, mu = 0, b = 1;
   for (int c = 0; c < cols; ++c) {
-    double* __restrict column = w + static_cast<std::ptrdiff_t>(c) * rows;
-    const double* __restrict basis = h;
-    const double a = step[c];
-    for (int j = 0; j < rows; ++j) column[j] = column[j] + a * basis[j];
+    // Leakage implicit, Ŵ_{k+1} = (Ŵ_k + a h)/(1 + μ leak): a contraction for every μ leak ≥ 0,
+    // where the explicit factor 1 − μ leak flips the weights' sign past 1 and amplifies them.
+    // The gain is per joint (runs of equal columns): one division per run.
+    if (!(gain[c] == last_gain)) {
+      last_gain = gain[c];
+      mu = rate * last_gain;
+      b = 1 / (1 + mu * leak);
+    }
+    const double a = extra ? mu * grad[c] + extra[c] : mu * grad[c];
+    const double n2 = b * b * (norm2[c] + a * (2 * projection[c] + a * basis2));
+    step[c] = a;
+    scale[c] = b;
+    norm2[c] = n2 > 0 ? n2 : 0;
+  }
+  // The ball's rescale where the stepped column leaves it: a few columns, scalar (a vector
+  // square root and division over every column would cost more).
+  for (int c = 0; c < cols; ++c) {
+    const double bound2 = bound[c] * bound[c];
+    if (norm2[c] > bound2) {
+      scale[c] *= bound[c] / std::sqrt(norm2[c]);
+      norm2[c] = bound2;
+    }
   }
 }
 

@@ -1,17 +1,34 @@
 #pragma once
 // The adaptive laws' per-weight loops (thousands of weights at 7 joints: the step's bulk), as
 // plain contiguous loops the compiler vectorises. Each output element is one fixed sequence of
-// IEEE operations — no reductions, no FMA contraction (-ffp-contract=off on weight_kernels.cpp)
-// — so the AVX2 clone the CPU may pick gives bit-identical results to the baseline (SSE2) one:
-// a lockstep run on one machine equals its sim on another.
+// IEEE operations — no reassociated reductions, no FMA contraction (-ffp-contract=off on
+// weight_kernels.cpp) — so the AVX2 clone the CPU may pick gives bit-identical results to the
+// baseline (SSE2) one: a lockstep run on one machine equals its sim on another.
+//
+// Matrices are column-major rows × cols (Eigen's default), one column per network output.
 
 namespace adaptarm::controller::kernels {
 
-/// w[:, c] ← (w[:, c] + step[c]·h)·shrink[c] for every column c < cols of the column-major
-/// rows × cols matrix w (h: rows): the laws' gradient step with implicit leakage.
-void rank_one_step(double* w, int rows, int cols, const double* h, const double* step, const double* shrink);
+/// out[c] = w[:, c]ᵀh for every column c < cols. Each sum runs in one fixed order — eight
+/// partial sums over j mod 8, then a fixed pairwise combination — whatever the vector width.
+void column_dots(const double* w, int rows, int cols, const double* h, double* out);
 
-/// w[:, c] ← w[:, c] + step[c]·h (the projection's minimum-norm weight change).
-void rank_one_add(double* w, int rows, int cols, const double* h, const double* step);
+/// w[:, c] ← (w[:, c] + step[c]·h)·scale[c] for every column c < cols (h: rows): the laws'
+/// gradient step with implicit leakage (and the ball's rescale folded into scale).
+void rank_one_step(double* w, int rows, int cols, const double* h, const double* step, const double* scale);
+
+/// out[c] = ‖w[:, c]‖², each sum in column_dots' order.
+void column_squared_norms(const double* w, int rows, int cols, double* out);
+
+/// The per-column coefficients of one step of the laws (the O(columns) part, vectorised across
+/// columns). With μ_c = rate·gain[c], a_c = μ_c·grad[c] + extra[c] (extra may be null) and the
+/// implicit leakage b_c = 1/(1 + μ_c·leak), the stepped column b(w + a h) has the squared norm
+/// n_c = b²(‖w‖² + a(2 wᵀh + a‖h‖²)) — from norm2[c] = ‖w‖², projection[c] = wᵀh and
+/// basis2 = ‖h‖², without a pass over w. Where n_c exceeds bound[c]², the ball's rescale
+/// bound/√n_c joins the leakage. Writes step[c] = a_c, scale[c] = b_c·(rescale) and
+/// norm2[c] = the stepped column's squared norm (bound² where rescaled).
+void step_coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,
+                       double leak, const double* projection, double basis2, const double* bound, double* norm2,
+                       double* step, double* scale);
 
 }  // namespace adaptarm::controller::kernels

@@ -97,10 +97,12 @@ class Estimator {
   /// the step (what estimate() computed; it keeps column_norm2 without a pass over Ŵ).
   /// leak = k ‖s‖ (e-modification) or σ (σ-modification).
   /// `rate_scale` multiplies Φ this step (the normalised gradient's 1/(1 + γN)); column c uses
-  /// Φ μ_c; columns are then projected onto ‖Ŵ[:, c]‖ ≤ column_bound_c.
+  /// Φ μ_c; columns are then projected onto ‖Ŵ[:, c]‖ ≤ column_bound_c (to ≲ 1e-12 relative:
+  /// the ball test uses the kept norm). `extra_step` (outputs, or null) adds extra_step_c·basis
+  /// to column c before the leakage, in the same pass (the M̂ projection's weight correction).
   void integrate_weights(int index, const Eigen::VectorXd& basis, const Eigen::VectorXd& grad,
                          const Eigen::VectorXd& projection, double leak, double dt,
-                         double rate_scale = 1.0);
+                         double rate_scale = 1.0, const double* extra_step = nullptr);
   /// Ŵ̇[:, i] = Φ μ_i (basis[:, i] s_i − leak Ŵ[:, i]), integrated as integrate_weights: one
   /// network per joint i.
   void integrate_joint_weights(int index, const Eigen::MatrixXd& basis, const Eigen::VectorXd& s,
@@ -116,7 +118,8 @@ class Estimator {
 
  private:
   int dof_;
-  Eigen::VectorXd column_step_, column_shrink_;  // integrate_weights(): per column dt Φ μ_c g_c, 1/(1 + dt Φ μ_c leak)
+  // integrate_weights(): per column the step along the basis and the factor after it (leakage, ball).
+  Eigen::VectorXd column_step_, column_scale_;
 };
 
 }  // namespace adaptarm::controller

@@ -3,8 +3,7 @@
 /// The estimators: RBF structured (default), RBF global, adaptive fuzzy, wavelet network,
 /// none (PD + robust) and the exact model (computed torque). Laws: docs/control-law.md.
 
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
+#include <Eigen/Core>
 #include <memory>
 
 #include "adaptarm/controller/basis.hpp"
@@ -65,7 +64,9 @@ class RbfStructured final : public Estimator {
 
  private:
   void project_mass_estimate();
+  void compute_elements();  // elements_[p] = Ŵ_pᵀ h_p, every part
   bool project_single_edge();
+  void correct_mass_weights();  // the weight change that makes Ŵ_Mᵀh_M the projected M̂; M̂ ← it
   bool positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift);
 
   RbfStructuredConfig config_;
@@ -74,16 +75,16 @@ class RbfStructured final : public Estimator {
   double mass_low_ = 0, mass_high_ = 0;
   Eigen::VectorXd inverse_sqrt_inertia_, sqrt_inertia_;
   Eigen::MatrixXd mass_work_, mass_scaled_, mass_projected_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::MatrixXd eigenvectors_;  // of the last eigen-solve: the next one's warm start
   Eigen::VectorXd eigenvalues_;
   // The eigenvector of the one eigenvalue the last projection clamped (edge_known_): the start
   // of the next projection's Rayleigh quotient iteration.
   Eigen::VectorXd edge_vector_, edge_work_;
   bool edge_known_ = false;
+  bool single_edge_last_ = false;  // the last projection was project_single_edge()'s: try it first
   ProjectionCounts projection_counts_;
   Eigen::VectorXd correction_step_;  // n²: the projection's weight change per M̂ column, Δ_c/‖h_M‖²
+  bool mass_correction_pending_ = false;  // correction_step_ is this step's, for adapt() to apply
   GaussianLayer layers_[4];
   GaussianLayer initial_layers_[4];
   Eigen::VectorXd box_low_[4], box_high_[4];
@@ -92,7 +93,7 @@ class RbfStructured final : public Estimator {
   Eigen::MatrixXd d_centres_[4];
   Eigen::MatrixXd mass_hat_, coriolis_hat_;
   Eigen::VectorXd gravity_hat_, friction_hat_;
-  Eigen::VectorXd elements_[4];  // Ŵ_pᵀ h_p (M̂'s after the projection)
+  Eigen::VectorXd elements_[4];  // Ŵ_pᵀ h_p of the raw weights (M̂'s before the projection)
   bool elements_fresh_ = false;  // elements_ are of the current weights and basis
   // Part p's basis is basis_[source].segment(node_offset, m_p) while no layer has moved.
   struct SharedBasis { int source = -1, node_offset = 0; };
