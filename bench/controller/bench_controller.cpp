@@ -5,6 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <vector>
+
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/plant/two_link_paper_arm.hpp"
 #include "adaptarm/plant/urdf_arm.hpp"
@@ -22,17 +25,31 @@ void step_loop(benchmark::State& state, const std::string& type, int n) {
   config.type = type;
   config = resolve_for_arm(config, *arm, &friction, 1e-3);
   auto controller = make_controller(config, n, arm, &friction);
+  // The reference is an input of the step (the node evaluates it): one period of the paper's
+  // sine (ω = 1 rad/s, 6283 steps) is computed before the loop; its own cost is the reference_* rows.
+  const SineTrajectory reference = SineTrajectory::paper(n);
+  std::vector<Reference> refs(static_cast<std::size_t>(std::round(2 * M_PI / 1e-3)));
+  for (std::size_t k = 0; k < refs.size(); ++k) reference.evaluate(1e-3 * static_cast<double>(k), refs[k]);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), qd = Eigen::VectorXd::Zero(n), tau(n);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const double t = 1e-3 * static_cast<double>(k);
+    controller->step(t, q, qd, refs[k % refs.size()], 1e-3, tau);
+    q += 1e-3 * qd;  // keep the inputs moving so nothing is hoisted out of the loop
+    qd = 0.9 * qd + 0.01 * tau.cwiseMin(1).cwiseMax(-1);
+    ++k;
+    benchmark::DoNotOptimize(tau.data());
+  }
+}
+
+void reference_loop(benchmark::State& state, int n) {
   const SineTrajectory reference = SineTrajectory::paper(n);
   Reference ref;
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), qd = Eigen::VectorXd::Zero(n), tau(n);
   double t = 0;
   for (auto _ : state) {
     reference.evaluate(t, ref);
-    controller->step(t, q, qd, ref, 1e-3, tau);
-    q += 1e-3 * qd;  // keep the inputs moving so nothing is hoisted out of the loop
-    qd = 0.9 * qd + 0.01 * tau.cwiseMin(1).cwiseMax(-1);
     t += 1e-3;
-    benchmark::DoNotOptimize(tau.data());
+    benchmark::DoNotOptimize(ref.qdd.data());
   }
 }
 }  // namespace
@@ -44,5 +61,7 @@ BENCHMARK_CAPTURE(step_loop, adaptive_fuzzy_2link, std::string("adaptive_fuzzy")
 BENCHMARK_CAPTURE(step_loop, wavelet_2link, std::string("wavelet"), 2);
 BENCHMARK_CAPTURE(step_loop, pd_robust_2link, std::string("pd_robust"), 2);
 BENCHMARK_CAPTURE(step_loop, computed_torque_2link, std::string("computed_torque"), 2);
+BENCHMARK_CAPTURE(reference_loop, reference_2link, 2);
+BENCHMARK_CAPTURE(reference_loop, reference_7link, 7);
 
 BENCHMARK_MAIN();

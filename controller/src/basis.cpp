@@ -109,6 +109,7 @@ void GaussianLayer::set_centres(const Eigen::MatrixXd& centres) {
     detail::fail("gaussian.centres.shape", std::to_string(centres.rows()) + "x" + std::to_string(centres.cols()), "must keep the layer shape");
   detail::require_finite("gaussian.centres", centres);
   centres_ = centres;
+  find_runs();
 }
 
 void GaussianLayer::set_widths(const Eigen::VectorXd& widths) {
@@ -118,6 +119,38 @@ void GaussianLayer::set_widths(const Eigen::VectorXd& widths) {
     detail::require_positive("gaussian.widths[" + std::to_string(j) + "]", widths[j]);
   widths_ = widths;
   exponent_scale_ = (-0.5 * widths_.array().square().inverse()).matrix();
+  find_runs();
+}
+
+void GaussianLayer::find_runs() {
+  runs_.clear();
+  run_factors_.assign(static_cast<std::size_t>(nodes()), 1.0);
+  if (widths_.size() != nodes() || axes_.size() != nodes()) return;  // (construction in progress)
+  constexpr int kMinRun = 3;  // shorter runs save no exponential
+  for (int j = 0; j < nodes();) {
+    const int a = axes_[j];
+    if (a < 0) break;
+    int end = j + 1;
+    const double spacing = end < nodes() ? centres_(a, end) - centres_(a, j) : 0;
+    while (end < nodes() && axes_[end] == a && widths_[end] == widths_[j] && spacing > 0 &&
+           centres_(a, end) - centres_(a, end - 1) == spacing)
+      ++end;
+    if (end - j < kMinRun) break;
+    Run run;
+    run.first = j;
+    run.count = end - j;
+    run.axis = a;
+    run.origin = centres_(a, j);
+    run.inverse_width = 1 / widths_[j];
+    run.spacing = spacing / widths_[j];
+    for (int l = 1; l < run.count; ++l)
+      run_factors_[static_cast<std::size_t>(j + l)] = std::exp(-0.5 * (2 * l - 1) * run.spacing * run.spacing);
+    runs_.push_back(run);
+    j = end;
+  }
+  int covered = 0;
+  for (const Run& run : runs_) covered += run.count;
+  if (covered != nodes()) runs_.clear();
 }
 
 int GaussianLayer::slice_of(const GaussianLayer& other, int input_offset) const {
@@ -139,6 +172,37 @@ int GaussianLayer::slice_of(const GaussianLayer& other, int input_offset) const 
 
 void GaussianLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const {
   h.resize(nodes());
+  if (!runs_.empty()) {
+    // The two exponents of run r in h[2r], h[2r + 1] (a run has ≥ 3 nodes, so run r starts at
+    // node ≥ 3r and filling the runs from the last one back never overwrites an unread exponent).
+    const auto runs = static_cast<Eigen::Index>(runs_.size());
+    for (Eigen::Index r = 0; r < runs; ++r) {
+      const Run& run = runs_[static_cast<std::size_t>(r)];
+      const double u = (x[run.axis] - run.origin) * run.inverse_width;
+      h[2 * r] = -0.5 * u * u;
+      h[2 * r + 1] = u * run.spacing;
+    }
+    h.head(2 * runs) = h.head(2 * runs).array().exp();
+    for (Eigen::Index r = runs - 1; r >= 0; --r) {
+      const Run& run = runs_[static_cast<std::size_t>(r)];
+      double value = h[2 * r];
+      const double ratio = h[2 * r + 1];
+      if (!(value > 1e-300 && ratio < 1e300)) {  // far out on the axis: node by node, no 0·∞
+        for (int l = 0; l < run.count; ++l) {
+          const int j = run.first + l;
+          const double d = x[run.axis] - centres_(run.axis, j);
+          h[j] = std::exp(d * d * exponent_scale_[j]);
+        }
+        continue;
+      }
+      h[run.first] = value;
+      for (int l = 1; l < run.count; ++l) {  // (ratio·factor off the chain: one multiply per node on it)
+        value *= ratio * run_factors_[static_cast<std::size_t>(run.first + l)];
+        h[run.first + l] = value;
+      }
+    }
+    return;
+  }
   for (int j = 0; j < nodes(); ++j) {
     const int a = axes_[j];
     const double d = a >= 0 ? x[a] - centres_(a, j) : 0;
@@ -177,6 +241,7 @@ void GaussianLayer::apply_gradient(const Eigen::MatrixXd& d_centres,
     centres_.col(j) = centres_.col(j).cwiseMax(box_low).cwiseMin(box_high);
   }
   exponent_scale_ = (-0.5 * widths_.array().square().inverse()).matrix();
+  find_runs();  // moved centres are (almost surely) no longer equally spaced
 }
 
 // ---------------------------------------------------------------------------------------------

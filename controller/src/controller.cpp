@@ -98,9 +98,13 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   telemetry_.f_hat = f_hat_;
   telemetry_.robust = robust_;
   telemetry_.tau = tau_;
-  if (lyapunov_model_) lyapunov_model_->mass_matrix(*lyapunov_data_, q, mass_);
-  mass_times_s_.noalias() = mass_ * signals_.s;
-  telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(mass_times_s_);
+  if (lyapunov_model_) {
+    lyapunov_model_->mass_matrix(*lyapunov_data_, q, mass_);
+    mass_times_s_.noalias() = mass_ * signals_.s;
+    telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(mass_times_s_);
+  } else {
+    telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(signals_.s);  // M = I
+  }
   telemetry_.lyapunov_weights = estimator_->weight_lyapunov();
   telemetry_.lyapunov = telemetry_.lyapunov_tracking + telemetry_.lyapunov_weights;
   for (int i = 0; i < estimator_->weight_set_count(); ++i)

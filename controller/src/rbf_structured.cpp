@@ -226,6 +226,11 @@ void RbfStructured::project_mass_estimate() {
   for (int c = 0; c < n; ++c)
     for (int r = 0; r < n; ++r)
       mass_scaled_(r, c) = 0.5 * (mass_hat_(r, c) + mass_hat_(c, r)) * inverse_sqrt_inertia_[r] * inverse_sqrt_inertia_[c];
+  if (n == 2) {
+    project_two_by_two();
+    correct_mass_weights();
+    return;
+  }
   // M̂ on the band's edge stays there for many steps: then the last step's case comes first.
   const bool edge_tried = single_edge_last_;
   single_edge_last_ = edge_tried && project_single_edge();
@@ -281,6 +286,34 @@ void RbfStructured::project_mass_estimate() {
   correct_mass_weights();
 }
 
+// Two joints: the eigen-decomposition of Â = [[a, b], [b, c]] in closed form (one Jacobi
+// rotation, the solve's own formulas), cheaper than the Cholesky tests that would avoid it.
+void RbfStructured::project_two_by_two() {
+  const double a = mass_scaled_(0, 0), b = mass_scaled_(1, 0), c = mass_scaled_(1, 1);
+  double t = 0;  // tan of the rotation that diagonalises Â (0: already diagonal)
+  if (b != 0) {
+    const double theta = (c - a) / (2 * b);
+    t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+  }
+  const double cs = 1 / std::sqrt(t * t + 1), sn = t * cs;
+  const double first = a - t * b, second = c + t * b;  // eigenvalues along (cs, −sn) and (sn, cs)
+  const double first_clamped = std::clamp(first, mass_low_, mass_high_);
+  const double second_clamped = std::clamp(second, mass_low_, mass_high_);
+  if (first_clamped == first && second_clamped == second) {
+    mass_projected_ = 0.5 * (mass_hat_ + mass_hat_.transpose());  // P(M̂) = sym(M̂)
+    ++projection_counts_.inside;
+    return;
+  }
+  if (first_clamped == second_clamped) ++projection_counts_.uniform;
+  else ++projection_counts_.eigen_solve;
+  const double p00 = first_clamped * cs * cs + second_clamped * sn * sn;
+  const double p11 = first_clamped * sn * sn + second_clamped * cs * cs;
+  const double p10 = (second_clamped - first_clamped) * cs * sn;
+  mass_projected_(0, 0) = p00 * sqrt_inertia_[0] * sqrt_inertia_[0];
+  mass_projected_(1, 1) = p11 * sqrt_inertia_[1] * sqrt_inertia_[1];
+  mass_projected_(1, 0) = mass_projected_(0, 1) = p10 * sqrt_inertia_[0] * sqrt_inertia_[1];
+}
+
 void RbfStructured::correct_mass_weights() {
   const int n = dof();
   // Minimum-norm weight change that makes the network output the projected M̂ at this q:
@@ -322,8 +355,9 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   elements_fresh_ = true;
 
   f_hat = gravity_hat_ + friction_hat_;
-  f_hat.noalias() += mass_hat_ * signals.qdd_r;
-  f_hat.noalias() += coriolis_hat_ * signals.qd_r;
+  // n × n by n: coefficient-based products (Eigen's gemv call costs more than the arithmetic).
+  f_hat.noalias() += mass_hat_.lazyProduct(signals.qdd_r);
+  f_hat.noalias() += coriolis_hat_.lazyProduct(signals.qd_r);
 }
 
 void RbfStructured::adapt(const FrameSignals& signals, double dt) {

@@ -5,8 +5,10 @@ add_executable(test_controller
   test_controller.cpp
   test_closed_loop.cpp
   test_adaptive_laws.cpp
-  test_parameters.cpp)
-target_include_directories(test_controller PRIVATE ${PROJECT_SOURCE_DIR}/controller/tools)
+  test_parameters.cpp
+  test_weight_kernels.cpp)
+# controller/src: the private weight kernels, tested against their documented definitions.
+target_include_directories(test_controller PRIVATE ${PROJECT_SOURCE_DIR}/controller/tools ${PROJECT_SOURCE_DIR}/controller/src)
 target_link_libraries(test_controller PRIVATE adaptarm::controller adaptarm::plant adaptarm_warnings
   GTest::gtest_main)
 gtest_discover_tests(test_controller DISCOVERY_TIMEOUT 60)

@@ -179,8 +179,11 @@ Eigen::MatrixXd cold_projection(const RbfStructured& estimator, const ArmScales&
 // Adversarial signals: s_k q̈_r,l > 0 (the chatter rectification that drove M̂ up without bound)
 // and random large s, q̈_r, at a gain far above any tuned value. The M̂ used in f̂ must stay
 // symmetric with D^{-1/2} M̂ D^{-1/2} inside the band, and every weight column inside its ball.
-TEST(StructuredProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSignals) {
-  const int n = 3;
+// n = 2 runs the closed-form 2 × 2 projection, n = 3 the Cholesky tests and the eigen-solve.
+class AdversarialProjection : public ::testing::TestWithParam<int> {};
+
+TEST_P(AdversarialProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSignals) {
+  const int n = GetParam();
   const ArmScales arm = synthetic_arm(n);
   RbfStructuredConfig config;
   config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 1e6;
@@ -233,6 +236,8 @@ TEST(StructuredProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSignals
   EXPECT_GT(worst_high, 0.9 * high);
 }
 
+INSTANTIATE_TEST_SUITE_P(Joints, AdversarialProjection, ::testing::Values(2, 3));
+
 // M̂ held on the band's lower edge: from mid-band, s = −q̈_r/4 with a slowly turning q̈_r pushes
 // M̂ down along q̈_r step after step, so the projection clamps nearly the same direction again
 // and again — the case the Rayleigh-quotient shortcut serves instead of the eigen-solve. Every
@@ -272,6 +277,38 @@ TEST(StructuredProjection, SingleEdgeShortcutEqualsTheEigenSolve) {
   EXPECT_EQ(counts.inside + counts.uniform + counts.single_edge + counts.eigen_solve, 3000);
   EXPECT_GT(counts.single_edge, 1000);
   EXPECT_GT(counts.eigen_solve, 0);
+}
+
+// The projection's weight change is part of the adaptation step: estimate() alone (a frozen
+// adaptation) leaves the weights as they are, and the next adapt() — here with s = 0, so no
+// gradient and no leakage — makes the raw network output the projected M̂ at that q.
+TEST(StructuredProjection, WeightCorrectionComesWithTheAdaptationStep) {
+  const int n = 3;
+  const ArmScales arm = synthetic_arm(n);
+  RbfStructuredConfig config;
+  config.leakage = 0;
+  RbfStructured estimator(n, config, arm);
+  FrameSignals signals(n);
+  signals.q << 0.3, -0.2, 0.5;
+  Eigen::VectorXd h;
+  estimator.layer(RbfStructured::kMass).evaluate(signals.q.cwiseQuotient(arm.position_range), h);
+  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), n * n);
+  for (int k = 0; k < n; ++k)  // M̂ = 3·high·D: every eigenvalue above the band
+    mass_weights.col(k * n + k) = h * (3 * estimator.mass_band_high() * arm.lightest_inertia[k] / h.squaredNorm());
+  estimator.set_weights(RbfStructured::kMass, mass_weights);
+  Eigen::VectorXd f_hat(n);
+  for (int k = 0; k < 3; ++k) estimator.estimate(signals, f_hat);
+  EXPECT_EQ(estimator.weight_set(RbfStructured::kMass).weights, mass_weights) << "estimate() alone moved the weights";
+  const Eigen::MatrixXd projected = estimator.mass_estimate();
+  EXPECT_LT((projected - cold_projection(estimator, arm, signals.q)).norm(), 1e-12 * projected.norm());
+  ASSERT_GT((projected - 3 * estimator.mass_band_high() * Eigen::MatrixXd(arm.lightest_inertia.asDiagonal())).norm(),
+            0.1 * projected.norm()) << "the case must clamp";
+  signals.s.setZero();
+  signals.s_adapt.setZero();
+  estimator.adapt(signals, 1e-3);
+  const Eigen::VectorXd raw = estimator.weight_set(RbfStructured::kMass).weights.transpose() * h;
+  for (int k = 0; k < n; ++k)
+    for (int l = 0; l < n; ++l) EXPECT_NEAR(raw[k * n + l], projected(k, l), 1e-12 * projected.norm()) << k << l;
 }
 
 // The column norms the laws keep incrementally (ball test, telemetry ‖Ŵ‖ and V) follow the

@@ -153,3 +153,33 @@ TEST(AdaptiveFuzzy, NormalisedBasisSumsToOne) {
     }
   }
 }
+
+// The per-input layouts evaluate by runs (two exponentials per input, the rest by products);
+// each unit must still equal paper eq 1 node by node, also far out on an axis where the
+// recurrence would form 0·∞ and falls back to the direct formula.
+TEST(GaussianLayer, PerInputRunsEqualTheDirectFormula) {
+  for (const auto& [levels, width] : {std::pair{std::vector<double>{-1.0, -0.5, 0.0, 0.5, 1.0}, 0.5},
+                                      std::pair{std::vector<double>{-1.0, 0.0, 1.0}, 0.7}}) {
+    CentreLayout layout{CentreLayout::Kind::PerInput, levels, {}, {width}};
+    const int inputs = 7;
+    Eigen::MatrixXd centres = build_centres(layout, inputs, "layer");
+    const int m = static_cast<int>(centres.cols());
+    const GaussianLayer layer(centres, build_widths(layout, m, "layer"), build_axes(layout, inputs, m));
+    ASSERT_TRUE(layer.evaluates_by_runs());
+    Eigen::VectorXd x(inputs), h;
+    x << -1.3, -0.2, 0.05, 0.7, 2.5, 40.0, -1e6;  // the last two: far out (0·∞ without the fallback)
+    layer.evaluate(x, h);
+    for (int j = 0; j < m; ++j) {
+      const int axis = j / static_cast<int>(levels.size());
+      const double d = x[axis] - centres(axis, j);
+      const double expected = std::exp(-d * d / (2 * width * width));
+      ASSERT_TRUE(std::isfinite(h[j])) << j;
+      EXPECT_NEAR(h[j], expected, 1e-14 * expected + 1e-300) << "node " << j;
+    }
+  }
+  // Unequal spacing or mixed widths: no runs, the direct formula.
+  CentreLayout uneven{CentreLayout::Kind::PerInput, {-1.0, 0.0, 0.5}, {}, {0.5}};
+  const Eigen::MatrixXd centres = build_centres(uneven, 2, "layer");
+  EXPECT_FALSE(GaussianLayer(centres, build_widths(uneven, 6, "layer"), build_axes(uneven, 2, 6)).evaluates_by_runs());
+  EXPECT_FALSE(sample_layer().evaluates_by_runs());
+}

@@ -68,6 +68,9 @@ class GaussianLayer {
 
   /// h (size m) at x (size D). No allocation when h already has size m.
   void evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const;
+  /// Whether evaluate() uses the per-input recurrence (every node in a run of ≥ 3 equally
+  /// spaced levels on one axis with one width: the per-input layouts).
+  bool evaluates_by_runs() const { return !runs_.empty(); }
 
   /// Gradient of y = aᵀh(x) with respect to the centres and widths, given h = h(x):
   /// ∂y/∂c_j = a_j h_j (x − c_j)/d_j²  (D × m),   ∂y/∂d_j = a_j h_j ‖x − c_j‖²/d_j³  (m).
@@ -89,6 +92,16 @@ class GaussianLayer {
   Eigen::VectorXd widths_;   // m
   Eigen::VectorXd exponent_scale_;  // m, −1/(2 d_j²)
   Eigen::VectorXi axes_;     // m, −1 = full distance
+  // Runs of per-input nodes on one axis, levels c_0 + lΔ, one width d: along a run
+  // h_l = h_{l−1}·e^{uδ}·e^{−(2l−1)δ²/2} with u = (x_a − c_0)/d, δ = Δ/d — two exponentials per
+  // run instead of one per node. Empty unless every node is in a run (then evaluate() uses them).
+  struct Run {
+    int first = 0, count = 0, axis = 0;
+    double origin = 0, inverse_width = 0, spacing = 0;  // c_0, 1/d, δ
+  };
+  std::vector<Run> runs_;
+  std::vector<double> run_factors_;  // per node: e^{−(2l−1)δ²/2} (l ≥ 1; 1 at l = 0)
+  void find_runs();
 };
 
 /// Mexican hat φ(z) = (1 − z²) e^{−z²/2} and its derivative φ'(z) = (z³ − 3z) e^{−z²/2}.

@@ -66,6 +66,7 @@ class RbfStructured final : public Estimator {
   void project_mass_estimate();
   void compute_elements();  // elements_[p] = Ŵ_pᵀ h_p, every part
   bool project_single_edge();
+  void project_two_by_two();
   void correct_mass_weights();  // the weight change that makes Ŵ_Mᵀh_M the projected M̂; M̂ ← it
   bool positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift);
 
