@@ -54,7 +54,7 @@ double Estimator::weight_lyapunov() const {
   for (const auto& set : weight_sets_) {
     if (!(set.gain > 0)) continue;
     if (set.reference_is_zero) {
-      total += set.column_norm2.cwiseQuotient(set.column_gain).sum() / set.gain;
+      total += set.column_norm2.dot(set.column_gain_inverse) / set.gain;
       continue;
     }
     for (Eigen::Index c = 0; c < set.weights.cols(); ++c)
@@ -75,7 +75,7 @@ int Estimator::add_weight_set(std::string name, int nodes, int outputs, double i
   set.weights = set.initial;
   set.reference = Eigen::MatrixXd::Zero(nodes, outputs);
   set.gain = gain;
-  set.column_gain = Eigen::VectorXd::Ones(outputs);
+  set.column_gain = set.column_gain_inverse = Eigen::VectorXd::Ones(outputs);
   set.column_bound = Eigen::VectorXd::Constant(outputs, INFINITY);
   refresh_norms(set);
   weight_sets_.push_back(std::move(set));
@@ -92,6 +92,7 @@ void Estimator::set_row_gains(int index, const Eigen::VectorXd& joint_gain, int 
     const double mu = joint_gain[c / columns_per_joint];
     detail::require_positive(set.name + ".column_gain[" + std::to_string(c) + "]", mu);
     set.column_gain[c] = mu;
+    set.column_gain_inverse[c] = 1 / mu;
   }
 }
 
@@ -109,7 +110,7 @@ void Estimator::bound_columns(WeightSet& set) {
   set.steps_since_refresh = 0;
 }
 
-void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
+void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis, double basis2,
                                   const Eigen::VectorXd& grad, const Eigen::VectorXd& projection,
                                   double leak, double dt, double rate_scale, const double* extra_step) {
   WeightSet& set = weight_sets_[index];
@@ -119,7 +120,7 @@ void Estimator::integrate_weights(int index, const Eigen::VectorXd& basis,
   // Per column: the step, the leakage and (where the kept norm leaves the ball) the rescale onto
   // it, all from O(1) figures; then one pass over the weights.
   kernels::step_coefficients(columns, rate, set.column_gain.data(), grad.data(), extra_step, leak, projection.data(),
-                             basis.squaredNorm(), set.column_bound.data(), set.column_norm2.data(),
+                             basis2, set.column_bound.data(), set.column_norm2.data(),
                              column_step_.data(), column_scale_.data());
   kernels::rank_one_step(set.weights.data(), rows, columns, basis.data(), column_step_.data(), column_scale_.data());
   if (++set.steps_since_refresh < kNormRefreshSteps) return;

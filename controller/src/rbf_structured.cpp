@@ -320,7 +320,7 @@ void RbfStructured::correct_mass_weights() {
   // Ŵ_M[:, c] += h_M Δ_c/‖h_M‖², so the raw estimate cannot wind up outside the band where
   // the arm is. It is part of the adaptation step: adapt() applies it in the same pass as the
   // gradient step (integrate_weights' extra step; a frozen adaptation leaves the weights alone).
-  const double h2 = basis_[kMass].squaredNorm();
+  const double h2 = basis_norm2_[kMass];
   mass_correction_pending_ = h2 > 1e-12;
   if (mass_correction_pending_)
     for (int k = 0; k < n; ++k)
@@ -342,6 +342,7 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
     else
       layers_[p].evaluate(input_[p], basis_[p]);
   }
+  for (int p = 0; p < 4; ++p) basis_norm2_[p] = basis_[p].squaredNorm();
 
   // Element (k, l) of M̂ and Ĉ is column k n + l of its weight set.
   compute_elements();
@@ -376,9 +377,9 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   // Φ μ_k N/(1 + γN) s_k ≤ (Φ/γ) μ_k s_k however large q̈_r gets.
   double rate_scale = 1;
   if (config_.normalisation > 0) {
-    const double regressor = basis_[kMass].squaredNorm() * signals.qdd_r.squaredNorm() +
-                             basis_[kCoriolis].squaredNorm() * signals.qd_r.squaredNorm() +
-                             basis_[kGravity].squaredNorm() + basis_[kFriction].squaredNorm();
+    const double regressor = basis_norm2_[kMass] * signals.qdd_r.squaredNorm() +
+                             basis_norm2_[kCoriolis] * signals.qd_r.squaredNorm() + basis_norm2_[kGravity] +
+                             basis_norm2_[kFriction];
     rate_scale = 1 / (1 + config_.normalisation * regressor);
   }
   const double s_norm = s.norm();
@@ -396,7 +397,7 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
       layers_[p].output_gradient(input_[p], basis_[p], node_gain_[p], d_centres_[p], d_widths_[p]);
     }
     const bool correct = p == kMass && mass_correction_pending_;
-    integrate_weights(p, basis_[p], output_grad_[p], elements_[p], config_.leakage * s_norm, dt, rate_scale,
+    integrate_weights(p, basis_[p], basis_norm2_[p], output_grad_[p], elements_[p], config_.leakage * s_norm, dt, rate_scale,
                       correct ? correction_step_.data() : nullptr);
     if (config_.adapt_centres)
       layers_[p].apply_gradient(d_centres_[p], d_widths_[p], config_.centre_rate,

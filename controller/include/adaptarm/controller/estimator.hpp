@@ -29,6 +29,7 @@ struct WeightSet {
   double gain = 0;            ///< Φ ≥ 0 (0 = frozen)
   /// μ_c > 0 per column: column c adapts with Φ·μ_c (inertia scaling; default 1).
   Eigen::VectorXd column_gain;
+  Eigen::VectorXd column_gain_inverse;  ///< 1/μ_c (the Lyapunov diagnostic's weights)
   /// ‖Ŵ[:, c]‖ ≤ column_bound_c after every step (projection onto the ball; default +inf).
   Eigen::VectorXd column_bound;
   /// ‖Ŵ[:, c]‖² after the last step, kept by the laws (integrate_weights updates it in O(1) per
@@ -100,7 +101,8 @@ class Estimator {
   /// Φ μ_c; columns are then projected onto ‖Ŵ[:, c]‖ ≤ column_bound_c (to ≲ 1e-12 relative:
   /// the ball test uses the kept norm). `extra_step` (outputs, or null) adds extra_step_c·basis
   /// to column c before the leakage, in the same pass (the M̂ projection's weight correction).
-  void integrate_weights(int index, const Eigen::VectorXd& basis, const Eigen::VectorXd& grad,
+  /// `basis2` = ‖basis‖² (the caller has it).
+  void integrate_weights(int index, const Eigen::VectorXd& basis, double basis2, const Eigen::VectorXd& grad,
                          const Eigen::VectorXd& projection, double leak, double dt,
                          double rate_scale = 1.0, const double* extra_step = nullptr);
   /// Ŵ̇[:, i] = Φ μ_i (basis[:, i] s_i − leak Ŵ[:, i]), integrated as integrate_weights: one

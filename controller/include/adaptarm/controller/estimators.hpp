@@ -91,6 +91,7 @@ class RbfStructured final : public Estimator {
   Eigen::VectorXd box_low_[4], box_high_[4];
   // Workspaces (sized at construction).
   Eigen::VectorXd input_[4], basis_[4], output_grad_[4], node_gain_[4], d_widths_[4];
+  double basis_norm2_[4] = {};  // ‖basis_[p]‖², with the basis
   Eigen::MatrixXd d_centres_[4];
   Eigen::MatrixXd mass_hat_, coriolis_hat_;
   Eigen::VectorXd gravity_hat_, friction_hat_;
