@@ -12,6 +12,13 @@ namespace adaptarm::controller {
 namespace {
 constexpr const char* kPartNames[4] = {"mass", "coriolis", "gravity", "friction"};
 
+// tan of the Jacobi rotation that zeroes a_pq of the symmetric [[a_pp, a_pq], [a_pq, a_qq]]
+// (the smaller of the two angles; a_pq ≠ 0).
+double rotation_tangent(double app, double aqq, double apq) {
+  const double theta = (aqq - app) / (2 * apq);
+  return (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+}
+
 // Cyclic Jacobi eigen-decomposition of the symmetric `a`, accumulating the rotations into `v`
 // (identity for a cold start): on return a is diagonal (the eigenvalues) and
 // v_in a_in v_inᵀ = v diag(a) vᵀ. Allocation-free (Eigen's solver allocates inside compute());
@@ -32,8 +39,7 @@ void jacobi_eigen(Eigen::MatrixXd& a, Eigen::MatrixXd& v) {
           a(p, q) = a(q, p) = 0;
           continue;
         }
-        const double theta = (a(q, q) - a(p, p)) / (2 * a(p, q));
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+        const double t = rotation_tangent(a(p, p), a(q, q), a(p, q));
         const double c = 1 / std::sqrt(t * t + 1), s = t * c;
         for (Eigen::Index k = 0; k < n; ++k) {  // a ← a J
           const double akp = a(k, p), akq = a(k, q);
@@ -290,11 +296,7 @@ void RbfStructured::project_mass_estimate() {
 // rotation, the solve's own formulas), cheaper than the Cholesky tests that would avoid it.
 void RbfStructured::project_two_by_two() {
   const double a = mass_scaled_(0, 0), b = mass_scaled_(1, 0), c = mass_scaled_(1, 1);
-  double t = 0;  // tan of the rotation that diagonalises Â (0: already diagonal)
-  if (b != 0) {
-    const double theta = (c - a) / (2 * b);
-    t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
-  }
+  const double t = b != 0 ? rotation_tangent(a, c, b) : 0;  // 0: already diagonal
   const double cs = 1 / std::sqrt(t * t + 1), sn = t * cs;
   const double first = a - t * b, second = c + t * b;  // eigenvalues along (cs, −sn) and (sn, cs)
   const double first_clamped = std::clamp(first, mass_low_, mass_high_);

@@ -9,8 +9,10 @@
 
 namespace adaptarm::controller::kernels {
 
-/// out[c] = w[:, c]ᵀh for every column c < cols. Each sum runs in one fixed order — eight
-/// partial sums over j mod 8, then a fixed pairwise combination — whatever the vector width.
+/// out[c] = w[:, c]ᵀh for every column c < cols. Each sum runs in one fixed order whatever the
+/// vector width: eight partial sums, rows of the full groups of eight into lane j mod 8, the
+/// r = rows mod 8 rows after them into lanes 8 − r … 7 (row j into lane j − rows + 8), each lane
+/// in row order, then ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)).
 void column_dots(const double* w, int rows, int cols, const double* h, double* out);
 
 /// w[:, c] ← (w[:, c] + step[c]·h)·scale[c] for every column c < cols (h: rows): the laws'
@@ -20,8 +22,8 @@ void rank_one_step(double* w, int rows, int cols, const double* h, const double*
 /// out[c] = ‖w[:, c]‖², each sum in column_dots' order.
 void column_squared_norms(const double* w, int rows, int cols, double* out);
 
-/// The per-column coefficients of one step of the laws (the O(columns) part, vectorised across
-/// columns). With μ_c = rate·gain[c], a_c = μ_c·grad[c] + extra[c] (extra may be null) and the
+/// The per-column coefficients of one step of the laws (the O(columns) part; one division per
+/// run of equal gains, a square root and a division only where a column leaves its ball). With μ_c = rate·gain[c], a_c = μ_c·grad[c] + extra[c] (extra may be null) and the
 /// implicit leakage b_c = 1/(1 + μ_c·leak), the stepped column b(w + a h) has the squared norm
 /// n_c = b²(‖w‖² + a(2 wᵀh + a‖h‖²)) — from norm2[c] = ‖w‖², projection[c] = wᵀh and
 /// basis2 = ‖h‖², without a pass over w. Where n_c exceeds bound[c]², the ball's rescale
