@@ -275,8 +275,14 @@ YAML::Node parse_yaml(const std::string& name, Load load) {
 }  // namespace
 
 YAML::Node load_yaml_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": file not found");
-  if (!std::filesystem::is_regular_file(path)) throw ConfigError(path + ": not a regular file");
+  // The non-throwing status(): a path the OS refuses to look up (a name too long, no permission
+  // on a directory, a loop of links) is a ConfigError naming the path and the reason, not a
+  // std::filesystem_error escaping the loader.
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::not_found) throw ConfigError(path + ": file not found");
+  if (error) throw ConfigError(path + ": cannot open: " + error.message());
+  if (status.type() != std::filesystem::file_type::regular) throw ConfigError(path + ": not a regular file");
   return parse_yaml(path, [&] { return YAML::LoadFile(path); });
 }
 

@@ -124,6 +124,15 @@ TEST(ConfigErrors, MissingFileAndSyntaxError) {
   expect_config_error([&] { load_controller_config(g.path(), 2); }, {g.path(), "expected a mapping"});
 }
 
+// Paths the OS refuses to look up are ConfigErrors too (found by fuzz_config: a run file naming a
+// scenario whose file name is longer than NAME_MAX made std::filesystem throw out of the loader).
+TEST(ConfigErrors, PathsTheSystemRefusesNameThePathAndTheReason) {
+  const std::string long_name(300, 's');
+  TempFile run("robot: " + long_name + ".yaml\ncontroller: c.yaml\nscenario: s.yaml\n", "run.yaml");
+  expect_config_error([&] { load_run_config(run.path()); }, {long_name, "cannot open", "too long"});
+  expect_config_error([] { load_controller_config("/tmp", 2); }, {"/tmp", "not a regular file"});
+}
+
 TEST(ConfigErrors, ScenarioSizesAreCheckedAgainstTheArm) {
   TempFile f("name: s\nduration: 1\ninitial: { q: [0.1, 0.2, 0.3] }\n");
   const ScenarioConfig s = load_scenario_config(f.path());  // arm unknown yet: fine

@@ -67,10 +67,16 @@ ExternalProject_Add(adaptarm_fuzzers
   BUILD_ALWAYS ON            # its own dependency tracking decides what to rebuild
   INSTALL_COMMAND ""
   BUILD_BYPRODUCTS ${fuzz_bin}/fuzz_config)
-# A fixed number of seconds per target: enough to replay the seed corpus and explore a little,
-# so a regression in a parser shows up in every ctest run (about 80 s for all four).
+# A reproducible check per target: the seeds, then a fixed count of inputs mutated from a fixed
+# seed (run_fuzz.sh --runs), so a ctest run passes or fails the same way on every machine. The
+# counts take 10-15 s each on the 2-core CI machine. Exploring from random seeds is the soak:
+# tests/fuzz/run_fuzz.sh --seconds N (docs/testing.md).
+set(fuzz_runs_fuzz_config 20000)
+set(fuzz_runs_fuzz_urdf 15000)
+set(fuzz_runs_fuzz_mcap 100000)
+set(fuzz_runs_fuzz_param_request 12000)
 foreach(target ${fuzz_targets})
   add_test(NAME ${target}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --bin-dir ${fuzz_bin} --seconds 20 ${target})
-  set_tests_properties(${target} PROPERTIES TIMEOUT 90 LABELS fuzz RESOURCE_LOCK cpu_heavy)
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --bin-dir ${fuzz_bin} --runs ${fuzz_runs_${target}} ${target})
+  set_tests_properties(${target} PROPERTIES TIMEOUT 120 LABELS fuzz RESOURCE_LOCK cpu_heavy)
 endforeach()

@@ -26,8 +26,12 @@ namespace fs = std::filesystem;
 // file's folder. So each input is written to inputs/ of a scratch folder whose siblings link to
 // the repository's config/ folders: references resolve as in a real file, nothing is written
 // into the repository.
+// The pid keeps parallel runs apart; padded to pid_max's 7 digits, every run's paths have the same
+// length (a reproducible run, run_fuzz.sh --runs, must not depend on how many digits a pid has).
 fs::path scratch_root() {
-  return fs::temp_directory_path() / ("adaptarm_fuzz_config." + std::to_string(::getpid()));
+  char pid[16];
+  std::snprintf(pid, sizeof pid, "%07d", static_cast<int>(::getpid()));
+  return fs::temp_directory_path() / (std::string("adaptarm_fuzz_config.") + pid);
 }
 
 const fs::path& inputs_dir() {
