@@ -7,6 +7,11 @@ namespace {
 
 using nlohmann::json;
 
+// Every outgoing text. Its strings can come from the DDS side (a refusal's reason, a parameter
+// name echoed back), where nothing promises UTF-8: invalid bytes become U+FFFD instead of making
+// dump() throw out of the bridge.
+std::string serialize(const json& message) { return message.dump(-1, ' ', false, json::error_handler_t::replace); }
+
 json parameter_json(const Parameter& p) {
   json j{{"name", p.name}};
   if (p.values.size() == 1) {
@@ -95,12 +100,11 @@ std::string server_info_json(std::string_view name, const std::vector<std::strin
                              const std::vector<std::pair<std::string, std::string>>& metadata) {
   json meta = json::object();
   for (const auto& [k, v] : metadata) meta[k] = v;
-  return json{{"op", "serverInfo"},
-              {"name", name},
-              {"capabilities", capabilities},
-              {"supportedEncodings", json::array()},
-              {"metadata", meta}}
-      .dump();
+  return serialize(json{{"op", "serverInfo"},
+                        {"name", name},
+                        {"capabilities", capabilities},
+                        {"supportedEncodings", json::array()},
+                        {"metadata", meta}});
 }
 
 std::string advertise_json(const std::vector<Channel>& channels) {
@@ -113,11 +117,11 @@ std::string advertise_json(const std::vector<Channel>& channels) {
                     {"schema", c.schema},
                     {"schemaEncoding", c.schema_encoding}});
   }
-  return json{{"op", "advertise"}, {"channels", list}}.dump();
+  return serialize(json{{"op", "advertise"}, {"channels", list}});
 }
 
 std::string status_json(StatusLevel level, std::string_view message) {
-  return json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}.dump();
+  return serialize(json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}});
 }
 
 std::string parameter_values_json(const std::vector<Parameter>& parameters, const std::optional<std::string>& id) {
@@ -125,7 +129,7 @@ std::string parameter_values_json(const std::vector<Parameter>& parameters, cons
   for (const Parameter& p : parameters) list.push_back(parameter_json(p));
   json j{{"op", "parameterValues"}, {"parameters", list}};
   if (id) j["id"] = *id;
-  return j.dump();
+  return serialize(j);
 }
 
 void encode_message_data(std::uint32_t subscription_id, std::uint64_t timestamp_ns, const std::uint8_t* payload,

@@ -11,7 +11,9 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -50,7 +52,51 @@ class CapturingOutputHandler final : public console_bridge::OutputHandler {
   std::string messages_;
 };
 
+// The byte offset of the first byte that is not well-formed UTF-8 (RFC 3629: no overlong forms,
+// no surrogates, nothing above U+10FFFF), or npos.
+std::size_t first_invalid_utf8(const std::string& text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  const auto continuation = [&](std::size_t i) { return i < text.size() && (byte(i) & 0xC0) == 0x80; };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char lead = byte(i);
+    std::size_t length = 1;
+    unsigned char low = 0x80, high = 0xBF;  // the range of the byte after the lead
+    if (lead < 0x80) {
+      length = 1;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      length = 2;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      length = 3;
+      if (lead == 0xE0) low = 0xA0;   // overlong
+      if (lead == 0xED) high = 0x9F;  // surrogates
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      length = 4;
+      if (lead == 0xF0) low = 0x90;   // overlong
+      if (lead == 0xF4) high = 0x8F;  // above U+10FFFF
+    } else {
+      return i;  // a continuation byte, or a lead no valid text has
+    }
+    if (length > 1 && !(i + 1 < text.size() && byte(i + 1) >= low && byte(i + 1) <= high)) return i;
+    for (std::size_t k = 2; k < length; ++k) {
+      if (!continuation(i + k)) return i;
+    }
+    i += length;
+  }
+  return std::string::npos;
+}
+
 urdf::ModelInterfaceSharedPtr parse_model(const std::string& xml, const std::string& source) {
+  // TinyXML (under urdfdom) steps over a multi-byte character by the length its lead byte
+  // announces: a sequence cut short by the end of the text makes it read past the buffer (found
+  // by fuzz_urdf). Well-formed UTF-8 cannot do that, and URDF is UTF-8, so anything else is refused
+  // here, with where it is.
+  if (const std::size_t bad = first_invalid_utf8(xml); bad != std::string::npos) {
+    const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(xml[bad]));
+    fail(source, "line " + std::to_string(line) + ", byte " + std::to_string(bad) + " (" + hex +
+                     "): not UTF-8; a URDF file is read as UTF-8 (convert it, e.g. iconv -t UTF-8)");
+  }
   static std::mutex console_mutex;
   std::lock_guard<std::mutex> lock(console_mutex);
   CapturingOutputHandler capture;

@@ -50,6 +50,16 @@ TEST(Protocol, ParameterValuesUseNumberForOneValueAndArrayForSeveral) {
   EXPECT_FALSE(json::parse(parameter_values_json({}, std::nullopt)).contains("id"));
 }
 
+// Text from the DDS side (a refusal's reason, a parameter name) need not be UTF-8: the message
+// still goes out, as valid JSON, the bad bytes replaced by U+FFFD.
+TEST(Protocol, OutgoingTextThatIsNotUtf8IsSentWithReplacementCharacters) {
+  const json status = json::parse(status_json(StatusLevel::kError, "refused: unknown parameter 'K\xff'"));
+  EXPECT_EQ(status["message"], "refused: unknown parameter 'K\xEF\xBF\xBD'");
+  const json values = json::parse(parameter_values_json({{"controller.\xC0", {1}}}, "id-\xE2"));
+  EXPECT_EQ(values["parameters"][0]["name"], "controller.\xEF\xBF\xBD");
+  EXPECT_EQ(values["id"], "id-\xEF\xBF\xBD");
+}
+
 TEST(Protocol, ParsesTheClientRequests) {
   auto sub = std::get<Subscribe>(parse_client_message(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":1},{"id":5,"channelId":3}]})"));
   ASSERT_EQ(sub.subscriptions.size(), 2u);

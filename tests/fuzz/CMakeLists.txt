@@ -4,7 +4,7 @@
 #  - configured on its own with clang (run_fuzz.sh, or the ExternalProject below): builds the
 #    libraries it needs and the four fuzz_* executables with ASan + UBSan;
 #  - included from tests/CMakeLists.txt in the main build: builds that clang configuration as an
-#    ExternalProject and registers one short ctest run per target (run_fuzz.sh --ctest).
+#    ExternalProject and registers one reproducible ctest check per target (run_fuzz.sh --runs).
 set(fuzz_targets fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request)
 
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
@@ -70,7 +70,7 @@ ExternalProject_Add(adaptarm_fuzzers
 # A reproducible check per target: the seeds, then a fixed count of inputs mutated from a fixed
 # seed (run_fuzz.sh --runs), so a ctest run passes or fails the same way on every machine. The
 # counts take 10-15 s each on the 2-core CI machine. Exploring from random seeds is the soak:
-# tests/fuzz/run_fuzz.sh --seconds N (docs/testing.md).
+# tests/fuzz/run_fuzz.sh --seconds N (docs/design.md).
 set(fuzz_runs_fuzz_config 20000)
 set(fuzz_runs_fuzz_urdf 15000)
 set(fuzz_runs_fuzz_mcap 100000)

@@ -7,9 +7,9 @@
 #   from a fixed seed, address randomisation off (libFuzzer's comparison hints see pointer values)
 #   and a scratch corpus, so every run on any machine executes the same inputs.
 # Without --bin-dir, configures and builds them with clang into build-fuzz/ (at the repository
-# root; -j2). Seeds: tests/fuzz/corpus/<target>/ (read only); crashes/leaks/timeouts go to
-# DIR/artifacts/ (reproduce: DIR/TARGET FILE; add the minimised input to the seeds as
-# regression_<what>).
+# root; -j2). Seeds: tests/fuzz/corpus/<target>/ (read only). Crashes, leaks and timeouts go to
+# DIR/artifacts/, each target's whole output to DIR/artifacts/<target>.log. Reproduce with
+# DIR/TARGET FILE; a fixed finding's input joins the seeds as corpus/<target>/regression_<what>.
 # Exit status: 0 if no target found anything, 1 otherwise.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -62,9 +62,11 @@ for target in "${targets[@]}"; do
   # (a length field trusted before it is checked) is a finding, not an out-of-memory kill.
   if ! "${no_aslr[@]}" "$bin_dir/$target" "${mode[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
         -print_final_stats=1 -artifact_prefix="$bin_dir/artifacts/$target-" \
-        "$corpus" "$here/corpus/$target" 2>&1 | tail -n 40; then
+        "$corpus" "$here/corpus/$target" > "$bin_dir/artifacts/$target.log" 2>&1; then
     failed+=("$target")
   fi
+  # The report's end here; the whole of it (a sanitizer's stack is long) stays in $target.log.
+  grep -v -e '^#[0-9]' -e 'NEW_FUNC' "$bin_dir/artifacts/$target.log" | tail -n 60
   [[ -z $runs ]] || rm -rf "$corpus"
 done
 if ((${#failed[@]})); then

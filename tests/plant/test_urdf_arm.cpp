@@ -318,5 +318,21 @@ TEST(UrdfArm, MalformedInputGivesClearErrors) {
                "base", "l1", "l1");  // urdfdom either rejects the number or reads it as 0 (mass check)
 }
 
+// Text that is not UTF-8 is refused before TinyXML reads it: a multi-byte sequence cut short at the
+// end made it read past the buffer (fuzz_urdf). The error gives the line, the byte and its value.
+TEST(UrdfArm, TextThatIsNotUtf8IsRefusedWithWhereItIs) {
+  const std::string arm = "<robot name='r'><link name='base'/>" + link_xml("l1") +
+                          joint_xml("j1", "base", "l1") + "</robot>";
+  const std::string cut = arm + "\n<!-- \xE2";  // the first of three bytes, then the end
+  expect_error(cut, "base", "l1", "line 2, byte " + std::to_string(arm.size() + 6) + " (0xE2): not UTF-8");
+  expect_error(arm + "\xE2\x82", "base", "l1", "(0xE2): not UTF-8");   // two of three
+  expect_error(arm + "\xC0\xAF", "base", "l1", "(0xC0): not UTF-8");   // overlong '/'
+  expect_error(arm + "\xED\xA0\x80", "base", "l1", "(0xED): not UTF-8");  // a surrogate
+  expect_error(arm + "\xF4\x90\x80\x80", "base", "l1", "(0xF4): not UTF-8");  // above U+10FFFF
+  expect_error(arm + "\x80", "base", "l1", "(0x80): not UTF-8");
+  // Well-formed characters of every length load: names and comments may be any language.
+  EXPECT_EQ(parse_urdf_arm("<!-- \xC2\xB0 \xE2\x82\xAC \xF0\x9F\xA4\x96 -->" + arm, "base", "l1", {0, 0, -9.81}, "test.urdf")->dof(), 1);
+}
+
 }  // namespace
 }  // namespace adaptarm::plant
