@@ -95,7 +95,7 @@ urdf::ModelInterfaceSharedPtr parse_model(const std::string& xml, const std::str
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(xml[bad]));
     fail(source, "line " + std::to_string(line) + ", byte " + std::to_string(bad) + " (" + hex +
-                     "): not UTF-8; a URDF file is read as UTF-8 (convert it, e.g. iconv -t UTF-8)");
+                     "): not UTF-8; a URDF file is read as UTF-8 (convert it: iconv -f <its encoding> -t UTF-8)");
   }
   static std::mutex console_mutex;
   std::lock_guard<std::mutex> lock(console_mutex);
