@@ -1,11 +1,11 @@
 # libFuzzer targets for the parsers that take outside input (SPEC §11): YAML configs, URDF, MCAP,
-# and param_request bytes into a controller. They need clang (-fsanitize=fuzzer) while the main
+# param_request bytes into a controller, and the Foxglove bridge's client texts and param_events. They need clang (-fsanitize=fuzzer) while the main
 # build uses gcc, so this file has two roles:
 #  - configured on its own with clang (run_fuzz.sh, or the ExternalProject below): builds the
 #    libraries it needs and the four fuzz_* executables with ASan + UBSan;
 #  - included from tests/CMakeLists.txt in the main build: builds that clang configuration as an
 #    ExternalProject and registers one reproducible ctest check per target (run_fuzz.sh --runs).
-set(fuzz_targets fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request)
+set(fuzz_targets fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request fuzz_bridge)
 
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.22)
@@ -21,7 +21,10 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(-fsanitize=fuzzer-no-link ${sanitize} -g -O1)
   add_link_options(${sanitize})
-  set(ADAPTARM_COMPONENTS plant controller config transport recorder CACHE STRING "" FORCE)
+  # bridge (for its protocol library) is configured with what it names; only what the targets
+  # link is built.
+  set(ADAPTARM_COMPONENTS plant controller config metrics sim transport recorder supervisor nodes bridge
+      CACHE STRING "" FORCE)
   set(ADAPTARM_BUILD_TESTS OFF CACHE BOOL "" FORCE)
   set(ADAPTARM_BUILD_BENCH OFF CACHE BOOL "" FORCE)
   set(ADAPTARM_WITH_FASTDDS OFF CACHE BOOL "" FORCE)     # the parsers need no middleware
@@ -37,9 +40,14 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   target_link_libraries(fuzz_urdf PRIVATE adaptarm_plant_urdf)
   target_link_libraries(fuzz_mcap PRIVATE adaptarm::mcap)
   target_link_libraries(fuzz_param_request PRIVATE adaptarm::config adaptarm::controller adaptarm::transport)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(fuzz_bridge PRIVATE adaptarm_bridge_protocol nlohmann_json::nlohmann_json)
   # Regenerates corpus/fuzz_mcap/ (small files written by our own writer).
   add_executable(make_mcap_seeds make_mcap_seeds.cpp)
   target_link_libraries(make_mcap_seeds PRIVATE adaptarm::mcap adaptarm::transport)
+  # Regenerates corpus/fuzz_bridge/ (conversations in fuzz_bridge's record layout).
+  add_executable(make_bridge_seeds make_bridge_seeds.cpp)
+  target_link_libraries(make_bridge_seeds PRIVATE adaptarm::transport)
   return()
 endif()
 
@@ -75,6 +83,7 @@ set(fuzz_runs_fuzz_config 20000)
 set(fuzz_runs_fuzz_urdf 15000)
 set(fuzz_runs_fuzz_mcap 100000)
 set(fuzz_runs_fuzz_param_request 12000)
+set(fuzz_runs_fuzz_bridge 40000)
 foreach(target ${fuzz_targets})
   add_test(NAME ${target}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --bin-dir ${fuzz_bin} --runs ${fuzz_runs_${target}} ${target})
