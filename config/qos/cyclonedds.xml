@@ -8,7 +8,7 @@
     <General>
       <Interfaces>
         <!-- a multicast-capable interface; loopback has no MULTICAST flag here, and pinning
-             Cyclone to lo breaks Fast <-> Cyclone (notes §5) -->
+             Cyclone to lo breaks Fast <-> Cyclone -->
         <NetworkInterface autodetermine="true"/>
       </Interfaces>
       <AllowMulticast>true</AllowMulticast>

@@ -1,11 +1,12 @@
 # libFuzzer targets for the parsers that take outside input (SPEC §11): YAML configs, URDF, MCAP,
-# param_request bytes into a controller, and the Foxglove bridge's client texts and param_events. They need clang (-fsanitize=fuzzer) while the main
+# param_request bytes into a controller, the Foxglove bridge's client texts and param_events, and
+# the CDR codec with a recording's schema text. They need clang (-fsanitize=fuzzer) while the main
 # build uses gcc, so this file has two roles:
 #  - configured on its own with clang (run_fuzz.sh, or the ExternalProject below): builds the
 #    libraries it needs and the four fuzz_* executables with ASan + UBSan;
 #  - included from tests/CMakeLists.txt in the main build: builds that clang configuration as an
 #    ExternalProject and registers one reproducible ctest check per target (run_fuzz.sh --runs).
-set(fuzz_targets fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request fuzz_bridge)
+set(fuzz_targets fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request fuzz_bridge fuzz_cdr)
 
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.22)
@@ -48,6 +49,10 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   # Regenerates corpus/fuzz_bridge/ (conversations in fuzz_bridge's record layout).
   add_executable(make_bridge_seeds make_bridge_seeds.cpp)
   target_link_libraries(make_bridge_seeds PRIVATE adaptarm::transport)
+  target_link_libraries(fuzz_cdr PRIVATE adaptarm::transport)
+  # Regenerates corpus/fuzz_cdr/ (make_cdr_seeds idl/adaptarm.idl corpus/fuzz_cdr).
+  add_executable(make_cdr_seeds make_cdr_seeds.cpp)
+  target_link_libraries(make_cdr_seeds PRIVATE adaptarm::transport)
   return()
 endif()
 
@@ -84,6 +89,7 @@ set(fuzz_runs_fuzz_urdf 15000)
 set(fuzz_runs_fuzz_mcap 100000)
 set(fuzz_runs_fuzz_param_request 12000)
 set(fuzz_runs_fuzz_bridge 40000)
+set(fuzz_runs_fuzz_cdr 100000)
 foreach(target ${fuzz_targets})
   add_test(NAME ${target}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --bin-dir ${fuzz_bin} --runs ${fuzz_runs_${target}} ${target})

@@ -24,7 +24,7 @@ while (($#)); do
     *) targets+=("$1"); shift ;;
   esac
 done
-((${#targets[@]})) || targets=(fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request fuzz_bridge)
+((${#targets[@]})) || targets=(fuzz_config fuzz_urdf fuzz_mcap fuzz_param_request fuzz_bridge fuzz_cdr)
 
 if [[ -z $bin_dir ]]; then
   bin_dir=$repo/build-fuzz

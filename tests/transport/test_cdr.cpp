@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -177,6 +179,18 @@ TEST(CdrBounds, EnumOutOfRangeIsRefused) {
 TEST(CdrBounds, EmbeddedNulInStringIsRefused) {
   EXPECT_EQ(encode_refusal<msg::Event>([](auto& m) { m.source = std::string("pla\0nt", 6); }),
             "Event.source: contains a NUL character");
+}
+
+// What the encoder refuses the decoder refuses too (found by fuzz_cdr: a received ParamEvent with
+// a NUL inside its reason decoded, and the recorder or replay could not write it back).
+TEST(CdrDecode, EmbeddedNulInStringIsRefused) {
+  EXPECT_EQ(decode_refusal<msg::Event>([](auto& bytes) {
+              const std::string source = "plant";
+              const auto at = std::search(bytes.begin(), bytes.end(), source.begin(), source.end());
+              ASSERT_NE(at, bytes.end());
+              at[2] = 0;  // "pl\0nt", its length and terminator unchanged
+            }),
+            "Event.source: contains a NUL character at 2 of 5");
 }
 
 TEST(CdrDecode, OversizeSequenceLengthIsRefused) {

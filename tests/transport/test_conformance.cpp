@@ -1,7 +1,7 @@
 // One conformance suite run against every available backend, plus mixed-vendor pairs and the
 // Cyclone serializer byte check. Each test uses its own domain id and topic prefix, so parallel
 // ctest processes never see each other's samples. Waits are on conditions with generous timeouts
-// (discovery can take ~3 s, notes §2.7); nothing sleeps.
+// (discovery can take ~3 s); nothing sleeps.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -300,7 +300,7 @@ TEST_P(Conformance, OversizeSampleIsRefusedAndNothingIsWritten) {
   ASSERT_TRUE(pub->wait_for_matched(1, kMatchTimeout));
   msg::JointState too_many = make_sample<msg::JointState>(1);
   too_many.q.assign(17, 0.0);
-  too_many.qd.clear();  // total size fits: Fast DDS alone would send it (notes §2.6)
+  too_many.qd.clear();  // total size fits: Fast DDS alone would send it
   const Status refused = pub->publish(too_many);
   ASSERT_FALSE(refused.ok());
   EXPECT_EQ(refused.message(),

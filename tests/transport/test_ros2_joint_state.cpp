@@ -1,4 +1,4 @@
-// ROS 2's sensor_msgs/JointState codec (rt/joint_states): the XCDR1 layout of the note's field
+// ROS 2's sensor_msgs/JointState codec (rt/joint_states): the XCDR1 layout of ROS 2's field
 // list, and its caps. The bytes are also decoded by Foxglove's OMG IDL reader in tests/bridge.
 #include <gtest/gtest.h>
 
@@ -36,6 +36,9 @@ TEST(Ros2JointState, LayoutIsHeaderThenNamesThenThreeDoubleSequences) {
   EXPECT_EQ(back.name, std::vector<std::string>{"q1"});
   EXPECT_EQ(back.position, std::vector<double>{1.0});
   EXPECT_TRUE(back.velocity.empty());
+  // A NUL inside a name, its length and terminator intact: refused, as encode refuses it.
+  bytes[28] = 0;  // "q1" becomes NUL, "1"
+  EXPECT_FALSE(ros2::decode(bytes.data(), bytes.size(), back));
 }
 
 TEST(Ros2JointState, RefusesWhatExceedsTheCapsNamingTheField) {

@@ -199,6 +199,13 @@ class CdrReader : public FieldPath {
     }
     if (!have(name, length)) return;
     if (data_[pos_ + length - 1] != 0) return fail(name, "string is not NUL-terminated");
+    // An IDL string holds no NUL: the writer refuses one, so the reader does too (what decodes
+    // can be recorded and re-sent).
+    if (const void* nul = std::memchr(data_ + pos_, 0, length - 1)) {
+      return fail(name, "contains a NUL character at " +
+                            std::to_string(static_cast<const std::uint8_t*>(nul) - (data_ + pos_)) + " of " +
+                            std::to_string(length - 1));
+    }
     value.assign(reinterpret_cast<const char*>(data_ + pos_), length - 1);
     pos_ += length;
   }

@@ -57,6 +57,7 @@ class Reader {
       return true;
     }
     if (length - 1 > cap || pos_ + length > size_ || data_[pos_ + length - 1] != 0) return false;
+    if (std::memchr(data_ + pos_, 0, length - 1) != nullptr) return false;  // encode refuses it too
     s.assign(reinterpret_cast<const char*>(data_ + pos_), length - 1);
     pos_ += length;
     return true;

@@ -1,7 +1,7 @@
 // ROS 2 joint_states on the wire: a lockstep plant with --ros2-joint-states (the paper arm from
 // its URDF) publishes rt/joint_states; `adaptarm bridge --ros2-joint-states` reads it with the
 // note's DDS names, and Foxglove's ws-protocol client receives the bytes, which Foxglove's OMG
-// IDL decoder reads against an IDL written here from the note's field list (not the repo's IDL).
+// IDL decoder reads against an IDL written here from ROS 2's field list (not the repo's IDL).
 // Each decoded message must be the arm's joint_state of the same step (names from the URDF).
 //
 // Usage: node ros2_joint_states_test.mjs ADAPTARM RUN_FILE ROBOT_FILE WORK_DIR DOMAIN DDS
@@ -16,7 +16,7 @@ const [adaptarm, runFile, robotFile, workDir, domain, dds] = process.argv.slice(
 if (!dds) throw new Error("usage: node ros2_joint_states_test.mjs ADAPTARM RUN_FILE ROBOT_FILE WORK_DIR DOMAIN DDS");
 const stackFlags = ["--domain", domain, "--partition", `ros2_test_${process.pid}`, "--dds", dds];
 
-// shared/notes/ros2-wire.md: builtin_interfaces/Time, std_msgs/Header, sensor_msgs/JointState.
+// ROS 2's own definitions: builtin_interfaces/Time, std_msgs/Header, sensor_msgs/JointState.
 const NOTE_IDL = `
 module builtin_interfaces { module msg { module dds_ {
   struct Time_ { long sec; unsigned long nanosec; };

@@ -1,7 +1,7 @@
 // Fast DDS 2.9 backend (DDS API). Samples travel as the bytes of adaptarm's CDR codec through one
 // TopicDataType that copies them (CdrBytesType): the codec's output equals fastddsgen's
 // serializer byte for byte (tests/transport), it enforces the IDL bounds that Fast does not
-// (notes §2.6), and typed and raw endpoints then share one registered type per name.
+// and typed and raw endpoints then share one registered type per name.
 // No TypeObject/TypeInformation is announced (Cyclone 0.10 drops discovery data carrying it).
 
 #include "fastdds_backend.hpp"
@@ -123,7 +123,7 @@ void apply_profile(const QosProfile& profile, EndpointQos& qos) {
     qos.liveliness().announcement_period = to_duration(*profile.lease_s / 2.0);
   }
   // Data-sharing leaves /dev/shm/fast_datasharing_* behind after crashes that `fastdds shm clean`
-  // does not remove, for no latency gain (notes §3); the SHM transport stays on between Fast peers.
+  // does not remove, for no latency gain; the SHM transport stays on between Fast peers.
   qos.data_sharing().off();
 }
 
@@ -246,7 +246,7 @@ class FastParticipant final : public Participant {
     {
       std::lock_guard<std::mutex> lock(factory_mutex());
       // load_profiles() applies FASTRTPS_DEFAULT_PROFILES_FILE; a copy of PARTICIPANT_QOS_DEFAULT
-      // would silently ignore it (notes §1).
+      // would silently ignore it.
       factory->load_profiles();
       qos = factory->get_default_participant_qos();
       if (!config.vendor_config_file.empty()) {
@@ -367,7 +367,7 @@ FastPublisher::FastPublisher(FastParticipant& owner, const std::string& topic_na
   topic_ = owner_.acquire_topic(topic_name, type_name);
   fdds::DataWriterQos writer_qos = owner_.publisher()->get_default_datawriter_qos();
   apply_profile(qos, writer_qos);
-  // Fast's default 3 s heartbeat leaves a lost sample unrepaired for > 1 s (notes §2.7); it also
+  // Fast's default 3 s heartbeat leaves a lost sample unrepaired for > 1 s; it also
   // paces how fast a lockstep loop's flow-control wait sees its readers' acknowledgements.
   // Heartbeats stop once everything is acknowledged, so an idle writer sends none.
   writer_qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(0.01);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Basis layers of the approximators: Gaussian RBF units (paper eq 1) and product Mexican-hat
-/// wavelets (notes §4), with the output gradients used by the centre/width adaptation laws.
+/// wavelets, with the output gradients used by the centre/width adaptation laws.
 ///
 /// Width convention (paper eq 1): h_j(x) = exp(−‖x − c_j‖² / (2 d_j²)), d_j the standard
 /// deviation. Liu's code uses exp(−‖x − c‖²/b²): b = √2·d, so Liu's b = 10 is d ≈ 7.07.

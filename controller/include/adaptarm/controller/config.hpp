@@ -81,7 +81,7 @@ struct RbfGlobalConfig {
 /// memberships at `levels` on each input, product inference → levels² rules per joint.
 struct FuzzyConfig {
   std::vector<double> levels = {-1.0, -0.5, 0.0, 0.5, 1.0};
-  /// Membership standard deviation d > 0, μ = exp(−(x − c)²/(2d²)); notes' σ = 0.5 in
+  /// Membership standard deviation d > 0, μ = exp(−(x − c)²/(2d²)); the literature's σ = 0.5 in
   /// exp(−((x − c)/σ)²) is d = σ/√2 ≈ 0.354.
   double width = 0.354;
   double gain = 200.0;          ///< Γ_f ≥ 0
@@ -89,7 +89,7 @@ struct FuzzyConfig {
   bool scale_by_inertia = true; ///< joint i adapts with Γ_f·m_i
 };
 
-/// Wavelet network (notes §4): per joint, x_i = [q_i, q̇_i], product Mexican hats.
+/// Wavelet network: per joint, x_i = [q_i, q̇_i], product Mexican hats.
 struct WaveletConfig {
   /// Initial translations: node j at (levels_j, levels_j) (diagonal layout).
   std::vector<double> levels = {-1.0, -0.5, 0.0, 0.5, 1.0};

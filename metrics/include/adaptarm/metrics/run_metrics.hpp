@@ -1,6 +1,6 @@
 #pragma once
-// Tracking and effort metrics of one closed-loop run (notes/control-research.md §6), computed
-// streaming from the per-step samples so a 10 s / 1 kHz run needs no stored series.
+// Tracking and effort metrics of one closed-loop run, computed streaming from the per-step
+// samples so a 10 s / 1 kHz run needs no stored series.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
