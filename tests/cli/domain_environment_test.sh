@@ -45,7 +45,12 @@ for role in plant supervisor; do
   "$exe" "$role" --run "$run" "${stack[@]}" --roster plant,controller,supervisor,recorder > "$WORK/$role.log" 2>&1 &
   BG+=($!)
 done
-param() { "$exe" param "$@" "${stack[@]}" --timeout 30; }
+param() {  # what the processes logged, when a target does not answer
+  local rc=0
+  "$exe" param "$@" "${stack[@]}" --timeout 30 || rc=$?
+  if [[ $rc -ge 2 ]]; then tail -n 20 "$WORK"/*.log >&2; echo "FAIL: adaptarm param $* (exit $rc)" >&2; exit 1; fi
+  return $rc
+}
 expect_line() {  # LINE FILE: FILE has exactly this line
   grep -qxF -- "$1" "$2" || { cat "$2" "$WORK"/*.log; echo "FAIL: no line '$1'"; exit 1; }
 }

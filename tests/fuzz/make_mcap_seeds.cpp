@@ -4,6 +4,7 @@
 //   make_mcap_seeds OUTDIR
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include "adaptarm/recorder/mcap_sink.hpp"
@@ -33,7 +34,7 @@ std::vector<uint8_t> small_recording(recorder::Compression compression) {
     state.qd = {0.0, 0.0};
     state.tau = {1.5, -2.5};
     std::vector<uint8_t> bytes;
-    transport::cdr_encode(state, bytes);
+    if (!transport::cdr_encode(state, bytes)) throw std::runtime_error("cdr_encode(JointState) failed");
     writer.write(channel, seq, state.stamp_ns, state.stamp_ns, bytes.data(), bytes.size());
   }
   writer.close();

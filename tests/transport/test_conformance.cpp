@@ -178,6 +178,34 @@ TEST_P(Conformance, TransientLocalLateJoinerGetsTheLastSample) {
   EXPECT_EQ(got[0], make_sample<msg::ParamEvent>(3));
 }
 
+// param_event has a writer per process (controller, plant, supervisor) on one keyless topic. A
+// late `adaptarm param` or bridge must get the current set of each, even when they arrive at once:
+// a keep-last 1 reader history would keep one of them (the reader keeps all, reader_keeps_all).
+TEST_P(Conformance, ParamEventLateJoinerGetsTheCurrentSetOfEveryWriter) {
+  const QosProfile qos = default_qos(topics::kParamEvent, ClockMode::kLockstep, 1e-3);
+  auto controller = writer_side_->create_publisher<msg::ParamEvent>(qos);
+  auto plant = writer_side_->create_publisher<msg::ParamEvent>(qos);
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+    msg::ParamEvent c = make_sample<msg::ParamEvent>(seq), p = make_sample<msg::ParamEvent>(seq);
+    p.target = "plant";
+    ASSERT_TRUE(controller->publish(c).ok());
+    ASSERT_TRUE(plant->publish(p).ok());
+  }
+  auto late = reader_side_->create_subscriber<msg::ParamEvent>(qos);
+  ASSERT_TRUE(late->wait_for_matched(2, kMatchTimeout));
+  ASSERT_TRUE(controller->wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(plant->wait_for_matched(1, kMatchTimeout));
+  // Both histories delivered before the first take.
+  ASSERT_TRUE(controller->wait_for_acknowledgments(std::chrono::milliseconds(10000)));
+  ASSERT_TRUE(plant->wait_for_acknowledgments(std::chrono::milliseconds(10000)));
+  std::vector<msg::ParamEvent> got = late->take_all();
+  ASSERT_EQ(got.size(), 2u);
+  if (got[0].target != "controller") std::swap(got[0], got[1]);
+  EXPECT_EQ(got[0], make_sample<msg::ParamEvent>(3));  // each writer's last sample only
+  EXPECT_EQ(got[1].target, "plant");
+  EXPECT_EQ(got[1].request_id, 3u);
+}
+
 // The lockstep recorder relies on the writer keeping its whole declared depth (16384) for a
 // reader that fell behind. Fast DDS's default resource limits (400 per instance) used to cap it.
 TEST_P(Conformance, TransientLocalLateJoinerGetsTheWholeKeepLastDepth) {

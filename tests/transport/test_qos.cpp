@@ -45,6 +45,15 @@ TEST(DefaultQos, EventTopicsFollowTheContract) {
   EXPECT_EQ(q(topics::kParamRequest).reliability, R::kReliable);
   EXPECT_EQ(q(topics::kParamEvent).durability, D::kTransientLocal);
   EXPECT_EQ(q(topics::kParamEvent).reliability, R::kReliable);
+  // One writer per process on a keyless topic: writers keep their last set, readers keep all.
+  EXPECT_EQ(q(topics::kParamEvent).history, H::kKeepLast);
+  EXPECT_TRUE(q(topics::kParamEvent).reader_keeps_all);
+  EXPECT_EQ(reader_qos(q(topics::kParamEvent)).history, H::kKeepAll);
+  for (auto topic : {topics::kJointState, topics::kJointCommand, topics::kControllerStatus, topics::kPlantTruth,
+                     topics::kParamRequest, topics::kEvent, topics::kDisturbance}) {
+    EXPECT_FALSE(q(topic).reader_keeps_all) << topic;
+    EXPECT_EQ(reader_qos(q(topic)).history, q(topic).history) << topic;
+  }
   EXPECT_EQ(q(topics::kEvent).history, H::kKeepAll);
   EXPECT_EQ(q(topics::kDisturbance).durability, D::kTransientLocal);
   EXPECT_EQ(q(topics::kDisturbance).history, H::kKeepAll);

@@ -129,7 +129,7 @@ std::unique_ptr<RawSubscriber> Participant::create_raw_subscriber(std::string to
                                                                   const QosProfile& qos,
                                                                   RawCallbacks callbacks) {
   validate_endpoint(type_name, qos);
-  return make_raw_subscriber(topic_name(topic_suffix), type_name, qos, std::move(callbacks));
+  return make_raw_subscriber(topic_name(topic_suffix), type_name, reader_qos(qos), std::move(callbacks));
 }
 
 std::unique_ptr<RawPublisher> Participant::create_raw_publisher(std::string topic_suffix,

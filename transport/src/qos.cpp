@@ -75,6 +75,7 @@ QosProfile default_qos(std::string_view topic_suffix, ClockMode mode, double per
       break;
     case TopicRole::kLatestForLateJoiners:
       qos.durability = D::kTransientLocal;  // a late joiner (UI, recorder) gets the current set
+      qos.reader_keeps_all = true;          // of every process, and every answer
       break;
     case TopicRole::kAllForLateJoiners:
       // A plant that starts after the supervisor still gets the whole schedule: the supervisor
@@ -83,6 +84,11 @@ QosProfile default_qos(std::string_view topic_suffix, ClockMode mode, double per
       qos.history = H::kKeepAll;
       break;
   }
+  return qos;
+}
+
+QosProfile reader_qos(QosProfile qos) {
+  if (qos.reader_keeps_all) qos.history = QosProfile::History::kKeepAll;
   return qos;
 }
 

@@ -229,7 +229,8 @@ class Subscriber {
   template <class MakeRaw>
   Subscriber(const QosProfile& qos, SubscriberCallbacks<T> callbacks, MakeRaw&& make_raw)
       : state_(std::make_shared<State>()) {
-    state_->depth = qos.history == QosProfile::History::kKeepAll ? 0 : std::size_t(qos.depth);
+    const QosProfile reader = reader_qos(qos);
+    state_->depth = reader.history == QosProfile::History::kKeepAll ? 0 : std::size_t(reader.depth);
     state_->on_data = std::move(callbacks.on_data);
     RawCallbacks raw_callbacks;
     static_cast<ReaderStatusCallbacks&>(raw_callbacks) = callbacks;

@@ -31,7 +31,16 @@ struct QosProfile {
   Liveliness liveliness = Liveliness::kAutomatic;
   /// Liveliness lease in seconds; unset = infinite (writer loss then shows only via deadline).
   std::optional<double> lease_s;
+  /// Reader side: keep every sample, whatever `history` says (the writers keep theirs). The
+  /// topics are keyless, so one reader history holds the samples of all writers: on a topic with
+  /// a writer per process (param_event), a keep-last 1 reader that gets two processes' samples at
+  /// once keeps one and drops the other's.
+  bool reader_keeps_all = false;
 };
+
+/// What a reader of `qos` uses: keep-all when reader_keeps_all, else `qos` itself. Applied by
+/// Participant to every reader it creates (the middleware's reader and the typed queue).
+QosProfile reader_qos(QosProfile qos);
 
 /// Throws std::invalid_argument naming the field and value (depth < 1, deadline or lease <= 0
 /// or not finite).
