@@ -59,11 +59,13 @@ std::size_t first_invalid_utf8(const std::string& text) {
   const auto continuation = [&](std::size_t i) { return i < text.size() && (byte(i) & 0xC0) == 0x80; };
   for (std::size_t i = 0; i < text.size();) {
     const unsigned char lead = byte(i);
-    std::size_t length = 1;
+    if (lead < 0x80) {  // ASCII
+      ++i;
+      continue;
+    }
+    std::size_t length = 0;
     unsigned char low = 0x80, high = 0xBF;  // the range of the byte after the lead
-    if (lead < 0x80) {
-      length = 1;
-    } else if (lead >= 0xC2 && lead <= 0xDF) {
+    if (lead >= 0xC2 && lead <= 0xDF) {
       length = 2;
     } else if (lead >= 0xE0 && lead <= 0xEF) {
       length = 3;
@@ -76,7 +78,7 @@ std::size_t first_invalid_utf8(const std::string& text) {
     } else {
       return i;  // a continuation byte, or a lead no valid text has
     }
-    if (length > 1 && !(i + 1 < text.size() && byte(i + 1) >= low && byte(i + 1) <= high)) return i;
+    if (!(i + 1 < text.size() && byte(i + 1) >= low && byte(i + 1) <= high)) return i;
     for (std::size_t k = 2; k < length; ++k) {
       if (!continuation(i + k)) return i;
     }

@@ -7,6 +7,7 @@
 // A bad client text must end in ProtocolError, bad event bytes in a refused decode; everything
 // the bridge sends a client must be JSON a client can parse. A crash, a sanitizer report, any
 // other exception or unparsable output is a finding.
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>

@@ -1,6 +1,6 @@
 // Fast DDS 2.9 backend (DDS API). Samples travel as the bytes of adaptarm's CDR codec through one
 // TopicDataType that copies them (CdrBytesType): the codec's output equals fastddsgen's
-// serializer byte for byte (tests/transport), it enforces the IDL bounds that Fast does not
+// serializer byte for byte (tests/transport), it enforces the IDL bounds that Fast does not,
 // and typed and raw endpoints then share one registered type per name.
 // No TypeObject/TypeInformation is announced (Cyclone 0.10 drops discovery data carrying it).
 
