@@ -1,18 +1,23 @@
 # adaptarm image: every process verb (`adaptarm plant|controller|supervisor|record|...`).
-#   docker-compose -f docker/compose.yaml build      (context: the repository root)
-# Build stage: tools/setup.sh installs exactly the Debian packages a developer machine gets, then
-# builds; cpack makes the adaptarm .deb (docs/install.md). Runtime stage: apt installs that
-# package, which pulls in the runtime libraries its Depends name (dpkg-shlibdeps).
+#   docker-compose -f docker/compose.yaml build      (context: the repository root, .dockerignore)
+# Build stage: tools/setup.sh installs the Debian packages that building and packaging need (its
+# build set: no test, benchmark or deployment tools), then builds; cpack makes the adaptarm .deb
+# (docs/install.md). Runtime stage: apt installs that package, which pulls in the runtime
+# libraries its Depends name (dpkg-shlibdeps).
 FROM debian:bookworm AS build
 ARG JOBS=2
+WORKDIR /src
+# The packages in a layer of their own, from the package list alone: a source edit keeps it.
+COPY tools/setup.sh tools/setup.sh
+RUN tools/setup.sh --packages build --no-build && rm -rf /var/lib/apt/lists/*
 # The context has no .git: --build-arg GIT_DESCRIBE=$(git describe --tags --always --dirty) puts
 # it into `adaptarm --version`.
 ARG GIT_DESCRIBE=""
-WORKDIR /src
 COPY . .
-# No tests or benchmarks in the image; a fresh build dir whatever the context holds.
-RUN rm -rf build && BUILD_DIR=build JOBS=${JOBS} \
-      CMAKE_ARGS="-DADAPTARM_BUILD_TESTS=OFF -DADAPTARM_BUILD_BENCH=OFF -DADAPTARM_GIT_DESCRIBE=${GIT_DESCRIBE}" tools/setup.sh \
+# No tests or benchmarks in the image.
+RUN BUILD_DIR=build JOBS=${JOBS} \
+      CMAKE_ARGS="-DADAPTARM_BUILD_TESTS=OFF -DADAPTARM_BUILD_BENCH=OFF -DADAPTARM_GIT_DESCRIBE=${GIT_DESCRIBE}" \
+      tools/setup.sh --packages build \
  && cd build && cpack -G DEB && mkdir /out && cp adaptarm_*.deb /out/adaptarm.deb \
  && dpkg-deb --field /out/adaptarm.deb Depends
 

@@ -1,21 +1,43 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages adaptarm builds and tests with (only those missing), then
-# configures and builds into ${BUILD_DIR:-build}. Idempotent; used by tools/demo.sh and tools/test.sh.
+# tools/setup.sh [--packages build|all] [--no-build]
+# Installs the Debian 12 packages adaptarm needs (only those missing), then configures and builds
+# into ${BUILD_DIR:-build}. Idempotent; used by tools/demo.sh, tools/test.sh and docker/Dockerfile.
+#   --packages build  only what compiling and packaging the product needs (the image's build stage,
+#                     configured with ADAPTARM_BUILD_TESTS=OFF, ADAPTARM_BUILD_BENCH=OFF)
+#   --packages all    that plus the tests', benchmarks', fuzzers' and deployment tests' tools (default)
+#   --no-build        install only (the image installs its packages in a layer of their own)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-PACKAGES=(
-  build-essential cmake pkg-config git file
+package_set=all build=1
+while (($#)); do
+  case $1 in
+    --packages) package_set=${2:-}; shift $(($# > 1 ? 2 : 1)) ;;
+    --no-build) build=0; shift ;;
+    *) echo "setup.sh: unknown argument '$1' (--packages build|all, --no-build)" >&2; exit 2 ;;
+  esac
+done
+[[ $package_set == build || $package_set == all ]] ||
+  { echo "setup.sh: --packages '$package_set': expected build or all" >&2; exit 2; }
+
+BUILD_PACKAGES=(
+  build-essential cmake pkg-config file  # file + dpkg-dev (build-essential): cpack's dpkg-shlibdeps
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   liborocos-kdl-dev liburdfdom-dev
-  libfastrtps-dev fastddsgen fastdds-tools libssl-dev default-jre-headless
-  cyclonedds-dev cyclonedds-tools
+  libfastrtps-dev fastddsgen libssl-dev default-jre-headless  # fastddsgen runs on Java
+  cyclonedds-dev cyclonedds-tools                             # idlc
   libzstd-dev liblz4-dev
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox nodejs npm iproute2 openssl docker-compose python3-yaml clang libclang-rt-14-dev
-  rt-tests nftables  # cyclictest for bench/realtime; nft for the lossy-link tests (tests/netns)
 )
+TEST_PACKAGES=(
+  git fastdds-tools
+  libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox nodejs npm iproute2 openssl python3-yaml clang libclang-rt-14-dev
+  rt-tests nftables               # cyclictest for bench/realtime; nft for the lossy-link tests (tests/netns)
+  docker-compose docker.io mmdebstrap  # the compose stack run for real (tests/deploy/compose_run_test.sh)
+)
+PACKAGES=("${BUILD_PACKAGES[@]}")
+[[ $package_set == all ]] && PACKAGES+=("${TEST_PACKAGES[@]}")
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -31,6 +53,7 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+((build)) || exit 0
 BUILD_DIR=${BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} ${CMAKE_ARGS:-} >/dev/null
 cmake --build "$BUILD_DIR" -j"${JOBS:-$(nproc)}"
