@@ -6,12 +6,14 @@ find_program(ADAPTARM_DOCKER_COMPOSE docker-compose)
 add_test(NAME deploy_compose_config
          COMMAND ${deploy_dir}/compose_config_test.sh ${PROJECT_SOURCE_DIR} "${ADAPTARM_DOCKER_COMPOSE}")
 set_tests_properties(deploy_compose_config PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+# Pure Python on the compose file as written (no docker-compose needed).
 add_test(NAME deploy_compose_mirror_in_sync
-         COMMAND ${deploy_dir}/compose_config_test.sh ${PROJECT_SOURCE_DIR} "${ADAPTARM_DOCKER_COMPOSE}" --check-mirror)
-set_tests_properties(deploy_compose_mirror_in_sync PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+         COMMAND python3 ${deploy_dir}/compose_stack_sync.py ${PROJECT_SOURCE_DIR}/docker/compose.yaml
+                 ${PROJECT_SOURCE_DIR}/config/stacks/compose_mirror.yaml)
+set_tests_properties(deploy_compose_mirror_in_sync PROPERTIES TIMEOUT 60)
 
-if(NOT TARGET adaptarm OR NOT TARGET adaptarm_transport_all OR NOT TARGET adaptarm_mcap)
-  message(STATUS "tests/deploy: cli, transport or recorder not built: launch and secure-mode tests skipped")
+if(NOT TARGET adaptarm OR NOT TARGET adaptarm_transport_all OR NOT TARGET adaptarm_mcap OR NOT TARGET adaptarm_stack_harness)
+  message(STATUS "tests/deploy: cli, transport, recorder or the stack harness not built: launch, compose-run and secure-mode tests skipped")
   return()
 endif()
 
@@ -20,10 +22,11 @@ target_link_libraries(rogue_publisher PRIVATE adaptarm::transport_all adaptarm_w
 add_executable(recorded_torque_scan recorded_torque_scan.cpp)
 target_link_libraries(recorded_torque_scan PRIVATE adaptarm::mcap adaptarm::transport adaptarm_warnings)
 
-# The stack mirroring docker/compose.yaml really runs and records (domain 151).
+# The stack mirroring docker/compose.yaml really runs and records (domain 151); recording_equals_sim
+# is tests/netns's (same conditions as this directory's).
 add_test(NAME deploy_compose_mirror_launch
          COMMAND ${deploy_dir}/compose_mirror_launch_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
-                 $<TARGET_FILE:recorded_torque_scan> 151)
+                 $<TARGET_FILE:recording_equals_sim> 151)
 set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
 
 # Secure mode: a rogue without identity, one with a valid identity but no grant for

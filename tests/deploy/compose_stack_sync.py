@@ -1,15 +1,31 @@
 #!/usr/bin/env python3
-"""compose_stack_sync.py RESOLVED_COMPOSE.yaml STACK.yaml
+"""compose_stack_sync.py COMPOSE.yaml STACK.yaml
 
-Checks that a stack file for `adaptarm launch` mirrors a compose file (as resolved by
-`docker-compose config`): the same process names, each `adaptarm` command line exactly as launch
+Checks that a stack file for `adaptarm launch` mirrors a compose file (read as docker-compose
+resolves it with no variable set: YAML anchors and merge keys, `${VAR:-default}` -> default;
+no docker-compose needed): the same process names, each `adaptarm` command line exactly as launch
 builds it (verb, then the stack's defaults as --key value in key order, then the process args),
 the same environment (stack-wide merged with per-process), ends_run <-> the label
 adaptarm.ends_run, and a start order that respects depends_on. Prints every difference; exit 1 if any.
 """
+import re
 import sys
 
 import yaml
+
+VARIABLE = re.compile(r"\$\{(\w+)(?::?-([^}]*))?\}")
+
+
+def with_defaults(value):
+    """Compose interpolation with an empty environment: ${VAR:-default} and ${VAR-default} give
+    the default, ${VAR} the empty string; $$ is a literal $."""
+    if isinstance(value, str):
+        return VARIABLE.sub(lambda m: m.group(2) or "", value).replace("$$", "$")
+    if isinstance(value, list):
+        return [with_defaults(v) for v in value]
+    if isinstance(value, dict):
+        return {k: with_defaults(v) for k, v in value.items()}
+    return value
 
 
 ROLES = ["plant", "controller", "supervisor", "recorder"]  # nodes::Roster::to_string order
@@ -31,7 +47,7 @@ def expected_command(stack, process):
 
 def main(compose_path, stack_path):
     with open(compose_path) as f:
-        services = yaml.safe_load(f)["services"]
+        services = with_defaults(yaml.safe_load(f)["services"])
     # Services behind a profile (the live-view bridge) are optional: `up` alone does not start them.
     services = {name: s for name, s in services.items() if not s.get("profiles")}
     with open(stack_path) as f:

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <random>
@@ -144,9 +146,12 @@ std::vector<T> read_topic(const std::string& mcap_path, const std::string& topic
 }
 
 std::string SimComparison::summary() const {
+  std::ostringstream max_q;
+  max_q << max_q_error;
   return "states=" + std::to_string(states) + " expected=" + std::to_string(expected) + " mismatches=" +
          std::to_string(mismatches) + " missing=" + std::to_string(missing) + " duplicates=" + std::to_string(duplicates) +
-         " beyond=" + std::to_string(beyond) + " first_mismatch=" + first_mismatch;
+         " beyond=" + std::to_string(beyond) + " first_mismatch=" + first_mismatch +
+         " max_q_error=" + max_q.str();
 }
 
 SimComparison compare_with_sim(const std::string& run_file, const std::string& mcap_path, double duration_s) {
@@ -180,7 +185,12 @@ SimComparison compare_with_sim(const std::string& run_file, const std::string& m
     const auto it = states.find(k);
     if (it == states.end()) {
       ++r.missing;
-    } else if (it->second.q != q_ref[k] || it->second.qd != qd_ref[k]) {
+      continue;
+    }
+    for (std::size_t j = 0; j < it->second.q.size() && j < q_ref[k].size(); ++j) {
+      r.max_q_error = std::max(r.max_q_error, std::abs(it->second.q[j] - q_ref[k][j]));
+    }
+    if (it->second.q != q_ref[k] || it->second.qd != qd_ref[k]) {
       if (r.first_mismatch == "-") r.first_mismatch = std::to_string(k);
       ++r.mismatches;
     }

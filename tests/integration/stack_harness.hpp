@@ -87,6 +87,7 @@ struct SimComparison {
   std::size_t missing = 0, beyond = 0;   ///< seqs of the run not recorded; recorded past its end
   std::size_t duplicates = 0;            ///< repeated copies (the plant re-sends an unanswered state)
   std::string first_mismatch = "-";
+  double max_q_error = 0;                ///< max |q − q_sim| over the recorded seqs of the run
   bool equal() const { return mismatches == 0 && missing == 0 && beyond == 0 && states > 0; }
   std::string summary() const;
 };
