@@ -39,3 +39,5 @@ add_subdirectory(install)
 add_subdirectory(fuzz)
 # Two hosts in two network namespaces joined by a veth pair (SPEC §9).
 add_subdirectory(netns)
+# tools/demo.sh builds no test (its target list's build closure).
+add_subdirectory(demo)

@@ -1,24 +1,29 @@
 #!/usr/bin/env bash
-# tools/setup.sh [--packages build|all] [--no-build]
+# tools/setup.sh [--packages build|demo|all] [--no-build] [--targets "T1 T2 ..."]
 # Installs the Debian 12 packages adaptarm needs (only those missing), then configures and builds
 # into ${BUILD_DIR:-build}. Idempotent; used by tools/demo.sh, tools/test.sh and docker/Dockerfile.
 #   --packages build  only what compiling and packaging the product needs (the image's build stage,
 #                     configured with ADAPTARM_BUILD_TESTS=OFF, ADAPTARM_BUILD_BENCH=OFF)
+#   --packages demo   build + what configuring the default tree (tests on: GoogleTest, Google
+#                     Benchmark are looked up) and the demo's plots need; no clang, Node, Chromium,
+#                     docker (tools/demo.sh)
 #   --packages all    that plus the tests', benchmarks', fuzzers' and deployment tests' tools (default)
 #   --no-build        install only (the image installs its packages in a layer of their own)
+#   --targets         build only these targets (default: everything)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-package_set=all build=1
+package_set=all build=1 targets=""
 while (($#)); do
   case $1 in
     --packages) package_set=${2:-}; shift $(($# > 1 ? 2 : 1)) ;;
     --no-build) build=0; shift ;;
-    *) echo "setup.sh: unknown argument '$1' (--packages build|all, --no-build)" >&2; exit 2 ;;
+    --targets) targets=${2:-}; shift $(($# > 1 ? 2 : 1)) ;;
+    *) echo "setup.sh: unknown argument '$1' (--packages build|demo|all, --no-build, --targets \"T...\")" >&2; exit 2 ;;
   esac
 done
-[[ $package_set == build || $package_set == all ]] ||
-  { echo "setup.sh: --packages '$package_set': expected build or all" >&2; exit 2; }
+[[ $package_set == build || $package_set == demo || $package_set == all ]] ||
+  { echo "setup.sh: --packages '$package_set': expected build, demo or all" >&2; exit 2; }
 
 BUILD_PACKAGES=(
   build-essential cmake pkg-config file  # file + dpkg-dev (build-essential): cpack's dpkg-shlibdeps
@@ -29,14 +34,20 @@ BUILD_PACKAGES=(
   libzstd-dev liblz4-dev
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev
 )
+DEMO_PACKAGES=(
+  git                                         # the version's git describe
+  libgtest-dev libgmock-dev libbenchmark-dev  # found when the default tree is configured
+  gnuplot-nox                                 # the demo's plots
+)
 TEST_PACKAGES=(
-  git fastdds-tools
-  libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox nodejs npm iproute2 openssl python3-yaml clang libclang-rt-14-dev
+  fastdds-tools
+  nodejs npm iproute2 openssl python3-yaml clang libclang-rt-14-dev
   rt-tests nftables               # cyclictest for bench/realtime; nft for the lossy-link tests (tests/netns)
   docker-compose docker.io mmdebstrap  # the compose stack run for real (tests/deploy/compose_run_test.sh)
+  chromium                        # the live page's browser test (tests/bridge, npm playwright-core)
 )
 PACKAGES=("${BUILD_PACKAGES[@]}")
+[[ $package_set == demo || $package_set == all ]] && PACKAGES+=("${DEMO_PACKAGES[@]}")
 [[ $package_set == all ]] && PACKAGES+=("${TEST_PACKAGES[@]}")
 
 missing=()
@@ -46,14 +57,19 @@ for p in "${PACKAGES[@]}"; do
   if [[ $p == nodejs ]] && command -v node >/dev/null; then continue; fi
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+started=$SECONDS
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
   SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  echo "setup: packages installed in $((SECONDS - started)) s"
 fi
 
 ((build)) || exit 0
 BUILD_DIR=${BUILD_DIR:-build}
+started=$SECONDS
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} ${CMAKE_ARGS:-} >/dev/null
-cmake --build "$BUILD_DIR" -j"${JOBS:-$(nproc)}"
+# shellcheck disable=SC2086  # the target list splits on spaces
+cmake --build "$BUILD_DIR" -j"${JOBS:-$(nproc)}" ${targets:+--target $targets}
+echo "setup: configured and built ${targets:-everything} in $((SECONDS - started)) s"

@@ -2,11 +2,14 @@
 // on its two-link arm and three on the 7-DOF arm by default) as a distributed lockstep DDS run (recorder, supervisor,
 // plant, controller processes), then `adaptarm report` over the recordings: results/metrics.{md,csv},
 // plots, recordings. A failed run (e-stop, divergence) is said so, and its recording is reported
-// (marked) when it is readable.
+// (marked) when it is readable. The per-step series CSVs the plots are drawn from are removed
+// afterwards unless --series: they are most of the folder (11 MB per 7-DOF run), and a
+// recording re-creates them (`adaptarm report REC.mcap`).
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string_view>
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/node_support.hpp"
@@ -25,6 +28,27 @@ std::string shipped_or_path(const std::string& cfg, const std::string& folder, c
   return cfg + "/" + folder + "/" + name + ".yaml";
 }
 
+// The report's NAME_series.csv files in `dir`; says how much that freed.
+void remove_series_csvs(const fs::path& dir) {
+  std::uintmax_t bytes = 0;
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    constexpr std::string_view kSuffix = "_series.csv";
+    if (!entry.is_regular_file() || name.size() <= kSuffix.size() ||
+        name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0) {
+      continue;
+    }
+    bytes += entry.file_size();
+    fs::remove(entry.path());
+    ++files;
+  }
+  if (files > 0) {
+    std::cout << "[demo] removed " << files << " per-step series CSVs (" << bytes / 1000000
+              << " MB; --series keeps them, `adaptarm report REC.mcap` re-creates one)\n";
+  }
+}
+
 }  // namespace
 
 void register_demo(CLI::App& app, std::function<int()>& run) {
@@ -35,6 +59,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
                                   "seven_dof_nominal", "seven_dof_payload", "seven_dof_disturbance"};
     std::string plant_dds = "cyclonedds", controller_dds = "cyclonedds";
     int domain_base = 100;
+    bool series = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -54,6 +79,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
   cmd->add_option("--domain-base", o->domain_base, "First DDS domain id (one per run)")->check(CLI::Range(0, 200))
       ->capture_default_str();
+  cmd->add_flag("--series", o->series, "Keep the per-step series CSVs the plots are drawn from (<run>_series.csv)");
   cmd->callback([o, &run] {
     run = [o]() -> int {
       nodes::ShutdownFlag::install();
@@ -132,6 +158,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
         launch::ProcessSpec report{"report", argv, {}, true};
         report_rc = run_stack({report}, std::cout, 60.0).exit_code;
       }
+      if (!o->series) remove_series_csvs(out);
       const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const std::size_t failures = failed_runs.size() + broken_runs.size();
       std::cout << "[demo] " << index - failures << "/" << total << " runs succeeded in " << total_s << " s; results in "
