@@ -39,12 +39,21 @@ add_subdirectory(common)  # header-only helpers of the libraries' sources (not a
 
 # Libraries and processes, one folder per concept (see docs/design.md). ADAPTARM_COMPONENTS
 # restricts the build to some of them (developers working on one library); default: all.
-set(ADAPTARM_ALL_COMPONENTS plant controller config metrics sim transport recorder supervisor nodes bridge report launch cli)
+set(ADAPTARM_ALL_COMPONENTS plant controller config frames metrics sim transport recorder supervisor nodes bridge report launch cli)
 set(ADAPTARM_COMPONENTS "${ADAPTARM_ALL_COMPONENTS}" CACHE STRING "Components to build")
 # The CLI serves the bridge verb (a build directory configured before bridge/ existed lacks it).
 if("cli" IN_LIST ADAPTARM_COMPONENTS AND NOT "bridge" IN_LIST ADAPTARM_COMPONENTS)
   list(FIND ADAPTARM_COMPONENTS cli cli_at)
   list(INSERT ADAPTARM_COMPONENTS ${cli_at} bridge)
+endif()
+# The recorder and the bridge write the arm's frames (frames/, newer than some build directories).
+if(("nodes" IN_LIST ADAPTARM_COMPONENTS OR "bridge" IN_LIST ADAPTARM_COMPONENTS) AND NOT "frames" IN_LIST ADAPTARM_COMPONENTS)
+  list(FIND ADAPTARM_COMPONENTS config config_at)
+  math(EXPR frames_at "${config_at} + 1")
+  list(INSERT ADAPTARM_COMPONENTS ${frames_at} frames)
+endif()
+if("bridge" IN_LIST ADAPTARM_COMPONENTS)
+  add_subdirectory(web)  # the page the bridge serves (npm + esbuild at build time; tests/bridge drive it)
 endif()
 adaptarm_add_subdirectories(${ADAPTARM_COMPONENTS} bench tests)
 

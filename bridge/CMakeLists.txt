@@ -19,6 +19,6 @@ configure_file(src/ros2_idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ro
 
 adaptarm_add_library(bridge STATIC
   SOURCES src/ws_server.cpp src/bridge_node.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/ros2_idl_text.cpp
-  PUBLIC adaptarm_bridge_protocol adaptarm::nodes)
+  PUBLIC adaptarm_bridge_protocol adaptarm::nodes adaptarm::frames)
 target_include_directories(adaptarm_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})
 target_compile_definitions(adaptarm_bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)

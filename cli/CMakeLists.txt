@@ -18,7 +18,8 @@ target_link_libraries(adaptarm_cli_verbs
   PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::bridge adaptarm::report adaptarm::launch adaptarm::transport_all adaptarm::version CLI11::CLI11
   PRIVATE adaptarm_warnings)
 
-target_compile_definitions(adaptarm_cli_verbs PRIVATE ADAPTARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(adaptarm_cli_verbs PRIVATE ADAPTARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   ADAPTARM_WEB_BUILD_DIR="${PROJECT_BINARY_DIR}/web/dist")
 
 add_executable(adaptarm src/main.cpp)
 target_link_libraries(adaptarm PRIVATE adaptarm_cli_verbs adaptarm_warnings)

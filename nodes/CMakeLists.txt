@@ -6,5 +6,5 @@ adaptarm_add_library(nodes STATIC
           src/sim_arm.cpp src/arm_core.cpp src/lockstep_loop.cpp src/realtime_loop.cpp src/arm_node.cpp
           src/controller_node.cpp src/supervisor_node.cpp src/recorder_node.cpp src/ros2_joint_states.cpp
           src/recording_metadata.cpp
-  PUBLIC adaptarm::sim adaptarm::config adaptarm::supervisor adaptarm::transport adaptarm::mcap spdlog::spdlog
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::supervisor adaptarm::transport adaptarm::mcap adaptarm::frames spdlog::spdlog
   DEPENDS spdlog)

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -13,7 +16,10 @@
 #include "adaptarm/bridge/client_queue.hpp"
 #include "adaptarm/bridge/parameter_bridge.hpp"
 #include "adaptarm/bridge/protocol.hpp"
+#include "adaptarm/frames/frame_messages.hpp"
+#include "adaptarm/frames/robot_frames.hpp"
 #include "adaptarm/nodes/recorder_node.hpp"
+#include "adaptarm/transport/cdr.hpp"
 #include "adaptarm/nodes/ros2_joint_states.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
 #include "ws_server.hpp"
@@ -24,6 +30,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double steady_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+// The clock of DDS reception timestamps (the message frames' time).
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 // A client's socket may hold this much unsent data; beyond it frames wait in the client's queue,
 // where the oldest are dropped.
@@ -37,10 +47,39 @@ std::uint64_t random_request_base() {
 }
 
 struct TopicChannel {
+  enum class Source {
+    kTopic,        // a stack topic, passed through
+    kRos2,         // rt/joint_states: ROS 2's QoS, not the stack's
+    kFrames,       // tf: computed from each joint_state
+    kDescription,  // robot_description: one message per subscription, no DDS reader
+  };
   Channel channel;
-  std::string suffix, type_name;
-  bool ros2 = false;  // rt/joint_states: ROS 2's QoS, not the stack's
+  std::string suffix, type_name;  // the DDS topic read (tf: joint_state)
+  Source source = Source::kTopic;
 };
+
+// The live page's files by URL path ("/" is index.html); read once at start.
+struct WebFile {
+  std::string content_type, body;
+};
+std::map<std::string, WebFile> load_web_root(const std::string& dir) {
+  std::map<std::string, WebFile> files;
+  if (dir.empty()) return files;
+  const std::map<std::string, std::string> types{{".html", "text/html; charset=utf-8"},
+                                                 {".js", "text/javascript; charset=utf-8"},
+                                                 {".css", "text/css; charset=utf-8"},
+                                                 {".png", "image/png"}};
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const auto type = types.find(entry.path().extension().string());
+    if (!entry.is_regular_file() || type == types.end()) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::ostringstream body;
+    body << in.rdbuf();
+    files["/" + entry.path().filename().string()] = {type->second, body.str()};
+  }
+  if (const auto index = files.find("/index.html"); index != files.end()) files["/"] = index->second;
+  return files;
+}
 
 }  // namespace
 
@@ -51,6 +90,14 @@ struct BridgeNode::Impl {
   transport::Participant& participant;
   std::shared_ptr<spdlog::logger> log;
   std::vector<TopicChannel> channels;  // ids 1..n
+  std::map<std::string, WebFile> web_files;
+  std::vector<std::uint8_t> description_payload;  // robot_description's one message
+  // tf: the joint_state decoded and the transforms encoded (one reader thread at a time).
+  std::mutex frames_mutex;
+  msg::JointState frames_state;
+  Eigen::VectorXd frames_q;
+  std::vector<frames::FrameTransform> frames_transforms;
+  std::vector<std::uint8_t> frames_payload;
 
   struct Client {
     explicit Client(std::size_t capacity) : queue(capacity) {}
@@ -106,8 +153,29 @@ struct BridgeNode::Impl {
       ch.schema_name = std::string(ros2::kJointStateTypeName);
       ch.schema = std::string(ros2_joint_state_idl_text());
       ch.schema_encoding = recorder::kSchemaEncoding;
-      channels.push_back({ch, std::string(ros2::kJointStatesTopic), ch.schema_name, true});
+      channels.push_back({ch, std::string(ros2::kJointStatesTopic), ch.schema_name, TopicChannel::Source::kRos2});
     }
+    if (cfg.frames) {
+      Channel tf;
+      tf.id = id++;
+      tf.topic = p.topic_name(frames::kFrameTransformsTopic);
+      tf.encoding = recorder::kMessageEncoding;
+      tf.schema_name = frames::kFrameTransformsSchemaName;
+      tf.schema = std::string(frames::frame_transforms_idl());
+      tf.schema_encoding = recorder::kSchemaEncoding;
+      channels.push_back({tf, std::string(transport::topics::kJointState), "adaptarm::msg::JointState", TopicChannel::Source::kFrames});
+      Channel description;
+      description.id = id++;
+      description.topic = p.topic_name(frames::kRobotDescriptionTopic);
+      description.encoding = recorder::kMessageEncoding;
+      description.schema_name = frames::kRobotDescriptionSchemaName;
+      description.schema = std::string(frames::robot_description_idl());
+      description.schema_encoding = recorder::kSchemaEncoding;
+      channels.push_back({description, "", "", TopicChannel::Source::kDescription});
+      frames::encode_robot_description(cfg.frames->robot_description(), description_payload);
+      frames_q = Eigen::VectorXd::Zero(cfg.frames->dof());
+    }
+    web_files = load_web_root(cfg.web_root);
     request_pub = p.create_publisher<msg::ParamRequest>(nodes::stack_qos(transport::topics::kParamRequest, cfg.stack));
     transport::SubscriberCallbacks<msg::ParamEvent> on_event;
     on_event.on_data = [this](const msg::ParamEvent& ev) {
@@ -124,6 +192,7 @@ struct BridgeNode::Impl {
     handlers.on_open = [this](ClientId client, const std::string& remote) { on_open(client, remote); };
     handlers.on_close = [this](ClientId client) { on_close(client); };
     handlers.on_text = [this](ClientId client, const std::string& text) { on_text(client, text); };
+    handlers.on_http = [this](const std::string& resource) { return on_http(resource); };
     server = std::make_unique<WsServer>(cfg.address, cfg.port, std::move(handlers));
   }
 
@@ -157,7 +226,9 @@ struct BridgeNode::Impl {
       clients.emplace(client, Client(cfg.client_queue));
     }
     const auto& t = participant.config();
-    server->send_text(client, server_info_json("adaptarm bridge", {"parameters", "parametersSubscribe"},
+    std::vector<std::string> capabilities{"parameters", "parametersSubscribe"};
+    if (cfg.frames) capabilities.push_back("assets");
+    server->send_text(client, server_info_json("adaptarm bridge", capabilities,
                                                {{"dds", std::string(transport::to_string(t.vendor))},
                                                 {"domain", std::to_string(t.domain_id)},
                                                 {"prefix", t.topic_prefix},
@@ -209,12 +280,25 @@ struct BridgeNode::Impl {
         continue;
       }
       bool need_reader = false;
+      const bool description = channels[sub.channel_id - 1].source == TopicChannel::Source::kDescription;
       {
         std::lock_guard<std::mutex> lock(mutex);
         Client& c = clients.at(client);
         if (c.subscriptions.count(sub.id) != 0) {
           server->send_text(client, status_json(StatusLevel::kError, "subscribe: subscription id " +
                                                                          std::to_string(sub.id) + " is already in use"));
+          continue;
+        }
+        if (description) {  // latched: the description now, once
+          c.subscriptions[sub.id] = sub.channel_id;
+          std::vector<std::uint8_t> frame;
+          encode_message_data(sub.id, static_cast<std::uint64_t>(wall_ns()), description_payload.data(),
+                              description_payload.size(), frame);
+          c.queue.push(frame);
+          if (!c.flush_scheduled) {
+            c.flush_scheduled = true;
+            schedule_flush(client, std::chrono::microseconds(0));
+          }
           continue;
         }
         need_reader = readers.count(sub.channel_id) == 0;
@@ -273,6 +357,38 @@ struct BridgeNode::Impl {
     std::lock_guard<std::mutex> lock(param_mutex);
     params.unsubscribe(client, s.names);
   }
+  // Only the meshes the description names, and only those it can find: anything else is refused
+  // with the reason, so a client can show which it cannot load.
+  void handle(ClientId client, const FetchAsset& f) {
+    std::string error;
+    std::vector<std::uint8_t> data;
+    const auto& meshes = cfg.frames ? cfg.frames->mesh_uris() : std::vector<std::string>{};
+    if (std::find(meshes.begin(), meshes.end(), f.uri) == meshes.end()) {
+      error = f.uri + ": not a mesh of the robot description (this bridge serves only those)";
+    } else if (const std::string path = frames::mesh_path(f.uri, cfg.urdf_dir, error); !path.empty()) {
+      std::ifstream in(path, std::ios::binary);
+      if (!in) error = f.uri + ": cannot read " + path;
+      data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    if (!error.empty()) log->warn("client {}: fetchAsset {}", client, error);
+    const std::vector<std::uint8_t> response = fetch_asset_response(f.request_id, error, data);
+    server->send_binary(client, response.data(), response.size());
+  }
+
+  WsServer::HttpResponse on_http(const std::string& resource) {
+    const std::string path = resource.substr(0, resource.find('?'));
+    if (path == "/parameters.json") {
+      std::lock_guard<std::mutex> lock(param_mutex);
+      return {200, "application/json", parameters_with_units_json(params.all())};
+    }
+    if (const auto it = web_files.find(path); it != web_files.end()) return {200, it->second.content_type, it->second.body};
+    if (web_files.empty()) {
+      return {404, "text/plain; charset=utf-8",
+              "adaptarm bridge: the live page is not installed (share/adaptarm/web, or --web-root DIR); "
+              "the Foxglove WebSocket protocol is served here\n"};
+    }
+    return {404, "text/plain; charset=utf-8", "adaptarm bridge: no " + path + " here\n"};
+  }
 
   // Under `mutex`. A reader nobody reads any more is handed out to be destroyed unlocked.
   void remove_route(ClientId client, std::uint32_t sub, std::uint32_t channel,
@@ -291,25 +407,45 @@ struct BridgeNode::Impl {
 
   std::unique_ptr<transport::RawSubscriber> make_reader(std::uint32_t channel_id) {
     const TopicChannel& tc = channels[channel_id - 1];
+    const bool ros2 = tc.source == TopicChannel::Source::kRos2;
     // A viewer: the loop's own QoS, volatile (one that joins mid-run sees the run from now, not
     // a history replay), best-effort. --reliable in lockstep: the recorder's QoS (transient-local
     // on the per-step topics), so every step reaches the clients even when this side of
     // discovery completed a moment after the writer's (the plant starts on the writer's match).
     // No deadline: silence is not the bridge's business.
     const bool every_step = cfg.reliable && cfg.stack.mode == transport::ClockMode::kLockstep;
-    transport::QosProfile qos = tc.ros2 ? (every_step ? nodes::ros2_joint_states_qos(cfg.stack) : nodes::ros2_default_qos())
+    transport::QosProfile qos = ros2 ? (every_step ? nodes::ros2_joint_states_qos(cfg.stack) : nodes::ros2_default_qos())
                                         : (every_step ? nodes::recorded_qos(tc.suffix, cfg.stack)
                                                       : nodes::stack_qos(tc.suffix, cfg.stack));
     qos.deadline_s.reset();
     if (!cfg.reliable) qos.reliability = transport::QosProfile::Reliability::kBestEffort;
     transport::RawCallbacks callbacks;
-    callbacks.on_sample = [this, channel_id](const transport::RawSample& sample) { on_sample(channel_id, sample); };
+    if (tc.source == TopicChannel::Source::kFrames) {
+      callbacks.on_sample = [this, channel_id](const transport::RawSample& sample) { on_state_for_frames(channel_id, sample); };
+    } else {
+      callbacks.on_sample = [this, channel_id](const transport::RawSample& sample) {
+        on_payload(channel_id, sample.data, sample.size, sample.reception_timestamp_ns);
+      };
+    }
     return participant.create_raw_subscriber(tc.suffix, tc.type_name, qos, std::move(callbacks));
   }
 
   // ---- DDS threads ------------------------------------------------------------------------
 
-  void on_sample(std::uint32_t channel_id, const transport::RawSample& sample) {
+  // tf: the transforms at this state's q, stamped with its stack time like the state.
+  void on_state_for_frames(std::uint32_t channel_id, const transport::RawSample& sample) {
+    std::lock_guard<std::mutex> lock(frames_mutex);
+    if (!transport::cdr_decode(sample.data, sample.size, frames_state) ||
+        static_cast<int>(frames_state.q.size()) != cfg.frames->dof()) {
+      return;  // not this arm's state: nothing to show
+    }
+    for (int i = 0; i < frames_q.size(); ++i) frames_q[i] = frames_state.q[static_cast<std::size_t>(i)];
+    cfg.frames->transforms(frames_q, frames_transforms);
+    frames::encode_frame_transforms(static_cast<std::uint64_t>(frames_state.stamp_ns), frames_transforms, frames_payload);
+    on_payload(channel_id, frames_payload.data(), frames_payload.size(), sample.reception_timestamp_ns);
+  }
+
+  void on_payload(std::uint32_t channel_id, const std::uint8_t* data, std::size_t size, std::int64_t reception_ns) {
     received.fetch_add(1, std::memory_order_relaxed);
     ClientId to_flush[8];
     std::size_t n_flush = 0;
@@ -321,8 +457,7 @@ struct BridgeNode::Impl {
       for (const Route& route : reader->second.routes) {
         auto client = clients.find(route.client);
         if (client == clients.end()) continue;
-        encode_message_data(route.subscription, static_cast<std::uint64_t>(sample.reception_timestamp_ns), sample.data,
-                            sample.size, frame);
+        encode_message_data(route.subscription, static_cast<std::uint64_t>(reception_ns), data, size, frame);
         const std::uint64_t before = client->second.queue.dropped();
         client->second.queue.push(frame);
         if (client->second.queue.dropped() != before) dropped.fetch_add(1, std::memory_order_relaxed);

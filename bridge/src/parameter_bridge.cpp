@@ -17,7 +17,7 @@ ParameterBridge::ParameterBridge(ParameterBridgeOptions options)
 std::vector<Parameter> ParameterBridge::all() const {
   std::vector<Parameter> out;
   for (const auto& [target, set] : sets_) {
-    for (const msg::Parameter& p : set) out.push_back({target + "." + p.name, p.values});
+    for (const msg::Parameter& p : set) out.push_back({target + "." + p.name, p.values, p.units});
   }
   std::sort(out.begin(), out.end(), [](const Parameter& a, const Parameter& b) { return a.name < b.name; });
   return out;
@@ -29,7 +29,7 @@ std::optional<Parameter> ParameterBridge::current(const std::string& full_name) 
   const auto set = sets_.find(parts->first);
   if (set == sets_.end()) return std::nullopt;
   for (const msg::Parameter& p : set->second) {
-    if (p.name == parts->second) return Parameter{full_name, p.values};
+    if (p.name == parts->second) return Parameter{full_name, p.values, p.units};
   }
   return std::nullopt;
 }
@@ -140,6 +140,19 @@ void ParameterBridge::on_event(const msg::ParamEvent& event, double /*now_s*/, P
   if (group == groups_.end()) return;
   if (!event.accepted) {
     out.messages.push_back({group->second.client, status_json(StatusLevel::kError, "refused: " + event.reason)});
+  } else {
+    // What `adaptarm param set` prints: the value as the target now holds it and the step it took
+    // effect at (the protocol's reply carries the value only).
+    const std::string name = event.target + "." + event.name;
+    std::ostringstream text;
+    text << "accepted: " << name << " = ";
+    if (const auto now = current(name)) {
+      text << "[";
+      for (std::size_t i = 0; i < now->values.size(); ++i) text << (i ? ", " : "") << now->values[i];
+      text << "]" << (now->units.empty() ? "" : " " + now->units);
+    }
+    text << ", applied at step " << event.applied_at_seq;
+    out.messages.push_back({group->second.client, status_json(StatusLevel::kInfo, text.str())});
   }
   if (--group->second.open == 0) close_request(group_id, out);
 }

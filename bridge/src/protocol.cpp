@@ -132,6 +132,16 @@ std::string parameter_values_json(const std::vector<Parameter>& parameters, cons
   return serialize(j);
 }
 
+std::string parameters_with_units_json(const std::vector<Parameter>& parameters) {
+  json list = json::array();
+  for (const Parameter& p : parameters) {
+    json j = parameter_json(p);
+    j["units"] = p.units;
+    list.push_back(j);
+  }
+  return serialize(list);
+}
+
 void encode_message_data(std::uint32_t subscription_id, std::uint64_t timestamp_ns, const std::uint8_t* payload,
                          std::size_t size, std::vector<std::uint8_t>& out) {
   out.resize(kMessageDataHeaderSize + size);
@@ -139,6 +149,20 @@ void encode_message_data(std::uint32_t subscription_id, std::uint64_t timestamp_
   for (int i = 0; i < 4; ++i) out[1 + i] = static_cast<std::uint8_t>(subscription_id >> (8 * i));
   for (int i = 0; i < 8; ++i) out[5 + i] = static_cast<std::uint8_t>(timestamp_ns >> (8 * i));
   if (size > 0) std::copy(payload, payload + size, out.begin() + kMessageDataHeaderSize);
+}
+
+std::vector<std::uint8_t> fetch_asset_response(std::uint32_t request_id, const std::string& error,
+                                               const std::vector<std::uint8_t>& data) {
+  std::vector<std::uint8_t> out{0x04};
+  const auto put_u32 = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  put_u32(request_id);
+  out.push_back(error.empty() ? 0 : 1);
+  put_u32(static_cast<std::uint32_t>(error.size()));
+  out.insert(out.end(), error.begin(), error.end());
+  if (error.empty()) out.insert(out.end(), data.begin(), data.end());
+  return out;
 }
 
 ClientMessage parse_client_message(std::string_view text) {
@@ -173,9 +197,14 @@ ClientMessage parse_client_message(std::string_view text) {
   }
   if (op == "subscribeParameterUpdates") return SubscribeParameterUpdates{string_list(j, "parameterNames", op)};
   if (op == "unsubscribeParameterUpdates") return UnsubscribeParameterUpdates{string_list(j, "parameterNames", op)};
+  if (op == "fetchAsset") {
+    const json& uri = field(j, "uri", op);
+    if (!uri.is_string()) throw ProtocolError("fetchAsset.uri: expected a string, got " + uri.dump());
+    return FetchAsset{uri.get<std::string>(), id_field(j, "requestId", op)};
+  }
   throw ProtocolError("client message.op: '" + op +
                       "' is not supported (this server offers subscribe, unsubscribe, getParameters, "
-                      "setParameters, subscribeParameterUpdates, unsubscribeParameterUpdates)");
+                      "setParameters, subscribeParameterUpdates, unsubscribeParameterUpdates, fetchAsset)");
 }
 
 }  // namespace adaptarm::bridge

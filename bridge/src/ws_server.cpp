@@ -70,6 +70,20 @@ WsServer::WsServer(const std::string& address, std::uint16_t port, Handlers hand
     con->select_subprotocol(kSubprotocol);
     return true;
   });
+  // A browser opening the bridge's address: the live page, on the WebSocket's own port.
+  s.server.set_http_handler([this](Handle hdl) {
+    auto con = impl_->server.get_con_from_hdl(hdl);
+    HttpResponse response;
+    if (con->get_request().get_method() != "GET") {
+      response = {405, "text/plain; charset=utf-8", "only GET\n"};
+    } else if (impl_->handlers.on_http) {
+      response = impl_->handlers.on_http(con->get_resource());
+    }
+    con->set_status(static_cast<websocketpp::http::status_code::value>(response.status));
+    con->replace_header("Content-Type", response.content_type);
+    con->replace_header("Cache-Control", "no-store");
+    con->set_body(std::move(response.body));
+  });
   s.server.set_open_handler([this](Handle hdl) {
     const ClientId id = impl_->next_id++;
     impl_->connections[id] = hdl;

@@ -17,8 +17,16 @@ using ClientId = std::uint64_t;
 
 class WsServer {
  public:
+  /// The answer to a plain HTTP request (no WebSocket upgrade).
+  struct HttpResponse {
+    int status = 404;
+    std::string content_type = "text/plain; charset=utf-8";
+    std::string body;
+  };
   struct Handlers {
     std::function<void(ClientId, const std::string& remote)> on_open;
+    /// GET of `resource` (path and query); unset: every HTTP request gets 404.
+    std::function<HttpResponse(const std::string& resource)> on_http;
     std::function<void(ClientId)> on_close;
     std::function<void(ClientId, const std::string& text)> on_text;
   };

@@ -14,6 +14,7 @@
 
 #include "adaptarm/nodes/controller_node.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
+#include "adaptarm/frames/robot_frames.hpp"
 #include "adaptarm/nodes/recorder_node.hpp"
 #include "adaptarm/nodes/sim_arm.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
@@ -320,6 +321,9 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
       c.stop_on_run_end = !o->keep_running;
       auto participant = o->stack.participant(/*bulk_receiver=*/true);
       c.run = describe_recorded_run(o->stack, c.stack, *participant);
+      if (!o->stack.run_file.empty() || !o->stack.robot_file.empty()) {  // the arm for 3D viewers
+        c.frames = std::make_shared<const frames::ArmFrames>(frames::robot_frames(o->stack.robot()));
+      }
       auto node = std::make_unique<nodes::RecorderNode>(std::move(c), *participant);
       return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
     };

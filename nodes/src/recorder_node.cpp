@@ -10,6 +10,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "adaptarm/frames/frame_messages.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
 #include "adaptarm/transport/cdr.hpp"
 
@@ -129,6 +130,13 @@ struct RecorderNode::Impl {
   std::atomic<std::uint64_t> newest_state{0};   // highest joint_state seq received
   bool records_states = false;
   std::atomic<std::uint64_t> received{0};
+  // Writer thread only: the joint_state topic's index and the tf computed from its samples.
+  std::size_t state_topic = SIZE_MAX;
+  std::string frames_topic;
+  msg::JointState frames_state;
+  Eigen::VectorXd frames_q;
+  std::vector<frames::FrameTransform> frames_transforms;
+  std::vector<std::uint8_t> frames_payload;
 
   Impl(RecorderNodeConfig c, transport::Participant& p)
       : cfg(std::move(c)), participant(p), recording(cfg.path, cfg.options), log(spdlog::default_logger()->clone(cfg.name)) {
@@ -181,7 +189,36 @@ struct RecorderNode::Impl {
       qos.deadline_s.reset();  // the recorder only listens; the loop's deadlines are not its business
       subs.push_back(p.create_raw_subscriber(suffix, "adaptarm::msg::" + type, qos, std::move(callbacks)));
     }
+    if (cfg.frames) add_frame_channels(now_ns);
     writer = std::thread([this] { write_samples(); });
+  }
+
+  // The viewer channels are derived, not DDS topics: the description now, tf per joint_state.
+  void add_frame_channels(std::uint64_t now_ns) {
+    const std::string description_topic = participant.topic_name(frames::kRobotDescriptionTopic);
+    recording.add_topic(description_topic, frames::kRobotDescriptionSchemaName,
+                        std::string(frames::robot_description_idl()), {});
+    frames::encode_robot_description(cfg.frames->robot_description(), frames_payload);
+    if (auto st = recording.on_message(description_topic, 1, now_ns, now_ns, frames_payload.data(), frames_payload.size()); !st) {
+      throw std::runtime_error(st.message());
+    }
+    const auto state = std::find(topic_names.begin(), topic_names.end(), participant.topic_name(transport::topics::kJointState));
+    if (state == topic_names.end()) return;  // --topics without joint_state: no tf either
+    state_topic = static_cast<std::size_t>(state - topic_names.begin());
+    frames_topic = participant.topic_name(frames::kFrameTransformsTopic);
+    recording.add_topic(frames_topic, frames::kFrameTransformsSchemaName, std::string(frames::frame_transforms_idl()), {});
+    frames_q = Eigen::VectorXd::Zero(cfg.frames->dof());
+  }
+
+  void record_frames(const SampleQueue::Sample& s) {
+    if (!transport::cdr_decode(s.bytes.data(), s.bytes.size(), frames_state) ||
+        static_cast<int>(frames_state.q.size()) != frames_q.size()) {
+      return;
+    }
+    for (int i = 0; i < frames_q.size(); ++i) frames_q[i] = frames_state.q[static_cast<std::size_t>(i)];
+    cfg.frames->transforms(frames_q, frames_transforms);
+    frames::encode_frame_transforms(frames_state.stamp_ns, frames_transforms, frames_payload);
+    (void)recording.on_message(frames_topic, s.seq, s.receive_ns, s.publish_ns, frames_payload.data(), frames_payload.size());
   }
 
   ~Impl() {
@@ -199,6 +236,7 @@ struct RecorderNode::Impl {
       for (const auto& s : batch) {
         (void)recording.on_message(topic_names[s.topic], s.seq, s.receive_ns, s.publish_ns, s.bytes.data(),
                                    s.bytes.size());
+        if (s.topic == state_topic) record_frames(s);
       }
       (void)recording.close_chunk_if_older(wall_ns());
       if (last && batch.empty()) return;

@@ -13,7 +13,8 @@ if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM OR NOT TARGET adaptarm)
   return()
 endif()
 set(ws_js_dir ${CMAKE_CURRENT_BINARY_DIR}/ws_js)
-foreach(file package.json package-lock.json harness.mjs bridge_client_test.mjs ros2_joint_states_test.mjs)
+foreach(file package.json package-lock.json harness.mjs bridge_client_test.mjs ros2_joint_states_test.mjs frames_test.mjs
+             browser_page_test.mjs)
   configure_file(ws_js/${file} ${ws_js_dir}/${file} COPYONLY)
 endforeach()
 add_test(NAME bridge_ws_js_npm_ci
@@ -49,4 +50,35 @@ foreach(vendor fastdds cyclonedds)
   set_tests_properties(bridge_ros2_joint_states_${vendor} PROPERTIES
     FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
   math(EXPR ros2_domain "${ros2_domain} + 1")
+endforeach()
+
+# bridge_frames: tf (foxglove.FrameTransforms) and robot_description live and in a recording
+# (@mcap/core), equal to the paper arm's forward kinematics; the layout names only served topics.
+add_test(NAME bridge_frames_fastdds
+         COMMAND ${ADAPTARM_NODE} ${ws_js_dir}/frames_test.mjs $<TARGET_FILE:adaptarm>
+                 ${PROJECT_SOURCE_DIR}/config/runs/paper_nominal.yaml ${PROJECT_SOURCE_DIR}/config/foxglove/adaptarm_layout.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/frames_fastdds 226 fastdds)
+set_tests_properties(bridge_frames_fastdds PROPERTIES
+  FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
+
+# bridge_browser_page_*: the live page in headless Chromium (Debian's chromium, npm playwright-core)
+# against a lockstep and a realtime stack of each vendor; screenshot in <build>/tests/bridge/<name>/.
+find_program(ADAPTARM_CHROMIUM NAMES chromium chromium-browser)
+if(NOT ADAPTARM_CHROMIUM OR NOT TARGET adaptarm_web)
+  message(WARNING "chromium or the live page (web/, needs npm) missing: the bridge_browser_page tests are not registered")
+  return()
+endif()
+set(page_domain 220)
+foreach(variant lockstep:fastdds lockstep:cyclonedds realtime:fastdds realtime:cyclonedds)
+  string(REPLACE ":" ";" parts ${variant})
+  list(GET parts 0 mode)
+  list(GET parts 1 vendor)
+  set(name bridge_browser_page_${mode}_${vendor})
+  add_test(NAME ${name}
+           COMMAND ${ADAPTARM_NODE} ${ws_js_dir}/browser_page_test.mjs $<TARGET_FILE:adaptarm>
+                   ${PROJECT_SOURCE_DIR}/config/runs/paper_nominal.yaml ${CMAKE_CURRENT_BINARY_DIR}/${name}
+                   ${page_domain} ${vendor} ${mode} ${ADAPTARM_CHROMIUM})
+  set_tests_properties(${name} PROPERTIES
+    FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 420 RESOURCE_LOCK cpu_heavy)
+  math(EXPR page_domain "${page_domain} + 1")
 endforeach()

@@ -67,14 +67,22 @@ TEST_F(ParameterBridgeTest, AcceptedSetRepliesWithTheNewValueAndUpdatesSubscribe
   EXPECT_TRUE(sent.messages.empty());  // the answer is the target's
 
   ParameterOutput answered;
-  bridge.on_event(controller_set({30, 30}, 100), 0.1, answered);
-  ASSERT_EQ(answered.messages.size(), 2u);
+  msg::ParamEvent applied = controller_set({30, 30}, 100);
+  applied.applied_at_seq = 4211;
+  bridge.on_event(applied, 0.1, answered);
+  ASSERT_EQ(answered.messages.size(), 3u);
   const json update = json::parse(answered.messages[0].json);  // subscriber 2, no id
   EXPECT_EQ(answered.messages[0].client, 2u);
   EXPECT_FALSE(update.contains("id"));
   EXPECT_EQ(update["parameters"][0]["value"], json::array({30.0, 30.0}));
-  const json reply = json::parse(answered.messages[1].json);
+  // The setter hears the step it took effect at (as `adaptarm param set` prints it), then the reply.
+  const json accepted = json::parse(answered.messages[1].json);
   EXPECT_EQ(answered.messages[1].client, 1u);
+  EXPECT_EQ(accepted["op"], "status");
+  EXPECT_EQ(accepted["level"], 0);
+  EXPECT_EQ(accepted["message"], "accepted: controller.K = [30, 30] N·m·s/rad, applied at step 4211");
+  const json reply = json::parse(answered.messages[2].json);
+  EXPECT_EQ(answered.messages[2].client, 1u);
   EXPECT_EQ(reply["id"], "s1");
   EXPECT_EQ(reply["parameters"][0]["name"], "controller.K");
   EXPECT_EQ(reply["parameters"][0]["value"], json::array({30.0, 30.0}));

@@ -68,13 +68,15 @@ await finish(async () => {
   check(info.capabilities.includes("parameters") && info.capabilities.includes("parametersSubscribe"),
     "serverInfo offers parameters and parametersSubscribe");
   const prefix = "adaptarm/";
+  // The stack's topics, and the arm's frames and description (the bridge was given the run).
   const expectedTopics = ["joint_state", "joint_command", "controller_status", "plant_truth", "param_request",
-    "param_event", "disturbance", "event"].map((t) => prefix + t);
+    "param_event", "disturbance", "event", "tf", "robot_description"].map((t) => prefix + t);
   console.log("topics seen:");
   for (const c of channels) console.log(`  ${c.id} ${c.topic} ${c.schemaName} (${c.encoding}, ${c.schemaEncoding})`);
   check(JSON.stringify(channels.map((c) => c.topic).sort()) === JSON.stringify([...expectedTopics].sort()),
     "one channel per stack topic");
-  check(channels.every((c) => c.encoding === "cdr" && c.schemaEncoding === "omgidl" && c.schema.includes("module adaptarm")),
+  check(channels.every((c) => c.encoding === "cdr" && c.schemaEncoding === "omgidl" &&
+    (c.schema.includes("module adaptarm") || ["tf", "robot_description"].includes(c.topic.slice(prefix.length)))),
     "every channel: cdr encoding, omgidl schema");
   const stateChannel = channels.find((c) => c.topic === prefix + "joint_state");
   check(stateChannel?.schemaName === "adaptarm::msg::JointState", "joint_state schema name adaptarm::msg::JointState");

@@ -4,7 +4,10 @@
 // exists only while some client subscribes to it, and its samples go to the clients as received
 // (raw CDR, encapsulation header included) through per-client queues that drop the oldest frame
 // when a client falls behind. Parameters (get/set/subscribe) go to the stack's targets over
-// param_request/param_event (ParameterBridge).
+// param_request/param_event (ParameterBridge). With the arm's frames, also `<prefix>tf`
+// (foxglove.FrameTransforms of each joint_state, KDL forward kinematics of the URDF) and
+// `<prefix>robot_description` (the URDF, sent once on subscription), and the URDF's meshes
+// through the assets capability. Plain HTTP GETs on the same port get the live page (web/).
 
 #include <atomic>
 #include <cstddef>
@@ -12,6 +15,7 @@
 #include <memory>
 #include <string>
 
+#include "adaptarm/frames/arm_frames.hpp"
 #include "adaptarm/nodes/node_support.hpp"
 
 namespace adaptarm::bridge {
@@ -30,6 +34,12 @@ struct BridgeNodeConfig {
   /// Also advertise ROS 2's rt/joint_states (the plant's --ros2-joint-states), with the
   /// sensor_msgs/JointState IDL of idl/ros2_joint_state.idl as its schema.
   bool ros2_joint_states = false;
+  /// The arm (from --run/--robot): advertises tf and robot_description; none without it.
+  std::shared_ptr<const frames::ArmFrames> frames;
+  std::string urdf_dir;  ///< where the description's relative mesh paths are (fetchAsset)
+  /// The live page's files (index.html, app.js, app.css), served to plain HTTP GETs on the same
+  /// port; empty: none (a GET is answered 404, saying so).
+  std::string web_root;
   nodes::StackSettings stack;
   std::string name = "bridge";
 };

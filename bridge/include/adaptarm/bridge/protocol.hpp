@@ -41,6 +41,7 @@ enum class StatusLevel { kInfo = 0, kWarning = 1, kError = 2 };
 struct Parameter {
   std::string name;
   std::vector<double> values;
+  std::string units;  ///< as the target declares them; not part of the protocol's parameter
 };
 
 std::string server_info_json(std::string_view name, const std::vector<std::string>& capabilities,
@@ -49,6 +50,10 @@ std::string advertise_json(const std::vector<Channel>& channels);
 std::string status_json(StatusLevel level, std::string_view message);
 /// `id`: the request this answers (getParameters/setParameters), none for an update.
 std::string parameter_values_json(const std::vector<Parameter>& parameters, const std::optional<std::string>& id);
+
+/// The live page's GET /parameters.json: [{"name", "value", "units"}] (the protocol's parameter
+/// has no units).
+std::string parameters_with_units_json(const std::vector<Parameter>& parameters);
 
 /// Binary "message data" frame: opcode 0x01, uint32 subscription id, uint64 timestamp [ns],
 /// then the payload unchanged. Replaces `out` (its capacity is reused).
@@ -90,8 +95,19 @@ struct UnsubscribeParameterUpdates {
   std::vector<std::string> names;
 };
 
+/// The assets capability: a file the client needs (a mesh a URDF names), by URI.
+struct FetchAsset {
+  std::string uri;
+  std::uint32_t request_id = 0;
+};
+
 using ClientMessage = std::variant<Subscribe, Unsubscribe, GetParameters, SetParameters, SubscribeParameterUpdates,
-                                   UnsubscribeParameterUpdates>;
+                                   UnsubscribeParameterUpdates, FetchAsset>;
+
+/// Binary "fetch asset response": opcode 0x04, uint32 request id, uint8 status (0 the asset
+/// follows, 1 `error` says why not), uint32 error length, the error text, then the data.
+std::vector<std::uint8_t> fetch_asset_response(std::uint32_t request_id, const std::string& error,
+                                               const std::vector<std::uint8_t>& data);
 
 /// Parses one text message of a client. Throws ProtocolError for bad JSON, a missing or
 /// ill-typed field, or an op this server does not support (naming it).

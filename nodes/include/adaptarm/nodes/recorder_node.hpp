@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/frames/arm_frames.hpp"
 #include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/nodes/recording_metadata.hpp"
 #include "adaptarm/recorder/recording.hpp"
@@ -19,6 +20,9 @@ struct RecorderNodeConfig {
   StackSettings stack;
   /// Attached and written as the "adaptarm.run" metadata when the file is created.
   RunDescription run;
+  /// The arm (the run's robot): also records `<prefix>robot_description` (its URDF, once) and
+  /// `<prefix>tf` (foxglove.FrameTransforms of each recorded joint_state), for Foxglove's 3D panel.
+  std::shared_ptr<const frames::ArmFrames> frames;
   bool stop_on_run_end = true;
   std::string name = "recorder";
 };

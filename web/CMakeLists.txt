@@ -1,0 +1,34 @@
+# The live page `adaptarm bridge` serves over HTTP (SPEC §12): src/ bundled with esbuild from the
+# npm packages of package-lock.json (Foxglove's ws-protocol client and OMG IDL decoder, uPlot),
+# into <build>/web/dist at build time, installed as share/adaptarm/web. Nothing generated is
+# committed; without node/npm the bridge serves the protocol only.
+find_program(ADAPTARM_NODE node)
+find_program(ADAPTARM_NPM npm)
+if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM)
+  message(WARNING "node/npm not found: the live page (web/) is not built; adaptarm bridge serves the protocol only")
+  return()
+endif()
+set(web_build ${CMAKE_CURRENT_BINARY_DIR})
+set(web_dist ${web_build}/dist)
+set(web_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/main.js ${CMAKE_CURRENT_SOURCE_DIR}/src/page.css)
+
+# npm ci into the build tree, again when the lock file changes.
+add_custom_command(
+  OUTPUT ${web_build}/node_modules/.package-lock.json
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/package.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json ${web_build}
+  COMMAND ${ADAPTARM_NPM} ci --no-audit --no-fund --loglevel=error
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
+  WORKING_DIRECTORY ${web_build}
+  COMMENT "npm ci (web/: the live page's packages)")
+add_custom_command(
+  OUTPUT ${web_dist}/app.js ${web_dist}/app.css ${web_dist}/index.html
+  # The sources are outside the build tree: their imports resolve through NODE_PATH.
+  COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${web_build}/node_modules
+          ${web_build}/node_modules/.bin/esbuild ${CMAKE_CURRENT_SOURCE_DIR}/src/main.js --bundle --minify
+          --format=esm --target=es2020 --log-level=warning --outfile=${web_dist}/app.js
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/index.html ${web_dist}/index.html
+  DEPENDS ${web_build}/node_modules/.package-lock.json ${web_sources} ${CMAKE_CURRENT_SOURCE_DIR}/index.html
+  COMMENT "esbuild: the live page → ${web_dist}")
+add_custom_target(adaptarm_web ALL DEPENDS ${web_dist}/app.js ${web_dist}/app.css ${web_dist}/index.html)
+install(DIRECTORY ${web_dist}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/adaptarm/web)
