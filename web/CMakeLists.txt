@@ -31,4 +31,5 @@ add_custom_command(
   DEPENDS ${web_build}/node_modules/.package-lock.json ${web_sources} ${CMAKE_CURRENT_SOURCE_DIR}/index.html
   COMMENT "esbuild: the live page → ${web_dist}")
 add_custom_target(adaptarm_web ALL DEPENDS ${web_dist}/app.js ${web_dist}/app.css ${web_dist}/index.html)
-install(DIRECTORY ${web_dist}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/adaptarm/web)
+# OPTIONAL: a tree built for the demo only (tools/demo.sh) has no page and installs without one.
+install(DIRECTORY ${web_dist}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/adaptarm/web OPTIONAL)
