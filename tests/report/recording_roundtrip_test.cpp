@@ -175,6 +175,9 @@ TEST_F(RecordedStacks, ReplayIntoADefaultRecordGivesTheSameMessages) {
     ASSERT_GE(original.count("adaptarm/joint_state"), 1u);
     EXPECT_GT(original.at("adaptarm/joint_state").size(), 500u);  // not an empty pass
     for (const auto& [topic, messages] : original) {
+      // Derived by the recorder from its run's robot, not DDS topics: replay does not send them,
+      // and this copy's recorder has no run.
+      if (topic == "adaptarm/tf" || topic == "adaptarm/robot_description") continue;
       ASSERT_EQ(copied.count(topic), 1u) << topic << " not in the copy";
       const auto& got = copied.at(topic);
       EXPECT_EQ(got.size(), messages.size()) << topic;
