@@ -2,7 +2,9 @@
 <!-- A three-link arm with distributed inertias: a yaw joint on a 0.3 m pedestal, then two
      pitch joints (shoulder, elbow). Links are solid bodies with their centre of mass off the
      joint axes; link 3's principal axes are turned 0.2 rad about z to exercise the inertia
-     rotation. Used by the tests as an independently computed reference. -->
+     rotation. Link 3 is a 0.4 m, 1.5 kg rod (m L²/12 = 0.02 about y and z): its izz was 0.03
+     until the loader checked that principal moments obey A + B >= C. Used by the tests as an
+     independently computed reference. -->
 <robot name="three_link">
   <link name="base_link"/>
 
@@ -47,7 +49,7 @@
     <inertial>
       <origin xyz="0.2 0 0" rpy="0 0 0.2"/>
       <mass value="1.5"/>
-      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/>
     </inertial>
   </link>
 

@@ -11,6 +11,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -127,25 +128,73 @@ KDL::Frame to_kdl(const urdf::Pose& pose) {
   return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w), to_kdl(pose.position));
 }
 
+// The URDF inertia tensor about the centre of mass, in the <inertial><origin> frame.
+Eigen::Matrix3d inertia_tensor(const urdf::Inertial& inertial) {
+  Eigen::Matrix3d I;
+  I << inertial.ixx, inertial.ixy, inertial.ixz,  //
+      inertial.ixy, inertial.iyy, inertial.iyz,   //
+      inertial.ixz, inertial.iyz, inertial.izz;
+  return I;
+}
+
+std::string inertia_text(const urdf::Inertial& inertial) {
+  return "ixx " + detail::format_value(inertial.ixx) + ", iyy " + detail::format_value(inertial.iyy) + ", izz " +
+         detail::format_value(inertial.izz) + ", ixy " + detail::format_value(inertial.ixy) + ", ixz " +
+         detail::format_value(inertial.ixz) + ", iyz " + detail::format_value(inertial.iyz);
+}
+
+// Whether `link` has mass, after checking its <inertial> as urdfdom, KDL and MuJoCo read it: a
+// mass of 0 is a massless frame link (vendors mark flanges and tool frames so) and must then
+// carry no inertia; a mass > 0 needs an inertia some rigid body has: positive definite, and its
+// principal moments obey the triangle inequality A + B >= C (MuJoCo refuses anything else; KDL
+// would silently integrate a body that cannot exist). `accept_nonphysical` keeps such an
+// inertia, with a note.
+bool has_mass(const urdf::Link& link, const UrdfArmOptions& options, std::vector<std::string>& notes,
+              const std::string& source) {
+  if (!link.inertial) return false;
+  const urdf::Inertial& inertial = *link.inertial;
+  const std::string where = "link '" + link.name + "' <inertial>";
+  if (!std::isfinite(inertial.mass) || inertial.mass < 0) {
+    fail(source, where + " <mass value> = " + detail::format_value(inertial.mass) +
+                     ": must be finite and >= 0 (0 or no <inertial>: a massless link)");
+  }
+  const Eigen::Matrix3d I = inertia_tensor(inertial);
+  if (!I.allFinite()) fail(source, where + " <inertia>: must be finite (" + inertia_text(inertial) + ")");
+  if (inertial.mass == 0) {
+    if (!I.isZero(0)) {
+      fail(source, where + " <mass value> = 0 with <inertia> " + inertia_text(inertial) +
+                       ": a massless link has no rotational inertia (give its mass, or zero the inertia)");
+    }
+    return false;
+  }
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  const double scale = moments.cwiseAbs().sum();
+  // Rounding of the eigen-solve: ~1e-15 of the trace. A + B = C exactly (a thin plate) passes.
+  const double tolerance = 1e-12 * scale;
+  std::string problem;
+  if (!(moments.minCoeff() > 0)) {
+    problem = "is not positive definite (principal moments " + detail::format_value(moments[0]) + ", " +
+              detail::format_value(moments[1]) + ", " + detail::format_value(moments[2]) + ")";
+  } else if (moments[0] + moments[1] < moments[2] - tolerance) {  // ascending: the largest is moments[2]
+    problem = "breaks the triangle inequality: principal moments " + detail::format_value(moments[0]) + " + " +
+              detail::format_value(moments[1]) + " < " + detail::format_value(moments[2]) + " (no rigid body has it)";
+  }
+  if (!problem.empty()) {
+    const std::string message = where + " <inertia> " + inertia_text(inertial) + " " + problem;
+    if (!options.accept_nonphysical_inertia) {
+      fail(source, message + "; fix the URDF, or accept it with the robot file's urdf: { accept_nonphysical_inertia: true }");
+    }
+    notes.push_back(source + ": accepted (accept_nonphysical_inertia): " + message);
+  }
+  return true;
+}
+
 // The link's inertia about its own frame origin, expressed in its frame (KDL's convention for
 // a segment, whose tip frame is the child link frame). URDF gives it about the centre of mass
 // in the <inertial><origin> frame.
-KDL::RigidBodyInertia link_inertia(const urdf::Link& link, const std::string& source) {
-  if (!link.inertial) return KDL::RigidBodyInertia::Zero();
+KDL::RigidBodyInertia link_inertia(const urdf::Link& link, bool massive) {
+  if (!massive) return KDL::RigidBodyInertia::Zero();
   const urdf::Inertial& inertial = *link.inertial;
-  const std::string where = "link '" + link.name + "' <inertial>";
-  if (!std::isfinite(inertial.mass) || inertial.mass <= 0) {
-    fail(source, where + " <mass value> = " + detail::format_value(inertial.mass) +
-                     ": must be finite and > 0 (omit <inertial> for a massless link)");
-  }
-  const double diagonal[3] = {inertial.ixx, inertial.iyy, inertial.izz};
-  const char* names[3] = {"ixx", "iyy", "izz"};
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(diagonal[i]) || diagonal[i] < 0) {
-      fail(source, where + " <inertia " + names[i] + "> = " + detail::format_value(diagonal[i]) +
-                       ": must be finite and >= 0");
-    }
-  }
   const KDL::Frame origin = to_kdl(inertial.origin);
   // Rotate the central inertia into the link frame: a zero-mass body at the origin rotates
   // like a rotational inertia (KDL has no rotation operator for RotationalInertia itself).
@@ -319,21 +368,14 @@ class KdlChainArm final : public ArmModel {
 
 double limit_or_infinity(double value) { return value > 0 ? value : kInf; }
 
-}  // namespace
-
-std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::string& base_link,
-                                         const std::string& tip_link,
-                                         const Eigen::Vector3d& gravity,
-                                         const std::string& source_name) {
-  const std::string& source = source_name;
-  if (!gravity.allFinite()) fail(source, "gravity must be finite");
-  const urdf::ModelInterfaceSharedPtr model = parse_model(xml, source);
-  if (!model->getLink(base_link)) fail(source, "base_link '" + base_link + "': no such <link>");
-  urdf::LinkConstSharedPtr tip = model->getLink(tip_link);
+// The child link of every joint on the path base_link → tip_link, base first.
+std::vector<urdf::LinkConstSharedPtr> chain_links(const urdf::ModelInterface& model, const std::string& base_link,
+                                                  const std::string& tip_link, const std::string& source) {
+  if (!model.getLink(base_link)) fail(source, "base_link '" + base_link + "': no such <link>");
+  urdf::LinkConstSharedPtr tip = model.getLink(tip_link);
   if (!tip) fail(source, "tip_link '" + tip_link + "': no such <link>");
-
   // Walk from the tip up to the base; the joints come out tip-first.
-  std::vector<urdf::LinkConstSharedPtr> links;  // children of the chain's joints
+  std::vector<urdf::LinkConstSharedPtr> links;
   for (urdf::LinkConstSharedPtr link = tip; link->name != base_link;) {
     if (!link->parent_joint) {
       fail(source, "tip_link '" + tip_link + "' is not below base_link '" + base_link +
@@ -341,27 +383,133 @@ std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::stri
     }
     links.push_back(link);
     // A tree has at most links_.size() links above the tip: a longer walk is a kinematic loop.
-    if (links.size() > model->links_.size()) {
+    if (links.size() > model.links_.size()) {
       fail(source, "kinematic loop above link '" + link->name + "': the joints do not form a tree");
     }
-    link = model->getLink(link->parent_joint->parent_link_name);
+    link = model.getLink(link->parent_joint->parent_link_name);
     if (!link) fail(source, "a joint names a parent link that does not exist");
   }
   if (links.empty()) fail(source, "base_link and tip_link are the same link '" + base_link + "'");
+  std::reverse(links.begin(), links.end());
+  return links;
+}
+
+// A joint of the chain that mimics another is not an independent joint of the arm.
+void refuse_mimic_on_chain(const urdf::Joint& joint, const std::string& source) {
+  if (joint.mimic && joint.type != urdf::Joint::FIXED) {
+    fail(source, "joint '" + joint.name + "' on the chain <mimic joint> = '" + joint.mimic->joint_name +
+                     "': adaptarm's arm has independent joints only (end the chain before it with tip_link)");
+  }
+}
+
+// One note for every moving joint the chain leaves out (a gripper's fingers, mimic joints, a
+// second arm): they and the links they carry are not part of the model.
+void note_joints_off_chain(const urdf::ModelInterface& model, const std::vector<urdf::LinkConstSharedPtr>& links,
+                           std::vector<std::string>& notes, const std::string& source) {
+  std::vector<std::string> ignored;
+  for (const auto& [name, joint] : model.joints_) {
+    if (joint->type == urdf::Joint::FIXED) continue;
+    const bool on_chain = std::any_of(links.begin(), links.end(),
+                                      [&](const urdf::LinkConstSharedPtr& l) { return l->parent_joint == joint; });
+    if (!on_chain) ignored.push_back("'" + name + "'" + (joint->mimic ? " (mimic)" : ""));
+  }
+  if (ignored.empty()) return;
+  std::string list;
+  for (const std::string& name : ignored) list += (list.empty() ? "" : ", ") + name;
+  notes.push_back(source + ": " + std::to_string(ignored.size()) +
+                  " joint(s) off the base_link → tip_link chain ignored, with the links they carry: " + list);
+}
+
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+std::string origin_xml(const urdf::Pose& pose) {
+  double roll, pitch, yaw;
+  pose.rotation.getRPY(roll, pitch, yaw);
+  return "<origin xyz=\"" + number(pose.position.x) + " " + number(pose.position.y) + " " + number(pose.position.z) +
+         "\" rpy=\"" + number(roll) + " " + number(pitch) + " " + number(yaw) + "\"/>";
+}
+
+// The chain alone as URDF text: its links' inertials (massless ones without) and its joints, no
+// geometry (meshes need their package paths; the plant has no contacts) and no branches.
+std::string chain_urdf_text(const std::string& base_link, const std::vector<urdf::LinkConstSharedPtr>& links,
+                            const std::vector<bool>& massive) {
+  std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"adaptarm_chain\">\n  <link name=\"" +
+                    xml_escaped(base_link) + "\"/>\n";
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    const urdf::Link& link = *links[k];
+    const urdf::Joint& joint = *link.parent_joint;
+    xml += "  <link name=\"" + xml_escaped(link.name) + "\">";
+    if (massive[k]) {
+      const urdf::Inertial& i = *link.inertial;
+      xml += "<inertial>" + origin_xml(i.origin) + "<mass value=\"" + number(i.mass) + "\"/><inertia ixx=\"" +
+             number(i.ixx) + "\" ixy=\"" + number(i.ixy) + "\" ixz=\"" + number(i.ixz) + "\" iyy=\"" + number(i.iyy) +
+             "\" iyz=\"" + number(i.iyz) + "\" izz=\"" + number(i.izz) + "\"/></inertial>";
+    }
+    xml += "</link>\n";
+    const char* type = joint.type == urdf::Joint::FIXED       ? "fixed"
+                       : joint.type == urdf::Joint::PRISMATIC ? "prismatic"
+                       : joint.type == urdf::Joint::REVOLUTE  ? "revolute"
+                                                              : "continuous";
+    xml += "  <joint name=\"" + xml_escaped(joint.name) + "\" type=\"" + type + "\"><parent link=\"" +
+           xml_escaped(joint.parent_link_name) + "\"/><child link=\"" + xml_escaped(link.name) + "\"/>" +
+           origin_xml(joint.parent_to_joint_origin_transform);
+    if (joint.type != urdf::Joint::FIXED) {
+      xml += "<axis xyz=\"" + number(joint.axis.x) + " " + number(joint.axis.y) + " " + number(joint.axis.z) + "\"/>";
+    }
+    if (joint.limits && (joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::PRISMATIC)) {
+      xml += "<limit lower=\"" + number(joint.limits->lower) + "\" upper=\"" + number(joint.limits->upper) +
+             "\" effort=\"" + number(joint.limits->effort) + "\" velocity=\"" + number(joint.limits->velocity) + "\"/>";
+    }
+    xml += "</joint>\n";
+  }
+  return xml + "</robot>\n";
+}
+
+}  // namespace
+
+UrdfArm parse_urdf(const std::string& xml, const std::string& base_link, const std::string& tip_link,
+                   const UrdfArmOptions& options, const std::string& source_name) {
+  const std::string& source = source_name;
+  if (!options.gravity.allFinite()) fail(source, "gravity must be finite");
+  const urdf::ModelInterfaceSharedPtr model = parse_model(xml, source);
+  const std::vector<urdf::LinkConstSharedPtr> links = chain_links(*model, base_link, tip_link, source);
+  UrdfArm result;
+  note_joints_off_chain(*model, links, result.notes, source);
 
   KDL::Chain chain;
   std::vector<unsigned int> first_segment_of_joint;  // segment index of each moving joint
   std::vector<urdf::JointConstSharedPtr> moving_joints;
-  for (auto it = links.rbegin(); it != links.rend(); ++it) {
-    const urdf::Link& link = **it;
-    const urdf::Joint& joint = *link.parent_joint;
+  std::vector<bool> massive;
+  for (const urdf::LinkConstSharedPtr& link : links) {
+    const urdf::Joint& joint = *link->parent_joint;
+    refuse_mimic_on_chain(joint, source);
     const KDL::Joint kdl_joint = to_kdl_joint(joint, source);
     if (kdl_joint.getType() != KDL::Joint::None) {
       first_segment_of_joint.push_back(chain.getNrOfSegments());
-      moving_joints.push_back(link.parent_joint);
+      moving_joints.push_back(link->parent_joint);
     }
-    chain.addSegment(KDL::Segment(link.name, kdl_joint, to_kdl(joint.parent_to_joint_origin_transform),
-                                  link_inertia(link, source)));
+    massive.push_back(has_mass(*link, options, result.notes, source));
+    chain.addSegment(KDL::Segment(link->name, kdl_joint, to_kdl(joint.parent_to_joint_origin_transform),
+                                  link_inertia(*link, massive.back())));
   }
   const int dof = static_cast<int>(moving_joints.size());
   if (dof == 0) fail(source, "no revolute, continuous or prismatic joint between '" + base_link +
@@ -369,21 +517,49 @@ std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::stri
 
   // Link i spans segments first_segment_of_joint[i] .. (next joint's segment − 1); its distal
   // end is the next joint's origin (in the last of those segments' tip frame), or tip_link.
+  // payload_sites gives the same point in the frame of the link the joint moves.
   std::vector<PayloadSite> sites;
   for (int i = 0; i < dof; ++i) {
+    const unsigned int first = first_segment_of_joint[static_cast<std::size_t>(i)];
     if (i + 1 < dof) {
       const unsigned int next = first_segment_of_joint[static_cast<std::size_t>(i + 1)];
       sites.push_back({next - 1, chain.getSegment(next).getJoint().JointOrigin()});
     } else {
       sites.push_back({chain.getNrOfSegments() - 1, KDL::Vector::Zero()});
     }
+    KDL::Frame link_to_site_segment = KDL::Frame::Identity();
+    for (unsigned int s = first + 1; s <= sites.back().segment; ++s) {
+      link_to_site_segment = link_to_site_segment * chain.getSegment(s).pose(0.0);  // fixed segments
+    }
+    const KDL::Vector site = link_to_site_segment * sites.back().position;
+    result.payload_sites.emplace_back(site.x(), site.y(), site.z());
   }
 
+  const std::size_t overrides = options.effort_limit.size();
+  if (overrides != 0 && overrides != 1 && overrides != static_cast<std::size_t>(dof)) {
+    fail(source, "effort_limit has " + std::to_string(overrides) + " entries: expected 1 or " + std::to_string(dof) +
+                     " (one per joint)");
+  }
   JointLimits limits = JointLimits::unbounded(dof);
   for (int i = 0; i < dof; ++i) {
     const urdf::Joint& joint = *moving_joints[static_cast<std::size_t>(i)];
+    if (overrides > 0) {
+      const double given = options.effort_limit[overrides == 1 ? 0 : static_cast<std::size_t>(i)];
+      if (!(std::isfinite(given) && given > 0)) {
+        fail(source, "effort_limit[" + std::to_string(i) + "] = " + detail::format_value(given) + ": must be finite and > 0");
+      }
+      limits.effort[i] = given;
+    }
     if (!joint.limits) continue;
-    limits.effort[i] = limit_or_infinity(joint.limits->effort);
+    if (overrides == 0) {
+      // effort="0" is how URDF writers say "not known" (urdfdom and KDL read 0, MuJoCo ignores
+      // it): no limit would let the controller command any torque at all.
+      if (joint.limits->effort == 0) {
+        fail(source, "joint '" + joint.name + "' <limit effort> = 0: the joint's effort limit is unknown; give the "
+                     "arm's limits in the robot file as effort_limit: [one per joint, or one for all] (N·m or N)");
+      }
+      limits.effort[i] = limit_or_infinity(joint.limits->effort);
+    }
     limits.velocity[i] = limit_or_infinity(joint.limits->velocity);
     if (joint.type != urdf::Joint::CONTINUOUS) {
       if (!(joint.limits->lower <= joint.limits->upper)) {
@@ -397,7 +573,7 @@ std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::stri
   }
 
   auto arm = std::make_unique<KdlChainArm>(std::move(chain), std::move(sites), std::move(limits),
-                                           gravity);
+                                           options.gravity);
   // A joint that moves no mass makes M singular: the simulator could not solve for q̈.
   ArmData data = arm->make_data();
   Eigen::MatrixXd M;
@@ -413,18 +589,34 @@ std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::stri
   if (Eigen::LLT<Eigen::MatrixXd>(M).info() != Eigen::Success) {
     fail(source, "mass matrix at q = 0 is not positive definite (check the <inertia> values)");
   }
-  return arm;
+  result.chain_urdf = chain_urdf_text(base_link, links, massive);
+  result.model = std::move(arm);
+  return result;
 }
 
-std::unique_ptr<ArmModel> load_urdf_arm(const std::string& path, const std::string& base_link,
-                                        const std::string& tip_link,
-                                        const Eigen::Vector3d& gravity) {
+UrdfArm load_urdf(const std::string& path, const std::string& base_link, const std::string& tip_link,
+                  const UrdfArmOptions& options) {
   std::ifstream file(path, std::ios::binary);
   if (!file) fail(path, "cannot open URDF file");
   std::ostringstream text;
   text << file.rdbuf();
   if (!file.good() && !file.eof()) fail(path, "cannot read URDF file");
-  return parse_urdf_arm(text.str(), base_link, tip_link, gravity, path);
+  return parse_urdf(text.str(), base_link, tip_link, options, path);
+}
+
+std::unique_ptr<ArmModel> parse_urdf_arm(const std::string& xml, const std::string& base_link,
+                                         const std::string& tip_link, const Eigen::Vector3d& gravity,
+                                         const std::string& source_name) {
+  UrdfArmOptions options;
+  options.gravity = gravity;
+  return parse_urdf(xml, base_link, tip_link, options, source_name).model;
+}
+
+std::unique_ptr<ArmModel> load_urdf_arm(const std::string& path, const std::string& base_link,
+                                        const std::string& tip_link, const Eigen::Vector3d& gravity) {
+  UrdfArmOptions options;
+  options.gravity = gravity;
+  return load_urdf(path, base_link, tip_link, options).model;
 }
 
 }  // namespace adaptarm::plant

@@ -3,7 +3,8 @@ add_executable(test_plant
   test_two_link_paper_arm.cpp
   test_friction_disturbance.cpp
   test_simulator.cpp
-  test_urdf_arm.cpp)
+  test_urdf_arm.cpp
+  test_urdf_public.cpp)
 target_link_libraries(test_plant PRIVATE adaptarm::plant adaptarm::plant_urdf GTest::gtest_main
                                          adaptarm_warnings)
 target_compile_definitions(test_plant PRIVATE ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")

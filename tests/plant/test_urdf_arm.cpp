@@ -104,7 +104,7 @@ struct ThreeLinkReference {
     bodies[0] = {4.0, {0, 0, 0.1}, Eigen::Vector3d(0.02, 0.02, 0.01).asDiagonal()};
     bodies[1] = {2.5, {0.25, 0, 0}, Eigen::Vector3d(0.002, 0.05, 0.05).asDiagonal()};
     bodies[2] = {1.5, {0.2, 0, 0},
-                 turn * Eigen::Vector3d(0.001, 0.02, 0.03).asDiagonal() * turn.transpose()};
+                 turn * Eigen::Vector3d(0.001, 0.02, 0.02).asDiagonal() * turn.transpose()};
   }
 
   // Link frames (world pose) and world joint axes.
@@ -315,7 +315,8 @@ TEST(UrdfArm, MalformedInputGivesClearErrors) {
                "base", "l1", "no revolute, continuous or prismatic joint");
   expect_error("<robot name='r'><link name='base'/>" + link_xml("l1", "abc") +
                    joint_xml("j1", "base", "l1") + "</robot>",
-               "base", "l1", "l1");  // urdfdom either rejects the number or reads it as 0 (mass check)
+               "base", "l1", "j1");  // urdfdom either rejects the number or drops the inertial (0 mass and
+                                     // inertia: a massless link, so j1 moves no mass)
 }
 
 // Text that is not UTF-8 is refused before TinyXML reads it: a multi-byte sequence cut short at the
