@@ -22,7 +22,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # `adaptarm report` runs gnuplot for its figures.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS gnuplot-nox)
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "libeigen3-dev, libyaml-cpp-dev, libspdlog-dev, liborocos-kdl-dev, liburdfdom-dev, libfastrtps-dev, cyclonedds-dev, libzstd-dev, liblz4-dev, pkg-config")
+    "libeigen3-dev, libyaml-cpp-dev, libspdlog-dev, liborocos-kdl-dev, liburdfdom-dev, libmujoco-dev, libqhull-dev, libgl-dev, libfastrtps-dev, cyclonedds-dev, libzstd-dev, liblz4-dev, pkg-config")
 set(CPACK_STRIP_FILES ON)
 set(CPACK_SOURCE_IGNORE_FILES "/build[^/]*/" "/results/" "/\\\\.git/" "\\\\.mcap$" "/node_modules/")
 include(CPack)

@@ -15,3 +15,12 @@ adaptarm_add_library(plant_urdf
   PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model $<BUILD_INTERFACE:adaptarm::common>
   DEPENDS "orocos_kdl CONFIG" "urdfdom CONFIG")
 target_include_directories(adaptarm_plant_urdf SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+
+# adaptarm_plant_mujoco: the arm stepped by MuJoCo (a second plant backend); its own target so
+# adaptarm_plant stays Eigen-only. mujocoConfig.cmake finds qhull's headers and OpenGL.
+find_package(mujoco CONFIG REQUIRED)
+adaptarm_add_library(plant_mujoco
+  SOURCES src/mujoco_simulator.cpp
+  PUBLIC adaptarm_plant
+  PRIVATE mujoco::mujoco $<BUILD_INTERFACE:adaptarm::common>
+  DEPENDS "mujoco CONFIG")

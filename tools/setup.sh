@@ -29,6 +29,7 @@ BUILD_PACKAGES=(
   build-essential cmake pkg-config file  # file + dpkg-dev (build-essential): cpack's dpkg-shlibdeps
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   liborocos-kdl-dev liburdfdom-dev
+  libmujoco-dev libqhull-dev libgl-dev  # the MuJoCo plant; mujocoConfig.cmake needs qhull's and OpenGL's
   libfastrtps-dev fastddsgen libssl-dev default-jre-headless  # fastddsgen runs on Java
   cyclonedds-dev cyclonedds-tools                             # idlc
   libzstd-dev liblz4-dev

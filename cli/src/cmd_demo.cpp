@@ -1,5 +1,5 @@
 // adaptarm demo: the main job. Every controller × the shipped cases (run files: the paper's three
-// on its two-link arm and three on the 7-DOF arm by default) as a distributed lockstep DDS run (recorder, supervisor,
+// on its two-link arm, three on the 7-DOF arm and the 7-DOF arm on the MuJoCo plant by default) as a distributed lockstep DDS run (recorder, supervisor,
 // plant, controller processes), then `adaptarm report` over the recordings: results/metrics.{md,csv},
 // plots, recordings. A failed run (e-stop, divergence) is said so, and its recording is reported
 // (marked) when it is readable. The per-step series CSVs the plots are drawn from are removed
@@ -56,14 +56,16 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
     std::string output = "results";
     std::vector<std::string> controllers{"rbf_smc", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque"};
     std::vector<std::string> runs{"paper_nominal",     "paper_payload",     "paper_disturbance",
-                                  "seven_dof_nominal", "seven_dof_payload", "seven_dof_disturbance"};
+                                  "seven_dof_nominal", "seven_dof_payload", "seven_dof_disturbance",
+                                  "seven_dof_mujoco"};  // the 7-DOF arm on the MuJoCo plant
     std::string plant_dds = "cyclonedds", controller_dds = "cyclonedds";
     int domain_base = 100;
     bool series = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
-      "demo", "Every controller × the shipped cases (run files; default the paper's 2-link and the 7-DOF cases) as "
+      "demo", "Every controller × the shipped cases (run files; default the paper's 2-link and the 7-DOF cases, one "
+              "of them on the MuJoCo plant) as "
               "multi-process DDS runs → results/. "
               "Exit 2 when a run failed (e-stop, divergence), 1 on any other failure");
   cmd->add_option("-o,--output", o->output, "Results directory")->capture_default_str();

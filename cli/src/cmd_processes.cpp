@@ -126,6 +126,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       o->stack.start_process();
       nodes::SimArmConfig arm;
       arm.robot = o->stack.robot();
+      for (const std::string& note : arm.robot.notes) spdlog::warn("{}", note);  // the arm's process says it once
       arm.control_period = o->stack.stack().control_period;
       arm.substep = o->substep;
       nodes::ArmNodeConfig c;

@@ -64,7 +64,7 @@ int run_from_recording(const std::string& path, const std::string& controller_fi
 
 void register_sim(CLI::App& app, std::function<int()>& run) {
   struct Options {
-    std::string config, controller, scenario, robot, output, from;
+    std::string config, controller, scenario, robot, output, from, plant;
     bool series = false;
   };
   auto opt = std::make_shared<Options>();
@@ -78,15 +78,19 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--controller", opt->controller, "Controller file overriding the run file's")->check(CLI::ExistingFile);
   cmd->add_option("--scenario", opt->scenario, "Scenario file overriding the run file's")->check(CLI::ExistingFile);
   cmd->add_option("--robot", opt->robot, "Robot file overriding the run file's")->check(CLI::ExistingFile);
+  cmd->add_option("--plant", opt->plant, "Plant backend overriding the robot file's plant.backend")
+      ->check(CLI::IsMember({"rk4", "mujoco"}));
   cmd->add_option("-o,--output", opt->output, "Directory for metrics.csv, metrics.md (and series.csv)");
   cmd->add_flag("--series", opt->series, "Also write the per-step time series (series.csv)");
-  from->excludes("--scenario")->excludes("--robot")->excludes("--series");
+  from->excludes("--scenario")->excludes("--robot")->excludes("--series")->excludes("--plant");
   cmd->callback([opt, &run] {
     run = [opt] {
       if (!opt->from.empty()) return run_from_recording(opt->from, opt->controller, opt->output);
       if (opt->config.empty()) throw std::runtime_error("sim: give a run file (CONFIG) or --from REC.mcap");
       // Replaced files keep the run's controller_overrides (e.g. the paper's gains).
-      const config::RunConfig cfg = config::load_run_config(opt->config, {opt->robot, opt->controller, opt->scenario});
+      config::RunConfig cfg = config::load_run_config(opt->config, {opt->robot, opt->controller, opt->scenario});
+      if (!opt->plant.empty()) config::select_plant_backend(cfg.robot, opt->plant);
+      for (const std::string& note : cfg.robot.notes) std::cerr << "adaptarm sim: note: " << note << '\n';
       std::unique_ptr<SeriesWriter> series;
       if (opt->series) {
         if (opt->output.empty()) throw std::runtime_error("--series needs --output DIR");

@@ -63,6 +63,9 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   if (need.find('s') != std::string::npos) {
     cmd.add_option("--scenario", scenario_file, "Scenario file (overrides --run)")->check(CLI::ExistingFile);
   }
+  // Every verb takes it, so `launch --set plant=mujoco` reaches the plant process; only it steps the arm.
+  cmd.add_option("--plant", plant, "Plant backend instead of the robot file's plant.backend (the plant process)")
+      ->check(CLI::IsMember({"rk4", "mujoco"}));
   cmd.add_option("--dds", dds, "DDS vendor: fastdds | cyclonedds | inmemory (default: $ADAPTARM_DDS, else the first built)");
   domain_option_ = cmd.add_option("--domain", domain, "DDS domain id (default: $ADAPTARM_DOMAIN_ID, else 0)")
                        ->check(CLI::Range(0, 232));
@@ -174,7 +177,11 @@ double StackOptions::deadline_grace() const {
   return run_file.empty() ? config::RunConfig{}.deadline_grace : config::load_run_config(run_file).deadline_grace;
 }
 
-config::RobotConfig StackOptions::robot() const { return config::load_robot_config(pick(robot_file, "robot")); }
+config::RobotConfig StackOptions::robot() const {
+  config::RobotConfig robot = config::load_robot_config(pick(robot_file, "robot"));
+  if (!plant.empty()) config::select_plant_backend(robot, plant);
+  return robot;
+}
 
 controller::ControllerConfig StackOptions::controller(int dof) const {
   // Through the run file when there is one: its controller_overrides apply to any controller.

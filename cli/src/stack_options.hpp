@@ -19,6 +19,7 @@ void pin_this_thread(int cpu, const std::string& flag);
 struct StackOptions {
   // run
   std::string run_file, robot_file, controller_file, scenario_file;
+  std::string plant;  ///< --plant: the plant backend instead of the robot file's (rk4 | mujoco)
   // transport
   std::string dds;  ///< empty: $ADAPTARM_DDS or the first built vendor
   int domain = 0;  ///< the --domain flag; the domain used is domain_id()

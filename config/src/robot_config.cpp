@@ -13,6 +13,24 @@ namespace {
 using detail::Bound;
 using detail::MapReader;
 
+void read_plant(MapReader p, RobotConfig& robot) {
+  PlantConfig& plant = robot.plant;
+  plant.backend = p.choice_or("backend", plant.backend, {"rk4", "mujoco"});
+  const bool mujoco = plant.backend == "mujoco";
+  for (const char* key : {"mjcf", "tip", "integrator", "damping", "frictionloss", "armature"}) {
+    if (!mujoco && p.has(key)) p.fail(key, "only for backend: mujoco");
+  }
+  if (p.has("mjcf")) plant.mjcf_file = p.resolve_path(p.string("mjcf"));
+  plant.tip = p.string_or("tip", robot.tip_link);
+  if (p.has("tip") && plant.mjcf_file.empty()) p.fail("tip", "only with mjcf (a URDF's tip is urdf.tip_link)");
+  plant.integrator = p.choice_or("integrator", plant.integrator, {"euler", "rk4", "implicit"});
+  const std::vector<size_t> sizes{1, static_cast<size_t>(robot.dof)};
+  plant.damping = p.numbers_or("damping", {}, Bound::NonNegative, sizes);
+  plant.frictionloss = p.numbers_or("frictionloss", {}, Bound::NonNegative, sizes);
+  plant.armature = p.numbers_or("armature", {}, Bound::NonNegative, sizes);
+  p.finish();
+}
+
 plant::JointFriction read_friction(MapReader r) {
   plant::JointFriction f;
   f.coulomb = r.number_or("coulomb", 0, Bound::NonNegative);
@@ -44,9 +62,15 @@ void read_robot(MapReader& r, RobotConfig& robot) {
     robot.tip_link = u.string("tip_link");
     const auto g = u.numbers_or("gravity", {0, 0, -9.81}, Bound::Any, {3});
     robot.gravity = {g[0], g[1], g[2]};
+    robot.accept_nonphysical_inertia = u.boolean_or("accept_nonphysical_inertia", false);
     u.finish();
+    // The URDF's unknown efforts (effort="0") need these before the model loads; their count is
+    // checked against the chain's joints by the loader.
+    robot.effort_limit = r.numbers_or("effort_limit", {}, Bound::Positive);
     try {
-      robot.dof = make_arm_model(robot)->dof();
+      plant::UrdfArm arm = load_urdf_arm(robot);
+      robot.dof = arm.model->dof();
+      robot.notes = std::move(arm.notes);
     } catch (const std::exception& e) {
       throw ConfigError(robot.source_file + ": key 'urdf.file': cannot load '" + robot.urdf_file + "': " + e.what());
     }
@@ -67,7 +91,7 @@ void read_robot(MapReader& r, RobotConfig& robot) {
   for (auto& d : r.list_or_empty("disturbances")) {
     robot.disturbances.push_back(detail::read_disturbance(d, robot.dof));
   }
-  robot.effort_limit = r.numbers_or("effort_limit", {}, Bound::Positive, {1, n});
+  if (robot.model != "urdf") robot.effort_limit = r.numbers_or("effort_limit", {}, Bound::Positive, {1, n});
   if (auto sr = r.optional_map("safety")) {
     robot.safety.torque = sr->numbers_or("torque", {}, Bound::Positive, {1, n});
     robot.safety.position_min = sr->numbers_or("position_min", {}, Bound::Any, {1, n});
@@ -76,6 +100,8 @@ void read_robot(MapReader& r, RobotConfig& robot) {
     robot.safety.tracking_error = sr->numbers_or("tracking_error", {}, Bound::Positive, {1, n});
     sr->finish();
   }
+  if (auto p = r.optional_map("plant")) read_plant(*p, robot);
+  select_plant_backend(robot, robot.plant.backend);
 }
 
 }  // namespace
@@ -86,8 +112,36 @@ RobotConfig load_robot_config(const std::string& path) {
 
 std::unique_ptr<plant::ArmModel> make_arm_model(const RobotConfig& robot) {
   if (robot.model == "two_link_paper") return std::make_unique<plant::TwoLinkPaperArm>(robot.two_link);
-  return plant::load_urdf_arm(robot.urdf_file, robot.base_link, robot.tip_link,
-                              Eigen::Vector3d(robot.gravity[0], robot.gravity[1], robot.gravity[2]));
+  return load_urdf_arm(robot).model;
+}
+
+plant::UrdfArm load_urdf_arm(const RobotConfig& robot) {
+  plant::UrdfArmOptions options;
+  options.gravity = Eigen::Vector3d(robot.gravity[0], robot.gravity[1], robot.gravity[2]);
+  options.effort_limit = robot.effort_limit;
+  options.accept_nonphysical_inertia = robot.accept_nonphysical_inertia;
+  return plant::load_urdf(robot.urdf_file, robot.base_link, robot.tip_link, options);
+}
+
+void select_plant_backend(RobotConfig& robot, const std::string& backend) {
+  if (backend != "rk4" && backend != "mujoco") {
+    throw ConfigError(robot.source_file + ": plant backend '" + backend + "': expected rk4 or mujoco");
+  }
+  if (backend == "mujoco") {
+    if (robot.model != "urdf") {
+      throw ConfigError(robot.source_file + ": plant backend mujoco needs model: urdf (the controller's nominal "
+                        "model, and the arm MuJoCo loads unless plant.mjcf names another), got model: " + robot.model);
+    }
+    for (std::size_t i = 0; i < robot.friction.size(); ++i) {
+      if (robot.friction[i].stribeck != 0) {
+        throw ConfigError(robot.source_file + ": friction[" + std::to_string(i) + "].stribeck = " +
+                          std::to_string(robot.friction[i].stribeck) +
+                          ": the MuJoCo plant has no Stribeck term (its friction is damping + frictionloss); "
+                          "set it to 0 or use plant backend rk4");
+      }
+    }
+  }
+  robot.plant.backend = backend;
 }
 
 plant::FrictionModel make_friction(const RobotConfig& robot) { return plant::FrictionModel(robot.friction); }

@@ -1,5 +1,7 @@
 #include "adaptarm/sim/plant_runner.hpp"
 
+#include "adaptarm/sim/plant_backend.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -7,19 +9,18 @@ namespace adaptarm::sim {
 
 PlantRunner::PlantRunner(const config::RobotConfig& robot, double control_period, double substep,
                          const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0)
-    : sim_(config::make_arm_model(robot), config::make_friction(robot), plant::SimulatorOptions{substep}),
-      period_(control_period) {
+    : sim_(make_plant_simulator(robot, substep)), period_(control_period) {
   if (!(control_period > 0)) {
     throw std::invalid_argument("PlantRunner: control_period must be > 0, got " + std::to_string(control_period));
   }
-  sim_.reset(q0, qd0, 0.0);
-  applied_tau_.setZero(sim_.model().dof());
-  for (const auto& d : robot.disturbances) sim_.disturbances().add(d);
+  sim_->reset(q0, qd0, 0.0);
+  applied_tau_.setZero(sim_->model().dof());
+  for (const auto& d : robot.disturbances) sim_->disturbances().add(d);
 }
 
-void PlantRunner::add_disturbance(const plant::DisturbanceProfile& profile) { sim_.disturbances().add(profile); }
+void PlantRunner::add_disturbance(const plant::DisturbanceProfile& profile) { sim_->disturbances().add(profile); }
 
-bool PlantRunner::remove_disturbance(const std::string& id) { return sim_.disturbances().remove(id); }
+bool PlantRunner::remove_disturbance(const std::string& id) { return sim_->disturbances().remove(id); }
 
 void PlantRunner::add_payload_event(const config::PayloadEvent& event) {
   if (event.link < 0 || event.link >= dof()) {
@@ -45,14 +46,14 @@ void PlantRunner::apply_due_payloads() {
   const double now = time() + 0.5 * period_;
   size_t fired = 0;
   while (fired < pending_payloads_.size() && pending_payloads_[fired].at < now) {
-    sim_.set_payload(pending_payloads_[fired].link, pending_payloads_[fired].mass_kg);
+    sim_->set_payload(pending_payloads_[fired].link, pending_payloads_[fired].mass_kg);
     ++fired;
   }
   pending_payloads_.erase(pending_payloads_.begin(), pending_payloads_.begin() + static_cast<long>(fired));
 }
 
 void PlantRunner::step(const Eigen::VectorXd& tau) {
-  sim_.step(tau, period_);
+  sim_->step(tau, period_);
   applied_tau_ = tau;
   ++seq_;
   // Events due at the new boundary take effect now, so state k already reflects them.
@@ -61,20 +62,20 @@ void PlantRunner::step(const Eigen::VectorXd& tau) {
 
 void PlantRunner::step_held() {
   ++seq_;
-  held_q_ = sim_.q();
-  sim_.reset(held_q_, Eigen::VectorXd::Zero(dof()), time());
+  held_q_ = sim_->q();
+  sim_->reset(held_q_, Eigen::VectorXd::Zero(dof()), time());
   applied_tau_.setZero();
   if (!pending_payloads_.empty()) apply_due_payloads();
 }
 
 void PlantRunner::clamp_to_effort(Eigen::VectorXd& tau) const {
-  const Eigen::VectorXd& limit = sim_.model().limits().effort;
+  const Eigen::VectorXd& limit = sim_->model().limits().effort;
   if (limit.size() == tau.size()) tau = tau.cwiseMax(-limit).cwiseMin(limit);
 }
 
 std::vector<double> PlantRunner::payloads() const {
   std::vector<double> out(static_cast<size_t>(dof()));
-  for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_.payload(i);
+  for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_->payload(i);
   return out;
 }
 

@@ -7,7 +7,8 @@ target_compile_definitions(adaptarm_stack_harness PRIVATE
 target_include_directories(adaptarm_stack_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(adaptarm_stack_harness adaptarm)
 
-add_executable(test_integration lockstep_test.cpp failure_test.cpp realtime_test.cpp many_arms_test.cpp)
+add_executable(test_integration lockstep_test.cpp failure_test.cpp realtime_test.cpp many_arms_test.cpp
+  mujoco_lockstep_test.cpp)
 target_link_libraries(test_integration PRIVATE adaptarm_stack_harness adaptarm::sim adaptarm::nodes adaptarm::report adaptarm::transport_all
   GTest::gtest_main adaptarm_warnings)
 # Multi-process stacks take every core while they run: alone (RUN_SERIAL), so a recorder starved

@@ -4,8 +4,9 @@ add_executable(test_plant
   test_friction_disturbance.cpp
   test_simulator.cpp
   test_urdf_arm.cpp
-  test_urdf_public.cpp)
-target_link_libraries(test_plant PRIVATE adaptarm::plant adaptarm::plant_urdf GTest::gtest_main
+  test_urdf_public.cpp
+  test_mujoco_plant.cpp)
+target_link_libraries(test_plant PRIVATE adaptarm::plant adaptarm::plant_urdf adaptarm::plant_mujoco GTest::gtest_main
                                          adaptarm_warnings)
 target_compile_definitions(test_plant PRIVATE ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")
 gtest_discover_tests(test_plant DISCOVERY_TIMEOUT 60)
@@ -17,3 +18,11 @@ find_package(urdfdom CONFIG REQUIRED)
 adaptarm_add_no_malloc_test(test_plant_no_malloc SOURCES test_no_malloc.cpp
   REBUILD adaptarm_plant adaptarm_plant_urdf LINK ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 target_compile_definitions(test_plant_no_malloc PRIVATE ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")
+
+# test_plant_backend: choosing the plant backend from a robot file, the robot-file side of public
+# URDFs, and the MuJoCo plant under the closed loop.
+add_executable(test_plant_backend test_plant_backend.cpp)
+target_link_libraries(test_plant_backend PRIVATE adaptarm::sim adaptarm::config adaptarm::plant_mujoco GTest::gtest_main
+                                                 adaptarm_warnings)
+target_compile_definitions(test_plant_backend PRIVATE ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
+gtest_discover_tests(test_plant_backend DISCOVERY_TIMEOUT 60)

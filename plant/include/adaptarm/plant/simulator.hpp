@@ -7,6 +7,7 @@
 #include "adaptarm/plant/arm_model.hpp"
 #include "adaptarm/plant/disturbance.hpp"
 #include "adaptarm/plant/friction.hpp"
+#include "adaptarm/plant/plant_simulator.hpp"
 
 #include <Eigen/Cholesky>
 #include <memory>
@@ -17,19 +18,9 @@ struct SimulatorOptions {
   double substep = 1e-4;  ///< RK4 step [s], > 0
 };
 
-/// What the plant knows and a controller does not: published for comparison plots.
-struct PlantTruth {
-  double mass_norm = 0;      ///< ‖M(q)‖_F [kg·m²]
-  double coriolis_norm = 0;  ///< ‖C(q, q̇)‖_F (Christoffel C) [kg·m²/s]
-  double gravity_norm = 0;   ///< ‖G(q)‖_2 [N·m]
-  double energy = 0;         ///< kinetic + potential [J]
-  Eigen::VectorXd disturbance;  ///< T_d(time()) [N·m]
-  Eigen::VectorXd friction;     ///< F(q̇) [N·m]
-};
-
 /// Not thread-safe (one simulator per thread). It shares the immutable model; its own ArmData
 /// holds the payloads and the model's scratch space.
-class ArmSimulator {
+class ArmSimulator final : public PlantSimulator {
  public:
   /// Throws std::invalid_argument if `model` is null, friction has joints but not dof() of
   /// them, or options.substep is not positive and finite. State starts at q = q̇ = 0, t = 0,
@@ -38,35 +29,35 @@ class ArmSimulator {
                SimulatorOptions options = {});
 
   /// Sets the state. Throws std::invalid_argument on a wrong size or non-finite value.
-  void reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0, double t0 = 0);
+  void reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0, double t0 = 0) override;
 
   /// Advances by `period` [s] holding `tau` (size dof) constant. If period is a whole multiple
   /// of the substep (within 1e-9 relative) it is split into equal sub-steps; otherwise into
   /// full sub-steps followed by one shortened last sub-step. No allocation, no exceptions:
   /// preconditions (tau size dof, period > 0) are checked by assert only.
-  void step(const Eigen::VectorXd& tau, double period);
+  void step(const Eigen::VectorXd& tau, double period) override;
 
-  const Eigen::VectorXd& q() const { return q_; }
-  const Eigen::VectorXd& qd() const { return qd_; }
+  const Eigen::VectorXd& q() const override { return q_; }
+  const Eigen::VectorXd& qd() const override { return qd_; }
   /// q̈ at the current state under the last held τ (zero τ after reset()).
   const Eigen::VectorXd& qdd() const { return qdd_; }
-  double time() const { return t_; }
+  double time() const override { return t_; }
 
-  DisturbanceSet& disturbances() { return disturbances_; }
+  DisturbanceSet& disturbances() override { return disturbances_; }
   const DisturbanceSet& disturbances() const { return disturbances_; }
   const FrictionModel& friction() const { return friction_; }
   /// ArmModel::set_payload on the simulator's data; the state (q, q̇) is kept, q̈ is recomputed.
-  void set_payload(int link, double mass_kg);
+  void set_payload(int link, double mass_kg) override;
   /// The payload currently on `link` [kg] (ArmData::payload).
-  double payload(int link) const { return data_.payload(link); }
+  double payload(int link) const override { return data_.payload(link); }
 
-  const ArmModel& model() const { return *model_; }
+  const ArmModel& model() const override { return *model_; }
   const SimulatorOptions& options() const { return options_; }
 
   /// Kinetic + potential energy at the current state [J].
-  double energy() const;
+  double energy() const override;
   /// Norms of M, C, G, energy, T_d(time()) and F(q̇) at the current state.
-  PlantTruth truth() const;
+  PlantTruth truth() const override;
 
  private:
   /// q̈ = M⁻¹(τ − T_d(t) − C q̇ − G − F) into `qdd`, using the workspaces.

@@ -8,11 +8,12 @@
 
 #include "adaptarm/config/robot_config.hpp"
 #include "adaptarm/config/scenario_config.hpp"
-#include "adaptarm/plant/simulator.hpp"
+#include "adaptarm/plant/plant_simulator.hpp"
 
 namespace adaptarm::sim {
 
-/// An ArmSimulator on a fixed control period with scheduled payload changes.
+/// The robot's plant simulator (make_plant_simulator: RK4 or MuJoCo) on a fixed control period
+/// with scheduled payload changes.
 /// Step k integrates [t_k, t_{k+1}] with t_k = k·period under the zero-order-held torque τ_k.
 class PlantRunner {
  public:
@@ -41,19 +42,18 @@ class PlantRunner {
   std::uint64_t seq() const { return seq_; }  ///< k of the current state
   double time() const;                        ///< t_k = k·period [s]
   double period() const { return period_; }
-  const Eigen::VectorXd& q() const { return sim_.q(); }
-  const Eigen::VectorXd& qd() const { return sim_.qd(); }
+  const Eigen::VectorXd& q() const { return sim_->q(); }
+  const Eigen::VectorXd& qd() const { return sim_->qd(); }
   const Eigen::VectorXd& applied_torque() const { return applied_tau_; }  ///< τ of the last step
-  plant::PlantTruth truth() const { return sim_.truth(); }
+  plant::PlantTruth truth() const { return sim_->truth(); }
   std::vector<double> payloads() const;
-  int dof() const { return sim_.model().dof(); }
-  const plant::ArmModel& model() const { return sim_.model(); }
-  const plant::FrictionModel& friction() const { return sim_.friction(); }
+  int dof() const { return sim_->model().dof(); }
+  const plant::ArmModel& model() const { return sim_->model(); }
 
  private:
   void apply_due_payloads();
 
-  plant::ArmSimulator sim_;
+  std::unique_ptr<plant::PlantSimulator> sim_;
   double period_;
   std::uint64_t seq_ = 0;
   Eigen::VectorXd applied_tau_;
