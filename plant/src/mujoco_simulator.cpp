@@ -236,6 +236,7 @@ void MujocoSimulator::reset(const Eigen::VectorXd& q0, const Eigen::VectorXd& qd
   tau_held_.setZero();
   diverged_ = diverged_count();
   read_state();
+  disturbances_.evaluate(t0, disturbance_);  // sizes the set's cache here, so step() never allocates
 }
 
 void MujocoSimulator::substep(const Eigen::VectorXd& tau, double t) {

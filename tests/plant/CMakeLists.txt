@@ -15,8 +15,10 @@ gtest_discover_tests(test_plant DISCOVERY_TIMEOUT 60)
 # assertions on), so step() allocating anything through Eigen aborts the test.
 find_package(orocos_kdl CONFIG REQUIRED)  # imported targets are directory-scoped
 find_package(urdfdom CONFIG REQUIRED)
+find_package(mujoco CONFIG REQUIRED)
 adaptarm_add_no_malloc_test(test_plant_no_malloc SOURCES test_no_malloc.cpp
-  REBUILD adaptarm_plant adaptarm_plant_urdf LINK ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
+  REBUILD adaptarm_plant adaptarm_plant_urdf adaptarm_plant_mujoco
+  LINK ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model mujoco::mujoco)
 target_compile_definitions(test_plant_no_malloc PRIVATE ADAPTARM_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/config/robots")
 
 # test_plant_backend: choosing the plant backend from a robot file, the robot-file side of public

@@ -1,6 +1,8 @@
 // Built into test_plant_no_malloc together with the plant sources, all with
 // EIGEN_RUNTIME_NO_MALLOC and without NDEBUG, so any Eigen heap allocation inside
-// ArmSimulator::step() trips Eigen's assertion and aborts the test.
+// ArmSimulator::step() or MujocoSimulator::step() trips Eigen's assertion and aborts the test
+// (MuJoCo's own C code is not instrumented: mj_step works in the mjData's preallocated stack).
+#include "adaptarm/plant/mujoco_simulator.hpp"
 #include "adaptarm/plant/simulator.hpp"
 #include "adaptarm/plant/two_link_paper_arm.hpp"
 #include "adaptarm/plant/urdf_arm.hpp"
@@ -12,7 +14,7 @@
 namespace adaptarm::plant {
 namespace {
 
-void expect_step_allocation_free(ArmSimulator& sim) {
+void expect_step_allocation_free(PlantSimulator& sim) {
   const int n = sim.model().dof();
   DisturbanceProfile noise;
   noise.kind = DisturbanceProfile::Kind::Noise;
@@ -40,6 +42,17 @@ TEST(NoMalloc, TwoLinkStep) {
 TEST(NoMalloc, SevenDofUrdfStep) {
   ArmSimulator sim(load_urdf_arm(ADAPTARM_ROBOTS_DIR "/seven_dof.urdf", "base_link", "flange"),
                    FrictionModel::uniform(7, {0.5, 0.1}));
+  expect_step_allocation_free(sim);
+}
+
+TEST(NoMalloc, SevenDofMujocoStep) {
+  UrdfArm arm = load_urdf(ADAPTARM_ROBOTS_DIR "/seven_dof.urdf", "base_link", "flange");
+  MujocoPlantOptions options;
+  options.urdf_text = arm.chain_urdf;
+  options.payload_sites = arm.payload_sites;
+  options.damping = {0.1};
+  options.frictionloss = {0.5};  // the constraint solver runs every step
+  MujocoSimulator sim(std::move(arm.model), options);
   expect_step_allocation_free(sim);
 }
 
