@@ -12,6 +12,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -459,10 +460,24 @@ std::string chain_urdf_text(const std::string& base_link, const std::vector<urdf
     const urdf::Joint& joint = *link.parent_joint;
     xml += "  <link name=\"" + xml_escaped(link.name) + "\">";
     if (massive[k]) {
+      // Written in its principal axes (the same tensor to rounding): MuJoCo's compiler would
+      // diagonalise a full tensor itself, by an iteration accurate to ~1e-9 only (UR5e's and
+      // Kinova Gen3's products of inertia), which the plant would then carry as an error.
       const urdf::Inertial& i = *link.inertial;
-      xml += "<inertial>" + origin_xml(i.origin) + "<mass value=\"" + number(i.mass) + "\"/><inertia ixx=\"" +
-             number(i.ixx) + "\" ixy=\"" + number(i.ixy) + "\" ixz=\"" + number(i.ixz) + "\" iyy=\"" + number(i.iyy) +
-             "\" iyz=\"" + number(i.iyz) + "\" izz=\"" + number(i.izz) + "\"/></inertial>";
+      double x, y, z, w;
+      i.origin.rotation.getQuaternion(x, y, z, w);
+      const Eigen::Matrix3d frame = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(frame * inertia_tensor(i) * frame.transpose());
+      Eigen::Matrix3d axes = principal.eigenvectors();
+      if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+      const Eigen::Quaterniond q(axes);
+      urdf::Pose pose;
+      pose.position = i.origin.position;
+      pose.rotation.setFromQuaternion(q.x(), q.y(), q.z(), q.w());
+      const Eigen::Vector3d& moments = principal.eigenvalues();
+      xml += "<inertial>" + origin_xml(pose) + "<mass value=\"" + number(i.mass) + "\"/><inertia ixx=\"" +
+             number(moments[0]) + "\" ixy=\"0\" ixz=\"0\" iyy=\"" + number(moments[1]) + "\" iyz=\"0\" izz=\"" +
+             number(moments[2]) + "\"/></inertial>";
     }
     xml += "</link>\n";
     const char* type = joint.type == urdf::Joint::FIXED       ? "fixed"

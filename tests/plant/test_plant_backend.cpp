@@ -3,8 +3,10 @@
 // what sim::PlantRunner then steps, and the errors a user sees.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "adaptarm/config/config_error.hpp"
 #include "adaptarm/config/robot_config.hpp"
@@ -118,6 +120,47 @@ TEST_F(RobotFiles, NonPhysicalInertiaIsAcceptedOnlyBehindTheFlagWithANote) {
       "model: urdf\nurdf: { file: " + path + ", base_link: base_link, tip_link: tool, accept_nonphysical_inertia: true }\n"));
   ASSERT_EQ(robot.notes.size(), 1u);
   EXPECT_NE(robot.notes[0].find("accepted (accept_nonphysical_inertia): link 'link3'"), std::string::npos) << robot.notes[0];
+}
+
+// KDL = MuJoCo on every URDF robot file shipped in config/robots (and below it: public arms
+// included), as the robot file loads it (its gravity, its effort limits), with armature off
+// (armature is what the MuJoCo plant adds on purpose). Relative to each quantity's largest
+// entry; both engines are exact up to rounding.
+TEST(MujocoAgreement, EveryShippedUrdfRobotFileEqualsKdl) {
+  int arms = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kConfig + "/robots")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const config::RobotConfig robot = config::load_robot_config(entry.path().string());
+    if (robot.model != "urdf") continue;
+    plant::MujocoPlantOptions options = sim::mujoco_options(robot, 1e-4);
+    options.armature = {0.0};
+    const std::shared_ptr<const plant::ArmModel> kdl = config::make_arm_model(robot);
+    const plant::MujocoSimulator mujoco(kdl, options);
+    plant::ArmData data = kdl->make_data();
+    const int n = kdl->dof();
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> angle(-M_PI, M_PI), speed(-2, 2);
+    double worst_M = 0, worst_bias = 0;
+    Eigen::MatrixXd M_kdl, M_mj;
+    Eigen::VectorXd c, G, bias;
+    for (int trial = 0; trial < 40; ++trial) {
+      Eigen::VectorXd q(n), qd(n);
+      for (int i = 0; i < n; ++i) q[i] = angle(rng), qd[i] = speed(rng);
+      kdl->mass_matrix(data, q, M_kdl);
+      kdl->coriolis_vector(data, q, qd, c);
+      kdl->gravity(data, q, G);
+      mujoco.dynamics(q, qd, M_mj, bias);
+      worst_M = std::max(worst_M, (M_mj - M_kdl).cwiseAbs().maxCoeff() / M_kdl.cwiseAbs().maxCoeff());
+      const Eigen::VectorXd kdl_bias = c + G;
+      worst_bias = std::max(worst_bias, (bias - kdl_bias).cwiseAbs().maxCoeff() / kdl_bias.cwiseAbs().maxCoeff());
+    }
+    std::printf("[ agreement ] %s (%d joints): max relative error M %.2e, C q̇ + G %.2e\n",
+                fs::relative(entry.path(), kConfig).c_str(), n, worst_M, worst_bias);
+    EXPECT_LT(worst_M, 1e-9) << entry.path();
+    EXPECT_LT(worst_bias, 1e-9) << entry.path();
+    ++arms;
+  }
+  EXPECT_GE(arms, 4);  // two_link_paper_urdf, three_link, seven_dof, seven_dof_mujoco at least
 }
 
 // The MuJoCo plant under the closed loop: deterministic (two runs bit for bit, the premise of
