@@ -408,7 +408,10 @@ void refuse_mimic_on_chain(const urdf::Joint& joint, const std::string& source) 
 void note_joints_off_chain(const urdf::ModelInterface& model, const std::vector<urdf::LinkConstSharedPtr>& links,
                            std::vector<std::string>& notes, const std::string& source) {
   std::vector<std::string> ignored;
-  for (const auto& [name, joint] : model.joints_) {
+  for (const auto& entry : model.joints_) {
+    // Not a structured binding: C++17 lambdas cannot capture one (clang refuses; the fuzz build is clang).
+    const std::string& name = entry.first;
+    const auto& joint = entry.second;
     if (joint->type == urdf::Joint::FIXED) continue;
     const bool on_chain = std::any_of(links.begin(), links.end(),
                                       [&](const urdf::LinkConstSharedPtr& l) { return l->parent_joint == joint; });
