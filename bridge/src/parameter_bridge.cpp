@@ -121,7 +121,7 @@ void ParameterBridge::on_event(const msg::ParamEvent& event, double /*now_s*/, P
         if (old.name == p.name) same = old.values == p.values;
       }
     }
-    if (!same) changed.push_back({event.target + "." + p.name, p.values});
+    if (!same) changed.push_back({event.target + "." + p.name, p.values, p.units});
   }
   sets_[event.target] = event.parameters;
   for (const auto& [client, names] : subscriptions_) {

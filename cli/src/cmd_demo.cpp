@@ -2,9 +2,12 @@
 // on its two-link arm, three on the 7-DOF arm and the 7-DOF arm on the MuJoCo plant by default) as a distributed lockstep DDS run (recorder, supervisor,
 // plant, controller processes), then `adaptarm report` over the recordings: results/metrics.{md,csv},
 // plots, recordings. A failed run (e-stop, divergence) is said so, and its recording is reported
-// (marked) when it is readable. The per-step series CSVs the plots are drawn from are removed
-// afterwards unless --series: they are most of the folder (11 MB per 7-DOF run), and a
-// recording re-creates them (`adaptarm report REC.mcap`).
+// (marked) when it is readable. The folder stays small (SPEC §12: ≤ 50 MB by default): the
+// per-step series CSVs the plots are drawn from are removed after the report unless --series
+// (11 MB per 7-DOF run; `adaptarm report REC.mcap` re-creates them), and the recordings of the
+// first controller (the paper's RBF-SMC) are kept for every case — each re-runs bit for bit with
+// `sim --from` and opens in Foxglove, its arm in 3D at 50 Hz — the others only with
+// --all-recordings (4–5 MB per run, 30 runs).
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +52,33 @@ void remove_series_csvs(const fs::path& dir) {
   }
 }
 
+// Every recording in `dir` of a controller after the first (<case>__<controller>.mcap).
+void remove_recordings_but_first_controller(const fs::path& dir, const std::vector<std::string>& controllers) {
+  std::size_t files = 0;
+  for (std::size_t j = 1; j < controllers.size(); ++j) {
+    const std::string suffix = "__" + fs::path(controllers[j]).stem().string() + ".mcap";
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        fs::remove(entry.path());
+        ++files;
+      }
+    }
+  }
+  if (files > 0) {
+    std::cout << "[demo] kept the " << fs::path(controllers.front()).stem().string()
+              << " recordings, removed the other " << files << " (reported above; --all-recordings keeps them)\n";
+  }
+}
+
+std::uintmax_t folder_bytes(const fs::path& dir) {
+  std::uintmax_t bytes = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) bytes += entry.file_size();
+  }
+  return bytes;
+}
+
 }  // namespace
 
 void register_demo(CLI::App& app, std::function<int()>& run) {
@@ -61,6 +91,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
     std::string plant_dds = "cyclonedds", controller_dds = "cyclonedds";
     int domain_base = 100;
     bool series = false;
+    bool all_recordings = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -82,6 +113,8 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--domain-base", o->domain_base, "First DDS domain id (one per run)")->check(CLI::Range(0, 200))
       ->capture_default_str();
   cmd->add_flag("--series", o->series, "Keep the per-step series CSVs the plots are drawn from (<run>_series.csv)");
+  cmd->add_flag("--all-recordings", o->all_recordings,
+                "Keep every run's recording (default: the first controller's, for every case)");
   cmd->callback([o, &run] {
     run = [o]() -> int {
       nodes::ShutdownFlag::install();
@@ -122,7 +155,8 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
                             {"mode", "lockstep"}};
           const std::map<std::string, std::string> plant_env{{"ADAPTARM_DDS", o->plant_dds}};
           stack.processes = {
-              {"recorder", "record", {"--output", mcap, "--overwrite"}, plant_env, false},
+              // tf for 3D viewers at 50 Hz: smooth to look at, 2 % of the file instead of 45 %.
+              {"recorder", "record", {"--output", mcap, "--overwrite", "--frames-period", "0.02"}, plant_env, false},
               {"supervisor", "supervisor", {}, plant_env, true},
               {"plant", "plant", {"--wait-for-supervisor"}, plant_env, false},
               {"controller", "controller", {},
@@ -161,6 +195,8 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
         report_rc = run_stack({report}, std::cout, 60.0).exit_code;
       }
       if (!o->series) remove_series_csvs(out);
+      if (!o->all_recordings) remove_recordings_but_first_controller(out / "recordings", o->controllers);
+      std::cout << "[demo] " << out.string() << ": " << folder_bytes(out) / 1000000 << " MB\n";
       const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const std::size_t failures = failed_runs.size() + broken_runs.size();
       std::cout << "[demo] " << index - failures << "/" << total << " runs succeeded in " << total_s << " s; results in "

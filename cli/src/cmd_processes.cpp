@@ -292,6 +292,7 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
     std::uint64_t chunk_size = 1024 * 1024;
     std::vector<std::string> topics;
     bool keep_running = false;
+    double frames_period = 0;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("record", "Records the stack's topics to MCAP (the recorder process)");
@@ -304,6 +305,9 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--chunk-size", o->chunk_size, "Uncompressed chunk size [bytes]")->capture_default_str();
   cmd->add_option("--topics", o->topics, "Topic suffixes to record (default: all)");
   cmd->add_flag("--keep-running", o->keep_running, "Do not stop at run_end (stop with Ctrl-C)");
+  cmd->add_option("--frames-period", o->frames_period,
+                  "Record the arm's tf (3D viewers) at most this often in stack time [s] (0: every state)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->callback([o, &run] {
     run = [o] {
       o->stack.start_process();
@@ -324,6 +328,7 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
       c.run = describe_recorded_run(o->stack, c.stack, *participant);
       if (!o->stack.run_file.empty() || !o->stack.robot_file.empty()) {  // the arm for 3D viewers
         c.frames = std::make_shared<const frames::ArmFrames>(frames::robot_frames(o->stack.robot()));
+        c.frames_period_s = o->frames_period;
       }
       auto node = std::make_unique<nodes::RecorderNode>(std::move(c), *participant);
       return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);

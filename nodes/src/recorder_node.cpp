@@ -3,10 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <unordered_map>
 
@@ -137,6 +139,8 @@ struct RecorderNode::Impl {
   Eigen::VectorXd frames_q;
   std::vector<frames::FrameTransform> frames_transforms;
   std::vector<std::uint8_t> frames_payload;
+  std::optional<std::uint64_t> frames_last_seq;
+  std::uint64_t frames_next_ns = 0;
 
   Impl(RecorderNodeConfig c, transport::Participant& p)
       : cfg(std::move(c)), participant(p), recording(cfg.path, cfg.options), log(spdlog::default_logger()->clone(cfg.name)) {
@@ -211,10 +215,13 @@ struct RecorderNode::Impl {
   }
 
   void record_frames(const SampleQueue::Sample& s) {
+    if (frames_last_seq && s.seq <= *frames_last_seq) return;  // a re-send of a state already framed
     if (!transport::cdr_decode(s.bytes.data(), s.bytes.size(), frames_state) ||
-        static_cast<int>(frames_state.q.size()) != frames_q.size()) {
+        static_cast<int>(frames_state.q.size()) != frames_q.size() || frames_state.stamp_ns < frames_next_ns) {
       return;
     }
+    frames_last_seq = s.seq;
+    frames_next_ns = frames_state.stamp_ns + static_cast<std::uint64_t>(std::llround(cfg.frames_period_s * 1e9));
     for (int i = 0; i < frames_q.size(); ++i) frames_q[i] = frames_state.q[static_cast<std::size_t>(i)];
     cfg.frames->transforms(frames_q, frames_transforms);
     frames::encode_frame_transforms(frames_state.stamp_ns, frames_transforms, frames_payload);

@@ -40,7 +40,8 @@ TEST(Protocol, MessageDataFrameIsOpcodeSubscriptionTimestampThenPayloadUnchanged
 }
 
 TEST(Protocol, ParameterValuesUseNumberForOneValueAndArrayForSeveral) {
-  const json j = json::parse(parameter_values_json({{"controller.K", {30, 20}}, {"controller.freeze_adaptation", {1}}}, "req-1"));
+  const json j = json::parse(
+      parameter_values_json({{"controller.K", {30, 20}, "N·m·s/rad"}, {"controller.freeze_adaptation", {1}, ""}}, "req-1"));
   EXPECT_EQ(j["op"], "parameterValues");
   EXPECT_EQ(j["id"], "req-1");
   EXPECT_EQ(j["parameters"][0]["value"], json::array({30.0, 20.0}));
@@ -48,6 +49,30 @@ TEST(Protocol, ParameterValuesUseNumberForOneValueAndArrayForSeveral) {
   EXPECT_EQ(j["parameters"][1]["value"], 1.0);
   EXPECT_EQ(j["parameters"][1]["type"], "float64");
   EXPECT_FALSE(json::parse(parameter_values_json({}, std::nullopt)).contains("id"));
+  EXPECT_FALSE(j["parameters"][0].contains("units"));  // not a field of the protocol's parameter
+}
+
+// The live page's GET /parameters.json: the same values, with the units the protocol lacks.
+TEST(Protocol, ParametersWithUnitsCarryTheTargetsUnits) {
+  const json j = json::parse(parameters_with_units_json({{"controller.K", {30, 20}, "N·m·s/rad"}, {"controller.phi", {0.05}, "rad/s"}}));
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["name"], "controller.K");
+  EXPECT_EQ(j[0]["value"], json::array({30.0, 20.0}));
+  EXPECT_EQ(j[0]["units"], "N·m·s/rad");
+  EXPECT_EQ(j[1]["value"], 0.05);
+  EXPECT_EQ(j[1]["units"], "rad/s");
+}
+
+TEST(Protocol, FetchAssetRequestAndResponse) {
+  const auto f = std::get<FetchAsset>(parse_client_message(R"({"op":"fetchAsset","uri":"meshes/a.stl","requestId":9})"));
+  EXPECT_EQ(f.uri, "meshes/a.stl");
+  EXPECT_EQ(f.request_id, 9u);
+  EXPECT_THROW(parse_client_message(R"({"op":"fetchAsset","uri":3,"requestId":9})"), ProtocolError);
+  // opcode 4, request id, status 0, error length 0, the data
+  EXPECT_EQ(fetch_asset_response(9, "", {0xaa, 0xbb}),
+            (std::vector<std::uint8_t>{0x04, 9, 0, 0, 0, 0, 0, 0, 0, 0, 0xaa, 0xbb}));
+  // status 1, the reason, no data
+  EXPECT_EQ(fetch_asset_response(1, "no", {0xaa}), (std::vector<std::uint8_t>{0x04, 1, 0, 0, 0, 1, 2, 0, 0, 0, 'n', 'o'}));
 }
 
 // Text from the DDS side (a refusal's reason, a parameter name) need not be UTF-8: the message
@@ -55,7 +80,7 @@ TEST(Protocol, ParameterValuesUseNumberForOneValueAndArrayForSeveral) {
 TEST(Protocol, OutgoingTextThatIsNotUtf8IsSentWithReplacementCharacters) {
   const json status = json::parse(status_json(StatusLevel::kError, "refused: unknown parameter 'K\xff'"));
   EXPECT_EQ(status["message"], "refused: unknown parameter 'K\xEF\xBF\xBD'");
-  const json values = json::parse(parameter_values_json({{"controller.\xC0", {1}}}, "id-\xE2"));
+  const json values = json::parse(parameter_values_json({{"controller.\xC0", {1}, ""}}, "id-\xE2"));
   EXPECT_EQ(values["parameters"][0]["name"], "controller.\xEF\xBF\xBD");
   EXPECT_EQ(values["id"], "id-\xEF\xBF\xBD");
 }

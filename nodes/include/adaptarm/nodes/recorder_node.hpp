@@ -23,6 +23,9 @@ struct RecorderNodeConfig {
   /// The arm (the run's robot): also records `<prefix>robot_description` (its URDF, once) and
   /// `<prefix>tf` (foxglove.FrameTransforms of each recorded joint_state), for Foxglove's 3D panel.
   std::shared_ptr<const frames::ArmFrames> frames;
+  /// tf for a state at most this often in stack time [s]; 0: every state (a lockstep re-send of
+  /// a state gets none: it is the same state).
+  double frames_period_s = 0;
   bool stop_on_run_end = true;
   std::string name = "recorder";
 };
