@@ -4,14 +4,15 @@
 // plots, recordings. A failed run (e-stop, divergence) is said so, and its recording is reported
 // (marked) when it is readable. The folder stays small (SPEC §12: ≤ 50 MB by default): the
 // per-step series CSVs the plots are drawn from are removed after the report unless --series
-// (11 MB per 7-DOF run; `adaptarm report REC.mcap` re-creates them), and the recordings of the
-// first controller (the paper's RBF-SMC) are kept for every case — each re-runs bit for bit with
-// `sim --from` and opens in Foxglove, its arm in 3D at 50 Hz — the others only with
-// --all-recordings (4–5 MB per run, 30 runs).
+// (12 MB per 7-DOF run; `adaptarm report REC.mcap` re-creates them), and one recording per arm
+// is kept: the first controller (the paper's RBF-SMC) on the arm's first case; it re-runs bit for
+// bit with `sim --from` and opens in Foxglove, the arm in 3D at 50 Hz. --all-recordings keeps all
+// (4 MB per 2-link run, 8 MB per 7-DOF run).
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <string_view>
 
 #include "adaptarm/config/run_config.hpp"
@@ -31,17 +32,16 @@ std::string shipped_or_path(const std::string& cfg, const std::string& folder, c
   return cfg + "/" + folder + "/" + name + ".yaml";
 }
 
-// The report's NAME_series.csv files in `dir`; says how much that freed.
+// The report's per-step NAME_series.csv and NAME_truth.csv files in `dir`; says how much that freed.
 void remove_series_csvs(const fs::path& dir) {
   std::uintmax_t bytes = 0;
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    constexpr std::string_view kSuffix = "_series.csv";
-    if (!entry.is_regular_file() || name.size() <= kSuffix.size() ||
-        name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0) {
-      continue;
-    }
+    const auto ends_with = [&](std::string_view suffix) {
+      return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    if (!entry.is_regular_file() || !(ends_with("_series.csv") || ends_with("_truth.csv"))) continue;
     bytes += entry.file_size();
     fs::remove(entry.path());
     ++files;
@@ -52,22 +52,17 @@ void remove_series_csvs(const fs::path& dir) {
   }
 }
 
-// Every recording in `dir` of a controller after the first (<case>__<controller>.mcap).
-void remove_recordings_but_first_controller(const fs::path& dir, const std::vector<std::string>& controllers) {
-  std::size_t files = 0;
-  for (std::size_t j = 1; j < controllers.size(); ++j) {
-    const std::string suffix = "__" + fs::path(controllers[j]).stem().string() + ".mcap";
-    for (const auto& entry : fs::directory_iterator(dir)) {
-      const std::string name = entry.path().filename().string();
-      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        fs::remove(entry.path());
-        ++files;
-      }
-    }
+// Removes every recording in `dir` but those named in `keep`; says what it kept.
+void remove_recordings_except(const fs::path& dir, const std::set<std::string>& keep) {
+  std::size_t removed = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".mcap" || keep.count(entry.path().string()) != 0) continue;
+    fs::remove(entry.path());
+    ++removed;
   }
-  if (files > 0) {
-    std::cout << "[demo] kept the " << fs::path(controllers.front()).stem().string()
-              << " recordings, removed the other " << files << " (reported above; --all-recordings keeps them)\n";
+  if (removed > 0) {
+    std::cout << "[demo] kept " << keep.size() << " recordings (the first controller on each arm's first case), removed "
+              << removed << " (reported above; --all-recordings keeps them)\n";
   }
 }
 
@@ -112,9 +107,10 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
   cmd->add_option("--domain-base", o->domain_base, "First DDS domain id (one per run)")->check(CLI::Range(0, 200))
       ->capture_default_str();
-  cmd->add_flag("--series", o->series, "Keep the per-step series CSVs the plots are drawn from (<run>_series.csv)");
+  cmd->add_flag("--series", o->series,
+                "Keep the per-step series CSVs the plots are drawn from (<run>_series.csv, <run>_truth.csv)");
   cmd->add_flag("--all-recordings", o->all_recordings,
-                "Keep every run's recording (default: the first controller's, for every case)");
+                "Keep every run's recording (default: one per arm, the first controller on its first case)");
   cmd->callback([o, &run] {
     run = [o]() -> int {
       nodes::ShutdownFlag::install();
@@ -135,6 +131,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       const std::size_t total = o->controllers.size() * cases.size();
       std::size_t index = 0;
       std::vector<std::string> recordings, failed_runs, broken_runs;
+      std::set<std::string> kept_recordings, arms_kept;  // one per arm: the first controller, its first case
       for (std::size_t k = 0; k < cases.size(); ++k) {
         const config::RunConfig& c = cases[k];
         const std::string case_name = fs::path(c.source_file).stem().string();
@@ -148,6 +145,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
           std::ofstream(run_file) << "extends: " << fs::absolute(c.source_file).string() << "\n"
                                   << "controller: " << controller_files[j] << "\n";
           const std::string mcap = (out / "recordings" / (name + ".mcap")).string();
+          if (j == 0 && arms_kept.insert(c.robot.source_file).second) kept_recordings.insert(mcap);
           config::StackConfig stack;
           stack.name = name;
           stack.defaults = {{"run", run_file.string()},
@@ -195,7 +193,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
         report_rc = run_stack({report}, std::cout, 60.0).exit_code;
       }
       if (!o->series) remove_series_csvs(out);
-      if (!o->all_recordings) remove_recordings_but_first_controller(out / "recordings", o->controllers);
+      if (!o->all_recordings) remove_recordings_except(out / "recordings", kept_recordings);
       std::cout << "[demo] " << out.string() << ": " << folder_bytes(out) / 1000000 << " MB\n";
       const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const std::size_t failures = failed_runs.size() + broken_runs.size();
