@@ -10,7 +10,7 @@ adaptarm_add_library(plant
 find_package(orocos_kdl CONFIG REQUIRED)
 find_package(urdfdom CONFIG REQUIRED)
 adaptarm_add_library(plant_urdf
-  SOURCES src/urdf_arm.cpp
+  SOURCES src/urdf_arm.cpp src/chain_dynamics.cpp
   PUBLIC adaptarm_plant
   PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model $<BUILD_INTERFACE:adaptarm::common>
   DEPENDS "orocos_kdl CONFIG" "urdfdom CONFIG")

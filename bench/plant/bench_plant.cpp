@@ -1,9 +1,13 @@
-// One 1 ms control period (10 RK4 sub-steps of 0.1 ms) of the plant simulator.
+// One 1 ms control period of the plant simulator: RK4 at the default 0.1 ms sub-step (10
+// sub-steps, 40 dynamics evaluations), τ = 0, the paper's 0.5 sin t disturbance on every joint,
+// for the paper's analytic two-link arm and the shipped URDF arms (2, 3, 7, 16 joints).
 #include "adaptarm/plant/simulator.hpp"
 #include "adaptarm/plant/two_link_paper_arm.hpp"
 #include "adaptarm/plant/urdf_arm.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 namespace {
 
@@ -30,12 +34,21 @@ void BM_TwoLinkPaperPeriod(benchmark::State& state) {
 }
 BENCHMARK(BM_TwoLinkPaperPeriod);
 
-void BM_SevenDofUrdfPeriod(benchmark::State& state) {
-  ArmSimulator sim(adaptarm::plant::load_urdf_arm(ADAPTARM_ROBOTS_DIR "/seven_dof.urdf", "base_link", "flange"),
-                   adaptarm::plant::FrictionModel::uniform(7, {0.5, 0.1}));
+void urdf_period(benchmark::State& state, const std::string& file, const std::string& tip) {
+  auto model = adaptarm::plant::load_urdf_arm(ADAPTARM_ROBOTS_DIR "/" + file, "base_link", tip);
+  const int n = model->dof();
+  ArmSimulator sim(std::move(model), adaptarm::plant::FrictionModel::uniform(n, {0.5, 0.1}));
   run_period(state, sim);
 }
+
+void BM_TwoLinkUrdfPeriod(benchmark::State& state) { urdf_period(state, "two_link_paper.urdf", "tip"); }
+BENCHMARK(BM_TwoLinkUrdfPeriod);
+void BM_ThreeLinkUrdfPeriod(benchmark::State& state) { urdf_period(state, "three_link.urdf", "tool"); }
+BENCHMARK(BM_ThreeLinkUrdfPeriod);
+void BM_SevenDofUrdfPeriod(benchmark::State& state) { urdf_period(state, "seven_dof.urdf", "flange"); }
 BENCHMARK(BM_SevenDofUrdfPeriod);
+void BM_SixteenDofUrdfPeriod(benchmark::State& state) { urdf_period(state, "sixteen_dof.urdf", "flange"); }
+BENCHMARK(BM_SixteenDofUrdfPeriod);
 
 }  // namespace
 

@@ -1,13 +1,11 @@
 #include "adaptarm/plant/urdf_arm.hpp"
 
 #include "adaptarm/detail/validation.hpp"
+#include "chain_dynamics.hpp"
 
 #include <console_bridge/console.h>
 #include <kdl/chain.hpp>
-#include <kdl/chaindynparam.hpp>
 #include <kdl/frames.hpp>
-#include <kdl/jntarray.hpp>
-#include <kdl/jntspaceinertiamatrix.hpp>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Cholesky>
@@ -236,25 +234,86 @@ struct PayloadSite {
   KDL::Vector position;
 };
 
-// The KDL solver and its arrays, per ArmData. ChainDynParam keeps a reference to its chain
-// (which carries the payloads as segment inertias), so a workspace never moves.
-struct KdlWorkspace final : ArmData::Workspace {
-  KdlWorkspace(const KDL::Chain& nominal, const KDL::Vector& gravity)
-      : chain(nominal),
-        dynamics(std::make_unique<KDL::ChainDynParam>(chain, gravity)),
-        q(chain.getNrOfJoints()),
-        qd(chain.getNrOfJoints()),
-        out(chain.getNrOfJoints()),
-        mass(chain.getNrOfJoints()),
-        mass_rate(chain.getNrOfJoints(), Eigen::MatrixXd::Zero(chain.getNrOfJoints(), chain.getNrOfJoints())),
-        velocity_terms(Eigen::MatrixXd::Zero(chain.getNrOfJoints(), chain.getNrOfJoints())) {}
-  KdlWorkspace(const KdlWorkspace&) = delete;
-  KdlWorkspace& operator=(const KdlWorkspace&) = delete;
+Eigen::Vector3d to_eigen(const KDL::Vector& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Matrix3d to_eigen(const KDL::Rotation& r) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = r(i, j);
+  return m;
+}
 
-  KDL::Chain chain;  // the model's, plus this data's payloads
-  std::unique_ptr<KDL::ChainDynParam> dynamics;  // refers to chain
-  KDL::JntArray q, qd, out;
-  KDL::JntSpaceInertiaMatrix mass;
+// A rotation taking z to the unit vector `axis`: the joint frame in which the joint moves about
+// (or along) its z axis.
+KDL::Rotation z_to(const KDL::Vector& axis) {
+  const KDL::Vector z(0, 0, 1);
+  KDL::Vector normal = z * axis;  // rotation axis, |z × a| = sin θ
+  const double sine = normal.Norm(), cosine = KDL::dot(z, axis);
+  if (sine < 1e-12) return cosine > 0 ? KDL::Rotation::Identity() : KDL::Rotation::RotX(M_PI);
+  normal = normal / sine;
+  return KDL::Rotation::Rot2(normal, std::atan2(sine, cosine));
+}
+
+// The chain as rigid bodies for ChainDynamics: one body per moving joint (its segment and
+// the fixed segments after it merged in), in the joint frame of docs/plant.md. `segment_body` and
+// `segment_frame` get, per segment, its body (−1: fixed to the base) and its tip frame in that
+// body's frame: where the payload sites sit.
+std::vector<ChainBody> chain_bodies(const KDL::Chain& chain, std::vector<int>& segment_body,
+                                            std::vector<KDL::Frame>& segment_frame) {
+  std::vector<ChainBody> bodies;
+  KDL::Frame to_root = KDL::Frame::Identity();  // the current segment's root in the current body (or base)
+  KDL::RigidBodyInertia inertia = KDL::RigidBodyInertia::Zero();  // of the current body, in its frame
+  const auto finish_body = [&] {
+    if (bodies.empty()) return;
+    ChainBody& body = bodies.back();
+    body.mass = inertia.getMass();
+    body.first_moment = body.mass * to_eigen(inertia.getCOG());
+    const KDL::RotationalInertia rotational = inertia.getRotationalInertia();  // about the origin
+    body.inertia = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotational.data);
+  };
+  segment_body.clear();
+  segment_frame.clear();
+  for (const KDL::Segment& segment : chain.segments) {
+    const KDL::Joint& joint = segment.getJoint();
+    if (joint.getType() != KDL::Joint::None) {
+      finish_body();
+      const KDL::Frame joint_frame(z_to(joint.JointAxis()), joint.JointOrigin());  // in the segment's root
+      const KDL::Frame body_at_zero = to_root * joint_frame;
+      ChainBody body;
+      body.rotation = to_eigen(body_at_zero.M);
+      body.translation = to_eigen(body_at_zero.p);
+      body.prismatic = joint.getType() == KDL::Joint::TransAxis || joint.getType() == KDL::Joint::TransX ||
+                       joint.getType() == KDL::Joint::TransY || joint.getType() == KDL::Joint::TransZ;
+      bodies.push_back(body);
+      inertia = KDL::RigidBodyInertia::Zero();
+      to_root = joint_frame.Inverse();  // the motion is about / along the joint frame's z
+    }
+    to_root = to_root * segment.pose(0.0);  // now the segment's tip
+    inertia = inertia + to_root * segment.getInertia();
+    segment_body.push_back(static_cast<int>(bodies.size()) - 1);
+    segment_frame.push_back(to_root);
+  }
+  finish_body();
+  return bodies;
+}
+
+// Per ArmData: the rigid bodies with this data's payloads, the sweeps' arrays, and the KDL chain
+// with the same payloads (the potential energy walks its frames).
+struct ChainWorkspace final : ArmData::Workspace {
+  ChainWorkspace(const KDL::Chain& nominal_chain, const std::vector<ChainBody>& nominal_bodies)
+      : chain(nominal_chain),
+        bodies(nominal_bodies),
+        dynamics(nominal_bodies.size()),
+        mass(Eigen::MatrixXd::Zero(Eigen::Index(bodies.size()), Eigen::Index(bodies.size()))),
+        velocity(Eigen::VectorXd::Zero(Eigen::Index(bodies.size()))),
+        torque(Eigen::VectorXd::Zero(Eigen::Index(bodies.size()))),
+        mass_rate(bodies.size(), mass),
+        velocity_terms(mass) {}
+
+  KDL::Chain chain;                       // the model's, plus this data's payloads
+  std::vector<ChainBody> bodies;  // the model's, plus this data's payloads
+  ChainDynamics dynamics;
+  Eigen::MatrixXd mass;
+  Eigen::VectorXd velocity, torque;       // scratch for the single-term queries
   std::vector<Eigen::MatrixXd> mass_rate;  // ∂M/∂q_k
   Eigen::MatrixXd velocity_terms;
 };
@@ -267,31 +326,38 @@ class KdlChainArm final : public ArmModel {
         sites_(std::move(sites)),
         limits_(std::move(limits)),
         gravity_(gravity.x(), gravity.y(), gravity.z()),
-        dof_(static_cast<int>(chain_.getNrOfJoints())) {}
+        gravity_vector_(gravity),
+        dof_(static_cast<int>(chain_.getNrOfJoints())) {
+    std::vector<int> segment_body;
+    std::vector<KDL::Frame> segment_frame;
+    bodies_ = chain_bodies(chain_, segment_body, segment_frame);
+    for (const PayloadSite& site : sites_) {
+      site_body_.push_back(segment_body[site.segment]);
+      site_point_.push_back(to_eigen(segment_frame[site.segment] * site.position));
+    }
+  }
 
   int dof() const override { return dof_; }
 
   void mass_matrix(ArmData& data, const Eigen::VectorXd& q, Eigen::MatrixXd& M) const override {
-    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
-    ws.q.data = q;
-    ws.dynamics->JntToMass(ws.q, ws.mass);
-    M = ws.mass.data;
+    ChainWorkspace& ws = workspace<ChainWorkspace>(data);
+    ws.dynamics.mass_matrix(ws.bodies, q, M);
   }
 
   void coriolis_matrix(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::MatrixXd& C) const override {
-    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
+    ChainWorkspace& ws = workspace<ChainWorkspace>(data);
     // D_k = ∂M/∂q_k; C = ½(Σ_k q̇_k D_k + A − Aᵀ) with column j of A = D_j q̇, which is the
     // Christoffel sum ½ Σ_k (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k.
+    ws.velocity = q;  // the shifted configuration
     for (int k = 0; k < dof_; ++k) {
-      ws.q.data = q;
-      ws.q.data[k] += kMassDerivativeStep;
-      ws.dynamics->JntToMass(ws.q, ws.mass);
       Eigen::MatrixXd& rate = ws.mass_rate[static_cast<std::size_t>(k)];
-      rate = ws.mass.data;
-      ws.q.data[k] = q[k] - kMassDerivativeStep;
-      ws.dynamics->JntToMass(ws.q, ws.mass);
-      rate = (rate - ws.mass.data) / (2 * kMassDerivativeStep);
+      ws.velocity[k] = q[k] + kMassDerivativeStep;
+      ws.dynamics.mass_matrix(ws.bodies, ws.velocity, rate);
+      ws.velocity[k] = q[k] - kMassDerivativeStep;
+      ws.dynamics.mass_matrix(ws.bodies, ws.velocity, ws.mass);
+      ws.velocity[k] = q[k];
+      rate = (rate - ws.mass) / (2 * kMassDerivativeStep);
     }
     C.setZero(dof_, dof_);
     for (int k = 0; k < dof_; ++k) {
@@ -306,26 +372,28 @@ class KdlChainArm final : public ArmModel {
 
   void coriolis_vector(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::VectorXd& cqd) const override {
-    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
-    ws.q.data = q;
-    ws.qd.data = qd;
-    ws.dynamics->JntToCoriolis(ws.q, ws.qd, ws.out);
-    cqd = ws.out.data;
+    ChainWorkspace& ws = workspace<ChainWorkspace>(data);
+    ws.dynamics.evaluate(ws.bodies, gravity_vector_, q, qd, ws.mass, cqd, ws.torque);
   }
 
   void gravity(ArmData& data, const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
-    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
-    ws.q.data = q;
-    ws.dynamics->JntToGravity(ws.q, ws.out);
-    // KDL's gravity term is the holding torque (inverse dynamics at rest): paper eq 3's G.
-    G = ws.out.data;
+    ChainWorkspace& ws = workspace<ChainWorkspace>(data);
+    ws.velocity.setZero();
+    // The holding torque (inverse dynamics at rest): paper eq 3's G.
+    ws.dynamics.evaluate(ws.bodies, gravity_vector_, q, ws.velocity, ws.mass, ws.torque, G);
+  }
+
+  void dynamics_terms(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                      Eigen::MatrixXd& M, Eigen::VectorXd& cqd, Eigen::VectorXd& G) const override {
+    ChainWorkspace& ws = workspace<ChainWorkspace>(data);
+    ws.dynamics.evaluate(ws.bodies, gravity_vector_, q, qd, M, cqd, G);
   }
 
   double potential_energy(ArmData& data, const Eigen::VectorXd& q) const override {
     KDL::Frame base_to_tip = KDL::Frame::Identity();
     double energy = 0;
     int joint = 0;
-    for (const KDL::Segment& segment : workspace<KdlWorkspace>(data).chain.segments) {
+    for (const KDL::Segment& segment : workspace<ChainWorkspace>(data).chain.segments) {
       const bool moving = segment.getJoint().getType() != KDL::Joint::None;
       base_to_tip = base_to_tip * segment.pose(moving ? q[joint++] : 0.0);
       const KDL::RigidBodyInertia& inertia = segment.getInertia();
@@ -345,25 +413,38 @@ class KdlChainArm final : public ArmModel {
 
  protected:
   std::unique_ptr<ArmData::Workspace> make_workspace() const override {
-    return std::make_unique<KdlWorkspace>(chain_, gravity_);
+    return std::make_unique<ChainWorkspace>(chain_, bodies_);
   }
 
   void payload_changed(ArmData& data, int link) const override {
-    KdlWorkspace& ws = workspace<KdlWorkspace>(data);
-    const PayloadSite& site = sites_[static_cast<std::size_t>(link)];
-    // Several links cannot share a segment (each moving joint starts its own), so the
-    // segment's inertia is its nominal one plus this link's payload.
+    ChainWorkspace& ws = workspace<ChainWorkspace>(data);
+    const std::size_t l = static_cast<std::size_t>(link);
+    const PayloadSite& site = sites_[l];
+    const double mass = payloads(data)[link];
+    // Several links cannot share a segment or a body (each moving joint starts its own), so the
+    // segment's and the body's inertia are their nominal ones plus this link's payload.
     ws.chain.segments[site.segment].setInertia(
         chain_.segments[site.segment].getInertia() +
-        KDL::RigidBodyInertia(payloads(data)[link], site.position, KDL::RotationalInertia::Zero()));
-    ws.dynamics = std::make_unique<KDL::ChainDynParam>(ws.chain, gravity_);  // rebuilt: KDL may cache what it derives from the chain
+        KDL::RigidBodyInertia(mass, site.position, KDL::RotationalInertia::Zero()));
+    const int b = site_body_[l];
+    if (b < 0) return;  // on a link fixed to the base: moves nothing
+    const ChainBody& nominal = bodies_[static_cast<std::size_t>(b)];
+    ChainBody& body = ws.bodies[static_cast<std::size_t>(b)];
+    const Eigen::Vector3d& p = site_point_[l];
+    body.mass = nominal.mass + mass;
+    body.first_moment = nominal.first_moment + mass * p;
+    body.inertia = nominal.inertia + mass * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
   }
 
  private:
-  KDL::Chain chain_;                // nominal: no payload
-  std::vector<PayloadSite> sites_;  // per moving link
+  KDL::Chain chain_;                       // nominal: no payload
+  std::vector<ChainBody> bodies_;  // nominal, from chain_
+  std::vector<PayloadSite> sites_;         // per moving link
+  std::vector<int> site_body_;             // per moving link: the body its payload site is on
+  std::vector<Eigen::Vector3d> site_point_;  // per moving link: the site in that body's frame
   JointLimits limits_;
   KDL::Vector gravity_;
+  Eigen::Vector3d gravity_vector_;
   int dof_;
 };
 

@@ -208,7 +208,7 @@ TEST_P(UrdfRobot, MassMatrixSymmetricPositiveDefiniteAndSkewProperty) {
     const Eigen::VectorXd q = test::random_vector(rng, n, 2.0);
     const Eigen::VectorXd qd = test::random_vector(rng, n, 2.0);
     arm->mass_matrix(data, q, M);
-    EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);  // KDL fills both triangles
+    EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);  // both triangles filled
     // The lightest distal body (0.3 kg, 1e-3 kg·m²) bounds the smallest eigenvalue well above 1e-5.
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 1e-5);
     arm->coriolis_matrix(data, q, qd, C);
@@ -216,7 +216,7 @@ TEST_P(UrdfRobot, MassMatrixSymmetricPositiveDefiniteAndSkewProperty) {
     // ε = 1e-5 for Ṁ along q̇: ~1e-9 error, like the 2e-11·|M| of C's own differences.
     const Eigen::MatrixXd N = test::mass_matrix_rate(*arm, data, q, qd, 1e-5) - 2 * C;
     EXPECT_LT((N + N.transpose()).cwiseAbs().maxCoeff(), 1e-7);
-    EXPECT_LT((C * qd - cqd).cwiseAbs().maxCoeff(), 1e-7);  // differenced C vs KDL's RNE C q̇
+    EXPECT_LT((C * qd - cqd).cwiseAbs().maxCoeff(), 1e-7);  // differenced C vs the Newton–Euler C q̇
     Eigen::VectorXd G;
     arm->gravity(data, q, G);
     EXPECT_LT((G - test::potential_gradient(*arm, data, q, 1e-6)).cwiseAbs().maxCoeff(), 1e-6);  // ε² + 1e-16·V/ε
@@ -234,6 +234,63 @@ TEST_P(UrdfRobot, EnergyConservedInFreeMotion) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, UrdfRobot, ::testing::Values("three_link", "seven_dof"));
+
+// Every kind of joint the loader takes, on axes that are not a frame axis, with a fixed joint
+// (its link merged into the moving one before it) and rotated inertial frames: the sweeps' G
+// against the gradient of the potential (KDL's frames, another code path), and M, C q̇, G together
+// through the energy of a free motion under gravity; both with payloads on every link.
+TEST(UrdfArm, PrismaticTiltedAndFixedJointsMatchEnergyAndPotential) {
+  const std::string xml = R"(<robot name="mixed">
+  <link name="base"/>
+  <joint name="yaw" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0.1 0 0.2" rpy="0.1 0.2 0.3"/><axis xyz="0.2 0.1 1"/><limit effort="10" velocity="5" lower="-3" upper="3"/></joint>
+  <link name="l1"><inertial><origin xyz="0.05 0.02 0.1" rpy="0.3 -0.2 0.5"/><mass value="2"/>
+    <inertia ixx="0.03" ixy="0.002" ixz="-0.001" iyy="0.025" iyz="0.003" izz="0.02"/></inertial></link>
+  <joint name="bolt" type="fixed"><parent link="l1"/><child link="l1b"/><origin xyz="0 0.1 0.3" rpy="0 0.4 0"/></joint>
+  <link name="l1b"><inertial><origin xyz="0.01 0 0.05"/><mass value="0.5"/>
+    <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.001"/></inertial></link>
+  <joint name="slide" type="prismatic"><parent link="l1b"/><child link="l2"/>
+    <origin xyz="0.2 0 0.1" rpy="-0.3 0 0.2"/><axis xyz="1 0.3 -0.2"/><limit effort="50" velocity="1" lower="-0.5" upper="0.5"/></joint>
+  <link name="l2"><inertial><origin xyz="0.1 -0.03 0" rpy="0.2 0.1 -0.4"/><mass value="1.2"/>
+    <inertia ixx="0.01" ixy="0.001" ixz="0" iyy="0.012" iyz="-0.002" izz="0.008"/></inertial></link>
+  <joint name="wrist" type="continuous"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.25 0.05 0" rpy="0.5 0.3 0.1"/><axis xyz="0 1 0.4"/></joint>
+  <link name="l3"><inertial><origin xyz="0.04 0.01 0.02" rpy="-0.1 0.6 0.2"/><mass value="0.6"/>
+    <inertia ixx="0.004" ixy="0.0005" ixz="0.0002" iyy="0.003" iyz="0" izz="0.005"/></inertial></link>
+</robot>)";
+  const auto arm = parse_urdf_arm(xml, "base", "l3", Eigen::Vector3d(0.5, -0.3, -9.81), "mixed.urdf");
+  ASSERT_EQ(arm->dof(), 3);
+  for (const bool loaded : {false, true}) {
+    ArmData data = arm->make_data();
+    if (loaded) {
+      for (int link = 0; link < 3; ++link) arm->set_payload(data, link, 0.4 + 0.3 * link);
+    }
+    std::mt19937_64 rng(5);
+    Eigen::MatrixXd M, C;
+    Eigen::VectorXd cqd, G, cqd_alone, G_alone;
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::VectorXd q = test::random_vector(rng, 3, 1.0);
+      const Eigen::VectorXd qd = test::random_vector(rng, 3, 2.0);
+      arm->dynamics_terms(data, q, qd, M, cqd, G);
+      EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 1e-4);
+      EXPECT_LT((G - test::potential_gradient(*arm, data, q, 1e-6)).cwiseAbs().maxCoeff(), 1e-6);
+      arm->coriolis_matrix(data, q, qd, C);
+      EXPECT_LT((C * qd - cqd).cwiseAbs().maxCoeff(), 1e-7);  // differenced M vs the Newton–Euler sweep
+      arm->coriolis_vector(data, q, qd, cqd_alone);
+      arm->gravity(data, q, G_alone);
+      EXPECT_EQ(cqd_alone, cqd);  // the single-term queries are the same sweep
+      EXPECT_EQ(G_alone, G);
+    }
+  }
+  ArmSimulator sim(parse_urdf_arm(xml, "base", "l3", Eigen::Vector3d(0.5, -0.3, -9.81), "mixed.urdf"), {},
+                   SimulatorOptions{1e-4});
+  sim.set_payload(1, 0.7);
+  sim.reset(Eigen::Vector3d(0.3, 0.1, -0.4), Eigen::Vector3d(1.0, -0.5, 2.0));
+  const double initial = sim.energy();
+  for (int k = 0; k < 1000; ++k) sim.step(Eigen::VectorXd::Zero(3), 1e-3);  // 1 s
+  EXPECT_NEAR(sim.energy(), initial, 1e-8);  // as EnergyConservedInFreeMotion
+}
 
 TEST(UrdfArm, SevenDofLimitsAndPayloadAtFlange) {
   const auto arm = load_urdf_arm(kRobots + "/seven_dof.urdf", "base_link", "flange");

@@ -9,7 +9,6 @@
 #include "adaptarm/plant/friction.hpp"
 #include "adaptarm/plant/plant_simulator.hpp"
 
-#include <Eigen/Cholesky>
 #include <memory>
 
 namespace adaptarm::plant {
@@ -60,9 +59,15 @@ class ArmSimulator final : public PlantSimulator {
   PlantTruth truth() const override;
 
  private:
-  /// q̈ = M⁻¹(τ − T_d(t) − C q̇ − G − F) into `qdd`, using the workspaces.
+  /// q̈ = M⁻¹(τ − T_d(t) − C q̇ − G − F) into `qdd`, using the workspaces:
+  /// evaluate_terms() then solve_acceleration().
   void acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                     const Eigen::VectorXd& tau, Eigen::VectorXd& qdd);
+  /// M (factored when n > 2), C q̇, G, F and T_d at (t, q, q̇) into the workspaces.
+  void evaluate_terms(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  void factor_mass();
+  /// q̈ for `tau` from the terms of the last evaluate_terms().
+  void solve_acceleration(const Eigen::VectorXd& tau, Eigen::VectorXd& qdd);
   void rk4_substep(double h, const Eigen::VectorXd& tau);
 
   std::shared_ptr<const ArmModel> model_;
@@ -77,8 +82,9 @@ class ArmSimulator final : public PlantSimulator {
   Eigen::VectorXd q_, qd_, qdd_, tau_held_;
 
   // Workspaces sized at construction (step() never allocates).
-  Eigen::MatrixXd mass_;
-  Eigen::LLT<Eigen::MatrixXd> mass_llt_;
+  Eigen::MatrixXd mass_;  // M, or its Cholesky factor in the lower triangle when n > 2
+  Eigen::VectorXd inverse_pivot_;  // 1 / L_ii
+  bool terms_at_state_ = false;    // the workspaces hold the terms at (t_, q_, q̇_)
   Eigen::VectorXd rhs_, cqd_, gravity_, friction_torque_, disturbance_;
   Eigen::VectorXd k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, q_stage_, qd_stage_;
   mutable Eigen::MatrixXd scratch_matrix_;  // for energy() and truth()

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// ArmModel of the serial chain base_link → tip_link of a URDF (target adaptarm_plant_urdf).
-/// M, C q̇ and G come from Orocos KDL's ChainDynParam; the Christoffel C matrix from central
-/// differences of M (docs/plant.md). Each moving URDF joint (revolute, continuous, prismatic)
+/// M, C q̇ and G come from one sweep of the chain's rigid bodies (composite rigid bodies for M and
+/// G, recursive Newton–Euler for C q̇; equal to Orocos KDL's ChainDynParam to rounding); the
+/// Christoffel C matrix from central differences of M (docs/plant.md). Each moving URDF joint (revolute, continuous, prismatic)
 /// is one ArmModel joint, in chain order; fixed joints merge their child link into the
 /// previous moving link. Links without <inertial> are massless.
 ///
@@ -18,8 +19,8 @@
 /// A payload on link i is a point mass at the origin of joint i+1 (for the last link: at the
 /// origin of tip_link), i.e. at the link's distal end.
 ///
-/// KDL's solver and arrays live in each ArmData (make_data()): the model itself is immutable and
-/// shared across threads like any ArmModel. A payload change rebuilds the data's KDL solver.
+/// The sweeps' arrays and the payload-carrying bodies live in each ArmData (make_data()): the
+/// model itself is immutable and shared across threads like any ArmModel.
 
 #include "adaptarm/plant/arm_model.hpp"
 
