@@ -78,7 +78,7 @@ class ReaderCount {
 void register_plant(CLI::App& app, std::function<int()>& run) {
   struct Options {
     StackOptions stack;
-    double substep = 1e-4;
+    std::optional<double> substep;
     std::optional<double> duration;
     bool wait_for_supervisor = false;
     ReaderCount state_readers{transport::topics::kJointState, 1};
@@ -95,7 +95,9 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("plant", "The simulated arm on DDS: publishes joint_state, applies joint_command");
   o->stack.add_to(*cmd, "rs");
-  cmd->add_option("--substep", o->substep, "RK4 step [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--substep", o->substep,
+                  "RK4 step [s] (default: the run file's plant_substep, else derived from the arm as `sim` does)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--duration", o->duration, "Run end [s] (default: scenario duration or the supervisor's run_start)");
   cmd->add_flag("--wait-for-supervisor", o->wait_for_supervisor, "Start only after the supervisor's run_start and schedule");
   o->state_readers.add_to(*cmd, "--wait-for-readers",
@@ -128,7 +130,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       arm.robot = o->stack.robot();
       for (const std::string& note : arm.robot.notes) spdlog::warn("{}", note);  // the arm's process says it once
       arm.control_period = o->stack.stack().control_period;
-      arm.substep = o->substep;
+      arm.substep = o->substep ? *o->substep : o->stack.plant_substep(arm.control_period).substep;
       nodes::ArmNodeConfig c;
       c.stack = o->stack.stack();
       c.duration = o->duration;

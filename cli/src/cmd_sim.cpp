@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/metrics/tables.hpp"
@@ -66,6 +67,7 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
   struct Options {
     std::string config, controller, scenario, robot, output, from, plant;
     bool series = false;
+    std::optional<double> substep;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("sim", "Run controller and plant in one process (no DDS): the reference run. Exit 2 when the run fails (diverged, or broke a safety limit: what the supervisor would e-stop on)");
@@ -82,7 +84,11 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::IsMember({"rk4", "mujoco"}));
   cmd->add_option("-o,--output", opt->output, "Directory for metrics.csv, metrics.md (and series.csv)");
   cmd->add_flag("--series", opt->series, "Also write the per-step time series (series.csv)");
-  from->excludes("--scenario")->excludes("--robot")->excludes("--series")->excludes("--plant");
+  cmd->add_option("--substep", opt->substep,
+                  "Plant RK4 step [s] overriding the run file's plant_substep (default: the run's, else "
+                  "derived from the arm's fastest mode)")
+      ->check(CLI::PositiveNumber);
+  from->excludes("--scenario")->excludes("--robot")->excludes("--series")->excludes("--plant")->excludes("--substep");
   cmd->callback([opt, &run] {
     run = [opt] {
       if (!opt->from.empty()) return run_from_recording(opt->from, opt->controller, opt->output);
@@ -91,6 +97,12 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
       config::RunConfig cfg = config::load_run_config(opt->config, {opt->robot, opt->controller, opt->scenario});
       if (!opt->plant.empty()) config::select_plant_backend(cfg.robot, opt->plant);
       for (const std::string& note : cfg.robot.notes) std::cerr << "adaptarm sim: note: " << note << '\n';
+      if (opt->substep) {
+        if (*opt->substep > cfg.control_period) throw std::runtime_error("--substep: must be <= the control period");
+        cfg.plant_substep_origin = config::explicit_plant_substep(*opt->substep, cfg.control_period);
+        cfg.plant_substep = *opt->substep;
+      }
+      std::cerr << "adaptarm sim: plant " << cfg.plant_substep_origin.describe() << '\n';
       std::unique_ptr<SeriesWriter> series;
       if (opt->series) {
         if (opt->output.empty()) throw std::runtime_error("--series needs --output DIR");

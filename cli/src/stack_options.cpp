@@ -189,6 +189,13 @@ controller::ControllerConfig StackOptions::controller(int dof) const {
   return config::load_controller_config(pick(controller_file, "controller"), dof);
 }
 
+config::PlantSubstep StackOptions::plant_substep(double control_period) const {
+  if (!run_file.empty()) {
+    return config::load_run_config(run_file, {robot_file, controller_file, scenario_file}).plant_substep_origin;
+  }
+  return config::derive_plant_substep(robot(), nullptr, control_period);
+}
+
 config::ScenarioConfig StackOptions::scenario(int dof) const {
   return config::bind_scenario(config::load_scenario_config(pick(scenario_file, "scenario")), dof);
 }

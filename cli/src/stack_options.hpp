@@ -51,6 +51,9 @@ struct StackOptions {
   /// to the robot. Throws config::ConfigError if a needed file is missing.
   config::RobotConfig robot() const;
   controller::ControllerConfig controller(int dof) const;
+  /// The RK4 sub-step: the run file's (given or derived, as `sim` has it), else derived from
+  /// the robot alone (config::derive_plant_substep without a controller).
+  config::PlantSubstep plant_substep(double control_period) const;
   config::ScenarioConfig scenario(int dof) const;
   /// The run file's deadline_grace [s], else its default.
   double deadline_grace() const;

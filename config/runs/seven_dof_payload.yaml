@@ -3,4 +3,3 @@ robot: ../robots/seven_dof.yaml
 controller: ../controllers/rbf_smc.yaml
 scenario: ../scenarios/seven_dof_payload.yaml
 control_period: 0.001   # 1 kHz control, zero-order hold
-plant_substep: 0.0001   # RK4 at 10 kHz inside each period

@@ -1,5 +1,6 @@
 #include "adaptarm/config/run_config.hpp"
 
+#include <optional>
 #include <stdexcept>
 
 #include "adaptarm/config/config_error.hpp"
@@ -13,7 +14,8 @@ using detail::Bound;
 // What a run file (and the files it extends) says, before anything is loaded.
 struct RunSource {
   std::string robot, controller, scenario;
-  double period = 1e-3, substep = 1e-4;
+  double period = 1e-3;
+  std::optional<double> substep;  // none: derived from the arm (derive_plant_substep)
   double deadline_grace = 0.01;  // s, SPEC §11
   std::vector<std::pair<YAML::Node, std::string>> overrides;  // (controller_overrides, its file), base first
 };
@@ -34,9 +36,9 @@ void read_run_file(const std::string& path, RunSource& source, int depth) {
     if (value.empty()) r.fail(key, "is required but missing");
   }
   source.period = r.number_or("control_period", source.period, Bound::Positive);
-  source.substep = r.number_or("plant_substep", source.substep, Bound::Positive);
-  if (source.substep > source.period)
-    r.fail_value("plant_substep", "expected plant_substep <= control_period", std::to_string(source.substep));
+  if (r.has("plant_substep")) source.substep = r.number("plant_substep", Bound::Positive);
+  if (source.substep && *source.substep > source.period)
+    r.fail_value("plant_substep", "expected plant_substep <= control_period", std::to_string(*source.substep));
   source.deadline_grace = r.number_or("deadline_grace", source.deadline_grace, Bound::NonNegative);
   if (r.has("controller_overrides")) {
     r.map("controller_overrides");  // must be a mapping; read once the controller type is known
@@ -46,7 +48,7 @@ void read_run_file(const std::string& path, RunSource& source, int depth) {
 }
 
 RunConfig assemble(const std::string& robot_file, const std::string& controller_file,
-                   const std::string& scenario_file, double control_period, double plant_substep,
+                   const std::string& scenario_file, double control_period, std::optional<double> plant_substep,
                    const std::vector<std::pair<YAML::Node, std::string>>& overrides,
                    bool controller_over_overrides = false) {
   RunConfig run;
@@ -72,7 +74,9 @@ RunConfig assemble(const std::string& robot_file, const std::string& controller_
   }
   run.scenario = bind_scenario(load_scenario_config(scenario_file), run.robot.dof);
   run.control_period = control_period;
-  run.plant_substep = plant_substep;
+  run.plant_substep_origin = plant_substep ? explicit_plant_substep(*plant_substep, control_period)
+                                           : derive_plant_substep(run.robot, &run.controller, control_period);
+  run.plant_substep = run.plant_substep_origin.substep;
   return run;
 }
 

@@ -3,6 +3,7 @@
 #include "adaptarm/detail/validation.hpp"
 
 #include <cassert>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -18,6 +19,17 @@ const ArmModel& checked(const std::shared_ptr<const ArmModel>& model) {
   return *model;
 }
 }  // namespace
+
+double substep_for_rate(double fastest_rate, double period) {
+  detail::require_positive("control period", period);
+  detail::require(std::isfinite(fastest_rate) && fastest_rate >= 0, "fastest mode rate", fastest_rate,
+                  "must be finite and >= 0");
+  // k ≥ period·ω / kSubstepRate; the 1e-9 keeps a ratio that is a whole number in exact
+  // arithmetic (e.g. 10 sub-steps of 0.1 ms) from rounding up to the next one.
+  const double needed = period * fastest_rate / kSubstepRate;
+  const double count = std::max(1.0, std::ceil(needed * (1 - 1e-9)));
+  return period / count;
+}
 
 ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, FrictionModel friction,
                            SimulatorOptions options)

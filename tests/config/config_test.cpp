@@ -202,6 +202,36 @@ TEST(GainsFollowTheArm, ExplicitUnstableGainIsRefusedWithTheFigure) {
 }
 
 // The paper runs keep the paper's numbers, for whichever controller runs them.
+TEST(PlantSubstep, DerivedFromTheFastestModeUnlessTheRunGivesOne) {
+  // The paper runs keep the paper's 10 kHz plant; the URDF arms' runs derive theirs.
+  const RunConfig paper = load_run_config(kDir + "/runs/paper_nominal.yaml");
+  EXPECT_FALSE(paper.plant_substep_origin.derived);
+  EXPECT_DOUBLE_EQ(paper.plant_substep, 1e-4);
+  for (const char* run : {"seven_dof_nominal", "three_link_payload"}) {
+    const RunConfig cfg = load_run_config(kDir + "/runs/" + run + ".yaml");
+    const PlantSubstep& s = cfg.plant_substep_origin;
+    EXPECT_TRUE(s.derived) << run;
+    EXPECT_EQ(s.substep, cfg.plant_substep);
+    // Derived frame gains put (K + K_s/φ)/m_eff at 2·0.1/T = 200/s, the friction adds its viscous
+    // part: the fastest mode is a little above 200/s, so two sub-steps of 0.5 ms.
+    EXPECT_GT(s.fastest_rate, 200.0) << run;
+    EXPECT_LT(s.fastest_rate, 260.0) << run;
+    EXPECT_EQ(s.per_period, 2) << run;
+    EXPECT_DOUBLE_EQ(s.substep, 0.5e-3) << run;
+    EXPECT_NE(s.describe().find("derived"), std::string::npos);
+  }
+  // The arm alone (a plant started without a run file): friction over inertia only, slower.
+  const RunConfig seven = load_run_config(kDir + "/runs/seven_dof_nominal.yaml");
+  const PlantSubstep alone = derive_plant_substep(seven.robot, nullptr, 1e-3);
+  EXPECT_LT(alone.fastest_rate, seven.plant_substep_origin.fastest_rate);
+  EXPECT_GT(alone.fastest_rate, 0.0);
+  // Stiffer explicit gains need more sub-steps.
+  controller::ControllerConfig stiff = seven.controller;
+  stiff.frame.K = {4 * seven.controller.frame.K[0]};
+  for (std::size_t i = 1; i < seven.controller.frame.K.size(); ++i) stiff.frame.K.push_back(4 * seven.controller.frame.K[i]);
+  EXPECT_GT(derive_plant_substep(seven.robot, &stiff, 1e-3).per_period, seven.plant_substep_origin.per_period);
+}
+
 TEST(RunOverrides, PaperRunsApplyThePaperGainsToEveryController) {
   for (const char* c : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque"}) {
     const RunConfig run = load_run_config(kDir + "/runs/paper_nominal.yaml", {"", kDir + "/controllers/" + c + ".yaml", ""});

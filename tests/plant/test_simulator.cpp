@@ -114,6 +114,22 @@ TEST(ArmSimulator, PayloadKeepsStateAndChangesDynamics) {
   EXPECT_DOUBLE_EQ(sim.payload(1), 1.0);
 }
 
+TEST(SubstepForRate, FewestEqualSubStepsWithinTheRateLimit) {
+  EXPECT_DOUBLE_EQ(substep_for_rate(0.0, 1e-3), 1e-3);     // no fast mode: one sub-step
+  EXPECT_DOUBLE_EQ(substep_for_rate(200.0, 1e-3), 1e-3);   // h·ω = 0.2 exactly: still one
+  EXPECT_DOUBLE_EQ(substep_for_rate(201.0, 1e-3), 0.5e-3);
+  EXPECT_DOUBLE_EQ(substep_for_rate(2000.0, 1e-3), 1e-4);  // ten, not eleven, for a whole ratio
+  EXPECT_DOUBLE_EQ(substep_for_rate(2004.7, 1e-3), 1e-3 / 11);
+  for (double rate : {1.0, 37.0, 205.5, 749.0, 2004.7, 1e5}) {
+    const double h = substep_for_rate(rate, 1e-3);
+    EXPECT_LE(h * rate, kSubstepRate * (1 + 1e-12)) << rate;
+    if (h < 1e-3) EXPECT_GT(1e-3 / (1e-3 / h - 1) * rate, kSubstepRate) << rate;  // one fewer would not do
+  }
+  EXPECT_THROW(substep_for_rate(-1.0, 1e-3), std::invalid_argument);
+  EXPECT_THROW(substep_for_rate(NAN, 1e-3), std::invalid_argument);
+  EXPECT_THROW(substep_for_rate(10.0, 0.0), std::invalid_argument);
+}
+
 TEST(ArmSimulator, RejectsBadConstructionAndState) {
   EXPECT_THROW(ArmSimulator(nullptr, {}), std::invalid_argument);
   EXPECT_THROW(paper_simulator(0.0), std::invalid_argument);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "adaptarm/config/controller_config.hpp"
+#include "adaptarm/config/plant_substep.hpp"
 #include "adaptarm/config/robot_config.hpp"
 #include "adaptarm/config/scenario_config.hpp"
 
@@ -17,6 +18,8 @@ struct RunConfig {
   ScenarioConfig scenario;
   double control_period = 1e-3;  ///< s; controller rate and ZOH period
   double plant_substep = 1e-4;   ///< s; RK4 step inside a control period
+  /// Where plant_substep comes from: the run file's `plant_substep`, else derived from the arm.
+  PlantSubstep plant_substep_origin;
   /// s; realtime: the last command is held this long after a missed deadline before safe mode
   /// (SPEC §11; 0 = safe mode at once).
   double deadline_grace = 0.01;
@@ -35,8 +38,9 @@ struct RunFiles {
 /// `controller_overrides:` — a `frame:` and per-type sections (`rbf_smc:`, `wavelet:`, …) applied
 /// on top of whichever controller file the run uses (the section of its type only; the others
 /// are checked and ignored), so e.g. the paper's gains stay with the paper runs. The controller
-/// is then resolved for the robot (controller_for_robot). `replace` swaps the run's files; the
-/// overrides still apply.
+/// is then resolved for the robot (controller_for_robot). Without `plant_substep` the RK4 sub-step
+/// is derived from the arm and the resolved controller (derive_plant_substep). `replace` swaps
+/// the run's files; the overrides still apply.
 RunConfig load_run_config(const std::string& path, const RunFiles& replace = {});
 /// Assembles a run from the three files directly (no run file, so no overrides).
 RunConfig make_run_config(const std::string& robot_file, const std::string& controller_file,

@@ -42,6 +42,7 @@ class SimArm final : public ArmBackend {
 
  private:
   std::string robot_name_;
+  double substep_;
   sim::PlantRunner runner_;
 };
 

@@ -17,6 +17,16 @@ struct SimulatorOptions {
   double substep = 1e-4;  ///< RK4 step [s], > 0
 };
 
+/// The largest h·ω a derived RK4 sub-step allows for the arm's fastest mode ω: RK4's error on a
+/// mode e^{−ωt} is ≈ (hω)⁵/120 per step, ≈ (hω)⁴/120 = 1.3e-5 of it over its decay at 0.2, and
+/// the stability limit is hω ≈ 2.8 (docs/plant.md, "Sub-step").
+inline constexpr double kSubstepRate = 0.2;
+
+/// The RK4 sub-step for a control `period` [s] and the arm's fastest mode `fastest_rate` [1/s]:
+/// period / k for the least whole k ≥ 1 with (period / k)·fastest_rate ≤ kSubstepRate. Throws
+/// std::invalid_argument on a non-positive period or a negative or non-finite rate.
+double substep_for_rate(double fastest_rate, double period);
+
 /// Not thread-safe (one simulator per thread). It shares the immutable model; its own ArmData
 /// holds the payloads and the model's scratch space.
 class ArmSimulator final : public PlantSimulator {
