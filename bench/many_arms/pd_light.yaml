@@ -1,5 +1,7 @@
-# PD + robust term with gains a 1 kHz loop can carry on the light distal links of the 7- and
-# 16-joint bench arms (K·T / m_ii < 1 at their smallest inertias). For the lockstep-rate rows only:
-# it does not track well (no gravity model); the rate and the equality with `sim` are measured.
+# PD + robust term for the lockstep-rate rows of the scale bench (7- and 16-joint arms): no model
+# (no gravity term), a slow sliding surface (λ = 5), and K, K_s left to the arm: each joint's
+# gains derived from its effective inertia (K·T/m_eff = 0.1, K_s = K·φ), so the light distal
+# links (down to 4e-4 kg·m² on sixteen_dof) pass the discrete-time check a 1 kHz loop needs.
+# It does not track well; the rate and the equality with `sim` are what is measured.
 type: pd_robust
-frame: { lambda: 5.0, K: 0.2, Ks: 0.05, boundary_layer: tanh, phi: 0.05 }
+frame: { lambda: 5.0, boundary_layer: tanh, phi: 0.05 }

@@ -3,4 +3,3 @@ robot: seven_dof.yaml
 controller: pd_light.yaml
 scenario: sine.yaml
 control_period: 0.001
-plant_substep: 0.0001
