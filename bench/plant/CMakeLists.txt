@@ -1,4 +1,4 @@
-# bench_plant: cost of one 1 ms control period (10 sub-steps) of the 2-link and 7-DOF plants.
+# bench_plant: cost of one 1 ms control period of the 2-link paper arm and the 2/3/7/16-joint URDF arms.
 add_executable(bench_plant bench_plant.cpp)
 target_link_libraries(bench_plant PRIVATE adaptarm::plant adaptarm::plant_urdf benchmark::benchmark
                                           adaptarm_warnings)
