@@ -95,7 +95,13 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
       if (opt->config.empty()) throw std::runtime_error("sim: give a run file (CONFIG) or --from REC.mcap");
       // Replaced files keep the run's controller_overrides (e.g. the paper's gains).
       config::RunConfig cfg = config::load_run_config(opt->config, {opt->robot, opt->controller, opt->scenario});
-      if (!opt->plant.empty()) config::select_plant_backend(cfg.robot, opt->plant);
+      if (!opt->plant.empty()) {
+        config::select_plant_backend(cfg.robot, opt->plant);
+        if (cfg.plant_substep_origin.derived) {  // derived for the run's backend: again for this one
+          cfg.plant_substep_origin = config::derive_plant_substep(cfg.robot, &cfg.controller, cfg.control_period);
+          cfg.plant_substep = cfg.plant_substep_origin.substep;
+        }
+      }
       for (const std::string& note : cfg.robot.notes) std::cerr << "adaptarm sim: note: " << note << '\n';
       if (opt->substep) {
         if (*opt->substep > cfg.control_period) throw std::runtime_error("--substep: must be <= the control period");

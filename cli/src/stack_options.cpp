@@ -191,7 +191,10 @@ controller::ControllerConfig StackOptions::controller(int dof) const {
 
 config::PlantSubstep StackOptions::plant_substep(double control_period) const {
   if (!run_file.empty()) {
-    return config::load_run_config(run_file, {robot_file, controller_file, scenario_file}).plant_substep_origin;
+    const config::RunConfig run = config::load_run_config(run_file, {robot_file, controller_file, scenario_file});
+    // --plant swaps the backend the run's sub-step was derived for.
+    if (plant.empty() || !run.plant_substep_origin.derived) return run.plant_substep_origin;
+    return config::derive_plant_substep(robot(), &run.controller, control_period);
   }
   return config::derive_plant_substep(robot(), nullptr, control_period);
 }

@@ -17,8 +17,10 @@ double stribeck_slope(const plant::JointFriction& f) {
 
 std::string PlantSubstep::describe() const {
   std::ostringstream out;
-  out << "RK4 sub-step " << substep * 1e3 << " ms (" << per_period << " per control period), ";
-  if (derived) {
+  out << (backend_default ? "sub-step " : "RK4 sub-step ") << substep * 1e3 << " ms (" << per_period << " per control period), ";
+  if (backend_default) {
+    out << "the MuJoCo backend's default; plant_substep in the run file or --substep overrides it";
+  } else if (derived) {
     out << "derived from the arm's fastest mode " << fastest_rate << "/s";
     if (joint >= 0) out << " (joint " << joint + 1 << ")";
     out << "; plant_substep in the run file or --substep overrides it";
@@ -30,6 +32,12 @@ std::string PlantSubstep::describe() const {
 
 PlantSubstep derive_plant_substep(const RobotConfig& robot, const controller::ControllerConfig* controller,
                                   double control_period) {
+  if (robot.plant.backend != "rk4") {  // MuJoCo's integrators are not RK4: their own timestep
+    PlantSubstep result = explicit_plant_substep(1e-4, control_period);
+    result.derived = true;
+    result.backend_default = true;
+    return result;
+  }
   const plant::FrictionModel friction = make_friction(robot);
   controller::ArmScales scales;
   if (controller && controller->arm.known()) {

@@ -14,6 +14,7 @@ struct PlantSubstep {
   double fastest_rate = 0;  ///< the fastest mode ω [1/s]
   int joint = -1;           ///< the joint it is on (0-based), −1 = none
   bool derived = false;     ///< false: the run file's (or a flag's) plant_substep
+  bool backend_default = false;  ///< derived = the backend's own default (MuJoCo: not RK4's rule)
 
   /// One line for a log: the step, how many per period, and where it comes from.
   std::string describe() const;
@@ -24,7 +25,7 @@ struct PlantSubstep {
 /// K_s/φ only with a smooth boundary layer) and the friction's viscous and Stribeck slopes over the
 /// joint's effective inertia (min over the workspace sample of 1/(M⁻¹)_ii) — and
 /// plant::substep_for_rate(max_i ω_i). `controller` (resolved for the robot) may be null: the arm
-/// and its friction alone.
+/// and its friction alone. The rule is RK4's: a robot on the MuJoCo backend gets its 0.1 ms.
 PlantSubstep derive_plant_substep(const RobotConfig& robot, const controller::ControllerConfig* controller,
                                   double control_period);
 
