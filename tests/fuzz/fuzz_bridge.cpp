@@ -38,6 +38,7 @@ struct Dispatch {
   void operator()(const bridge::UnsubscribeParameterUpdates& m) const { params.unsubscribe(client, m.names); }
   void operator()(const bridge::Subscribe&) const {}
   void operator()(const bridge::Unsubscribe&) const {}
+  void operator()(const bridge::FetchAsset&) const {}  // assets are the bridge node's, not ParameterBridge's
 };
 
 void check_sendable(const bridge::ParameterOutput& out) {
