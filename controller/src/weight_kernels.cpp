@@ -5,12 +5,17 @@
 
 // An AVX2 clone beside the baseline ISA, chosen at load time (GCC on x86-64; elsewhere one plain
 // function). "avx2" does not enable FMA, and this file is compiled with -ffp-contract=off anyway.
+// The weight-kernel test compiles this file once per ISA with both macros given (one clone each,
+// called explicitly, the AVX2 one with this same target: tests/controller/weight_kernels_*.cpp).
+#define ADAPTARM_AVX2_TARGET "avx2"
+#ifndef ADAPTARM_ELEMENTWISE_CLONES
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define ADAPTARM_ELEMENTWISE_CLONES __attribute__((target_clones("avx2", "default")))
+#define ADAPTARM_ELEMENTWISE_CLONES __attribute__((target_clones(ADAPTARM_AVX2_TARGET, "default")))
 #define ADAPTARM_INLINE inline __attribute__((always_inline))  // compiled into each clone
 #else
 #define ADAPTARM_ELEMENTWISE_CLONES
 #define ADAPTARM_INLINE inline
+#endif
 #endif
 
 namespace adaptarm::controller::kernels {

@@ -1,15 +1,32 @@
 // The weight kernels against plain scalar loops written from their documented definitions:
 // equal bit for bit, so whichever clone (AVX2 or baseline) a machine picks gives the same run.
+// Each clone is called explicitly (weight_kernels_avx2.cpp, weight_kernels_baseline.cpp compile
+// the library's source for one ISA each), beside the dispatched function the library exports.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "weight_kernels.hpp"
 
 using namespace adaptarm::controller;
+
+// The same four functions, from the one-ISA builds of the library's source (a signature that
+// drifts from weight_kernels.hpp fails to link).
+#define ADAPTARM_DECLARE_KERNELS(ns)                                                                              \
+  namespace adaptarm::controller::ns {                                                                           \
+  void column_dots(const double* w, int rows, int cols, const double* h, double* out);                          \
+  void rank_one_step(double* w, int rows, int cols, const double* h, const double* step, const double* scale);   \
+  void column_squared_norms(const double* w, int rows, int cols, double* out);                                   \
+  void step_coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,     \
+                         double leak, const double* projection, double basis2, const double* bound, double* norm2, \
+                         double* step, double* scale);                                                           \
+  }
+ADAPTARM_DECLARE_KERNELS(kernels_avx2)
+ADAPTARM_DECLARE_KERNELS(kernels_baseline)
 
 namespace {
 // Σ_j x_j y_j in the documented order: rows of the full groups of eight into lane j mod 8, the
@@ -28,25 +45,47 @@ std::vector<double> random_vector(std::mt19937& random, int size, double scale =
   for (double& x : v) x = uniform(random);
   return v;
 }
+
+struct Kernels {
+  std::string name;
+  decltype(&kernels::column_dots) column_dots;
+  decltype(&kernels::rank_one_step) rank_one_step;
+  decltype(&kernels::column_squared_norms) column_squared_norms;
+  decltype(&kernels::step_coefficients) step_coefficients;
+};
+// (the ctest name shows the parameter: its name, not its bytes)
+void PrintTo(const Kernels& k, std::ostream* os) { *os << k.name; }
+#define ADAPTARM_KERNELS(ns) \
+  Kernels { #ns, &ns::column_dots, &ns::rank_one_step, &ns::column_squared_norms, &ns::step_coefficients }
+
+class WeightKernels : public ::testing::TestWithParam<Kernels> {
+ protected:
+  void SetUp() override {
+    if (GetParam().name == "kernels_avx2" && !__builtin_cpu_supports("avx2")) {
+      GTEST_SKIP() << "this CPU has no AVX2: its clone cannot run here";
+    }
+  }
+  const Kernels& k() const { return GetParam(); }
+};
 }  // namespace
 
-TEST(WeightKernels, ColumnSumsFollowTheDocumentedOrderBitForBit) {
+TEST_P(WeightKernels, ColumnSumsFollowTheDocumentedOrderBitForBit) {
   std::mt19937 random(3);
   for (const int rows : {1, 3, 7, 8, 10, 12, 16, 21, 35, 42})
     for (const int cols : {1, 3, 4, 5, 7, 49}) {
       const std::vector<double> w = random_vector(random, rows * cols), h = random_vector(random, rows);
       std::vector<double> dots(static_cast<std::size_t>(cols)), norms(static_cast<std::size_t>(cols));
-      kernels::column_dots(w.data(), rows, cols, h.data(), dots.data());
-      kernels::column_squared_norms(w.data(), rows, cols, norms.data());
+      k().column_dots(w.data(), rows, cols, h.data(), dots.data());
+      k().column_squared_norms(w.data(), rows, cols, norms.data());
       for (int c = 0; c < cols; ++c) {
         const double* column = w.data() + c * rows;
-        EXPECT_EQ(dots[c], reference_dot(column, h.data(), rows)) << rows << "x" << cols << " column " << c;
-        EXPECT_EQ(norms[c], reference_dot(column, column, rows)) << rows << "x" << cols << " column " << c;
+        EXPECT_EQ(dots[c], reference_dot(column, h.data(), rows)) << k().name << " " << rows << "x" << cols << " column " << c;
+        EXPECT_EQ(norms[c], reference_dot(column, column, rows)) << k().name << " " << rows << "x" << cols << " column " << c;
       }
     }
 }
 
-TEST(WeightKernels, RankOneStepIsElementwiseBitForBit) {
+TEST_P(WeightKernels, RankOneStepIsElementwiseBitForBit) {
   std::mt19937 random(5);
   for (const int rows : {1, 7, 8, 10, 35, 42})
     for (const int cols : {1, 4, 7, 49}) {
@@ -56,14 +95,14 @@ TEST(WeightKernels, RankOneStepIsElementwiseBitForBit) {
       std::vector<double> expected = w;
       for (int c = 0; c < cols; ++c)
         for (int j = 0; j < rows; ++j) expected[c * rows + j] = (expected[c * rows + j] + step[c] * h[j]) * scale[c];
-      kernels::rank_one_step(w.data(), rows, cols, h.data(), step.data(), scale.data());
-      EXPECT_EQ(w, expected) << rows << "x" << cols;
+      k().rank_one_step(w.data(), rows, cols, h.data(), step.data(), scale.data());
+      EXPECT_EQ(w, expected) << k().name << " " << rows << "x" << cols;
     }
 }
 
 // The per-column coefficients: step a = μ g + extra, leakage b = 1/(1 + μ leak), the stepped
 // norm b²(‖w‖² + a(2 wᵀh + a‖h‖²)), and the ball's rescale onto bound where that exceeds it.
-TEST(WeightKernels, StepCoefficientsApplyLeakageAndBall) {
+TEST_P(WeightKernels, StepCoefficientsApplyLeakageAndBall) {
   std::mt19937 random(9);
   const int cols = 14;
   std::vector<double> gain(cols), bound(cols);
@@ -77,7 +116,7 @@ TEST(WeightKernels, StepCoefficientsApplyLeakageAndBall) {
   for (int c = 0; c < cols; ++c) norm2[c] = 0.5 + 0.1 * c;
   const std::vector<double> norm2_before = norm2;
   const double rate = 2e-3, leak = 3, basis2 = 1.7;
-  kernels::step_coefficients(cols, rate, gain.data(), grad.data(), extra.data(), leak, projection.data(), basis2,
+  k().step_coefficients(cols, rate, gain.data(), grad.data(), extra.data(), leak, projection.data(), basis2,
                              bound.data(), norm2.data(), step.data(), scale.data());
   int rescaled = 0;
   for (int c = 0; c < cols; ++c) {
@@ -95,4 +134,32 @@ TEST(WeightKernels, StepCoefficientsApplyLeakageAndBall) {
   }
   EXPECT_GT(rescaled, 0) << "the draw must put some columns outside their ball";
   EXPECT_LT(rescaled, cols);
+}
+
+INSTANTIATE_TEST_SUITE_P(Clones, WeightKernels,
+                         ::testing::Values(ADAPTARM_KERNELS(kernels), ADAPTARM_KERNELS(kernels_avx2),
+                                           ADAPTARM_KERNELS(kernels_baseline)),
+                         [](const auto& param_info) { return param_info.param.name; });
+
+// The two clones against each other on a larger draw, beside the references above: the same bits
+// from every kernel, the reduction order included.
+TEST(WeightKernelClones, Avx2AndBaselineGiveTheSameBits) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2: its clone cannot run here";
+  std::mt19937 random(11);
+  for (const int rows : {5, 8, 13, 64, 130})
+    for (const int cols : {1, 6, 49}) {
+      const std::vector<double> w = random_vector(random, rows * cols), h = random_vector(random, rows),
+                                step = random_vector(random, cols, 1e-3), scale = random_vector(random, cols);
+      std::vector<double> dots_a(cols), dots_b(cols), norms_a(cols), norms_b(cols);
+      kernels_avx2::column_dots(w.data(), rows, cols, h.data(), dots_a.data());
+      kernels_baseline::column_dots(w.data(), rows, cols, h.data(), dots_b.data());
+      kernels_avx2::column_squared_norms(w.data(), rows, cols, norms_a.data());
+      kernels_baseline::column_squared_norms(w.data(), rows, cols, norms_b.data());
+      EXPECT_EQ(dots_a, dots_b) << rows << "x" << cols;
+      EXPECT_EQ(norms_a, norms_b) << rows << "x" << cols;
+      std::vector<double> stepped_a = w, stepped_b = w;
+      kernels_avx2::rank_one_step(stepped_a.data(), rows, cols, h.data(), step.data(), scale.data());
+      kernels_baseline::rank_one_step(stepped_b.data(), rows, cols, h.data(), step.data(), scale.data());
+      EXPECT_EQ(stepped_a, stepped_b) << rows << "x" << cols;
+    }
 }

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""The suite did not shrink: every test of tests/required_tests.txt is registered in the build
+(`ctest --show-only=json-v1`) and, in the ctest run's JUnit file, was not skipped or disabled.
+
+  tools/check_required_tests.py BUILD_DIR REQUIRED_LIST [--junit FILE] [--strict]
+
+A test goes missing when its tool is absent at configure time (node/npm, clang's libFuzzer,
+dpkg-deb, ...) and is skipped when it exits with its SKIP_RETURN_CODE (77: no root for network
+namespaces, no docker daemon, ...). --strict (CI, ADAPTARM_FULL_SUITE=1): either fails (exit 1).
+Without it (a developer machine): the same names are printed as a warning and the exit is 0.
+Tests that ran and failed are ctest's verdict, not this one's. Tests registered but not listed
+are fine (a new test joins the list when its author says it must run in CI).
+"""
+import argparse
+import json
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+
+def read_required(path):
+    names = []
+    with open(path, encoding="utf-8") as f:
+        for number, line in enumerate(f, 1):
+            name = line.split("#", 1)[0].strip()
+            if name:
+                names.append(name)
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        sys.exit(f"check_required_tests: {path}: listed more than once: {', '.join(duplicates)}")
+    return names
+
+
+def registered_tests(build_dir):
+    out = subprocess.run(["ctest", "--test-dir", build_dir, "--show-only=json-v1"], check=True,
+                         capture_output=True, text=True).stdout
+    return {t["name"] for t in json.loads(out).get("tests", [])}
+
+
+def skipped_tests(junit):
+    """Names whose JUnit status is neither run nor fail (ctest writes notrun or disabled)."""
+    skipped = {}
+    for case in ET.parse(junit).getroot().iter("testcase"):
+        status = case.get("status", "run")
+        if status in ("run", "fail"):
+            continue
+        reason = case.find("skipped")
+        message = reason.get("message", "") if reason is not None else ""
+        skipped[case.get("name")] = f"{status}{': ' + message if message else ''}"
+    return skipped
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("build_dir")
+    p.add_argument("required_list")
+    p.add_argument("--junit", help="the ctest run's --output-junit file (skips are checked in it)")
+    p.add_argument("--strict", action="store_true", help="a missing or skipped required test fails (CI)")
+    a = p.parse_args()
+
+    required = read_required(a.required_list)
+    registered = registered_tests(a.build_dir)
+    missing = [n for n in required if n not in registered]
+    skipped = skipped_tests(a.junit) if a.junit else {}
+    skipped_required = [(n, skipped[n]) for n in required if n in skipped]
+
+    print(f"check_required_tests: {len(required)} required, {len(registered)} registered, "
+          f"{len(missing)} required not registered, {len(skipped_required)} required skipped")
+    for n in missing:
+        print(f"  not registered: {n}")
+    for n, why in skipped_required:
+        print(f"  skipped: {n} ({why})")
+    if not missing and not skipped_required:
+        return 0
+    if a.strict:
+        print("check_required_tests: FAIL: the suite shrank (a tool missing at configure time, or a test skipping: "
+              "install what tools/setup.sh lists, run as root; a renamed test: change its line in "
+              f"{a.required_list})")
+        return 1
+    print("check_required_tests: a developer machine may skip these (CI may not: ADAPTARM_FULL_SUITE=1)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
