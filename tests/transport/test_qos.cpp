@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
+#include <fstream>
+#include <set>
 #include <stdexcept>
+#include <string>
 
 #include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
@@ -151,6 +155,58 @@ TEST(VendorConfig, ShippedConfigFilesLoad) {
     config.vendor_config_file = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/" + file;
     EXPECT_NO_THROW(make_participant(config)) << file;
   }
+}
+
+/// The Fast DDS shared-memory files this process has mapped (/proc/self/maps): the segment and
+/// port files of the SHM transport live in /dev/shm, named fastrtps_*.
+int mapped_fastdds_shm_files() {
+  std::ifstream maps("/proc/self/maps");
+  std::set<std::string> files;
+  for (std::string line; std::getline(maps, line);) {
+    const auto at = line.find("/dev/shm/fastrtps_");
+    if (at != std::string::npos) files.insert(line.substr(at));
+  }
+  return static_cast<int>(files.size());
+}
+
+/// A participant of `config` with a matched writer and reader of `event` that exchanged a sample.
+std::unique_ptr<Participant> exchanging_participant(const TransportConfig& config) {
+  auto participant = make_participant(config);
+  QosProfile qos = default_qos(topics::kEvent, ClockMode::kLockstep, 0.001);
+  auto writer = participant->create_publisher<msg::Event>(qos);
+  auto reader = participant->create_subscriber<msg::Event>(qos);
+  EXPECT_TRUE(writer->wait_for_matched(1, std::chrono::seconds(20)));
+  msg::Event e;
+  e.detail = "udp only";
+  EXPECT_TRUE(writer->publish(e));
+  bool got = false;
+  for (int i = 0; i < 100 && !got; ++i) {
+    reader->wait_for_data(std::chrono::milliseconds(100));
+    for (const auto& m : reader->take_all()) got = got || m.detail == "udp only";
+  }
+  EXPECT_TRUE(got) << "no sample through the participant";
+  return participant;
+}
+
+// The UDP-only profile takes effect: a participant made with it maps no shared-memory file
+// (and still delivers), where the same participant with Fast DDS's builtin transports maps its
+// SHM segment and ports (the check can see SHM when it is there). Each gtest runs in its own
+// process (gtest_discover_tests), so no other participant's files are mapped here.
+TEST(VendorConfig, FastDdsUdpOnlyProfileUsesNoSharedMemory) {
+  if (!available(Vendor::kFastDds)) return;
+  ASSERT_EQ(mapped_fastdds_shm_files(), 0) << "a Fast DDS participant already exists in this process";
+  TransportConfig config;
+  config.vendor = Vendor::kFastDds;
+  config.domain_id = 227;
+  config.vendor_config_file = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/fastdds_udp_only.xml";
+  {
+    const auto udp_only = exchanging_participant(config);
+    EXPECT_EQ(mapped_fastdds_shm_files(), 0) << "fastdds_udp_only.xml: the participant uses shared memory";
+  }
+  config.vendor_config_file.clear();
+  const auto builtin = exchanging_participant(config);
+  EXPECT_GT(mapped_fastdds_shm_files(), 0) << "the builtin transports mapped no /dev/shm/fastrtps_* file: "
+                                              "the check above cannot tell";
 }
 
 TEST(VendorConfig, MissingFileIsReportedWithItsName) {
