@@ -66,6 +66,26 @@ double worst_rms(const RunResult& r) {
   return worst;
 }
 
+// Worst-joint RMS e after 5 s each controller must reach, from a stated claim (not from today's
+// numbers; measured at the time of writing in brackets, so the margin is visible):
+//   rbf_smc: SPEC §10.1's 0.01 rad, stated for the 7-DOF arm under a payload change and a
+//     disturbance; a sine with offsets on any shipped arm is no harder [≤ 2.9 mrad];
+//   computed_torque: the exact model, so only the zero-order hold and the integration remain:
+//     1 mrad [≤ 0.15 mrad];
+//   the learning baselines (adaptive_fuzzy, wavelet, rbf_global): 0.05 rad, a sixth of the
+//     smallest amplitude: they learn the gravity the PD floor lacks [≤ 11.5 mrad];
+//   pd_robust, no model of gravity: its static deflection G/(KΛ) is the floor, at most 43 mrad
+//     on these arms; 0.1 rad is 2.3× the largest, where the old 1 rad let a gain derivation
+//     20× too soft pass [16–43 mrad]. RBF global on the 3-link arm (its basis sees raw e, ė, q_d, …) learns little
+//     there and is held to the same 0.1 rad [54 mrad].
+// A controller change that moves one past its bound changes the claim here, with its reason.
+double tracking_bound(const std::string& controller, const std::string& arm) {
+  if (controller == "rbf_smc") return 0.01;
+  if (controller == "computed_torque") return 0.001;
+  if (controller == "pd_robust" || (controller == "rbf_global" && arm == "three_link")) return 0.1;
+  return 0.05;
+}
+
 class EveryArm : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
 
 TEST_P(EveryArm, ShippedFileTracksASineWithOffsets) {
@@ -75,19 +95,7 @@ TEST_P(EveryArm, ShippedFileTracksASineWithOffsets) {
   ASSERT_FALSE(r.failed()) << arm << " × " << controller << ": " << r.metrics.failure;
   ASSERT_EQ(r.status, controller::StepStatus::Ok) << arm << " × " << controller << " stopped after " << r.steps;
   ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite());
-  // The PD + robust floor has no model of gravity: its error is the static deflection
-  // G/(KΛ) ≈ G/(m_eff ω_s²/4), up to ~0.5 rad on these arms; 1 rad (the robot files' tracking
-  // limit) means it lost the arm. Every other method has a model or learns one: 0.05 rad is a
-  // tenth of the floor's deflection and a sixth of the smallest amplitude, well above the
-  // few-mrad the learning methods reach, so it fails on divergence or an unlearnt gravity
-  // term, not on tuning.
-  // Exception, measured and not hidden: RBF global (the option; its basis sees raw e, ė, q_d, …)
-  // learns little on the 3-link arm (54 mrad, PD floor 45 mrad), so only boundedness is asked
-  // of it there.
-  const bool floor_only = std::string(controller) == "pd_robust" ||
-                          (std::string(controller) == "rbf_global" && std::string(arm) == "three_link");
-  const double bound = floor_only ? 1.0 : 0.05;
-  EXPECT_LT(worst_rms(r), bound) << arm << " × " << controller;
+  EXPECT_LT(worst_rms(r), tracking_bound(controller, arm)) << arm << " × " << controller;
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EveryArm,
@@ -114,9 +122,10 @@ TEST_P(HeldOut, PaperArmTracksTrajectoriesItWasNotTunedOn) {
     const RunResult r = run_closed_loop(run);
     ASSERT_FALSE(r.failed()) << controller << " amplitude×" << c.amplitude << ": " << r.metrics.failure;
     ASSERT_EQ(r.status, controller::StepStatus::Ok) << controller << " amplitude×" << c.amplitude;
-    // Same bounds and reasons as the shipped-arm test.
-    const double bound = std::string(controller) == "pd_robust" ? 1.0 : 0.05;
-    EXPECT_LT(worst_rms(r), bound) << controller << " amplitude×" << c.amplitude << " ω×" << c.omega;
+    // Same bounds and reasons as the shipped-arm test [measured: rbf_smc ≤ 2.6 mrad, pd_robust
+    // ≤ 14.5 mrad, the others ≤ 7.2 mrad].
+    EXPECT_LT(worst_rms(r), tracking_bound(controller, "two_link_paper"))
+        << controller << " amplitude×" << c.amplitude << " ω×" << c.omega;
   }
 }
 
