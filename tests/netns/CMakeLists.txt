@@ -1,7 +1,8 @@
 # Two hosts in network namespaces joined by a veth pair (SPEC §9), then a lossy link (SPEC §11):
 # plant in one namespace, controller in the other, for Cyclone/Cyclone, Fast/Fast and Fast
-# plant/Cyclone controller (domains 171..173), loss and a cut for two pairings (174..181).
-# Needs root (CAP_SYS_ADMIN + CAP_NET_ADMIN); otherwise skipped (exit 77).
+# plant/Cyclone controller (domains 171..173), loss and a cut for two pairings (174..181), then
+# discovery without multicast through the peer templates (183..186). Needs root (CAP_SYS_ADMIN +
+# CAP_NET_ADMIN) and nft; otherwise skipped (exit 77), which CI refuses (tests/required_tests.txt).
 if(NOT TARGET adaptarm OR NOT TARGET adaptarm_stack_harness)
   message(STATUS "tests/netns: cli or the integration harness not built: two-hosts test skipped")
   return()
