@@ -29,9 +29,11 @@ using namespace std::chrono_literals;
 constexpr double kPeriod = 1e-3;
 constexpr double kGrace = 0.010;               // deadline_grace default (SPEC §11)
 constexpr double kCommandDeadline = 3 * kPeriod;  // joint_command deadline (SPEC §4)
-// Scheduling allowance on top of a nominal time: the VM's own stalls reach 27 ms, a loaded CI
-// machine more; 0.5 s still tells "brakes at once" from "brakes after a lease of seconds".
-constexpr double kAllowance = 0.5;
+// Scheduling allowance on top of the nominal brake time: this VM's own stalls reach 27 ms; three
+// of them back to back (the killed controller's last period, the vendor's deadline timer, the
+// plant's loop) stay below it. Doubling the grace window is caught by the held-periods bound,
+// which counts periods, not time.
+constexpr double kBrakeAllowance = 0.1;
 
 /// A run file for a scenario written into `dir`: the paper arm on q_d = 0.5 sin t under computed
 /// torque. Not RBF-SMC: its adaptive start-up transient (τ1 ≈ 200 N·m within 14 ms in `sim`)
@@ -188,15 +190,20 @@ TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestart
   // The last command came at most a period before the kill (later only if the controller was
   // descheduled first); the plant holds it for the grace window after the missed deadline, then
   // brakes: nominally ≤ deadline + grace = 13 ms after the kill, bounded here with the allowance.
-  EXPECT_LE(brake_after, kCommandDeadline + kGrace + kAllowance);
-  // It held the last command through the whole grace window first (the entry names the periods
-  // held; one period of tolerance for where the window edge falls).
+  EXPECT_GT(brake_after, 0.0);
+  EXPECT_LE(brake_after, kCommandDeadline + kGrace + kBrakeAllowance) << seen.back().detail;
+  // It held the last command through the whole grace window first, and no longer (the entry names
+  // the periods held; one period of tolerance for where the window edge falls). Periods are the
+  // plant's own count: a stall delays them but does not add any.
   const std::string& detail = seen.back().detail;
   const auto held_at = detail.find(" periods held)");
   ASSERT_NE(held_at, std::string::npos) << detail;
   const auto open = detail.rfind('(', held_at);
   ASSERT_NE(open, std::string::npos) << detail;
-  EXPECT_GE(std::stoi(detail.substr(open + 1)), static_cast<int>(std::lround(kGrace / kPeriod)) - 1) << detail;
+  const int grace_periods = static_cast<int>(std::lround(kGrace / kPeriod));
+  const int held_periods = std::stoi(detail.substr(open + 1));
+  EXPECT_GE(held_periods, grace_periods - 1) << detail;
+  EXPECT_LE(held_periods, grace_periods + 1) << detail;
   // Order: the deadline miss is reported before the entry, and there is a single entry.
   bool missed_first = false;
   for (const auto& e : seen) {
@@ -304,13 +311,16 @@ TEST(RealtimeFailure, InjectedFaultsAreCountedAndRecoveredFrom) {
                               dir.file("launch.log"), 120);
   ASSERT_EQ(rc, 0) << read_file(dir.file("launch.log"));
   const std::string stats = read_file(dir.file("plant.json"));
-  // The drop window is 300 periods. The plant drops the command of each one it is not already
-  // braked in: a stall of this VM longer than the grace window can put it in safe mode first and
-  // keep it there for most of the window (143 of 300 dropped under load 16 on 2 cores), so the
-  // fault only has to have acted, and never beyond its window.
+  // The drop window is 300 periods (t in [0.5, 0.8), one period of tolerance at each edge for the
+  // sum of periods). The plant drops the command of each period that has one: a period without
+  // a command (the controller descheduled by a stall of this VM) has none to drop. Allowance:
+  // half the window (run alone, as RUN_SERIAL makes it in ctest, nearly every period drops; 143
+  // of 300 was seen at a load of 16 on the 2 cores, which fails this: a window that lost half
+  // its commands elsewhere did not test the drop).
+  constexpr long long kWindowPeriods = 300;
   const auto dropped = json_int(stats, "commands_dropped");
-  EXPECT_GE(dropped, 1) << stats;
-  EXPECT_LE(dropped, 301) << stats;
+  EXPECT_GE(dropped, kWindowPeriods / 2) << stats;
+  EXPECT_LE(dropped, kWindowPeriods + 1) << stats;
 
   const report::DecodedRecording rec = report::load_recording(dir.file("run.mcap"));
   const report::RunSeries series = report::build_series(rec);
