@@ -5,8 +5,9 @@
 //      capabilities) and one advertised channel per stack topic (omgidl schema, cdr encoding)
 //   2. subscribes joint_state; reads the controller's parameters; a refused K (-1) comes back
 //      unchanged with the controller's reason; K = [30, 30] is sent before the plant runs
-//   3. plant + recorder run a lockstep run; the controller applies K at step 0 and the reply
-//      carries it (and a parameter update reaches the subscription)
+//   3. plant + recorder run a lockstep run; the controller applies K at step 0 (its recorded
+//      param_event says applied_at_seq 0) and the reply carries it (and a parameter update
+//      reaches the subscription)
 //   4. what reached the client equals the recording byte for byte and decodes with the
 //      advertised schema to the same values: with `--reliable`, every recorded joint_state; with
 //      the default best-effort readers, those that arrived; every plotted path of the shipped
@@ -113,7 +114,9 @@ await finish(async () => {
   const refusal = await within(refusedStatus, "the refusal status");
   console.log(`setParameters K = -1 -> ${JSON.stringify(valueOf(refused, "controller.K"))}; status "${refusal.message}"`);
   check(sameNumbers(valueOf(refused, "controller.K"), initialK), "refused K comes back unchanged");
-  check(refusal.level === 2 && /K/.test(refusal.message), "refusal status (error) carries the controller's reason");
+  // The controller's own reason, whole (README: "refused: K = [-1]: must be > 0 (N·m·s/rad)").
+  check(refusal.level === 2 && refusal.message === "refused: K = [-1]: must be > 0 (N·m·s/rad)",
+    "refusal status (error) carries the controller's reason, naming the parameter, the value and the bound");
 
   const acceptedReply = next(client, "parameterValues", (v) => v.id === "accept");
   const update = next(client, "parameterValues", (v) => v.id === undefined && sameNumbers(valueOf(v, "controller.K"), [30, 30]));
@@ -168,6 +171,17 @@ await finish(async () => {
   } else {
     check(seen.size > 0 && mismatches === 0, "every joint_state that reached the client is the recorded one, byte for byte");
   }
+  // K = [30, 30] was sent before the plant ran: the controller applied it at step 0, and says so
+  // in its recorded param_event (the answer every client sees).
+  const eventChannel = channels.find((c) => c.topic === prefix + "param_event");
+  const eventReader = new MessageReader(eventChannel.schemaName, parseIDL(eventChannel.schema));
+  const kEvents = [];
+  for await (const m of mcap.readMessages({ topics: [prefix + "param_event"] })) {
+    const e = eventReader.readMessage(m.data);
+    if (e.target === "controller" && e.name === "K" && e.accepted) kEvents.push(e);
+  }
+  console.log(`recorded accepted K events: ${kEvents.map((e) => `applied at step ${e.applied_at_seq}`).join(", ")}`);
+  check(kEvents.length === 1 && kEvents[0].applied_at_seq === 0n, "K = [30, 30] applied at step 0 (recorded param_event)");
   const lastSeq = [...seen.keys()].reduce((a, b) => (b > a ? b : a), -1n);
   const last = seen.get(lastSeq);
   const fmt = (a) => `[${Array.from(a).map((x) => x.toPrecision(6)).join(", ")}]`;
