@@ -22,3 +22,9 @@ set_tests_properties(cli_version_without_git PROPERTIES TIMEOUT 60)
 add_test(NAME cli_domain_environment
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/domain_environment_test.sh $<TARGET_FILE:adaptarm> ${PROJECT_SOURCE_DIR} 177 178)
 set_tests_properties(cli_domain_environment PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy)
+# `adaptarm sim -o DIR --series` and `adaptarm tune` from the command line (in-process, no DDS):
+# the files the README names, their contents checked against independent runs.
+add_test(NAME cli_sim_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_output_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR})
+set_tests_properties(cli_sim_output PROPERTIES TIMEOUT 60)
+add_test(NAME cli_tune COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR})
+set_tests_properties(cli_tune PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
