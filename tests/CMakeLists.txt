@@ -30,6 +30,7 @@ adaptarm_add_subdirectories(${ADAPTARM_COMPONENTS})
 # Real processes over real DDS on loopback (needs the CLI and every library).
 if("cli" IN_LIST ADAPTARM_COMPONENTS)
   add_subdirectory(integration)
+  add_subdirectory(processes)  # the README's process promises, on the same harness
 endif()
 
 # Deployment (compose, secure mode, rogue publishers) and the libFuzzer harnesses.
