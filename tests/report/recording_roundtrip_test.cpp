@@ -8,11 +8,14 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <regex>
 
+#include "adaptarm/config/run_config.hpp"
 #include "adaptarm/recorder/mcap_reader.hpp"
+#include "adaptarm/sim/closed_loop.hpp"
 #include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
 #include "stack_harness.hpp"
@@ -131,6 +134,12 @@ TEST_F(RecordedStacks, InfoShowsTheAttachmentsTheRunMetadataAndTheChannelQos) {
 }
 
 TEST_F(RecordedStacks, SimFromALockstepRecordingIsBitIdentical) {
+  // Independently of `sim --from`'s own verdict: the recording is `sim` of the run file it was
+  // made from, state by state (the harness's comparison, not the tool's).
+  const testing::SimComparison recorded = testing::compare_with_sim(file("short_run.yaml"), file("lockstep.mcap"), 2.0);
+  ASSERT_TRUE(recorded.equal()) << recorded.summary();
+  EXPECT_EQ(recorded.states, 2001u) << recorded.summary();
+
   std::string out;
   ASSERT_EQ(run({"sim", "--from", file("lockstep.mcap")}, "from.log", out), 0) << out;
   std::smatch m;
@@ -140,6 +149,31 @@ TEST_F(RecordedStacks, SimFromALockstepRecordingIsBitIdentical) {
   EXPECT_EQ(m[2].str(), "2000") << out;  // 2 s at 1 kHz: every step recorded and reproduced
   EXPECT_NE(out.find("| recorded (rbf_smc) | re-run (rbf_smc) |"), std::string::npos) << out;
   EXPECT_EQ(out.find("first difference"), std::string::npos) << out;
+
+  // ... and its re-run is that same configuration: each metric of its "re-run" column equals
+  // (as printed, %.6g) the in-process run of the original run file (a re-run of another
+  // configuration tracks differently).
+  const sim::RunResult direct = sim::run_closed_loop(config::load_run_config(file("short_run.yaml")));
+  ASSERT_FALSE(direct.failed()) << direct.metrics.failure;
+  const auto fmt = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return std::string(text);
+  };
+  const std::pair<const char*, double metrics::JointMetrics::*> rows[] = {
+      {R"(RMS e, t≥1 s \[rad\])", &metrics::JointMetrics::rms_error_after},
+      {R"(IAE \[rad·s\])", &metrics::JointMetrics::iae},
+      {R"(RMS τ \[N·m\])", &metrics::JointMetrics::rms_torque},
+      {R"(peak τ \[N·m\])", &metrics::JointMetrics::peak_torque},
+      {R"(τ TV \[N·m/s\])", &metrics::JointMetrics::torque_tv}};
+  for (const auto& [label, field] : rows) {
+    for (std::size_t j = 0; j < direct.metrics.joints.size(); ++j) {
+      std::smatch cell;
+      const std::regex row(std::string(R"(\| )") + label + " \\| " + std::to_string(j + 1) + R"( \| [^ ]+ \| ([^ ]+) \|)");
+      ASSERT_TRUE(std::regex_search(out, cell, row)) << label << " joint " << j + 1 << "\n" << out;
+      EXPECT_EQ(cell[1].str(), fmt(direct.metrics.joints[j].*field)) << label << " joint " << j + 1 << "\n" << out;
+    }
+  }
 }
 
 TEST_F(RecordedStacks, SimFromWithAnotherControllerIsAWhatIf) {
