@@ -18,8 +18,8 @@
 # the run; checked against the plant's "starting"/"run over"/"stopped" log lines). With the
 # recorder beside the plant in A, for Cyclone/Cyclone and Fast plant/Cyclone controller:
 #   * lockstep with 1 % loss, 5 % loss, and a 500 ms cut mid-run: the plant exits 0 (it did not
-#     deviate: no deadline miss, no safe mode), it re-sent unanswered states (stats
-#     states_resent >= 1: the loss reached the loop, which recovered from it), and every recorded
+#     deviate: no deadline miss, no safe mode), its re-send path ran (stats states_resent >= 1;
+#     a loaded machine also re-sends without loss: the rule counters prove the drops), and every recorded
 #     state equals `adaptarm sim` bit for bit (recording_equals_sim); the rate against the
 #     lossless run is printed, not asserted (wall time);
 #   * realtime with 5 % loss and a 500 ms cut: the plant exits 0; it was in safe mode during the
@@ -276,7 +276,7 @@ lockstep_fault() {  # plant vendor, controller vendor, domain, loss %, cut (0/1)
   [[ $crc -eq 0 ]] || fail "$tag" "controller exit code $crc"
   [[ $rrc -eq 0 ]] || fail "$tag" "recorder exit code $rrc"
   [[ "$misses" == "0" && "$entries" == "0" ]] || fail "$tag" "deadline misses '$misses', safe-mode entries '$entries' (expected 0)"
-  (( ${resent:-0} >= 1 )) || fail "$tag" "states re-sent '${resent}': the lost packets never reached the loop's recovery"
+  (( ${resent:-0} >= 1 )) || fail "$tag" "states re-sent '${resent}': the loop never had to recover from a lost sample"
   [[ $erc -eq 0 ]] || fail "$tag" "recording differs from sim: $equal"
   if (( failures > before )); then
     echo "--- plant log ($tag)"; tail -n 20 "$plog"
