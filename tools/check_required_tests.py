@@ -3,6 +3,7 @@
 (`ctest --show-only=json-v1`) and, in the ctest run's JUnit file, was not skipped or disabled.
 
   tools/check_required_tests.py BUILD_DIR REQUIRED_LIST [--junit FILE] [--strict]
+  tools/check_required_tests.py BUILD_DIR REQUIRED_LIST --print-registered   (the list's lines)
 
 A test goes missing when its tool is absent at configure time (node/npm, clang's libFuzzer,
 dpkg-deb, ...) and is skipped when it exits with its SKIP_RETURN_CODE (77: no root for network
@@ -13,18 +14,26 @@ are fine (a new test joins the list when its author says it must run in CI).
 """
 import argparse
 import json
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+
+
+def normalised(name):
+    """A test's name without what changes from build to build: gtest's "  # GetParam() = ..."
+    suffix, and the addresses it prints for const char* parameters ("0x55… pointing to ")."""
+    name = name.split("  # GetParam() = ", 1)[0]
+    return re.sub(r"0x[0-9a-f]+ pointing to ", "", name)
 
 
 def read_required(path):
     names = []
     with open(path, encoding="utf-8") as f:
         for number, line in enumerate(f, 1):
-            name = line.split("#", 1)[0].strip()
-            if name:
-                names.append(name)
+            name = line.rstrip("\n")
+            if name.strip() and not name.lstrip().startswith("#"):
+                names.append(normalised(name.strip()))
     duplicates = sorted({n for n in names if names.count(n) > 1})
     if duplicates:
         sys.exit(f"check_required_tests: {path}: listed more than once: {', '.join(duplicates)}")
@@ -34,7 +43,7 @@ def read_required(path):
 def registered_tests(build_dir):
     out = subprocess.run(["ctest", "--test-dir", build_dir, "--show-only=json-v1"], check=True,
                          capture_output=True, text=True).stdout
-    return {t["name"] for t in json.loads(out).get("tests", [])}
+    return {normalised(t["name"]) for t in json.loads(out).get("tests", [])}
 
 
 def skipped_tests(junit):
@@ -46,7 +55,7 @@ def skipped_tests(junit):
             continue
         reason = case.find("skipped")
         message = reason.get("message", "") if reason is not None else ""
-        skipped[case.get("name")] = f"{status}{': ' + message if message else ''}"
+        skipped[normalised(case.get("name"))] = f"{status}{': ' + message if message else ''}"
     return skipped
 
 
@@ -56,7 +65,12 @@ def main():
     p.add_argument("required_list")
     p.add_argument("--junit", help="the ctest run's --output-junit file (skips are checked in it)")
     p.add_argument("--strict", action="store_true", help="a missing or skipped required test fails (CI)")
+    p.add_argument("--print-registered", action="store_true",
+                   help="print the build's test names as the list holds them (sorted, normalised) and exit")
     a = p.parse_args()
+    if a.print_registered:
+        print(*sorted(registered_tests(a.build_dir)), sep="\n")
+        return 0
 
     required = read_required(a.required_list)
     registered = registered_tests(a.build_dir)
