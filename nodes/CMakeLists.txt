@@ -5,6 +5,6 @@ adaptarm_add_library(nodes STATIC
   SOURCES src/node_support.cpp src/roster.cpp src/schedule_codec.cpp src/arm_backend.cpp src/arm_safety.cpp
           src/sim_arm.cpp src/arm_core.cpp src/lockstep_loop.cpp src/realtime_loop.cpp src/arm_node.cpp
           src/controller_node.cpp src/supervisor_node.cpp src/recorder_node.cpp src/ros2_joint_states.cpp
-          src/recording_metadata.cpp
-  PUBLIC adaptarm::sim adaptarm::config adaptarm::supervisor adaptarm::transport adaptarm::mcap adaptarm::frames spdlog::spdlog
+  PUBLIC adaptarm::sim adaptarm::config adaptarm::supervisor adaptarm::transport adaptarm::recording_metadata
+         adaptarm::frames spdlog::spdlog
   DEPENDS spdlog)

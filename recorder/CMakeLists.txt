@@ -30,3 +30,10 @@ if(NOT git_rc EQUAL 0)
 endif()
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "ADAPTARM_VERSION=\"${PROJECT_VERSION}\";ADAPTARM_GIT_DESCRIBE=\"${ADAPTARM_GIT_DESCRIBE}\"")
+
+# What a recording says about its run beside the messages (docs/recording.md): the writers'
+# offered QoS per channel, the run's files as attachments, the stack settings. Vendor-neutral.
+if(TARGET adaptarm_transport AND TARGET adaptarm_config)
+  adaptarm_add_library(recording_metadata STATIC SOURCES src/recording_metadata.cpp
+    PUBLIC adaptarm::mcap adaptarm::transport PRIVATE adaptarm::config INSTALL)
+endif()

@@ -253,9 +253,9 @@ std::string exact(double v) {
 }
 
 /// The run files this recorder was given (directly or through --run) and the stack settings.
-nodes::RunDescription describe_recorded_run(const StackOptions& o, const nodes::StackSettings& stack,
+recorder::RunDescription describe_recorded_run(const StackOptions& o, const nodes::StackSettings& stack,
                                             const transport::Participant& participant) {
-  nodes::RunFiles files;
+  recorder::RunFiles files;
   files.run = o.run_file;
   if (!o.run_file.empty()) {
     const config::RunConfig run = config::load_run_config(o.run_file);
@@ -280,7 +280,7 @@ nodes::RunDescription describe_recorded_run(const StackOptions& o, const nodes::
   if (!o.run_file.empty()) {
     settings["plant_substep"] = exact(config::load_run_config(o.run_file).plant_substep);
   }
-  return nodes::describe_run(files, settings);
+  return recorder::describe_run(files, settings);
 }
 
 }  // namespace

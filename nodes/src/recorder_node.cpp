@@ -146,16 +146,16 @@ struct RecorderNode::Impl {
       : cfg(std::move(c)), participant(p), recording(cfg.path, cfg.options), log(spdlog::default_logger()->clone(cfg.name)) {
     const auto now_ns = static_cast<std::uint64_t>(
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-    for (const AttachedFile& f : cfg.run.files) {
+    for (const recorder::AttachedFile& f : cfg.run.files) {
       if (auto st = recording.add_attachment(f.name, f.media_type, f.data, now_ns); !st) throw std::runtime_error(st.message());
     }
-    if (auto st = recording.add_metadata(kRunMetadataName, cfg.run.metadata); !st) throw std::runtime_error(st.message());
+    if (auto st = recording.add_metadata(recorder::kRunMetadataName, cfg.run.metadata); !st) throw std::runtime_error(st.message());
     for (const auto& [suffix, type] : recordable_topics()) {
       if (!cfg.topics.empty() && std::find(cfg.topics.begin(), cfg.topics.end(), suffix) == cfg.topics.end()) continue;
       const std::string topic = p.topic_name(suffix);
       // What the stack's writers of this topic offer (they use recorded_qos too).
       recording.add_topic(topic, type, std::string(recorder::adaptarm_idl_text()),
-                          channel_metadata(recorded_qos(suffix, cfg.stack), "adaptarm::msg::" + type));
+                          recorder::channel_metadata(recorded_qos(suffix, cfg.stack), "adaptarm::msg::" + type));
       const std::size_t topic_index = topic_names.size();
       topic_names.push_back(topic);
       transport::RawCallbacks callbacks;

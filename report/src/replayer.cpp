@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "adaptarm/nodes/recorder_node.hpp"
-#include "adaptarm/nodes/recording_metadata.hpp"
+#include "adaptarm/recorder/recording_metadata.hpp"
 #include "recorded_layouts.hpp"
 
 namespace adaptarm::report {
@@ -51,7 +51,7 @@ transport::QosProfile replay_qos(const recorder::Channel& channel, const std::st
                                  const nodes::StackSettings& stack, bool* recorded) {
   std::optional<transport::QosProfile> offered;
   try {
-    offered = nodes::offered_qos_of(channel.metadata);
+    offered = recorder::offered_qos_of(channel.metadata);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("channel '" + channel.topic + "': " + e.what());
   }

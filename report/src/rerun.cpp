@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "adaptarm/nodes/recording_metadata.hpp"
+#include "adaptarm/recorder/recording_metadata.hpp"
 
 namespace adaptarm::report {
 namespace {
@@ -55,10 +55,10 @@ RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::str
                               const std::string& controller_file) {
   const recorder::Metadata* meta = nullptr;
   for (const recorder::Metadata& m : reader.metadata()) {
-    if (m.name == nodes::kRunMetadataName) meta = &m;
+    if (m.name == recorder::kRunMetadataName) meta = &m;
   }
   if (meta == nullptr) {
-    throw ReportError(source + ": no '" + std::string(nodes::kRunMetadataName) +
+    throw ReportError(source + ": no '" + std::string(recorder::kRunMetadataName) +
                       "' metadata: the recording does not describe its run (recorded by an older adaptarm?)");
   }
   RecordedRun out;
@@ -67,7 +67,7 @@ RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::str
   const fs::path root = fs::absolute(dir).lexically_normal();
   fs::create_directories(root);
   std::map<std::string, std::string> extracted;  // role -> path
-  for (const char* role : nodes::kRunFileRoles) {
+  for (const char* role : recorder::kRunFileRoles) {
     const auto name = meta->metadata.find(std::string("file.") + role);
     if (name == meta->metadata.end()) continue;
     const recorder::Attachment* attachment = reader.attachment(name->second);

@@ -10,7 +10,7 @@
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
-#include "adaptarm/nodes/recording_metadata.hpp"
+#include "adaptarm/recorder/recording_metadata.hpp"
 #include "adaptarm/nodes/roster.hpp"
 #include "adaptarm/nodes/ros2_joint_states.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
@@ -432,8 +432,8 @@ TEST(ChannelMetadata, OfferedQosRoundTripsAndABadNumberIsRefusedByKey) {
   offered.reliability = transport::QosProfile::Reliability::kReliable;
   offered.depth = 16384;
   offered.deadline_s = 0.002;
-  recorder::KeyValueMap m = channel_metadata(offered, "adaptarm::msg::JointState");
-  const std::optional<transport::QosProfile> read = offered_qos_of(m);
+  recorder::KeyValueMap m = recorder::channel_metadata(offered, "adaptarm::msg::JointState");
+  const std::optional<transport::QosProfile> read = recorder::offered_qos_of(m);
   ASSERT_TRUE(read.has_value());
   EXPECT_EQ(read->depth, 16384);
   ASSERT_TRUE(read->deadline_s.has_value());
@@ -443,7 +443,7 @@ TEST(ChannelMetadata, OfferedQosRoundTripsAndABadNumberIsRefusedByKey) {
     recorder::KeyValueMap bad = m;
     bad[key] = value;
     try {
-      (void)offered_qos_of(bad);
+      (void)recorder::offered_qos_of(bad);
       return std::string("accepted");
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
@@ -451,10 +451,10 @@ TEST(ChannelMetadata, OfferedQosRoundTripsAndABadNumberIsRefusedByKey) {
   };
   // Only a number from its first to its last character, in range.
   for (const std::string v : {"12x", "", "0", "-3", "99999999999"}) {
-    EXPECT_EQ(refusal(kQosDepthKey, v), "channel metadata 'qos.depth' = '" + v + "': expected an integer >= 1");
+    EXPECT_EQ(refusal(recorder::kQosDepthKey, v), "channel metadata 'qos.depth' = '" + v + "': expected an integer >= 1");
   }
   for (const std::string v : {"0.5s", "0", "nan", "inf", "-1"}) {
-    EXPECT_EQ(refusal(kQosDeadlineKey, v), "channel metadata 'qos.deadline_s' = '" + v + "': expected seconds > 0");
+    EXPECT_EQ(refusal(recorder::kQosDeadlineKey, v), "channel metadata 'qos.deadline_s' = '" + v + "': expected seconds > 0");
   }
 }
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "adaptarm/nodes/node_support.hpp"
-#include "adaptarm/nodes/recording_metadata.hpp"
+#include "adaptarm/recorder/recording_metadata.hpp"
 #include "adaptarm/recorder/recording.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
 #include "adaptarm/transport/cdr.hpp"
@@ -58,7 +58,7 @@ class Writer {
         nodes::StackSettings stack;
         stack.mode = *run.recorded_mode;
         stack.control_period = run.period;
-        metadata = nodes::channel_metadata(nodes::recorded_qos(topic, stack), "adaptarm::msg::" + types.at(topic));
+        metadata = recorder::channel_metadata(nodes::recorded_qos(topic, stack), "adaptarm::msg::" + types.at(topic));
       }
       recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), schema, metadata);
     }

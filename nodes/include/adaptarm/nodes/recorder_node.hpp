@@ -8,7 +8,7 @@
 
 #include "adaptarm/frames/arm_frames.hpp"
 #include "adaptarm/nodes/node_support.hpp"
-#include "adaptarm/nodes/recording_metadata.hpp"
+#include "adaptarm/recorder/recording_metadata.hpp"
 #include "adaptarm/recorder/recording.hpp"
 
 namespace adaptarm::nodes {
@@ -19,7 +19,7 @@ struct RecorderNodeConfig {
   recorder::RecordingOptions options;
   StackSettings stack;
   /// Attached and written as the "adaptarm.run" metadata when the file is created.
-  RunDescription run;
+  recorder::RunDescription run;
   /// The arm (the run's robot): also records `<prefix>robot_description` (its URDF, once) and
   /// `<prefix>tf` (foxglove.FrameTransforms of each recorded joint_state), for Foxglove's 3D panel.
   std::shared_ptr<const frames::ArmFrames> frames;

@@ -1,4 +1,4 @@
-#include "adaptarm/nodes/recording_metadata.hpp"
+#include "adaptarm/recorder/recording_metadata.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include "adaptarm/config/robot_config.hpp"
 #include "adaptarm/recorder/build_info.hpp"
 
-namespace adaptarm::nodes {
+namespace adaptarm::recorder {
 namespace {
 
 namespace fs = std::filesystem;
@@ -129,4 +129,4 @@ RunDescription describe_run(const RunFiles& files, const recorder::KeyValueMap& 
   return d;
 }
 
-}  // namespace adaptarm::nodes
+}  // namespace adaptarm::recorder

@@ -11,7 +11,7 @@
 #include "adaptarm/recorder/mcap_types.hpp"
 #include "adaptarm/transport/qos.hpp"
 
-namespace adaptarm::nodes {
+namespace adaptarm::recorder {
 
 /// Channel.metadata keys.
 inline constexpr char kDdsTypeKey[] = "dds_type";
@@ -58,4 +58,4 @@ struct RunFiles {
 /// std::runtime_error naming a file that cannot be read.
 RunDescription describe_run(const RunFiles& files, const recorder::KeyValueMap& settings);
 
-}  // namespace adaptarm::nodes
+}  // namespace adaptarm::recorder
