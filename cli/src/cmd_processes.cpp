@@ -2,6 +2,8 @@
 // parses flags, loads config, builds its node on a participant and runs it.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -52,6 +54,38 @@ int bounded_teardown(int rc, std::unique_ptr<Node>& node, std::unique_ptr<transp
   cv.notify_all();
   watchdog.join();
   return rc;
+}
+
+// Secure discovery that did not match the stack's peers (Fast DDS 2.9 now and then never
+// finishes a handshake it started: docs/security.md) is recovered with a new participant: a new
+// GUID, so every peer begins a fresh handshake with it. At most this many times per process.
+constexpr int kParticipantRecreations = 3;
+
+/// Builds the participant and the node (`make(stack, participant)`), runs it, and while the node
+/// asks for it (nodes::kRecreateParticipant) and recreations remain, tears both down and starts
+/// over; `finish(node, rc)` gives the exit code. --start-timeout stays the process's: each
+/// attempt gets what is left of it.
+template <class Make, class Finish>
+int run_node(const StackOptions& options, bool bulk_receiver, Make make, Finish finish) {
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  for (int attempt = 0;; ++attempt) {
+    auto participant = options.participant(bulk_receiver);
+    nodes::StackSettings stack = options.stack();
+    if (participant->secure() && attempt < kParticipantRecreations) stack.rediscover_after_s = options.rediscover_after;
+    if (stack.start_timeout_s > 0) {
+      stack.start_timeout_s = std::max(1.0, stack.start_timeout_s - std::chrono::duration<double>(Clock::now() - started).count());
+    }
+    if (attempt > 0) spdlog::info("new participant {} (attempt {})", participant->guid(), attempt + 1);
+    auto node = make(stack, *participant);
+    const int rc = node->run(nodes::ShutdownFlag::flag());
+    if (rc != nodes::kRecreateParticipant) return bounded_teardown(finish(*node, rc), node, participant);
+    const std::string old_guid = participant->guid();
+    (void)bounded_teardown(nodes::kStartTimeoutExitCode, node, participant);
+    spdlog::warn("secure discovery did not match the stack's peers within {} s: recreating participant {} "
+                 "(new GUID, fresh handshakes; {} of {})",
+                 options.rediscover_after, old_guid, attempt + 1, kParticipantRecreations);
+  }
 }
 
 /// A wait's reader count (`--wait-for-*`): as given on the command line, else the stack roster's
@@ -150,13 +184,18 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
         // With a supervisor the schedule comes over DDS; without one the arm node applies it itself.
         if (!o->wait_for_supervisor) c.scenario = sc;
       }
-      auto participant = o->stack.participant();
-      auto node = std::make_unique<nodes::ArmNode>(std::move(c), std::make_unique<nodes::SimArm>(arm), *participant);
-      // After the participant and the node exist: their middleware threads keep --cpus.
-      if (o->loop_cpu >= 0) pin_this_thread(o->loop_cpu, "--loop-cpu");
-      const int rc = node->run(nodes::ShutdownFlag::flag());
-      if (!o->stats_file.empty()) write_plant_stats(o->stats_file, node->stats(), o->stack.period);
-      return bounded_teardown(rc, node, participant);
+      auto make = [&](const nodes::StackSettings& stack, transport::Participant& participant) {
+        nodes::ArmNodeConfig attempt = c;
+        attempt.stack = stack;
+        auto node = std::make_unique<nodes::ArmNode>(std::move(attempt), std::make_unique<nodes::SimArm>(arm), participant);
+        // After the participant and the node exist: their middleware threads keep --cpus.
+        if (o->loop_cpu >= 0) pin_this_thread(o->loop_cpu, "--loop-cpu");
+        return node;
+      };
+      return run_node(o->stack, false, make, [&](const nodes::ArmNode& node, int rc) {
+        if (!o->stats_file.empty()) write_plant_stats(o->stats_file, node.stats(), o->stack.period);
+        return rc;
+      });
     };
   });
 }
@@ -184,9 +223,12 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.wait_for_command_readers = o->command_readers.resolve(c.stack);
       c.wait_for_status_readers = o->status_readers.resolve(c.stack);
-      auto participant = o->stack.participant();
-      auto node = std::make_unique<nodes::ControllerNode>(std::move(c), *participant);
-      return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
+      auto make = [&](const nodes::StackSettings& stack, transport::Participant& participant) {
+        nodes::ControllerNodeConfig attempt = c;
+        attempt.stack = stack;
+        return std::make_unique<nodes::ControllerNode>(std::move(attempt), participant);
+      };
+      return run_node(o->stack, false, make, [](const nodes::ControllerNode&, int rc) { return rc; });
     };
   });
 }
@@ -212,15 +254,19 @@ void register_supervisor(CLI::App& app, std::function<int()>& run) {
       c.limits = sim::safety_limits_for(robot);
       c.stack = o->stack.stack();
       c.expect_event_readers = o->event_readers.resolve(c.stack);
-      auto participant = o->stack.participant();
-      auto node = std::make_unique<nodes::SupervisorNode>(std::move(c), *participant);
-      int rc = node->run(nodes::ShutdownFlag::flag());
-      // SPEC §11: a run that ended in an e-stop is a failed run.
-      if (rc == 0 && node->stats().estops > 0) {
-        spdlog::error("{}{}", launch::kRunFailedMarker, node->stats().first_estop);
-        rc = launch::kRunFailedExitCode;
-      }
-      return bounded_teardown(rc, node, participant);
+      auto make = [&](const nodes::StackSettings& stack, transport::Participant& participant) {
+        nodes::SupervisorNodeConfig attempt = c;
+        attempt.stack = stack;
+        return std::make_unique<nodes::SupervisorNode>(std::move(attempt), participant);
+      };
+      return run_node(o->stack, false, make, [](const nodes::SupervisorNode& node, int rc) {
+        // SPEC §11: a run that ended in an e-stop is a failed run.
+        if (rc == 0 && node.stats().estops > 0) {
+          spdlog::error("{}{}", launch::kRunFailedMarker, node.stats().first_estop);
+          rc = launch::kRunFailedExitCode;
+        }
+        return rc;
+      });
     };
   });
 }

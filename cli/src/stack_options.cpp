@@ -94,6 +94,11 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
                  "Give up (exit 4) when the stack has not assembled after this long, naming who is missing [s]; 0 = wait forever")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd.add_option("--rediscover-after", rediscover_after,
+                 "Secure mode: when the stack's peers have not all matched after this long, recreate the DDS "
+                 "participant (new GUID, fresh authentication handshakes), at most 3 times [s]; 0 = never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--rt-priority", rt_priority,
                  "SCHED_FIFO priority 1-99 and mlockall for a realtime loop (needs root or CAP_SYS_NICE); 0 = off")
       ->check(CLI::Range(0, 99))

@@ -32,6 +32,9 @@ struct StackOptions {
   double lockstep_deadline = 2.0;
   std::string roster;  ///< --roster, else $ADAPTARM_ROSTER
   double start_timeout = static_cast<double>(nodes::kDefaultStartTimeout.count());
+  /// Secure participants: recreate the participant when the stack's peers have not all matched
+  /// after this long [s] (StackSettings::rediscover_after_s); 0 = never.
+  double rediscover_after = 10.0;
   std::string log_level = "info";
   int rt_priority = 0;  ///< > 0: SCHED_FIFO at this priority and locked memory (realtime loops)
   std::string cpus;     ///< --cpus "2,3" or "2-3": the process (and the middleware threads it starts) runs there

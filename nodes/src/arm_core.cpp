@@ -155,7 +155,10 @@ ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
     const bool supervisor = !cfg_.wait_for_supervisor || (run_started_ && schedule_received_ >= schedule_expected_);
     if (readers && supervisor) return Start::kReady;
     const bool timed_out = cfg_.stack.start_timeout_s > 0 && Clock::now() - started > timeout;
-    if (timed_out || Clock::now() - last_log > std::chrono::seconds(5)) {
+    // Peers not matched (the supervisor's run_start waits on the supervisor's own peers).
+    const bool rediscover = !readers && cfg_.stack.rediscover_after_s > 0 &&
+                            Clock::now() - started > std::chrono::duration<double>(cfg_.stack.rediscover_after_s);
+    if (timed_out || rediscover || Clock::now() - last_log > std::chrono::seconds(5)) {
       std::string missing;
       auto lacks = [&](std::string_view topic, int matched, int wanted) {
         if (matched < wanted) missing += (missing.empty() ? "" : "; ") + readers_missing(topic, matched, wanted, cfg_.stack);
@@ -168,6 +171,10 @@ ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
       if (timed_out) {
         log_->error("the stack did not assemble within {} s (--start-timeout): {}", cfg_.stack.start_timeout_s, missing);
         return Start::kTimedOut;
+      }
+      if (rediscover) {
+        log_->warn("secure discovery incomplete after {} s: {}", cfg_.stack.rediscover_after_s, missing);
+        return Start::kRediscover;
       }
       log_->info("waiting: {}", missing);
       last_log = Clock::now();
@@ -302,6 +309,13 @@ bool ArmCore::wait_for_state_readers(std::chrono::milliseconds bound) {
   return wait_for_writers(bound, state_pub_.get(), truth_pub_.get());
 }
 
+void ArmCore::abandon(std::string_view why) {
+  if (abandoned_) return;
+  abandoned_ = true;
+  log_->error("run abandoned at step {}: {}", arm_->seq(), why);
+  events_.publish(msg::EventKind::kError, stamp(arm_->seq()), "run abandoned: " + std::string(why));
+}
+
 void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
   // Without a supervisor the arm node ends the run itself; with one, it waits for its run_end.
   if (finished() && !cfg_.wait_for_supervisor) {
@@ -309,15 +323,15 @@ void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
     if (!events_.flush(std::chrono::seconds(2))) log_->warn("run_end not acknowledged by every reader within 2 s");
   }
   const auto end_wait = Clock::now() + std::chrono::seconds(30);
-  while (cfg_.wait_for_supervisor && !run_ended_ && !stop && Clock::now() < end_wait) {
+  while (cfg_.wait_for_supervisor && !run_ended_ && !abandoned_ && !stop && Clock::now() < end_wait) {
     event_sub_->wait_for_data(std::chrono::milliseconds(50));
     handle_inputs();
   }
   // Samples still unacknowledged (a recorder a few steps behind) die with the writer: flush
   // the per-step topics before going (bounded: a reader that left never acknowledges).
-  if (!flush_writers(state_pub_.get(), truth_pub_.get(), ros2_pub_.get())) {
+  if (!flush_writers(stop, state_pub_.get(), truth_pub_.get(), ros2_pub_.get())) {
     log_->warn("joint_state/plant_truth/rt/joint_states not acknowledged by every reader within {} s",
-               kEndOfRunFlush.count() / 1000.0);
+               (stop ? kStopFlush : kEndOfRunFlush).count() / 1000.0);
   }
   log_->info(
       "stopped at step {}: {} commands applied, {} deadline misses, {} held, {} safe-mode entries, {} dropped, {} stale",

@@ -36,9 +36,10 @@ class ArmCore {
 
   /// Takes the non-loop topics (schedule, events, parameter requests): at a step boundary.
   void handle_inputs();
-  enum class Start { kReady, kStopped, kTimedOut };
+  enum class Start { kReady, kStopped, kTimedOut, kRediscover };
   /// Blocks until the stack is ready (readers matched, supervisor's run_start), the process is
-  /// stopped, or the stack's start timeout passed (logged as an error naming what is missing).
+  /// stopped, or the stack's start timeout passed (logged as an error naming what is missing);
+  /// kRediscover: peers still unmatched after StackSettings::rediscover_after_s.
   Start wait_for_start(const std::atomic<bool>& stop);
 
   /// One control period: safe mode or the command (through the fault injection), then state k+1
@@ -66,7 +67,10 @@ class ArmCore {
   bool safe() const { return safe_.active(); }
   bool state_frozen() const { return faults_.active(FaultKind::FreezeState, arm_->time_s()) != nullptr; }
   bool finished() const { return end_seq_ && arm_->seq() >= *end_seq_; }
-  bool run_over() const { return finished() || run_ended_; }
+  bool run_over() const { return finished() || run_ended_ || abandoned_; }
+  /// Ends the run before its end (lockstep: the controller is gone, nothing can answer): logged
+  /// and announced as an error event; the node then exits as a run that deviated.
+  void abandon(std::string_view why);
   std::optional<std::uint64_t> end_seq() const { return end_seq_; }
   GraceWindow& grace() { return grace_; }
 
@@ -99,6 +103,7 @@ class ArmCore {
 
   bool run_started_ = false;
   bool run_ended_ = false;
+  bool abandoned_ = false;
   bool estop_ = false;
   std::size_t schedule_expected_ = 0, schedule_received_ = 0;
   std::optional<std::uint64_t> end_seq_;

@@ -31,6 +31,7 @@ int ArmNode::run(const std::atomic<bool>& stop) {
     case ArmCore::Start::kReady: break;
     case ArmCore::Start::kStopped: return 0;
     case ArmCore::Start::kTimedOut: return kStartTimeoutExitCode;
+    case ArmCore::Start::kRediscover: return kRecreateParticipant;
   }
   const auto end = core.end_seq();
   core.log().info("starting at t = 0 (run end: {})",

@@ -238,7 +238,12 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   }
   std::uint64_t reported_misses = 0, last_seen = 0;
   bool silent = false;
-  auto last_wait_log = std::chrono::steady_clock::now();
+  // Silences logged at most once per kSilenceLogPeriod; those in between are summarised.
+  constexpr auto kSilenceLogPeriod = std::chrono::seconds(5);
+  std::uint64_t silences = 0, silences_unlogged = 0;
+  auto silence_logged = std::chrono::steady_clock::time_point{};
+  const auto waiting_since = std::chrono::steady_clock::now();
+  auto last_wait_log = waiting_since;
   for (;;) {
     // The work happens in the state callback; this thread only notices the end and silences.
     s.event_sub->wait_for_data(std::chrono::milliseconds(20));
@@ -249,35 +254,60 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
         s.started = false;
         break;
       }
-      if (!s.readers_ready() && std::chrono::steady_clock::now() - last_wait_log > std::chrono::seconds(5)) {
-        s.log->info("waiting before answering: {}; {}",
-                    readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers, s.cfg.stack),
-                    readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers,
-                                    s.cfg.stack));
-        last_wait_log = std::chrono::steady_clock::now();
+      const auto now = std::chrono::steady_clock::now();
+      const bool rediscover = s.cfg.stack.rediscover_after_s > 0 &&
+                              now - waiting_since > std::chrono::duration<double>(s.cfg.stack.rediscover_after_s);
+      if (!s.readers_ready() && (rediscover || now - last_wait_log > std::chrono::seconds(5))) {
+        const std::string missing =
+            readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers, s.cfg.stack) +
+            "; " +
+            readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers, s.cfg.stack);
+        if (rediscover) {
+          s.log->warn("secure discovery incomplete after {} s: {}", s.cfg.stack.rediscover_after_s, missing);
+          s.started = false;
+          return kRecreateParticipant;
+        }
+        s.log->info("waiting before answering: {}", missing);
+        last_wait_log = now;
       }
     }
     const std::uint64_t seen = s.states_seen.load();
     if (seen != last_seen) silent = false;
     last_seen = seen;
     // A silent plant is the plant's problem (its own deadline puts it in safe mode); here it
-    // only means no state to answer, so nothing is sent. Logged once per silence.
+    // only means no state to answer, so nothing is sent. A realtime run's jitter makes short
+    // silences common: the first is logged, later ones at most once per kSilenceLogPeriod.
     const std::uint64_t misses = s.deadline_misses.load();
     if (misses != reported_misses) {
-      if (s.have_last && !silent) s.log->warn("joint_state deadline missed: plant silent, nothing to answer");
+      if (s.have_last && !silent) {
+        ++silences;
+        ++silences_unlogged;
+      }
       silent = true;
       s.stats.deadline_misses = misses;
       reported_misses = misses;
     }
+    const auto now = std::chrono::steady_clock::now();
+    if (silences_unlogged > 0 && now - silence_logged >= kSilenceLogPeriod) {
+      if (silences == silences_unlogged) {
+        s.log->warn("joint_state deadline missed: plant silent, nothing to answer");
+      } else {
+        s.log->warn("joint_state deadline missed {} more times in the last {} s: plant silent, nothing to answer",
+                    silences_unlogged, std::chrono::duration_cast<std::chrono::seconds>(kSilenceLogPeriod).count());
+      }
+      silences_unlogged = 0;
+      silence_logged = now;
+    }
   }
   // As the plant: what a recorder has not acknowledged yet would die with the writers.
-  if (!flush_writers(s.command_pub.get(), s.status_pub.get())) {
+  if (!flush_writers(stop, s.command_pub.get(), s.status_pub.get())) {
     s.log->warn("joint_command/controller_status not acknowledged by every reader within {} s",
-                kEndOfRunFlush.count() / 1000.0);
+                (stop ? kStopFlush : kEndOfRunFlush).count() / 1000.0);
   }
-  s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} stale states, {} params accepted, {} refused",
+  s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} stale states, {} params accepted, {} refused, "
+              "{} plant silences ({} joint_state deadline misses)",
               s.stats.commands, s.stats.invalid_states, s.stats.resent, s.stats.stale_states, s.stats.params_accepted,
-              s.stats.params_refused);
+              s.stats.params_refused, silences, s.stats.deadline_misses);
   return 0;
 }
 

@@ -120,6 +120,7 @@ class LockstepLoop final : public LoopDriver {
         state_sent(Clock::now());
       } else {
         finish_period(nullptr, stats);
+        check_controller_gone(now);
       }
       drain_commands(stats);
     }
@@ -134,6 +135,23 @@ class LockstepLoop final : public LoopDriver {
   // Frozen state stream: no state was sent, so no answer can come. E-stop: the controller stopped
   // commanding and the arm would ignore a command anyway. Neither waits for a command.
   bool free_running() const { return core_.state_frozen() || core_.estop(); }
+
+  // At a missed deadline: a controller whose joint_command writer has been gone (unmatched: it
+  // exited, or its lease expired) for a whole lockstep deadline cannot answer any more. The run
+  // already deviated; stepping braked once per deadline to its end would take hours, so it ends
+  // here (a controller that returns while its writer is still matched, or within the deadline,
+  // resumes the run: SPEC §11).
+  void check_controller_gone(Clock::time_point now) {
+    if (core_.command_sub->matched_count() > 0) {
+      controller_gone_since_.reset();
+      return;
+    }
+    if (!controller_gone_since_) {
+      controller_gone_since_ = now;
+    } else if (now - *controller_gone_since_ >= deadline_) {
+      core_.abandon("no joint_command writer (controller) for the lockstep deadline: the controller is gone");
+    }
+  }
 
   // The current state closes a flow-control window (see kAckWindow) not waited for yet.
   bool at_ack_checkpoint() const {
@@ -281,6 +299,7 @@ class LockstepLoop final : public LoopDriver {
   std::uint64_t acked_checkpoint_ = 0;        // the last checkpoint seq waited for
   std::thread::id loop_thread_;
   std::optional<msg::JointCommand> pending_;   // an answer not applied yet
+  std::optional<Clock::time_point> controller_gone_since_;  // first miss without a joint_command writer
   std::atomic<std::thread::id> owner_{};       // the thread holding mutex_, if any
   ArmNodeStats* stats_ = nullptr;              // the run's stats while active_
   Eigen::VectorXd command_tau_;                // the command being applied, decoded

@@ -122,6 +122,11 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
       s.log->error("the stack did not assemble within {} s (--start-timeout): {}", s.cfg.stack.start_timeout_s, missing);
       return kStartTimeoutExitCode;
     }
+    if (s.cfg.stack.rediscover_after_s > 0 &&
+        Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.rediscover_after_s)) {
+      s.log->warn("secure discovery incomplete after {} s: {}", s.cfg.stack.rediscover_after_s, missing);
+      return kRecreateParticipant;
+    }
     if (Clock::now() - last_log > std::chrono::seconds(5)) {
       s.log->info("waiting: {}", missing);
       last_log = Clock::now();

@@ -42,6 +42,10 @@ foreach(pairing fastdds cyclonedds)
   set_tests_properties(deploy_secure_rogue_${pairing} PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
   math(EXPR secure_domain "${secure_domain} + 1")
 endforeach()
+# A secure process whose peers never all match recreates its participant, at most 3 times (domain 156).
+add_test(NAME deploy_secure_rediscovery
+         COMMAND ${deploy_dir}/secure_rediscovery_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm> 156)
+set_tests_properties(deploy_secure_rediscovery PROPERTIES TIMEOUT 180)
 # The same rogue without security: proves the test above can fail (the plant applies its torque).
 add_test(NAME deploy_insecure_rogue_is_applied
          COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>

@@ -62,9 +62,11 @@ forge_rogue() {
 }
 [[ $pairing == insecure ]] || forge_rogue
 
-# A stack that has not assembled within this long gave up on a handshake (Fast DDS 2.9, below):
-# secure handshakes here take under 2 s; every process exits 4 naming who is missing.
-readonly start_timeout=20
+# Secure handshakes here take under 2 s. Fast DDS 2.9 now and then never finishes one: a process
+# whose peers have not all matched after --rediscover-after (10 s) recreates its participant and
+# says so, at most 3 times (docs/security.md); a stack still not assembled after start_timeout
+# fails, every process exiting 4 naming who is missing.
+readonly start_timeout=60
 process() {  # NAME VERB ROLE VENDOR ARGS...
   local name=$1 verb=$2 role=$3 vendor=$4; shift 4
   local extra; extra=$(vendor_config "$role" "$vendor")
@@ -92,8 +94,8 @@ start_rogue() {  # DOMAIN NAME [VENDOR-CONFIG]
   BG+=($!)
 }
 
-# One attempt: the rogues start first, then the stack, all on DOMAIN.
-attempt() {  # DOMAIN
+# The rogues start first, then the stack, all on DOMAIN.
+run_stack() {  # DOMAIN
   write_stack "$1"
   start_rogue "$1" unauthenticated
   if [[ $pairing != insecure ]]; then
@@ -101,31 +103,23 @@ attempt() {  # DOMAIN
     start_rogue "$1" forged --vendor-config "$ids/rogue_forged/$rogue_dds.xml"
   fi
   launch_rc=0
-  timeout --signal=INT --kill-after=10 60 "$adaptarm" launch "$WORK/stack.yaml" > "$WORK/launch.log" 2>&1 || launch_rc=$?
+  timeout --signal=INT --kill-after=10 100 "$adaptarm" launch "$WORK/stack.yaml" > "$WORK/launch.log" 2>&1 || launch_rc=$?
   cat "$WORK/launch.log"
   for pid in "${BG[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
   for pid in "${BG[@]}"; do wait "$pid" || true; done
   BG=()
 }
 
-attempt "$domain"
+started=$SECONDS
+run_stack "$domain"
 cat "$WORK/stack.yaml"
-# Fast DDS 2.9 with security: now and then two legitimate participants never finish their
-# authentication handshake while the rogues' handshakes fail beside them, and the stack never
-# assembles (docs/security.md). That is start-up, before any torque: retry on a fresh domain, at
-# most twice, saying so; a third stall fails.
-for retry in 1 2; do
-  [[ $pairing == fastdds ]] && ! grep -q "starting at t = 0" "$WORK/launch.log" || break
-  echo "NOTE: the secure Fast DDS stack never started (handshake stall); retry $retry on domain $((domain + 59 + retry))"
-  rm -f "$recording"
-  attempt $((domain + 59 + retry))
-done
+recreations=$(grep -c 'recreating participant' "$WORK/launch.log" || true)
+echo "stack ran in $((SECONDS - started)) s; participants recreated: $recreations"
 for out in "$WORK"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" | tr '\n' ' ')"; done
 summary=$("$scan" "$recording" "$rogue_torque" || true)
 echo "$summary"
 hits=$(sed -n 's/.*suspect_hits=\([0-9]*\).*/\1/p' <<<"$summary")
 states=$(sed -n 's/.*states=\([0-9]*\) .*/\1/p' <<<"$summary")
-last_seq=$(sed -n 's/.*last_seq=\([0-9]*\).*/\1/p' <<<"$summary")
 
 if [[ $pairing == insecure ]]; then
   (( ${hits:-0} > 0 )) || { echo "FAIL: without security the rogue's torque was never applied: the secure tests prove nothing"; exit 1; }
@@ -136,14 +130,15 @@ fi
 failed=0
 (( launch_rc == 0 )) || { echo "FAIL: the secure stack did not complete (launch exit $launch_rc)"; failed=1; }
 [[ -n $hits && $hits -eq 0 ]] || { echo "FAIL: the plant applied the rogue's torque in ${hits:-?} states"; failed=1; }
-if (( ${last_seq:-0} < 9999 )); then
-  # Tell a loop that stopped from a recorder that stopped receiving (a secure Fast recorder did
-  # under load, before the lockstep plant paced itself to its readers: docs/dds-interop.md).
+# The paper's run: 10 s at 1 ms, states 0..10000, every one recorded.
+readonly run_states=10001
+if (( ${states:-0} != run_states )); then
+  # Tell a loop that stopped from a recorder that lost states.
   plant_end=$(sed -n 's/.*\[plant\] \[info\] stopped at step \([0-9]*\).*/\1/p' "$WORK/launch.log" | tail -1)
-  if (( ${plant_end:-0} >= 10000 )); then
-    echo "FAIL: the recording ends at seq ${last_seq:-?} although the loop completed (plant stopped at step $plant_end): the recorder's streams stalled"
+  if (( ${plant_end:-0} >= run_states - 1 )); then
+    echo "FAIL: the recording holds ${states:-?} of the run's $run_states states although the loop completed (plant stopped at step $plant_end)"
   else
-    echo "FAIL: the recording ends at seq ${last_seq:-?}: the loop did not complete (plant stopped at step ${plant_end:-?})"
+    echo "FAIL: the recording holds ${states:-?} of $run_states states: the loop did not complete (plant stopped at step ${plant_end:-?})"
   fi
   failed=1
 fi

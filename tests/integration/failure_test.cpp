@@ -5,6 +5,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "adaptarm/nodes/node_support.hpp"
 #include "stack_harness.hpp"
@@ -126,6 +129,83 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
                                   dir.file("bad.log"), 60);
   EXPECT_NE(bad_rc, 0);
   EXPECT_NE(read_file(dir.file("bad.log")).find("'robot' is no role"), std::string::npos) << read_file(dir.file("bad.log"));
+}
+
+// A lockstep plant started by hand (no launcher to stop it) whose controller leaves: once the
+// joint_command writer has been gone for a lockstep deadline nothing can answer, and the plant
+// ends the run as a deviated one (exit 3) instead of stepping braked once per deadline for hours.
+TEST(Failure, AHandStartedLockstepPlantWhoseControllerLeftExitsAsDeviated) {
+  constexpr int kDomain = 96;
+  TempDir dir;
+  nodes::StackSettings stack;
+  auto p = cyclone_participant(kDomain);
+  auto states = p->create_subscriber<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+  Child plant(process("plant", kDomain, {"--duration", "1000", "--wait-for-readers", "2"}), {}, dir.file("plant.log"));
+  Child controller(process("controller", kDomain, {}), {}, dir.file("controller.log"));
+  ASSERT_TRUE(wait_for(*states, [](const msg::JointState& s) { return s.seq >= 500; }, 60s))
+      << read_file(dir.file("plant.log"));
+  controller.signal(SIGTERM);
+  EXPECT_EQ(controller.wait(20), 0) << read_file(dir.file("controller.log"));
+  // 1000 s of run left: only the plant's own decision can end it within the wait.
+  EXPECT_EQ(plant.wait(60), 3) << read_file(dir.file("plant.log"));
+  const std::string log = read_file(dir.file("plant.log"));
+  EXPECT_NE(log.find("the controller is gone"), std::string::npos) << log;
+  EXPECT_NE(log.find("the run deviated from lockstep"), std::string::npos) << log;
+}
+
+namespace {
+/// The pid of the child of `parent` whose command line contains `word`; -1 if none.
+pid_t child_running(pid_t parent, const std::string& word) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string stat = read_file(entry.path().string() + "/stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    fields >> state >> ppid;
+    if (ppid != parent) continue;
+    std::string cmdline = read_file(entry.path().string() + "/cmdline");
+    if (cmdline.find(word) != std::string::npos) return static_cast<pid_t>(std::stol(name));
+  }
+  return -1;
+}
+}  // namespace
+
+// A launched realtime Fast DDS stack whose recorder is SIGKILLed: the run fails (launch exits
+// non-zero), and plant and controller stop within the grace after SIGTERM although the dead
+// recorder's readers stay matched (lease) and never acknowledge their last samples.
+TEST(Failure, ALaunchedStackWhoseRecorderWasKilledStopsWithinTheGrace) {
+  constexpr int kDomain = 97;
+  TempDir dir;
+  {
+    std::ofstream stack(dir.file("stack.yaml"));
+    stack << "name: recorder_killed\n"
+          << "defaults: { run: " << config_dir() << "/runs/paper_nominal.yaml, domain: \"" << kDomain
+          << "\", mode: realtime, dds: fastdds }\n"
+          << "processes:\n"
+          << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "] }\n"
+          << "  - { name: supervisor, verb: supervisor, ends_run: true }\n"
+          << "  - { name: plant, verb: plant, args: [--wait-for-supervisor] }\n"
+          << "  - { name: controller, verb: controller }\n";
+  }
+  Child launch({adaptarm_exe(), "launch", dir.file("stack.yaml")}, {}, dir.file("launch.log"));
+  // Mid-run: the plant started, several seconds of the 10 s run are left.
+  const auto end = std::chrono::steady_clock::now() + 90s;
+  while (read_file(dir.file("launch.log")).find("starting at t = 0") == std::string::npos) {
+    ASSERT_LT(std::chrono::steady_clock::now(), end) << read_file(dir.file("launch.log"));
+    ASSERT_EQ(launch.wait(0.05), -1) << read_file(dir.file("launch.log"));
+  }
+  const pid_t recorder = child_running(launch.pid(), "record");
+  ASSERT_GT(recorder, 0) << read_file(dir.file("launch.log"));
+  ::kill(recorder, SIGKILL);
+  const int rc = launch.wait(60);
+  const std::string log = read_file(dir.file("launch.log"));
+  EXPECT_NE(rc, 0) << log;
+  EXPECT_NE(rc, -1) << log;
+  EXPECT_EQ(log.find("did not stop after SIGTERM"), std::string::npos) << log;
 }
 
 TEST(Failure, NanOrWrongSizeStateProducesNoCommand) {

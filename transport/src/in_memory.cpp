@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <map>
@@ -256,6 +257,9 @@ Status InMemoryPublisher::publish(const std::uint8_t* data, std::size_t size) {
 class InMemoryParticipant final : public Participant {
  public:
   explicit InMemoryParticipant(const TransportConfig& config) : Participant(config) {}
+  std::string guid() const override {
+    return "inmemory." + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+  }
 
  protected:
   std::unique_ptr<RawSubscriber> make_raw_subscriber(const std::string& topic_name,

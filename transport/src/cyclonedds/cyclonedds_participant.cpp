@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -369,6 +372,17 @@ std::string cyclone_config_string(const std::string& config) {
   return "file://" + config;
 }
 
+/// Whether a Cyclone config (a file:// URI or XML text, as cyclone_config_string makes it) has a
+/// <Security> section, i.e. loads the DDS Security plugins.
+bool configures_security(const std::string& config) {
+  std::string text = config;
+  if (config.rfind("file://", 0) == 0) {
+    std::ifstream file(config.substr(7));
+    text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
+  return text.find("<Security>") != std::string::npos || text.find("<Security ") != std::string::npos;
+}
+
 // ---- endpoints ---------------------------------------------------------------------------------
 
 class CyclonePublisher final : public RawPublisher {
@@ -485,9 +499,10 @@ class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const TransportConfig& config) : Participant(config) {
     if (!config.vendor_config_file.empty()) {
-      DomainRegistry::instance().acquire(config.domain_id,
-                                         cyclone_config_string(config.vendor_config_file));
+      const std::string cyclone_config = cyclone_config_string(config.vendor_config_file);
+      DomainRegistry::instance().acquire(config.domain_id, cyclone_config);
       owns_domain_ = true;
+      secure_ = configures_security(cyclone_config);
     }
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(config.domain_id), nullptr,
                                           nullptr);
@@ -513,6 +528,20 @@ class CycloneParticipant final : public Participant {
     release_domain();
   }
 
+  bool secure() const override { return secure_; }
+  std::string guid() const override {
+    dds_guid_t guid{};
+    if (dds_get_guid(participant_, &guid) != DDS_RETCODE_OK) return "?";
+    std::string text;
+    char byte[4];
+    for (std::size_t i = 0; i < sizeof guid.v; ++i) {
+      std::snprintf(byte, sizeof byte, "%02x", guid.v[i]);
+      text += byte;
+      if (i % 4 == 3 && i + 1 < sizeof guid.v) text += '.';
+    }
+    return text;
+  }
+
  protected:
   std::unique_ptr<RawSubscriber> make_raw_subscriber(const std::string& topic_name,
                                                      const std::string& type_name,
@@ -534,6 +563,7 @@ class CycloneParticipant final : public Participant {
   }
 
   bool owns_domain_ = false;
+  bool secure_ = false;  // the config has a <Security> section
   dds_entity_t participant_ = 0;
   dds_entity_t publisher_ = 0;
   dds_entity_t subscriber_ = 0;

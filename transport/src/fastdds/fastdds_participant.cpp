@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 #include <fastdds/dds/core/LoanableSequence.hpp>
@@ -263,6 +264,9 @@ class FastParticipant final : public Participant {
       }
     }
     qos.name("adaptarm");
+    for (const auto& property : qos.properties().properties()) {
+      if (property.name() == "dds.sec.auth.plugin" && !property.value().empty()) secure_ = true;
+    }
     if (config.bulk_receiver) make_bulk_receiver(qos, /*profile_given=*/!config.vendor_config_file.empty());
     raise_socket_buffers(qos);
     participant_ = factory->create_participant(config.domain_id, qos);
@@ -285,6 +289,13 @@ class FastParticipant final : public Participant {
     }
   }
   ~FastParticipant() override { destroy(); }
+
+  bool secure() const override { return secure_; }
+  std::string guid() const override {
+    std::ostringstream text;
+    text << participant_->guid();
+    return text.str();
+  }
 
   fdds::Publisher* publisher() const { return publisher_; }
   fdds::Subscriber* subscriber() const { return subscriber_; }
@@ -355,6 +366,7 @@ class FastParticipant final : public Participant {
   }
 
   fdds::DomainParticipant* participant_ = nullptr;
+  bool secure_ = false;  // the profile loads an authentication plugin
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;

@@ -28,7 +28,16 @@ struct StackSettings {
   Roster roster;
   /// How long a process waits for its peers before it fails naming who is missing (0: forever).
   double start_timeout_s = static_cast<double>(kDefaultStartTimeout.count());
+  /// A secure participant whose peers have not all matched after this long gives up on its
+  /// handshakes: the node returns kRecreateParticipant and the process starts over on a new
+  /// participant (new GUID, fresh handshakes). 0: never (set by the process main per attempt).
+  double rediscover_after_s = 0;
 };
+
+/// What a node's run() returns when its stack did not assemble within
+/// StackSettings::rediscover_after_s: never an exit code, the process main recreates the
+/// participant and the node (a Fast DDS 2.9 handshake that stalled: docs/security.md).
+inline constexpr int kRecreateParticipant = -1;
 
 /// "joint_state 2 of 3 readers (roster: controller, supervisor, recorder)": what a wait for
 /// `topic`'s readers still lacks, for the log line or the error of a start that timed out.
@@ -87,11 +96,21 @@ bool wait_for_writers(std::chrono::milliseconds bound, Writers*... writers) {
 
 /// Before a node exits, what its readers have not acknowledged yet dies with its writers: a
 /// recorder thousands of steps behind a lockstep loop on a loaded machine (a secure one decrypts
-/// every sample), or one waiting for a repair. The bound is below `launch`'s 5 s grace.
+/// every sample), or one waiting for a repair. The bound is below `launch`'s 5 s grace. A node
+/// stopped by a signal flushes for kStopFlush only: a reader that died (a SIGKILLed recorder)
+/// stays matched until its lease ends and never acknowledges, and flush plus the bounded
+/// middleware teardown (3 s) must end within the 5 s `launch` grants after SIGTERM.
 inline constexpr std::chrono::milliseconds kEndOfRunFlush{4000};
+inline constexpr std::chrono::milliseconds kStopFlush{1000};
 template <class... Writers>
-bool flush_writers(Writers*... writers) {
-  return wait_for_writers(kEndOfRunFlush, writers...);
+bool flush_writers(const std::atomic<bool>& stop, Writers*... writers) {
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  for (;;) {  // in slices, so a signal during the flush shortens it too
+    if (wait_for_writers(std::chrono::milliseconds(100), writers...)) return true;
+    const auto spent = Clock::now() - started;
+    if (spent >= kEndOfRunFlush || (stop && spent >= kStopFlush)) return false;
+  }
 }
 
 /// Publishes events with a per-source sequence number.

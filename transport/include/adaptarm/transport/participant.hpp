@@ -312,6 +312,11 @@ class Participant {
 
   Vendor vendor() const { return config_.vendor; }
   const TransportConfig& config() const { return config_; }
+  /// The vendor config loads the DDS Security plugins: this participant authenticates its peers
+  /// (and is seen only by authenticated ones).
+  virtual bool secure() const { return false; }
+  /// The participant's GUID as the middleware prints it (a recreated participant has a new one).
+  virtual std::string guid() const = 0;
   /// A suffix that starts with '/' is absolute: "/rt/joint_states" names the DDS topic
   /// "rt/joint_states" whatever the prefix (ROS 2's names, ros2_joint_state.hpp).
   std::string topic_name(std::string_view topic_suffix) const {
