@@ -39,7 +39,7 @@ add_subdirectory(common)  # header-only helpers of the libraries' sources (not a
 
 # Libraries and processes, one folder per concept (see docs/design.md). ADAPTARM_COMPONENTS
 # restricts the build to some of them (developers working on one library); default: all.
-set(ADAPTARM_ALL_COMPONENTS plant controller config frames metrics sim transport recorder supervisor nodes bridge report launch cli)
+set(ADAPTARM_ALL_COMPONENTS plant controller config frames metrics sim transport stack recorder supervisor nodes bridge report launch cli)
 set(ADAPTARM_COMPONENTS "${ADAPTARM_ALL_COMPONENTS}" CACHE STRING "Components to build")
 # The CLI serves the bridge verb (a build directory configured before bridge/ existed lacks it).
 if("cli" IN_LIST ADAPTARM_COMPONENTS AND NOT "bridge" IN_LIST ADAPTARM_COMPONENTS)
@@ -51,6 +51,13 @@ if(("nodes" IN_LIST ADAPTARM_COMPONENTS OR "bridge" IN_LIST ADAPTARM_COMPONENTS)
   list(FIND ADAPTARM_COMPONENTS config config_at)
   math(EXPR frames_at "${config_at} + 1")
   list(INSERT ADAPTARM_COMPONENTS ${frames_at} frames)
+endif()
+# The stack policy under nodes, report and bridge (a build directory configured before stack/
+# existed lacks it).
+if("transport" IN_LIST ADAPTARM_COMPONENTS AND NOT "stack" IN_LIST ADAPTARM_COMPONENTS)
+  list(FIND ADAPTARM_COMPONENTS transport transport_at)
+  math(EXPR stack_at "${transport_at} + 1")
+  list(INSERT ADAPTARM_COMPONENTS ${stack_at} stack)
 endif()
 if("bridge" IN_LIST ADAPTARM_COMPONENTS)
   add_subdirectory(web)  # the page the bridge serves (npm + esbuild at build time; tests/bridge drive it)

@@ -1,6 +1,7 @@
 # adaptarm_bridge: the Foxglove WebSocket protocol server over the stack's topics (SPEC §12).
 # Debian 12: libwebsocketpp-dev on standalone Asio (libasio-dev), nlohmann-json3-dev.
 find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
 find_path(WEBSOCKETPP_INCLUDE websocketpp/server.hpp)
 find_path(ASIO_INCLUDE asio.hpp)
 if(NOT WEBSOCKETPP_INCLUDE OR NOT ASIO_INCLUDE)
@@ -19,6 +20,6 @@ configure_file(src/ros2_idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ro
 
 adaptarm_add_library(bridge STATIC
   SOURCES src/ws_server.cpp src/bridge_node.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/ros2_idl_text.cpp
-  PUBLIC adaptarm_bridge_protocol adaptarm::nodes adaptarm::frames)
+  PUBLIC adaptarm_bridge_protocol adaptarm::stack adaptarm::mcap adaptarm::frames PRIVATE spdlog::spdlog)
 target_include_directories(adaptarm_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})
 target_compile_definitions(adaptarm_bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)

@@ -2,7 +2,7 @@
 # DDS vendor found. Vendor headers are only seen by src/fastdds and src/cyclonedds.
 
 adaptarm_add_library(transport
-  SOURCES src/cdr.cpp src/cdr_layout.cpp src/ros2_joint_state.cpp src/qos.cpp src/participant.cpp src/deadline_watchdog.cpp
+  SOURCES src/cdr.cpp src/cdr_layout.cpp src/ros2_joint_state.cpp src/qos.cpp src/messages.cpp src/participant.cpp src/deadline_watchdog.cpp
           src/in_memory.cpp
   PUBLIC Threads::Threads
   DEPENDS Threads)

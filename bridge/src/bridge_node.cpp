@@ -18,9 +18,9 @@
 #include "adaptarm/bridge/protocol.hpp"
 #include "adaptarm/frames/frame_messages.hpp"
 #include "adaptarm/frames/robot_frames.hpp"
-#include "adaptarm/nodes/recorder_node.hpp"
+#include "adaptarm/stack/stack_qos.hpp"
 #include "adaptarm/transport/cdr.hpp"
-#include "adaptarm/nodes/ros2_joint_states.hpp"
+#include "adaptarm/transport/ros2_joint_state.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
 #include "ws_server.hpp"
 
@@ -135,7 +135,7 @@ struct BridgeNode::Impl {
         log(spdlog::default_logger()->clone(cfg.name)),
         params(ParameterBridgeOptions{0.5, cfg.param_timeout_s, random_request_base()}) {
     std::uint32_t id = 1;
-    for (const auto& [suffix, type] : nodes::recordable_topics()) {
+    for (const auto& [suffix, type] : stack::recordable_topics()) {
       Channel ch;
       ch.id = id++;
       ch.topic = p.topic_name(suffix);
@@ -176,7 +176,7 @@ struct BridgeNode::Impl {
       frames_q = Eigen::VectorXd::Zero(cfg.frames->dof());
     }
     web_files = load_web_root(cfg.web_root);
-    request_pub = p.create_publisher<msg::ParamRequest>(nodes::stack_qos(transport::topics::kParamRequest, cfg.stack));
+    request_pub = p.create_publisher<msg::ParamRequest>(stack::stack_qos(transport::topics::kParamRequest, cfg.stack));
     transport::SubscriberCallbacks<msg::ParamEvent> on_event;
     on_event.on_data = [this](const msg::ParamEvent& ev) {
       ParameterOutput out;
@@ -186,7 +186,7 @@ struct BridgeNode::Impl {
       }
       dispatch(std::move(out));
     };
-    event_sub = p.create_subscriber<msg::ParamEvent>(nodes::stack_qos(transport::topics::kParamEvent, cfg.stack),
+    event_sub = p.create_subscriber<msg::ParamEvent>(stack::stack_qos(transport::topics::kParamEvent, cfg.stack),
                                                      std::move(on_event));
     WsServer::Handlers handlers;
     handlers.on_open = [this](ClientId client, const std::string& remote) { on_open(client, remote); };
@@ -414,9 +414,9 @@ struct BridgeNode::Impl {
     // discovery completed a moment after the writer's (the plant starts on the writer's match).
     // No deadline: silence is not the bridge's business.
     const bool every_step = cfg.reliable && cfg.stack.mode == transport::ClockMode::kLockstep;
-    transport::QosProfile qos = ros2 ? (every_step ? nodes::ros2_joint_states_qos(cfg.stack) : nodes::ros2_default_qos())
-                                        : (every_step ? nodes::recorded_qos(tc.suffix, cfg.stack)
-                                                      : nodes::stack_qos(tc.suffix, cfg.stack));
+    transport::QosProfile qos = ros2 ? (every_step ? stack::ros2_joint_states_qos(cfg.stack) : stack::ros2_default_qos())
+                                        : (every_step ? stack::recorded_qos(tc.suffix, cfg.stack)
+                                                      : stack::stack_qos(tc.suffix, cfg.stack));
     qos.deadline_s.reset();
     if (!cfg.reliable) qos.reliability = transport::QosProfile::Reliability::kBestEffort;
     transport::RawCallbacks callbacks;

@@ -100,21 +100,6 @@ constexpr auto kStalledAfterRunEnd = std::chrono::seconds(3);
 
 }  // namespace
 
-const std::vector<std::pair<std::string, std::string>>& recordable_topics() {
-  static const std::vector<std::pair<std::string, std::string>> topics = [] {
-    std::vector<std::pair<std::string, std::string>> out;
-    std::apply(
-        [&](const auto&... sample) {
-          (out.emplace_back(std::string(transport::TopicTraits<std::decay_t<decltype(sample)>>::kTopic),
-                            describe(&sample).name),
-           ...);
-        },
-        msg::TopicTypes{});
-    return out;
-  }();
-  return topics;
-}
-
 struct RecorderNode::Impl {
   RecorderNodeConfig cfg;
   transport::Participant& participant;

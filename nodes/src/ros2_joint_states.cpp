@@ -4,24 +4,6 @@
 
 namespace adaptarm::nodes {
 
-transport::QosProfile ros2_default_qos() {
-  transport::QosProfile qos;
-  qos.reliability = transport::QosProfile::Reliability::kReliable;
-  qos.durability = transport::QosProfile::Durability::kVolatile;
-  qos.history = transport::QosProfile::History::kKeepLast;
-  qos.depth = 10;
-  return qos;
-}
-
-transport::QosProfile ros2_joint_states_qos(const StackSettings& stack) {
-  transport::QosProfile qos = ros2_default_qos();
-  if (stack.mode == transport::ClockMode::kLockstep) {
-    qos.durability = transport::QosProfile::Durability::kTransientLocal;
-    qos.depth = kLockstepHistoryDepth;
-  }
-  return qos;
-}
-
 Ros2JointStatePublisher::Ros2JointStatePublisher(transport::Participant& participant,
                                                  std::vector<std::string> joint_names, const StackSettings& stack,
                                                  std::string frame_id) {

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "adaptarm/controller/parameters.hpp"
-#include "adaptarm/nodes/schedule_codec.hpp"
+#include "adaptarm/stack/schedule_codec.hpp"
 
 namespace adaptarm::nodes {
 namespace {

@@ -9,7 +9,6 @@
 #include <optional>
 #include <set>
 
-#include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/transport/cdr.hpp"
 #include "recorded_layouts.hpp"
 
@@ -187,7 +186,7 @@ std::vector<Marker> extract_markers(const DecodedRecording& rec, double sample_p
       continue;
     }
     deadline_run = 0;
-    markers.push_back({t, kind, std::string(nodes::to_string(e.kind)) + (e.detail.empty() ? "" : ": " + e.detail)});
+    markers.push_back({t, kind, std::string(msg::to_string(e.kind)) + (e.detail.empty() ? "" : ": " + e.detail)});
   }
   std::stable_sort(markers.begin(), markers.end(), [](const Marker& a, const Marker& b) { return a.t < b.t; });
   return markers;

@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "adaptarm/nodes/recorder_node.hpp"
 #include "adaptarm/recorder/recording_metadata.hpp"
 #include "recorded_layouts.hpp"
 
@@ -22,7 +21,7 @@ struct ReplayStopped {};
 
 /// The SPEC §4 suffix `topic` ends with ("adaptarm/joint_state" → "joint_state"), or "".
 std::string suffix_of(const std::string& topic) {
-  for (const auto& [suffix, type] : nodes::recordable_topics()) {
+  for (const auto& [suffix, type] : stack::recordable_topics()) {
     if (topic == suffix) return suffix;
     if (topic.size() > suffix.size() && topic.compare(topic.size() - suffix.size(), suffix.size(), suffix) == 0 &&
         topic[topic.size() - suffix.size() - 1] == '/') {
@@ -33,7 +32,7 @@ std::string suffix_of(const std::string& topic) {
 }
 
 std::string idl_type_of(const std::string& suffix) {
-  for (const auto& [s, type] : nodes::recordable_topics()) {
+  for (const auto& [s, type] : stack::recordable_topics()) {
     if (s == suffix) return "adaptarm::msg::" + type;
   }
   return "";
@@ -48,7 +47,7 @@ bool selected(const ReplayOptions& options, const std::string& recorded_topic, c
 }  // namespace
 
 transport::QosProfile replay_qos(const recorder::Channel& channel, const std::string& suffix,
-                                 const nodes::StackSettings& stack, bool* recorded) {
+                                 const stack::StackSettings& stack, bool* recorded) {
   std::optional<transport::QosProfile> offered;
   try {
     offered = recorder::offered_qos_of(channel.metadata);
@@ -56,7 +55,7 @@ transport::QosProfile replay_qos(const recorder::Channel& channel, const std::st
     throw std::invalid_argument("channel '" + channel.topic + "': " + e.what());
   }
   if (recorded != nullptr) *recorded = offered.has_value();
-  transport::QosProfile qos = offered ? *offered : nodes::stack_qos(suffix, stack);
+  transport::QosProfile qos = offered ? *offered : stack::stack_qos(suffix, stack);
   qos.reliability = transport::QosProfile::Reliability::kReliable;
   qos.durability = transport::QosProfile::Durability::kTransientLocal;
   qos.depth = std::max(qos.depth, kReplayMinDepth);
@@ -72,7 +71,7 @@ void SteadyReplayClock::sleep_until_ns(std::int64_t deadline_ns) {
 }
 
 Replayer::Replayer(const recorder::McapReader& reader, transport::Participant& participant,
-                   const nodes::StackSettings& stack, ReplayOptions options, ReplayClock& clock)
+                   const stack::StackSettings& stack, ReplayOptions options, ReplayClock& clock)
     : reader_(reader), options_(std::move(options)), clock_(clock) {
   if (!(options_.rate > 0) || !std::isfinite(options_.rate)) {
     throw std::invalid_argument("replay rate must be a finite number > 0, got " + std::to_string(options_.rate));

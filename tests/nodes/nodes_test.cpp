@@ -11,7 +11,7 @@
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
 #include "adaptarm/recorder/recording_metadata.hpp"
-#include "adaptarm/nodes/roster.hpp"
+#include "adaptarm/stack/roster.hpp"
 #include "adaptarm/nodes/ros2_joint_states.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/sim_arm.hpp"

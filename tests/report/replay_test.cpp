@@ -53,13 +53,13 @@ class ReplayTest : public ::testing::Test {
     };
     transport::SubscriberCallbacks<msg::JointState> states;
     states.on_data = note("joint_state");
-    state_sub_ = participant_->create_subscriber<msg::JointState>(nodes::stack_qos("joint_state", stack_), states);
+    state_sub_ = participant_->create_subscriber<msg::JointState>(stack::stack_qos("joint_state", stack_), states);
     transport::SubscriberCallbacks<msg::ControllerStatus> statuses;
     statuses.on_data = note("controller_status");
-    status_sub_ = participant_->create_subscriber<msg::ControllerStatus>(nodes::stack_qos("controller_status", stack_), statuses);
+    status_sub_ = participant_->create_subscriber<msg::ControllerStatus>(stack::stack_qos("controller_status", stack_), statuses);
     transport::SubscriberCallbacks<msg::Event> events;
     events.on_data = note("event");
-    event_sub_ = participant_->create_subscriber<msg::Event>(nodes::stack_qos("event", stack_), events);
+    event_sub_ = participant_->create_subscriber<msg::Event>(stack::stack_qos("event", stack_), events);
   }
 
   /// Replays the whole recording with `options` to subscribe()'s readers; returns the fake time it
@@ -78,7 +78,7 @@ class ReplayTest : public ::testing::Test {
   testing::SyntheticRun run_;
   std::string path_;
   std::unique_ptr<recorder::McapReader> reader_;
-  nodes::StackSettings stack_;
+  stack::StackSettings stack_;
   std::unique_ptr<transport::Participant> participant_;
   FakeClock clock_;
   std::atomic<bool> stop_{false};
@@ -179,7 +179,7 @@ TEST_F(ReplayTest, PublishesTheRecordedBytesUnchanged) {
   transport::RawCallbacks raw;
   raw.on_sample = [&](const transport::RawSample& s) { received.emplace_back(s.data, s.data + s.size); };
   auto sub = participant_->create_raw_subscriber("joint_state", "adaptarm::msg::JointState",
-                                                 nodes::stack_qos("joint_state", stack_), raw);
+                                                 stack::stack_qos("joint_state", stack_), raw);
   replayer.run(stop_);
   std::vector<std::vector<std::uint8_t>> recorded;
   reader_->read_messages({{"adaptarm/joint_state"}}, [&](const recorder::MessageView& m) {
@@ -203,7 +203,7 @@ TEST(ReplayOfAnOlderBuild, ReEncodesItsSamplesInTodaysLayout) {
   config.vendor = transport::Vendor::kInMemory;
   config.domain_id = 99;
   auto participant = transport::make_participant(config);
-  const nodes::StackSettings stack;
+  const stack::StackSettings stack;
   ReplayOptions options;
   options.topics = {"param_event"};
   FakeClock clock;
@@ -217,7 +217,7 @@ TEST(ReplayOfAnOlderBuild, ReEncodesItsSamplesInTodaysLayout) {
     std::lock_guard<std::mutex> lock(mutex);
     received.push_back(e);
   };
-  auto sub = participant->create_subscriber<msg::ParamEvent>(nodes::stack_qos("param_event", stack), callbacks);
+  auto sub = participant->create_subscriber<msg::ParamEvent>(stack::stack_qos("param_event", stack), callbacks);
   const std::atomic<bool> stop{false};
   replayer.run(stop);
   std::vector<msg::ParamEvent> expected = load_recording(dir + "/today.mcap").param_events;
@@ -248,7 +248,7 @@ TEST_P(ReplayQos, EveryReaderKindGetsEveryState) {
   FakeClock clock;
   ReplayOptions options;
   options.topics = {"joint_state"};
-  nodes::StackSettings replay_stack;  // the replayer's own flags: defaults
+  stack::StackSettings replay_stack;  // the replayer's own flags: defaults
   Replayer replayer(reader, *participant, replay_stack, options, clock);
   ASSERT_EQ(replayer.topics().size(), 1u);
   const ReplayTopic& topic = replayer.topics().front();
@@ -261,7 +261,7 @@ TEST_P(ReplayQos, EveryReaderKindGetsEveryState) {
     EXPECT_DOUBLE_EQ(*topic.qos.deadline_s, 2 * run.period);  // the recorded offer's deadline is kept
   }
 
-  nodes::StackSettings lockstep, realtime;
+  stack::StackSettings lockstep, realtime;
   realtime.mode = transport::ClockMode::kRealtime;
   std::map<std::string, std::size_t> received;
   auto count = [&](const std::string& who) {
@@ -270,9 +270,9 @@ TEST_P(ReplayQos, EveryReaderKindGetsEveryState) {
     return callbacks;
   };
   auto recorder_reader = participant->create_raw_subscriber("joint_state", "adaptarm::msg::JointState",
-                                                            nodes::recorded_qos("joint_state", lockstep), count("recorder"));
+                                                            stack::recorded_qos("joint_state", lockstep), count("recorder"));
   auto controller_reader = participant->create_raw_subscriber("joint_state", "adaptarm::msg::JointState",
-                                                              nodes::stack_qos("joint_state", realtime), count("controller"));
+                                                              stack::stack_qos("joint_state", realtime), count("controller"));
   std::atomic<bool> stop{false};
   EXPECT_EQ(replayer.run(stop), static_cast<std::uint64_t>(run.steps));
   EXPECT_EQ(received["recorder"], static_cast<std::size_t>(run.steps));

@@ -8,7 +8,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/stack/stack_qos.hpp"
 #include "adaptarm/recorder/recording_metadata.hpp"
 #include "adaptarm/recorder/recording.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
@@ -55,10 +55,10 @@ class Writer {
           {"disturbance", "Disturbance"}};
       recorder::KeyValueMap metadata;
       if (run.recorded_mode) {
-        nodes::StackSettings stack;
+        stack::StackSettings stack;
         stack.mode = *run.recorded_mode;
         stack.control_period = run.period;
-        metadata = recorder::channel_metadata(nodes::recorded_qos(topic, stack), "adaptarm::msg::" + types.at(topic));
+        metadata = recorder::channel_metadata(stack::recorded_qos(topic, stack), "adaptarm::msg::" + types.at(topic));
       }
       recording_.add_topic(std::string("adaptarm/") + topic, types.at(topic), schema, metadata);
     }

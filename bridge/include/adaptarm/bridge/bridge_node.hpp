@@ -16,7 +16,8 @@
 #include <string>
 
 #include "adaptarm/frames/arm_frames.hpp"
-#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/stack/settings.hpp"
+#include "adaptarm/transport/participant.hpp"
 
 namespace adaptarm::bridge {
 
@@ -40,7 +41,7 @@ struct BridgeNodeConfig {
   /// The live page's files (index.html, app.js, app.css), served to plain HTTP GETs on the same
   /// port; empty: none (a GET is answered 404, saying so).
   std::string web_root;
-  nodes::StackSettings stack;
+  stack::StackSettings stack;
   std::string name = "bridge";
 };
 

@@ -8,9 +8,12 @@
 #include <vector>
 
 #include "adaptarm/nodes/arm_backend.hpp"
-#include "adaptarm/nodes/schedule_codec.hpp"
+#include "adaptarm/stack/schedule_codec.hpp"
 
 namespace adaptarm::nodes {
+
+using stack::FaultKind;
+using stack::ScheduledFault;
 
 enum class SafeMode {
   Hold,     ///< brakes: q held, q̇ = 0 (what an arm's holding brakes do)

@@ -1,5 +1,6 @@
 #pragma once
-// What every node shares: the stack settings, message <-> Eigen conversion, events, shutdown.
+// What every node shares beside the stack policy (adaptarm/stack/): message <-> Eigen conversion,
+// the end-of-run flush, events and the parameter channel.
 #include <Eigen/Core>
 #include <algorithm>
 #include <atomic>
@@ -10,74 +11,21 @@
 #include <vector>
 
 #include "adaptarm/controller/parameters.hpp"
-#include "adaptarm/nodes/roster.hpp"
+#include "adaptarm/stack/settings.hpp"
+#include "adaptarm/stack/shutdown.hpp"
+#include "adaptarm/stack/stack_qos.hpp"
+#include "adaptarm/stack/stamps.hpp"
 #include "adaptarm/transport/participant.hpp"
 
 namespace adaptarm::nodes {
 
-/// Settings every process of one stack agrees on.
-struct StackSettings {
-  transport::ClockMode mode = transport::ClockMode::kLockstep;
-  double control_period = 1e-3;  ///< s
-  /// Lockstep: a controller that answered none of the plant's re-sends of a state for this long
-  /// (wall time) is gone (deadline missed, safe mode): the loop's heartbeat, not a data gap, so
-  /// lost samples and link cuts shorter than this only make the plant wait. Realtime deadlines
-  /// are multiples of the period (SPEC §4).
-  double lockstep_deadline_s = 2.0;
-  /// Who is in the stack (empty: not known, the processes' own reader counts apply).
-  Roster roster;
-  /// How long a process waits for its peers before it fails naming who is missing (0: forever).
-  double start_timeout_s = static_cast<double>(kDefaultStartTimeout.count());
-  /// A secure participant whose peers have not all matched after this long gives up on its
-  /// handshakes: the node returns kRecreateParticipant and the process starts over on a new
-  /// participant (new GUID, fresh handshakes). 0: never (set by the process main per attempt).
-  double rediscover_after_s = 0;
-};
-
-/// What a node's run() returns when its stack did not assemble within
-/// StackSettings::rediscover_after_s: never an exit code, the process main recreates the
-/// participant and the node (a Fast DDS 2.9 handshake that stalled: docs/security.md).
-inline constexpr int kRecreateParticipant = -1;
-
-/// "joint_state 2 of 3 readers (roster: controller, supervisor, recorder)": what a wait for
-/// `topic`'s readers still lacks, for the log line or the error of a start that timed out.
-std::string readers_missing(std::string_view topic, int matched, int wanted, const StackSettings& stack);
-
-/// A process whose stack did not assemble within StackSettings::start_timeout_s exits with this.
-inline constexpr int kStartTimeoutExitCode = 4;
-
-/// History depth of the per-step topics' writers in lockstep: a few seconds of lockstep steps
-/// of slack for a descheduled recorder (a reliable keep-last writer can repair only what it keeps).
-inline constexpr int kLockstepHistoryDepth = 16384;
-
-/// The QoS of `topic` in this stack: SPEC §4 defaults, with the lockstep deadline on the loop
-/// topics and the telemetry topics reliable in lockstep, so a recording of a deterministic run
-/// is complete.
-transport::QosProfile stack_qos(std::string_view topic, const StackSettings& stack);
-
-/// For the writers of the four per-step topics (joint_state, joint_command, controller_status,
-/// plant_truth) and the recorder's readers of them: in lockstep also transient-local, so a
-/// recorder whose reader matched a moment after the writer still gets the run from step 0
-/// (volatile readers — controller, plant, supervisor — never get old samples).
-transport::QosProfile recorded_qos(std::string_view topic, const StackSettings& stack);
-
-/// For the loop's own readers of joint_state (controller) and joint_command (plant): in lockstep
-/// best-effort (matching the reliable writers), because the loop repairs a lost sample itself —
-/// the plant re-sends an unanswered state, the controller answers it with its cached command,
-/// both deduplicated by seq — in about a millisecond, where a reliable reader would hold every
-/// later sample back until the middleware's heartbeat/NACK cycle repaired the gap (tens to
-/// hundreds of ms per lost packet on a lossy link). Recorder and supervisor stay reliable.
-transport::QosProfile loop_reader_qos(std::string_view topic, const StackSettings& stack);
+// The nodes are built on the stack policy: its names are theirs.
+using namespace adaptarm::stack;
 
 inline Eigen::VectorXd to_eigen(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 inline std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-/// Stack time of step `seq` in ns: round(seq · period · 1e9).
-std::uint64_t step_stamp_ns(std::uint64_t seq, double period);
-/// CLOCK_MONOTONIC now, in ns (the realtime stack clock).
-std::uint64_t monotonic_ns();
 
 /// Waits until every matched reliable reader acknowledged everything each writer (null: skipped)
 /// wrote, within one shared `bound`; a reader that left never acknowledges. True when every
@@ -130,8 +78,6 @@ class EventPublisher {
   std::unique_ptr<transport::Publisher<msg::Event>> pub_;
 };
 
-std::string_view to_string(msg::EventKind kind);
-
 /// Remembers recently handled param_request ids: a client that re-sends a request it got no
 /// answer to (discovery race) must not have it applied twice.
 class RequestDeduper {
@@ -165,16 +111,6 @@ class ParameterChannel {
   RequestDeduper dedupe_;
   std::unique_ptr<transport::Publisher<msg::ParamEvent>> pub_;
   std::unique_ptr<transport::Subscriber<msg::ParamRequest>> sub_;
-};
-
-/// SIGINT/SIGTERM set this flag (the handler does nothing else). install() once per process.
-class ShutdownFlag {
- public:
-  static void install();
-  static bool requested();
-  static const std::atomic<bool>& flag();
-  /// For tests and for nodes that end the run themselves.
-  static void request();
 };
 
 }  // namespace adaptarm::nodes

@@ -42,7 +42,4 @@ class RecorderNode {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The topic suffixes of SPEC §4 with their IDL type names ("joint_state" → "JointState").
-const std::vector<std::pair<std::string, std::string>>& recordable_topics();
-
 }  // namespace adaptarm::nodes

@@ -35,17 +35,4 @@ class Ros2JointStatePublisher {
   std::unique_ptr<transport::RawPublisher> writer_;
 };
 
-/// ROS 2's default publisher QoS (reliable, volatile, keep-last 10).
-transport::QosProfile ros2_default_qos();
-
-/// The rt/joint_states writer's QoS. Realtime: ROS 2's defaults (joint_state_broadcaster's).
-/// Lockstep: like the stack's recorded per-step topics (reliable, transient-local, keep-last
-/// kLockstepHistoryDepth): steps come faster than real time, so keep-last 10 could not repair a
-/// sample a reader lost, and a reader whose side of discovery completed a moment after the
-/// writer's (the plant starts on the writer's match) would miss the first steps. A
-/// transient-local reader (`adaptarm bridge --reliable`, `ros2 bag record` with a durability
-/// override) gets every step from step 0; a default (volatile) ROS 2 subscriber matches as well
-/// and sees the run from when its side matched.
-transport::QosProfile ros2_joint_states_qos(const StackSettings& stack);
-
 }  // namespace adaptarm::nodes

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "adaptarm/nodes/node_support.hpp"
+#include "adaptarm/stack/stack_qos.hpp"
 #include "adaptarm/recorder/mcap_reader.hpp"
 #include "adaptarm/transport/cdr.hpp"
 #include "adaptarm/transport/participant.hpp"
@@ -78,14 +78,14 @@ inline constexpr int kReplayMinDepth = 16384;
 /// as a realtime controller (best-effort, volatile); a best-effort reader is served best-effort.
 /// The recorded deadline and history kind are kept. `recorded` tells whether the metadata had it.
 transport::QosProfile replay_qos(const recorder::Channel& channel, const std::string& suffix,
-                                 const nodes::StackSettings& stack, bool* recorded = nullptr);
+                                 const stack::StackSettings& stack, bool* recorded = nullptr);
 
 class Replayer {
  public:
   /// Creates one raw publisher per selected channel with replay_qos(). Throws
   /// std::invalid_argument for a bad rate/offset or a --topics entry matching no channel.
   /// Channels of unknown type or topic are skipped (see skipped()).
-  Replayer(const recorder::McapReader& reader, transport::Participant& participant, const nodes::StackSettings& stack,
+  Replayer(const recorder::McapReader& reader, transport::Participant& participant, const stack::StackSettings& stack,
            ReplayOptions options, ReplayClock& clock);
   ~Replayer();
 

@@ -333,6 +333,9 @@ bool operator!=(const M& a, const M& b) {
   return !(a == b);
 }
 
+/// An event kind as the logs and reports name it ("run_start", "safe_mode_enter", …).
+std::string_view to_string(EventKind kind);
+
 namespace detail {
 // Aggregate member count (brace-initialisation from N convertible placeholders), to check that
 // every member has its describe() entry.

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace adaptarm::nodes {
+namespace adaptarm::stack {
 
 enum class Role { kPlant, kController, kSupervisor, kRecorder };
 
@@ -46,4 +46,4 @@ inline constexpr const char* kRosterEnv = "ADAPTARM_ROSTER";
 /// DDS processes, or a secure handshake, takes seconds, a missing process forever.
 inline constexpr std::chrono::seconds kDefaultStartTimeout{120};
 
-}  // namespace adaptarm::nodes
+}  // namespace adaptarm::stack

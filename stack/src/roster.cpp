@@ -1,10 +1,10 @@
-#include "adaptarm/nodes/roster.hpp"
+#include "adaptarm/stack/roster.hpp"
 
 #include <stdexcept>
 
 #include "adaptarm/transport/messages.hpp"
 
-namespace adaptarm::nodes {
+namespace adaptarm::stack {
 namespace {
 
 constexpr std::array<std::string_view, 4> kRoleNames{"plant", "controller", "supervisor", "recorder"};
@@ -103,4 +103,4 @@ std::string Roster::to_string() const {
   return out;
 }
 
-}  // namespace adaptarm::nodes
+}  // namespace adaptarm::stack

@@ -9,7 +9,7 @@
 #include "adaptarm/plant/disturbance.hpp"
 #include "adaptarm/transport/messages.hpp"
 
-namespace adaptarm::nodes {
+namespace adaptarm::stack {
 
 using FaultKind = config::FaultEvent::Kind;
 
@@ -34,4 +34,4 @@ std::vector<msg::Disturbance> encode_schedule(const config::ScenarioConfig& scen
 /// non-finite values, link out of range).
 ScheduleItem decode_schedule_item(const msg::Disturbance& d, int dof);
 
-}  // namespace adaptarm::nodes
+}  // namespace adaptarm::stack

@@ -1,12 +1,11 @@
-#include "adaptarm/nodes/schedule_codec.hpp"
+#include "adaptarm/stack/schedule_codec.hpp"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "adaptarm/nodes/node_support.hpp"
 
-namespace adaptarm::nodes {
+namespace adaptarm::stack {
 namespace {
 
 using Kind = msg::DisturbanceKind;
@@ -37,7 +36,7 @@ std::vector<msg::Disturbance> encode_schedule(const config::ScenarioConfig& scen
              : p.kind == plant::DisturbanceProfile::Kind::Step  ? Kind::kStep
              : p.kind == plant::DisturbanceProfile::Kind::Chirp ? Kind::kChirp
                                                                 : Kind::kNoise;
-    d.amplitude = to_std(p.amplitude);
+    d.amplitude.assign(p.amplitude.data(), p.amplitude.data() + p.amplitude.size());
     d.omega = p.omega;
     d.omega_end = p.omega_end;
     d.phase = p.phase;
@@ -89,7 +88,7 @@ ScheduleItem decode_schedule_item(const msg::Disturbance& d, int dof) {
                : d.kind == Kind::kStep  ? plant::DisturbanceProfile::Kind::Step
                : d.kind == Kind::kChirp ? plant::DisturbanceProfile::Kind::Chirp
                                         : plant::DisturbanceProfile::Kind::Noise;
-      p.amplitude = to_eigen(d.amplitude);
+      p.amplitude = Eigen::Map<const Eigen::VectorXd>(d.amplitude.data(), static_cast<Eigen::Index>(d.amplitude.size()));
       p.omega = d.omega;
       p.omega_end = d.omega_end;
       p.phase = d.phase;
@@ -121,4 +120,4 @@ ScheduleItem decode_schedule_item(const msg::Disturbance& d, int dof) {
   throw std::invalid_argument("Disturbance '" + d.id + "'.kind: unknown value");
 }
 
-}  // namespace adaptarm::nodes
+}  // namespace adaptarm::stack
