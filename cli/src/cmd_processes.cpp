@@ -73,9 +73,7 @@ int run_node(const StackOptions& options, bool bulk_receiver, Make make, Finish 
     auto participant = options.participant(bulk_receiver);
     nodes::StackSettings stack = options.stack();
     if (participant->secure() && attempt < kParticipantRecreations) stack.rediscover_after_s = options.rediscover_after;
-    if (stack.start_timeout_s > 0) {
-      stack.start_timeout_s = std::max(1.0, stack.start_timeout_s - std::chrono::duration<double>(Clock::now() - started).count());
-    }
+    stack.start_spent_s = std::chrono::duration<double>(Clock::now() - started).count();
     if (attempt > 0) spdlog::info("new participant {} (attempt {})", participant->guid(), attempt + 1);
     auto node = make(stack, *participant);
     const int rc = node->run(nodes::ShutdownFlag::flag());

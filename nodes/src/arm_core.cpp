@@ -144,7 +144,7 @@ void ArmCore::handle_param(const msg::ParamRequest& r) {
 
 ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
   const auto started = Clock::now();
-  const auto timeout = std::chrono::duration<double>(cfg_.stack.start_timeout_s);
+  const auto timeout = std::chrono::duration<double>(cfg_.stack.start_timeout_s - cfg_.stack.start_spent_s);
   auto last_log = started;
   while (!stop) {
     handle_inputs();

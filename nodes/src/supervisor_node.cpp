@@ -118,7 +118,7 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
     const std::string missing =
         readers_missing(transport::topics::kEvent, s.events.matched_count(), s.cfg.expect_event_readers, s.cfg.stack);
     if (s.cfg.stack.start_timeout_s > 0 &&
-        Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.start_timeout_s)) {
+        Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.start_timeout_s - s.cfg.stack.start_spent_s)) {
       s.log->error("the stack did not assemble within {} s (--start-timeout): {}", s.cfg.stack.start_timeout_s, missing);
       return kStartTimeoutExitCode;
     }

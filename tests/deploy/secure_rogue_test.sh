@@ -119,7 +119,9 @@ for out in "$WORK"/*.out; do echo "[$(basename "$out" .out)] $(tail -n 3 "$out" 
 summary=$("$scan" "$recording" "$rogue_torque" || true)
 echo "$summary"
 hits=$(sed -n 's/.*suspect_hits=\([0-9]*\).*/\1/p' <<<"$summary")
-states=$(sed -n 's/.*states=\([0-9]*\) .*/\1/p' <<<"$summary")
+states=$(sed -n 's/.*scan: states=\([0-9]*\) .*/\1/p' <<<"$summary")
+steps=$(sed -n 's/.*distinct_seqs=\([0-9]*\).*/\1/p' <<<"$summary")
+last_seq=$(sed -n 's/.*last_seq=\([0-9]*\).*/\1/p' <<<"$summary")
 
 if [[ $pairing == insecure ]]; then
   (( ${hits:-0} > 0 )) || { echo "FAIL: without security the rogue's torque was never applied: the secure tests prove nothing"; exit 1; }
@@ -130,15 +132,15 @@ fi
 failed=0
 (( launch_rc == 0 )) || { echo "FAIL: the secure stack did not complete (launch exit $launch_rc)"; failed=1; }
 [[ -n $hits && $hits -eq 0 ]] || { echo "FAIL: the plant applied the rogue's torque in ${hits:-?} states"; failed=1; }
-# The paper's run: 10 s at 1 ms, states 0..10000, every one recorded.
+# The paper's run: 10 s at 1 ms, states 0..10000, every one recorded (re-sent copies aside).
 readonly run_states=10001
-if (( ${states:-0} != run_states )); then
+if (( ${steps:-0} != run_states || ${last_seq:-0} != run_states - 1 )); then
   # Tell a loop that stopped from a recorder that lost states.
   plant_end=$(sed -n 's/.*\[plant\] \[info\] stopped at step \([0-9]*\).*/\1/p' "$WORK/launch.log" | tail -1)
   if (( ${plant_end:-0} >= run_states - 1 )); then
-    echo "FAIL: the recording holds ${states:-?} of the run's $run_states states although the loop completed (plant stopped at step $plant_end)"
+    echo "FAIL: the recording holds ${steps:-?} of the run's $run_states states (last seq ${last_seq:-?}) although the loop completed (plant stopped at step $plant_end)"
   else
-    echo "FAIL: the recording holds ${states:-?} of $run_states states: the loop did not complete (plant stopped at step ${plant_end:-?})"
+    echo "FAIL: the recording holds ${steps:-?} of $run_states states: the loop did not complete (plant stopped at step ${plant_end:-?})"
   fi
   failed=1
 fi
@@ -146,5 +148,5 @@ for name in unauthenticated forged; do
   grep -q 'readers_matched=0 ' "$WORK/$name.out" || { echo "FAIL: a reader matched the $name rogue's writer"; failed=1; }
 done
 grep -q 'writer=refused' "$WORK/unpermitted.out" || { echo "FAIL: the unpermitted rogue could create a joint_command writer"; failed=1; }
-(( failed == 0 )) && echo "secure $pairing: the plant applied only the controller's torque ($states states recorded)"
+(( failed == 0 )) && echo "secure $pairing: the plant applied only the controller's torque (all $steps states recorded, $states with re-sent copies; stack ran in $((SECONDS - started)) s, $recreations participants recreated)"
 exit $failed

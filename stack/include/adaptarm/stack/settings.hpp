@@ -22,6 +22,8 @@ struct StackSettings {
   Roster roster;
   /// How long a process waits for its peers before it fails naming who is missing (0: forever).
   double start_timeout_s = static_cast<double>(kDefaultStartTimeout.count());
+  /// What earlier attempts of this process (participants recreated) already spent of it [s].
+  double start_spent_s = 0;
   /// A secure participant whose peers have not all matched after this long gives up on its
   /// handshakes: the node returns kRecreateParticipant and the process starts over on a new
   /// participant (new GUID, fresh handshakes). 0: never (set by the process main per attempt).
