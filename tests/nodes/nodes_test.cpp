@@ -5,8 +5,13 @@
 
 #include <map>
 
+#include <algorithm>
 #include <future>
+#include <sstream>
 #include <thread>
+
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
@@ -365,6 +370,61 @@ TEST(Nodes, DroppedCommandsFaultTripsTheDeadlineSafeModeAndRecovers) {
 
 // A delay fault applies, in its window, the command that answered the state `lag` steps earlier
 // (a transport delay), and the on-time command again after it.
+// A realtime plant that falls silent now and then (jitter on a loaded host) while the run goes
+// on: the controller logs the first silence, summarises later ones at most every 5 s, and counts
+// them all in its closing line, instead of one warning per silence.
+TEST(Nodes, ARepeatedlySilentPlantIsLoggedOnceThenSummarised) {
+  std::ostringstream log_text;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text);
+  spdlog::default_logger()->sinks().push_back(sink);  // the node's logger is a clone: it shares them
+  const auto run = paper("paper_nominal", 1.0);
+  StackSettings stack;
+  stack.mode = transport::ClockMode::kRealtime;  // joint_state deadline: 2 periods
+  auto controller_p = memory(95), test_p = memory(95);
+  ControllerNodeConfig cc{run.robot, run.controller, run.scenario.trajectory, stack, "controller"};
+  auto controller = std::make_unique<ControllerNode>(cc, *controller_p);
+  auto states = test_p->create_publisher<msg::JointState>(stack_qos(transport::topics::kJointState, stack));
+  auto commands = test_p->create_subscriber<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack));
+  std::atomic<bool> stop{false};
+  const auto started = std::chrono::steady_clock::now();
+  std::thread node([&] { controller->run(stop); });
+  constexpr int kSilences = 20;
+  int answered = 0;
+  for (std::uint64_t seq = 0; seq <= kSilences; ++seq) {
+    msg::JointState s;
+    s.seq = seq;
+    s.q = {0.1, -0.1};
+    s.qd = {0.0, 0.0};
+    s.tau = {0.0, 0.0};
+    // Re-sent until answered: the controller answers only once its loop runs.
+    bool got = false;
+    for (int tries = 0; tries < 200 && !got; ++tries) {
+      ASSERT_TRUE(states->publish(s));
+      got = commands->wait_for_data(10ms) && commands->take_latest().has_value();
+    }
+    answered += got ? 1 : 0;
+    std::this_thread::sleep_for(40ms);  // silent for 20 deadlines, past the node's 20 ms poll
+  }
+  stop = true;
+  node.join();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  auto& sinks = spdlog::default_logger()->sinks();
+  sinks.erase(std::remove(sinks.begin(), sinks.end(), sink), sinks.end());
+  const std::string text = log_text.str();
+  std::size_t warnings = 0;
+  for (std::size_t at = text.find("joint_state deadline missed"); at != std::string::npos;
+       at = text.find("joint_state deadline missed", at + 1)) {
+    ++warnings;
+  }
+  EXPECT_EQ(answered, kSilences + 1);
+  EXPECT_GE(warnings, 1u) << text;
+  EXPECT_LE(warnings, 1u + static_cast<std::size_t>(elapsed / 5.0)) << text;
+  const auto closing = text.find(" plant silences (");
+  ASSERT_NE(closing, std::string::npos) << text;
+  const auto number_at = text.rfind(", ", closing) + 2;
+  EXPECT_GE(std::stoi(text.substr(number_at, closing - number_at)), kSilences / 2) << text;
+}
+
 TEST(Nodes, DelayCommandsFaultAppliesTheCommandOfLagStepsBefore) {
   auto run = paper("paper_nominal", 0.4);
   run.scenario.faults.push_back({config::FaultEvent::Kind::DelayCommands, 0.2, 0.05, 0.01});
