@@ -39,7 +39,9 @@ foreach(pairing fastdds cyclonedds)
   add_test(NAME deploy_secure_rogue_${pairing}
            COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
                    $<TARGET_FILE:rogue_publisher> $<TARGET_FILE:recorded_torque_scan> ${pairing} ${secure_domain})
-  set_tests_properties(deploy_secure_rogue_${pairing} PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
+  # 10 000 secure lockstep steps take ~5 s on an idle 2-core VM and ~90 s when it is shared with
+  # several builds: the bound is for a hang, not a speed.
+  set_tests_properties(deploy_secure_rogue_${pairing} PROPERTIES TIMEOUT 300 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
   math(EXPR secure_domain "${secure_domain} + 1")
 endforeach()
 # A secure process whose peers never all match recreates its participant, at most 3 times (domain 156).

@@ -103,7 +103,7 @@ run_stack() {  # DOMAIN
     start_rogue "$1" forged --vendor-config "$ids/rogue_forged/$rogue_dds.xml"
   fi
   launch_rc=0
-  timeout --signal=INT --kill-after=10 100 "$adaptarm" launch "$WORK/stack.yaml" > "$WORK/launch.log" 2>&1 || launch_rc=$?
+  timeout --signal=INT --kill-after=10 240 "$adaptarm" launch "$WORK/stack.yaml" > "$WORK/launch.log" 2>&1 || launch_rc=$?
   cat "$WORK/launch.log"
   for pid in "${BG[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
   for pid in "${BG[@]}"; do wait "$pid" || true; done
