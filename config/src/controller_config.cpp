@@ -70,6 +70,8 @@ void read_rbf_structured(MapReader r, controller::RbfStructuredConfig& c) {
   c.mass_bound_margin = r.number_or("mass_bound_margin", c.mass_bound_margin, Bound::Positive);
   if (c.mass_bound_margin < 1) r.fail_value("mass_bound_margin", "expected >= 1", std::to_string(c.mass_bound_margin));
   c.weight_bound_margin = r.number_or("weight_bound_margin", c.weight_bound_margin, Bound::NonNegative);
+  c.coulomb_width = r.number_or("coulomb_width", c.coulomb_width, Bound::NonNegative);
+  c.symmetric_mass = r.boolean_or("symmetric_mass", c.symmetric_mass);
   r.finish();
 }
 

@@ -135,6 +135,13 @@ TuneGrid load_tune_grid(const std::string& path) {
       c.initial_qd = init->numbers_or("qd", {});
       init->finish();
     }
+    if (auto friction = h.optional_map("friction")) {  // the same on every joint
+      plant::JointFriction f;
+      f.coulomb = friction->number_or("coulomb", 0, Bound::NonNegative);
+      f.viscous = friction->number_or("viscous", 0, Bound::NonNegative);
+      friction->finish();
+      c.friction.push_back(f);
+    }
     const std::string source = !c.run_file.empty() ? c.run_file : c.scenario_file;
     std::string fallback = "held_out_" + std::to_string(++index);
     if (!source.empty()) {
@@ -143,8 +150,8 @@ TuneGrid load_tune_grid(const std::string& path) {
       if (const auto dot = fallback.rfind('.'); dot != std::string::npos) fallback.erase(dot);
     }
     c.name = h.string_or("name", fallback);
-    if (source.empty() && c.initial_q.empty() && c.initial_qd.empty()) {
-      h.fail("", "a held-out case needs a run, a scenario or an initial state");
+    if (source.empty() && c.initial_q.empty() && c.initial_qd.empty() && c.friction.empty()) {
+      h.fail("", "a held-out case needs a run, a scenario, an initial state or a friction");
     }
     if (!names.insert(c.name).second) h.fail_value("name", "two held-out cases have the same name", c.name);
     h.finish();
@@ -179,11 +186,12 @@ std::vector<TuneCase> tune_cases(const TuneGrid& grid, const std::string& run_fi
     if (const auto dot = name.rfind('.'); dot != std::string::npos) name.erase(dot);
     return name;
   };
-  std::vector<TuneCase> cases{{stem(run_file), run_file, "", {}, {}}};
+  std::vector<TuneCase> cases{{stem(run_file), run_file, "", {}, {}, {}}};
   for (const auto& h : grid.held_out) {
-    cases.push_back({h.name, h.run_file.empty() ? run_file : h.run_file, h.scenario_file, h.initial_q, h.initial_qd});
+    cases.push_back({h.name, h.run_file.empty() ? run_file : h.run_file, h.scenario_file, h.initial_q, h.initial_qd,
+                     h.friction});
   }
-  for (const auto& f : extra_runs) cases.push_back({stem(f), f, "", {}, {}});
+  for (const auto& f : extra_runs) cases.push_back({stem(f), f, "", {}, {}, {}});
   std::set<std::string> names;
   for (const auto& c : cases) {
     if (!names.insert(c.name).second) {
@@ -203,6 +211,11 @@ RunConfig load_tune_run(const TuneCase& c, const std::string& point_controller_f
     if (!c.initial_q.empty()) s.initial_q = c.initial_q;
     if (!c.initial_qd.empty()) s.initial_qd = c.initial_qd;
     run.scenario = bind_scenario(s, run.robot.dof);
+  }
+  if (!c.friction.empty()) {  // the arm's friction replaced: the controller's arm figures follow it
+    run.robot.friction.assign(static_cast<std::size_t>(run.robot.dof), c.friction.front());
+    run.controller.arm = {};
+    run.controller = controller_for_robot(run.controller, run.robot, run.control_period);
   }
   return run;
 }

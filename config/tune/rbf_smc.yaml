@@ -10,6 +10,11 @@ same_as:
   rbf_smc.gain_coriolis: rbf_smc.gain_mass
   rbf_smc.gain_gravity: rbf_smc.gain_mass
   rbf_smc.gain_friction: rbf_smc.gain_mass
+# The tuning run's arm at the held-out campaign's two friction levels (docs/control-law.md,
+# "Friction that learns"): the same Coulomb + viscous on every joint, low and uniform.
+held_out:
+  - { name: low_friction, friction: { coulomb: 0.02, viscous: 0.01 } }
+  - { name: uniform_friction, friction: { coulomb: 0.25, viscous: 0.3 } }
 # No winner next to its divergence point: the next larger Φ must complete every case too (and
 # held-out cases given with --held-out stay within 0.05 rad).
 robustness:

@@ -75,7 +75,8 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   const int n = dof;
   const CentreLayout* layouts[4] = {&config.mass, &config.coriolis, &config.gravity, &config.friction};
   const int inputs[4] = {n, 2 * n, n, n};
-  const int outputs[4] = {n * n, n * n, n, n};
+  const int mass_outputs = config.symmetric_mass ? mass_columns(n) : n * n;
+  const int outputs[4] = {mass_outputs, n * n, n, n};
   const double gains[4] = {config.gain_mass, config.gain_coriolis, config.gain_gravity, config.gain_friction};
   detail::require_non_negative("rbf_structured.leakage", config.leakage);
   detail::require_finite("rbf_structured.initial_weight", config.initial_weight);
@@ -85,6 +86,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   detail::require_non_negative("rbf_structured.centre_margin", config.centre_margin);
   detail::require_non_negative("rbf_structured.normalisation", config.normalisation);
   detail::require_non_negative("rbf_structured.weight_bound_margin", config.weight_bound_margin);
+  detail::require_non_negative("rbf_structured.coulomb_width", config.coulomb_width);
   if (!(config.mass_bound_margin >= 1 && std::isfinite(config.mass_bound_margin)))
     detail::fail("rbf_structured.mass_bound_margin", config.mass_bound_margin, "must be finite and >= 1");
   if (arm.known() && arm.dof() != n) detail::fail("arm.dof", arm.dof(), "must equal dof " + std::to_string(n));
@@ -109,17 +111,45 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
     d_centres_[p] = Eigen::MatrixXd::Zero(inputs[p], m);
   }
 
-  // What the arm tells: input ranges, per-row adaptation gains, weight balls, the M̂ band.
+  mass_row_.resize(mass_outputs);
+  mass_col_.resize(mass_outputs);
+  for (int k = 0; k < n; ++k)
+    for (int l = config.symmetric_mass ? k : 0; l < n; ++l) {
+      const int c = config.symmetric_mass ? mass_column(n, k, l) : k * n + l;
+      mass_row_[c] = k;
+      mass_col_[c] = l;
+    }
+  // The Coulomb feature: one weight per joint on tanh(q̇_k/ε_k), the joint's own velocity.
   const bool known = arm.known();
+  coulomb_ = config.coulomb_width > 0;
+  if (coulomb_) {
+    add_weight_set("coulomb", 1, n, config.initial_weight, config.gain_friction);
+    const Eigen::VectorXd range = known ? arm.velocity_range : Eigen::VectorXd::Ones(n);
+    coulomb_inverse_width_ = (config.coulomb_width * range).cwiseInverse();
+    coulomb_basis_ = Eigen::MatrixXd::Zero(1, n);
+  }
+
+  // What the arm tells: input ranges, per-row adaptation gains, weight balls, the M̂ band.
   const bool normalise = known && config.normalise_inputs;
   position_centre_ = normalise ? arm.position_centre : Eigen::VectorXd::Zero(n);
   position_scale_ = normalise ? Eigen::VectorXd(arm.position_range.cwiseInverse()) : Eigen::VectorXd::Ones(n);
   velocity_scale_ = normalise ? Eigen::VectorXd(arm.velocity_range.cwiseInverse()) : Eigen::VectorXd::Ones(n);
   if (known && config.scale_by_inertia) {
-    set_row_gains(kMass, arm.effective_inertia, n);
+    // M̂_kl = M̂_lk drives rows k and l: the lighter joint's μ, so neither row adapts faster
+    // than its own inertia carries (the paper's layout: row k's).
+    WeightSet& mass = weight_sets_[kMass];
+    for (int c = 0; c < mass_outputs; ++c) {
+      const double mu = config.symmetric_mass
+                            ? std::min(arm.effective_inertia[mass_row_[c]], arm.effective_inertia[mass_col_[c]])
+                            : arm.effective_inertia[mass_row_[c]];
+      detail::require_positive("mass.column_gain[" + std::to_string(c) + "]", mu);
+      mass.column_gain[c] = mu;
+      mass.column_gain_inverse[c] = 1 / mu;
+    }
     set_row_gains(kCoriolis, arm.effective_inertia, n);
     set_row_gains(kGravity, arm.effective_inertia, 1);
     set_row_gains(kFriction, arm.effective_inertia, 1);
+    if (coulomb_) set_row_gains(kCoulomb, arm.effective_inertia, 1);
   }
   if (known && config.weight_bound_margin > 0) {
     const double margin = config.weight_bound_margin;
@@ -130,12 +160,17 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
       const double coriolis_row = arm.coriolis_element_max.row(k).maxCoeff();
       const double vector_row = std::max(arm.gravity_max[k], arm.friction_max[k]) + arm.effective_inertia[k];
       for (int l = 0; l < n; ++l) {
-        weight_sets_[kMass].column_bound[k * n + l] = margin * (arm.mass_element_max(k, l) + 0.1 * mass_row);
+        // M̂_kl = M̂_lk (symmetric): the larger of the two rows' radii.
+        const int c = config.symmetric_mass ? mass_column(n, k, l) : k * n + l;
+        double& mass_bound = weight_sets_[kMass].column_bound[c];
+        const double radius = margin * (arm.mass_element_max(k, l) + 0.1 * mass_row);
+        mass_bound = std::isfinite(mass_bound) ? std::max(mass_bound, radius) : radius;
         weight_sets_[kCoriolis].column_bound[k * n + l] =
             margin * (arm.coriolis_element_max(k, l) + 0.1 * coriolis_row + 0.1 * mass_row);
       }
       weight_sets_[kGravity].column_bound[k] = margin * (arm.gravity_max[k] + 0.1 * vector_row);
       weight_sets_[kFriction].column_bound[k] = margin * (arm.friction_max[k] + 0.1 * vector_row);
+      if (coulomb_) weight_sets_[kCoulomb].column_bound[k] = margin * (arm.friction_max[k] + 0.1 * vector_row);
     }
   }
   project_mass_ = known && config.project_mass;
@@ -152,7 +187,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   eigenvectors_ = Eigen::MatrixXd::Identity(n, n);
   edge_vector_ = Eigen::VectorXd::Zero(n);
   edge_work_ = Eigen::VectorXd::Zero(n);
-  correction_step_ = Eigen::VectorXd::Zero(n * n);
+  correction_step_ = Eigen::VectorXd::Zero(mass_outputs);
   mass_hat_ = Eigen::MatrixXd::Zero(n, n);
   coriolis_hat_ = Eigen::MatrixXd::Zero(n, n);
   gravity_hat_ = Eigen::VectorXd::Zero(n);
@@ -325,8 +360,8 @@ void RbfStructured::correct_mass_weights() {
   const double h2 = basis_norm2_[kMass];
   mass_correction_pending_ = h2 > 1e-12;
   if (mass_correction_pending_)
-    for (int k = 0; k < n; ++k)
-      for (int l = 0; l < n; ++l) correction_step_[k * n + l] = (mass_projected_(k, l) - mass_hat_(k, l)) / h2;
+    for (int c = 0; c < static_cast<int>(mass_row_.size()); ++c)
+      correction_step_[c] = (mass_projected_(mass_row_[c], mass_col_[c]) - mass_hat_(mass_row_[c], mass_col_[c])) / h2;
   mass_hat_ = mass_projected_;
 }
 
@@ -346,15 +381,25 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   }
   for (int p = 0; p < 4; ++p) basis_norm2_[p] = basis_[p].squaredNorm();
 
-  // Element (k, l) of M̂ and Ĉ is column k n + l of its weight set.
+  // Element (k, l) of Ĉ is column k n + l of its weight set, M̂_kl = M̂_lk column mass_column(k, l).
   compute_elements();
-  for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) mass_hat_(k, l) = elements_[kMass][k * n + l];
+  if (config_.symmetric_mass)
+    for (int c = 0; c < mass_columns(n); ++c)
+      mass_hat_(mass_row_[c], mass_col_[c]) = mass_hat_(mass_col_[c], mass_row_[c]) = elements_[kMass][c];
+  else
+    for (int c = 0; c < n * n; ++c) mass_hat_(mass_row_[c], mass_col_[c]) = elements_[kMass][c];
   if (project_mass_) project_mass_estimate();
   for (int k = 0; k < n; ++k)
     for (int l = 0; l < n; ++l) coriolis_hat_(k, l) = elements_[kCoriolis][k * n + l];
   gravity_hat_ = elements_[kGravity];
   friction_hat_ = elements_[kFriction];
+  if (coulomb_) {
+    const Eigen::MatrixXd& w = weight_sets_[kCoulomb].weights;
+    for (int k = 0; k < n; ++k) {
+      coulomb_basis_(0, k) = std::tanh(signals.qd[k] * coulomb_inverse_width_[k]);
+      friction_hat_[k] += w(0, k) * coulomb_basis_(0, k);
+    }
+  }
   elements_fresh_ = true;
 
   f_hat = gravity_hat_ + friction_hat_;
@@ -366,12 +411,15 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
 void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   const int n = dof();
   const Eigen::VectorXd& s = signals.s_adapt;
-  // ∂(sᵀ f̂)/∂(column k n + l): s_k q̈_r,l for M̂, s_k q̇_r,l for Ĉ, s_k for Ĝ and F̂.
+  // ∂(sᵀ f̂)/∂(column): s_k q̈_r,l + s_l q̈_r,k for M̂_kl = M̂_lk (s_k q̈_r,k on the diagonal),
+  // s_k q̇_r,l for Ĉ_kl, s_k for Ĝ_k and F̂_k.
+  for (int c = 0; c < static_cast<int>(mass_row_.size()); ++c) {
+    const int k = mass_row_[c], l = mass_col_[c];
+    output_grad_[kMass][c] = k == l || !config_.symmetric_mass ? s[k] * signals.qdd_r[l]
+                                                               : s[k] * signals.qdd_r[l] + s[l] * signals.qdd_r[k];
+  }
   for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) {
-      output_grad_[kMass][k * n + l] = s[k] * signals.qdd_r[l];
-      output_grad_[kCoriolis][k * n + l] = s[k] * signals.qd_r[l];
-    }
+    for (int l = 0; l < n; ++l) output_grad_[kCoriolis][k * n + l] = s[k] * signals.qd_r[l];
   output_grad_[kGravity] = s;
   output_grad_[kFriction] = s;
 
@@ -407,6 +455,10 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
                                 box_high_[p]);
   }
   mass_correction_pending_ = false;
+  if (coulomb_) {  // F̂'s gain (a live parameter), without the normalisation: |tanh| ≤ 1 bounds the rate
+    weight_sets_[kCoulomb].gain = weight_sets_[kFriction].gain;
+    integrate_joint_weights(kCoulomb, coulomb_basis_, s, config_.leakage * s_norm, dt);
+  }
 }
 
 void RbfStructured::compute_elements() {

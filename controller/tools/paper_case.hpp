@@ -50,6 +50,8 @@ inline void use_paper_settings(ControllerConfig& config) {
   rbf.normalisation = 0;
   rbf.project_mass = false;
   rbf.weight_bound_margin = 0;
+  rbf.coulomb_width = 0;  // the paper's smooth F̂
+  rbf.symmetric_mass = false;  // and its n² M̂ columns
   config.rbf_global.scale_by_inertia = config.fuzzy.scale_by_inertia = config.wavelet.scale_by_inertia = false;
 }
 

@@ -8,7 +8,8 @@ add_executable(test_controller
   test_parameters.cpp
   test_weight_kernels.cpp
   weight_kernels_avx2.cpp
-  weight_kernels_baseline.cpp)
+  weight_kernels_baseline.cpp
+  test_friction.cpp)
 # controller/src: the private weight kernels, tested against their documented definitions, each
 # ISA clone compiled on its own (weight_kernels_*.cpp) with the library's options for that file.
 get_source_file_property(weight_kernel_options ${PROJECT_SOURCE_DIR}/controller/src/weight_kernels.cpp

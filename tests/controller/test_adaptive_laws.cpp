@@ -168,7 +168,8 @@ Eigen::MatrixXd cold_projection(const RbfStructured& estimator, const ArmScales&
   const Eigen::VectorXd raw = estimator.weight_set(RbfStructured::kMass).weights.transpose() * h;
   Eigen::MatrixXd expected(n, n);
   for (Eigen::Index r = 0; r < n; ++r)
-    for (Eigen::Index c = 0; c < n; ++c) expected(r, c) = 0.5 * (raw[r * n + c] + raw[c * n + r]) * scale[r] * scale[c];
+    for (Eigen::Index c = 0; c < n; ++c)
+      expected(r, c) = raw[RbfStructured::mass_column(static_cast<int>(n), static_cast<int>(r), static_cast<int>(c))] * scale[r] * scale[c];
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> cold(expected);
   expected = cold.eigenvectors() *
              cold.eigenvalues().cwiseMax(estimator.mass_band_low()).cwiseMin(estimator.mass_band_high()).asDiagonal() *
@@ -238,8 +239,8 @@ TEST_P(AdversarialProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSign
 
 INSTANTIATE_TEST_SUITE_P(Joints, AdversarialProjection, ::testing::Values(2, 3));
 
-// M̂ held on the band's lower edge: from mid-band, s = −q̈_r/4 with a slowly turning q̈_r pushes
-// M̂ down along q̈_r step after step, so the projection clamps nearly the same direction again
+// M̂ held on the band's lower edge: from mid-band, s = −q̈_r/4 with q̈_r along one joint pushes
+// M̂ down step after step, so the projection clamps nearly the same direction again
 // and again — the case the Rayleigh-quotient shortcut serves instead of the eigen-solve. Every
 // step's M̂ must equal the cold eigen-solve's projection, and the shortcut must have served most
 // steps (one never taken, or taken wrongly, fails).
@@ -250,21 +251,30 @@ TEST(StructuredProjection, SingleEdgeShortcutEqualsTheEigenSolve) {
   config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 0.1;
   config.leakage = 0;
   config.normalisation = 0;
-  config.scale_by_inertia = false;  // the same rate on every row: sym(ΔM̂) = −c q̈_r q̈_rᵀ pushes down only
+  // The same rate on every row. With s = −q̈_r/4 the symmetric law's step is ΔM̂ = −c(2 q̈_r q̈_rᵀ −
+  // diag(q̈_r²)), indefinite for a general q̈_r; along one joint j it is −c q̈_j² e_j e_jᵀ, a push
+  // down only. M̂ coupled (tridiagonal) and h_M(q) moving, so the clamped direction is not e_j and
+  // turns from step to step.
+  config.scale_by_inertia = false;
   RbfStructured estimator(n, config, arm);
   FrameSignals signals(n);
   signals.q = Eigen::VectorXd::LinSpaced(n, -0.6, 0.6);  // constant: one basis h_M
   Eigen::VectorXd h;
   estimator.layer(RbfStructured::kMass).evaluate(signals.q.cwiseQuotient(arm.position_range), h);
-  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), n * n);
+  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), RbfStructured::mass_columns(n));
   const double middle = 0.5 * (estimator.mass_band_low() + estimator.mass_band_high());
-  for (int k = 0; k < n; ++k) mass_weights.col(k * n + k) = h * (middle * arm.lightest_inertia[k] / h.squaredNorm());
+  for (int k = 0; k < n; ++k) {
+    mass_weights.col(RbfStructured::mass_column(n, k, k)) = h * (middle * arm.lightest_inertia[k] / h.squaredNorm());
+    if (k + 1 < n)
+      mass_weights.col(RbfStructured::mass_column(n, k, k + 1)) =
+          h * (0.3 * middle * std::sqrt(arm.lightest_inertia[k] * arm.lightest_inertia[k + 1]) / h.squaredNorm());
+  }
   estimator.set_weights(RbfStructured::kMass, mass_weights);
   Eigen::VectorXd f_hat(n);
   for (int k = 0; k < 3000; ++k) {
     for (int i = 0; i < n; ++i) {
       signals.q[i] = 0.2 * i - 0.6 + 0.1 * std::sin(1e-3 * k + i);
-      signals.qdd_r[i] = (10 + 5 * std::sin(3e-3 * k)) * (1 + 0.3 * std::sin(0.9 * i));
+      signals.qdd_r[i] = i == 3 ? 10 + 5 * std::sin(3e-3 * k) : 0.0;
       signals.s[i] = -0.25 * signals.qdd_r[i];
     }
     signals.s_adapt = signals.s;
@@ -292,9 +302,9 @@ TEST(StructuredProjection, WeightCorrectionComesWithTheAdaptationStep) {
   signals.q << 0.3, -0.2, 0.5;
   Eigen::VectorXd h;
   estimator.layer(RbfStructured::kMass).evaluate(signals.q.cwiseQuotient(arm.position_range), h);
-  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), n * n);
+  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), RbfStructured::mass_columns(n));
   for (int k = 0; k < n; ++k)  // M̂ = 3·high·D: every eigenvalue above the band
-    mass_weights.col(k * n + k) = h * (3 * estimator.mass_band_high() * arm.lightest_inertia[k] / h.squaredNorm());
+    mass_weights.col(RbfStructured::mass_column(n, k, k)) = h * (3 * estimator.mass_band_high() * arm.lightest_inertia[k] / h.squaredNorm());
   estimator.set_weights(RbfStructured::kMass, mass_weights);
   Eigen::VectorXd f_hat(n);
   for (int k = 0; k < 3; ++k) estimator.estimate(signals, f_hat);
@@ -308,7 +318,8 @@ TEST(StructuredProjection, WeightCorrectionComesWithTheAdaptationStep) {
   estimator.adapt(signals, 1e-3);
   const Eigen::VectorXd raw = estimator.weight_set(RbfStructured::kMass).weights.transpose() * h;
   for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) EXPECT_NEAR(raw[k * n + l], projected(k, l), 1e-12 * projected.norm()) << k << l;
+    for (int l = 0; l < n; ++l)
+      EXPECT_NEAR(raw[RbfStructured::mass_column(n, k, l)], projected(k, l), 1e-12 * projected.norm()) << k << l;
 }
 
 // The column norms the laws keep incrementally (ball test, telemetry ‖Ŵ‖ and V) follow the
@@ -355,6 +366,13 @@ TEST(StructuredScaling, RowGainsFollowTheJointInertia) {
   RbfStructured estimator(n, config, arm);
   for (int p = 0; p < estimator.weight_set_count(); ++p) {
     const WeightSet& set = estimator.weight_set(p);
+    if (p == RbfStructured::kMass) {  // M̂_kl = M̂_lk drives rows k and l: the lighter joint's
+      for (int k = 0; k < n; ++k)
+        for (int l = k; l < n; ++l)
+          EXPECT_DOUBLE_EQ(set.column_gain[RbfStructured::mass_column(n, k, l)],
+                           std::min(arm.effective_inertia[k], arm.effective_inertia[l])) << k << l;
+      continue;
+    }
     const int per_row = static_cast<int>(set.weights.cols()) / n;
     for (Eigen::Index col = 0; col < set.weights.cols(); ++col)
       EXPECT_DOUBLE_EQ(set.column_gain[col], arm.effective_inertia[col / per_row]) << set.name << col;

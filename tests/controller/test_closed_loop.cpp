@@ -113,9 +113,9 @@ TEST_P(LyapunovDecrease, VIsNonIncreasingWhenFIsRepresentable) {
   auto estimator = std::make_unique<RbfStructured>(n, config);
 
   Eigen::MatrixXd mass = Eigen::MatrixXd::Identity(n, n) * 2.0 + Eigen::MatrixXd::Constant(n, n, 0.3);
-  Eigen::MatrixXd mass_weights(1, n * n), gravity_weights(5, n);
+  Eigen::MatrixXd mass_weights(1, RbfStructured::mass_columns(n)), gravity_weights(5, n);
   for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) mass_weights(0, k * n + l) = mass(k, l);
+    for (int l = k; l < n; ++l) mass_weights(0, RbfStructured::mass_column(n, k, l)) = mass(k, l);
   for (int j = 0; j < 5; ++j)
     for (int i = 0; i < n; ++i) gravity_weights(j, i) = 8.0 * std::sin(1.0 + j + 2.0 * i);
   estimator->set_reference_weights(RbfStructured::kMass, mass_weights);

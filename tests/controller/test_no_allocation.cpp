@@ -83,9 +83,9 @@ TEST(NoAllocation, MassProjectionOnTheBandEdge) {
   signals.q = Eigen::VectorXd::LinSpaced(n, -0.6, 0.6);
   Eigen::VectorXd h;
   estimator.layer(RbfStructured::kMass).evaluate(signals.q, h);
-  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), n * n);
+  Eigen::MatrixXd mass_weights = Eigen::MatrixXd::Zero(h.size(), RbfStructured::mass_columns(n));
   const double middle = 0.5 * (estimator.mass_band_low() + estimator.mass_band_high());
-  for (int k = 0; k < n; ++k) mass_weights.col(k * n + k) = h * (middle * arm.lightest_inertia[k] / h.squaredNorm());
+  for (int k = 0; k < n; ++k) mass_weights.col(RbfStructured::mass_column(n, k, k)) = h * (middle * arm.lightest_inertia[k] / h.squaredNorm());
   estimator.set_weights(RbfStructured::kMass, mass_weights);
   Eigen::VectorXd f_hat(n);
   {

@@ -72,7 +72,7 @@ TEST(TuneGrid, BadFilesNameTheKeyAndTheValue) {
             std::string::npos);
   EXPECT_NE(err("params:\n  frame.K: [1]\nextra: 1\n").find("key 'extra': unknown key"), std::string::npos);
   EXPECT_NE(err("params: {}\n").find("expected at least one key"), std::string::npos);
-  EXPECT_NE(err("params:\n  frame.K: [1]\nheld_out:\n  - { name: x }\n").find("needs a run, a scenario or an initial state"),
+  EXPECT_NE(err("params:\n  frame.K: [1]\nheld_out:\n  - { name: x }\n").find("needs a run, a scenario, an initial state or a friction"),
             std::string::npos);
 }
 
@@ -97,6 +97,29 @@ TEST(TuneGrid, PointsBecomeControllerFilesTheStrictLoaderChecks) {
     EXPECT_NE(std::string(e.what()).find("rbf_smc.leakage"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos) << e.what();
   }
+}
+
+// A held-out friction level replaces every joint's friction of the tuning run's arm, and the
+// controller's arm figures (friction bound of the weight balls) follow it.
+TEST(TuneGrid, AFrictionCaseReplacesEveryJointsFriction) {
+  const std::string dir = temp_dir();
+  const auto grid = config::load_tune_grid(write(dir, "g.yaml", "params:\n  rbf_smc.gain_mass: [100]\nheld_out:\n"
+                                                 "  - { name: uniform_friction, friction: { coulomb: 0.25, viscous: 0.3 } }\n"));
+  const std::string run_file = kDir + "/runs/seven_dof_nominal.yaml";
+  const auto cases = config::tune_cases(grid, run_file, {});
+  ASSERT_EQ(cases.size(), 2u);
+  EXPECT_EQ(cases[1].name, "uniform_friction");
+  const std::string point =
+      write(dir, "p.yaml", config::controller_yaml_with(kDir + "/controllers/rbf_smc.yaml", config::grid_point(grid, 0)));
+  const config::RunConfig tuning = config::load_tune_run(cases[0], point);
+  const config::RunConfig friction = config::load_tune_run(cases[1], point);
+  ASSERT_EQ(friction.robot.friction.size(), 7u);
+  for (const auto& f : friction.robot.friction) {
+    EXPECT_EQ(f.coulomb, 0.25);
+    EXPECT_EQ(f.viscous, 0.3);
+  }
+  EXPECT_LT(tuning.robot.friction.back().coulomb, 0.25);  // seven_dof.yaml's wrist: 0.01 N·m
+  EXPECT_NEAR(friction.controller.arm.friction_max[6], 0.25 + 0.3 * friction.controller.arm.velocity_range[6], 1e-12);
 }
 
 // Every shipped grid is valid for the shipped controller file of its type: every value of every

@@ -11,6 +11,7 @@
 //     - { run: ../runs/paper_payload.yaml }                # another run file (its arm, scenario, timing)
 //     - { scenario: ../scenarios/paper_heldout.yaml }      # another scenario on the tuning run's arm
 //     - { name: start_off, initial: { q: [0.3, -0.2] } }   # the tuning scenario from another start state
+//     - { name: uniform_friction, friction: { coulomb: 0.25, viscous: 0.3 } }  # every joint's friction replaced
 //   robustness:                    # optional: the pass a point must survive to be the winner
 //     held_out_limit: 0.05         # a held-out case passes when it completes with worst RMS e ≤ this [rad]
 //     margin: [rbf_smc.gain_mass]  # ... and the next larger value of each of these params passes too
@@ -42,6 +43,7 @@ struct HeldOutCase {
   std::string name;
   std::string run_file, scenario_file;
   std::vector<double> initial_q, initial_qd;
+  std::vector<plant::JointFriction> friction;  ///< empty: the robot's; else one for every joint
 };
 
 /// The robustness pass (SPEC protocol: no default next to its divergence point). A point passes
@@ -75,6 +77,7 @@ struct TuneCase {
   std::string run_file;
   std::string scenario_file;                  ///< empty: the run's
   std::vector<double> initial_q, initial_qd;  ///< empty: the scenario's
+  std::vector<plant::JointFriction> friction;  ///< empty: the robot's; else one for every joint
 };
 
 /// The cases of tuning `run_file` on `grid`: the run itself (named after the file), the grid's

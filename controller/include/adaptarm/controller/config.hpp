@@ -59,6 +59,16 @@ struct RbfStructuredConfig {
   /// Every weight column kept at ‖Ŵ[:, c]‖ ≤ W_max,c = weight_bound_margin × the arm's bound of
   /// that element (max |M_kl|, |C_kl|, |G_k|, |F_k| over the sample); 0 = no bound.
   double weight_bound_margin = 4.0;
+  /// M̂ parametrised symmetric, as M is: one weight column per element of the upper triangle,
+  /// n(n + 1)/2 (docs/control-law.md). Off: the paper's n² columns, one per element (its runs).
+  bool symmetric_mass = true;
+  /// The Coulomb feature of F̂ (docs/control-law.md, "Friction that learns"): F̂_k gains
+  /// ŵ_k tanh(q̇_k/ε_k), one weight per joint on its own velocity, ε_k = coulomb_width × the
+  /// joint's velocity range (1 rad/s on an unknown arm): a smooth network cannot represent the
+  /// step F_c sgn(q̇) (its error near q̇ = 0 is F_c), this feature can (error only at |q̇| ≲ 3ε).
+  /// Adapted with gain_friction (× μ_k), not normalised (|tanh| ≤ 1 bounds its rate). 0 = off
+  /// (the paper's F̂).
+  double coulomb_width = 0.005;
   double initial_weight = 0.0;  ///< Ŵ(0), every entry (paper §4.2: zero)
   bool adapt_centres = false;   ///< gradient laws on centres and widths (off: measured no merit)
   double centre_rate = 0.5;     ///< Φ_c ≥ 0

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <utility>
 
 #include "adaptarm/controller/basis.hpp"
 #include "adaptarm/controller/config.hpp"
@@ -15,14 +16,26 @@
 namespace adaptarm::controller {
 
 /// Paper §4.1: f̂ = M̂(q) q̈_r + Ĉ(q, q̇) q̇_r + Ĝ(q) + F̂(q̇), one RBF layer per part and one
-/// weight column per matrix/vector element (M̂_kl = Ŵ_M[:, k n + l]ᵀ h_M, …).
-/// Weight sets 0..3: "mass" (m_M × n²), "coriolis" (m_C × n²), "gravity" (m_G × n),
-/// "friction" (m_F × n). Law (docs/control-law.md): Ŵ̇ = Φ μ_k (h gᵀ − k ‖s_Δ‖ Ŵ)/(1 + γN), e.g.
-/// Ŵ̇_M[:, k n + l] = Φ_M μ_k (h_M s_Δ,k q̈_r,l − k ‖s_Δ‖ Ŵ_M[:, k n + l])/(1 + γN), with the
-/// weight columns kept in balls and the M̂ used in f̂ projected onto an SPD band from the arm.
+/// weight column per matrix/vector element (M̂_kl = M̂_lk = Ŵ_M[:, mass_column(k, l)]ᵀ h_M,
+/// Ĉ_kl = Ŵ_C[:, k n + l]ᵀ h_C, …). M is symmetric: M̂ has one column per element of the upper
+/// triangle, n(n + 1)/2. Weight sets 0..3: "mass" (m_M × n(n+1)/2), "coriolis" (m_C × n²),
+/// "gravity" (m_G × n), "friction" (m_F × n); set 4 "coulomb" (1 × n, with coulomb_width > 0):
+/// F̂_k += ŵ_k tanh(q̇_k/ε_k). Law (docs/control-law.md): Ŵ̇ = Φ μ_c (h gᵀ − k ‖s_Δ‖ Ŵ)/(1 + γN),
+/// e.g. Ŵ̇_M[:, c(k,l)] = Φ_M μ_c (h_M (s_Δ,k q̈_r,l + s_Δ,l q̈_r,k) − k ‖s_Δ‖ Ŵ_M[:, c])/(1 + γN)
+/// (one term on the diagonal), with the weight columns kept in balls and the M̂ used in f̂
+/// projected onto an SPD band from the arm.
 class RbfStructured final : public Estimator {
  public:
   enum Part { kMass = 0, kCoriolis = 1, kGravity = 2, kFriction = 3 };
+  static constexpr int kCoulomb = 4;  ///< weight set of the Coulomb feature (when coulomb_width > 0)
+  /// Column of M̂_kl = M̂_lk in the "mass" set of a symmetric M̂ (the default): the upper
+  /// triangle row by row, c = k n − k(k − 1)/2 + (l − k) for k ≤ l. (symmetric_mass off, the
+  /// paper's layout: c = k n + l.)
+  static int mass_column(int dof, int k, int l) {
+    if (k > l) std::swap(k, l);
+    return k * dof - k * (k - 1) / 2 + (l - k);
+  }
+  static int mass_columns(int dof) { return dof * (dof + 1) / 2; }
   /// Throws std::invalid_argument naming the field ("rbf_structured.<field>") and value. `arm`
   /// (may be unknown) gives the inertia scaling, input ranges and projection bounds.
   RbfStructured(int dof, const RbfStructuredConfig& config, const ArmScales& arm = {});
@@ -96,6 +109,10 @@ class RbfStructured final : public Estimator {
   Eigen::MatrixXd mass_hat_, coriolis_hat_;
   Eigen::VectorXd gravity_hat_, friction_hat_;
   Eigen::VectorXd elements_[4];  // Ŵ_pᵀ h_p of the raw weights (M̂'s before the projection)
+  Eigen::VectorXi mass_row_, mass_col_;  // (k, l) of each M̂ column (k ≤ l when symmetric)
+  bool coulomb_ = false;                 // the Coulomb feature is on (weight set kCoulomb)
+  Eigen::VectorXd coulomb_inverse_width_;  // 1/ε_k
+  Eigen::MatrixXd coulomb_basis_;          // 1 × n: tanh(q̇_k/ε_k) of the last estimate()
   bool elements_fresh_ = false;  // elements_ are of the current weights and basis
   // Part p's basis is basis_[source].segment(node_offset, m_p) while no layer has moved.
   struct SharedBasis { int source = -1, node_offset = 0; };

@@ -1,0 +1,110 @@
+// F̂ learns a Coulomb step (docs/control-law.md, "Friction that learns"): one light joint
+// (0.001 kg·m², a wrist), Coulomb friction only, the shipped RBF-SMC settings resolved for it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adaptarm/controller/controller.hpp"
+#include "adaptarm/controller/estimators.hpp"
+#include "adaptarm/plant/simulator.hpp"
+
+using namespace adaptarm;
+using namespace adaptarm::controller;
+
+namespace {
+
+constexpr double kInertia = 0.001;   // [kg·m²]
+constexpr double kCoulomb = 0.25;    // [N·m]
+constexpr double kVelocityLimit = 2.0;
+
+// One joint of constant inertia, no gravity: f = m q̈_r + F_c sgn(q̇) exactly.
+class LightJoint final : public plant::ArmModel {
+ public:
+  LightJoint() : limits_(plant::JointLimits::unbounded(1)) {
+    limits_.velocity[0] = kVelocityLimit;
+    limits_.effort[0] = 10.0;
+    limits_.position_min[0] = -2.0;
+    limits_.position_max[0] = 2.0;
+  }
+  int dof() const override { return 1; }
+  void mass_matrix(plant::ArmData&, const Eigen::VectorXd&, Eigen::MatrixXd& M) const override {
+    M = Eigen::MatrixXd::Constant(1, 1, kInertia);
+  }
+  void coriolis_matrix(plant::ArmData&, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::MatrixXd& C) const override {
+    C.setZero(1, 1);
+  }
+  void coriolis_vector(plant::ArmData&, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::VectorXd& c) const override {
+    c.setZero(1);
+  }
+  void gravity(plant::ArmData&, const Eigen::VectorXd&, Eigen::VectorXd& G) const override { G.setZero(1); }
+  double potential_energy(plant::ArmData&, const Eigen::VectorXd&) const override { return 0; }
+  const plant::JointLimits& limits() const override { return limits_; }
+
+ private:
+  plant::JointLimits limits_;
+};
+
+struct CoulombRun {
+  double rms_after = 0;    // RMS e over t ≥ 5 s [rad]
+  double odd_part = 0;     // (F̂(+v) − F̂(−v))/2 at v = 0.2 rad/s after the run [N·m]
+};
+
+CoulombRun track(double coulomb_width) {
+  const auto arm = std::make_shared<const LightJoint>();
+  plant::JointFriction joint;
+  joint.coulomb = kCoulomb;
+  const plant::FrictionModel friction = plant::FrictionModel::uniform(1, joint);
+  ControllerConfig config;  // the shipped file's settings (config/controllers/rbf_smc.yaml is `rbf_smc: {}`)
+  config.rbf_structured.coulomb_width = coulomb_width;
+  config = resolve_for_arm(config, *arm, &friction, 1e-3);
+  auto controller = make_controller(config, 1, arm, &friction);
+  plant::ArmSimulator sim(arm, friction, {});
+  // q_d = 0.3 sin(1.2 t): |q̇_d| ≤ 0.36 rad/s, a velocity reversal every 2.6 s.
+  const SineTrajectory reference(Eigen::VectorXd::Constant(1, 0.3), Eigen::VectorXd::Constant(1, 1.2),
+                                 Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
+  sim.reset(Eigen::VectorXd::Constant(1, 0.05), Eigen::VectorXd::Zero(1));
+  Reference ref(1);
+  Eigen::VectorXd tau(1);
+  double sum2 = 0;
+  int samples = 0;
+  for (int k = 0; k < 12000; ++k) {
+    const double t = 1e-3 * k;
+    reference.evaluate(t, ref);
+    EXPECT_EQ(controller->step(t, sim.q(), sim.qd(), ref, 1e-3, tau), StepStatus::Ok);
+    if (t >= 5.0) {
+      sum2 += controller->telemetry().e.squaredNorm();
+      ++samples;
+    }
+    sim.step(tau, 1e-3);
+  }
+  CoulombRun run;
+  run.rms_after = std::sqrt(sum2 / samples);
+  auto& estimator = dynamic_cast<RbfStructured&>(controller->estimator());
+  FrameSignals at(1);
+  at.q.setZero();
+  Eigen::VectorXd f_hat(1);
+  at.qd.setConstant(0.2);
+  estimator.estimate(at, f_hat);
+  const double plus = estimator.friction_estimate()[0];
+  at.qd.setConstant(-0.2);
+  estimator.estimate(at, f_hat);
+  const double minus = estimator.friction_estimate()[0];
+  run.odd_part = 0.5 * (plus - minus);
+  return run;
+}
+
+}  // namespace
+
+TEST(CoulombFeature, FrictionEstimateLearnsACoulombStepOnALightJoint) {
+  const CoulombRun learned = track(RbfStructuredConfig{}.coulomb_width);
+  // The dead zone stops the laws once |s| ≤ φ, so what is left is the layer's |e| ≲ φ/Λ =
+  // 0.05/25 = 2 mrad (Λ = ω_s/4 = 25 at 1 kHz); measured 1.1 mrad. The smooth F̂ alone: 91 mrad.
+  EXPECT_LT(learned.rms_after, 2e-3);
+  // F̂'s odd part at ±0.2 rad/s (tanh(0.2/ε) ≈ 1 there) is the Coulomb step: within 20 % of F_c
+  // (the dead zone leaves up to (K + K_s/φ)φ = 0.01 N·m unlearnt; the Gaussian part may share it).
+  EXPECT_NEAR(learned.odd_part, kCoulomb, 0.2 * kCoulomb);
+  // Without the feature (the paper's smooth F̂) the same joint does not get there: what makes it pass.
+  const CoulombRun smooth = track(0.0);
+  EXPECT_GT(smooth.rms_after, 3 * learned.rms_after);
+}
+
