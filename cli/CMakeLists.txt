@@ -11,6 +11,7 @@ add_library(adaptarm_cli_verbs STATIC
   src/cmd_bridge.cpp
   src/cmd_demo.cpp
   src/cmd_tune.cpp
+  src/cmd_campaign.cpp
   src/cmd_info.cpp
   src/cmd_replay.cpp
   src/cmd_report.cpp)

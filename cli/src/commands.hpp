@@ -23,11 +23,12 @@ void register_report(CLI::App& app, std::function<int()>& run);
 void register_demo(CLI::App& app, std::function<int()>& run);
 void register_bridge(CLI::App& app, std::function<int()>& run);
 void register_tune(CLI::App& app, std::function<int()>& run);
+void register_campaign(CLI::App& app, std::function<int()>& run);
 
 /// Every verb, in --help order.
 inline constexpr Register kAllVerbs[] = {register_sim, register_plant, register_controller, register_supervisor,
                                          register_recorder, register_launch, register_param, register_bridge, register_demo,
-                                         register_tune,
+                                         register_tune, register_campaign,
                                          register_info, register_replay, register_report};
 
 }  // namespace adaptarm::cli
