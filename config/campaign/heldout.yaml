@@ -9,7 +9,7 @@ duration: 7.0          # short runs: metrics over the last 2 s, after the start-
 window_start: 5.0
 control_period: 0.001
 plant_substep: 0.0001
-plants: [kdl]
+plants: [rk4, mujoco]  # the robot file's plant backend replaced, each case on both
 arms:
   - ../robots/public/kuka_iiwa14.yaml
   - ../robots/public/kuka_lwr4.yaml

@@ -35,7 +35,7 @@ std::vector<std::string> read_paths(MapReader& r, const std::string& key) {
 }  // namespace
 
 const std::vector<std::string>& campaign_plants() {
-  static const std::vector<std::string> plants{"kdl"};
+  static const std::vector<std::string> plants{"rk4", "mujoco"};  // select_plant_backend
   return plants;
 }
 

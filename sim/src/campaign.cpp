@@ -68,6 +68,7 @@ config::RunConfig campaign_run(const config::CampaignConfig& campaign, const Cam
   config::RunConfig run;
   run.source_file = campaign.source_file;
   run.robot = config::load_robot_config(campaign.arms.at(c.arm));
+  config::select_plant_backend(run.robot, campaign.plants.at(c.plant));
   const int n = run.robot.dof;
   const plant::JointLimits limits = config::make_arm_model(run.robot)->limits();
 

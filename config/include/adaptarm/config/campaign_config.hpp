@@ -9,7 +9,7 @@
 //   window_start: 5.0               # metrics over t >= this [s]
 //   control_period: 0.001
 //   plant_substep: 0.0001
-//   plants: [kdl]                   # plant backends, each run on every one
+//   plants: [rk4, mujoco]           # plant backends (robot file `plant: backend`), each case on every one
 //   arms: [../robots/public/kuka_iiwa14.yaml, ...]          # robot files (friction replaced)
 //   controllers: [../controllers/rbf_smc.yaml, ...]
 //   friction:                       # levels: each case draws per joint in [low, high]
@@ -44,7 +44,7 @@ struct CampaignConfig {
   int cases_per_arm = 20;
   double duration = 7.0, window_start = 5.0;
   double control_period = 1e-3, plant_substep = 1e-4;
-  std::vector<std::string> plants{"kdl"};
+  std::vector<std::string> plants{"rk4"};
   std::vector<std::string> arms;         ///< robot files, absolute
   std::vector<std::string> controllers;  ///< controller files, absolute
   std::vector<CampaignFriction> friction;
@@ -59,7 +59,7 @@ struct CampaignConfig {
 /// Loads and checks a campaign file (paths relative to it); ConfigError names file, key, value.
 CampaignConfig load_campaign_config(const std::string& path);
 
-/// The plant backends this build can run ("kdl": the URDF through KDL, RK4).
+/// The plant backends a campaign can name: "rk4" (the model through KDL, RK4) and "mujoco".
 const std::vector<std::string>& campaign_plants();
 
 }  // namespace adaptarm::config

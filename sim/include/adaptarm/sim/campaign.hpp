@@ -19,7 +19,7 @@ struct CampaignCase {
   int friction = 0;
   int draw = 0;
   int plant = 0;
-  std::string name;  ///< "kuka_iiwa14/uniform/07/kdl"
+  std::string name;  ///< "kuka_iiwa14/uniform/07/rk4"
 };
 
 /// Every case, arm by arm, then friction level, draw and plant.
