@@ -1,10 +1,12 @@
-# The paper's lockstep run as one container per process on one bridge network
+# The paper's lockstep run as one container per process on the project's bridge network
 # (config/stacks/compose_mirror.yaml is the same stack for `adaptarm launch`; a test keeps them equal):
 #   docker-compose -f docker/compose.yaml up --build --exit-code-from supervisor
 #   PLANT_DDS=fastdds CONTROLLER_DDS=cyclonedds ADAPTARM_DOMAIN=7 docker-compose -f docker/compose.yaml up
 # The recording lands in the named volume `recordings` (recordings/paper_lockstep.mcap).
 # Containers share no /dev/shm: Fast DDS uses the UDP-only profile (FASTRTPS_DEFAULT_PROFILES_FILE),
-# Cyclone (no shared memory in Debian's build) config/qos/cyclonedds.xml. See docs/deployment.md.
+# Cyclone (no shared memory in Debian's build) config/qos/cyclonedds.xml. Host networking with
+# shared memory instead: add -f docker/compose.host.yaml. See docs/deployment.md.
+# tests/deploy/compose_run_test.sh runs this file for real (every vendor pairing equal to sim).
 version: "3.8"
 
 x-adaptarm: &adaptarm
@@ -12,7 +14,8 @@ x-adaptarm: &adaptarm
   build:
     context: ..
     dockerfile: docker/Dockerfile
-  networks: [dds]
+    args:  # the context has no .git: GIT_DESCRIBE=$(git describe --tags --always --dirty)
+      GIT_DESCRIBE: ${GIT_DESCRIBE:-}
   restart: "no"
 
 x-dds-environment: &dds-environment
@@ -63,7 +66,8 @@ services:
     depends_on: [plant]
 
   # Live view (optional): `docker-compose -f docker/compose.yaml --profile live up` adds the Foxglove
-  # bridge, published on the host's loopback only (ws://localhost:8765). Not part of the mirrored stack.
+  # bridge, published on the host's loopback only (ws://localhost:8765, or BRIDGE_PORT). Not part
+  # of the mirrored stack.
   bridge:
     <<: *adaptarm
     profiles: [live]
@@ -73,11 +77,7 @@ services:
     command: [bridge, --domain, "${ADAPTARM_DOMAIN:-0}", --mode, lockstep,
               --run, config/runs/paper_nominal.yaml, --address, 0.0.0.0, --port, "8765"]
     ports:
-      - "127.0.0.1:8765:8765"
-
-networks:
-  dds:
-    driver: bridge
+      - "127.0.0.1:${BRIDGE_PORT:-8765}:8765"
 
 volumes:
   recordings:

@@ -1,5 +1,6 @@
-# Deployment and secure mode (SPEC §9, §11): the compose file, its mirror stack, and DDS Security
-# against a rogue publisher. Scripts, so they exercise the shipped files and executables as is.
+# Deployment and secure mode (SPEC §9, §11): the compose file run for real, its mirror stack, and
+# DDS Security against a rogue publisher. Scripts, so they exercise the shipped files and
+# executables as is.
 set(deploy_dir ${CMAKE_CURRENT_SOURCE_DIR})
 
 find_program(ADAPTARM_DOCKER_COMPOSE docker-compose)
@@ -28,6 +29,22 @@ add_test(NAME deploy_compose_mirror_launch
          COMMAND ${deploy_dir}/compose_mirror_launch_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
                  $<TARGET_FILE:recording_equals_sim> 151)
 set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
+
+# docker/compose.yaml for real on a Docker daemon of the test's own (needs root, docker.io,
+# docker-compose, mmdebstrap; skipped, saying why, without them): the image built once, each vendor
+# pairing's recording equal to sim, the live profile's bridge from the host (Foxglove's client from
+# tests/bridge/ws_js, when registered), host networking, a failing stack. The image build is most of
+# its time (~7 min on 2 cores); cpu_heavy keeps the timing-sensitive tests off its cores.
+set(compose_live_args "")
+if(TEST bridge_ws_js_npm_ci)
+  set(compose_live_args ${deploy_dir}/compose_live_client.cjs ${PROJECT_BINARY_DIR}/tests/bridge/ws_js/node_modules)
+endif()
+add_test(NAME deploy_compose_run
+         COMMAND ${deploy_dir}/compose_run_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:recording_equals_sim> ${compose_live_args})
+set_tests_properties(deploy_compose_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 2400 RESOURCE_LOCK cpu_heavy)
+if(compose_live_args)
+  set_tests_properties(deploy_compose_run PROPERTIES FIXTURES_REQUIRED bridge_ws_js_modules)
+endif()
 
 # Secure mode: a rogue without identity, one with a valid identity but no grant for
 # joint_command, and one with a self-signed grant; the plant must never apply their torque.

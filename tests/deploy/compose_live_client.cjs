@@ -1,0 +1,48 @@
+// node compose_live_client.cjs PORT   (NODE_PATH = tests/bridge/ws_js's node_modules)
+// Foxglove's own ws-protocol client against the compose `live` profile's bridge, from the host
+// (ws://127.0.0.1:PORT, docker's published port). Prints "subscribed" once it has subscribed to
+// adaptarm/joint_state; on SIGTERM (the stack has run) it checks what arrived, decoded with the
+// advertised omgidl schema by Foxglove's parser: at least one state, 2 joints, finite numbers, seqs
+// of the run (0..10000) in increasing order. Exit 0 only then; 1 on anything else.
+"use strict";
+const { FoxgloveClient } = require("@foxglove/ws-protocol");
+const { parseIDL } = require("@foxglove/omgidl-parser");
+const { MessageReader } = require("@foxglove/omgidl-serialization");
+const WebSocket = require("ws");
+
+const port = Number(process.argv[2]);
+const LAST_SEQ = 10000n;  // paper_nominal: 10 s at 1 ms
+const fail = (why) => { console.log(`FAIL ${why}`); process.exit(1); };
+const timer = setTimeout(() => fail("no joint_state channel within 60 s"), 60000);
+
+const client = new FoxgloveClient({ ws: new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+client.on("error", (e) => fail(`websocket: ${e?.message ?? e}`));
+let reader;
+let subscription;
+const states = [];
+client.on("serverInfo", (info) => console.log(`serverInfo: ${info.name}`));
+client.on("advertise", (channels) => {
+  const channel = channels.find((c) => c.topic === "adaptarm/joint_state");
+  if (!channel || subscription !== undefined) return;
+  reader = new MessageReader(channel.schemaName, parseIDL(channel.schema));
+  subscription = client.subscribe(channel.id);
+  clearTimeout(timer);
+  console.log(`subscribed to ${channel.topic} (${channel.schemaName}, ${channel.encoding})`);
+});
+client.on("message", (m) => {
+  if (m.subscriptionId === subscription) states.push(reader.readMessage(m.data));
+});
+process.on("SIGTERM", () => {
+  const finite = (a) => Array.from(a).every(Number.isFinite);
+  const bad = states.filter((s) => s.q.length !== 2 || s.qd.length !== 2 || !finite(s.q) || !finite(s.qd) ||
+    BigInt(s.seq) > LAST_SEQ);
+  const unordered = states.filter((s, i) => i > 0 && BigInt(s.seq) <= BigInt(states[i - 1].seq));
+  const last = states[states.length - 1];
+  console.log(`joint_state at the host's client: ${states.length} states` +
+    (last ? `, last seq ${last.seq} q [${Array.from(last.q).join(", ")}]` : ""));
+  if (states.length === 0) fail("no joint state reached the client");
+  if (bad.length) fail(`${bad.length} states not of the 2-joint run (first: seq ${bad[0].seq})`);
+  if (unordered.length) fail(`${unordered.length} states out of order`);
+  console.log("PASS the live profile's bridge answers from the host with the run's joint states");
+  process.exit(0);
+});
