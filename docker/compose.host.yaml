@@ -3,9 +3,7 @@
 # Every container in the host's network namespace (no NAT, no bridge; DDS sees the host's
 # interfaces, so use a domain of its own) and IPC namespace, so Fast DDS keeps its default
 # transports: shared memory and data-sharing through the host's /dev/shm between Fast DDS
-# processes, UDP to Cyclone ones. pid: host because a Fast DDS participant's GUID prefix holds the
-# host's address and the process id: in separate PID namespaces every container's adaptarm is
-# pid 1, so two Fast DDS participants on one host network get the same GUID prefix.
+# processes, UDP to Cyclone ones. pid: host too: one PID namespace, as for processes on the host.
 # The live bridge then listens on the host itself (its --address 0.0.0.0: every interface).
 x-host: &host
   network_mode: host

@@ -192,6 +192,8 @@ if [[ -n $live_client ]]; then
   down
 fi
 
+[[ -n $live_client ]] || echo "live profile: not checked (node/npm not found: no Foxglove client)"
+
 # ---- 5. host networking ----------------------------------------------------------------------
 compose_host=("$repo/docker/compose.host.yaml")
 up_stack host 0 "${compose_host[@]}" -- ADAPTARM_DOMAIN=$HOST_DOMAIN PLANT_DDS=fastdds CONTROLLER_DDS=fastdds
