@@ -3,7 +3,8 @@
 // (ws://127.0.0.1:PORT, docker's published port). Prints "subscribed" once it has subscribed to
 // adaptarm/joint_state; on SIGTERM (the stack has run) it checks what arrived, decoded with the
 // advertised omgidl schema by Foxglove's parser: at least one state, 2 joints, finite numbers, seqs
-// of the run (0..10000) in increasing order. Exit 0 only then; 1 on anything else.
+// of the run (0..10000; a lockstep plant re-sends an unanswered state, so seqs repeat and come
+// back out of order). Exit 0 only then; 1 on anything else.
 "use strict";
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { parseIDL } = require("@foxglove/omgidl-parser");
@@ -36,13 +37,12 @@ process.on("SIGTERM", () => {
   const finite = (a) => Array.from(a).every(Number.isFinite);
   const bad = states.filter((s) => s.q.length !== 2 || s.qd.length !== 2 || !finite(s.q) || !finite(s.qd) ||
     BigInt(s.seq) > LAST_SEQ);
-  const unordered = states.filter((s, i) => i > 0 && BigInt(s.seq) <= BigInt(states[i - 1].seq));
+  const distinct = new Set(states.map((s) => BigInt(s.seq))).size;
   const last = states[states.length - 1];
-  console.log(`joint_state at the host's client: ${states.length} states` +
+  console.log(`joint_state at the host's client: ${states.length} states (${distinct} distinct seq)` +
     (last ? `, last seq ${last.seq} q [${Array.from(last.q).join(", ")}]` : ""));
   if (states.length === 0) fail("no joint state reached the client");
   if (bad.length) fail(`${bad.length} states not of the 2-joint run (first: seq ${bad[0].seq})`);
-  if (unordered.length) fail(`${unordered.length} states out of order`);
   console.log("PASS the live profile's bridge answers from the host with the run's joint states");
   process.exit(0);
 });
