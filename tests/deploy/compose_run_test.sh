@@ -214,7 +214,7 @@ for name, s in base["services"].items():
     if s.get("profiles"):
         continue
     services[name] = {"command": s["command"] + ["--scenario", "/estop/scenario.yaml"],
-                      "volumes": [sys.argv[1] + ":/estop:ro"]}
+                      "volumes": [sys.argv[2] + ":/estop:ro"]}
 print(yaml.safe_dump({"version": base["version"], "services": services}))
 EOF
 up_stack estop 2 "$WORK/estop/compose.override.yaml" --
