@@ -306,6 +306,7 @@ recorder::RunDescription describe_recorded_run(const StackOptions& o, const node
     files.robot = run.robot.source_file;
     files.controller = run.controller_file;
     files.scenario = run.scenario.source_file;
+    files.run_extends.assign(run.run_chain.begin() + 1, run.run_chain.end());  // so it re-runs from itself alone
   }
   if (!o.robot_file.empty()) files.robot = o.robot_file;
   if (!o.controller_file.empty()) files.controller = o.controller_file;

@@ -21,24 +21,59 @@ namespace {
 
 /// `sim --from`: exit 0 when the re-run ran (and, re-running a lockstep recording with its own
 /// controller, reproduced it bit for bit), 1 when that reproduction differs, 2 as a plain sim run.
-int run_from_recording(const std::string& path, const std::string& controller_file, const std::string& output) {
+/// The header's second line: which run files the re-run read and whose controller_overrides it
+/// applied (to the what-if's controller too, as `sim RUN --controller C` does).
+std::string run_files_line(const report::RecordedRun& recorded, bool what_if) {
+  if (recorded.run_chain.empty()) return "run: robot, controller and scenario files only (no run file recorded)\n";
+  std::string line = "run: " + recorded.run_chain.front();
+  for (std::size_t k = 1; k < recorded.run_chain.size(); ++k) line += " extends " + recorded.run_chain[k];
+  if (recorded.controller_overrides_from.empty()) return line + "; no controller_overrides\n";
+  line += "; controller_overrides of ";
+  for (std::size_t k = 0; k < recorded.controller_overrides_from.size(); ++k) {
+    line += (k ? ", " : "") + recorded.controller_overrides_from[k];
+  }
+  return line + (what_if ? " applied to the what-if's controller, as the run applies them to any controller\n"
+                         : " applied, as in the recorded run\n");
+}
+
+int run_from_recording(const std::string& path, const std::string& controller_file, const std::string& run_dir,
+                       const std::string& output, bool with_series) {
   const recorder::McapReader reader = recorder::McapReader::open(path);
   const std::filesystem::path dir = output.empty() ? std::filesystem::temp_directory_path() /
                                                          ("adaptarm-from-" + std::to_string(::getpid()))
                                                    : std::filesystem::path(output) / "from_recording";
-  const report::RecordedRun recorded = report::load_recorded_run(reader, path, dir.string(), controller_file);
+  const report::RecordedRun recorded = [&] {
+    try {
+      return report::load_recorded_run(reader, path, dir.string(), controller_file, run_dir);
+    } catch (...) {
+      if (output.empty()) std::filesystem::remove_all(dir);
+      throw;
+    }
+  }();
   const report::DecodedRecording decoded = report::decode_recording(reader, path);
   const metrics::RunMetrics recorded_metrics =
       report::compute_metrics(report::build_series(decoded), recorded.run.scenario.metrics_window_start);
   std::vector<report::RerunStep> steps;
-  const sim::RunResult result = report::rerun(recorded.run, steps);
+  std::unique_ptr<SeriesWriter> series;
+  if (with_series) series = std::make_unique<SeriesWriter>(output + "/series.csv", recorded.run.robot.dof);
+  const sim::RunResult result = report::rerun(recorded.run, steps, [&](const sim::StepView& v) {
+    if (series) series->write(v);
+  });
   if (output.empty()) std::filesystem::remove_all(dir);
 
   const bool what_if = !controller_file.empty();
+  const std::string table = report::side_by_side(recorded_metrics, result.metrics, what_if ? "what-if" : "re-run");
   std::cout << path << ": " << recorded.mode << " recording of " << recorded.recorded_controller_file << ", "
             << recorded.run.scenario.name << "; " << (what_if ? "what-if with " + controller_file : std::string("re-run"))
-            << "\n\n"
-            << report::side_by_side(recorded_metrics, result.metrics, what_if ? "what-if" : "re-run");
+            << "\n"
+            << run_files_line(recorded, what_if) << "\n"
+            << table;
+  if (!output.empty()) {  // the re-run's own table, as `sim RUN -o DIR` writes it, and the comparison
+    const std::vector<metrics::RunMetrics> runs{result.metrics};
+    std::ofstream(output + "/metrics.csv") << metrics::to_csv(runs);
+    std::ofstream(output + "/metrics.md") << metrics::to_markdown(runs);
+    std::ofstream(output + "/comparison.md") << table;
+  }
   if (result.failed()) {  // as a plain sim run: exit 2 (SPEC §11)
     std::cerr << "adaptarm sim: FAILED: " << (what_if ? "what-if" : "re-run") << " after " << result.steps
               << " steps: " << result.metrics.failure << '\n';
@@ -65,7 +100,7 @@ int run_from_recording(const std::string& path, const std::string& controller_fi
 
 void register_sim(CLI::App& app, std::function<int()>& run) {
   struct Options {
-    std::string config, controller, scenario, robot, output, from, plant;
+    std::string config, controller, scenario, robot, output, from, plant, run_dir;
     bool series = false;
     std::optional<double> substep;
   };
@@ -82,16 +117,25 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--robot", opt->robot, "Robot file overriding the run file's")->check(CLI::ExistingFile);
   cmd->add_option("--plant", opt->plant, "Plant backend overriding the robot file's plant.backend")
       ->check(CLI::IsMember({"rk4", "mujoco"}));
-  cmd->add_option("-o,--output", opt->output, "Directory for metrics.csv, metrics.md (and series.csv)");
-  cmd->add_flag("--series", opt->series, "Also write the per-step time series (series.csv)");
+  cmd->add_option("--run-dir", opt->run_dir,
+                  "With --from: a directory holding the run files a recording made before adaptarm attached "
+                  "the extends: chain lacks (taken by file name)")
+      ->check(CLI::ExistingDirectory)
+      ->needs(from);
+  cmd->add_option("-o,--output", opt->output,
+                  "Directory for metrics.csv, metrics.md (and series.csv); with --from also comparison.md and the "
+                  "extracted run files (from_recording/)");
+  cmd->add_flag("--series", opt->series, "Also write the per-step time series (series.csv; needs -o)");
   cmd->add_option("--substep", opt->substep,
                   "Plant RK4 step [s] overriding the run file's plant_substep (default: the run's, else "
                   "derived from the arm's fastest mode)")
       ->check(CLI::PositiveNumber);
-  from->excludes("--scenario")->excludes("--robot")->excludes("--series")->excludes("--plant")->excludes("--substep");
+  from->excludes("--scenario")->excludes("--robot")->excludes("--plant")->excludes("--substep");
   cmd->callback([opt, &run] {
     run = [opt] {
-      if (!opt->from.empty()) return run_from_recording(opt->from, opt->controller, opt->output);
+      if (opt->series && opt->output.empty()) throw std::runtime_error("--series needs --output DIR");
+      if (!opt->output.empty()) std::filesystem::create_directories(opt->output);
+      if (!opt->from.empty()) return run_from_recording(opt->from, opt->controller, opt->run_dir, opt->output, opt->series);
       if (opt->config.empty()) throw std::runtime_error("sim: give a run file (CONFIG) or --from REC.mcap");
       // Replaced files keep the run's controller_overrides (e.g. the paper's gains).
       config::RunConfig cfg = config::load_run_config(opt->config, {opt->robot, opt->controller, opt->scenario});
@@ -111,8 +155,6 @@ void register_sim(CLI::App& app, std::function<int()>& run) {
       std::cerr << "adaptarm sim: plant " << cfg.plant_substep_origin.describe() << '\n';
       std::unique_ptr<SeriesWriter> series;
       if (opt->series) {
-        if (opt->output.empty()) throw std::runtime_error("--series needs --output DIR");
-        std::filesystem::create_directories(opt->output);
         series = std::make_unique<SeriesWriter>(opt->output + "/series.csv", cfg.robot.dof);
       }
       const sim::RunResult result = sim::run_closed_loop(cfg, [&](const sim::StepView& v) {

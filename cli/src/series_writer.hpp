@@ -1,5 +1,5 @@
 #pragma once
-// Per-step CSV of a closed-loop run (for plots of an in-process run).
+// Per-step CSV of a closed-loop run (for plots of an in-process run; numbers read back exactly).
 #include <fstream>
 #include <string>
 

@@ -18,15 +18,29 @@ struct RunSource {
   std::optional<double> substep;  // none: derived from the arm (derive_plant_substep)
   double deadline_grace = 0.01;  // s, SPEC §11
   std::vector<std::pair<YAML::Node, std::string>> overrides;  // (controller_overrides, its file), base first
+  std::vector<std::string> chain;  // the run file, then the file each one extends, in turn
 };
 
 constexpr int kMaxExtendsDepth = 8;
 
-void read_run_file(const std::string& path, RunSource& source, int depth) {
+/// Reads `path` and, first, the file it extends: `given[depth + 1]` when the chain is given (the
+/// files a recording carries; the `extends:` value then only has to be there), else the path the
+/// value names.
+void read_run_file(const std::string& path, RunSource& source, int depth, const std::vector<std::string>& given) {
   detail::MapReader r(detail::load_yaml_file(path), path, "");
+  source.chain.push_back(path);
   if (r.has("extends")) {
     if (depth >= kMaxExtendsDepth) r.fail("extends", "more than " + std::to_string(kMaxExtendsDepth) + " levels (a cycle?)");
-    read_run_file(r.resolve_path(r.string("extends")), source, depth + 1);
+    const std::string extends = r.string("extends");
+    if (given.empty()) {
+      read_run_file(r.resolve_path(extends), source, depth + 1, given);
+    } else if (static_cast<std::size_t>(depth) + 1 < given.size()) {
+      read_run_file(given[depth + 1], source, depth + 1, given);
+    } else {
+      r.fail_value("extends", "names a file the given chain does not hold", extends);
+    }
+  } else if (!given.empty() && static_cast<std::size_t>(depth) + 1 < given.size()) {
+    throw ConfigError(path + ": has no 'extends' but the chain given continues with " + given[depth + 1]);
   }
   if (r.has("robot")) source.robot = r.resolve_path(r.string("robot"));
   if (r.has("controller")) source.controller = r.resolve_path(r.string("controller"));
@@ -80,6 +94,20 @@ RunConfig assemble(const std::string& robot_file, const std::string& controller_
   return run;
 }
 
+RunConfig load_chain(const std::string& path, const RunFiles& replace, const std::vector<std::string>& given) {
+  RunSource source;
+  read_run_file(path, source, 0, given);
+  RunConfig run = assemble(replace.robot.empty() ? source.robot : replace.robot,
+                           replace.controller.empty() ? source.controller : replace.controller,
+                           replace.scenario.empty() ? source.scenario : replace.scenario, source.period,
+                           source.substep, source.overrides, replace.controller_over_overrides);
+  run.deadline_grace = source.deadline_grace;
+  run.source_file = path;
+  run.run_chain = source.chain;
+  for (const auto& [node, file] : source.overrides) run.controller_overrides_from.push_back(file);
+  return run;
+}
+
 }  // namespace
 
 controller::ControllerConfig controller_for_robot(const controller::ControllerConfig& controller,
@@ -97,16 +125,16 @@ RunConfig make_run_config(const std::string& robot_file, const std::string& cont
   return assemble(robot_file, controller_file, scenario_file, control_period, plant_substep, {});
 }
 
-RunConfig load_run_config(const std::string& path, const RunFiles& replace) {
-  RunSource source;
-  read_run_file(path, source, 0);
-  RunConfig run = assemble(replace.robot.empty() ? source.robot : replace.robot,
-                           replace.controller.empty() ? source.controller : replace.controller,
-                           replace.scenario.empty() ? source.scenario : replace.scenario, source.period,
-                           source.substep, source.overrides, replace.controller_over_overrides);
-  run.deadline_grace = source.deadline_grace;
-  run.source_file = path;
-  return run;
+RunConfig load_run_config(const std::string& path, const RunFiles& replace) { return load_chain(path, replace, {}); }
+
+RunConfig load_run_chain(const std::vector<std::string>& chain, const RunFiles& replace) {
+  if (chain.empty()) throw ConfigError("load_run_chain: no run file given");
+  return load_chain(chain.front(), replace, chain);
+}
+
+std::string run_extends(const std::string& path) {
+  detail::MapReader r(detail::load_yaml_file(path), path, "");
+  return r.has("extends") ? r.string("extends") : std::string();
 }
 
 }  // namespace adaptarm::config

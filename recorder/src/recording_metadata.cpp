@@ -102,20 +102,37 @@ std::optional<QosProfile> offered_qos_of(const recorder::KeyValueMap& metadata) 
   return qos;
 }
 
+std::string run_chain_key(const char* prefix, std::size_t level) {
+  return std::string(prefix) + ".run." + std::to_string(level);
+}
+
 RunDescription describe_run(const RunFiles& files, const recorder::KeyValueMap& settings) {
   RunDescription d;
   d.metadata = settings;
   d.metadata["adaptarm_version"] = recorder::adaptarm_version();
   d.metadata["git_describe"] = recorder::adaptarm_git_describe();
-  const auto attach = [&](const std::string& role, const std::string& path, const std::string& name) {
+  const auto attach_as = [&](const std::string& role, const std::string& path, const std::string& name,
+                              const std::string& file_key, const std::string& path_key) {
     d.files.push_back({role, name, media_type_of(path), read_bytes(path)});
-    d.metadata["file." + role] = name;
-    d.metadata["path." + role] = fs::absolute(path).lexically_normal().string();
+    d.metadata[file_key] = name;
+    d.metadata[path_key] = fs::absolute(path).lexically_normal().string();
+  };
+  const auto attach = [&](const std::string& role, const std::string& path, const std::string& name) {
+    attach_as(role, path, name, "file." + role, "path." + role);
   };
   const auto by_name = [](const std::string& role, const std::string& path) {
     return role + "/" + fs::path(path).filename().string();
   };
-  if (!files.run.empty()) attach("run", files.run, by_name("run", files.run));
+  if (!files.run.empty()) {
+    attach("run", files.run, by_name("run", files.run));
+    std::string folder = "run/";
+    for (std::size_t k = 0; k < files.run_extends.size(); ++k) {
+      folder += "extends/";  // one folder per level: names stay unique whatever the files are called
+      const std::string& path = files.run_extends[k];
+      attach_as("run", path, folder + fs::path(path).filename().string(), run_chain_key("file", k + 1),
+                run_chain_key("path", k + 1));
+    }
+  }
   if (!files.robot.empty()) {
     attach("robot", files.robot, by_name("robot", files.robot));
     const config::RobotConfig robot = config::load_robot_config(files.robot);

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "adaptarm/config/config_error.hpp"
 #include "adaptarm/recorder/recording_metadata.hpp"
 
 namespace adaptarm::report {
@@ -52,7 +53,7 @@ std::string difference(const char* name, const std::vector<double>& recorded, co
 }  // namespace
 
 RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::string& source, const std::string& dir,
-                              const std::string& controller_file) {
+                              const std::string& controller_file, const std::string& run_dir) {
   const recorder::Metadata* meta = nullptr;
   for (const recorder::Metadata& m : reader.metadata()) {
     if (m.name == recorder::kRunMetadataName) meta = &m;
@@ -64,27 +65,34 @@ RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::str
   RecordedRun out;
   out.metadata = meta->metadata;
   out.mode = meta->metadata.count("mode") ? meta->metadata.at("mode") : "";
+  const auto value_of = [&](const std::string& key) {
+    const auto it = meta->metadata.find(key);
+    return it == meta->metadata.end() ? std::string() : it->second;
+  };
   const fs::path root = fs::absolute(dir).lexically_normal();
   fs::create_directories(root);
-  std::map<std::string, std::string> extracted;  // role -> path
-  for (const char* role : recorder::kRunFileRoles) {
-    const auto name = meta->metadata.find(std::string("file.") + role);
-    if (name == meta->metadata.end()) continue;
-    const recorder::Attachment* attachment = reader.attachment(name->second);
+  // Writes attachment `name` (named by metadata entry `key`) under root; its path.
+  const auto extract = [&](const std::string& name, const std::string& key) {
+    const recorder::Attachment* attachment = reader.attachment(name);
     if (attachment == nullptr) {
-      throw ReportError(source + ": the run metadata names attachment '" + name->second + "' (" + role +
+      throw ReportError(source + ": the run metadata names attachment '" + name + "' (" + key +
                         ") but the recording has no such attachment");
     }
-    const fs::path target = (root / name->second).lexically_normal();
+    const fs::path target = (root / name).lexically_normal();
     const std::string relative = target.lexically_relative(root).string();
     if (relative.empty() || relative.rfind("..", 0) == 0) {
-      throw ReportError(source + ": attachment name '" + name->second + "' leaves the extraction directory");
+      throw ReportError(source + ": attachment name '" + name + "' leaves the extraction directory");
     }
     fs::create_directories(target.parent_path());
     std::ofstream file(target, std::ios::binary | std::ios::trunc);
     file.write(reinterpret_cast<const char*>(attachment->data.data()), static_cast<std::streamsize>(attachment->data.size()));
     if (!file) throw ReportError("cannot write " + target.string());
-    extracted[role] = target.string();
+    return target.string();
+  };
+  std::map<std::string, std::string> extracted;  // role -> path
+  for (const char* role : recorder::kRunFileRoles) {
+    const std::string name = value_of(std::string("file.") + role);
+    if (!name.empty()) extracted[role] = extract(name, std::string("file.") + role);
   }
   for (const char* role : {"robot", "controller", "scenario"}) {
     if (extracted.count(role) == 0) {
@@ -95,15 +103,70 @@ RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::str
   out.recorded_controller_file = meta->metadata.at("file.controller");
   const double period = number_or(meta->metadata, "control_period", 1e-3, source);
   const double substep = number_or(meta->metadata, "plant_substep", 1e-4, source);
-  out.run = config::make_run_config(extracted["robot"], controller_file.empty() ? extracted["controller"] : controller_file,
-                                    extracted["scenario"], period, substep);
+  const std::string controller = controller_file.empty() ? extracted["controller"] : controller_file;
+  if (extracted.count("run") == 0) {  // recorded from --robot/--controller/--scenario: no overrides
+    out.run = config::make_run_config(extracted["robot"], controller, extracted["scenario"], period, substep);
+    out.run.source_file = source;
+    return out;
+  }
+  // The run file and the files it extends, as the recording carries them.
+  std::vector<std::string> chain{extracted["run"]};
+  std::vector<std::string> originals{value_of("path.run")};  // where each was read from
+  std::map<std::string, std::string> label_of{{extracted["run"], value_of("file.run")}};
+  out.run_chain.push_back(value_of("file.run"));
+  for (std::size_t k = 1; !value_of(recorder::run_chain_key("file", k)).empty(); ++k) {
+    const std::string name = value_of(recorder::run_chain_key("file", k));
+    chain.push_back(extract(name, recorder::run_chain_key("file", k)));
+    originals.push_back(value_of(recorder::run_chain_key("path", k)));
+    label_of[chain.back()] = name;
+    out.run_chain.push_back(name);
+  }
+  // A level the recording lacks (recorded before the chain was attached): from --run-dir only,
+  // never from wherever `extends:` happens to point today.
+  for (std::string extends = config::run_extends(chain.back()); !extends.empty();
+       extends = config::run_extends(chain.back())) {
+    const fs::path wanted = fs::path(extends).filename();
+    fs::path original = fs::path(extends);
+    if (original.is_relative() && !originals.back().empty()) original = fs::path(originals.back()).parent_path() / original;
+    original = original.lexically_normal();
+    const std::string extender = label_of[chain.back()];
+    if (run_dir.empty()) {
+      const bool still_there = original.is_absolute() && fs::exists(original);
+      throw ReportError(
+          source + ": " + extender + " extends '" + extends + "' (read from " + original.string() +
+          " when recorded), which the recording does not carry (recorded before adaptarm attached a run's "
+          "extends: chain); re-running without it would run different settings. Supply it with --run-dir DIR, "
+          "a directory holding " + wanted.string() + (still_there ? ": the original still exists, so --run-dir " +
+          original.parent_path().string() + " (if it has not changed since the recording)" : "; the original path no longer exists"));
+    }
+    const fs::path supplied = fs::path(run_dir) / wanted;
+    if (!fs::is_regular_file(supplied)) {
+      throw ReportError(source + ": " + extender + " extends '" + extends + "', which the recording does not carry, and --run-dir " +
+                        run_dir + " holds no " + wanted.string());
+    }
+    chain.push_back(supplied.string());
+    originals.push_back(fs::absolute(supplied).string());
+    label_of[chain.back()] = supplied.string() + " (from --run-dir)";
+    out.run_chain.push_back(label_of[chain.back()]);
+  }
+  try {
+    // The resolved files replace the run's own (relative paths that no longer lead anywhere).
+    out.run = config::load_run_chain(chain, {extracted["robot"], controller, extracted["scenario"]});
+  } catch (const config::ConfigError& e) {
+    throw ReportError(source + ": the recorded run does not load: " + e.what());
+  }
+  for (const std::string& file : out.run.controller_overrides_from) out.controller_overrides_from.push_back(label_of[file]);
+  out.run.control_period = period;  // as the stack ran (a --period flag wins over the run file)
+  out.run.plant_substep = substep;
   out.run.source_file = source;
   return out;
 }
 
-sim::RunResult rerun(const config::RunConfig& run, std::vector<RerunStep>& steps) {
+sim::RunResult rerun(const config::RunConfig& run, std::vector<RerunStep>& steps,
+                     const std::function<void(const sim::StepView&)>& observe) {
   steps.clear();
   return sim::run_closed_loop(run, [&](const sim::StepView& v) {
+    if (observe) observe(v);
     const auto& tel = v.controller.controller().telemetry();
     RerunStep step;
     step.q = to_vector(v.plant.q());

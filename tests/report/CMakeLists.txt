@@ -9,7 +9,8 @@ add_executable(test_report
   replay_test.cpp
   report_vs_sim_test.cpp
   realtime_series_test.cpp
-  recording_roundtrip_test.cpp)
+  recording_roundtrip_test.cpp
+  run_chain_rerun_test.cpp)
 target_link_libraries(test_report PRIVATE adaptarm::report adaptarm::sim adaptarm::config adaptarm::transport_all
   adaptarm_stack_harness
   GTest::gtest_main adaptarm_warnings)

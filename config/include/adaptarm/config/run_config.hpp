@@ -2,6 +2,7 @@
 // A whole run: robot + controller + scenario + timing. `adaptarm sim CONFIG` reads one; the
 // distributed processes read the same parts from their own flags/stack.
 #include <string>
+#include <vector>
 
 #include "adaptarm/config/controller_config.hpp"
 #include "adaptarm/config/plant_substep.hpp"
@@ -12,6 +13,11 @@ namespace adaptarm::config {
 
 struct RunConfig {
   std::string source_file;
+  /// The files the run was read from: the run file, then the file it `extends:`, and so on
+  /// (what a recording attaches so it re-runs from itself alone). Empty: no run file.
+  std::vector<std::string> run_chain;
+  /// The files of the chain whose `controller_overrides` were applied, base first.
+  std::vector<std::string> controller_overrides_from;
   RobotConfig robot;
   controller::ControllerConfig controller;
   std::string controller_file;
@@ -42,6 +48,13 @@ struct RunFiles {
 /// is derived from the arm and the resolved controller (derive_plant_substep). `replace` swaps
 /// the run's files; the overrides still apply.
 RunConfig load_run_config(const std::string& path, const RunFiles& replace = {});
+/// load_run_config() of a chain given file by file (a recording's copies): `chain[0]` is the run
+/// file and `chain[k + 1]` stands for the file `chain[k]` extends, whatever its `extends:` value
+/// says. Throws ConfigError when a file extends one the chain does not hold, or the chain holds
+/// a file nothing extends.
+RunConfig load_run_chain(const std::vector<std::string>& chain, const RunFiles& replace = {});
+/// The `extends:` value of a run file as written ("" when it extends nothing).
+std::string run_extends(const std::string& path);
 /// Assembles a run from the three files directly (no run file, so no overrides).
 RunConfig make_run_config(const std::string& robot_file, const std::string& controller_file,
                           const std::string& scenario_file, double control_period = 1e-3,

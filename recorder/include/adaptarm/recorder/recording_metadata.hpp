@@ -3,6 +3,7 @@
 // the QoS each topic's writers offer and its DDS type (Channel.metadata), the run's files
 // (Attachments) and the stack settings (the "adaptarm.run" Metadata record). `adaptarm replay`
 // reads the QoS back, `adaptarm sim --from` the files and settings.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -30,8 +31,12 @@ std::optional<transport::QosProfile> offered_qos_of(const recorder::KeyValueMap&
 
 /// Name of the Metadata record describing the run.
 inline constexpr char kRunMetadataName[] = "adaptarm.run";
-/// Roles of the attached run files. The run metadata maps "file.<role>" to the attachment name.
+/// Roles of the attached run files. The run metadata maps "file.<role>" to the attachment name
+/// (and "path.<role>" to where it was read from).
 inline constexpr const char* kRunFileRoles[] = {"run", "robot", "urdf", "controller", "scenario"};
+/// The run's `extends:` chain: "file.run.<k>" (k = 1, 2, …) names the attachment of the file the
+/// (k-1)-th extends (the 0-th being "file.run"), "path.run.<k>" where it was read from.
+std::string run_chain_key(const char* prefix, std::size_t level);
 
 /// One file to attach; `name` is "<role>/<file name>" (a URDF: "robot/<its path relative to the
 /// robot file>", so extracting every attachment under one directory keeps the robot file's
@@ -51,10 +56,12 @@ struct RunDescription {
 /// The run's files as given to a process (empty = not given).
 struct RunFiles {
   std::string run, robot, controller, scenario;
+  std::vector<std::string> run_extends;  ///< the file `run` extends, then the one that one extends, …
 };
 
 /// Reads the given files (and the URDF the robot file names) into attachments, and fills the run
-/// metadata with `settings` plus the version, git describe and "file.<role>" entries. Throws
+/// metadata with `settings` plus the version, git describe and "file.<role>" entries. The files
+/// of the run's chain are attached as "run/extends/<file>", "run/extends/extends/<file>", …. Throws
 /// std::runtime_error naming a file that cannot be read.
 RunDescription describe_run(const RunFiles& files, const recorder::KeyValueMap& settings);
 

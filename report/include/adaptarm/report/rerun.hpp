@@ -4,6 +4,7 @@
 // recording step by step (a lockstep recording must be reproduced bit for bit) and in a metrics
 // table beside the recorded one (re-run or what-if with another controller).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,15 +21,25 @@ struct RecordedRun {
   recorder::KeyValueMap metadata;  ///< the "adaptarm.run" record
   std::string mode;                ///< "lockstep" | "realtime" (metadata "mode")
   std::string recorded_controller_file;  ///< attachment name of the recorded controller
+  /// The run's `extends:` chain as re-run: attachment names (the run file first), and files taken
+  /// from the run directory for levels an older recording lacks ("<name> (from --run-dir)").
+  std::vector<std::string> run_chain;
+  /// Those of run_chain whose controller_overrides the re-run applied, base first.
+  std::vector<std::string> controller_overrides_from;
 };
 
 /// Writes the recording's run attachments under `dir` (created; attachment names are relative
-/// paths, one that leaves `dir` is refused) and loads robot, controller and scenario from them,
-/// with the recorded control period and plant substep. A non-empty `controller_file` replaces
-/// the recorded controller (a what-if). Throws ReportError naming `source` and what is missing
-/// (a recording made without the run files, by an older recorder or without --run).
+/// paths, one that leaves `dir` is refused) and loads the run from them as the processes loaded
+/// it: the run file's `extends:` chain (its controller_overrides, applied to any controller),
+/// robot, controller and scenario, with the recorded control period and plant substep. A
+/// non-empty `controller_file` replaces the recorded controller (a what-if, under the same
+/// overrides). A level of the chain the recording lacks (recorded before chains were attached)
+/// is taken from `run_dir` by file name; without it, throws ReportError naming the missing file
+/// and how to supply it rather than re-running something else. Throws ReportError naming
+/// `source` and what is missing (a recording made without the run files, by an older recorder or
+/// without --run).
 RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::string& source, const std::string& dir,
-                              const std::string& controller_file = "");
+                              const std::string& controller_file = "", const std::string& run_dir = "");
 
 /// What an in-process run computed at one step (what the processes would have published).
 struct RerunStep {
@@ -38,8 +49,9 @@ struct RerunStep {
   std::vector<double> tau;                         ///< JointCommand
 };
 
-/// run_closed_loop() of `run`, keeping every step.
-sim::RunResult rerun(const config::RunConfig& run, std::vector<RerunStep>& steps);
+/// run_closed_loop() of `run`, keeping every step (and showing each to `observe`, if given).
+sim::RunResult rerun(const config::RunConfig& run, std::vector<RerunStep>& steps,
+                     const std::function<void(const sim::StepView&)>& observe = {});
 
 /// A recording against a re-run, step by step, every value compared bit for bit.
 struct RerunComparison {
