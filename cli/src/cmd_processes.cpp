@@ -285,8 +285,16 @@ std::string now_as(const char* format, bool local) {
   return text;
 }
 
-/// rosbag2's default name pattern, in the working directory: adaptarm_YYYY_MM_DD-HH_MM_SS.mcap.
-std::string timestamped_recording_name() { return now_as("adaptarm_%Y_%m_%d-%H_%M_%S.mcap", true); }
+/// rosbag2's default name pattern, in the working directory, named after the run when there is
+/// one: <run>_YYYY_MM_DD-HH_MM_SS.mcap (else adaptarm_…); "_2", "_3"… before ".mcap" when that
+/// exists, so a re-launched stack never replaces an earlier recording.
+std::string timestamped_recording_name(const std::string& run_file) {
+  const std::string stem = run_file.empty() ? "adaptarm" : std::filesystem::path(run_file).stem().string();
+  const std::string base = stem + now_as("_%Y_%m_%d-%H_%M_%S", true);
+  std::string name = base + ".mcap";
+  for (int k = 2; std::filesystem::exists(name); ++k) name = base + "_" + std::to_string(k) + ".mcap";
+  return name;
+}
 
 std::string utc_now_iso() { return now_as("%Y-%m-%dT%H:%M:%SZ", false); }
 
@@ -345,7 +353,9 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
   auto* cmd = app.add_subcommand("record", "Records the stack's topics to MCAP (the recorder process)");
   cmd->alias("recorder");
   o->stack.add_to(*cmd, "rcs");  // the run's files are attached to the recording
-  cmd->add_option("-o,--output", o->output, "MCAP file (default: adaptarm_YYYY_MM_DD-HH_MM_SS.mcap here)");
+  cmd->add_option("-o,--output", o->output,
+                  "MCAP file (default here: <run>_YYYY_MM_DD-HH_MM_SS.mcap, numbered if it exists; adaptarm_… "
+                  "without --run)");
   cmd->add_flag("--overwrite", o->overwrite, "Replace the output file if it exists (default: refuse)");
   cmd->add_option("--compression", o->compression, "Chunk compression")->check(CLI::IsMember({"zstd", "lz4", "none"}))
       ->capture_default_str();
@@ -359,7 +369,7 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
     run = [o] {
       o->stack.start_process();
       nodes::RecorderNodeConfig c;
-      c.path = o->output.empty() ? timestamped_recording_name() : o->output;
+      c.path = o->output.empty() ? timestamped_recording_name(o->stack.run_file) : o->output;
       if (!o->overwrite && std::filesystem::exists(c.path)) {
         throw std::runtime_error("record: output '" + c.path + "' exists: pass --overwrite to replace it");
       }
@@ -377,6 +387,11 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
         c.frames = std::make_shared<const frames::ArmFrames>(frames::robot_frames(o->stack.robot()));
         c.frames_period_s = o->frames_period;
       }
+      // Started alone it would otherwise sit silent until a stack appears: say what it waits for.
+      const auto& t = participant->config();
+      spdlog::info("waiting for a stack on domain {}{} ({} mode, topics {}*){}", t.domain_id,
+                   t.partition.empty() ? std::string() : ", partition " + t.partition, o->stack.mode, t.topic_prefix,
+                   c.stop_on_run_end ? "; stops after its run ends, or on Ctrl-C" : "; stops on Ctrl-C (--keep-running)");
       auto node = std::make_unique<nodes::RecorderNode>(std::move(c), *participant);
       return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
     };

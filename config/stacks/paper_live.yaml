@@ -15,8 +15,7 @@ processes:
     verb: bridge
     args: [--address, 127.0.0.1, --port, "8765"]
   - name: recorder
-    verb: record
-    args: [--output, paper_live.mcap, --overwrite]   # a re-run of this stack replaces its own recording
+    verb: record   # writes <run>_YYYY_MM_DD-HH_MM_SS.mcap here: a re-launch never replaces a recording
   - name: supervisor
     verb: supervisor
     ends_run: true

@@ -9,8 +9,7 @@ defaults:
   mode: lockstep
 processes:
   - name: recorder
-    verb: record
-    args: [--output, paper_lockstep.mcap, --overwrite]   # a re-run of this stack replaces its own recording
+    verb: record   # writes <run>_YYYY_MM_DD-HH_MM_SS.mcap here: a re-launch never replaces a recording
   - name: supervisor
     verb: supervisor
     ends_run: true

@@ -80,11 +80,17 @@ TEST(ReportVsSim, LockstepRecordingGivesTheSimMetrics) {
                               "run=" + dir + "/short_run.yaml"},
                              dir);
   ASSERT_EQ(rc, 0) << read_text(dir + "/launch.log");
-  ASSERT_TRUE(fs::exists(dir + "/paper_lockstep.mcap")) << read_text(dir + "/launch.log");
+  // The stack's recorder names its file after the run: short_run_YYYY_MM_DD-HH_MM_SS.mcap.
+  std::string recording;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("short_run_", 0) == 0 && entry.path().extension() == ".mcap") recording = entry.path().string();
+  }
+  ASSERT_FALSE(recording.empty()) << "no short_run_*.mcap in " << dir << ": " << read_text(dir + "/launch.log");
 
   const config::RunConfig run = config::load_run_config(dir + "/short_run.yaml");
   const sim::RunResult reference = sim::run_closed_loop(run);
-  const RunSeries series = build_series(load_recording(dir + "/paper_lockstep.mcap"));
+  const RunSeries series = build_series(load_recording(recording));
   const metrics::RunMetrics m = compute_metrics(series, run.scenario.metrics_window_start);
   const metrics::RunMetrics& s = reference.metrics;
 
