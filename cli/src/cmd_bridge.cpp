@@ -33,7 +33,7 @@ void register_bridge(CLI::App& app, std::function<int()>& run) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bridge", "Serves the stack's topics and parameters to Foxglove (WebSocket, foxglove.websocket.v1)");
-  o->stack.add_to(*cmd, "");
+  o->stack.add_to(*cmd, "", StackOptions::Verb::kTool);
   cmd->add_option("--address", o->bridge.address,
                   "Address to listen on (0.0.0.0: every interface — anyone who reaches it can retune the arm)")
       ->capture_default_str();

@@ -61,7 +61,7 @@ void register_param(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("values", o->values, "New values (set): one, or one per joint");
   cmd->add_option("--timeout", o->timeout, "Seconds to wait for the target's answer")->check(CLI::PositiveNumber)
       ->capture_default_str();
-  o->stack.add_to(*cmd, "");
+  o->stack.add_to(*cmd, "", StackOptions::Verb::kTool);
   cmd->callback([o, &run] {
     run = [o]() -> int {
       o->stack.start_process();
@@ -116,6 +116,13 @@ void register_param(CLI::App& app, std::function<int()>& run) {
             return 0;
           }
           std::cout << "refused: " << ev.reason << '\n';
+          // The reason travels as a string<256>: a long one (an unknown name lists every known
+          // one) arrives cut. Say so, and where the whole of it is.
+          if (ev.reason.size() >= 255) {
+            std::cout << "(the reason is cut at 256 bytes on the wire; the target's log has all of it, `adaptarm param "
+                         "list "
+                      << o->target << "` its parameters)\n";
+          }
           return 1;
         }
       }

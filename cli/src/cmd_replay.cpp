@@ -34,7 +34,7 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   // DDS vendor, domain, prefix, partition; mode and period give the QoS of a file without recorded QoS.
-  o->stack.add_to(*cmd, "");
+  o->stack.add_to(*cmd, "", StackOptions::Verb::kTool);
   cmd->callback([o, &run] {
     run = [o] {
       o->stack.start_process();

@@ -53,7 +53,8 @@ void pin_this_thread(int cpu, const std::string& flag) {
   set_affinity(0, {cpu}, flag + " " + std::to_string(cpu));
 }
 
-void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
+void StackOptions::add_to(CLI::App& cmd, const std::string& need, Verb verb) {
+  logger_name_ = cmd.get_name() == "record" ? "recorder" : cmd.get_name();  // as the nodes name theirs
   cmd.add_option("--run", run_file, "Run file giving robot, controller and scenario (config/runs/*.yaml)")
       ->check(CLI::ExistingFile);
   if (need.find('r') != std::string::npos) cmd.add_option("--robot", robot_file, "Robot file (overrides --run)")->check(CLI::ExistingFile);
@@ -66,7 +67,9 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   // Every verb takes it, so `launch --set plant=mujoco` reaches the plant process; only it steps the arm.
   cmd.add_option("--plant", plant, "Plant backend instead of the robot file's plant.backend (the plant process)")
       ->check(CLI::IsMember({"rk4", "mujoco"}));
-  cmd.add_option("--dds", dds, "DDS vendor: fastdds | cyclonedds | inmemory (default: $ADAPTARM_DDS, else the first built)");
+  cmd.add_option("--dds", dds,
+                 "DDS vendor: fastdds | cyclonedds | inmemory (default: $ADAPTARM_DDS, else fastdds; cyclonedds in a "
+                 "build without Fast DDS)");
   domain_option_ = cmd.add_option("--domain", domain, "DDS domain id (default: $ADAPTARM_DOMAIN_ID, else 0)")
                        ->check(CLI::Range(0, 232));
   cmd.add_option("--prefix", prefix, "Topic prefix")->capture_default_str();
@@ -76,6 +79,10 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   period_option_ = cmd.add_option("--period", period, "Control period [s] (default: the run file's)")
                        ->check(CLI::PositiveNumber)
                        ->capture_default_str();
+  cmd.add_option("--log-level", log_level, "trace | debug | info | warn | error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  if (verb == Verb::kTool) return;
   cmd.add_option("--lockstep-deadline", lockstep_deadline, "Lockstep: a controller answering none of the plant's re-sends for this long is gone (deadline miss, safe mode) [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -106,13 +113,12 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need) {
   cmd.add_option("--cpus", cpus,
                  "CPUs the process runs on, e.g. 2,3 or 2-3 (isolated cores on a realtime host); default: all")
       ->check([](const std::string& v) { return parse_cpu_list(v).empty() ? "expected a list like 2,3 or 2-3, got '" + v + "'" : std::string(); });
-  cmd.add_option("--log-level", log_level, "trace | debug | info | warn | error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
-      ->capture_default_str();
 }
 
 void StackOptions::start_process() const {
   spdlog::set_level(spdlog::level::from_str(log_level));
+  // The verb's own lines (not a node's) under its name, not an empty "[]".
+  spdlog::set_default_logger(spdlog::default_logger()->clone(logger_name_));
   spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
   nodes::ShutdownFlag::install();
   if (rt_priority > 0) {

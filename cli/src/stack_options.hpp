@@ -39,8 +39,12 @@ struct StackOptions {
   int rt_priority = 0;  ///< > 0: SCHED_FIFO at this priority and locked memory (realtime loops)
   std::string cpus;     ///< --cpus "2,3" or "2-3": the process (and the middleware threads it starts) runs there
 
+  /// A stack process (plant, controller, supervisor, recorder) or a tool that joins a stack's
+  /// domain (param, replay, bridge): a tool gets none of the loop's flags (--lockstep-deadline,
+  /// --roster, --start-timeout, --rt-priority, --cpus), so its --help lists what it takes.
+  enum class Verb { kStackProcess, kTool };
   /// `need`: which of robot/controller/scenario this verb needs ("rcs").
-  void add_to(CLI::App& cmd, const std::string& need);
+  void add_to(CLI::App& cmd, const std::string& need, Verb verb = Verb::kStackProcess);
 
   /// Installs the log level and the signal handler, --rt-priority and --cpus; call first in the
   /// verb's body (threads started later inherit the policy and the CPU set).
@@ -66,6 +70,7 @@ struct StackOptions {
   std::string pick(const std::string& flag, const std::string& run_key) const;
   CLI::Option* period_option_ = nullptr;  // unset on the command line: the run file's period
   CLI::Option* domain_option_ = nullptr;  // unset on the command line: $ADAPTARM_DOMAIN_ID
+  std::string logger_name_;               // the default logger's: the verb's
 };
 
 }  // namespace adaptarm::cli
