@@ -29,7 +29,11 @@ void register_report(CLI::App& app, std::function<int()>& run) {
       try {
         const report::ReportResult result = report::write_report(o->files, o->report, std::cerr);
         std::cout << metrics::to_markdown(result.runs);
-        std::cerr << "wrote " << result.files.size() << " files to " << o->report.output_dir << '\n';
+        // result.files: metrics.csv, metrics.md, then the PNGs (each beside its data and gnuplot script).
+        const std::size_t figures = result.files.size() - 2;
+        std::cerr << "wrote metrics.csv, metrics.md" << (figures ? " and " + std::to_string(figures) + " PNG figures (with "
+                                                                   "their data and gnuplot scripts)" : std::string())
+                  << " to " << o->report.output_dir << '\n';
         return 0;
       } catch (const report::ReportError& e) {
         std::cerr << "adaptarm report: " << e.what() << '\n';

@@ -81,7 +81,9 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("run", o->run_file, "Run file (config/runs/*.yaml): arm, scenario, timing, and the controller to tune")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--controller", o->controller, "Controller file to tune instead of the run file's")->check(CLI::ExistingFile);
-  cmd->add_option("--grid", o->grid, "Grid file (default: config/tune/<controller type>.yaml)")->check(CLI::ExistingFile);
+  cmd->add_option("--grid", o->grid,
+                  "Grid file (default: config/tune/<controller type>.yaml here if it exists, else the installed "
+                  "or source tree's)")->check(CLI::ExistingFile);
   cmd->add_option("--held-out", o->held_out, "More run files to evaluate every point on (reported, not ranked on)")
       ->check(CLI::ExistingFile);
   cmd->add_option("-j,--jobs", o->jobs, "Parallel runs (default: all cores)")->check(CLI::PositiveNumber)->capture_default_str();
@@ -93,12 +95,18 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
       const controller::ControllerConfig controller = config::load_controller_config(controller_file, base.robot.dof);
       std::string grid_file = o->grid;
       if (grid_file.empty()) {
-        grid_file = config_root() + "/tune/" + controller.type + ".yaml";
+        // The user's working copy first (an edited config/tune/ is what they mean), then the
+        // installed or source tree's.
+        const std::string name = "tune/" + controller.type + ".yaml";
+        const std::string local = "config/" + name, shipped = config_root() + "/" + name;
+        grid_file = fs::exists(local) ? local : shipped;
         if (!fs::exists(grid_file)) {
-          throw config::ConfigError("no default grid for controller type '" + controller.type + "' (" + grid_file +
-                                    "): give --grid G.yaml");
+          throw config::ConfigError("no default grid for controller type '" + controller.type + "' (neither " + local +
+                                    " nor " + shipped + "): give --grid G.yaml");
         }
       }
+      std::cerr << "adaptarm tune: grid " << fs::absolute(grid_file).lexically_normal().string()
+                << (o->grid.empty() ? " (the default for " + controller.type + ")" : std::string()) << "\n";
       const config::TuneGrid grid = config::load_tune_grid(grid_file);
 
       // The cases: the tuning run first, then the grid's held-out cases, then --held-out runs.
