@@ -139,12 +139,14 @@ void drop_run_chain(const std::string& mcap, const std::string& copy) {
 
 class RunChainRecordings : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  // Each test writes its own run files (and records what it needs): the recordings then move
+  // their run files away.
+  void SetUp() override {
     transport::register_builtin_backends();
     for (transport::Vendor v : transport::available_vendors()) {
       if (v != transport::Vendor::kInMemory) dds_ = std::string(transport::to_string(v));
     }
-    if (dds_.empty()) return;
+    ASSERT_FALSE(dds_.empty()) << "no DDS backend built (tools/setup.sh installs both)";
     dir_ = std::make_unique<TempDir>();
     const std::string cfg = config_dir();
     // The paper case as the demo uses it: base (robot, scenario, the paper's overrides) ← case
@@ -201,9 +203,7 @@ class RunChainRecordings : public ::testing::Test {
   }
   static double seconds(const std::string& name) { return name.rfind("seven", 0) == 0 ? kSevenDofSeconds : kPaperSeconds; }
 
-  static void TearDownTestSuite() { dir_.reset(); }
-
-  void SetUp() override { ASSERT_FALSE(dds_.empty()) << "no DDS backend built (tools/setup.sh installs both)"; }
+  void TearDown() override { dir_.reset(); }
 
   static std::string domain(int k) { return std::to_string(120 + static_cast<int>(::getpid() % 10) * 7 + k); }
   static std::string partition() { return "chain" + std::to_string(::getpid()); }
@@ -247,7 +247,7 @@ TEST_F(RunChainRecordings, InfoNamesTheChain) {
   ASSERT_NO_FATAL_FAILURE(record({"paper_case__wavelet"}));
   std::string out;
   ASSERT_EQ(run({"info", file("paper_case__wavelet.mcap")}, "info.log", out), 0) << out;
-  for (const std::string expected : {"run/paper_case__wavelet.yaml", "run/extends/paper_case.yaml",
+  for (const std::string& expected : std::vector<std::string>{"run/paper_case__wavelet.yaml", "run/extends/paper_case.yaml",
                                      "run/extends/extends/paper_base.yaml", "file.run.1 = run/extends/paper_case.yaml",
                                      "file.run.2 = run/extends/extends/paper_base.yaml",
                                      "path.run.2 = " + file("base/paper_base.yaml")}) {
