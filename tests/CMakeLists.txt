@@ -42,3 +42,5 @@ add_subdirectory(fuzz)
 add_subdirectory(netns)
 # tools/demo.sh builds no test (its target list's build closure).
 add_subdirectory(demo)
+# Every command block of README.md, run as written.
+add_subdirectory(readme)
