@@ -19,6 +19,8 @@ Conventions (docs for README writers; also in docs/readme-test.md):
       <!-- readme-test: docker -->            needs docker (tests/deploy runs it)
       <!-- readme-test: two-hosts -->         needs two hosts (tests/netns runs the topology)
       <!-- readme-test: skip REASON -->       not run here, REASON says where it is tested
+      <!-- readme-test: realtime -->          runs on the wall clock (a late command on a busy machine
+                                             e-stops it): run only with --realtime, not in ctest
     Blocks other than ```sh (yaml, text) are not run.
 The test fails on a non-zero exit the README does not announce, on a quoted line the program
 no longer prints, and on a block that does not end within its time limit.
@@ -34,7 +36,7 @@ import tempfile
 import time
 
 MARKER = re.compile(r"<!--\s*readme-test:\s*([\w-]+)\s*(.*?)\s*-->")
-ROUTED = {"docker", "two-hosts", "skip"}
+ROUTED = {"docker", "two-hosts", "skip", "realtime"}
 
 
 class Command:
@@ -164,9 +166,14 @@ def main():
     ap.add_argument("--timeout", type=float, default=1200, help="for the whole README [s]")
     ap.add_argument("--keep", action="store_true", help="keep the scratch directory")
     ap.add_argument("--list", action="store_true", help="print the blocks and commands, run nothing")
+    ap.add_argument("--realtime", action="store_true", help="also run the blocks marked realtime (a quiet machine)")
     args = ap.parse_args()
 
     blocks = parse(args.readme)
+    if args.realtime:
+        for b in blocks:
+            if b.marker == "realtime":
+                b.marker = None
     if args.list:
         for b in blocks:
             print(f"[{b.section}] line {b.line_no}: {b.marker or 'run'} {b.reason}")
