@@ -178,13 +178,9 @@ TEST(BridgePromises, ASlowClientLosesItsOldestMessagesAndTheStackNeverWaits) {
   const SimComparison c = compare_with_sim(run, dir.file("run.mcap"), kDuration);
   EXPECT_TRUE(c.equal()) << c.summary();
   EXPECT_EQ(json_int(read_file(dir.file("plant.json")), "commands_applied"), 10000) << read_file(dir.file("plant.json"));
-  // The bridge dropped for this client and said so.
-  const std::regex drops(R"(client \d+: (\d+) messages dropped so far \(it reads slower than the stack publishes\))");
-  std::smatch m;
-  const std::string bridge_log = read_file(dir.file("bridge.log"));
-  ASSERT_TRUE(std::regex_search(bridge_log, m, drops)) << bridge_log;
-  EXPECT_GT(std::stoll(m[1].str()), 0);
-
+  // The drops are proven by what the client reads below (fewer states than the run's 10 001),
+  // not by the bridge's drop warning: that line is written by a periodic report, so a run shorter
+  // than its period (seen in CI: 3 s) has none.
   // Reading again: what is left ends with the run's last state (the oldest were dropped).
   std::uint64_t last_seq = 0, states = 0;
   while (last_seq < 10000) {
