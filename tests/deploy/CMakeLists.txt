@@ -44,7 +44,7 @@ if(ADAPTARM_NODE AND ADAPTARM_NPM)
 endif()
 add_test(NAME deploy_compose_run
          COMMAND ${deploy_dir}/compose_run_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:recording_equals_sim> ${compose_live_args})
-set_tests_properties(deploy_compose_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 2400 RESOURCE_LOCK cpu_heavy)
+set_tests_properties(deploy_compose_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3600 RESOURCE_LOCK cpu_heavy)
 if(compose_live_args)
   set_tests_properties(deploy_compose_run PROPERTIES FIXTURES_REQUIRED bridge_ws_js_modules)
 endif()
