@@ -42,19 +42,24 @@ bool known_failure(const std::string& arm, const std::string& controller, int le
   if (arm == "public/kinova_gen3" && level == 0)
     return controller == "rbf_global" || controller == "adaptive_fuzzy" || controller == "wavelet" || controller == "pd_robust";
   if (level == 1 && controller == "computed_torque") return arm == "public/ur5e" || arm == "public/kinova_gen3";
-  if (level == 1 && arm == "public/kinova_gen3") return controller == "adaptive_fuzzy" || controller == "wavelet";
   return false;
 }
 
 TEST_P(FrictionLevels, ShippedFileTracksTheFirstRandomCase) {
   const auto [arm, controller, level, plant] = GetParam();
   const std::string name = controller;
-  if (known_failure(arm, name, level)) GTEST_SKIP() << "measured failure, see known_failure()";
   const config::CampaignConfig c = campaign(arm, plant);
   const CampaignCase which{0, level, 0, 0, arm};
   const config::RunConfig run = campaign_run(c, which, kDir + "/controllers/" + controller + ".yaml");
   const RunResult r = run_closed_loop(run);
   const std::string what = std::string(arm) + " × " + controller + " × " + c.friction[level].name + " × " + plant;
+  if (known_failure(arm, name, level)) {
+    // A measured failure is still asserted, not skipped: the safety limits must stop it (an e-stop,
+    // never a divergence), and a case that starts to pass must leave known_failure().
+    ASSERT_TRUE(r.failed()) << what << " now completes: remove it from known_failure()";
+    EXPECT_EQ(r.metrics.failure.rfind("e-stop", 0), 0u) << what << ": " << r.metrics.failure;
+    return;
+  }
   ASSERT_FALSE(r.failed()) << what << ": " << r.metrics.failure;  // no divergence, no e-stop
   ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite()) << what;
   double worst = 0;
