@@ -14,6 +14,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <map>
 #include <sstream>
 
 #include "adaptarm/nodes/node_support.hpp"
@@ -311,40 +313,90 @@ TEST(RealtimeFailure, InjectedFaultsAreCountedAndRecoveredFrom) {
                               dir.file("launch.log"), 120);
   ASSERT_EQ(rc, 0) << read_file(dir.file("launch.log"));
   const std::string stats = read_file(dir.file("plant.json"));
-  // The drop window is 300 periods (t in [0.5, 0.8), one period of tolerance at each edge for the
-  // sum of periods). The plant drops the command of each period that has one: a period without
-  // a command (the controller descheduled by a stall of this VM) has none to drop. Allowance:
-  // half the window (run alone, as RUN_SERIAL makes it in ctest, nearly every period drops; 143
-  // of 300 was seen at a load of 16 on the 2 cores, which fails this: a window that lost half
-  // its commands elsewhere did not test the drop).
+  // How many commands the window drops depends on how many the controller got through in it
+  // (a stall of this VM that delays the controller leaves periods without a command, and those
+  // have none to drop), so no count of the run can say how many it must be: 47 to 111 of 300
+  // were measured at a load of 11 on the 2 cores (the old bound of 150 failed each). What is fixed: the window's periods bound the count (one a period, one
+  // period of tolerance for where its edges fall), each drop is a deadline miss, and the window
+  // dropped something. That every command of the window was dropped, and not applied, is shown
+  // by the states below, period by period.
   constexpr long long kWindowPeriods = 300;
   const auto dropped = json_int(stats, "commands_dropped");
-  EXPECT_GE(dropped, kWindowPeriods / 2) << stats;
+  std::cout << "commands dropped in the 300-period window: " << dropped << "\n";
+  EXPECT_GE(dropped, 1) << stats;
   EXPECT_LE(dropped, kWindowPeriods + 1) << stats;
+  EXPECT_LE(dropped, json_int(stats, "deadline_misses")) << stats;
 
   const report::DecodedRecording rec = report::load_recording(dir.file("run.mcap"));
-  const report::RunSeries series = report::build_series(rec);
-  // Each window brakes the arm (no grace window here), and the plant leaves safe
-  // mode by itself once commands answer states again, before the next window. Stalls may add
-  // entries and exits of their own anywhere: only "at least one" is asserted.
-  auto count = [&](report::MarkerKind kind, double from, double to) {
-    int n = 0;
-    for (const auto& m : series.markers) n += m.kind == kind && m.t >= from && m.t < to;
-    return n;
-  };
-  EXPECT_GE(count(report::MarkerKind::kSafeModeEnter, 0.5, 0.8), 1);
-  EXPECT_GE(count(report::MarkerKind::kSafeModeExit, 0.8, 1.5), 1);
-  EXPECT_GE(count(report::MarkerKind::kSafeModeEnter, 1.5, 1.8), 1);
-  EXPECT_GE(count(report::MarkerKind::kSafeModeExit, 1.8, 3.0), 1);
-  // A frozen state is never answered: no state of the window was published, so none was
-  // recorded and no command answers one.
+  // The fault windows are the plant's own periods (t = seq × period), so these checks go by seq
+  // and by the order of the plant's stamps, never by wall-clock windows: a stall delays a
+  // period's stamp but does not change its seq, and the plant stamps its states and events on one
+  // thread in the order it acts. One period of tolerance at each edge of a window (where
+  // k × period falls against its end points in floating point). Stalls of this VM brake the arm
+  // on their own anywhere (and may have it braked already when a window opens), so what is
+  // asserted is that the arm was braked in each window and came back after it, not how often it
+  // entered or left safe mode.
+  std::map<std::uint64_t, const msg::JointState*> by_seq;  // re-sent copies are equal
+  for (const auto& st : rec.joint_states) by_seq.emplace(st.seq, &st);
+  const auto commanded = [](const msg::JointState& st) { return st.tau != std::vector<double>{0.0, 0.0}; };
+
+  // Drop window, steps 500..799: the states they publish, seq 501..800, all come from a braked
+  // arm (hold: q̇ = 0 and τ = 0; a command of computed torque applied to this arm is never
+  // exactly 0, gravity alone asks for tens of N·m). The controller did answer those states, so
+  // there were commands to drop.
+  constexpr std::uint64_t kDropFirst = 502, kDropLast = 799;
+  int braked_states = 0;
+  for (auto it = by_seq.lower_bound(kDropFirst); it != by_seq.end() && it->first <= kDropLast; ++it) {
+    ++braked_states;
+    EXPECT_FALSE(commanded(*it->second)) << "state " << it->first << ": a command applied in the drop window";
+    EXPECT_EQ(it->second->qd, (std::vector<double>{0.0, 0.0})) << "state " << it->first;
+  }
+  EXPECT_GT(braked_states, 0) << "no state of the drop window recorded: nothing shows the drop";
+  const auto answered_in_drop_window = std::count_if(rec.joint_commands.begin(), rec.joint_commands.end(), [](const msg::JointCommand& c) {
+    return c.state_seq >= kDropFirst && c.state_seq <= kDropLast;
+  });
+  EXPECT_GT(answered_in_drop_window, 0) << "no command recorded for a state of the drop window: nothing was there to drop";
+
+  // Freeze window, seq 1500..1799: no state of it was published, so none was recorded and no
+  // command answers one.
+  constexpr std::uint64_t kFrozenFirst = 1501, kFrozenLast = 1798;
   for (const auto& st : rec.joint_states) {
-    const double t = static_cast<double>(static_cast<std::int64_t>(st.stamp_ns) - series.origin_ns) / 1e9;
-    EXPECT_FALSE(t > 1.5 + kPeriod && t < 1.8 - kPeriod) << "state " << st.seq << " at t = " << t;
+    EXPECT_FALSE(st.seq >= kFrozenFirst && st.seq <= kFrozenLast) << "frozen state " << st.seq << " was published";
   }
   for (const auto& c : rec.joint_commands) {
-    EXPECT_FALSE(c.state_seq > 1501 && c.state_seq < 1799) << "command for frozen state " << c.state_seq;
+    EXPECT_FALSE(c.state_seq >= kFrozenFirst && c.state_seq <= kFrozenLast) << "command for frozen state " << c.state_seq;
   }
+  // ... and the arm was braked in it: between the last state before it and the first after it,
+  // the plant's safe-mode events (in stamp order) have it in safe mode at some point.
+  std::vector<std::pair<std::uint64_t, bool>> safe_events;  // (stamp, entered)
+  for (const auto& e : rec.events) {
+    if (e.kind == msg::EventKind::kSafeModeEnter || e.kind == msg::EventKind::kSafeModeExit) {
+      safe_events.emplace_back(e.stamp_ns, e.kind == msg::EventKind::kSafeModeEnter);
+    }
+  }
+  std::sort(safe_events.begin(), safe_events.end());
+  const auto before_freeze = by_seq.upper_bound(kFrozenFirst - 1);
+  const auto after_freeze = by_seq.lower_bound(kFrozenLast + 1);
+  ASSERT_NE(before_freeze, by_seq.begin()) << "no state recorded before the freeze";
+  ASSERT_NE(after_freeze, by_seq.end()) << "no state recorded after the freeze";
+  const std::uint64_t from = std::prev(before_freeze)->second->stamp_ns, to = after_freeze->second->stamp_ns;
+  bool safe = false, braked_in_freeze = false;
+  for (const auto& [stamp, entered] : safe_events) {
+    if (stamp <= from) safe = entered;
+    else if (stamp < to && entered) braked_in_freeze = true;
+  }
+  EXPECT_TRUE(safe || braked_in_freeze) << "the arm was not in safe mode between state " << std::prev(before_freeze)->first
+                                        << " and state " << after_freeze->first << " (the freeze)";
+
+  // Recovered by itself after each window, before the next: commands applied again.
+  const auto commanded_between = [&](std::uint64_t first, std::uint64_t last) {
+    for (auto it = by_seq.lower_bound(first); it != by_seq.end() && it->first <= last; ++it) {
+      if (commanded(*it->second)) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(commanded_between(kDropLast + 2, kFrozenFirst - 1)) << "no command applied between the drop and the freeze";
+  EXPECT_TRUE(commanded_between(kFrozenLast + 2, 3000)) << "no command applied after the freeze";
 }
 
 }  // namespace
