@@ -14,7 +14,7 @@ if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM OR NOT TARGET adaptarm)
 endif()
 set(ws_js_dir ${CMAKE_CURRENT_BINARY_DIR}/ws_js)
 foreach(file package.json package-lock.json harness.mjs bridge_client_test.mjs ros2_joint_states_test.mjs frames_test.mjs
-             browser_page_test.mjs)
+             assets_test.mjs browser_page_test.mjs)
   configure_file(ws_js/${file} ${ws_js_dir}/${file} COPYONLY)
 endforeach()
 add_test(NAME bridge_ws_js_npm_ci
@@ -60,6 +60,13 @@ add_test(NAME bridge_frames_fastdds
                  ${CMAKE_CURRENT_BINARY_DIR}/frames_fastdds 226 fastdds)
 set_tests_properties(bridge_frames_fastdds PROPERTIES
   FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
+
+# bridge_assets: fetchAsset serves the meshes a URDF names byte for byte (relative and file://)
+# and refuses, naming it, each one it cannot serve (missing file, package://, not in the URDF).
+add_test(NAME bridge_assets_cyclonedds
+         COMMAND ${ADAPTARM_NODE} ${ws_js_dir}/assets_test.mjs $<TARGET_FILE:adaptarm>
+                 ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/assets_cyclonedds 217 cyclonedds)
+set_tests_properties(bridge_assets_cyclonedds PROPERTIES FIXTURES_REQUIRED bridge_ws_js_modules TIMEOUT 120)
 
 # bridge_browser_page_*: the live page in headless Chromium (Debian's chromium, npm playwright-core)
 # against a lockstep and a realtime stack of each vendor; screenshot in <build>/tests/bridge/<name>/.
