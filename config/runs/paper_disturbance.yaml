@@ -27,6 +27,7 @@ controller_overrides:   # applied to whichever controller runs this case
     project_mass: false
     weight_bound_margin: 0.0
     coulomb_width: 0.0       # the paper's smooth F̂ (no Coulomb feature, docs/control-law.md)
+    friction_at_reference: false  # the paper's F̂(q̇), at the measured velocity
     symmetric_mass: false    # the paper's n² M̂ columns
   rbf_global: { gain: 500.0, leakage: 0.0, scale_by_inertia: false }
   adaptive_fuzzy: { gain: 200.0, leakage: 0.0, scale_by_inertia: false }

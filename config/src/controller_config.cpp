@@ -72,6 +72,7 @@ void read_rbf_structured(MapReader r, controller::RbfStructuredConfig& c) {
   c.weight_bound_margin = r.number_or("weight_bound_margin", c.weight_bound_margin, Bound::NonNegative);
   c.coulomb_width = r.number_or("coulomb_width", c.coulomb_width, Bound::NonNegative);
   c.symmetric_mass = r.boolean_or("symmetric_mass", c.symmetric_mass);
+  c.friction_at_reference = r.boolean_or("friction_at_reference", c.friction_at_reference);
   r.finish();
 }
 

@@ -199,6 +199,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   for (const Candidate c : {Candidate{kGravity, kCoriolis, 0}, Candidate{kMass, kGravity, 0},
                             Candidate{kMass, kCoriolis, 0}, Candidate{kFriction, kCoriolis, n}}) {
     if (shared_basis_[c.part].source >= 0) continue;
+    if (c.part == kFriction && config_.friction_at_reference) continue;  // F̂ on q̇_r, Ĉ on q̇: other inputs
     const int offset = layers_[c.part].slice_of(layers_[c.source], c.input_offset);
     if (offset >= 0) shared_basis_[c.part] = {c.source, offset};
   }
@@ -369,9 +370,10 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   const int n = dof();
   // Normalised inputs: (q − centre)/range, q̇/velocity range (identity on an unknown arm).
   input_[kGravity] = (signals.q - position_centre_).cwiseProduct(position_scale_);
-  input_[kFriction] = signals.qd.cwiseProduct(velocity_scale_);
+  const Eigen::VectorXd& friction_velocity = config_.friction_at_reference ? signals.qd_r : signals.qd;
+  input_[kFriction] = friction_velocity.cwiseProduct(velocity_scale_);
   input_[kMass] = input_[kGravity];
-  input_[kCoriolis] << input_[kGravity], input_[kFriction];
+  input_[kCoriolis] << input_[kGravity], signals.qd.cwiseProduct(velocity_scale_);
   for (const int p : {kCoriolis, kGravity, kMass, kFriction}) {  // a shared basis after its source
     const SharedBasis& shared = shared_basis_[p];
     if (shared.source >= 0 && !layers_moved_)
@@ -396,7 +398,7 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   if (coulomb_) {
     const Eigen::MatrixXd& w = weight_sets_[kCoulomb].weights;
     for (int k = 0; k < n; ++k) {
-      coulomb_basis_(0, k) = std::tanh(signals.qd[k] * coulomb_inverse_width_[k]);
+      coulomb_basis_(0, k) = std::tanh(friction_velocity[k] * coulomb_inverse_width_[k]);
       friction_hat_[k] += w(0, k) * coulomb_basis_(0, k);
     }
   }

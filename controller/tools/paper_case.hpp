@@ -51,6 +51,7 @@ inline void use_paper_settings(ControllerConfig& config) {
   rbf.project_mass = false;
   rbf.weight_bound_margin = 0;
   rbf.coulomb_width = 0;  // the paper's smooth F̂
+  rbf.friction_at_reference = false;  // the paper's F̂(q̇)
   rbf.symmetric_mass = false;  // and its n² M̂ columns
   config.rbf_global.scale_by_inertia = config.fuzzy.scale_by_inertia = config.wavelet.scale_by_inertia = false;
 }

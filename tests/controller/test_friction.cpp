@@ -84,9 +84,11 @@ CoulombRun track(double coulomb_width) {
   at.q.setZero();
   Eigen::VectorXd f_hat(1);
   at.qd.setConstant(0.2);
+  at.qd_r = at.qd;  // F̂ reads q̇_r (friction_at_reference) or q̇: the same velocity
   estimator.estimate(at, f_hat);
   const double plus = estimator.friction_estimate()[0];
   at.qd.setConstant(-0.2);
+  at.qd_r = at.qd;
   estimator.estimate(at, f_hat);
   const double minus = estimator.friction_estimate()[0];
   run.odd_part = 0.5 * (plus - minus);

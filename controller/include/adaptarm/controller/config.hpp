@@ -31,7 +31,8 @@ struct FrameConfig {
 };
 
 /// RBF-SMC, structured (paper §4.1): networks for M̂(q), Ĉ(q, q̇), Ĝ(q), F̂(q̇).
-/// Inputs: mass and gravity x = q (n); coriolis x = [q; q̇] (2n); friction x = q̇ (n).
+/// Inputs: mass and gravity x = q (n); coriolis x = [q; q̇] (2n); friction x = q̇_r (n; q̇ with
+/// friction_at_reference off).
 struct RbfStructuredConfig {
   /// Per-input layouts on the normalised inputs: 5 levels per joint angle, 3 per velocity.
   CentreLayout mass{CentreLayout::Kind::PerInput, {-1.0, -0.5, 0.0, 0.5, 1.0}, {}, {0.5}};
@@ -69,6 +70,12 @@ struct RbfStructuredConfig {
   /// Adapted with gain_friction (× μ_k), not normalised (|tanh| ≤ 1 bounds its rate). 0 = off
   /// (the paper's F̂).
   double coulomb_width = 0.005;
+  /// F̂ (its network and the Coulomb feature) evaluated at the reference velocity q̇_r = q̇_d + Λe
+  /// instead of the measured q̇ (docs/control-law.md, "Friction at the reference velocity"): the
+  /// residual F(q̇) − F(q̇_r) of a monotone friction is dissipative (sᵀ(F(q̇_r) − F(q̇)) ≥ 0, since
+  /// s = q̇_r − q̇), and a stuck joint (q̇ = 0) still gets its breakaway torque. Off: F̂(q̇), the
+  /// paper's (its runs).
+  bool friction_at_reference = true;
   double initial_weight = 0.0;  ///< Ŵ(0), every entry (paper §4.2: zero)
   bool adapt_centres = false;   ///< gradient laws on centres and widths (off: measured no merit)
   double centre_rate = 0.5;     ///< Φ_c ≥ 0
