@@ -21,7 +21,8 @@ function(adaptarm_install_library target)
   string(REGEX REPLACE "^adaptarm_" "" component ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${component})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
-    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    # adaptarm/detail/: helpers of the sources (common/), never a public interface.
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN detail EXCLUDE)
     target_include_directories(${target} INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   endif()
   install(TARGETS ${target} EXPORT adaptarm_${component}

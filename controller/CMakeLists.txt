@@ -1,9 +1,9 @@
 # adaptarm::plant: only the ArmModel / FrictionModel interfaces (computed torque, Lyapunov M).
 adaptarm_add_library(controller
   SOURCES src/basis.cpp src/arm_scales.cpp src/config.cpp src/controller.cpp src/estimator.cpp
-          src/estimators.cpp src/parameters.cpp src/rbf_structured.cpp src/sliding_frame.cpp src/trajectory.cpp
+          src/estimators.cpp src/rbf_structured.cpp src/sliding_frame.cpp src/trajectory.cpp
           src/weight_kernels.cpp
-  PUBLIC Eigen3::Eigen adaptarm::plant
+  PUBLIC Eigen3::Eigen adaptarm::plant adaptarm::parameters
   PRIVATE $<BUILD_INTERFACE:adaptarm::common>
   DEPENDS "Eigen3 3.4 NO_MODULE")
 

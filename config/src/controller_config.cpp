@@ -34,16 +34,13 @@ controller::CentreLayout layout_or(MapReader& r, const std::string& key, const c
 }
 
 void read_frame(MapReader r, controller::FrameConfig& f, size_t n) {
-  f.lambda = r.numbers_or("lambda", f.lambda, Bound::Positive, {1, n});
-  f.K = r.numbers_or("K", f.K, Bound::Positive, {1, n});
-  f.Ks = r.numbers_or("Ks", f.Ks, Bound::NonNegative, {1, n});
+  controller::visit_frame_parameters<controller::FrameConfig>(
+      [&](const common::ParameterSpec& spec, auto member) { detail::read_parameter(r, spec, f.*member, n); });
   const std::string bl = r.choice_or("boundary_layer", "", {"sign", "saturation", "tanh"});
   if (bl == "sign") f.boundary_layer = controller::BoundaryLayer::Sign;
   if (bl == "saturation") f.boundary_layer = controller::BoundaryLayer::Saturation;
   if (bl == "tanh") f.boundary_layer = controller::BoundaryLayer::Tanh;
-  f.phi = r.number_or("phi", f.phi, Bound::Positive);
   f.dead_zone = r.boolean_or("dead_zone", f.dead_zone);
-  f.effort_limit = r.numbers_or("effort_limit", f.effort_limit, Bound::Positive, {1, n});
   r.finish();
 }
 

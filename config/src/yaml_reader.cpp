@@ -17,10 +17,32 @@ std::string scalar_text(const YAML::Node& n) {
 std::string bound_text(Bound b) {
   switch (b) {
     case Bound::Positive: return "a positive number";
+    case Bound::PositiveOrInfinite: return "a positive number or .inf";
     case Bound::NonNegative: return "a non-negative number";
     case Bound::Any: break;
   }
   return "a finite number";
+}
+
+common::Constraint constraint_of(Bound b) {
+  switch (b) {
+    case Bound::Positive: return common::Constraint::Positive;
+    case Bound::PositiveOrInfinite: return common::Constraint::PositiveOrInfinite;
+    case Bound::NonNegative:
+    case Bound::Any: break;
+  }
+  return common::Constraint::NonNegative;
+}
+
+Bound bound_of(common::Constraint c) {
+  switch (c) {
+    case common::Constraint::Positive: return Bound::Positive;
+    case common::Constraint::PositiveOrInfinite: return Bound::PositiveOrInfinite;
+    case common::Constraint::NonNegative: return Bound::NonNegative;
+    case common::Constraint::Boolean:
+    case common::Constraint::Trigger: break;
+  }
+  return Bound::Any;
 }
 
 }  // namespace
@@ -88,9 +110,8 @@ double MapReader::to_number(const std::string& key, const YAML::Node& n, Bound b
   } catch (const std::exception&) {
     fail_value(key, "expected " + bound_text(bound), s);
   }
-  if (!std::isfinite(v)) fail_value(key, "expected " + bound_text(bound), s);
-  if (bound == Bound::Positive && !(v > 0)) fail_value(key, "expected a positive number", s);
-  if (bound == Bound::NonNegative && !(v >= 0)) fail_value(key, "expected a non-negative number", s);
+  const bool ok = bound == Bound::Any ? std::isfinite(v) : common::satisfies(constraint_of(bound), v);
+  if (!ok) fail_value(key, "expected " + bound_text(bound), s);
   return v;
 }
 
@@ -273,6 +294,18 @@ YAML::Node parse_yaml(const std::string& name, Load load) {
   }
 }
 }  // namespace
+
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, double& value, std::size_t /*dof*/) {
+  value = r.number_or(spec.name, value, bound_of(spec.constraint));
+}
+
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, bool& value, std::size_t /*dof*/) {
+  value = r.boolean_or(spec.name, value);
+}
+
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, std::vector<double>& value, std::size_t dof) {
+  value = r.numbers_or(spec.name, value, bound_of(spec.constraint), {1, dof});
+}
 
 YAML::Node load_yaml_file(const std::string& path) {
   // The non-throwing status(): a path the OS refuses to look up (a name too long, no permission

@@ -12,12 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/common/parameters.hpp"
 #include "adaptarm/config/config_error.hpp"
 
 namespace adaptarm::config::detail {
 
-/// What a number must satisfy, checked after parsing.
-enum class Bound { Any, Positive, NonNegative };
+/// What a number must satisfy, checked after parsing: any finite number, or a parameter
+/// constraint (common::satisfies decides, as for the validation and the live registry).
+enum class Bound { Any, Positive, PositiveOrInfinite, NonNegative };
 
 class MapReader {
  public:
@@ -76,6 +78,13 @@ class MapReader {
   std::set<std::string> consumed_;
   mutable YAML::Node scratch_;
 };
+
+/// The YAML half of a parameter table walk (adaptarm/common/parameters.hpp): reads the key
+/// spec.name into `value` if present (a per-joint one as 1 or `dof` numbers), checked against
+/// spec.constraint; the value stays the default otherwise.
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, double& value, std::size_t dof);
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, bool& value, std::size_t dof);
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, std::vector<double>& value, std::size_t dof);
 
 /// Loads a YAML file whose top level is a mapping; parse errors name the file and line.
 YAML::Node load_yaml_file(const std::string& path);

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <type_traits>
 
 #include "adaptarm/controller/estimators.hpp"
 #include "adaptarm/detail/validation.hpp"
@@ -124,17 +125,15 @@ void Controller::set_gain(T FrameGains::*which, const T& value) {
 }
 
 void Controller::declare_parameters() {
-  const auto gain = [this](const char* name, Constraint constraint, const char* units,
-                           Eigen::VectorXd FrameGains::*which) {
-    parameters_.add_per_joint(name, constraint, units, [this, which] { return frame_.gains().*which; },
-                              [this, which](const Eigen::VectorXd& v) { set_gain(which, v); });
-  };
-  gain("lambda", Constraint::Positive, "1/s", &FrameGains::lambda);  // Λ > 0: a stable sliding surface
-  gain("K", Constraint::Positive, "N·m·s/rad", &FrameGains::K);     // V̇ ≤ −sᵀKs needs K > 0
-  gain("Ks", Constraint::NonNegative, "N·m", &FrameGains::Ks);       // 0 = no robust term
-  parameters_.add_number("phi", Constraint::Positive, "rad/s", [this] { return frame_.gains().phi; },
-                         [this](double phi) { set_gain(&FrameGains::phi, phi); });  // boundary-layer width
-  gain("effort_limit", Constraint::Positive, "N·m", &FrameGains::effort_limit);  // the torque clamp
+  visit_frame_parameters<FrameGains>([this](const common::ParameterSpec& spec, auto which) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(FrameGains{}.*which)>, double>) {
+      parameters_.add_number(spec.name, spec.constraint, spec.units, [this, which] { return frame_.gains().*which; },
+                             [this, which](double v) { set_gain(which, v); });
+    } else {
+      parameters_.add_per_joint(spec.name, spec.constraint, spec.units, [this, which] { return frame_.gains().*which; },
+                                [this, which](const Eigen::VectorXd& v) { set_gain(which, v); });
+    }
+  });
   parameters_.add_flag("freeze_adaptation", frozen_).add_trigger("reset_weights", [this] { estimator_->reset(); });
   estimator_->declare_parameters(parameters_);
 }

@@ -17,23 +17,8 @@ FrameSignals::FrameSignals(int dof)
 
 void SlidingFrame::validate(int dof, const FrameGains& gains) {
   if (dof < 1) detail::fail("dof", dof, "must be >= 1");
-  auto check = [dof](const char* name, const Eigen::VectorXd& v, bool allow_zero, bool allow_inf) {
-    const std::string field = std::string("frame.") + name;
-    if (v.size() != dof) detail::fail(field + ".size", v.size(), "must equal dof " + std::to_string(dof));
-    for (int i = 0; i < dof; ++i) {
-      const double x = v[i];
-      const bool finite_ok = std::isfinite(x) || (allow_inf && x == INFINITY);
-      const bool sign_ok = allow_zero ? x >= 0 : x > 0;
-      if (!(finite_ok && sign_ok))
-        detail::fail(field + "[" + std::to_string(i) + "]", x,
-                     allow_zero ? "must be finite and >= 0" : "must be > 0");
-    }
-  };
-  check("lambda", gains.lambda, false, false);
-  check("K", gains.K, false, false);
-  check("Ks", gains.Ks, true, false);
-  check("effort_limit", gains.effort_limit, false, true);
-  detail::require_positive("frame.phi", gains.phi);
+  visit_frame_parameters<FrameGains>(
+      [&](const common::ParameterSpec& spec, auto member) { common::require_valid(spec, "frame.", gains.*member, dof); });
 }
 
 SlidingFrame::SlidingFrame(int dof, FrameGains gains) : dof_(dof) {

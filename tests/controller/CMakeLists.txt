@@ -25,4 +25,4 @@ gtest_discover_tests(test_controller DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULA
 # The no-allocation check needs Eigen's malloc guard active in the controller code itself, so this
 # executable compiles the controller sources again with EIGEN_RUNTIME_NO_MALLOC and assertions on.
 adaptarm_add_no_malloc_test(test_controller_no_malloc SOURCES test_no_allocation.cpp
-  REBUILD adaptarm_controller LINK adaptarm::plant)
+  REBUILD adaptarm_controller LINK adaptarm::plant adaptarm::parameters)

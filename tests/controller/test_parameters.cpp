@@ -87,12 +87,12 @@ TEST(ParameterRegistry, RefusalNamesTheFieldAndTheValueAndChangesNothing) {
       {"damping", {-1}, "damping = [-1]: must be > 0 (N·m·s/rad)"},
       {"damping", {0}, "damping = [0]: must be > 0 (N·m·s/rad)"},
       {"damping", {1, 2}, "damping = [1, 2]: expected 1 value"},
-      {"damping", {nan}, "damping = [nan]: values must be finite"},
+      {"damping", {nan}, "damping = [nan]: must be finite"},
       {"limit", {1, -0.5}, "limit = [1, -0.5]: must be >= 0 (N·m)"},
       {"limit", {1, 2, 3}, "limit = [1, 2, 3]: expected 1 or 2 values"},
       {"limit", {}, "limit = []: expected 1 or 2 values"},
       {"hold", {0.5}, "hold = [0.5]: must be 0 or 1"},
-      {"reset", {std::numeric_limits<double>::infinity()}, "reset = [inf]: values must be finite"},
+      {"reset", {std::numeric_limits<double>::infinity()}, "reset = [inf]: must be finite"},
       {"grip", {1}, "grip = [1]: unknown parameter for owner (it has damping, limit, hold, reset)"},
   };
   for (const auto& c : cases) {

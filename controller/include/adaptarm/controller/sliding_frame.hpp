@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "adaptarm/common/parameters.hpp"
 #include "adaptarm/controller/trajectory.hpp"
 
 namespace adaptarm::controller {
@@ -29,6 +30,24 @@ struct FrameGains {
   Eigen::VectorXd effort_limit;  ///< |τ_i| ≤ effort_limit_i > 0 [N·m]; +inf = no clamp
 };
 
+/// The frame's parameter table (adaptarm/common/parameters.hpp): `visit(spec, &Frame::member)`
+/// for each tunable gain, in the order `adaptarm param` lists them. Frame is FrameGains (the
+/// validation, the live registry) or FrameConfig (the YAML `frame:` section): one table, the
+/// same names, constraints and units for all three. Defaults: the members' initial values.
+/// boundary_layer and dead_zone are chosen per run, not tuned live: not in the table.
+template <class Frame, class Visit>
+void visit_frame_parameters(Visit&& visit) {
+  using common::Constraint;
+  using common::number;
+  using common::per_joint;
+  visit(per_joint("lambda", Constraint::Positive, "1/s"), &Frame::lambda);  // Λ > 0: a stable sliding surface
+  visit(per_joint("K", Constraint::Positive, "N·m·s/rad"), &Frame::K);      // V̇ ≤ −sᵀKs needs K > 0
+  visit(per_joint("Ks", Constraint::NonNegative, "N·m"), &Frame::Ks);       // 0 = no robust term
+  visit(number("phi", Constraint::Positive, "rad/s"), &Frame::phi);         // boundary-layer width
+  // The torque clamp; +inf = none (the arm's own limit where it has one, resolve_for_arm).
+  visit(per_joint("effort_limit", Constraint::PositiveOrInfinite, "N·m"), &Frame::effort_limit);
+}
+
 /// The frame signals of one step, every vector of size n; sized once, reused every step.
 struct FrameSignals {
   Eigen::VectorXd q, qd;              ///< measured state [rad], [rad/s]
@@ -45,8 +64,8 @@ struct FrameSignals {
 
 class SlidingFrame {
  public:
-  /// Throws std::invalid_argument naming the field and value when a gain has the wrong size
-  /// (sizes must be n ≥ 1), is non-finite (effort_limit may be +inf), or violates its sign.
+  /// Throws std::invalid_argument naming the field and value ("frame.K[1] = -1: must be > 0")
+  /// when a gain of visit_frame_parameters has the wrong size (n ≥ 1) or breaks its constraint.
   SlidingFrame(int dof, FrameGains gains);
 
   int dof() const { return dof_; }

@@ -1,12 +1,13 @@
-#include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/common/parameters.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "adaptarm/detail/validation.hpp"
 
-namespace adaptarm::controller {
+namespace adaptarm::common {
 
 ParameterType type_of(const ParameterSpec& spec) {
   if (spec.constraint == Constraint::Boolean) return ParameterType::Flag;
@@ -32,6 +33,42 @@ std::string format_values(const std::vector<double>& values) {
   return out.str();
 }
 
+bool satisfies(Constraint constraint, double value) {
+  if (constraint == Constraint::PositiveOrInfinite && value == std::numeric_limits<double>::infinity()) return true;
+  if (!std::isfinite(value)) return false;
+  switch (constraint) {
+    case Constraint::Positive:
+    case Constraint::PositiveOrInfinite: return value > 0;
+    case Constraint::NonNegative: return value >= 0;
+    case Constraint::Boolean: return value == 0 || value == 1;
+    case Constraint::Trigger: return true;
+  }
+  return false;
+}
+
+std::string violation(Constraint constraint, double value) {
+  if (satisfies(constraint, value)) return "";
+  // -inf under PositiveOrInfinite breaks the sign, not finiteness (+inf is allowed there).
+  if (std::isnan(value) || (!std::isfinite(value) && constraint != Constraint::PositiveOrInfinite)) return "must be finite";
+  switch (constraint) {
+    case Constraint::Positive: return "must be > 0";
+    case Constraint::PositiveOrInfinite: return "must be > 0";
+    case Constraint::NonNegative: return "must be >= 0";
+    case Constraint::Boolean: return "must be 0 or 1";
+    case Constraint::Trigger: break;
+  }
+  return "must be finite";
+}
+
+void fail_size(const std::string& field, long size, int dof) {
+  detail::fail(field, size, "must equal dof " + std::to_string(dof));
+}
+
+void require_valid(const ParameterSpec& spec, const std::string& prefix, double value) {
+  const std::string why = violation(spec.constraint, value);
+  if (!why.empty()) detail::fail(prefix + spec.name, value, why);
+}
+
 namespace {
 ParameterResult check_values(const ParameterSpec& spec, const std::vector<double>& values, int dof) {
   const std::string subject = spec.name + " = " + format_values(values);
@@ -41,26 +78,16 @@ ParameterResult check_values(const ParameterSpec& spec, const std::vector<double
     return ParameterResult::refused(subject + ": expected " +
                                     (spec.per_joint ? "1 or " + std::to_string(dof) + " values" : std::string("1 value")));
   for (double value : values) {
-    if (!std::isfinite(value)) return ParameterResult::refused(subject + ": values must be finite");
-    switch (spec.constraint) {
-      case Constraint::Positive:
-        if (!(value > 0)) return ParameterResult::refused(subject + ": must be > 0" + in_units);
-        break;
-      case Constraint::NonNegative:
-        if (!(value >= 0)) return ParameterResult::refused(subject + ": must be >= 0" + in_units);
-        break;
-      case Constraint::Boolean:
-        if (value != 0 && value != 1) return ParameterResult::refused(subject + ": must be 0 or 1");
-        break;
-      case Constraint::Trigger: break;
-    }
+    const std::string why = violation(spec.constraint, value);
+    const bool bound = spec.constraint != Constraint::Boolean && why != "must be finite";  // a sign, in units
+    if (!why.empty()) return ParameterResult::refused(subject + ": " + why + (bound ? in_units : ""));
   }
   return ParameterResult::accepted();
 }
 
 void require_bound(const std::string& name, Constraint constraint) {
-  detail::require(constraint == Constraint::Positive || constraint == Constraint::NonNegative, name + ".constraint",
-                  static_cast<int>(constraint), "a number's constraint is Positive or NonNegative");
+  detail::require(constraint != Constraint::Boolean && constraint != Constraint::Trigger, name + ".constraint",
+                  static_cast<int>(constraint), "a number's constraint is Positive, PositiveOrInfinite or NonNegative");
 }
 }  // namespace
 
@@ -176,4 +203,4 @@ std::vector<double> ParameterRegistry::read_typed(std::string_view name, Paramet
   return e->read();
 }
 
-}  // namespace adaptarm::controller
+}  // namespace adaptarm::common
