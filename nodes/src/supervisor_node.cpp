@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 
-#include "adaptarm/controller/parameters.hpp"
 #include "adaptarm/stack/schedule_codec.hpp"
 
 namespace adaptarm::nodes {
@@ -16,52 +15,32 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
+// The wiring: the schedule out, states and controller statuses in, parameter requests answered,
+// the logic's transitions published as events. What they mean is supervisor::Supervisor's.
 struct SupervisorNode::Impl {
   SupervisorNodeConfig cfg;
-  transport::Participant& participant;
-  supervisor::SafetyMonitor monitor;
   std::shared_ptr<spdlog::logger> log;
-  SupervisorNodeStats stats;
-
   EventPublisher events;
   std::unique_ptr<transport::Publisher<msg::Disturbance>> schedule_pub;
   std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
   std::unique_ptr<transport::Subscriber<msg::ControllerStatus>> status_sub;
   ParameterChannel params;
-  controller::ParameterRegistry registry;  // the limits and the e-stop latch: live
-  bool estop = false;
-  std::uint64_t end_seq;
+  supervisor::Supervisor logic;
 
   Impl(SupervisorNodeConfig c, transport::Participant& p)
       : cfg(std::move(c)),
-        participant(p),
-        monitor(cfg.limits),
         log(spdlog::default_logger()->clone(cfg.name)),
         events(p, cfg.name, cfg.stack),
         params(p, cfg.name, cfg.stack),
-        registry(cfg.name, monitor.dof()),
-        end_seq(static_cast<std::uint64_t>(std::llround(cfg.scenario.duration / cfg.stack.control_period))) {
+        logic(cfg.limits, static_cast<std::uint64_t>(std::llround(cfg.scenario.duration / cfg.stack.control_period)),
+              cfg.name, [this](const supervisor::Transition& t) { publish(t); }) {
     using namespace transport::topics;
     schedule_pub = p.create_publisher<msg::Disturbance>(stack_qos(kDisturbance, cfg.stack));
     // Every state matters to the monitor: reliable even in realtime would add latency to the
     // plant's writer; best-effort (the default there) may skip one, never block the loop.
     state_sub = p.create_subscriber<msg::JointState>(stack_qos(kJointState, cfg.stack));
-    transport::QosProfile status_qos = stack_qos(kControllerStatus, cfg.stack);
-    status_sub = p.create_subscriber<msg::ControllerStatus>(status_qos);
-    using Limits = supervisor::SafetyLimits;
-    const auto limit = [this](const char* name, const char* units, Eigen::VectorXd Limits::*which) {
-      registry.add_per_joint(name, controller::Constraint::Positive, units, [this, which] { return monitor.limits().*which; },
-                             [this, which](const Eigen::VectorXd& v) {
-                               Limits l = monitor.limits();
-                               l.*which = v;
-                               monitor = supervisor::SafetyMonitor(l);
-                             });
-    };
-    limit("torque_limit", "N·m", &Limits::torque);
-    limit("velocity_limit", "rad/s", &Limits::velocity);
-    limit("tracking_error_limit", "rad", &Limits::tracking_error);
-    registry.add_flag("estop", [this] { return estop; }, [this](bool on) { set_estop(on); });  // 1 = e-stop now, 0 = clear
-    params.announce(registry.values());
+    status_sub = p.create_subscriber<msg::ControllerStatus>(stack_qos(kControllerStatus, cfg.stack));
+    params.announce(logic.parameters().values());
   }
 
   std::uint64_t stamp(std::uint64_t seq) const {
@@ -69,31 +48,21 @@ struct SupervisorNode::Impl {
                                                              : monotonic_ns();
   }
 
-  void trip(const supervisor::SafetyBreach& b, std::uint64_t seq) {
-    if (estop) return;
-    estop = true;
-    ++stats.estops;
-    const std::string what = b.joint < 0 ? "requested (parameter estop = 1)" : b.describe();
-    log->error("E-STOP at step {}: {}", seq, what);
-    if (stats.first_estop.empty()) stats.first_estop = "e-stop at step " + std::to_string(seq) + ": " + what;
-    events.publish(msg::EventKind::kEstop, stamp(seq), what, b.joint, b.value, b.bound);
-  }
-
-  void set_estop(bool on) {
-    if (on) {
-      trip(supervisor::SafetyBreach::operator_request(), stats.last_seq);
-    } else if (estop) {
-      estop = false;
-      log->info("e-stop cleared by parameter request");
-      events.publish(msg::EventKind::kEstopClear, stamp(stats.last_seq), "cleared by parameter request");
+  void publish(const supervisor::Transition& t) {
+    if (t.kind == supervisor::Transition::Kind::Estop) {
+      log->error("E-STOP at step {}: {}", t.seq, t.what);
+      events.publish(msg::EventKind::kEstop, stamp(t.seq), t.what, t.breach.joint, t.breach.value, t.breach.bound);
+    } else {
+      log->info("e-stop {}", t.what);
+      events.publish(msg::EventKind::kEstopClear, stamp(t.seq), t.what);
     }
   }
 
   void handle_params() {
     for (const msg::ParamRequest& r : params.take_requests()) {
-      const controller::ParameterResult result = registry.set(r.name, r.values);
+      const common::ParameterResult result = logic.parameters().set(r.name, r.values);
       if (!result) log->warn("parameter request {} refused: {}", r.request_id, result.reason);
-      params.answer(r.request_id, r.name, result, stats.last_seq, registry.values());
+      params.answer(r.request_id, r.name, result, logic.stats().last_seq, logic.parameters().values());
     }
   }
 };
@@ -101,7 +70,7 @@ struct SupervisorNode::Impl {
 SupervisorNode::SupervisorNode(SupervisorNodeConfig config, transport::Participant& participant)
     : impl_(std::make_unique<Impl>(std::move(config), participant)) {}
 SupervisorNode::~SupervisorNode() = default;
-const SupervisorNodeStats& SupervisorNode::stats() const { return impl_->stats; }
+const SupervisorNodeStats& SupervisorNode::stats() const { return impl_->logic.stats(); }
 
 int SupervisorNode::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
@@ -140,8 +109,7 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   announce();
   auto last_announce = Clock::now();
   bool started = false;
-  bool ended = false;
-  while (!stop && !ended) {
+  while (!stop && !s.logic.run_over()) {
     const bool got = s.state_sub->wait_for_data(std::chrono::milliseconds(20));
     s.handle_params();
     if (!started && Clock::now() - last_announce > std::chrono::milliseconds(200)) {
@@ -151,22 +119,18 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
     if (got) {
       for (const msg::JointState& st : s.state_sub->take_all()) {
         started = true;
-        ++s.stats.states;
-        s.stats.last_seq = std::max(s.stats.last_seq, st.seq);
-        if (auto b = s.monitor.check_state(to_eigen(st.q), to_eigen(st.qd), to_eigen(st.tau))) s.trip(*b, st.seq);
-        if (st.seq >= s.end_seq) ended = true;
+        s.logic.on_state(st.seq, to_eigen(st.q), to_eigen(st.qd), to_eigen(st.tau));
       }
     }
-    for (const msg::ControllerStatus& cs : s.status_sub->take_all()) {
-      if (auto b = s.monitor.check_tracking(to_eigen(cs.error))) s.trip(*b, cs.state_seq);
-    }
+    for (const msg::ControllerStatus& cs : s.status_sub->take_all()) s.logic.on_tracking_error(cs.state_seq, to_eigen(cs.error));
   }
-  if (ended) {
-    s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops)", s.cfg.scenario.name, s.stats.last_seq,
-                s.stats.states, s.stats.estops);
+  if (s.logic.run_over()) {
+    const supervisor::SupervisorStats& stats = s.logic.stats();
+    s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops)", s.cfg.scenario.name, stats.last_seq,
+                stats.states, stats.estops);
     // value: the last state's seq, so a recorder knows when it has the whole run.
-    s.events.publish(msg::EventKind::kRunEnd, s.stamp(s.stats.last_seq), s.cfg.scenario.name, -1,
-                     static_cast<double>(s.stats.last_seq));
+    s.events.publish(msg::EventKind::kRunEnd, s.stamp(stats.last_seq), s.cfg.scenario.name, -1,
+                     static_cast<double>(stats.last_seq));
     if (!s.events.flush(std::chrono::seconds(2))) s.log->warn("run_end not acknowledged by every reader within 2 s");
   }
   return 0;

@@ -10,16 +10,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void check_limit_vector(const Eigen::VectorXd& v, int n, const char* name, bool allow_negative) {
-  if (v.size() != n) {
-    throw std::invalid_argument(std::string("SafetyLimits.") + name + ": expected " + std::to_string(n) +
-                                " joints, got " + std::to_string(v.size()));
-  }
+// position_min/max: any number but NaN (−inf/+inf: no limit that way).
+void check_position_limits(const Eigen::VectorXd& v, int n, const char* name) {
+  const std::string field = std::string("SafetyLimits.") + name;
+  if (v.size() != n) common::fail_size(field + ".size", static_cast<long>(v.size()), n);
   for (int i = 0; i < n; ++i) {
-    if (std::isnan(v[i]) || (!allow_negative && !(v[i] > 0))) {
-      throw std::invalid_argument(std::string("SafetyLimits.") + name + "[" + std::to_string(i) +
-                                  "]: expected a positive limit (or inf), got " + std::to_string(v[i]));
-    }
+    if (std::isnan(v[i])) throw std::invalid_argument(field + "[" + std::to_string(i) + "] = nan: must be a number or ±inf");
   }
 }
 
@@ -75,11 +71,11 @@ SafetyBreach SafetyBreach::operator_request() { return SafetyBreach{Limit::Opera
 SafetyMonitor::SafetyMonitor(SafetyLimits limits) : limits_(std::move(limits)) {
   const int n = static_cast<int>(limits_.torque.size());
   if (n < 1) throw std::invalid_argument("SafetyLimits.torque: expected at least one joint");
-  check_limit_vector(limits_.torque, n, "torque", false);
-  check_limit_vector(limits_.velocity, n, "velocity", false);
-  check_limit_vector(limits_.tracking_error, n, "tracking_error", false);
-  check_limit_vector(limits_.position_min, n, "position_min", true);
-  check_limit_vector(limits_.position_max, n, "position_max", true);
+  visit_limit_parameters([&](const common::ParameterSpec& spec, Eigen::VectorXd SafetyLimits::*which) {
+    common::require_valid(spec, "", limits_.*which, n);
+  });
+  check_position_limits(limits_.position_min, n, "position_min");
+  check_position_limits(limits_.position_max, n, "position_max");
   for (int i = 0; i < n; ++i) {
     if (!(limits_.position_min[i] < limits_.position_max[i])) {
       throw std::invalid_argument("SafetyLimits.position_min[" + std::to_string(i) + "]: expected < position_max, got " +

@@ -1,3 +1,3 @@
-add_executable(test_supervisor safety_monitor_test.cpp)
+add_executable(test_supervisor safety_monitor_test.cpp supervisor_test.cpp)
 target_link_libraries(test_supervisor PRIVATE adaptarm::supervisor GTest::gtest_main adaptarm_warnings)
 gtest_discover_tests(test_supervisor DISCOVERY_TIMEOUT 60)

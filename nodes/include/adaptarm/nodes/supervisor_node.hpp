@@ -1,7 +1,7 @@
 #pragma once
 // The supervisor process (SPEC §8): sends the scenario's schedule to the plant, starts the run,
-// watches every state and the tracking error against the safety limits (e-stop on breach, naming
-// the limit, the joint and the value), and ends the run at the scenario's end time.
+// feeds every state and tracking error to supervisor::Supervisor (the limits, the e-stop latch,
+// the live parameters, the run's end) and publishes what it decides.
 #include <atomic>
 #include <memory>
 #include <string>
@@ -9,7 +9,7 @@
 #include "adaptarm/config/robot_config.hpp"
 #include "adaptarm/config/scenario_config.hpp"
 #include "adaptarm/nodes/node_support.hpp"
-#include "adaptarm/supervisor/safety_monitor.hpp"
+#include "adaptarm/supervisor/supervisor.hpp"
 
 namespace adaptarm::nodes {
 
@@ -23,12 +23,7 @@ struct SupervisorNodeConfig {
   std::string name = "supervisor";
 };
 
-struct SupervisorNodeStats {
-  std::uint64_t states = 0;
-  std::uint64_t estops = 0;
-  std::uint64_t last_seq = 0;
-  std::string first_estop;  ///< "e-stop at step k: <breach>" of the first e-stop, empty if none
-};
+using SupervisorNodeStats = supervisor::SupervisorStats;
 
 class SupervisorNode {
  public:

@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "adaptarm/common/parameters.hpp"
+
 namespace adaptarm::supervisor {
 
 /// Per-joint limits, each of size n; +inf (or −inf for position_min) disables one.
@@ -17,6 +19,18 @@ struct SafetyLimits {
 
   static SafetyLimits unbounded(int dof);
 };
+
+/// The limits' parameter table (adaptarm/common/parameters.hpp): `visit(spec, &SafetyLimits::m)`
+/// per live limit, in the order `adaptarm param` lists them. +inf disables a limit, so each is
+/// PositiveOrInfinite. The validation (SafetyMonitor) and the live registry walk it.
+template <class Visit>
+void visit_limit_parameters(Visit&& visit) {
+  using common::Constraint;
+  using common::per_joint;
+  visit(per_joint("torque_limit", Constraint::PositiveOrInfinite, "N·m"), &SafetyLimits::torque);
+  visit(per_joint("velocity_limit", Constraint::PositiveOrInfinite, "rad/s"), &SafetyLimits::velocity);
+  visit(per_joint("tracking_error_limit", Constraint::PositiveOrInfinite, "rad"), &SafetyLimits::tracking_error);
+}
 
 struct SafetyBreach {
   /// Operator: a manual e-stop (`adaptarm param set supervisor estop 1`), no measurement broke a limit.
@@ -35,7 +49,8 @@ std::string to_string(SafetyBreach::Limit limit);
 
 class SafetyMonitor {
  public:
-  /// Throws std::invalid_argument if sizes differ or a limit is NaN / non-positive.
+  /// Throws std::invalid_argument naming the limit, the joint and the value if sizes differ, a
+  /// limit of visit_limit_parameters breaks its constraint, or position_min ≥ position_max.
   explicit SafetyMonitor(SafetyLimits limits);
 
   int dof() const { return static_cast<int>(limits_.torque.size()); }
