@@ -108,21 +108,23 @@ class ReaderCount {
 }  // namespace
 
 void register_plant(CLI::App& app, std::function<int()>& run) {
+  // Defaults: the node's own (ArmNodeConfig's initial values), never a copy of them.
+  static const nodes::ArmNodeConfig kNode;
   struct Options {
     StackOptions stack;
     std::optional<double> substep;
-    std::optional<double> duration;
-    bool wait_for_supervisor = false;
-    ReaderCount state_readers{transport::topics::kJointState, 1};
-    ReaderCount truth_readers{transport::topics::kPlantTruth, 0};
-    std::string safe_mode = "hold";
-    double damping = 10.0;
+    std::optional<double> duration = kNode.duration;
+    bool wait_for_supervisor = kNode.wait_for_supervisor;
+    ReaderCount state_readers{transport::topics::kJointState, kNode.wait_for_readers};
+    ReaderCount truth_readers{transport::topics::kPlantTruth, kNode.wait_for_truth_readers};
+    std::string safe_mode{nodes::to_string(kNode.safe_mode)};
+    double damping = kNode.damping;
     std::optional<double> deadline_grace;
-    double spin_us = 0;
+    double spin_us = kNode.spin_s * 1e6;
     int loop_cpu = -1;
     std::string stats_file;
-    bool ros2_joint_states = false;
-    int wait_for_ros2_readers = 0;
+    bool ros2_joint_states = kNode.ros2_joint_states;
+    int wait_for_ros2_readers = kNode.wait_for_ros2_readers;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("plant", "The simulated arm on DDS: publishes joint_state, applies joint_command");

@@ -14,9 +14,9 @@ using detail::Bound;
 // What a run file (and the files it extends) says, before anything is loaded.
 struct RunSource {
   std::string robot, controller, scenario;
-  double period = 1e-3;
+  double period = RunConfig{}.control_period;
   std::optional<double> substep;  // none: derived from the arm (derive_plant_substep)
-  double deadline_grace = 0.01;  // s, SPEC §11
+  double deadline_grace = RunConfig{}.deadline_grace;
   std::vector<std::pair<YAML::Node, std::string>> overrides;  // (controller_overrides, its file), base first
   std::vector<std::string> chain;  // the run file, then the file each one extends, in turn
 };
