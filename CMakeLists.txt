@@ -22,6 +22,10 @@ target_compile_options(adaptarm_warnings INTERFACE
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+# node and npm: the live page (web/) and the JavaScript tests (Foxglove's client, the MCAP
+# validator) need both; where either is missing, those are left out (each says so).
+find_program(ADAPTARM_NODE node)
+find_program(ADAPTARM_NPM npm)
 
 include(cmake/AdaptarmInstall.cmake)  # adaptarm_install_library(): install rules, find_package(adaptarm)
 include(cmake/AdaptarmLibrary.cmake)  # adaptarm_add_library(): one library of a component folder

@@ -1,5 +1,6 @@
 # adaptarm_common: header-only helpers the libraries share in their sources, never in their
-# headers (the one bad-input error format: adaptarm/detail/validation.hpp). Link it as
+# headers (the one bad-input error format: adaptarm/detail/validation.hpp; the XCDR1
+# reader/writer of the messages we encode by hand: adaptarm/detail/xcdr1.hpp). Link it as
 # PRIVATE $<BUILD_INTERFACE:adaptarm::common>, so it is neither installed nor exported.
 add_library(adaptarm_common INTERFACE)
 add_library(adaptarm::common ALIAS adaptarm_common)

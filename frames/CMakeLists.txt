@@ -14,6 +14,6 @@ configure_file(src/idl_texts.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_te
 adaptarm_add_library(frames STATIC
   SOURCES src/arm_frames.cpp src/frame_messages.cpp src/robot_frames.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_texts.cpp
   PUBLIC Eigen3::Eigen adaptarm::config
-  PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model
+  PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model $<BUILD_INTERFACE:adaptarm::common>
   DEPENDS "orocos_kdl CONFIG" "urdfdom CONFIG")
 target_include_directories(adaptarm_frames SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -5,6 +5,7 @@ adaptarm_add_library(transport
   SOURCES src/cdr.cpp src/cdr_layout.cpp src/ros2_joint_state.cpp src/qos.cpp src/messages.cpp src/participant.cpp src/deadline_watchdog.cpp
           src/in_memory.cpp
   PUBLIC Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:adaptarm::common>
   DEPENDS Threads)
 
 set(ADAPTARM_IDL ${PROJECT_SOURCE_DIR}/idl/adaptarm.idl)

@@ -2,8 +2,6 @@
 # npm packages of package-lock.json (Foxglove's ws-protocol client and OMG IDL decoder, uPlot),
 # into <build>/web/dist at build time, installed as share/adaptarm/web. Nothing generated is
 # committed; without node/npm the bridge serves the protocol only.
-find_program(ADAPTARM_NODE node)
-find_program(ADAPTARM_NPM npm)
 if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM)
   message(WARNING "node/npm not found: the live page (web/) is not built; adaptarm bridge serves the protocol only")
   return()

@@ -7,6 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "plant_period.hpp"
+
 namespace {
 
 using adaptarm::plant::MujocoSimulator;
@@ -23,18 +25,8 @@ void BM_MujocoPeriod(benchmark::State& state, const char* urdf, const char* tip,
   options.damping = {0.1};
   options.frictionloss = {0.5};
   MujocoSimulator sim(std::move(arm.model), options);
-  const int n = sim.model().dof();
-  adaptarm::plant::DisturbanceProfile sine;
-  sine.id = "paper";
-  sine.amplitude = Eigen::VectorXd::Constant(n, 0.5);
-  sim.disturbances().add(sine);
-  sim.reset(Eigen::VectorXd::Constant(n, 0.1), Eigen::VectorXd::Zero(n));
-  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
-  for (auto _ : state) {
-    sim.step(tau, 1e-3);
-    benchmark::DoNotOptimize(sim.q().data());
-  }
-  state.counters["dof"] = n;
+  run_plant_period(state, sim);
+  state.counters["dof"] = sim.model().dof();
 }
 BENCHMARK_CAPTURE(BM_MujocoPeriod, two_link_paper, "two_link_paper", "tip", -10.0);
 BENCHMARK_CAPTURE(BM_MujocoPeriod, seven_dof, "seven_dof", "flange", -9.81);

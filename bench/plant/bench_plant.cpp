@@ -11,29 +11,16 @@
 
 #include <string>
 
+#include "plant_period.hpp"
+
 namespace {
 
 using adaptarm::plant::ArmSimulator;
 
-void run_period(benchmark::State& state, ArmSimulator& sim) {
-  const int n = sim.model().dof();
-  const double period = 1e-3;
-  adaptarm::plant::DisturbanceProfile sine;
-  sine.id = "paper";
-  sine.amplitude = Eigen::VectorXd::Constant(n, 0.5);
-  sim.disturbances().add(sine);
-  sim.reset(Eigen::VectorXd::Constant(n, 0.1), Eigen::VectorXd::Zero(n));
-  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
-  for (auto _ : state) {
-    sim.step(tau, period);
-    benchmark::DoNotOptimize(sim.q().data());
-  }
-}
-
 void BM_TwoLinkPaperPeriod(benchmark::State& state) {
   ArmSimulator sim(std::make_unique<adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{}),
                    adaptarm::plant::FrictionModel::uniform(2, {0.5, 0.0}));
-  run_period(state, sim);
+  run_plant_period(state, sim);
 }
 BENCHMARK(BM_TwoLinkPaperPeriod);
 
@@ -43,7 +30,7 @@ void urdf_period(benchmark::State& state, const std::string& file, const std::st
   const double substep = 1e-3 / static_cast<double>(state.range(0));
   ArmSimulator sim(std::move(model), adaptarm::plant::FrictionModel::uniform(n, {0.5, 0.1}),
                    adaptarm::plant::SimulatorOptions{substep});
-  run_period(state, sim);
+  run_plant_period(state, sim);
 }
 
 void BM_TwoLinkUrdfPeriod(benchmark::State& state) { urdf_period(state, "two_link_paper.urdf", "tip"); }

@@ -6,8 +6,6 @@ gtest_discover_tests(test_bridge DISCOVERY_TIMEOUT 60)
 
 # bridge_ws_client_*: a lockstep stack + `adaptarm bridge` on loopback, driven by Foxglove's own
 # ws-protocol client and decoded with its OMG IDL parser/deserializer (ws_js/, npm).
-find_program(ADAPTARM_NODE node)
-find_program(ADAPTARM_NPM npm)
 if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM OR NOT TARGET adaptarm)
   message(WARNING "node/npm or the adaptarm CLI not available: the bridge_ws_client tests are not registered")
   return()

@@ -35,9 +35,7 @@ set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120 RESOURC
 # pairing's recording equal to sim, the live profile's bridge from the host (Foxglove's client from
 # tests/bridge/ws_js, when registered), host networking, a failing stack. The image build is most of
 # its time (~7 min on 2 cores); cpu_heavy keeps the timing-sensitive tests off its cores.
-# (if(TEST) does not see tests/bridge's tests: its node/npm lookup decides, as it does there.)
-find_program(ADAPTARM_NODE node)
-find_program(ADAPTARM_NPM npm)
+# (if(TEST) does not see tests/bridge's tests: the node/npm lookup decides, as it does there.)
 set(compose_live_args "")
 if(ADAPTARM_NODE AND ADAPTARM_NPM)
   set(compose_live_args ${deploy_dir}/compose_live_client.cjs ${PROJECT_BINARY_DIR}/tests/bridge/ws_js/node_modules)

@@ -46,9 +46,11 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   # Regenerates corpus/fuzz_mcap/ (small files written by our own writer).
   add_executable(make_mcap_seeds make_mcap_seeds.cpp)
   target_link_libraries(make_mcap_seeds PRIVATE adaptarm::mcap adaptarm::transport)
+  target_include_directories(make_mcap_seeds PRIVATE ${repo}/tests/support)
   # Regenerates corpus/fuzz_bridge/ (conversations in fuzz_bridge's record layout).
   add_executable(make_bridge_seeds make_bridge_seeds.cpp)
   target_link_libraries(make_bridge_seeds PRIVATE adaptarm::transport)
+  target_include_directories(make_bridge_seeds PRIVATE ${repo}/tests/support)
   target_link_libraries(fuzz_cdr PRIVATE adaptarm::transport)
   # Regenerates corpus/fuzz_cdr/ (make_cdr_seeds idl/adaptarm.idl corpus/fuzz_cdr).
   add_executable(make_cdr_seeds make_cdr_seeds.cpp)

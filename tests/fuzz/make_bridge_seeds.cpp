@@ -4,13 +4,13 @@
 //   make_bridge_seeds OUTDIR
 #include <cstdint>
 #include <fstream>
-#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "adaptarm/transport/cdr.hpp"
 #include "adaptarm/transport/messages.hpp"
+#include "output_dir.hpp"
 
 namespace {
 
@@ -53,11 +53,7 @@ msg::ParamEvent controller_event(std::uint64_t request_id, bool accepted, double
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: make_bridge_seeds OUTDIR\n";
-    return 2;
-  }
-  const std::string dir = argv[1];
+  const std::string dir = adaptarm::test_support::output_dir_argument(argc, argv);
   const auto write = [&](const std::string& name, const Conversation& c) {
     std::ofstream(dir + "/" + name, std::ios::binary).write(reinterpret_cast<const char*>(c.bytes.data()),
                                                             static_cast<std::streamsize>(c.bytes.size()));

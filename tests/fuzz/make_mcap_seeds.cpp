@@ -3,7 +3,6 @@
 // the middle of its second chunk (what a SIGKILL leaves).
 //   make_mcap_seeds OUTDIR
 #include <fstream>
-#include <iostream>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +10,7 @@
 #include "adaptarm/recorder/mcap_writer.hpp"
 #include "adaptarm/transport/cdr.hpp"
 #include "adaptarm/transport/messages.hpp"
+#include "output_dir.hpp"
 
 namespace {
 
@@ -49,11 +49,7 @@ void save(const std::string& path, const std::vector<uint8_t>& bytes) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: make_mcap_seeds OUTDIR\n";
-    return 2;
-  }
-  const std::string dir = argv[1];
+  const std::string dir = adaptarm::test_support::output_dir_argument(argc, argv);
   save(dir + "/none.mcap", small_recording(recorder::Compression::None));
   save(dir + "/zstd.mcap", small_recording(recorder::Compression::Zstd));
   const auto lz4 = small_recording(recorder::Compression::Lz4);

@@ -1,6 +1,6 @@
 # Real processes over real DDS on loopback: each test runs `adaptarm` children on its own domain.
 add_library(adaptarm_stack_harness STATIC stack_harness.cpp)
-target_link_libraries(adaptarm_stack_harness PUBLIC adaptarm::transport adaptarm::mcap PRIVATE adaptarm::sim adaptarm::config
+target_link_libraries(adaptarm_stack_harness PUBLIC adaptarm::transport adaptarm::stack adaptarm::mcap PRIVATE adaptarm::sim adaptarm::config
   adaptarm::transport_all adaptarm_warnings)
 target_compile_definitions(adaptarm_stack_harness PRIVATE
   ADAPTARM_EXE="$<TARGET_FILE:adaptarm>" ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")

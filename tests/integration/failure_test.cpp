@@ -26,10 +26,9 @@ std::vector<std::string> process(const std::string& verb, int domain, std::vecto
 TEST(Failure, KilledControllerPutsPlantInSafeModeAndRestartResumesTracking) {
   constexpr int kDomain = 71;
   TempDir dir;
-  nodes::StackSettings stack;  // lockstep, 1 ms
-  auto p = cyclone_participant(kDomain);
-  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
-  auto states = p->create_subscriber<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+  Peer peer(kDomain, transport::ClockMode::kLockstep);  // 1 ms
+  auto events = peer.subscribe<msg::Event>(transport::topics::kEvent);
+  auto states = peer.subscribe<msg::JointState>(transport::topics::kJointState);
 
   Child plant(process("plant", kDomain, {"--duration", "1000", "--wait-for-readers", "2"}), {}, dir.file("plant.log"));
   auto controller = std::make_unique<Child>(process("controller", kDomain, {}), std::map<std::string, std::string>{},
@@ -137,9 +136,8 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
 TEST(Failure, AHandStartedLockstepPlantWhoseControllerLeftExitsAsDeviated) {
   constexpr int kDomain = 96;
   TempDir dir;
-  nodes::StackSettings stack;
-  auto p = cyclone_participant(kDomain);
-  auto states = p->create_subscriber<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
+  Peer peer(kDomain, transport::ClockMode::kLockstep);
+  auto states = peer.subscribe<msg::JointState>(transport::topics::kJointState);
   Child plant(process("plant", kDomain, {"--duration", "1000", "--wait-for-readers", "2"}), {}, dir.file("plant.log"));
   Child controller(process("controller", kDomain, {}), {}, dir.file("controller.log"));
   ASSERT_TRUE(wait_for(*states, [](const msg::JointState& s) { return s.seq >= 500; }, 60s))
@@ -211,11 +209,10 @@ TEST(Failure, ALaunchedStackWhoseRecorderWasKilledStopsWithinTheGrace) {
 TEST(Failure, NanOrWrongSizeStateProducesNoCommand) {
   constexpr int kDomain = 72;
   TempDir dir;
-  nodes::StackSettings stack;
-  auto p = cyclone_participant(kDomain);
-  auto fake_plant = p->create_publisher<msg::JointState>(nodes::stack_qos(transport::topics::kJointState, stack));
-  auto commands = p->create_subscriber<msg::JointCommand>(nodes::stack_qos(transport::topics::kJointCommand, stack));
-  auto events = p->create_subscriber<msg::Event>(nodes::stack_qos(transport::topics::kEvent, stack));
+  Peer peer(kDomain, transport::ClockMode::kLockstep);
+  auto fake_plant = peer.publisher<msg::JointState>(transport::topics::kJointState);
+  auto commands = peer.subscribe<msg::JointCommand>(transport::topics::kJointCommand);
+  auto events = peer.subscribe<msg::Event>(transport::topics::kEvent);
   Child controller(process("controller", kDomain, {}), {}, dir.file("controller.log"));
   ASSERT_TRUE(fake_plant->wait_for_matched(1, 30000ms));
   ASSERT_TRUE(commands->wait_for_matched(1, 30000ms));

@@ -142,19 +142,8 @@ INSTANTIATE_TEST_SUITE_P(Pairings, RealtimeStack,
 /// What a RealtimeFailure test drives by hand on its own domain: a 1000 s run file in its own
 /// directory, realtime processes of that run, and a Cyclone participant of the test with the
 /// realtime stack's QoS to watch or feed them.
-struct RealtimeProbe {
-  explicit RealtimeProbe(int domain_id)
-      : domain(domain_id), run(write_run(dir, 1000)), participant(cyclone_participant(domain_id)) {
-    stack.mode = transport::ClockMode::kRealtime;
-  }
-  template <class T>
-  auto subscribe(std::string_view topic) {
-    return participant->create_subscriber<T>(nodes::stack_qos(topic, stack));
-  }
-  template <class T>
-  auto publisher(std::string_view topic) {
-    return participant->create_publisher<T>(nodes::stack_qos(topic, stack));
-  }
+struct RealtimeProbe : Peer {
+  explicit RealtimeProbe(int domain_id) : Peer(domain_id, transport::ClockMode::kRealtime), run(write_run(dir, 1000)) {}
   /// `adaptarm VERB --mode realtime EXTRA…` of the run, its output in the file `log` of dir.
   std::unique_ptr<Child> start(const std::string& verb, const std::string& log, std::vector<std::string> extra = {}) {
     extra.insert(extra.begin(), {"--mode", "realtime"});
@@ -163,11 +152,8 @@ struct RealtimeProbe {
   }
   std::string log(const std::string& name) const { return read_file(dir.file(name)); }
 
-  int domain;
   TempDir dir;
   std::string run;
-  nodes::StackSettings stack;
-  std::unique_ptr<transport::Participant> participant;
 };
 
 TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestartResumesTracking) {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/stack/settings.hpp"
+#include "adaptarm/stack/stack_qos.hpp"
 #include "adaptarm/transport/messages.hpp"
 #include "adaptarm/transport/participant.hpp"
 
@@ -60,6 +62,25 @@ long long json_int(const std::string& text, const std::string& key);
 
 /// A Cyclone DDS participant of the test process itself on `domain` (to watch or feed a stack).
 std::unique_ptr<transport::Participant> cyclone_participant(int domain);
+
+/// The test's own peer on `domain`: a Cyclone participant (cyclone_participant) that reads and
+/// writes with the stack's QoS of `mode`, to watch or feed a stack of processes.
+struct Peer {
+  Peer(int domain_id, transport::ClockMode mode) : domain(domain_id), participant(cyclone_participant(domain_id)) {
+    stack.mode = mode;
+  }
+  template <class T>
+  auto subscribe(std::string_view topic) {
+    return participant->create_subscriber<T>(adaptarm::stack::stack_qos(topic, stack));
+  }
+  template <class T>
+  auto publisher(std::string_view topic) {
+    return participant->create_publisher<T>(adaptarm::stack::stack_qos(topic, stack));
+  }
+  int domain;
+  adaptarm::stack::StackSettings stack;
+  std::unique_ptr<transport::Participant> participant;
+};
 
 /// `adaptarm VERB --run RUN --dds cyclonedds --domain DOMAIN EXTRA…`: one process of a Cyclone stack.
 std::vector<std::string> cyclone_process(const std::string& verb, const std::string& run, int domain,

@@ -56,23 +56,6 @@ std::string write_run(const TempDir& dir, double duration, const std::string& ro
   return dir.file("run.yaml");
 }
 
-/// This test's own peer on `domain`: a Cyclone participant with the stack's QoS of `mode`.
-struct Peer {
-  Peer(int domain_id, transport::ClockMode mode) : domain(domain_id), participant(cyclone_participant(domain_id)) {
-    stack.mode = mode;
-  }
-  template <class T>
-  auto subscribe(std::string_view topic) {
-    return participant->create_subscriber<T>(nodes::stack_qos(topic, stack));
-  }
-  template <class T>
-  auto publisher(std::string_view topic) {
-    return participant->create_publisher<T>(nodes::stack_qos(topic, stack));
-  }
-  int domain;
-  nodes::StackSettings stack;
-  std::unique_ptr<transport::Participant> participant;
-};
 
 std::string mode_name(transport::ClockMode m) { return m == transport::ClockMode::kLockstep ? "lockstep" : "realtime"; }
 

@@ -12,9 +12,8 @@ gtest_discover_tests(test_recorder DISCOVERY_TIMEOUT 60)
 # Writes the sample files the Node validator reads (and their expected counts).
 add_executable(mcap_sample_writer mcap_sample_writer.cpp)
 target_link_libraries(mcap_sample_writer PRIVATE adaptarm::mcap adaptarm_warnings)
+target_include_directories(mcap_sample_writer PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
-find_program(ADAPTARM_NODE node)
-find_program(ADAPTARM_NPM npm)
 if(NOT ADAPTARM_NODE OR NOT ADAPTARM_NPM)
   message(WARNING "node/npm not found: the mcap_js_validate test is not registered")
   return()

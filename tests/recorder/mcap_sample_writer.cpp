@@ -16,6 +16,7 @@
 #include "adaptarm/recorder/mcap_writer.hpp"
 #include "adaptarm/recorder/topic_schemas.hpp"
 #include "cdr_samples.hpp"
+#include "output_dir.hpp"
 
 namespace rec = adaptarm::recorder;
 
@@ -148,11 +149,7 @@ void save_expected(const std::string& path, const Written& written, uint64_t mes
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: mcap_sample_writer OUT_DIR\n";
-    return 2;
-  }
-  const std::string dir = argv[1];
+  const std::string dir = adaptarm::test_support::output_dir_argument(argc, argv);
   ::mkdir(dir.c_str(), 0755);
   try {
     uint64_t total = 0;

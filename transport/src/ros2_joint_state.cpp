@@ -1,83 +1,14 @@
-// XCDR1 little endian for sensor_msgs/JointState: int32 sec, uint32 nanosec, string frame_id,
-// sequence<string> name, then three sequence<double> (uint32 length, 8-aligned doubles).
-// Alignment is relative to the first byte after the encapsulation header, as in cdr.cpp.
+// XCDR1 little endian (adaptarm/detail/xcdr1.hpp) for sensor_msgs/JointState: int32 sec, uint32
+// nanosec, string frame_id, sequence<string> name, then three sequence<double>.
 
 #include "adaptarm/transport/ros2_joint_state.hpp"
 
-#include <cstring>
+#include "adaptarm/detail/xcdr1.hpp"
 
 namespace adaptarm::ros2 {
 namespace {
-
-constexpr std::size_t kHeader = 4;
-
-class Writer {
- public:
-  explicit Writer(std::vector<std::uint8_t>& out) : out_(out) { out_.assign({0x00, 0x01, 0x00, 0x00}); }
-  template <class S>
-  void put(S value) {
-    align(sizeof(S));
-    const std::size_t at = out_.size();
-    out_.resize(at + sizeof(S));
-    std::memcpy(out_.data() + at, &value, sizeof(S));
-  }
-  void string(const std::string& s) {
-    put(static_cast<std::uint32_t>(s.size() + 1));
-    out_.insert(out_.end(), s.begin(), s.end());
-    out_.push_back(0);
-  }
-  void doubles(const std::vector<double>& v) {
-    put(static_cast<std::uint32_t>(v.size()));
-    for (double x : v) put(x);
-  }
-
- private:
-  void align(std::size_t n) {
-    while ((out_.size() - kHeader) % n != 0) out_.push_back(0);
-  }
-  std::vector<std::uint8_t>& out_;
-};
-
-class Reader {
- public:
-  Reader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size), pos_(kHeader) {}
-  template <class S>
-  bool get(S& value) {
-    while ((pos_ - kHeader) % sizeof(S) != 0) ++pos_;
-    if (pos_ + sizeof(S) > size_) return false;
-    std::memcpy(&value, data_ + pos_, sizeof(S));
-    pos_ += sizeof(S);
-    return true;
-  }
-  bool string(std::string& s, std::size_t cap) {
-    std::uint32_t length = 0;  // includes the NUL
-    if (!get(length)) return false;
-    if (length == 0) {
-      s.clear();
-      return true;
-    }
-    if (length - 1 > cap || pos_ + length > size_ || data_[pos_ + length - 1] != 0) return false;
-    if (std::memchr(data_ + pos_, 0, length - 1) != nullptr) return false;  // encode refuses it too
-    s.assign(reinterpret_cast<const char*>(data_ + pos_), length - 1);
-    pos_ += length;
-    return true;
-  }
-  bool doubles(std::vector<double>& v) {
-    std::uint32_t n = 0;
-    if (!get(n) || n > kMaxJoints) return false;
-    v.resize(n);
-    for (double& x : v) {
-      if (!get(x)) return false;
-    }
-    return true;
-  }
-  std::size_t pos() const { return pos_; }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_, pos_;
-};
-
+using adaptarm::detail::xcdr1::Reader;
+using adaptarm::detail::xcdr1::Writer;
 }  // namespace
 
 Status encode(const JointState& msg, std::vector<std::uint8_t>& out) {
@@ -108,7 +39,7 @@ Status encode(const JointState& msg, std::vector<std::uint8_t>& out) {
 }
 
 Status decode(const std::uint8_t* data, std::size_t size, JointState& out) {
-  if (size < kHeader || data[0] != 0x00 || data[1] != 0x01) return Status::error("JointState: not CDR_LE (00 01 header)");
+  if (!adaptarm::detail::xcdr1::little_endian_cdr(data, size)) return Status::error("JointState: not CDR_LE (00 01 header)");
   Reader r(data, size);
   std::uint32_t names = 0;
   if (!r.get(out.sec) || !r.get(out.nanosec) || !r.string(out.frame_id, kMaxFrameIdLength)) {
@@ -119,7 +50,7 @@ Status decode(const std::uint8_t* data, std::size_t size, JointState& out) {
   for (std::string& n : out.name) {
     if (!r.string(n, kMaxNameLength)) return Status::error("JointState.name: truncated or too long at byte " + std::to_string(r.pos()));
   }
-  if (!r.doubles(out.position) || !r.doubles(out.velocity) || !r.doubles(out.effort)) {
+  if (!r.doubles(out.position, kMaxJoints) || !r.doubles(out.velocity, kMaxJoints) || !r.doubles(out.effort, kMaxJoints)) {
     return Status::error("JointState: position/velocity/effort truncated or longer than 16 at byte " + std::to_string(r.pos()));
   }
   return Status::success();
