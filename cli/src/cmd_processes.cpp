@@ -86,6 +86,14 @@ int run_node(const StackOptions& options, bool bulk_receiver, Make make, Finish 
   }
 }
 
+/// --loop-cpu of the plant and the controller: the thread that runs the node's steps.
+void add_loop_cpu_option(CLI::App& cmd, int& cpu) {
+  cmd.add_option("--loop-cpu", cpu,
+                 "Pin the node's loop thread (every step runs on it) to this CPU, apart from the middleware "
+                 "threads (see --cpus)")
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
+}
+
 /// A wait's reader count (`--wait-for-*`): as given on the command line, else the stack roster's
 /// readers of `topic`, else (no roster) the default.
 class ReaderCount {
@@ -149,9 +157,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
                  "Realtime: busy-wait the last SPIN µs of each period instead of sleeping through it "
                  "(wake-up latency; costs that share of a core)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
-  cmd->add_option("--loop-cpu", o->loop_cpu,
-                 "Realtime: pin the plant's loop thread to this CPU, apart from the middleware threads (see --cpus)")
-      ->check(CLI::Range(0, CPU_SETSIZE - 1));
+  add_loop_cpu_option(*cmd, o->loop_cpu);
   cmd->add_option("--stats", o->stats_file, "Write loop statistics (misses, latency, jitter) as JSON here");
   cmd->add_flag("--ros2-joint-states", o->ros2_joint_states,
                 "Also publish ROS 2's /joint_states (DDS rt/joint_states, sensor_msgs/JointState, URDF joint names)");
@@ -203,6 +209,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
 void register_controller(CLI::App& app, std::function<int()>& run) {
   struct Options {
     StackOptions stack;
+    int loop_cpu = -1;
     ReaderCount command_readers{transport::topics::kJointCommand, 1};
     ReaderCount status_readers{transport::topics::kControllerStatus, 0};
   };
@@ -213,6 +220,7 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
                             "joint_command readers (plant, recorder) before answering (default: the roster's, else 1)");
   o->status_readers.add_to(*cmd, "--wait-for-status-readers",
                            "controller_status readers (recorder, supervisor) (default: the roster's, else 0)");
+  add_loop_cpu_option(*cmd, o->loop_cpu);
   cmd->callback([o, &run] {
     run = [o] {
       o->stack.start_process();
@@ -226,7 +234,9 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
       auto make = [&](const nodes::StackSettings& stack, transport::Participant& participant) {
         nodes::ControllerNodeConfig attempt = c;
         attempt.stack = stack;
-        return std::make_unique<nodes::ControllerNode>(std::move(attempt), participant);
+        auto node = std::make_unique<nodes::ControllerNode>(std::move(attempt), participant);
+        if (o->loop_cpu >= 0) pin_this_thread(o->loop_cpu, "--loop-cpu");  // as the plant's
+        return node;
       };
       return run_node(o->stack, false, make, [](const nodes::ControllerNode&, int rc) { return rc; });
     };

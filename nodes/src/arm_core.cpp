@@ -16,10 +16,6 @@ using transport::topics::kEvent;
 using transport::topics::kJointState;
 using transport::topics::kPlantTruth;
 
-void assign(std::vector<double>& to, const Eigen::VectorXd& from) {
-  to.assign(from.data(), from.data() + from.size());  // into the message's own buffer: no allocation
-}
-
 ArmBackend& checked(const std::unique_ptr<ArmBackend>& arm) {
   if (!arm) throw std::invalid_argument("arm node: no arm backend given");
   return *arm;

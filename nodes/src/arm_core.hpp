@@ -11,6 +11,7 @@
 
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/ros2_joint_states.hpp"
+#include "adaptarm/transport/queued_subscriber.hpp"
 
 namespace adaptarm::nodes {
 
@@ -77,7 +78,7 @@ class ArmCore {
   /// The run's end: run_end when there is no supervisor, then flush the per-step topics.
   void finish(const std::atomic<bool>& stop, const ArmNodeStats& stats);
 
-  transport::Subscriber<msg::JointCommand>* command_sub = nullptr;  // owned by the loop driver
+  transport::QueuedSubscriber<msg::JointCommand>* command_sub = nullptr;  // owned by the loop driver
   /// Realtime: monotonic ns when state `seq` went out (indexed seq % size), for the latency.
   std::int64_t published_ns(std::uint64_t seq) const { return publish_ns_ring_[seq % publish_ns_ring_.size()]; }
 

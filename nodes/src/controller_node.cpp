@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <mutex>
 
 #include "adaptarm/sim/controller_runner.hpp"
+#include "adaptarm/transport/queued_subscriber.hpp"
 
 namespace adaptarm::nodes {
 namespace {
@@ -16,6 +16,12 @@ using transport::topics::kControllerStatus;
 using transport::topics::kEvent;
 using transport::topics::kJointCommand;
 using transport::topics::kJointState;
+
+// States the middleware can deposit before the loop thread takes them (the plant waits for each
+// answer, so one is normal; its re-sends add a few).
+constexpr std::size_t kStateQueue = 16;
+// Without states the loop thread still wakes this often: run_end, stop, parameter requests.
+constexpr auto kIdleWake = std::chrono::milliseconds(20);
 
 std::string describe_invalid(const msg::JointState& s, int dof) {
   if (s.q.size() != static_cast<std::size_t>(dof) || s.qd.size() != static_cast<std::size_t>(dof)) {
@@ -41,13 +47,11 @@ struct ControllerNode::Impl {
   std::unique_ptr<transport::Publisher<msg::JointCommand>> command_pub;
   std::unique_ptr<transport::Publisher<msg::ControllerStatus>> status_pub;
   EventPublisher events;
-  std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
+  std::unique_ptr<transport::QueuedSubscriber<msg::JointState>> state_sub;
   std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
   ParameterChannel params;
-  std::atomic<std::uint64_t> deadline_misses{0};
-  std::atomic<std::uint64_t> states_seen{0};
-  std::mutex mutex;       // the controller state: one step at a time, inputs between steps
-  bool started = false;   // callbacks before run() (construction) are ignored
+  std::atomic<std::uint64_t> deadline_misses{0};  // bumped by the deadline watchdog's thread
+  std::uint64_t states_seen = 0;
 
   bool estop = false, run_ended = false;
   bool have_last = false;
@@ -56,7 +60,7 @@ struct ControllerNode::Impl {
   std::uint64_t invalid_streak = 0;
   bool readers_matched = false;
   std::deque<msg::ParamRequest> pending;  // accepted by validation, applied at the next step
-  Eigen::VectorXd tau;
+  Eigen::VectorXd q, qd, tau;
   msg::JointCommand command;
   msg::ControllerStatus status;
 
@@ -70,20 +74,17 @@ struct ControllerNode::Impl {
     const auto& st = cfg.stack;
     command_pub = p.create_publisher<msg::JointCommand>(recorded_qos(kJointCommand, st));
     status_pub = p.create_publisher<msg::ControllerStatus>(recorded_qos(kControllerStatus, st));
-    transport::SubscriberCallbacks<msg::JointState> state_callbacks;
+    transport::ReaderStatusCallbacks state_callbacks;
     state_callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_misses.fetch_add(1); };
-    // Answer on the middleware thread that delivered the state, like a DDS pong: no hand-off to
-    // another thread between state and command (SPEC §10 lockstep throughput, realtime latency).
-    state_callbacks.on_data = [this](const msg::JointState& state) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!started || !readers_ready()) return;
-      handle_inputs();
-      if (!run_ended) process(state);
-      states_seen.fetch_add(1);
-    };
-    state_sub = p.create_subscriber<msg::JointState>(loop_reader_qos(kJointState, st), std::move(state_callbacks));
+    // The middleware thread only deposits the state; run()'s loop thread answers it (SPEC §11).
+    state_sub = transport::make_queued_subscriber<msg::JointState>(p, loop_reader_qos(kJointState, st), kStateQueue,
+                                                                  std::move(state_callbacks));
     event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
+    q.setZero(runner.dof());
+    qd.setZero(runner.dof());
     tau.setZero(runner.dof());
+    transport::reserve_to_bounds(command);
+    transport::reserve_to_bounds(status);
     status.controller = cfg.controller.type;
     params.announce(runner.controller().parameters().values());
   }
@@ -169,7 +170,9 @@ struct ControllerNode::Impl {
       return;
     }
     apply_pending(s.seq);
-    const controller::StepStatus st = runner.step(s.seq, to_eigen(s.q), to_eigen(s.qd), tau);
+    assign(q, s.q);
+    assign(qd, s.qd);
+    const controller::StepStatus st = runner.step(s.seq, q, qd, tau);
     if (st != controller::StepStatus::Ok) {
       ++stats.invalid_states;
       if (invalid_streak++ == 0) {
@@ -184,7 +187,7 @@ struct ControllerNode::Impl {
     command.stamp_ns = s.stamp_ns;
     command.seq = ++command_seq;
     command.state_seq = s.seq;
-    command.tau = to_std(tau);
+    assign(command.tau, tau);
     if (auto r = command_pub->publish(command); !r) {
       log->error("joint_command not sent: {}", r.message());
       return;
@@ -201,13 +204,13 @@ struct ControllerNode::Impl {
     status.stamp_ns = s.stamp_ns;
     status.seq = command.seq;
     status.state_seq = s.seq;
-    status.q_desired = to_std(runner.reference().q);
-    status.qd_desired = to_std(runner.reference().qd);
-    status.error = to_std(tel.e);
-    status.s = to_std(tel.s);
-    status.robust = to_std(tel.robust);
-    status.weight_norms = tel.weight_norms;
-    if (status.weight_norms.size() > msg::kMaxJoints) status.weight_norms.resize(msg::kMaxJoints);
+    assign(status.q_desired, runner.reference().q);
+    assign(status.qd_desired, runner.reference().qd);
+    assign(status.error, tel.e);
+    assign(status.s, tel.s);
+    assign(status.robust, tel.robust);
+    status.weight_norms.assign(tel.weight_norms.begin(),
+                               tel.weight_norms.begin() + static_cast<std::ptrdiff_t>(std::min(tel.weight_norms.size(), msg::kMaxJoints)));
     status.lyapunov = tel.lyapunov;
     // NaN means "this method has no such estimate"; the wire carries it as is.
     status.m_hat_norm = tel.model_norms.mass;
@@ -232,10 +235,6 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   s.log->info("{} on {} joints, {} mode, period {} ms, vendor {}", s.cfg.controller.type, s.runner.dof(),
               s.cfg.stack.mode == transport::ClockMode::kLockstep ? "lockstep" : "realtime",
               s.cfg.stack.control_period * 1e3, transport::to_string(s.participant.vendor()));
-  {
-    std::lock_guard<std::mutex> lock(s.mutex);
-    s.started = true;
-  }
   std::uint64_t reported_misses = 0, last_seen = 0;
   bool silent = false;
   // Silences logged at most once per kSilenceLogPeriod; those in between are summarised.
@@ -245,33 +244,36 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   const auto waiting_since = std::chrono::steady_clock::now();
   auto last_wait_log = waiting_since;
   for (;;) {
-    // The work happens in the state callback; this thread only notices the end and silences.
-    s.event_sub->wait_for_data(std::chrono::milliseconds(20));
-    {
-      std::lock_guard<std::mutex> lock(s.mutex);
-      s.handle_inputs();
-      if (stop || s.run_ended) {
-        s.started = false;
-        break;
+    // The node's loop thread: sleeps on the state queue, answers each state in arrival order.
+    s.state_sub->wait_for_data(kIdleWake);
+    s.handle_inputs();
+    // What arrived before a stop is answered first: the last state before it gets its command.
+    while (transport::Queued<msg::JointState>* queued = s.state_sub->front()) {
+      if (s.readers_ready() && !s.run_ended) {  // until the readers matched, the plant re-sends
+        s.process(queued->sample);
+        ++s.states_seen;
       }
+      s.state_sub->pop();
+    }
+    if (stop || s.run_ended) break;
+    if (!s.readers_ready()) {
       const auto now = std::chrono::steady_clock::now();
       const bool rediscover = s.cfg.stack.rediscover_after_s > 0 &&
                               now - waiting_since > std::chrono::duration<double>(s.cfg.stack.rediscover_after_s);
-      if (!s.readers_ready() && (rediscover || now - last_wait_log > std::chrono::seconds(5))) {
+      if (rediscover || now - last_wait_log > std::chrono::seconds(5)) {
         const std::string missing =
             readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers, s.cfg.stack) +
             "; " +
             readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers, s.cfg.stack);
         if (rediscover) {
           s.log->warn("secure discovery incomplete after {} s: {}", s.cfg.stack.rediscover_after_s, missing);
-          s.started = false;
           return kRecreateParticipant;
         }
         s.log->info("waiting before answering: {}", missing);
         last_wait_log = now;
       }
     }
-    const std::uint64_t seen = s.states_seen.load();
+    const std::uint64_t seen = s.states_seen;
     if (seen != last_seen) silent = false;
     last_seen = seen;
     // A silent plant is the plant's problem (its own deadline puts it in safe mode); here it

@@ -1,11 +1,10 @@
 // Realtime: a wall-clock period, zero-order hold on the newest command, and the grace window of
 // SPEC §11 — after a missed command deadline the last command is held for up to deadline_grace,
-// only then the arm goes into safe mode.
+// only then the arm goes into safe mode. The loop thread does everything: the middleware thread
+// only decodes each joint_command into a preallocated slot of the subscriber's queue.
 #include <sys/prctl.h>
 
 #include <chrono>
-#include <mutex>
-#include <optional>
 #include <thread>
 
 #include "loop_drivers.hpp"
@@ -14,22 +13,18 @@ namespace adaptarm::nodes {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Commands the middleware can deposit between two periods (one per period is normal).
+constexpr std::size_t kCommandQueue = 16;
 
 class RealtimeLoop final : public LoopDriver {
  public:
   RealtimeLoop(ArmCore& core, transport::Participant& p) : core_(core) {
-    transport::SubscriberCallbacks<msg::JointCommand> callbacks;
-    callbacks.on_data = [this](const msg::JointCommand& cmd) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      command_ = cmd;
-      arrival_ns_ = static_cast<std::int64_t>(monotonic_ns());
-    };
+    transport::ReaderStatusCallbacks callbacks;
     callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_signals_.fetch_add(1); };
-    command_sub_ = p.create_subscriber<msg::JointCommand>(
-        stack_qos(transport::topics::kJointCommand, core.config().stack), std::move(callbacks));
-    core_.command_sub = command_sub_.get();
+    commands_ = transport::make_queued_subscriber<msg::JointCommand>(
+        p, stack_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueue, std::move(callbacks));
+    core_.command_sub = commands_.get();
   }
-  ~RealtimeLoop() override { command_sub_.reset(); }
 
   void run(const std::atomic<bool>& stop, ArmNodeStats& stats) override {
     const auto period = std::chrono::nanoseconds(std::llround(core_.config().stack.control_period * 1e9));
@@ -51,20 +46,19 @@ class RealtimeLoop final : public LoopDriver {
       }
       stats.period_error_ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - next).count());
       core_.handle_inputs();
-      std::optional<msg::JointCommand> cmd;
-      std::int64_t arrival = 0;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        cmd = command_;
-        arrival = arrival_ns_;
-      }
-      const bool fresh = cmd && (!have_command || cmd->seq != last_command_seq);
-      if (fresh) {
-        last_command_seq = cmd->seq;
-        have_command = true;
-        const std::int64_t published = core_.published_ns(cmd->state_seq);
-        if (published > 0 && arrival >= published) stats.latency_ns.push_back(arrival - published);
-        if (cmd->tau.size() == static_cast<std::size_t>(held.size())) held = Eigen::Map<const Eigen::VectorXd>(cmd->tau.data(), held.size());
+      // Zero-order hold on the newest command; each one's latency counts.
+      bool fresh = false;
+      while (transport::Queued<msg::JointCommand>* queued = commands_->front()) {
+        const msg::JointCommand& cmd = queued->sample;
+        if (!have_command || cmd.seq != last_command_seq) {
+          fresh = true;
+          last_command_seq = cmd.seq;
+          have_command = true;
+          const std::int64_t published = core_.published_ns(cmd.state_seq);
+          if (published > 0 && queued->received_ns >= published) stats.latency_ns.push_back(queued->received_ns - published);
+          if (cmd.tau.size() == static_cast<std::size_t>(held.size())) held = Eigen::Map<const Eigen::VectorXd>(cmd.tau.data(), held.size());
+        }
+        commands_->pop();
       }
       const std::uint64_t signals = deadline_signals_.load();
       const bool missed = signals != seen_signals;
@@ -79,12 +73,8 @@ class RealtimeLoop final : public LoopDriver {
 
  private:
   ArmCore& core_;
-  std::unique_ptr<transport::Subscriber<msg::JointCommand>> command_sub_;
-  // Written by the middleware callback, read by the loop.
-  std::mutex mutex_;
-  std::optional<msg::JointCommand> command_;  // the newest command
-  std::int64_t arrival_ns_ = 0;
-  std::atomic<std::uint64_t> deadline_signals_{0};
+  std::atomic<std::uint64_t> deadline_signals_{0};  // bumped by the deadline watchdog's thread
+  std::unique_ptr<transport::QueuedSubscriber<msg::JointCommand>> commands_;  // last: no callback outlives the rest
 };
 
 }  // namespace

@@ -187,8 +187,22 @@ std::vector<msg::JointCommand> commands_of_run(int domain, F&& during, std::vect
   if (answers) {
     for (auto& e : stack.param_events->take_all()) answers->push_back(e);
   }
+  // The nodes run on their own threads: a plant whose answer came later than its re-send timer
+  // re-sends the state and the controller re-sends its command. One command per state, the
+  // repeats identical. The last state (the run's end) needs no answer: whether one is sent
+  // before the controller sees run_end is a race of two topics.
   std::lock_guard<std::mutex> lock(m);
-  return got;
+  const std::uint64_t last_state = 1000;  // 1 s at 1 ms
+  std::vector<msg::JointCommand> once;
+  for (auto& c : got) {
+    if (c.state_seq >= last_state) continue;
+    if (!once.empty() && c.state_seq == once.back().state_seq) {
+      EXPECT_EQ(c, once.back()) << "a re-sent command differs from the first, state " << c.state_seq;
+      continue;
+    }
+    once.push_back(std::move(c));
+  }
+  return once;
 }
 
 void wait_for_step(Stack& stack, std::uint64_t seq) {

@@ -46,7 +46,28 @@ struct WriterSlot {
   InMemoryPublisher* owner = nullptr;
   // Under the bus mutex:
   std::vector<std::shared_ptr<ReaderSlot>> readers;
-  std::deque<std::vector<std::uint8_t>> retained;  // transient-local history
+  // Transient-local history, oldest first from retained_begin (a ring once keep-last is full,
+  // so a steady writer reuses the buffers: no allocation per sample).
+  std::vector<std::vector<std::uint8_t>> retained;
+  std::size_t retained_begin = 0;
+  // The readers one publish delivers to (outside the bus mutex); its capacity is reused.
+  // Recursive: a reader's callback may publish on this writer again (synchronous delivery).
+  std::recursive_mutex publish_mutex;
+  int publish_depth = 0;
+  std::vector<std::shared_ptr<ReaderSlot>> delivering;
+
+  template <class F>
+  void for_each_retained(F&& f) const {
+    for (std::size_t i = 0; i < retained.size(); ++i) f(retained[(retained_begin + i) % retained.size()]);
+  }
+  void retain(const std::uint8_t* data, std::size_t size) {
+    if (qos.history == QosProfile::History::kKeepLast && retained.size() >= std::size_t(qos.depth)) {
+      retained[retained_begin].assign(data, data + size);  // overwrites the oldest
+      retained_begin = (retained_begin + 1) % retained.size();
+    } else {
+      retained.emplace_back(data, data + size);
+    }
+  }
 };
 
 class InMemorySubscriber final : public RawSubscriber {
@@ -127,7 +148,7 @@ class Bus {
         ++reader->matched_writers;
         matched.push_back(writer);
         if (reader->qos.durability == QosProfile::Durability::kTransientLocal) {
-          replay.insert(replay.end(), writer->retained.begin(), writer->retained.end());
+          writer->for_each_retained([&](const std::vector<std::uint8_t>& bytes) { replay.push_back(bytes); });
         }
       }
     }
@@ -191,21 +212,20 @@ class Bus {
   }
 
   void publish(WriterSlot& writer, const std::uint8_t* data, std::size_t size) {
-    std::vector<std::shared_ptr<ReaderSlot>> readers;
+    const std::lock_guard<std::recursive_mutex> publishing(writer.publish_mutex);
+    // A publish from inside one of this writer's deliveries gets a list of its own.
+    std::vector<std::shared_ptr<ReaderSlot>> nested;
+    std::vector<std::shared_ptr<ReaderSlot>>& readers = writer.publish_depth == 0 ? writer.delivering : nested;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (writer.qos.durability == QosProfile::Durability::kTransientLocal) {
-        writer.retained.emplace_back(data, data + size);
-        if (writer.qos.history == QosProfile::History::kKeepLast &&
-            writer.retained.size() > std::size_t(writer.qos.depth)) {
-          writer.retained.pop_front();
-        }
-      }
-      readers = writer.readers;
+      if (writer.qos.durability == QosProfile::Durability::kTransientLocal) writer.retain(data, size);
+      readers = writer.readers;  // reuses its capacity
     }
     const std::int64_t now = wall_clock_ns();
     const RawSample sample{data, size, now, now};
+    ++writer.publish_depth;
     for (const auto& reader : readers) send(reader, sample);
+    --writer.publish_depth;
   }
 
  private:

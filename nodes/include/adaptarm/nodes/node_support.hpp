@@ -26,6 +26,11 @@ inline Eigen::VectorXd to_eigen(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 inline std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+/// Per-step copies: into the message's own buffer (no allocation once it has the capacity).
+inline void assign(std::vector<double>& to, const Eigen::VectorXd& from) { to.assign(from.data(), from.data() + from.size()); }
+inline void assign(Eigen::VectorXd& to, const std::vector<double>& from) {
+  to = Eigen::Map<const Eigen::VectorXd>(from.data(), static_cast<Eigen::Index>(from.size()));
+}
 
 /// Waits until every matched reliable reader acknowledged everything each writer (null: skipped)
 /// wrote, within one shared `bound`; a reader that left never acknowledges. True when every

@@ -1,0 +1,140 @@
+// The loop threads' queue (sample_queue.hpp) and the reader built on it: order, refusal when
+// full, buffers reused, a wait that returns on a commit and on its timeout, and a producer thread
+// racing a consumer thread loses and reorders nothing.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "adaptarm/transport/queued_subscriber.hpp"
+#include "adaptarm/transport/sample_queue.hpp"
+
+namespace adaptarm::transport {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(SampleQueue, KeepsArrivalOrderAndRefusesWhenFull) {
+  SampleQueue<int> queue(3);
+  EXPECT_EQ(queue.capacity(), 3u);
+  EXPECT_TRUE(queue.empty());
+  EXPECT_EQ(queue.front(), nullptr);
+  EXPECT_TRUE(queue.push(1));
+  EXPECT_TRUE(queue.push(2));
+  EXPECT_TRUE(queue.push(3));
+  EXPECT_FALSE(queue.push(4));  // full: the samples not read yet come first
+  EXPECT_EQ(queue.refused_count(), 1u);
+  for (int expected : {1, 2, 3}) {
+    ASSERT_NE(queue.front(), nullptr);
+    EXPECT_EQ(*queue.front(), expected);
+    queue.pop();
+  }
+  EXPECT_TRUE(queue.empty());
+  EXPECT_TRUE(queue.push(5));  // the ring wraps
+  EXPECT_EQ(*queue.front(), 5);
+}
+
+TEST(SampleQueue, ZeroCapacityIsRefusedNamingIt) {
+  try {
+    SampleQueue<int> queue(0);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("capacity must be at least 1, got 0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SampleQueue, SlotsKeepTheirBuffersAcrossSamples) {
+  SampleQueue<msg::JointState> queue(2, [](msg::JointState& s) { reserve_to_bounds(s); });
+  msg::JointState s;
+  s.q = {1, 2};
+  for (int round = 0; round < 5; ++round) {
+    msg::JointState* slot = queue.producer_slot();
+    ASSERT_NE(slot, nullptr);
+    EXPECT_GE(slot->q.capacity(), msg::kMaxJoints);  // reserved up front: decoding never grows it
+    const double* buffer = slot->q.data();
+    slot->q = s.q;
+    EXPECT_EQ(slot->q.data(), buffer);
+    queue.commit();
+    queue.pop();
+  }
+}
+
+TEST(SampleQueue, WaitReturnsOnACommitAndOnItsTimeout) {
+  SampleQueue<int> queue(4);
+  const auto before = std::chrono::steady_clock::now();
+  EXPECT_FALSE(queue.wait_for(20ms));
+  EXPECT_GE(std::chrono::steady_clock::now() - before, 20ms);
+  std::thread producer([&] {
+    std::this_thread::sleep_for(10ms);
+    queue.push(7);
+  });
+  EXPECT_TRUE(queue.wait_for(60s));  // returns on the commit, not the bound
+  producer.join();
+  EXPECT_EQ(*queue.front(), 7);
+  // wake() ends a wait without a sample.
+  queue.pop();
+  std::thread waker([&] {
+    std::this_thread::sleep_for(10ms);
+    queue.wake();
+  });
+  EXPECT_FALSE(queue.wait_for(60s));
+  waker.join();
+}
+
+TEST(SampleQueue, AProducerThreadAndAConsumerThreadLoseNothing) {
+  constexpr std::uint64_t kCount = 200000;
+  SampleQueue<std::uint64_t> queue(8);
+  std::thread producer([&] {
+    for (std::uint64_t i = 0; i < kCount;) {
+      if (queue.push(i)) ++i;  // a full queue: try again (the test's producer may not drop)
+    }
+  });
+  std::uint64_t expected = 0;
+  while (expected < kCount) {
+    if (!queue.wait_for(10s)) break;
+    while (const std::uint64_t* v = queue.front()) {
+      ASSERT_EQ(*v, expected);
+      ++expected;
+      queue.pop();
+    }
+  }
+  producer.join();
+  EXPECT_EQ(expected, kCount);
+}
+
+TEST(QueuedSubscriber, DepositsDecodedSamplesForTheLoopThread) {
+  TransportConfig config;
+  config.vendor = Vendor::kInMemory;
+  config.domain_id = 11;
+  config.topic_prefix = "queued_subscriber_test_" + std::to_string(::getpid()) + "/";
+  auto p = make_participant(config);
+  QosProfile qos;
+  qos.reliability = QosProfile::Reliability::kReliable;
+  auto reader = make_queued_subscriber<msg::JointCommand>(*p, qos, 2);
+  auto writer = p->create_publisher<msg::JointCommand>(qos);
+  ASSERT_TRUE(writer->wait_for_matched(1, 1000ms));
+  msg::JointCommand c;
+  c.tau = {0.5, -0.5};
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+    c.seq = seq;
+    ASSERT_TRUE(writer->publish(c));
+  }
+  EXPECT_EQ(reader->overflow_count(), 1u);  // capacity 2: the third was refused
+  for (std::uint64_t seq = 1; seq <= 2; ++seq) {
+    ASSERT_TRUE(reader->wait_for_data(0ms));
+    Queued<msg::JointCommand>* q = reader->front();
+    ASSERT_NE(q, nullptr);
+    EXPECT_EQ(q->sample.seq, seq);
+    EXPECT_EQ(q->sample.tau, c.tau);
+    EXPECT_GT(q->received_ns, 0);
+    reader->pop();
+  }
+  EXPECT_EQ(reader->front(), nullptr);
+}
+
+}  // namespace
+}  // namespace adaptarm::transport

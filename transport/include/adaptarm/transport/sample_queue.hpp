@@ -1,0 +1,139 @@
+#pragma once
+// A bounded single-producer single-consumer queue of preallocated samples, for a node's loop
+// thread: the middleware thread (the one producer: a subscriber's callbacks never run
+// concurrently) decodes each sample straight into a free slot and commits it; the loop thread (the
+// one consumer) reads the oldest slot in place and releases it. No lock, no allocation once every
+// slot's buffers have grown to their bound (reserve_to_bounds), and the consumer can block on it
+// with a timeout (a Linux futex: the producer makes the system call only while the consumer waits).
+//
+// A full queue refuses the new sample (counted): the loop is behind, and the samples it has not
+// read yet are the ones it must see first.
+
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <ctime>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "adaptarm/transport/messages.hpp"
+
+namespace adaptarm::transport {
+
+/// Grows every sequence and string of `msg` to its IDL bound, so decoding into it never allocates.
+template <class M>
+void reserve_to_bounds(M& msg) {
+  msg::for_each_field<M>([&](const auto& f) {
+    using T = typename std::decay_t<decltype(f)>::Type;
+    if constexpr (std::is_same_v<T, std::string>) {
+      (msg.*f.member).reserve(f.bound);
+    } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<std::uint8_t>>) {
+      (msg.*f.member).reserve(f.bound);
+    }
+  });
+}
+
+template <class T>
+class SampleQueue {
+ public:
+  /// `capacity` ≥ 1 slots, each made ready by `prepare` (reserve_to_bounds: no allocation later).
+  template <class Prepare>
+  SampleQueue(std::size_t capacity, Prepare&& prepare) : slots_(capacity + 1) {
+    if (capacity == 0) throw std::invalid_argument("SampleQueue: capacity must be at least 1, got 0");
+    for (T& slot : slots_) prepare(slot);
+  }
+  explicit SampleQueue(std::size_t capacity) : SampleQueue(capacity, [](T&) {}) {}
+  SampleQueue(const SampleQueue&) = delete;
+  SampleQueue& operator=(const SampleQueue&) = delete;
+
+  std::size_t capacity() const { return slots_.size() - 1; }
+
+  // --- producer (one thread at a time) ----------------------------------------------------------
+  /// The slot the next sample goes into, or null when the queue is full (the refusal is counted).
+  T* producer_slot() {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (next(tail) == head_.load(std::memory_order_acquire)) {
+      refused_.fetch_add(1, std::memory_order_relaxed);
+      return nullptr;
+    }
+    return &slots_[tail];
+  }
+  /// Makes the slot of producer_slot() visible to the consumer and wakes it if it waits.
+  void commit() {
+    tail_.store(next(tail_.load(std::memory_order_relaxed)), std::memory_order_seq_cst);
+    signal_.fetch_add(1, std::memory_order_seq_cst);
+    if (waiting_.load(std::memory_order_seq_cst)) futex(FUTEX_WAKE_PRIVATE, INT32_MAX, nullptr);
+  }
+  /// Copies `sample` in (for tests and producers that already hold a decoded sample).
+  bool push(const T& sample) {
+    T* slot = producer_slot();
+    if (!slot) return false;
+    *slot = sample;  // assignment reuses the slot's buffers
+    commit();
+    return true;
+  }
+
+  // --- consumer (one thread at a time) ----------------------------------------------------------
+  /// The oldest sample, or null when empty. Valid until pop().
+  T* front() {
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    if (head == tail_.load(std::memory_order_acquire)) return nullptr;
+    return &slots_[head];
+  }
+  /// Releases front()'s slot to the producer.
+  void pop() { head_.store(next(head_.load(std::memory_order_relaxed)), std::memory_order_release); }
+  bool empty() const { return head_.load(std::memory_order_relaxed) == tail_.load(std::memory_order_acquire); }
+
+  /// Blocks until a sample is queued, `timeout` passes or wake() is called; true if one is queued.
+  bool wait_for(std::chrono::nanoseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      waiting_.store(true, std::memory_order_seq_cst);
+      const std::uint32_t seen = signal_.load(std::memory_order_seq_cst);
+      if (!empty() || woken_.exchange(false)) break;
+      const auto left = until - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds::zero()) break;
+      const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      const timespec relative{static_cast<std::time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+      // Returns at once when signal_ moved on since `seen` (a commit between the check and here).
+      futex_wait(seen, &relative);
+    }
+    waiting_.store(false, std::memory_order_relaxed);
+    return !empty();
+  }
+  /// Ends a wait_for() now (another thread: stop, or a hand-over of work); a later wait_for()
+  /// returns at once if no wait was under way.
+  void wake() {
+    woken_.store(true, std::memory_order_seq_cst);
+    signal_.fetch_add(1, std::memory_order_seq_cst);
+    futex(FUTEX_WAKE_PRIVATE, INT32_MAX, nullptr);
+  }
+
+  /// Samples refused because the queue was full.
+  std::uint64_t refused_count() const { return refused_.load(std::memory_order_relaxed); }
+
+ private:
+  std::size_t next(std::size_t i) const { return i + 1 == slots_.size() ? 0 : i + 1; }
+  long futex(int op, std::uint32_t value, const timespec* timeout) {
+    static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t), "futex word");
+    return syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&signal_), op, value, timeout, nullptr, 0);
+  }
+  void futex_wait(std::uint32_t seen, const timespec* timeout) { (void)futex(FUTEX_WAIT_PRIVATE, seen, timeout); }
+
+  std::vector<T> slots_;  // one more than the capacity: head == tail means empty
+  alignas(64) std::atomic<std::size_t> head_{0};  // consumer's
+  alignas(64) std::atomic<std::size_t> tail_{0};  // producer's
+  alignas(64) std::atomic<std::uint32_t> signal_{0};  // futex word: bumped on every commit and wake
+  std::atomic<bool> waiting_{false};
+  std::atomic<bool> woken_{false};
+  std::atomic<std::uint64_t> refused_{0};
+};
+
+}  // namespace adaptarm::transport
