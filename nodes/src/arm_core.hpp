@@ -60,6 +60,7 @@ class ArmCore {
   bool wait_for_state_readers(std::chrono::milliseconds bound);
   /// The middleware makes the state writers wait for slow reliable readers by itself (Cyclone);
   /// otherwise (Fast DDS) a lockstep loop paces itself with wait_for_state_readers.
+  int state_reader_count() const { return state_pub_->matched_count(); }
   bool state_writers_pace_to_readers() const {
     return state_pub_->paces_to_slow_readers() && truth_pub_->paces_to_slow_readers();
   }

@@ -22,6 +22,12 @@ using transport::topics::kJointState;
 constexpr std::size_t kStateQueue = 16;
 // Without states the loop thread still wakes this often: run_end, stop, parameter requests.
 constexpr auto kIdleWake = std::chrono::milliseconds(20);
+// Lockstep: a plant that sent no new state this long after our answer may have lost it, so the
+// answer goes again, at doubling intervals up to kResendCap. The plant re-sends its unanswered
+// state too (ResendTimer, capped at 50 ms); this is the other side's half of the repair, slower
+// so that a healthy loop never sees it: neither side's silence depends on the other's timer.
+constexpr auto kResendFirst = std::chrono::milliseconds(50);
+constexpr auto kResendCap = std::chrono::milliseconds(800);
 
 std::string describe_invalid(const msg::JointState& s, int dof) {
   if (s.q.size() != static_cast<std::size_t>(dof) || s.qd.size() != static_cast<std::size_t>(dof)) {
@@ -59,6 +65,8 @@ struct ControllerNode::Impl {
   std::uint64_t command_seq = 0;
   std::uint64_t invalid_streak = 0;
   bool readers_matched = false;
+  std::chrono::steady_clock::time_point answered_at;  // the last answer went out (lockstep re-send)
+  std::chrono::steady_clock::duration resend_wait = kResendFirst;
   std::deque<msg::ParamRequest> pending;  // accepted by validation, applied at the next step
   Eigen::VectorXd q, qd, tau;
   msg::JointCommand command;
@@ -151,6 +159,7 @@ struct ControllerNode::Impl {
     if (have_last && s.seq == last_state_seq) {
       (void)command_pub->publish(command);  // the plant re-sent a state: re-send its answer
       ++stats.resent;
+      answered(true);
       return;
     }
     // Lockstep: the plant re-sends an unanswered state, so a late copy of one already answered
@@ -195,7 +204,23 @@ struct ControllerNode::Impl {
     have_last = true;
     last_state_seq = s.seq;
     ++stats.commands;
+    answered(true);
     publish_status(s);
+  }
+
+  bool lockstep() const { return cfg.stack.mode == transport::ClockMode::kLockstep; }
+  // The answer to last_state_seq went out now; `fresh`: prompted by a state (the wait restarts).
+  void answered(bool fresh) {
+    answered_at = std::chrono::steady_clock::now();
+    resend_wait = fresh ? kResendFirst : std::min<std::chrono::steady_clock::duration>(2 * resend_wait, kResendCap);
+  }
+  // Lockstep, no new state since the answer for resend_wait: the answer again.
+  std::chrono::steady_clock::time_point resend_due() const { return answered_at + resend_wait; }
+  void resend_if_silent(std::chrono::steady_clock::time_point now) {
+    if (!lockstep() || !have_last || estop || run_ended || now < resend_due()) return;
+    (void)command_pub->publish(command);
+    ++stats.resent_on_silence;
+    answered(false);
   }
 
   void publish_status(const msg::JointState& s) {
@@ -245,7 +270,11 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   auto last_wait_log = waiting_since;
   for (;;) {
     // The node's loop thread: sleeps on the state queue, answers each state in arrival order.
-    s.state_sub->wait_for_data(kIdleWake);
+    std::chrono::steady_clock::duration wake = kIdleWake;
+    if (s.lockstep() && s.have_last) {
+      wake = std::clamp(s.resend_due() - std::chrono::steady_clock::now(), std::chrono::steady_clock::duration::zero(), wake);
+    }
+    s.state_sub->wait_for_data(wake);
     s.handle_inputs();
     // What arrived before a stop is answered first: the last state before it gets its command.
     while (transport::Queued<msg::JointState>* queued = s.state_sub->front()) {
@@ -256,6 +285,7 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
       s.state_sub->pop();
     }
     if (stop || s.run_ended) break;
+    s.resend_if_silent(std::chrono::steady_clock::now());
     if (!s.readers_ready()) {
       const auto now = std::chrono::steady_clock::now();
       const bool rediscover = s.cfg.stack.rediscover_after_s > 0 &&
@@ -292,10 +322,13 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     const auto now = std::chrono::steady_clock::now();
     if (silences_unlogged > 0 && now - silence_logged >= kSilenceLogPeriod) {
       if (silences == silences_unlogged) {
-        s.log->warn("joint_state deadline missed: plant silent, nothing to answer");
+        s.log->warn("joint_state deadline missed: plant silent, nothing to answer ({} joint_state writers matched)",
+                    s.state_sub->matched_count());
       } else {
-        s.log->warn("joint_state deadline missed {} more times in the last {} s: plant silent, nothing to answer",
-                    silences_unlogged, std::chrono::duration_cast<std::chrono::seconds>(kSilenceLogPeriod).count());
+        s.log->warn("joint_state deadline missed {} more times in the last {} s: plant silent, nothing to answer ({} "
+                    "joint_state writers matched)",
+                    silences_unlogged, std::chrono::duration_cast<std::chrono::seconds>(kSilenceLogPeriod).count(),
+                    s.state_sub->matched_count());
       }
       silences_unlogged = 0;
       silence_logged = now;
@@ -306,10 +339,10 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     s.log->warn("joint_command/controller_status not acknowledged by every reader within {} s",
                 (stop ? kStopFlush : kEndOfRunFlush).count() / 1000.0);
   }
-  s.log->info("stopped: {} commands, {} invalid states, {} re-sent, {} stale states, {} params accepted, {} refused, "
-              "{} plant silences ({} joint_state deadline misses)",
-              s.stats.commands, s.stats.invalid_states, s.stats.resent, s.stats.stale_states, s.stats.params_accepted,
-              s.stats.params_refused, silences, s.stats.deadline_misses);
+  s.log->info("stopped: {} commands, {} invalid states, {} re-sent ({} on silence), {} stale states, {} params accepted, "
+              "{} refused, {} plant silences ({} joint_state deadline misses)",
+              s.stats.commands, s.stats.invalid_states, s.stats.resent, s.stats.resent_on_silence, s.stats.stale_states,
+              s.stats.params_accepted, s.stats.params_refused, silences, s.stats.deadline_misses);
   return 0;
 }
 

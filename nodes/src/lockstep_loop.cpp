@@ -75,6 +75,7 @@ class LockstepLoop final : public LoopDriver {
         core_.resend_state();
         core_.resend_state();
         ++stats.states_resent;
+        ++resends_of_state_;
         resent_ = true;
         timer_.on_resend();
         last_send_ = now;
@@ -85,6 +86,12 @@ class LockstepLoop final : public LoopDriver {
         core_.publish_state();
         state_sent(Clock::now());
       } else {
+        // What the two directions looked like, for a run that stalls (a lost sample alone never
+        // gets here: the re-sends repair it long before the deadline).
+        core_.log().warn("state {} unanswered for {:.3f} s after {} re-sends: {} joint_command writers, {} joint_state "
+                         "readers matched",
+                         core_.arm().seq(), std::chrono::duration<double>(now - last_period_end_).count(),
+                         resends_of_state_, commands_->matched_count(), core_.state_reader_count());
         finish_period(nullptr, stats);
         check_controller_gone(now);
       }
@@ -179,6 +186,7 @@ class LockstepLoop final : public LoopDriver {
     last_period_end_ = last_send_ = now;
     resend_wait_ = timer_.first_wait();
     resent_ = false;
+    resends_of_state_ = 0;
   }
   // Before the first command, state 0 is re-sent every kStartupResend (discovery may have eaten
   // it); after it, a period without an answer within the deadline is a miss.
@@ -196,6 +204,7 @@ class LockstepLoop final : public LoopDriver {
   Clock::duration deadline_{};          // lockstep deadline: no answer within it is a miss
   ResendTimer timer_;
   bool resent_ = false;                 // the newest state was re-sent (its round trip is ambiguous)
+  std::uint64_t resends_of_state_ = 0;  // ... this many times
   bool any_command_ = false;
   std::optional<Clock::time_point> controller_gone_since_;  // first miss without a joint_command writer
   Eigen::VectorXd command_tau_;                // the command being applied, decoded

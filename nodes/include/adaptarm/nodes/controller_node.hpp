@@ -30,6 +30,7 @@ struct ControllerNodeStats {
   std::uint64_t commands = 0;
   std::uint64_t invalid_states = 0;   ///< NaN / wrong size: no command sent
   std::uint64_t resent = 0;           ///< duplicate state (plant retry): cached command re-sent
+  std::uint64_t resent_on_silence = 0;  ///< lockstep: no new state after the answer for a while: sent again
   std::uint64_t stale_states = 0;     ///< lockstep: a late copy of a state already answered — ignored
   std::uint64_t deadline_misses = 0;  ///< joint_state silent past its deadline
   std::uint64_t params_accepted = 0, params_refused = 0;

@@ -1,0 +1,283 @@
+// The per-step path of the plant and controller nodes (SPEC §11): it runs on the node's own loop
+// thread — the thread that called run(), which --rt-priority and --loop-cpu apply to — and,
+// after start-up, allocates nothing there: take, decode, law (or the arm's step), encode, write.
+// The test thread plays the other node over the in-memory transport, whose delivery is
+// synchronous: a node that stepped inside a middleware callback would step on the test's thread.
+// Allocations are every malloc (allocation_counter.hpp) on the node's thread; the in-memory
+// backend allocates nothing per sample either, so a count > 0 is the node's own.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <thread>
+
+#include "adaptarm/config/run_config.hpp"
+#include "adaptarm/nodes/arm_node.hpp"
+#include "adaptarm/nodes/controller_node.hpp"
+#include "adaptarm/nodes/sim_arm.hpp"
+#include "adaptarm/transport/queued_subscriber.hpp"
+#include "allocation_counter.hpp"
+
+namespace adaptarm::nodes {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::count_allocations_on_this_thread;
+using testing::counted_allocations;
+const std::string kDir = ADAPTARM_CONFIG_DIR;
+
+constexpr std::uint64_t kWarmUp = 200;  // start-up: first samples grow the buffers, caches fill
+constexpr std::uint64_t kMeasured = 2000;
+
+std::unique_ptr<transport::Participant> memory(int domain) {
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kInMemory;
+  t.domain_id = domain;
+  t.topic_prefix = "loop_test_" + std::to_string(::getpid()) + "/";
+  return transport::make_participant(t);
+}
+
+config::RunConfig paper() {
+  return config::make_run_config(kDir + "/robots/two_link_paper.yaml", kDir + "/controllers/rbf_smc.yaml",
+                                 kDir + "/scenarios/paper_disturbance.yaml");
+}
+
+/// Runs a node's run() on a thread of its own (its loop thread), counting that thread's allocations.
+class LoopThread {
+ public:
+  template <class Node>
+  explicit LoopThread(Node& node) {
+    thread_ = std::thread([this, &node] {
+      id_.store(std::this_thread::get_id());
+      count_allocations_on_this_thread();
+      rc_ = node.run(stop_);
+    });
+  }
+  ~LoopThread() { join(); }
+  int join() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    return rc_;
+  }
+  std::thread::id id() const { return id_.load(); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<std::thread::id> id_{};
+  int rc_ = -100;
+  std::thread thread_;
+};
+
+/// Which threads delivered a topic's samples (the in-memory backend delivers on the writer's).
+class WriterThreads {
+ public:
+  WriterThreads(transport::Participant& p, std::string_view topic, const char* type, const transport::QosProfile& qos) {
+    transport::RawCallbacks callbacks;
+    callbacks.on_sample = [this](const transport::RawSample&) {
+      const std::thread::id self = std::this_thread::get_id();
+      std::thread::id none{};
+      if (!first_.compare_exchange_strong(none, self) && none != self) mixed_ = true;
+    };
+    raw_ = p.create_raw_subscriber(std::string(topic), type, qos, std::move(callbacks));
+  }
+  std::thread::id first() const { return first_.load(); }
+  bool mixed() const { return mixed_.load(); }
+
+ private:
+  std::atomic<std::thread::id> first_{};
+  std::atomic<bool> mixed_{false};
+  std::unique_ptr<transport::RawSubscriber> raw_;
+};
+
+/// The test thread as the plant: sends state k, waits for the command answering it.
+class FakePlant {
+ public:
+  FakePlant(transport::Participant& p, const StackSettings& stack)
+      : states_(p.create_publisher<msg::JointState>(stack_qos(transport::topics::kJointState, stack))),
+        commands_(transport::make_queued_subscriber<msg::JointCommand>(
+            p, stack_qos(transport::topics::kJointCommand, stack), 16)),
+        status_(transport::make_queued_subscriber<msg::ControllerStatus>(
+            p, stack_qos(transport::topics::kControllerStatus, stack), 16)) {
+    state_.q.resize(2);
+    state_.qd.resize(2);
+    state_.tau.resize(2);
+  }
+  /// False when no answer came within a bound (the test fails instead of hanging). The state is
+  /// sent once; `lose_first_answer`: the first command answering it is discarded, as if lost.
+  bool step(std::uint64_t seq, bool lose_first_answer = false) {
+    state_.seq = seq;
+    state_.stamp_ns = seq * 1'000'000;
+    const double t = static_cast<double>(seq) * 1e-3;
+    state_.q = {0.5 * std::sin(t), 0.5 * std::cos(t)};
+    state_.qd = {0.5 * std::cos(t), -0.5 * std::sin(t)};
+    if (!states_->publish(state_)) return false;
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (std::chrono::steady_clock::now() < until) {
+      commands_->wait_for_data(100ms);
+      while (transport::Queued<msg::JointCommand>* c = commands_->front()) {
+        const bool answer = c->sample.state_seq == seq;
+        commands_->pop();
+        if (answer && lose_first_answer) {
+          lose_first_answer = false;
+          continue;
+        }
+        if (answer) {
+          while (status_->front()) status_->pop();
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  std::unique_ptr<transport::Publisher<msg::JointState>> states_;
+  std::unique_ptr<transport::QueuedSubscriber<msg::JointCommand>> commands_;
+  std::unique_ptr<transport::QueuedSubscriber<msg::ControllerStatus>> status_;
+  msg::JointState state_;
+};
+
+/// The test thread as the controller: waits for state k, answers it.
+class FakeController {
+ public:
+  FakeController(transport::Participant& p, const StackSettings& stack)
+      : commands_(p.create_publisher<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack))),
+        states_(transport::make_queued_subscriber<msg::JointState>(p, stack_qos(transport::topics::kJointState, stack), 16)),
+        truth_(transport::make_queued_subscriber<msg::PlantTruth>(p, stack_qos(transport::topics::kPlantTruth, stack), 16)) {
+    command_.tau = {0.1, -0.1};
+  }
+  /// `lose_first_copy`: the first copy of state `seq` is discarded, as if lost on the way.
+  bool answer(std::uint64_t seq, bool lose_first_copy = false) {
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (std::chrono::steady_clock::now() < until) {
+      states_->wait_for_data(100ms);
+      while (transport::Queued<msg::JointState>* s = states_->front()) {
+        const bool current = s->sample.seq == seq;
+        states_->pop();
+        if (!current) continue;
+        if (lose_first_copy) {
+          lose_first_copy = false;
+          continue;
+        }
+        while (truth_->front()) truth_->pop();
+        command_.seq = seq + 1;
+        command_.state_seq = seq;
+        command_.stamp_ns = seq * 1'000'000;
+        return static_cast<bool>(commands_->publish(command_));
+      }
+    }
+    return false;
+  }
+
+ private:
+  std::unique_ptr<transport::Publisher<msg::JointCommand>> commands_;
+  std::unique_ptr<transport::QueuedSubscriber<msg::JointState>> states_;
+  std::unique_ptr<transport::QueuedSubscriber<msg::PlantTruth>> truth_;
+  msg::JointCommand command_;
+};
+
+TEST(NodeLoop, TheControllersLawRunsOnItsLoopThread) {
+  auto node_p = memory(41), test_p = memory(41);
+  const config::RunConfig run = paper();
+  StackSettings stack;
+  ControllerNode node({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *node_p);
+  FakePlant plant(*test_p, stack);
+  WriterThreads command_writers(*test_p, transport::topics::kJointCommand, "adaptarm::msg::JointCommand",
+                                stack_qos(transport::topics::kJointCommand, stack));
+  LoopThread loop(node);
+  for (std::uint64_t k = 0; k < kWarmUp; ++k) ASSERT_TRUE(plant.step(k)) << "no answer to state " << k;
+  const std::uint64_t before = counted_allocations();
+  for (std::uint64_t k = kWarmUp; k < kWarmUp + kMeasured; ++k) ASSERT_TRUE(plant.step(k)) << "no answer to state " << k;
+  const std::uint64_t allocations = counted_allocations() - before;
+  // Every command was written by the thread that called run(), never by the test's (middleware) thread.
+  EXPECT_EQ(command_writers.first(), loop.id());
+  EXPECT_NE(command_writers.first(), std::this_thread::get_id());
+  EXPECT_FALSE(command_writers.mixed());
+  EXPECT_EQ(loop.join(), 0);
+  EXPECT_EQ(node.stats().commands, kWarmUp + kMeasured);
+  RecordProperty("allocations_per_step", std::to_string(static_cast<double>(allocations) / kMeasured));
+}
+
+TEST(NodeLoop, ThePlantStepsOnItsLoopThread) {
+  auto node_p = memory(42), test_p = memory(42);
+  const config::RunConfig run = paper();
+  StackSettings stack;
+  SimArmConfig arm;
+  arm.robot = run.robot;
+  arm.initial_q = run.scenario.initial_q;
+  arm.initial_qd = run.scenario.initial_qd;
+  arm.control_period = stack.control_period;
+  ArmNodeConfig config;
+  config.stack = stack;
+  config.duration = 1000;
+  config.wait_for_truth_readers = 1;  // the recorder's plant_truth path too
+  ArmNode node(config, std::make_unique<SimArm>(arm), *node_p);
+  FakeController controller(*test_p, stack);
+  WriterThreads state_writers(*test_p, transport::topics::kJointState, "adaptarm::msg::JointState",
+                              stack_qos(transport::topics::kJointState, stack));
+  LoopThread loop(node);
+  for (std::uint64_t k = 0; k < kWarmUp; ++k) ASSERT_TRUE(controller.answer(k)) << "no state " << k;
+  const std::uint64_t before = counted_allocations();
+  for (std::uint64_t k = kWarmUp; k < kWarmUp + kMeasured; ++k) ASSERT_TRUE(controller.answer(k)) << "no state " << k;
+  const std::uint64_t allocations = counted_allocations() - before;
+  EXPECT_EQ(state_writers.first(), loop.id());
+  EXPECT_FALSE(state_writers.mixed());
+  loop.join();
+  EXPECT_EQ(node.stats().commands_applied, node.stats().steps);
+  RecordProperty("allocations_per_step", std::to_string(static_cast<double>(allocations) / kMeasured));
+}
+
+// Lockstep never brakes for a lost sample (SPEC §11): each side repairs the other's loss. A state
+// lost on its way to the controller: the plant re-sends it (ResendTimer) and the run goes on
+// without a deadline miss.
+TEST(NodeLoop, AStateLostOnTheWayIsResentByThePlantWithoutADeadlineMiss) {
+  auto node_p = memory(43), test_p = memory(43);
+  const config::RunConfig run = paper();
+  StackSettings stack;
+  SimArmConfig arm;
+  arm.robot = run.robot;
+  arm.initial_q = run.scenario.initial_q;
+  arm.initial_qd = run.scenario.initial_qd;
+  arm.control_period = stack.control_period;
+  ArmNodeConfig config;
+  config.stack = stack;
+  config.duration = 1000;
+  ArmNode node(config, std::make_unique<SimArm>(arm), *node_p);
+  FakeController controller(*test_p, stack);
+  LoopThread loop(node);
+  std::uint64_t lost = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const bool lose = k % 20 == 7;
+    lost += lose ? 1 : 0;
+    ASSERT_TRUE(controller.answer(k, lose)) << "no state " << k;
+  }
+  loop.join();
+  EXPECT_EQ(node.stats().deadline_misses, 0u);
+  EXPECT_EQ(node.stats().safe_mode_entries, 0u);
+  EXPECT_GE(node.stats().states_resent, lost);
+}
+
+// A command lost on its way to a plant that does not re-send (or whose re-sends are lost too):
+// the controller sends its answer again when no new state follows it.
+TEST(NodeLoop, ACommandLostOnTheWayIsResentByTheControllerWhenThePlantStaysQuiet) {
+  auto node_p = memory(44), test_p = memory(44);
+  const config::RunConfig run = paper();
+  StackSettings stack;
+  ControllerNode node({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *node_p);
+  FakePlant plant(*test_p, stack);
+  LoopThread loop(node);
+  std::uint64_t lost = 0;
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    const bool lose = k % 20 == 7;
+    lost += lose ? 1 : 0;
+    ASSERT_TRUE(plant.step(k, lose)) << "state " << k << " never answered again";
+  }
+  EXPECT_EQ(loop.join(), 0);
+  EXPECT_EQ(node.stats().commands, 100u);  // one law step per state: the repeat is the cached answer
+  EXPECT_GE(node.stats().resent_on_silence, lost);
+}
+
+}  // namespace
+}  // namespace adaptarm::nodes
