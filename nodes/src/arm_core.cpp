@@ -16,14 +16,21 @@ using transport::topics::kEvent;
 using transport::topics::kJointState;
 using transport::topics::kPlantTruth;
 
-ArmBackend& checked(const std::unique_ptr<ArmBackend>& arm) {
-  if (!arm) throw std::invalid_argument("arm node: no arm backend given");
+// configure() first: the arm's dof, limits and first state are valid after it.
+ArmInterface& configured(const std::unique_ptr<ArmInterface>& arm) {
+  if (!arm) throw std::invalid_argument("arm node: no arm given");
+  arm->configure();
   return *arm;
+}
+
+// Clamped to the arm's effort limits: what write_torque() may be given.
+void clamp_to(const ArmLimits& limits, Eigen::VectorXd& tau) {
+  if (limits.effort.size() == tau.size()) tau = tau.cwiseMax(-limits.effort).cwiseMin(limits.effort);
 }
 
 }  // namespace
 
-ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Participant& p)
+ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::Participant& p)
     : cfg_(std::move(c)),
       participant_(p),
       arm_(std::move(arm)),
@@ -32,7 +39,7 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Pa
       params_(p, cfg_.name, cfg_.stack),
       safe_(cfg_.safe_mode, cfg_.damping),
       grace_(cfg_.deadline_grace_s, cfg_.stack.control_period),
-      faults_(checked(arm_).dof(), cfg_.stack.control_period),
+      faults_(configured(arm_).dof(), cfg_.stack.control_period),
       registry_(cfg_.name, arm_->dof()) {
   using controller::Constraint;
   registry_
@@ -51,10 +58,19 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Pa
   if (cfg_.ros2_joint_states) ros2_pub_ = std::make_unique<Ros2JointStatePublisher>(p, arm_->joint_names(), st);
   tau_.setZero(arm_->dof());
   if (cfg_.duration) end_seq_ = seq_of(*cfg_.duration);
+  transport::reserve_to_bounds(state_msg_);
+  transport::reserve_to_bounds(truth_msg_);
   if (cfg_.scenario) {
     const config::ScenarioConfig sc = config::bind_scenario(*cfg_.scenario, arm_->dof());
-    for (const auto& d : sc.disturbances) arm_->add_disturbance(d);
-    for (const auto& e : sc.payloads) arm_->add_payload_event(e);
+    SimulatedArm* sim = arm_->simulation();
+    if (!sim && !(sc.disturbances.empty() && sc.payloads.empty() && sc.faults.empty())) {
+      throw std::invalid_argument("scenario '" + sc.name + "': " + std::to_string(sc.disturbances.size()) +
+                                  " disturbances, " + std::to_string(sc.payloads.size()) + " payload changes and " +
+                                  std::to_string(sc.faults.size()) + " faults scheduled for " + arm_->describe() +
+                                  ", which is not a simulated arm: they need one");
+    }
+    for (const auto& d : sc.disturbances) sim->add_disturbance(d);
+    for (const auto& e : sc.payloads) sim->add_payload_event(e);
     for (const auto& f : sc.faults) faults_.add(ScheduledFault{f.kind, f.at, f.at + f.duration, f.delay_s});
     if (!cfg_.duration) end_seq_ = seq_of(sc.duration);
   }
@@ -79,19 +95,28 @@ void ArmCore::handle_inputs() {
 
 void ArmCore::apply_schedule_item(const msg::Disturbance& d) {
   ++schedule_received_;
+  SimulatedArm* sim = arm_->simulation();
+  if (!sim) {
+    // Decided by the arm's kind before the run starts, not by what a method throws mid-run.
+    const std::string why = arm_->describe() + " is not a simulated arm: scheduled disturbances, payload changes and "
+                                               "faults need one";
+    log_->error("refused schedule item '{}': {}", d.id, why);
+    events_.publish(msg::EventKind::kError, stamp(arm_->seq()), "schedule item '" + d.id + "' refused: " + why);
+    return;
+  }
   try {
     const ScheduleItem item = decode_schedule_item(d, arm_->dof());
     std::visit(
-        [this](const auto& x) {
+        [this, sim](const auto& x) {
           using T = std::decay_t<decltype(x)>;
           if constexpr (std::is_same_v<T, plant::DisturbanceProfile>) {
-            arm_->add_disturbance(x);
+            sim->add_disturbance(x);
           } else if constexpr (std::is_same_v<T, config::PayloadEvent>) {
-            arm_->add_payload_event(x);
+            sim->add_payload_event(x);
           } else if constexpr (std::is_same_v<T, ScheduledFault>) {
             faults_.add(x);
           } else {
-            arm_->remove_disturbance(x.id);
+            sim->remove_disturbance(x.id);
           }
         },
         item);
@@ -230,8 +255,8 @@ void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
   held_streak_ = c.held && !safe_.active() ? held_streak_ + 1 : 0;
   if (!safe_.active()) {
     tau_ = faults_.delayed(*c.tau, t);
-    arm_->clamp_to_effort(tau_);
-    arm_->apply_torque(tau_);
+    clamp_to(arm_->limits(), tau_);
+    arm_->write_torque(tau_);
     ++stats.commands_applied;
     if (c.held) ++stats.held_periods;
   } else {
@@ -281,17 +306,18 @@ void ArmCore::publish_state() {
     }
   }
   // The truth costs M, C, G evaluations (finite differences for a URDF arm): only for a reader.
-  if (!arm_->has_truth() || truth_pub_->matched_count() == 0) return;
-  const plant::PlantTruth truth = arm_->truth();
+  const SimulatedArm* sim = arm_->simulation();
+  if (!sim || truth_pub_->matched_count() == 0) return;
+  sim->read_truth(truth_);
   truth_msg_.stamp_ns = state_msg_.stamp_ns;
   truth_msg_.seq = seq;
-  truth_msg_.m_norm = truth.mass_norm;
-  truth_msg_.c_norm = truth.coriolis_norm;
-  truth_msg_.g_norm = truth.gravity_norm;
-  truth_msg_.energy = truth.energy;
-  truth_msg_.disturbance = to_std(truth.disturbance);
-  truth_msg_.friction = to_std(truth.friction);
-  truth_msg_.payload = arm_->payloads();
+  truth_msg_.m_norm = truth_.mass_norm;
+  truth_msg_.c_norm = truth_.coriolis_norm;
+  truth_msg_.g_norm = truth_.gravity_norm;
+  truth_msg_.energy = truth_.energy;
+  assign(truth_msg_.disturbance, truth_.disturbance);
+  assign(truth_msg_.friction, truth_.friction);
+  sim->read_payloads(truth_msg_.payload);
   truth_msg_.safe_mode = safe_.active();
   (void)truth_pub_->publish(truth_msg_);
 }

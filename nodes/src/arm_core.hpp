@@ -11,6 +11,7 @@
 
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/ros2_joint_states.hpp"
+#include "adaptarm/nodes/simulated_arm.hpp"
 #include "adaptarm/transport/queued_subscriber.hpp"
 
 namespace adaptarm::nodes {
@@ -25,11 +26,11 @@ struct PeriodCommand {
 
 class ArmCore {
  public:
-  ArmCore(ArmNodeConfig config, std::unique_ptr<ArmBackend> arm, transport::Participant& participant);
+  ArmCore(ArmNodeConfig config, std::unique_ptr<ArmInterface> arm, transport::Participant& participant);
 
   const ArmNodeConfig& config() const { return cfg_; }
-  ArmBackend& arm() { return *arm_; }
-  const ArmBackend& arm() const { return *arm_; }
+  ArmInterface& arm() { return *arm_; }
+  const ArmInterface& arm() const { return *arm_; }
   spdlog::logger& log() { return *log_; }
   bool lockstep() const { return cfg_.stack.mode == transport::ClockMode::kLockstep; }
   /// Stack time of state `seq` (lockstep) or now (realtime), in ns.
@@ -92,7 +93,7 @@ class ArmCore {
 
   ArmNodeConfig cfg_;
   transport::Participant& participant_;
-  std::unique_ptr<ArmBackend> arm_;
+  std::unique_ptr<ArmInterface> arm_;
   std::shared_ptr<spdlog::logger> log_;
 
   std::unique_ptr<transport::Publisher<msg::JointState>> state_pub_;
@@ -118,6 +119,7 @@ class ArmCore {
   Eigen::VectorXd tau_;  // the torque being applied
   msg::JointState state_msg_;
   msg::PlantTruth truth_msg_;
+  plant::PlantTruth truth_;  // the simulated arm's ground truth, read into (its vectors reused)
   std::vector<std::int64_t> publish_ns_ring_ = std::vector<std::int64_t>(4096, 0);
 };
 

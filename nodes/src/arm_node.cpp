@@ -10,13 +10,13 @@ struct ArmNode::Impl {
   transport::Participant& participant;
   std::unique_ptr<LoopDriver> loop;  // after core: destroyed first (its callbacks use core)
 
-  Impl(ArmNodeConfig c, std::unique_ptr<ArmBackend> arm, transport::Participant& p)
+  Impl(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::Participant& p)
       : core(std::move(c), std::move(arm), p),
         participant(p),
         loop(core.lockstep() ? make_lockstep_loop(core, p) : make_realtime_loop(core, p)) {}
 };
 
-ArmNode::ArmNode(ArmNodeConfig config, std::unique_ptr<ArmBackend> arm, transport::Participant& participant)
+ArmNode::ArmNode(ArmNodeConfig config, std::unique_ptr<ArmInterface> arm, transport::Participant& participant)
     : impl_(std::make_unique<Impl>(std::move(config), std::move(arm), participant)) {}
 
 ArmNode::~ArmNode() = default;
@@ -36,7 +36,9 @@ int ArmNode::run(const std::atomic<bool>& stop) {
   const auto end = core.end_seq();
   core.log().info("starting at t = 0 (run end: {})",
                   end ? std::to_string(static_cast<double>(*end) * cfg.stack.control_period) + " s" : "none");
+  core.arm().activate();
   impl_->loop->run(stop, stats_);
+  core.arm().deactivate();
   core.finish(stop, stats_);
   if (core.lockstep() && stats_.deadline_misses > 0) {
     // A lockstep run is worth its equality with `sim`; one that stepped without a command is

@@ -21,12 +21,12 @@ bool SafeModeState::engage(bool on) {
   return true;
 }
 
-void SafeModeState::step(ArmBackend& arm) {
+void SafeModeState::step(ArmInterface& arm) {
   if (behaviour_ == SafeMode::Hold) {
     arm.brake();
   } else {
     tau_ = -damping_ * arm.qd();
-    arm.apply_torque(tau_);
+    arm.write_torque(tau_);
   }
 }
 

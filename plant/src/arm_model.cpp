@@ -19,7 +19,8 @@ JointLimits JointLimits::unbounded(int dof) {
 
 namespace {
 void require_link(int link, Eigen::Index dof) {
-  detail::require(link >= 0 && link < dof, "link", link, "must be in [0, " + std::to_string(dof) + ")");
+  if (link >= 0 && link < dof) return;  // the message is built only for a refusal: payload() is per step
+  detail::require(false, "link", link, "must be in [0, " + std::to_string(dof) + ")");
 }
 }  // namespace
 

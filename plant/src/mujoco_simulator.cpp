@@ -340,8 +340,7 @@ double MujocoSimulator::energy() const {
   return scratch_->energy[0] + scratch_->energy[1];
 }
 
-PlantTruth MujocoSimulator::truth() const {
-  PlantTruth truth;
+void MujocoSimulator::read_truth(PlantTruth& truth) const {
   truth.energy = energy();
   // The forces MuJoCo applies at this state under the held τ (the frictionloss force comes out
   // of the constraint solver, so the whole forward pass is needed).
@@ -388,7 +387,6 @@ PlantTruth MujocoSimulator::truth() const {
   }
   C += A - A.transpose();
   truth.coriolis_norm = 0.5 * C.norm();
-  return truth;
 }
 
 Eigen::VectorXd MujocoSimulator::damping() const {

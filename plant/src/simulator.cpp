@@ -194,8 +194,7 @@ double ArmSimulator::energy() const {
   return model_->kinetic_energy(data_, q_, qd_, scratch_matrix_) + model_->potential_energy(data_, q_);
 }
 
-PlantTruth ArmSimulator::truth() const {
-  PlantTruth truth;
+void ArmSimulator::read_truth(PlantTruth& truth) const {
   truth.energy = model_->kinetic_energy(data_, q_, qd_, scratch_matrix_) + model_->potential_energy(data_, q_);
   truth.mass_norm = scratch_matrix_.norm();  // kinetic_energy() left M(q) in the workspace
   model_->coriolis_matrix(data_, q_, qd_, scratch_matrix_);
@@ -204,7 +203,6 @@ PlantTruth ArmSimulator::truth() const {
   truth.gravity_norm = scratch_vector_.norm();
   disturbances_.evaluate(t_, truth.disturbance);
   friction_.evaluate(qd_, truth.friction);
-  return truth;
 }
 
 }  // namespace adaptarm::plant

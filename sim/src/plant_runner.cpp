@@ -74,9 +74,14 @@ void PlantRunner::clamp_to_effort(Eigen::VectorXd& tau) const {
 }
 
 std::vector<double> PlantRunner::payloads() const {
-  std::vector<double> out(static_cast<size_t>(dof()));
-  for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_->payload(i);
+  std::vector<double> out;
+  read_payloads(out);
   return out;
+}
+
+void PlantRunner::read_payloads(std::vector<double>& out) const {
+  out.resize(static_cast<size_t>(dof()));
+  for (int i = 0; i < dof(); ++i) out[static_cast<size_t>(i)] = sim_->payload(i);
 }
 
 }  // namespace adaptarm::sim

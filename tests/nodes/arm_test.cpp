@@ -105,8 +105,8 @@ TEST(GraceWindow, RefusesANegativeOrNonFiniteGraceNamingIt) {
 
 TEST(SafeModeState, HoldBrakesAndDampingAppliesMinusDTimesQd) {
   FakeArm arm(2, kPeriod, 100.0);
-  arm.apply_torque(Eigen::Vector2d(1000.0, -500.0));
-  arm.apply_torque(Eigen::Vector2d::Zero());  // q̇ = (1, -0.5)
+  arm.write_torque(Eigen::Vector2d(1000.0, -500.0));
+  arm.write_torque(Eigen::Vector2d::Zero());  // q̇ = (1, -0.5)
   SafeModeState safe(SafeMode::Damping, 10.0);
   EXPECT_TRUE(safe.engage(true));
   EXPECT_FALSE(safe.engage(true)) << "already on: no second entry";
@@ -166,22 +166,36 @@ TEST(ResendTimer, BackoffDoublesUpToTheCap) {
   EXPECT_EQ(ResendTimer::backoff(40ms), ResendTimer::kCap);
 }
 
-TEST(ArmBackend, ATemplateDriverCompilesAndRefusesSimulationOnlySchedules) {
+// The arm seam a real driver implements (arm_interface.hpp) has no simulation side: the node
+// clamps to the driver's limits, drives its lifecycle, and refuses a scenario that schedules
+// disturbances, payload changes or faults for it when it is configured, naming them.
+TEST(ArmInterface, ATemplateDriverHasNoSimulationSideAndItsSchedulesAreRefusedAtConfiguration) {
   TemplateArmDriver driver(2, kPeriod, Eigen::Vector2d(5.0, 5.0));
-  Eigen::VectorXd tau = Eigen::Vector2d(9.0, -9.0);
-  driver.clamp_to_effort(tau);
-  EXPECT_EQ(tau, Eigen::Vector2d(5.0, -5.0));
-  driver.apply_torque(tau);
+  EXPECT_EQ(driver.simulation(), nullptr);
+  EXPECT_EQ(driver.limits().effort, Eigen::Vector2d(5.0, 5.0));
+  driver.write_torque(Eigen::Vector2d(5.0, -5.0));
   EXPECT_EQ(driver.seq(), 1u);
-  EXPECT_FALSE(driver.has_truth());
-  plant::DisturbanceProfile profile;
-  profile.id = "gust";
+
+  const std::string dir = ADAPTARM_CONFIG_DIR;
+  const auto run = config::make_run_config(dir + "/robots/two_link_paper.yaml", dir + "/controllers/rbf_smc.yaml",
+                                           dir + "/scenarios/paper_disturbance.yaml");
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kInMemory;
+  t.domain_id = 232;
+  auto p = transport::make_participant(t);
+  ArmNodeConfig config;
+  config.scenario = run.scenario;
   try {
-    driver.add_disturbance(profile);
-    FAIL() << "a real arm accepted a simulated torque profile";
+    ArmNode node(config, std::make_unique<TemplateArmDriver>(2, kPeriod, Eigen::Vector2d(5.0, 5.0)), *p);
+    FAIL() << "a real arm accepted a simulated disturbance schedule";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gust"), std::string::npos) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("template arm driver, which is not a simulated arm"), std::string::npos) << what;
+    EXPECT_NE(what.find("1 disturbances"), std::string::npos) << what;
   }
+  // Without a schedule the same arm is accepted.
+  config.scenario.reset();
+  EXPECT_NO_THROW(ArmNode(config, std::make_unique<TemplateArmDriver>(2, kPeriod, Eigen::Vector2d(5.0, 5.0)), *p));
 }
 
 // The realtime period as the realtime loop runs it (ArmCore::realtime_command + advance), period
@@ -266,7 +280,7 @@ TEST(ArmCoreRealtime, ZeroGraceBrakesAtTheFirstMissedDeadline) {
   EXPECT_EQ(run.stats.safe_mode_entries, 1u);
 }
 
-// The arm node drives any ArmBackend: with the test double and the paper's controller in
+// The arm node drives any ArmInterface: with the test double and the paper's controller in
 // lockstep, every period applies exactly the command that answered that period's state.
 TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
   const std::string dir = ADAPTARM_CONFIG_DIR;

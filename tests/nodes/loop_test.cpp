@@ -28,7 +28,10 @@ using testing::count_allocations_on_this_thread;
 using testing::counted_allocations;
 const std::string kDir = ADAPTARM_CONFIG_DIR;
 
-constexpr std::uint64_t kWarmUp = 200;  // start-up: first samples grow the buffers, caches fill
+// Start-up: the first samples grow the buffers; and every transient-local writer (lockstep's
+// per-step topics, keep-last kLockstepHistoryDepth) stores each sample in a buffer of its own
+// until its history is full, then reuses the oldest — the in-memory backend as the DDS vendors do.
+constexpr std::uint64_t kWarmUp = kLockstepHistoryDepth + 200;
 constexpr std::uint64_t kMeasured = 2000;
 
 std::unique_ptr<transport::Participant> memory(int domain) {
@@ -178,7 +181,56 @@ class FakeController {
   msg::JointCommand command_;
 };
 
-TEST(NodeLoop, TheControllersLawRunsOnItsLoopThread) {
+TEST(NodeLoop, TheCounterSeesAnAllocationOnACountingThread) {
+  std::uint64_t counted = 0;
+  std::thread([&] {
+    count_allocations_on_this_thread();
+    const std::uint64_t before = counted_allocations();
+    {
+      std::vector<double> v(100);
+      asm volatile("" : : "g"(v.data()) : "memory");  // used: the allocation cannot be elided
+    }
+    counted = counted_allocations() - before;
+  }).join();
+  EXPECT_EQ(counted, 1u);  // a count of 0 below means none, not blindness
+}
+
+// The codec of the per-step path: encode into a reused buffer, decode into a sample whose buffers
+// have their bounds (what the nodes' queues hold). Counted on the test's own thread.
+template <class M>
+std::uint64_t codec_allocations(const M& sample) {
+  std::vector<std::uint8_t> bytes;
+  M decoded;
+  transport::reserve_to_bounds(decoded);
+  EXPECT_TRUE(transport::cdr_encode(sample, bytes));  // start-up: the buffer grows once
+  std::uint64_t allocations = 0;
+  std::thread([&] {
+    count_allocations_on_this_thread();
+    const std::uint64_t before = counted_allocations();
+    for (int i = 0; i < 1000; ++i) {
+      if (!transport::cdr_encode(sample, bytes) || !transport::cdr_decode(bytes, decoded)) break;
+    }
+    allocations = counted_allocations() - before;
+  }).join();
+  EXPECT_EQ(decoded, sample);
+  return allocations;
+}
+
+TEST(NodeLoop, TheCodecAllocatesNothingPerSample) {
+  msg::JointState state;
+  state.seq = 7;
+  state.q = {0.1, 0.2};
+  state.qd = {0.3, 0.4};
+  state.tau = {0.5, 0.6};
+  EXPECT_EQ(codec_allocations(state), 0u);
+  msg::JointCommand command;
+  command.seq = 8;
+  command.state_seq = 7;
+  command.tau = {1.0, -1.0};
+  EXPECT_EQ(codec_allocations(command), 0u);
+}
+
+TEST(NodeLoop, TheControllersLawRunsOnItsLoopThreadAndAllocatesNothingPerStep) {
   auto node_p = memory(41), test_p = memory(41);
   const config::RunConfig run = paper();
   StackSettings stack;
@@ -198,9 +250,10 @@ TEST(NodeLoop, TheControllersLawRunsOnItsLoopThread) {
   EXPECT_EQ(loop.join(), 0);
   EXPECT_EQ(node.stats().commands, kWarmUp + kMeasured);
   RecordProperty("allocations_per_step", std::to_string(static_cast<double>(allocations) / kMeasured));
+  EXPECT_EQ(allocations, 0u) << static_cast<double>(allocations) / kMeasured << " allocations per step";
 }
 
-TEST(NodeLoop, ThePlantStepsOnItsLoopThread) {
+TEST(NodeLoop, ThePlantStepsOnItsLoopThreadAndAllocatesNothingPerStep) {
   auto node_p = memory(42), test_p = memory(42);
   const config::RunConfig run = paper();
   StackSettings stack;
@@ -227,6 +280,7 @@ TEST(NodeLoop, ThePlantStepsOnItsLoopThread) {
   loop.join();
   EXPECT_EQ(node.stats().commands_applied, node.stats().steps);
   RecordProperty("allocations_per_step", std::to_string(static_cast<double>(allocations) / kMeasured));
+  EXPECT_EQ(allocations, 0u) << static_cast<double>(allocations) / kMeasured << " allocations per step";
 }
 
 // Lockstep never brakes for a lost sample (SPEC §11): each side repairs the other's loss. A state

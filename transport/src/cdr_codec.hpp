@@ -43,12 +43,12 @@ class FieldPath {
   }
 
  protected:
-  FieldPath(const char* type_label, const AbsentFields* absent) : path_(std::string(type_label) + "."), absent_(absent) {}
+  FieldPath(const char* type_label, const AbsentFields* absent) : type_label_(type_label), absent_(absent) {}
 
   void fail(const char* name, const std::string& why) {
     if (!ok_) return;
     ok_ = false;
-    error_ = path_ + name + ": " + why;
+    error_ = std::string(type_label_) + "." + path_ + name + ": " + why;
   }
   /// Visits each element of a sequence of structs with `visitor`, inside "name[i]." of the path.
   template <class V, class Sequence>  // std::vector<S>, const or not
@@ -64,7 +64,10 @@ class FieldPath {
   bool ok_ = true;
 
  private:
-  std::string path_;  // "ParamEvent.parameters[3]." while inside a nested element
+  // The path is built only inside nested elements and on an error: a per-sample string of the
+  // type's name ("ControllerStatus.", past the small-string buffer) allocated on every sample.
+  const char* type_label_;
+  std::string path_;  // "parameters[3]." while inside a nested element
   std::string error_;
   const AbsentFields* absent_;  // nullptr: the bytes have every field of today's types
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The arm process (`adaptarm plant`, SPEC §3.2): an ArmBackend (the simulator, or a real arm's
+// The arm process (`adaptarm plant`, SPEC §3.2): an ArmInterface (the simulator, or a real arm's
 // driver) on DDS. Publishes joint_state (and plant_truth when the arm has a ground truth),
 // applies the joint_command answering each state, takes scheduled disturbances, payload changes
 // and faults from the supervisor, and falls into safe mode when commands stop.
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "adaptarm/config/scenario_config.hpp"
-#include "adaptarm/nodes/arm_backend.hpp"
+#include "adaptarm/nodes/arm_interface.hpp"
 #include "adaptarm/nodes/arm_safety.hpp"
 #include "adaptarm/nodes/node_support.hpp"
 
@@ -63,7 +63,9 @@ struct ArmNodeStats {
 class ArmNode {
  public:
   /// Throws std::invalid_argument if `arm` is null or the config is invalid (names the field).
-  ArmNode(ArmNodeConfig config, std::unique_ptr<ArmBackend> arm, transport::Participant& participant);
+  /// Also when the config's scenario schedules disturbances, payload changes or faults for an arm
+  /// that is not simulated (arm->simulation() is null), naming them; calls arm->configure().
+  ArmNode(ArmNodeConfig config, std::unique_ptr<ArmInterface> arm, transport::Participant& participant);
   ~ArmNode();
 
   /// Runs until the run ends (supervisor run_end, or duration without supervisor) or `stop`.

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "adaptarm/nodes/arm_backend.hpp"
+#include "adaptarm/nodes/arm_interface.hpp"
 #include "adaptarm/stack/schedule_codec.hpp"
 
 namespace adaptarm::nodes {
@@ -32,7 +32,7 @@ class SafeModeState {
   bool engage(bool on);
 
   /// One period of safe mode: brake (Hold) or τ = −D q̇ (Damping).
-  void step(ArmBackend& arm);
+  void step(ArmInterface& arm);
 
   SafeMode behaviour() const { return behaviour_; }
   double damping() const { return damping_; }

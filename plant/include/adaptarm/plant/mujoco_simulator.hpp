@@ -69,7 +69,7 @@ class MujocoSimulator final : public PlantSimulator {
   double energy() const override;
   /// M, C, G and energy are MuJoCo's (C: Christoffel form from central differences of its M);
   /// friction is what MuJoCo applies: −(qfrc_passive + qfrc_constraint).
-  PlantTruth truth() const override;
+  void read_truth(PlantTruth& truth) const override;
 
   /// MuJoCo's M(q) (mj_fullM, armature included) and C(q, q̇) q̇ + G(q) (qfrc_bias) at a state,
   /// in the nominal model's joint order (what the agreement tests compare with the KDL model).

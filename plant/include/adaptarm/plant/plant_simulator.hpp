@@ -50,8 +50,14 @@ class PlantSimulator {
   virtual const ArmModel& model() const = 0;
   /// Kinetic + potential energy at the current state [J].
   virtual double energy() const = 0;
-  /// Norms of M, C, G, energy, T_d(time()) and F(q̇) at the current state.
-  virtual PlantTruth truth() const = 0;
+  /// Norms of M, C, G, energy, T_d(time()) and F(q̇) at the current state, into `out` (its
+  /// vectors reused: the RK4 simulator's allocates nothing once they have dof() entries).
+  virtual void read_truth(PlantTruth& out) const = 0;
+  PlantTruth truth() const {
+    PlantTruth t;
+    read_truth(t);
+    return t;
+  }
 };
 
 }  // namespace adaptarm::plant

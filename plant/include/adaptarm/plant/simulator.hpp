@@ -66,7 +66,7 @@ class ArmSimulator final : public PlantSimulator {
   /// Kinetic + potential energy at the current state [J].
   double energy() const override;
   /// Norms of M, C, G, energy, T_d(time()) and F(q̇) at the current state.
-  PlantTruth truth() const override;
+  void read_truth(PlantTruth& truth) const override;
 
  private:
   /// q̈ = M⁻¹(τ − T_d(t) − C q̇ − G − F) into `qdd`, using the workspaces:

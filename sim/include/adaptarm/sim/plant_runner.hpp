@@ -46,7 +46,10 @@ class PlantRunner {
   const Eigen::VectorXd& qd() const { return sim_->qd(); }
   const Eigen::VectorXd& applied_torque() const { return applied_tau_; }  ///< τ of the last step
   plant::PlantTruth truth() const { return sim_->truth(); }
+  void read_truth(plant::PlantTruth& out) const { sim_->read_truth(out); }
   std::vector<double> payloads() const;
+  /// Payload mass per link [kg] into `out` (its capacity reused).
+  void read_payloads(std::vector<double>& out) const;
   int dof() const { return sim_->model().dof(); }
   const plant::ArmModel& model() const { return sim_->model(); }
 
