@@ -28,3 +28,6 @@ add_test(NAME cli_sim_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_output_test
 set_tests_properties(cli_sim_output PROPERTIES TIMEOUT 60)
 add_test(NAME cli_tune COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR})
 set_tests_properties(cli_tune PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
+# `adaptarm campaign` and its one-case re-run (--case, --series): the row and the re-run agree.
+add_test(NAME cli_campaign_case COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_case_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR})
+set_tests_properties(cli_campaign_case PROPERTIES TIMEOUT 120)

@@ -1,7 +1,7 @@
 // Every controller file × every shipped arm (config/robots and config/robots/public) × both
 // friction levels of the held-out campaign (low, and the same Coulomb + viscous on every joint) on
-// the KDL/RK4 plant, and RBF-SMC on MuJoCo too: the campaign's first random case of each arm
-// (SPEC §10.1).
+// both plants (KDL/RK4 and MuJoCo, which steps the URDF arms): the campaign's first random case of
+// each arm (SPEC §10.1).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,15 +64,15 @@ TEST_P(FrictionLevels, ShippedFileTracksTheFirstRandomCase) {
   ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite()) << what;
   double worst = 0;
   for (const auto& j : r.metrics.joints) worst = std::max(worst, j.rms_error_after);
-  // RBF-SMC: 0.05 rad, the learning methods' bound of arms_test.cpp (a tenth of the PD floor's
-  // deflection, half the smallest amplitude): measured 12–27 mrad on some of these random cases
-  // (LWR 4+, UR5e, Gen3, both plants), so SPEC §10.1's 0.01 rad is not claimed on them (it holds on
-  // the shipped sines, arms_test.cpp). The exact model (computed torque): 0.01 rad at low friction
+  // RBF-SMC: 0.015 rad, the worst measured + 25 % (a 25 % regression fails): SPEC §10.1's 0.01 rad
+  // holds on 293 of the campaign's 300 completed draws, the other 7 at 10.2–12.4 mrad, and on these
+  // cases but one (Gen3, uniform friction, RK4: 12.0 mrad; docs/control-law.md, "Held-out
+  // campaign"). The exact model (computed torque): 0.01 rad at low friction
   // (the ideal; uniform friction makes its sgn(q̇) feedforward chatter, above). The other baselines
   // have no Coulomb model: bounded only, the robot files' 1 rad tracking limit (their accuracy is
   // the campaign's table, docs/control-law.md).
   double bound = 1.0;
-  if (name == "rbf_smc") bound = 0.05;
+  if (name == "rbf_smc") bound = 0.015;
   if (name == "computed_torque" && level == 0) bound = 0.01;
   EXPECT_LT(worst, bound) << what;
 }
@@ -87,10 +87,9 @@ INSTANTIATE_TEST_SUITE_P(Shipped, FrictionLevels,
                                   std::get<3>(info.param);
                          });
 
-// The paper's controller on the second plant (MuJoCo: its own frictionloss and damping stepping
-// the URDF); the baselines on MuJoCo are the campaign's.
+// Every controller on the second plant (MuJoCo: its own frictionloss and damping stepping the URDF).
 INSTANTIATE_TEST_SUITE_P(MuJoCo, FrictionLevels,
-                         ::testing::Combine(::testing::ValuesIn(kUrdfArms), ::testing::Values("rbf_smc"),
+                         ::testing::Combine(::testing::ValuesIn(kUrdfArms), ::testing::ValuesIn(kControllers),
                                             ::testing::Values(0, 1), ::testing::Values(std::string("mujoco"))),
                          [](const auto& info) {
                            std::string arm = std::get<0>(info.param);
