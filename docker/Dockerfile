@@ -4,6 +4,11 @@
 # build set: no test, benchmark or deployment tools), then builds; cpack makes the adaptarm .deb
 # (docs/install.md). Runtime stage: apt installs that package, which pulls in the runtime
 # libraries its Depends name (dpkg-shlibdeps).
+# The live page (web/) is bundled on the host, not here: npm in the image would need Node and
+# npm in the build stage (minutes of apt) and the npm registry from inside the build. The host
+# tree's bundle, build/web/dist (cmake --build build --target adaptarm_web; .dockerignore lets
+# it into the context), goes into the package when present (ADAPTARM_WEB_PREBUILT); without it
+# the bridge serves the protocol only and says so.
 FROM debian:bookworm AS build
 ARG JOBS=2
 WORKDIR /src
@@ -15,11 +20,16 @@ RUN tools/setup.sh --packages build --no-build && rm -rf /var/lib/apt/lists/*
 ARG GIT_DESCRIBE=""
 COPY . .
 # No tests or benchmarks in the image.
-RUN BUILD_DIR=build JOBS=${JOBS} \
-      CMAKE_ARGS="-DADAPTARM_BUILD_TESTS=OFF -DADAPTARM_BUILD_BENCH=OFF -DADAPTARM_GIT_DESCRIBE=${GIT_DESCRIBE}" \
+RUN web="" \
+ && if [ -f build/web/dist/index.html ]; then mv build/web/dist /web && web=-DADAPTARM_WEB_PREBUILT=/web; \
+    else echo "image: no build/web/dist in the context: the image's bridge serves no live page"; fi \
+ && rm -rf build \
+ && BUILD_DIR=build JOBS=${JOBS} \
+      CMAKE_ARGS="-DADAPTARM_BUILD_TESTS=OFF -DADAPTARM_BUILD_BENCH=OFF -DADAPTARM_GIT_DESCRIBE=${GIT_DESCRIBE} $web" \
       tools/setup.sh --packages build \
  && cd build && cpack -G DEB && mkdir /out && cp adaptarm_*.deb /out/adaptarm.deb \
- && dpkg-deb --field /out/adaptarm.deb Depends
+ && dpkg-deb --field /out/adaptarm.deb Depends \
+ && (dpkg-deb --contents /out/adaptarm.deb | grep -F ./usr/share/adaptarm/web/ || true)
 
 FROM debian:bookworm AS runtime
 COPY --from=build /out/adaptarm.deb /tmp/adaptarm.deb

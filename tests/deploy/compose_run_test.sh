@@ -9,9 +9,10 @@
 #      `docker-compose up --build --exit-code-from supervisor` (PLANT_DDS=... in the environment);
 #      the recording copied out of the `recordings` volume must hold every state of the run (10 001
 #      for paper_nominal) and equal `adaptarm sim` bit for bit (EQUALS_SIM = recording_equals_sim)
-#   4. the `live` profile: the bridge's published port answers on the host's loopback; Foxglove's
-#      client (LIVE_CLIENT, node, NODE_MODULES from tests/bridge/ws_js) receives the run's joint
-#      states (and the run's recording still equals sim)
+#   4. the `live` profile: the bridge's published port answers on the host's loopback: the live
+#      page over HTTP (web/index.html and its bundle, from the image), and Foxglove's client
+#      (LIVE_CLIENT, node, NODE_MODULES from tests/bridge/ws_js) receives the run's joint states
+#      (and the run's recording still equals sim)
 #   5. host networking (docker/compose.host.yaml: network_mode/ipc host, Fast DDS shared memory)
 #   6. a failing stack: a scenario that starts 3 rad off the trajectory e-stops; the exit code 2
 #      must come through --exit-code-from and the test prints the containers' last log lines
@@ -171,6 +172,16 @@ if [[ -n $live_client ]]; then
     "${compose[@]}" --profile live logs bridge 2>/dev/null | grep -q 'ws://' && break
     sleep 0.1
   done
+  # The live page from the image's package (web/, bundled in the image's web stage): index.html
+  # as in the repository, and its bundle.
+  http_get() { python3 -c 'import sys, urllib.request; sys.stdout.buffer.write(urllib.request.urlopen(sys.argv[1], timeout=10).read())' "$1"; }
+  http_get "http://127.0.0.1:$port/" > "$WORK/index.html" ||
+    { print_last_logs; echo "FAIL: live: no page at http://127.0.0.1:$port/"; exit 1; }
+  cmp -s "$WORK/index.html" "$repo/web/index.html" ||
+    { head -c 300 "$WORK/index.html"; echo; echo "FAIL: live: the page served is not web/index.html"; exit 1; }
+  page_js=$(http_get "http://127.0.0.1:$port/app.js" | wc -c)
+  (( page_js > 10000 )) || { echo "FAIL: live: app.js is $page_js bytes (the bundle is ~150 kB)"; exit 1; }
+  echo "live page: http://127.0.0.1:$port/ serves web/index.html and app.js ($page_js bytes)"
   NODE_PATH=$node_modules node "$live_client" "$port" > "$WORK/live_client.log" 2>&1 &
   client_pid=$!
   BG+=("$client_pid")
