@@ -196,6 +196,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
         auto node = std::make_unique<nodes::ArmNode>(std::move(attempt), std::make_unique<nodes::SimArm>(arm), participant);
         // After the participant and the node exist: their middleware threads keep --cpus.
         if (o->loop_cpu >= 0) pin_this_thread(o->loop_cpu, "--loop-cpu");
+        o->stack.raise_loop_thread();
         return node;
       };
       return run_node(o->stack, false, make, [&](const nodes::ArmNode& node, int rc) {
@@ -236,6 +237,7 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
         attempt.stack = stack;
         auto node = std::make_unique<nodes::ControllerNode>(std::move(attempt), participant);
         if (o->loop_cpu >= 0) pin_this_thread(o->loop_cpu, "--loop-cpu");  // as the plant's
+        o->stack.raise_loop_thread();
         return node;
       };
       return run_node(o->stack, false, make, [](const nodes::ControllerNode&, int rc) { return rc; });

@@ -123,9 +123,11 @@ void StackOptions::start_process() const {
   nodes::ShutdownFlag::install();
   if (rt_priority > 0) {
     // Like ros2_control's thread_priority + lock_memory: the loop must not wait for the
-    // scheduler or a page fault. Threads created later (the middleware's) inherit the policy.
+    // scheduler or a page fault. Threads created later (the middleware's) inherit the policy,
+    // one below the loop thread's (raise_loop_thread): a FIFO thread never yields to an equal
+    // one, and a woken loop thread must not wait behind them.
     sched_param param{};
-    param.sched_priority = rt_priority;
+    param.sched_priority = std::max(1, rt_priority - 1);
     if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
       throw std::runtime_error("--rt-priority " + std::to_string(rt_priority) + ": sched_setscheduler(SCHED_FIFO): " +
                                std::strerror(errno) + " (needs root or CAP_SYS_NICE)");
@@ -135,6 +137,16 @@ void StackOptions::start_process() const {
     }
   }
   if (!cpus.empty()) set_affinity(0, parse_cpu_list(cpus), "--cpus " + cpus);
+}
+
+void StackOptions::raise_loop_thread() const {
+  if (rt_priority <= 1) return;
+  sched_param param{};
+  param.sched_priority = rt_priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {  // Linux: the calling thread only
+    throw std::runtime_error("--rt-priority " + std::to_string(rt_priority) + ": the loop thread's sched_setscheduler: " +
+                             std::strerror(errno));
+  }
 }
 
 nodes::StackSettings StackOptions::stack() const {

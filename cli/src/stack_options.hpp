@@ -49,6 +49,9 @@ struct StackOptions {
   /// Installs the log level and the signal handler, --rt-priority and --cpus; call first in the
   /// verb's body (threads started later inherit the policy and the CPU set).
   void start_process() const;
+  /// --rt-priority N: the calling thread (the node's loop thread, after the participant and the
+  /// node made their threads at N − 1) to SCHED_FIFO N.
+  void raise_loop_thread() const;
   nodes::StackSettings stack() const;
   /// `bulk_receiver`: see TransportConfig::bulk_receiver (the recorder).
   std::unique_ptr<transport::Participant> participant(bool bulk_receiver = false) const;
