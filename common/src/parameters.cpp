@@ -40,6 +40,7 @@ bool satisfies(Constraint constraint, double value) {
     case Constraint::Positive:
     case Constraint::PositiveOrInfinite: return value > 0;
     case Constraint::NonNegative: return value >= 0;
+    case Constraint::Finite: return true;
     case Constraint::Boolean: return value == 0 || value == 1;
     case Constraint::Trigger: return true;
   }
@@ -55,6 +56,7 @@ std::string violation(Constraint constraint, double value) {
     case Constraint::PositiveOrInfinite: return "must be > 0";
     case Constraint::NonNegative: return "must be >= 0";
     case Constraint::Boolean: return "must be 0 or 1";
+    case Constraint::Finite:
     case Constraint::Trigger: break;
   }
   return "must be finite";
@@ -87,7 +89,7 @@ ParameterResult check_values(const ParameterSpec& spec, const std::vector<double
 
 void require_bound(const std::string& name, Constraint constraint) {
   detail::require(constraint != Constraint::Boolean && constraint != Constraint::Trigger, name + ".constraint",
-                  static_cast<int>(constraint), "a number's constraint is Positive, PositiveOrInfinite or NonNegative");
+                  static_cast<int>(constraint), "a number's constraint is Positive, PositiveOrInfinite, NonNegative or Finite");
 }
 }  // namespace
 

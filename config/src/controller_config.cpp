@@ -33,9 +33,15 @@ controller::CentreLayout layout_or(MapReader& r, const std::string& key, const c
   return m ? read_layout(std::move(*m), fallback) : fallback;
 }
 
+// The visitor that reads each entry of a parameter table (controller/config.hpp) from its key
+// of this section into `c`.
+template <class Config>
+auto table_reader(MapReader& r, Config& c, size_t dof = 1) {
+  return [&r, &c, dof](const common::ParameterSpec& spec, auto member) { detail::read_parameter(r, spec, c.*member, dof); };
+}
+
 void read_frame(MapReader r, controller::FrameConfig& f, size_t n) {
-  controller::visit_frame_parameters<controller::FrameConfig>(
-      [&](const common::ParameterSpec& spec, auto member) { detail::read_parameter(r, spec, f.*member, n); });
+  controller::visit_frame_parameters<controller::FrameConfig>(table_reader(r, f, n));
   const std::string bl = r.choice_or("boundary_layer", "", {"sign", "saturation", "tanh"});
   if (bl == "sign") f.boundary_layer = controller::BoundaryLayer::Sign;
   if (bl == "saturation") f.boundary_layer = controller::BoundaryLayer::Saturation;
@@ -49,61 +55,26 @@ void read_rbf_structured(MapReader r, controller::RbfStructuredConfig& c) {
   c.coriolis = layout_or(r, "coriolis", c.coriolis);
   c.gravity = layout_or(r, "gravity", c.gravity);
   c.friction = layout_or(r, "friction", c.friction);
-  c.gain_mass = r.number_or("gain_mass", c.gain_mass, Bound::NonNegative);
-  c.gain_coriolis = r.number_or("gain_coriolis", c.gain_coriolis, Bound::NonNegative);
-  c.gain_gravity = r.number_or("gain_gravity", c.gain_gravity, Bound::NonNegative);
-  c.gain_friction = r.number_or("gain_friction", c.gain_friction, Bound::NonNegative);
-  c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
-  c.initial_weight = r.number_or("initial_weight", c.initial_weight);
-  c.adapt_centres = r.boolean_or("adapt_centres", c.adapt_centres);
-  c.centre_rate = r.number_or("centre_rate", c.centre_rate, Bound::NonNegative);
-  c.width_rate = r.number_or("width_rate", c.width_rate, Bound::NonNegative);
-  c.width_min = r.number_or("width_min", c.width_min, Bound::Positive);
-  c.centre_margin = r.number_or("centre_margin", c.centre_margin, Bound::NonNegative);
-  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
-  c.normalisation = r.number_or("normalisation", c.normalisation, Bound::NonNegative);
-  c.normalise_inputs = r.boolean_or("normalise_inputs", c.normalise_inputs);
-  c.project_mass = r.boolean_or("project_mass", c.project_mass);
-  c.mass_bound_margin = r.number_or("mass_bound_margin", c.mass_bound_margin, Bound::Positive);
+  controller::visit_rbf_structured_parameters(table_reader(r, c));
   if (c.mass_bound_margin < 1) r.fail_value("mass_bound_margin", "expected >= 1", std::to_string(c.mass_bound_margin));
-  c.weight_bound_margin = r.number_or("weight_bound_margin", c.weight_bound_margin, Bound::NonNegative);
-  c.coulomb_width = r.number_or("coulomb_width", c.coulomb_width, Bound::NonNegative);
-  c.symmetric_mass = r.boolean_or("symmetric_mass", c.symmetric_mass);
-  c.friction_at_reference = r.boolean_or("friction_at_reference", c.friction_at_reference);
   r.finish();
-}
-
-// The weight update terms the global-basis estimators (RBF, fuzzy, wavelet) share: adaptation
-// gain, leakage, and whether the update is scaled by the inertia estimate.
-template <class Config>
-void read_weight_update(MapReader& r, Config& c) {
-  c.gain = r.number_or("gain", c.gain, Bound::NonNegative);
-  c.leakage = r.number_or("leakage", c.leakage, Bound::NonNegative);
-  c.scale_by_inertia = r.boolean_or("scale_by_inertia", c.scale_by_inertia);
 }
 
 void read_rbf_global(MapReader r, controller::RbfGlobalConfig& c) {
   c.layout = layout_or(r, "layout", c.layout);
-  c.initial_weight = r.number_or("initial_weight", c.initial_weight);
-  read_weight_update(r, c);
+  controller::visit_rbf_global_parameters(table_reader(r, c));
   r.finish();
 }
 
 void read_fuzzy(MapReader r, controller::FuzzyConfig& c) {
   c.levels = r.numbers_or("levels", c.levels);
-  c.width = r.number_or("width", c.width, Bound::Positive);
-  read_weight_update(r, c);
+  controller::visit_fuzzy_parameters(table_reader(r, c));
   r.finish();
 }
 
 void read_wavelet(MapReader r, controller::WaveletConfig& c) {
   c.levels = r.numbers_or("levels", c.levels);
-  c.dilation = r.number_or("dilation", c.dilation, Bound::Positive);
-  c.dilation_min = r.number_or("dilation_min", c.dilation_min, Bound::Positive);
-  c.translation_margin = r.number_or("translation_margin", c.translation_margin, Bound::NonNegative);
-  c.translation_rate = r.number_or("translation_rate", c.translation_rate, Bound::NonNegative);
-  c.dilation_rate = r.number_or("dilation_rate", c.dilation_rate, Bound::NonNegative);
-  read_weight_update(r, c);
+  controller::visit_wavelet_parameters(table_reader(r, c));
   r.finish();
 }
 

@@ -39,6 +39,7 @@ Bound bound_of(common::Constraint c) {
     case common::Constraint::Positive: return Bound::Positive;
     case common::Constraint::PositiveOrInfinite: return Bound::PositiveOrInfinite;
     case common::Constraint::NonNegative: return Bound::NonNegative;
+    case common::Constraint::Finite:
     case common::Constraint::Boolean:
     case common::Constraint::Trigger: break;
   }

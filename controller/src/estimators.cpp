@@ -5,9 +5,8 @@
 namespace adaptarm::controller {
 
 RbfGlobal::RbfGlobal(int dof, const RbfGlobalConfig& config, const ArmScales& arm)
-    : Estimator(dof), leakage_(config.leakage) {
-  detail::require_non_negative("rbf_global.leakage", config.leakage);
-  detail::require_non_negative("rbf_global.gain", config.gain);
+    : Estimator(dof), config_(config) {
+  visit_rbf_global_parameters(valid_parameters(config, "rbf_global"));
   Eigen::MatrixXd centres = build_centres(config.layout, kInputs, "rbf_global.layout");
   Eigen::VectorXd widths = build_widths(config.layout, static_cast<int>(centres.cols()), "rbf_global.layout");
   layer_ = GaussianLayer(std::move(centres), std::move(widths));
@@ -28,19 +27,17 @@ void RbfGlobal::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) {
 }
 
 void RbfGlobal::adapt(const FrameSignals& signals, double dt) {
-  integrate_joint_weights(0, basis_, signals.s_adapt, leakage_ * signals.s_adapt.norm(), dt);
+  integrate_joint_weights(0, basis_, signals.s_adapt, config_.leakage * signals.s_adapt.norm(), dt);
 }
 
 void RbfGlobal::declare_parameters(ParameterRegistry& registry) {
-  registry.add_number("gain", Constraint::NonNegative, "", weight_sets_[0].gain)
-      .add_number("leakage", Constraint::NonNegative, "", leakage_);
+  visit_rbf_global_parameters(live_parameters(registry, config_, {&RbfGlobalConfig::gain}));
 }
 
 // ---------------------------------------------------------------------------------------------
 AdaptiveFuzzy::AdaptiveFuzzy(int dof, const FuzzyConfig& config, const ArmScales& arm)
-    : Estimator(dof), leakage_(config.leakage) {
-  detail::require_non_negative("fuzzy.leakage", config.leakage);
-  detail::require_non_negative("fuzzy.gain", config.gain);
+    : Estimator(dof), config_(config) {
+  visit_fuzzy_parameters(valid_parameters(config, "fuzzy"));
   CentreLayout grid{CentreLayout::Kind::Grid, config.levels, {}, {config.width}};
   Eigen::MatrixXd centres = build_centres(grid, 2, "fuzzy");
   Eigen::VectorXd widths = build_widths(grid, static_cast<int>(centres.cols()), "fuzzy");
@@ -65,24 +62,17 @@ void AdaptiveFuzzy::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
 }
 
 void AdaptiveFuzzy::adapt(const FrameSignals& signals, double dt) {
-  integrate_joint_weights(0, basis_, signals.s_adapt, leakage_, dt);
+  integrate_joint_weights(0, basis_, signals.s_adapt, config_.leakage, dt);
 }
 
 void AdaptiveFuzzy::declare_parameters(ParameterRegistry& registry) {
-  registry.add_number("gain", Constraint::NonNegative, "", weight_sets_[0].gain)
-      .add_number("leakage", Constraint::NonNegative, "", leakage_);
+  visit_fuzzy_parameters(live_parameters(registry, config_, {&FuzzyConfig::gain}));
 }
 
 // ---------------------------------------------------------------------------------------------
 WaveletNetwork::WaveletNetwork(int dof, const WaveletConfig& config, const ArmScales& arm)
     : Estimator(dof), config_(config) {
-  detail::require_positive("wavelet.dilation", config.dilation);
-  detail::require_positive("wavelet.dilation_min", config.dilation_min);
-  detail::require_non_negative("wavelet.translation_margin", config.translation_margin);
-  detail::require_non_negative("wavelet.gain", config.gain);
-  detail::require_non_negative("wavelet.translation_rate", config.translation_rate);
-  detail::require_non_negative("wavelet.dilation_rate", config.dilation_rate);
-  detail::require_non_negative("wavelet.leakage", config.leakage);
+  visit_wavelet_parameters(valid_parameters(config, "wavelet"));
   CentreLayout diagonal{CentreLayout::Kind::Diagonal, config.levels, {}, {config.dilation}};
   Eigen::MatrixXd translations = build_centres(diagonal, 2, "wavelet");
   const auto m = translations.cols();
@@ -132,11 +122,7 @@ void WaveletNetwork::reset() {
 }
 
 void WaveletNetwork::declare_parameters(ParameterRegistry& registry) {
-  registry.add_number("gain", Constraint::NonNegative, "", weight_sets_[0].gain)
-      .add_number("translation_rate", Constraint::NonNegative, "", config_.translation_rate)
-      .add_number("dilation_rate", Constraint::NonNegative, "", config_.dilation_rate)
-      .add_number("dilation_min", Constraint::Positive, "", config_.dilation_min)
-      .add_number("leakage", Constraint::NonNegative, "", config_.leakage);
+  visit_wavelet_parameters(live_parameters(registry, config_, {&WaveletConfig::gain}));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -78,21 +78,12 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   const int mass_outputs = config.symmetric_mass ? mass_columns(n) : n * n;
   const int outputs[4] = {mass_outputs, n * n, n, n};
   const double gains[4] = {config.gain_mass, config.gain_coriolis, config.gain_gravity, config.gain_friction};
-  detail::require_non_negative("rbf_structured.leakage", config.leakage);
-  detail::require_finite("rbf_structured.initial_weight", config.initial_weight);
-  detail::require_non_negative("rbf_structured.centre_rate", config.centre_rate);
-  detail::require_non_negative("rbf_structured.width_rate", config.width_rate);
-  detail::require_positive("rbf_structured.width_min", config.width_min);
-  detail::require_non_negative("rbf_structured.centre_margin", config.centre_margin);
-  detail::require_non_negative("rbf_structured.normalisation", config.normalisation);
-  detail::require_non_negative("rbf_structured.weight_bound_margin", config.weight_bound_margin);
-  detail::require_non_negative("rbf_structured.coulomb_width", config.coulomb_width);
+  visit_rbf_structured_parameters(valid_parameters(config, "rbf_structured"));
   if (!(config.mass_bound_margin >= 1 && std::isfinite(config.mass_bound_margin)))
     detail::fail("rbf_structured.mass_bound_margin", config.mass_bound_margin, "must be finite and >= 1");
   if (arm.known() && arm.dof() != n) detail::fail("arm.dof", arm.dof(), "must equal dof " + std::to_string(n));
   for (int p = 0; p < 4; ++p) {
     const std::string field = std::string("rbf_structured.") + kPartNames[p];
-    detail::require_non_negative("rbf_structured.gain_" + std::string(kPartNames[p]), gains[p]);
     Eigen::MatrixXd centres = build_centres(*layouts[p], inputs[p], field);
     const int m = static_cast<int>(centres.cols());
     Eigen::VectorXd widths = build_widths(*layouts[p], m, field);
@@ -488,14 +479,9 @@ ModelNorms RbfStructured::model_norms() const {
 }
 
 void RbfStructured::declare_parameters(ParameterRegistry& registry) {
-  for (int p = 0; p < 4; ++p)
-    registry.add_number("gain_" + std::string(kPartNames[p]), Constraint::NonNegative, "", weight_sets_[p].gain);
-  registry.add_number("leakage", Constraint::NonNegative, "", config_.leakage)
-      .add_number("normalisation", Constraint::NonNegative, "", config_.normalisation)
-      .add_flag("adapt_centres", config_.adapt_centres)
-      .add_number("centre_rate", Constraint::NonNegative, "", config_.centre_rate)
-      .add_number("width_rate", Constraint::NonNegative, "", config_.width_rate)
-      .add_number("width_min", Constraint::Positive, "", config_.width_min);
+  using C = RbfStructuredConfig;  // sets 0-3 (kMass … kFriction) adapt with these gains
+  visit_rbf_structured_parameters(
+      live_parameters(registry, config_, {&C::gain_mass, &C::gain_coriolis, &C::gain_gravity, &C::gain_friction}));
 }
 
 }  // namespace adaptarm::controller

@@ -1,7 +1,8 @@
 // Every parameter of a table is read the same way by the three surfaces that walk it: the YAML
 // loader, the construction-time validation and the live registry (adaptarm/common/parameters.hpp).
-// Each declared frame parameter is loaded from YAML, set live, refused by all three for the same
-// bad value, and carries its units; +inf is accepted by all three or by none.
+// Each declared frame and estimator parameter is loaded from YAML, set live (or absent from the
+// registry when it is not live), refused by all three for the same bad value, and carries its
+// units; +inf is accepted by all three or by none.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -29,12 +30,13 @@ constexpr int kDof = 2;
 
 std::string yaml_number(double v) { return v == kInf ? ".inf" : adaptarm::detail::format_value(v); }
 
-// Loads `type: pd_robust` with frame.<name>: <value>; the error message if it is refused.
-std::variant<controller::ControllerConfig, std::string> load_frame_value(const std::string& name, double value) {
+// Loads `type: <type>` with <section>.<name>: <text>; the error message if it is refused.
+std::variant<controller::ControllerConfig, std::string> load_value(const std::string& type, const std::string& section,
+                                                                   const std::string& name, const std::string& text) {
   static int counter = 0;
   const auto path = std::filesystem::temp_directory_path() /
                     ("adaptarm_param_table_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".yaml");
-  std::ofstream(path) << "type: pd_robust\nframe:\n  " << name << ": " << yaml_number(value) << "\n";
+  std::ofstream(path) << "type: " << type << "\n" << section << ":\n  " << name << ": " << text << "\n";
   std::variant<controller::ControllerConfig, std::string> out;
   try {
     out = load_controller_config(path.string(), kDof);
@@ -43,6 +45,10 @@ std::variant<controller::ControllerConfig, std::string> load_frame_value(const s
   }
   std::filesystem::remove(path);
   return out;
+}
+
+std::variant<controller::ControllerConfig, std::string> load_frame_value(const std::string& name, double value) {
+  return load_value("pd_robust", "frame", name, yaml_number(value));
 }
 
 // The member a table entry names, as the registry's list of values.
@@ -142,6 +148,106 @@ TEST(ParameterTable, FrameDefaultsSatisfyTheirConstraints) {
   controller::visit_frame_parameters<FrameConfig>([&](const ParameterSpec& spec, auto member) {
     for (double v : as_values(defaults.*member)) EXPECT_TRUE(common::satisfies(spec.constraint, v)) << spec.name << " = " << v;
   });
+}
+
+// One estimator's table walked through YAML, validation and the live registry. `section`: the
+// ControllerConfig member, `prefix`: the validation's field prefix.
+template <class Config, class Table>
+void walk_estimator_table(const std::string& type, Config controller::ControllerConfig::*section, const std::string& prefix,
+                          Table&& table, std::vector<std::string>& walked) {
+  table([&](const ParameterSpec& spec, auto member) {
+    walked.push_back(type + "." + spec.name);
+    SCOPED_TRACE(type + "." + spec.name);
+    using Value = std::decay_t<decltype(Config{}.*member)>;
+    controller::ControllerConfig base;
+    base.type = type;
+    base.frame.lambda = base.frame.K = base.frame.Ks = {1.0};
+    if constexpr (std::is_same_v<Value, bool>) {
+      const bool flipped = !(base.*section.*member);
+      const auto loaded = load_value(type, type, spec.name, flipped ? "true" : "false");
+      ASSERT_TRUE(std::holds_alternative<controller::ControllerConfig>(loaded)) << std::get<std::string>(loaded);
+      EXPECT_EQ(std::get<controller::ControllerConfig>(loaded).*section.*member, flipped);
+      auto live = controller::make_controller(base, kDof);
+      ASSERT_EQ(live->parameters().spec(spec.name) != nullptr, spec.live);
+      if (spec.live) {
+        EXPECT_TRUE(live->parameters().set_as(spec.name, flipped));
+        EXPECT_EQ(live->parameters().get<bool>(spec.name), flipped);
+        EXPECT_FALSE(live->parameters().set(spec.name, {0.5}));
+      }
+    } else {
+      const double good = spec.name == "mass_bound_margin" ? 2.0 : 0.25;
+      const double bad = spec.constraint == Constraint::NonNegative ? -1.0
+                         : spec.constraint == Constraint::Finite    ? std::nan("")
+                                                                    : 0.0;
+      const auto loaded = load_value(type, type, spec.name, yaml_number(good));
+      ASSERT_TRUE(std::holds_alternative<controller::ControllerConfig>(loaded)) << std::get<std::string>(loaded);
+      EXPECT_EQ(std::get<controller::ControllerConfig>(loaded).*section.*member, good);
+      const std::string bad_text = std::isnan(bad) ? ".nan" : yaml_number(bad);
+      const auto refused_yaml = load_value(type, type, spec.name, bad_text);
+      ASSERT_TRUE(std::holds_alternative<std::string>(refused_yaml));
+      EXPECT_NE(std::get<std::string>(refused_yaml).find(type + "." + spec.name), std::string::npos) << std::get<std::string>(refused_yaml);
+      EXPECT_NE(std::get<std::string>(refused_yaml).find("'" + bad_text + "'"), std::string::npos) << std::get<std::string>(refused_yaml);
+
+      controller::ControllerConfig invalid = base;
+      invalid.*section.*member = bad;
+      try {
+        controller::make_estimator(invalid, kDof);
+        ADD_FAILURE() << "the constructor must refuse " << bad;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), prefix + "." + spec.name + " = " + adaptarm::detail::format_value(bad) + ": " +
+                                             common::violation(spec.constraint, bad));
+      }
+
+      auto live = controller::make_controller(base, kDof);
+      common::ParameterRegistry& registry = live->parameters();
+      const ParameterSpec* declared = registry.spec(spec.name);
+      ASSERT_EQ(declared != nullptr, spec.live) << "live entries are in the registry, the others are not";
+      if (!spec.live) return;
+      EXPECT_EQ(declared->constraint, spec.constraint);
+      EXPECT_EQ(declared->units, spec.units);
+      ASSERT_TRUE(registry.set(spec.name, {good}));
+      EXPECT_EQ(registry.get<double>(spec.name), good);
+      EXPECT_EQ(registry.set(spec.name, {bad}).reason,
+                spec.name + " = [" + adaptarm::detail::format_value(bad) + "]: " + common::violation(spec.constraint, bad));
+      EXPECT_EQ(registry.get<double>(spec.name), good) << "a refusal changes nothing";
+    }
+  });
+}
+
+TEST(ParameterTable, EveryEstimatorParameterLoadsIsValidatedAndIsLiveOrNot) {
+  std::vector<std::string> walked;
+  walk_estimator_table("rbf_smc", &controller::ControllerConfig::rbf_structured, "rbf_structured",
+                       [](auto&& visit) { controller::visit_rbf_structured_parameters(visit); }, walked);
+  walk_estimator_table("rbf_global", &controller::ControllerConfig::rbf_global, "rbf_global",
+                       [](auto&& visit) { controller::visit_rbf_global_parameters(visit); }, walked);
+  walk_estimator_table("adaptive_fuzzy", &controller::ControllerConfig::fuzzy, "fuzzy",
+                       [](auto&& visit) { controller::visit_fuzzy_parameters(visit); }, walked);
+  walk_estimator_table("wavelet", &controller::ControllerConfig::wavelet, "wavelet",
+                       [](auto&& visit) { controller::visit_wavelet_parameters(visit); }, walked);
+  EXPECT_EQ(walked.size(), 20u + 4u + 4u + 8u);
+}
+
+// What the registry lists for each type is the frame's table, the controller's own two, then the
+// live entries of the estimator's table, in table order.
+TEST(ParameterTable, TheRegistryListsTheLiveEntriesInTableOrder) {
+  const std::vector<std::string> frame = {"lambda", "K", "Ks", "phi", "effort_limit", "freeze_adaptation", "reset_weights"};
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"rbf_smc", {"gain_mass", "gain_coriolis", "gain_gravity", "gain_friction", "leakage", "normalisation",
+                   "adapt_centres", "centre_rate", "width_rate", "width_min"}},
+      {"rbf_global", {"gain", "leakage"}},
+      {"adaptive_fuzzy", {"gain", "leakage"}},
+      {"wavelet", {"gain", "leakage", "translation_rate", "dilation_rate", "dilation_min"}},
+  };
+  for (const auto& c : cases) {
+    controller::ControllerConfig config;
+    config.type = c.first;
+    config.frame.lambda = config.frame.K = config.frame.Ks = {1.0};
+    std::vector<std::string> names;
+    for (const ParameterSpec& spec : controller::make_controller(config, kDof)->parameters().specs()) names.push_back(spec.name);
+    std::vector<std::string> expected = frame;
+    expected.insert(expected.end(), c.second.begin(), c.second.end());
+    EXPECT_EQ(names, expected) << c.first;
+  }
 }
 
 }  // namespace

@@ -30,8 +30,9 @@ enum class Constraint {
   Positive,            ///< every value > 0
   PositiveOrInfinite,  ///< every value > 0, +inf = no limit (effort and safety limits)
   NonNegative,         ///< every value ≥ 0
-  Boolean,      ///< exactly 0 or 1 (a flag)
-  Trigger,      ///< any finite value; setting it performs an action (e.g. reset_weights)
+  Finite,              ///< any finite value (an initial weight)
+  Boolean,             ///< exactly 0 or 1 (a flag)
+  Trigger,             ///< any finite value; setting it performs an action (e.g. reset_weights)
 };
 
 /// Declares one parameter. `per_joint`: size 1 (broadcast) or n accepted; otherwise size 1.
@@ -40,6 +41,9 @@ struct ParameterSpec {
   Constraint constraint;
   bool per_joint;
   std::string units = "";  ///< of the value ("N·m", "s"); empty for flags, triggers, pure numbers
+  /// A table entry the registry exposes; false: set by the YAML and validated at construction
+  /// only (a structural choice, a bound of the basis, an initial value).
+  bool live = true;
 };
 
 /// The C++ type a parameter is read and set as: number (double), per_joint (Eigen::VectorXd of
@@ -103,6 +107,11 @@ inline ParameterSpec per_joint(std::string name, Constraint constraint, std::str
   return {std::move(name), constraint, true, std::move(units)};
 }
 inline ParameterSpec flag(std::string name) { return {std::move(name), Constraint::Boolean, false}; }
+/// `spec` as a table entry that is not tuned live.
+inline ParameterSpec at_construction(ParameterSpec spec) {
+  spec.live = false;
+  return spec;
+}
 
 /// One table of live parameters: each declared once with its spec, how to read it and how to
 /// apply it. set() finds, validates and applies — all or nothing. Entries are bound to their

@@ -120,6 +120,74 @@ struct WaveletConfig {
   bool scale_by_inertia = true;    ///< joint i's weights adapt with Γ_w·m_i
 };
 
+// The estimators' parameter tables (adaptarm/common/parameters.hpp): `visit(spec, &Config::m)`
+// for each number and flag of the config, in the order `adaptarm param` lists the live ones. The
+// YAML section of the type (config/), the estimator's constructor (validation, "<section>.<name>
+// = <value>: <why>") and, for the live entries, its declare_parameters() all walk them. The
+// layouts and levels (lists) are read and checked with the basis; mass_bound_margin's >= 1 is
+// checked beside its Positive. Defaults: the members' initial values above.
+template <class Visit>
+void visit_rbf_structured_parameters(Visit&& visit) {
+  using C = RbfStructuredConfig;
+  using common::at_construction;
+  using common::Constraint;
+  using common::flag;
+  using common::number;
+  visit(number("gain_mass", Constraint::NonNegative), &C::gain_mass);
+  visit(number("gain_coriolis", Constraint::NonNegative), &C::gain_coriolis);
+  visit(number("gain_gravity", Constraint::NonNegative), &C::gain_gravity);
+  visit(number("gain_friction", Constraint::NonNegative), &C::gain_friction);
+  visit(number("leakage", Constraint::NonNegative), &C::leakage);
+  visit(at_construction(flag("scale_by_inertia")), &C::scale_by_inertia);
+  visit(number("normalisation", Constraint::NonNegative), &C::normalisation);
+  visit(at_construction(flag("normalise_inputs")), &C::normalise_inputs);
+  visit(at_construction(flag("project_mass")), &C::project_mass);
+  visit(at_construction(number("mass_bound_margin", Constraint::Positive)), &C::mass_bound_margin);
+  visit(at_construction(number("weight_bound_margin", Constraint::NonNegative)), &C::weight_bound_margin);
+  visit(at_construction(flag("symmetric_mass")), &C::symmetric_mass);
+  visit(at_construction(number("coulomb_width", Constraint::NonNegative)), &C::coulomb_width);
+  visit(at_construction(flag("friction_at_reference")), &C::friction_at_reference);
+  visit(at_construction(number("initial_weight", Constraint::Finite)), &C::initial_weight);
+  visit(flag("adapt_centres"), &C::adapt_centres);
+  visit(number("centre_rate", Constraint::NonNegative), &C::centre_rate);
+  visit(number("width_rate", Constraint::NonNegative), &C::width_rate);
+  visit(number("width_min", Constraint::Positive), &C::width_min);
+  visit(at_construction(number("centre_margin", Constraint::NonNegative)), &C::centre_margin);
+}
+
+/// The weight update terms the global-basis estimators (RBF, fuzzy, wavelet) share: adaptation
+/// gain and leakage (live), and whether the update is scaled by the inertia estimate.
+template <class Config, class Visit>
+void visit_weight_update_parameters(Visit&& visit) {
+  using common::Constraint;
+  visit(common::number("gain", Constraint::NonNegative), &Config::gain);
+  visit(common::number("leakage", Constraint::NonNegative), &Config::leakage);
+  visit(common::at_construction(common::flag("scale_by_inertia")), &Config::scale_by_inertia);
+}
+
+template <class Visit>
+void visit_rbf_global_parameters(Visit&& visit) {
+  visit_weight_update_parameters<RbfGlobalConfig>(visit);
+  visit(common::at_construction(common::number("initial_weight", common::Constraint::Finite)), &RbfGlobalConfig::initial_weight);
+}
+
+template <class Visit>
+void visit_fuzzy_parameters(Visit&& visit) {
+  visit_weight_update_parameters<FuzzyConfig>(visit);
+  visit(common::at_construction(common::number("width", common::Constraint::Positive)), &FuzzyConfig::width);
+}
+
+template <class Visit>
+void visit_wavelet_parameters(Visit&& visit) {
+  using C = WaveletConfig;
+  visit_weight_update_parameters<C>(visit);
+  visit(common::number("translation_rate", common::Constraint::NonNegative), &C::translation_rate);
+  visit(common::number("dilation_rate", common::Constraint::NonNegative), &C::dilation_rate);
+  visit(common::number("dilation_min", common::Constraint::Positive), &C::dilation_min);
+  visit(common::at_construction(common::number("dilation", common::Constraint::Positive)), &C::dilation);
+  visit(common::at_construction(common::number("translation_margin", common::Constraint::NonNegative)), &C::translation_margin);
+}
+
 /// Everything make_controller() needs. `type` selects the estimator:
 /// "rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust", "computed_torque".
 struct ControllerConfig {

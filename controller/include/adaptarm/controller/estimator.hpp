@@ -13,6 +13,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "adaptarm/controller/parameters.hpp"
@@ -115,6 +116,32 @@ class Estimator {
   void bound_columns(WeightSet& set);
   /// Exact column_norm2 of a set whose weights changed outside the laws.
   static void refresh_norms(WeightSet& set);
+
+  /// The registry half of a table walk (controller/config.hpp): a visitor that declares each live
+  /// entry as the variable the law reads, `config.*member` (the estimator's own copy), or the
+  /// gain of weight set k for the k-th member of `set_gains`.
+  template <class Config>
+  auto live_parameters(ParameterRegistry& registry, Config& config, std::vector<double Config::*> set_gains) {
+    return [this, &registry, &config, set_gains](const common::ParameterSpec& spec, auto member) {
+      if (!spec.live) return;
+      if constexpr (std::is_same_v<decltype(member), bool Config::*>) {
+        registry.add_flag(spec.name, config.*member);
+      } else {
+        double* variable = &(config.*member);
+        for (std::size_t k = 0; k < set_gains.size(); ++k)
+          if (set_gains[k] == member) variable = &weight_sets_[k].gain;
+        registry.add_number(spec.name, spec.constraint, spec.units, *variable);
+      }
+    };
+  }
+  /// The validation half: each entry of the table in `config` checked, "<section>.<name> =
+  /// <value>: <why>" (std::invalid_argument).
+  template <class Config>
+  static auto valid_parameters(const Config& config, const std::string& section) {
+    return [&config, section](const common::ParameterSpec& spec, auto member) {
+      common::require_valid(spec, section + ".", config.*member, 1);
+    };
+  }
 
   std::vector<WeightSet> weight_sets_;
 

@@ -135,7 +135,7 @@ class RbfGlobal final : public Estimator {
   void declare_parameters(ParameterRegistry& registry) override;
 
  private:
-  double leakage_;
+  RbfGlobalConfig config_;  // the live leakage
   GaussianLayer layer_;
   Eigen::VectorXd input_, node_basis_;
   Eigen::MatrixXd basis_;  // m × n, column i = h(z_i)
@@ -158,7 +158,7 @@ class AdaptiveFuzzy final : public Estimator {
   void declare_parameters(ParameterRegistry& registry) override;
 
  private:
-  double leakage_;
+  FuzzyConfig config_;  // the live leakage
   GaussianLayer rule_layer_;  // product of 1-D Gaussians = one 2-D Gaussian per rule
   Eigen::VectorXd input_, rule_strength_;
   Eigen::MatrixXd basis_;
