@@ -135,42 +135,30 @@ struct BridgeNode::Impl {
         log(spdlog::default_logger()->clone(cfg.name)),
         params(ParameterBridgeOptions{0.5, cfg.param_timeout_s, random_request_base()}) {
     std::uint32_t id = 1;
-    for (const auto& [suffix, type] : stack::recordable_topics()) {
+    // Every channel is CDR with an OMG IDL schema text, as the recorder writes them.
+    const auto channel = [&](std::string_view suffix, std::string schema_name, std::string_view schema) {
       Channel ch;
       ch.id = id++;
       ch.topic = p.topic_name(suffix);
       ch.encoding = recorder::kMessageEncoding;
-      ch.schema_name = recorder::schema_name_of(type);
-      ch.schema = std::string(recorder::adaptarm_idl_text());
+      ch.schema_name = std::move(schema_name);
+      ch.schema = std::string(schema);
       ch.schema_encoding = recorder::kSchemaEncoding;
+      return ch;
+    };
+    for (const auto& [suffix, type] : stack::recordable_topics()) {
+      const Channel ch = channel(suffix, recorder::schema_name_of(type), recorder::adaptarm_idl_text());
       channels.push_back({ch, suffix, ch.schema_name});
     }
     if (cfg.ros2_joint_states) {
-      Channel ch;
-      ch.id = id++;
-      ch.topic = p.topic_name(ros2::kJointStatesTopic);
-      ch.encoding = recorder::kMessageEncoding;
-      ch.schema_name = std::string(ros2::kJointStateTypeName);
-      ch.schema = std::string(ros2_joint_state_idl_text());
-      ch.schema_encoding = recorder::kSchemaEncoding;
+      const Channel ch = channel(ros2::kJointStatesTopic, std::string(ros2::kJointStateTypeName), ros2_joint_state_idl_text());
       channels.push_back({ch, std::string(ros2::kJointStatesTopic), ch.schema_name, TopicChannel::Source::kRos2});
     }
     if (cfg.frames) {
-      Channel tf;
-      tf.id = id++;
-      tf.topic = p.topic_name(frames::kFrameTransformsTopic);
-      tf.encoding = recorder::kMessageEncoding;
-      tf.schema_name = frames::kFrameTransformsSchemaName;
-      tf.schema = std::string(frames::frame_transforms_idl());
-      tf.schema_encoding = recorder::kSchemaEncoding;
+      const Channel tf = channel(frames::kFrameTransformsTopic, frames::kFrameTransformsSchemaName, frames::frame_transforms_idl());
       channels.push_back({tf, std::string(transport::topics::kJointState), "adaptarm::msg::JointState", TopicChannel::Source::kFrames});
-      Channel description;
-      description.id = id++;
-      description.topic = p.topic_name(frames::kRobotDescriptionTopic);
-      description.encoding = recorder::kMessageEncoding;
-      description.schema_name = frames::kRobotDescriptionSchemaName;
-      description.schema = std::string(frames::robot_description_idl());
-      description.schema_encoding = recorder::kSchemaEncoding;
+      const Channel description =
+          channel(frames::kRobotDescriptionTopic, frames::kRobotDescriptionSchemaName, frames::robot_description_idl());
       channels.push_back({description, "", "", TopicChannel::Source::kDescription});
       frames::encode_robot_description(cfg.frames->robot_description(), description_payload);
       frames_q = Eigen::VectorXd::Zero(cfg.frames->dof());

@@ -118,6 +118,12 @@ int run_adaptarm(const std::vector<std::string>& args, const std::string& log, d
   return rc;
 }
 
+int run_adaptarm(const std::vector<std::string>& args, const std::string& log, double timeout_s, std::string& output) {
+  const int rc = run_adaptarm(args, log, timeout_s);
+  output = read_file(log);
+  return rc;
+}
+
 long long json_int(const std::string& text, const std::string& key) {
   const auto at = text.find("\"" + key + "\":");
   return at == std::string::npos ? -1 : std::stoll(text.substr(at + key.size() + 3));

@@ -55,6 +55,8 @@ class Child {
 /// Runs `adaptarm args…` to completion (timeout_s), output to `log`; returns its exit code.
 int run_adaptarm(const std::vector<std::string>& args, const std::string& log, double timeout_s,
                  const std::map<std::string, std::string>& env = {});
+/// The same, with `output` set to what it wrote to `log`.
+int run_adaptarm(const std::vector<std::string>& args, const std::string& log, double timeout_s, std::string& output);
 
 std::string read_file(const std::string& path);
 /// The integer `"key": N` of a stats JSON text (the plant's --stats); -1 when absent.

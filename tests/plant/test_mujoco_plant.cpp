@@ -164,13 +164,18 @@ std::string turntable_urdf() {
          "<axis xyz='0 0 1'/></joint></robot>";
 }
 
-TEST(MujocoPlant, FrictionlossHoldsBelowItAndSubtractsAboveIt) {
+// The turntable as the MuJoCo plant builds it from its URDF chain, with `options` besides.
+MujocoSimulator turntable(MujocoPlantOptions options) {
   UrdfArm urdf = parse_urdf(turntable_urdf(), "base", "disc", {}, "turntable.urdf");
-  MujocoPlantOptions options;
   options.urdf_text = urdf.chain_urdf;
   options.payload_sites = urdf.payload_sites;
+  return MujocoSimulator(std::move(urdf.model), options);
+}
+
+TEST(MujocoPlant, FrictionlossHoldsBelowItAndSubtractsAboveIt) {
+  MujocoPlantOptions options;
   options.frictionloss = {0.3};
-  MujocoSimulator plant(std::move(urdf.model), options);
+  MujocoSimulator plant = turntable(options);
   EXPECT_EQ(plant.frictionloss()[0], 0.3);
   // Below the friction: a constraint, not sgn(q̇) — MuJoCo's is soft (solref), so the joint
   // creeps, slowly: 1 s at 0.2 N·m stays well under what frictionless motion reaches (2 rad/s).
@@ -188,24 +193,17 @@ TEST(MujocoPlant, FrictionlossHoldsBelowItAndSubtractsAboveIt) {
 }
 
 TEST(MujocoPlant, ViscousDampingDecaysASpinAtDOverI) {
-  UrdfArm urdf = parse_urdf(turntable_urdf(), "base", "disc", {}, "turntable.urdf");
   MujocoPlantOptions options;
-  options.urdf_text = urdf.chain_urdf;
-  options.payload_sites = urdf.payload_sites;
   options.damping = {0.1};
   options.integrator = MujocoIntegrator::RK4;
-  MujocoSimulator plant(std::move(urdf.model), options);
+  MujocoSimulator plant = turntable(options);
   plant.reset(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, 1.0));
   for (int k = 0; k < 1000; ++k) plant.step(Eigen::VectorXd::Zero(1), 1e-3);
   EXPECT_NEAR(plant.qd()[0], std::exp(-0.1 / 0.05 * 1.0), 1e-8);  // q̇ = e^{−(d/I) t}
 }
 
 TEST(MujocoPlant, DisturbanceIsSubtractedFromTheTorque) {
-  UrdfArm urdf = parse_urdf(turntable_urdf(), "base", "disc", {}, "turntable.urdf");
-  MujocoPlantOptions options;
-  options.urdf_text = urdf.chain_urdf;
-  options.payload_sites = urdf.payload_sites;
-  MujocoSimulator plant(std::move(urdf.model), options);
+  MujocoSimulator plant = turntable({});
   DisturbanceProfile step;
   step.id = "push";
   step.kind = DisturbanceProfile::Kind::Step;

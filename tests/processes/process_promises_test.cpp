@@ -315,16 +315,34 @@ bool indexed_recording(const std::string& path) {
   }
 }
 
+// `adaptarm launch` of a realtime stack of a 1000 s run on `peer`'s domain (the test's reader of
+// its states beside it), once the arm is tracking: a state past step 1000 with a command.
+struct TrackingStack {
+  std::unique_ptr<transport::Subscriber<msg::JointState>> states;
+  std::unique_ptr<Child> launch;  // null (and a test failure) when it never tracked
+};
+TrackingStack launch_tracking_stack(const TempDir& dir, Peer& peer) {
+  TrackingStack stack;
+  const std::string run = write_run(dir, 1000);
+  stack.states = peer.subscribe<msg::JointState>(transport::topics::kJointState);
+  stack.launch = std::make_unique<Child>(
+      std::vector<std::string>{adaptarm_exe(), "launch", write_stack(dir, peer.domain, run), "--grace", "10"},
+      std::map<std::string, std::string>{}, dir.file("launch.log"));
+  if (!wait_for(*stack.states, [](const msg::JointState& s) { return s.seq >= 1000 && s.tau[0] != 0.0; }, 60s)) {
+    ADD_FAILURE() << "the launched stack never tracked\n" << read_file(dir.file("launch.log"));
+    stack.launch.reset();
+  }
+  return stack;
+}
+
 // Ctrl-C: every process is stopped (SIGTERM) and stops cleanly, the recorder closes its file
 // (summary and index written), and launch exits 0: nobody failed.
 TEST(LaunchPromises, SigintStopsEveryProcessCleanly) {
   TempDir dir;
   Peer peer(65, transport::ClockMode::kRealtime);
-  const std::string run = write_run(dir, 1000);
-  auto states = peer.subscribe<msg::JointState>(transport::topics::kJointState);
-  Child launch({adaptarm_exe(), "launch", write_stack(dir, peer.domain, run), "--grace", "10"}, {}, dir.file("launch.log"));
-  ASSERT_TRUE(wait_for(*states, [](const msg::JointState& s) { return s.seq >= 1000 && s.tau[0] != 0.0; }, 60s))
-      << read_file(dir.file("launch.log"));
+  const TrackingStack stack = launch_tracking_stack(dir, peer);
+  ASSERT_TRUE(stack.launch);
+  Child& launch = *stack.launch;
   const pid_t plant = launched_child(launch.pid(), "plant");
   ASSERT_GT(plant, 0) << read_file(dir.file("launch.log"));
   launch.signal(SIGINT);
@@ -340,11 +358,9 @@ TEST(LaunchPromises, SigintStopsEveryProcessCleanly) {
 TEST(LaunchPromises, ACrashedProcessStopsTheStackAndFailsTheRun) {
   TempDir dir;
   Peer peer(66, transport::ClockMode::kRealtime);
-  const std::string run = write_run(dir, 1000);
-  auto states = peer.subscribe<msg::JointState>(transport::topics::kJointState);
-  Child launch({adaptarm_exe(), "launch", write_stack(dir, peer.domain, run), "--grace", "10"}, {}, dir.file("launch.log"));
-  ASSERT_TRUE(wait_for(*states, [](const msg::JointState& s) { return s.seq >= 1000 && s.tau[0] != 0.0; }, 60s))
-      << read_file(dir.file("launch.log"));
+  const TrackingStack stack = launch_tracking_stack(dir, peer);
+  ASSERT_TRUE(stack.launch);
+  Child& launch = *stack.launch;
   const pid_t controller = launched_child(launch.pid(), "controller");
   const pid_t plant = launched_child(launch.pid(), "plant");
   ASSERT_GT(controller, 0) << read_file(dir.file("launch.log"));

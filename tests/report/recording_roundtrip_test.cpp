@@ -105,9 +105,7 @@ class RecordedStacks : public ::testing::Test {
 
   /// `adaptarm args…` to completion; its output.
   static int run(const std::vector<std::string>& args, const std::string& log, std::string& output) {
-    const int rc = run_adaptarm(args, file(log), 120);
-    output = read_file(file(log));
-    return rc;
+    return run_adaptarm(args, file(log), 120, output);
   }
 
   static inline std::string dds_;

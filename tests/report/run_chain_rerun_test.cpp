@@ -210,9 +210,7 @@ class RunChainRecordings : public ::testing::Test {
   static std::string file(const std::string& name) { return dir_->file(name); }
 
   static int run(const std::vector<std::string>& args, const std::string& log, std::string& output) {
-    const int rc = run_adaptarm(args, file(log), 180);
-    output = read_file(file(log));
-    return rc;
+    return run_adaptarm(args, file(log), 180, output);
   }
 
   static inline std::string dds_;
