@@ -8,7 +8,6 @@ set -euo pipefail
 exe=$1 config=$2
 source "$(dirname "$0")/../../tools/lib/script_support.sh"
 start_work_dir adaptarm_campaign_case
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cat >"$WORK/small.yaml" <<YAML
 description: two draws of the three-link arm at uniform friction, short runs

@@ -7,7 +7,6 @@ set -euo pipefail
 exe=$1 config=$2
 source "$(dirname "$0")/../../tools/lib/script_support.sh"
 start_work_dir adaptarm_sim_output
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cat >"$WORK/short.yaml" <<YAML
 name: short_sine

@@ -10,7 +10,6 @@ set -euo pipefail
 exe=$1 config=$2
 source "$(dirname "$0")/../../tools/lib/script_support.sh"
 start_work_dir adaptarm_tune
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 scenario() {  # name amplitude
   cat <<YAML

@@ -335,6 +335,13 @@ TrackingStack launch_tracking_stack(const TempDir& dir, Peer& peer) {
   return stack;
 }
 
+// After launch exited, however the run ended: the plant is gone and the recorder closed its file
+// (summary and index written).
+void expect_stopped_cleanly(const TempDir& dir, pid_t plant, const std::string& launch_log) {
+  EXPECT_NE(::kill(plant, 0), 0) << "the plant outlived launch";
+  EXPECT_TRUE(indexed_recording(dir.file("run.mcap"))) << "the recorder did not close its file\n" << launch_log;
+}
+
 // Ctrl-C: every process is stopped (SIGTERM) and stops cleanly, the recorder closes its file
 // (summary and index written), and launch exits 0: nobody failed.
 TEST(LaunchPromises, SigintStopsEveryProcessCleanly) {
@@ -349,8 +356,7 @@ TEST(LaunchPromises, SigintStopsEveryProcessCleanly) {
   EXPECT_EQ(launch.wait(60), 0) << read_file(dir.file("launch.log"));
   const std::string log = read_file(dir.file("launch.log"));
   EXPECT_EQ(log.find("FAILED"), std::string::npos) << log;
-  EXPECT_NE(::kill(plant, 0), 0) << "the plant outlived launch";
-  EXPECT_TRUE(indexed_recording(dir.file("run.mcap"))) << "the recorder did not close its file\n" << log;
+  expect_stopped_cleanly(dir, plant, log);
 }
 
 // A process that crashes mid-run (the controller, SIGSEGV: not an e-stop) fails the run: launch
@@ -369,8 +375,7 @@ TEST(LaunchPromises, ACrashedProcessStopsTheStackAndFailsTheRun) {
   const std::string log = read_file(dir.file("launch.log"));
   EXPECT_NE(log.find("[launch] FAILED controller: killed by signal 11"), std::string::npos) << log;
   EXPECT_NE(log.find("[launch] run failed: controller: killed by signal 11"), std::string::npos) << log;
-  EXPECT_NE(::kill(plant, 0), 0) << "the plant outlived launch";
-  EXPECT_TRUE(indexed_recording(dir.file("run.mcap"))) << "the recorder was not stopped cleanly\n" << log;
+  expect_stopped_cleanly(dir, plant, log);
 }
 
 // ---- the recorder ------------------------------------------------------------------------------

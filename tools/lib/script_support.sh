@@ -2,6 +2,9 @@
 # directory whose background processes are stopped on exit, and the readers of the plant's
 # stats JSON and of the processes' logs.
 
+# fail MESSAGE...: the shell tests' one way to stop on a broken promise: "FAIL: MESSAGE", exit 1.
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
 # require_executables SCRIPT HINT EXE...: exit 1 naming the first EXE that cannot be run.
 require_executables() {
   local script=$1 hint=$2 exe
