@@ -94,8 +94,8 @@ int run_pong(Participant& participant, const Options& options) {
   return 0;
 }
 
-// The ping's one output line (parsed by bench/lockstep/run_lockstep_bench.sh); exit code 3 when
-// no round trip completed.
+// The ping's one output line (parsed by bench/lockstep/run_lockstep_bench.sh), then the
+// process exits at once (code 0); exit code 3 when no round trip completed.
 int report(const Options& options, const char* wait, std::vector<double>& rtt_us, double elapsed,
            std::uint64_t timeouts) {
   if (rtt_us.empty()) {
@@ -109,7 +109,11 @@ int report(const Options& options, const char* wait, std::vector<double>& rtt_us
   std::printf("ping=%s wait=%s round_trips=%zu rate=%.0f/s median_us=%.1f p99_us=%.1f timeouts=%llu\n",
               std::string(to_string(options.vendor)).c_str(), wait, rtt_us.size(), double(rtt_us.size()) / elapsed,
               percentile(0.5), percentile(0.99), static_cast<unsigned long long>(timeouts));
-  return 0;
+  // The measurement is over: exit without tearing the endpoints down. Fast DDS 2.9 can hang
+  // deleting a writer (RTPSWriter::release_change, traced with gdb), and the lockstep bench
+  // waits for this process's output to end: one hung teardown stalled the whole bench.
+  std::fflush(stdout);
+  std::_Exit(0);
 }
 
 int run_ping(Participant& participant, const Options& options) {
@@ -186,7 +190,11 @@ int run_ping_callback(Participant& participant, const Options& options) {
       if (rtt_us.empty()) measure_from = sent_at;
       rtt_us.push_back(std::chrono::duration<double, std::micro>(now - sent_at).count());
     }
-    if (seq == std::uint64_t(options.warmup)) end_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.seconds));
+    // From the first reply past the warm-up: a reply at exactly seq == warmup may never come (a
+    // 1 s stall re-sends under the next seq), and the run then never ended, pinging forever.
+    if (end_at == Clock::time_point::max() && seq >= std::uint64_t(options.warmup)) {
+      end_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.seconds));
+    }
     if (now >= end_at) {
       finished = true;
       done.notify_all();
