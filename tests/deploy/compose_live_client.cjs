@@ -4,7 +4,9 @@
 // adaptarm/joint_state; on SIGTERM (the stack has run) it checks what arrived, decoded with the
 // advertised omgidl schema by Foxglove's parser: at least one state, 2 joints, finite numbers, seqs
 // of the run (0..10000; a lockstep plant re-sends an unanswered state, so seqs repeat and come
-// back out of order). Exit 0 only then; 1 on anything else.
+// back out of order). Exit 0 only then; 1 on anything else. The same check runs when the bridge
+// closes the socket after the subscription (the stack's end can stop the bridge before the
+// SIGTERM comes): without it the process would just end, with no check and exit 0.
 "use strict";
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { parseIDL } = require("@foxglove/omgidl-parser");
@@ -17,7 +19,10 @@ const fail = (why) => { console.log(`FAIL ${why}`); process.exit(1); };
 const timer = setTimeout(() => fail("no joint_state channel within 60 s"), 60000);
 
 const client = new FoxgloveClient({ ws: new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
-client.on("error", (e) => fail(`websocket: ${e?.message ?? e}`));
+client.on("error", (e) => {
+  if (subscription === undefined) fail(`websocket: ${e?.message ?? e}`);
+  console.log(`websocket: ${e?.message ?? e} (after subscribing)`);
+});
 let reader;
 let subscription;
 const states = [];
@@ -33,7 +38,10 @@ client.on("advertise", (channels) => {
 client.on("message", (m) => {
   if (m.subscriptionId === subscription) states.push(reader.readMessage(m.data));
 });
-process.on("SIGTERM", () => {
+let reported = false;
+function report() {
+  if (reported) return;
+  reported = true;
   const finite = (a) => Array.from(a).every(Number.isFinite);
   const bad = states.filter((s) => s.q.length !== 2 || s.qd.length !== 2 || !finite(s.q) || !finite(s.qd) ||
     BigInt(s.seq) > LAST_SEQ);
@@ -45,4 +53,10 @@ process.on("SIGTERM", () => {
   if (bad.length) fail(`${bad.length} states not of the 2-joint run (first: seq ${bad[0].seq})`);
   console.log("PASS the live profile's bridge answers from the host with the run's joint states");
   process.exit(0);
+}
+process.on("SIGTERM", report);
+client.on("close", () => {
+  if (subscription === undefined) fail("the bridge closed the socket before the subscription");
+  console.log("the bridge closed the socket");
+  report();
 });

@@ -195,7 +195,9 @@ if [[ -n $live_client ]]; then
   BRIDGE_PORT=$port "${compose[@]}" up --exit-code-from supervisor recorder supervisor plant controller >> "$WORK/live.log" 2>&1 ||
     { print_last_logs; echo "FAIL: live: the stack failed"; exit 1; }
   check_recording live
-  kill -TERM "$client_pid"  # the client checks what it received, then exits
+  # The client checks what it received, then exits: on this signal, or already when the stack's
+  # end stopped the bridge (its socket closed); its exit status is what counts.
+  kill -TERM "$client_pid" 2>/dev/null || true
   rc=0; wait "$client_pid" || rc=$?
   cat "$WORK/live_client.log"
   ((rc == 0)) || { print_last_logs; echo "FAIL: live: the Foxglove client"; exit 1; }
