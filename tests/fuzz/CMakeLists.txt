@@ -98,6 +98,6 @@ foreach(target ${fuzz_targets})
   # The count decides pass or fail, not the time: the bound only catches a hang (libFuzzer's own
   # -timeout=10 catches one slow input). fuzz_mcap took 92 s at a load of 5 and timed out at 120 s
   # in a clean-clone .ci/run at load 8 (1098 inputs/s, peak RSS 577 MB: the reader allocates a
-  # chunk's declared uncompressed size before it decompresses, up to the 1 GiB malloc limit).
+  # chunk's declared uncompressed size before it decompresses, up to kMaxChunkUncompressedSize = 256 MiB).
   set_tests_properties(${target} PROPERTIES TIMEOUT 300 LABELS fuzz RESOURCE_LOCK cpu_heavy)
 endforeach()
