@@ -50,6 +50,9 @@ step=demo
 rc=0; "$exe" demo --runs "$dir/tight_run.yaml" --controllers pd_robust --domain-base "$((domain + 1))" -o results \
   > demo.out 2>&1 || rc=$?
 expect 2 demo.out "[demo] run failed: tight_run × pd_robust: supervisor: exit code 2: e-stop at step"
+# Once seen in a clean-clone .ci/run (1 of 3): the e-stop reported and no results/metrics.md. What
+# the demo said is then the evidence.
+if [ ! -f results/metrics.md ]; then echo "FAIL: demo wrote no results/metrics.md; its output:"; cat demo.out; ls -lR results; exit 1; fi
 expect 2 results/metrics.md "| short_sine | pd_robust **FAILED** |"
 expect 2 results/metrics.md "e-stop at"
 
