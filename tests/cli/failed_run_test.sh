@@ -9,7 +9,9 @@ dir=$(mktemp -d)
 [ -n "${KEEP:-}" ] || trap 'rm -rf "$dir"' EXIT
 cd "$dir"
 
-# The paper arm with a velocity limit the nominal sine (|q̇_d| ≤ 0.5 rad/s) must cross within ~1 s.
+# The paper arm with a velocity limit the sine (q̇_d = 0.5 sin t) must cross at 0.64 s. It starts on
+# the reference: a start error's first-step kick e-stopped at step 1, and a one-step recording has no
+# sample period for the report (seen once in a clean-clone .ci/run).
 cat > tight.yaml <<YAML
 name: two_link_tight
 model: two_link_paper
@@ -20,8 +22,8 @@ YAML
 cat > short.yaml <<YAML
 name: short_sine
 duration: 2.0
-initial: { q: [0.1, -0.1], qd: [0.0, 0.0] }
-trajectory: { type: sine, amplitude: 0.5, omega: 1.0 }
+initial: { q: [-0.5, -0.5], qd: [0.0, 0.0] }
+trajectory: { type: sine, amplitude: 0.5, omega: 1.0, phase: -1.5707963 }
 metrics: { window_start: 1.0 }
 YAML
 cat > tight_run.yaml <<YAML
