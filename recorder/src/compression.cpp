@@ -110,12 +110,20 @@ void decompress_lz4(const uint8_t* input, uint64_t input_size, std::vector<uint8
 
 void decompress(const std::string& compression, const uint8_t* input, uint64_t input_size,
                 uint64_t uncompressed_size, std::vector<uint8_t>& output) {
+  // A declared size the data contradicts is refused before the output is allocated for it.
+  if (compression.empty() && input_size != uncompressed_size) {
+    throw std::runtime_error("uncompressed chunk holds " + std::to_string(input_size) +
+                             " bytes but states " + std::to_string(uncompressed_size));
+  }
+  if (compression == "zstd") {
+    const unsigned long long framed = ZSTD_getFrameContentSize(input, input_size);
+    if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != ZSTD_CONTENTSIZE_ERROR && framed != uncompressed_size) {
+      throw std::runtime_error("zstd: frame holds " + std::to_string(framed) + " bytes but the chunk states " +
+                               std::to_string(uncompressed_size));
+    }
+  }
   output.resize(uncompressed_size);
   if (compression.empty()) {
-    if (input_size != uncompressed_size) {
-      throw std::runtime_error("uncompressed chunk holds " + std::to_string(input_size) +
-                               " bytes but states " + std::to_string(uncompressed_size));
-    }
     std::copy(input, input + input_size, output.begin());
   } else if (compression == "zstd") {
     decompress_zstd(input, input_size, output);
