@@ -84,7 +84,7 @@ ExternalProject_Add(adaptarm_fuzzers
   BUILD_BYPRODUCTS ${fuzz_bin}/fuzz_config)
 # A reproducible check per target: the seeds, then a fixed count of inputs mutated from a fixed
 # seed (run_fuzz.sh --runs), so a ctest run passes or fails the same way on every machine. The
-# counts take 5-25 s each on the 2-core CI machine (fuzz_mcap 90 s under load). Exploring from random seeds is the soak:
+# counts take 5-25 s each on the 2-core CI machine. Exploring from random seeds is the soak:
 # tests/fuzz/run_fuzz.sh --seconds N (docs/design.md).
 set(fuzz_runs_fuzz_config 20000)
 set(fuzz_runs_fuzz_urdf 15000)
@@ -95,9 +95,5 @@ set(fuzz_runs_fuzz_cdr 100000)
 foreach(target ${fuzz_targets})
   add_test(NAME ${target}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --bin-dir ${fuzz_bin} --runs ${fuzz_runs_${target}} ${target})
-  # The count decides pass or fail, not the time: the bound only catches a hang (libFuzzer's own
-  # -timeout=10 catches one slow input). fuzz_mcap took 92 s at a load of 5 and timed out at 120 s
-  # in a clean-clone .ci/run at load 8 (1098 inputs/s, peak RSS 577 MB: the reader allocates a
-  # chunk's declared uncompressed size before it decompresses, up to kMaxChunkUncompressedSize = 256 MiB).
-  set_tests_properties(${target} PROPERTIES TIMEOUT 300 LABELS fuzz RESOURCE_LOCK cpu_heavy)
+  set_tests_properties(${target} PROPERTIES TIMEOUT 120 LABELS fuzz RESOURCE_LOCK cpu_heavy)
 endforeach()
