@@ -4,14 +4,18 @@
 // (discovery can take ~3 s); nothing sleeps.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <cstdlib>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
@@ -397,6 +401,70 @@ TEST_P(MixedVendors, ControlAndParameterTopicsCrossVendors) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(states[0], make_sample<msg::JointState>(1));
   EXPECT_EQ(events[0], make_sample<msg::ParamEvent>(1));
+}
+
+// Two Cyclone readers (in processes of their own, as a controller and a supervisor are) of one
+// Fast DDS writer share their domain's data multicast group: Cyclone announces it on a
+// multicast-capable interface, which config/qos/cyclonedds.xml picks. Fast DDS 2.9 then selects
+// that group for the writer's sends without ever opening it, and Debian's build aborts on the
+// statistics assertion (OutputTrafficManager.hpp:87): a Fast plant died so with a Cyclone
+// controller and supervisor, on the docker bridge and on a LAN alike. The writer's participant
+// ignores remote multicast locators (fastdds_participant.cpp), so it sends unicast. On a host
+// without a multicast-capable interface Cyclone announces no group and the test cannot see the
+// defect; it still checks that both readers get every sample.
+TEST(MixedVendorsBuilt, FastWriterDeliversToTwoCycloneReadersSharingAMulticastGroup) {
+  const auto available = vendors();
+  for (Vendor v : {Vendor::kFastDds, Vendor::kCycloneDds}) {
+    if (std::find(available.begin(), available.end(), v) == available.end()) GTEST_SKIP() << "needs both vendors";
+  }
+  constexpr int kSamples = 50;
+  TransportConfig cyclone = config_for(Vendor::kCycloneDds);
+  cyclone.vendor_config_file = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/cyclonedds.xml";
+  // Each reader process writes one byte to `matched` once it has matched the writer (a volatile
+  // reader gets only what is written after that) and exits 0 once it has every sample, 1
+  // otherwise. Forked before any participant exists in this process.
+  int matched[2];
+  ASSERT_EQ(::pipe(matched), 0);
+  std::vector<pid_t> readers;
+  for (int r = 0; r < 2; ++r) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0) << "fork failed";
+    if (pid == 0) {
+      int code = 1;
+      try {
+        auto side = make_participant(cyclone);
+        auto sub = side->create_subscriber<msg::JointState>(reliable_keep_all());
+        if (sub->wait_for_matched(1, kMatchTimeout)) {
+          const char byte = 'm';
+          if (::write(matched[1], &byte, 1) == 1 && take_n(*sub, kSamples).size() == kSamples) code = 0;
+        }
+      } catch (...) {
+      }
+      std::_Exit(code);
+    }
+    readers.push_back(pid);
+  }
+  ::close(matched[1]);
+  TransportConfig fast = config_for(Vendor::kFastDds);
+  fast.vendor_config_file = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/fastdds_udp_only.xml";
+  {
+    auto writer_side = make_participant(fast);
+    auto writer = writer_side->create_publisher<msg::JointState>(reliable_keep_all());
+    EXPECT_TRUE(writer->wait_for_matched(2, kMatchTimeout));
+    // Both readers matched, or one gave up: read() returns 0 once every write end is closed.
+    char byte = 0;
+    int readers_matched = 0;
+    while (readers_matched < 2 && ::read(matched[0], &byte, 1) == 1) ++readers_matched;
+    ::close(matched[0]);
+    EXPECT_EQ(readers_matched, 2) << "a Cyclone reader never matched the Fast writer";
+    for (int i = 1; i <= kSamples; ++i) EXPECT_TRUE(writer->publish(make_sample<msg::JointState>(i)).ok());
+    for (const pid_t pid : readers) {
+      int status = 0;
+      ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+          << "a Cyclone reader did not get the writer's " << kSamples << " samples";
+    }
+  }
 }
 
 // The mixed-vendor suite below has no instance without both vendors: say so instead of passing.

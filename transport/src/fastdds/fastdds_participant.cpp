@@ -146,6 +146,18 @@ void raise_socket_buffers(fdds::DomainParticipantQos& qos) {
   }
 }
 
+// Fast DDS 2.9's UDP transport opens output channels for a remote reader's unicast locators only
+// (UDPTransportInterface::OpenOutputChannels), yet its locator selection sends to a multicast
+// locator that two matched readers share — Cyclone readers announce their participant's data
+// multicast group on any multicast-capable interface. Debian's build has statistics and asserts
+// on, so the first such send aborts the writer's process (OutputTrafficManager.hpp:87, "it !=
+// collection_.end()"): a Fast plant with two Cyclone readers of joint_state on a LAN or a docker
+// bridge, in 6 of 12 runs. With no room for remote multicast locators every send is unicast.
+// docs/dds-interop.md, "Multicast".
+void ignore_remote_multicast_locators(fdds::DomainParticipantQos& qos) {
+  qos.allocation().locators.max_multicast_locators = 0;
+}
+
 // See TransportConfig::bulk_receiver: UDPv4 instead of the builtin SHM + UDPv4. Transports a
 // profile chose are kept: a UDP-only participant among secure SHM+UDP peers made Fast 2.9's
 // authentication handshakes stall far more often (docs/security.md).
@@ -269,6 +281,7 @@ class FastParticipant final : public Participant {
     }
     if (config.bulk_receiver) make_bulk_receiver(qos, /*profile_given=*/!config.vendor_config_file.empty());
     raise_socket_buffers(qos);
+    ignore_remote_multicast_locators(qos);
     participant_ = factory->create_participant(config.domain_id, qos);
     if (participant_ == nullptr) {
       throw std::runtime_error("fastdds: create_participant failed for domain " +
