@@ -7,7 +7,7 @@
 #include <random>
 #include <sstream>
 
-#include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/common/parameters.hpp"
 #include "commands.hpp"
 #include "stack_options.hpp"
 
@@ -18,7 +18,7 @@ using Clock = std::chrono::steady_clock;
 
 /// "[30, 30] N·m·s/rad": the values and, if it has any, their units.
 std::string with_units(const std::vector<double>& values, const std::string& units) {
-  return controller::format_values(values) + (units.empty() ? "" : " " + units);
+  return common::format_values(values) + (units.empty() ? "" : " " + units);
 }
 
 /// The units of parameter `name` in the target's set ("" if none or unknown).

@@ -30,7 +30,7 @@ void RbfGlobal::adapt(const FrameSignals& signals, double dt) {
   integrate_joint_weights(0, basis_, signals.s_adapt, config_.leakage * signals.s_adapt.norm(), dt);
 }
 
-void RbfGlobal::declare_parameters(ParameterRegistry& registry) {
+void RbfGlobal::declare_parameters(common::ParameterRegistry& registry) {
   visit_rbf_global_parameters(live_parameters(registry, config_, {&RbfGlobalConfig::gain}));
 }
 
@@ -65,7 +65,7 @@ void AdaptiveFuzzy::adapt(const FrameSignals& signals, double dt) {
   integrate_joint_weights(0, basis_, signals.s_adapt, config_.leakage, dt);
 }
 
-void AdaptiveFuzzy::declare_parameters(ParameterRegistry& registry) {
+void AdaptiveFuzzy::declare_parameters(common::ParameterRegistry& registry) {
   visit_fuzzy_parameters(live_parameters(registry, config_, {&FuzzyConfig::gain}));
 }
 
@@ -121,7 +121,7 @@ void WaveletNetwork::reset() {
   layers_ = initial_layers_;
 }
 
-void WaveletNetwork::declare_parameters(ParameterRegistry& registry) {
+void WaveletNetwork::declare_parameters(common::ParameterRegistry& registry) {
   visit_wavelet_parameters(live_parameters(registry, config_, {&WaveletConfig::gain}));
 }
 

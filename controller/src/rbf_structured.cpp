@@ -478,7 +478,7 @@ ModelNorms RbfStructured::model_norms() const {
   return {mass_hat_.norm(), coriolis_hat_.norm(), gravity_hat_.norm(), friction_hat_.norm()};
 }
 
-void RbfStructured::declare_parameters(ParameterRegistry& registry) {
+void RbfStructured::declare_parameters(common::ParameterRegistry& registry) {
   using C = RbfStructuredConfig;  // sets 0-3 (kMass … kFriction) adapt with these gains
   visit_rbf_structured_parameters(
       live_parameters(registry, config_, {&C::gain_mass, &C::gain_coriolis, &C::gain_gravity, &C::gain_friction}));

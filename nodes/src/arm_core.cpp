@@ -41,7 +41,7 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
       grace_(cfg_.deadline_grace_s, cfg_.stack.control_period),
       faults_(configured(arm_).dof(), cfg_.stack.control_period),
       registry_(cfg_.name, arm_->dof()) {
-  using controller::Constraint;
+  using common::Constraint;
   registry_
       .add_number("damping", Constraint::Positive, "N·m·s/rad",  // safe mode's τ = −D q̇
                   [this] { return safe_.damping(); }, [this](double d) { safe_.set_damping(d); })
@@ -154,9 +154,9 @@ void ArmCore::handle_event(const msg::Event& e) {
 }
 
 void ArmCore::handle_param(const msg::ParamRequest& r) {
-  const controller::ParameterResult result = registry_.set(r.name, r.values);
+  const common::ParameterResult result = registry_.set(r.name, r.values);
   if (result) {
-    log_->info("parameter {} = {} applied at step {}", r.name, controller::format_values(r.values), arm_->seq());
+    log_->info("parameter {} = {} applied at step {}", r.name, common::format_values(r.values), arm_->seq());
   } else {
     log_->warn("parameter request refused: {}", result.reason);
   }

@@ -114,7 +114,7 @@ class ArmCore {
   SafeModeState safe_;
   GraceWindow grace_;
   FaultInjector faults_;
-  controller::ParameterRegistry registry_;  // damping, safe_mode, deadline_grace: live
+  common::ParameterRegistry registry_;  // damping, safe_mode, deadline_grace: live
   std::uint64_t held_streak_ = 0;  // periods of the current grace-window hold
   Eigen::VectorXd tau_;  // the torque being applied
   msg::JointState state_msg_;

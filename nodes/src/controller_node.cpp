@@ -121,7 +121,7 @@ struct ControllerNode::Impl {
     }
     for (msg::ParamRequest& r : params.take_requests()) {
       // Refuse at once what can never apply; the rest waits for the next step boundary.
-      const controller::ParameterResult check = runner.controller().parameters().check(r.name, r.values);
+      const common::ParameterResult check = runner.controller().parameters().check(r.name, r.values);
       if (!check) {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, check.reason);
@@ -136,11 +136,11 @@ struct ControllerNode::Impl {
     while (!pending.empty()) {
       const msg::ParamRequest r = std::move(pending.front());
       pending.pop_front();
-      const controller::ParameterResult result = runner.controller().parameters().set(r.name, r.values);
+      const common::ParameterResult result = runner.controller().parameters().set(r.name, r.values);
       if (result) {
         ++stats.params_accepted;
-        log->info("parameter {} = {} applied from step {}", r.name, controller::format_values(r.values), seq);
-        events.publish(msg::EventKind::kParamChanged, step_stamp(seq), r.name + " = " + controller::format_values(r.values));
+        log->info("parameter {} = {} applied from step {}", r.name, common::format_values(r.values), seq);
+        events.publish(msg::EventKind::kParamChanged, step_stamp(seq), r.name + " = " + common::format_values(r.values));
       } else {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, result.reason);

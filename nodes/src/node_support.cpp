@@ -47,8 +47,8 @@ std::vector<msg::ParamRequest> ParameterChannel::take_requests() {
   return mine;
 }
 
-void ParameterChannel::answer(std::uint64_t request_id, const std::string& name, const controller::ParameterResult& result,
-                              std::uint64_t applied_at_seq, const std::vector<controller::ParameterValue>& current) {
+void ParameterChannel::answer(std::uint64_t request_id, const std::string& name, const common::ParameterResult& result,
+                              std::uint64_t applied_at_seq, const std::vector<common::ParameterValue>& current) {
   msg::ParamEvent ev;
   ev.request_id = request_id;
   ev.target = target_;

@@ -133,7 +133,7 @@ TEST(Parameters, RefusedUpdatesLeaveEverythingUntouched) {
       {"gain_mass", {-3}, "gain_mass = [-3]"},
   };
   for (const auto& c : cases) {
-    const ParameterResult result = controller->parameters().set(c.name, c.values);
+    const adaptarm::common::ParameterResult result = controller->parameters().set(c.name, c.values);
     EXPECT_FALSE(result) << c.name;
     EXPECT_NE(result.reason.find(c.reason_part), std::string::npos) << result.reason;
   }

@@ -5,10 +5,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "adaptarm/common/parameters.hpp"
 #include "adaptarm/controller/controller.hpp"
-#include "adaptarm/controller/parameters.hpp"
 
 using namespace adaptarm::controller;
+using namespace adaptarm::common;
 
 namespace {
 

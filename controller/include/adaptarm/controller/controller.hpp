@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
+#include "adaptarm/common/parameters.hpp"
 #include "adaptarm/controller/config.hpp"
 #include "adaptarm/controller/estimator.hpp"
-#include "adaptarm/controller/parameters.hpp"
 #include "adaptarm/controller/sliding_frame.hpp"
 #include "adaptarm/controller/trajectory.hpp"
 #include "adaptarm/plant/arm_model.hpp"
@@ -81,8 +81,8 @@ class Controller {
   /// "effort_limit" (per joint), "freeze_adaptation" (flag), "reset_weights" (trigger), then the
   /// estimator's. A set applies atomically or is refused naming name and value (nothing
   /// changes). Set between steps.
-  ParameterRegistry& parameters() { return parameters_; }
-  const ParameterRegistry& parameters() const { return parameters_; }
+  common::ParameterRegistry& parameters() { return parameters_; }
+  const common::ParameterRegistry& parameters() const { return parameters_; }
 
   const SlidingFrame& frame() const { return frame_; }
   Estimator& estimator() { return *estimator_; }
@@ -106,7 +106,7 @@ class Controller {
   Eigen::MatrixXd mass_;  // workspaces of the Lyapunov diagnostic
   Eigen::VectorXd mass_times_s_;
   Telemetry telemetry_;
-  ParameterRegistry parameters_;
+  common::ParameterRegistry parameters_;
 };
 
 /// Builds the controller of `config.type` for n = dof joints. `model` (shared) and `friction`

@@ -16,7 +16,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/common/parameters.hpp"
 #include "adaptarm/controller/sliding_frame.hpp"
 
 namespace adaptarm::controller {
@@ -87,7 +87,7 @@ class Estimator {
 
   /// Declares the estimator-specific live parameters (gains, leakage, ...) in the Controller's
   /// registry, after the frame's; the entries are bound to this estimator. Default: none.
-  virtual void declare_parameters(ParameterRegistry& /*registry*/) {}
+  virtual void declare_parameters(common::ParameterRegistry& /*registry*/) {}
 
  protected:
   explicit Estimator(int dof);
@@ -121,7 +121,7 @@ class Estimator {
   /// entry as the variable the law reads, `config.*member` (the estimator's own copy), or the
   /// gain of weight set k for the k-th member of `set_gains`.
   template <class Config>
-  auto live_parameters(ParameterRegistry& registry, Config& config, std::vector<double Config::*> set_gains) {
+  auto live_parameters(common::ParameterRegistry& registry, Config& config, std::vector<double Config::*> set_gains) {
     return [this, &registry, &config, set_gains](const common::ParameterSpec& spec, auto member) {
       if (!spec.live) return;
       if constexpr (std::is_same_v<decltype(member), bool Config::*>) {

@@ -58,7 +58,7 @@ class RbfStructured final : public Estimator {
   const Eigen::VectorXd& gravity_estimate() const { return gravity_hat_; }
   const Eigen::VectorXd& friction_estimate() const { return friction_hat_; }
 
-  void declare_parameters(ParameterRegistry& registry) override;
+  void declare_parameters(common::ParameterRegistry& registry) override;
 
   /// Eigenvalue band [low, high] of D^{-1/2} M̂ D^{-1/2} the projection keeps (project_mass).
   double mass_band_low() const { return mass_low_; }
@@ -132,7 +132,7 @@ class RbfGlobal final : public Estimator {
   void adapt(const FrameSignals& signals, double dt) override;
   const GaussianLayer& layer() const { return layer_; }
 
-  void declare_parameters(ParameterRegistry& registry) override;
+  void declare_parameters(common::ParameterRegistry& registry) override;
 
  private:
   RbfGlobalConfig config_;  // the live leakage
@@ -155,7 +155,7 @@ class AdaptiveFuzzy final : public Estimator {
   const Eigen::MatrixXd& basis() const { return basis_; }
   int rules() const { return rule_layer_.nodes(); }
 
-  void declare_parameters(ParameterRegistry& registry) override;
+  void declare_parameters(common::ParameterRegistry& registry) override;
 
  private:
   FuzzyConfig config_;  // the live leakage
@@ -178,7 +178,7 @@ class WaveletNetwork final : public Estimator {
   const WaveletLayer& layer(int joint) const { return layers_[joint]; }
   WaveletLayer& layer(int joint) { return layers_[joint]; }
 
-  void declare_parameters(ParameterRegistry& registry) override;
+  void declare_parameters(common::ParameterRegistry& registry) override;
 
  private:
   WaveletConfig config_;

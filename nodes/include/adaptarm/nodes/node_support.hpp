@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "adaptarm/controller/parameters.hpp"
+#include "adaptarm/common/parameters.hpp"
 #include "adaptarm/stack/settings.hpp"
 #include "adaptarm/stack/shutdown.hpp"
 #include "adaptarm/stack/stack_qos.hpp"
@@ -104,11 +104,11 @@ class ParameterChannel {
   /// Requests for this node not seen before, in arrival order.
   std::vector<msg::ParamRequest> take_requests();
   /// Answers request `request_id` about `name` (0 and "": the unsolicited current set).
-  void answer(std::uint64_t request_id, const std::string& name, const controller::ParameterResult& result,
-              std::uint64_t applied_at_seq, const std::vector<controller::ParameterValue>& current);
+  void answer(std::uint64_t request_id, const std::string& name, const common::ParameterResult& result,
+              std::uint64_t applied_at_seq, const std::vector<common::ParameterValue>& current);
   /// The unsolicited current set (at start-up, so late joiners see it: transient-local).
-  void announce(const std::vector<controller::ParameterValue>& current) {
-    answer(0, "", controller::ParameterResult::accepted(), 0, current);
+  void announce(const std::vector<common::ParameterValue>& current) {
+    answer(0, "", common::ParameterResult::accepted(), 0, current);
   }
 
  private:
