@@ -93,6 +93,19 @@ const char* disturbance_kind_name(msg::DisturbanceKind kind) {
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
+// Why the run failed (SPEC §11): its first e-stop (the supervisor's verdict) or state the
+// controller refused (diverged); empty if neither.
+std::string run_failure(const DecodedRecording& rec, std::int64_t origin_ns) {
+  for (const msg::Event& e : rec.events) {
+    if (e.kind != msg::EventKind::kEstop && e.kind != msg::EventKind::kInvalidState) continue;
+    char at[32];
+    std::snprintf(at, sizeof at, "%.3f s", stack_seconds(e.stamp_ns, origin_ns));
+    return std::string(e.kind == msg::EventKind::kEstop ? "e-stop" : "diverged (invalid state)") + " at " + at +
+           (e.detail.empty() ? "" : ": " + e.detail);
+  }
+  return "";
+}
+
 }  // namespace
 
 DecodedRecording decode_recording(const recorder::McapReader& reader, const std::string& source) {
@@ -258,7 +271,16 @@ RunSeries build_series(const DecodedRecording& rec) {
                                                     static_cast<double>(last.seq - first.seq) / 1e9
                                               : 0.0;
   if (!(series.sample_period > 0)) {
-    throw ReportError(rec.source + ": cannot tell the sample period: fewer than two steps with distinct stamps");
+    // A run that e-stopped at its first step is still a run: a FAILED row, not a refused file.
+    // Its time counts from the first recorded step (step 0 in lockstep).
+    series.sample_period = 0;
+    series.origin_ns = static_cast<std::int64_t>(first.stamp_ns);
+    for (StepSample& step : series.steps) step.t = stack_seconds(step.stamp_ns, series.origin_ns);
+    const std::string failure = run_failure(rec, series.origin_ns);
+    series.failure = (failure.empty() ? "" : failure + "; ") + std::to_string(series.steps.size()) +
+                     (series.steps.size() == 1 ? " step" : " steps with one stamp") +
+                     " recorded: no sample period, no metrics";
+    return series;
   }
   series.origin_ns = stamp_origin(first, series.sample_period);
   series.clock = series.origin_ns == 0 ? StackClock::kSimulated : StackClock::kMonotonic;
@@ -307,15 +329,7 @@ RunSeries build_series(const DecodedRecording& rec) {
                    [](const Interval& a, const Interval& b) { return a.from < b.from; });
 
   series.markers = extract_markers(rec, series.sample_period, series.origin_ns);
-  // An e-stop (the supervisor's verdict) or a state the controller refused (diverged) fails the run.
-  for (const msg::Event& e : rec.events) {
-    if (e.kind != msg::EventKind::kEstop && e.kind != msg::EventKind::kInvalidState) continue;
-    char at[32];
-    std::snprintf(at, sizeof at, "%.3f s", stack_seconds(e.stamp_ns, series.origin_ns));
-    series.failure = std::string(e.kind == msg::EventKind::kEstop ? "e-stop" : "diverged (invalid state)") + " at " + at +
-                     (e.detail.empty() ? "" : ": " + e.detail);
-    break;
-  }
+  series.failure = run_failure(rec, series.origin_ns);
   return series;
 }
 
@@ -331,6 +345,20 @@ std::string describe_control_gaps(const RunSeries& s) {
 }
 
 metrics::RunMetrics compute_metrics(const RunSeries& series, double window_start) {
+  if (!series.has_sample_period()) {
+    // Nothing to integrate over: every figure unknown (NaN), the row marked by its failure.
+    constexpr double unknown = std::numeric_limits<double>::quiet_NaN();
+    metrics::RunMetrics m;
+    m.controller = series.controller;
+    m.scenario = series.scenario;
+    m.sample_period = unknown;
+    m.window_start = window_start;
+    m.samples = static_cast<long>(series.steps.size());
+    m.joints.assign(static_cast<std::size_t>(series.dof),
+                    {unknown, unknown, unknown, unknown, unknown, unknown, unknown, unknown});
+    m.failure = series.failure;
+    return m;
+  }
   metrics::MetricsAccumulator acc(series.dof, series.sample_period, window_start);
   for (const StepSample& step : series.steps) {
     acc.add(step.t, Eigen::Map<const Eigen::VectorXd>(step.error.data(), series.dof),

@@ -42,6 +42,10 @@ ReportResult write_report(const std::vector<std::string>& recordings, const Repo
 
   std::map<std::string, std::vector<const RunSeries*>> by_scenario;
   for (const RunSeries& s : series) {
+    if (!s.has_sample_period()) {
+      log << "not plotting " << s.name << ": " << s.failure << "\n";
+      continue;
+    }
     log << "plotting " << s.name << " (" << s.controller << ", " << s.scenario << ", " << s.steps.size() << " steps, "
         << s.markers.size() << " markers)\n" << std::flush;
     for (const std::string& png : write_run_figures(s, options.output_dir, gnuplot)) result.files.push_back(png);

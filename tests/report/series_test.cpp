@@ -267,6 +267,26 @@ TEST(BadInput, CorruptFileGivesAClearError) {
   EXPECT_FALSE(std::filesystem::exists(options.output_dir + "/metrics.csv"));  // nothing written
 }
 
+TEST(Series, AOneStepRunIsAFailedRunWithoutMetrics) {
+  DecodedRecording rec;
+  rec.source = "/tmp/first_step.mcap";
+  add_step(rec, 0, "rbf_smc", 0.1, {2.0});
+  msg::Event e;
+  e.kind = msg::EventKind::kEstop;
+  e.stamp_ns = 0;
+  e.detail = "velocity limit on joint 1";
+  rec.events.push_back(e);
+  const RunSeries series = build_series(rec);
+  EXPECT_FALSE(series.has_sample_period());
+  ASSERT_EQ(series.steps.size(), 1u);
+  EXPECT_EQ(series.failure, "e-stop at 0.000 s: velocity limit on joint 1; 1 step recorded: no sample period, no metrics");
+  const metrics::RunMetrics m = compute_metrics(series, 0.0);
+  EXPECT_EQ(m.failure, series.failure);
+  EXPECT_EQ(m.samples, 1);
+  ASSERT_EQ(m.joints.size(), 1u);
+  EXPECT_TRUE(std::isnan(m.joints[0].max_error) && std::isnan(m.joints[0].iae) && std::isnan(m.sample_period));
+}
+
 TEST(BadInput, RecordingWithoutControllerTopicsIsRefused) {
   DecodedRecording rec;
   rec.source = "only_states.mcap";
@@ -279,24 +299,58 @@ TEST(BadInput, RecordingWithoutControllerTopicsIsRefused) {
   }
 }
 
-TEST(Report, WritesTheMetricsTablesOverAllFiles) {
+/// `adaptarm report --no-plots` over synthetic runs, each written to DIR/<name>.mcap, into DIR/out.
+struct SyntheticReport {
+  ReportResult result;
+  std::string csv, markdown;  ///< DIR/out/metrics.csv and metrics.md
+};
+SyntheticReport report_over(const std::vector<std::pair<std::string, SyntheticRun>>& runs) {
   const std::string dir = testing::fresh_test_dir();
-  SyntheticRun a, b;
-  b.controller = "wavelet";
-  testing::write_synthetic_recording(dir + "/a.mcap", a);
-  testing::write_synthetic_recording(dir + "/b.mcap", b);
+  std::vector<std::string> files;
+  for (const auto& run : runs) {
+    files.push_back(dir + "/" + run.first + ".mcap");
+    testing::write_synthetic_recording(files.back(), run.second);
+  }
   ReportOptions options;
   options.output_dir = dir + "/out";
   options.plots = false;
   std::ostringstream log;
-  const ReportResult r = write_report({dir + "/a.mcap", dir + "/b.mcap"}, options, log);
-  ASSERT_EQ(r.runs.size(), 2u);
-  EXPECT_EQ(r.runs[1].controller, "wavelet");
-  std::ifstream csv(options.output_dir + "/metrics.csv");
-  std::stringstream text;
-  text << csv.rdbuf();
-  EXPECT_NE(text.str().find("wavelet"), std::string::npos);
-  EXPECT_GT(std::filesystem::file_size(options.output_dir + "/metrics.md"), 0u);
+  SyntheticReport report{write_report(files, options, log), "", ""};
+  const auto text = [&](const std::string& name) {
+    std::ifstream in(options.output_dir + "/" + name);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  report.csv = text("metrics.csv");
+  report.markdown = text("metrics.md");
+  return report;
+}
+
+TEST(Report, WritesTheMetricsTablesOverAllFiles) {
+  SyntheticRun b;
+  b.controller = "wavelet";
+  const SyntheticReport r = report_over({{"a", SyntheticRun{}}, {"b", b}});
+  ASSERT_EQ(r.result.runs.size(), 2u);
+  EXPECT_EQ(r.result.runs[1].controller, "wavelet");
+  EXPECT_NE(r.csv.find("wavelet"), std::string::npos);
+  EXPECT_FALSE(r.markdown.empty());
+}
+
+// A run that e-stopped at its first step (a one-step recording has no sample period) is a
+// FAILED row with its reason, beside the other runs, not a refused file.
+TEST(Report, AOneStepRecordingIsAFailedRowOfTheTable) {
+  SyntheticRun one_step;
+  one_step.steps = 1;
+  one_step.controller = "wavelet";
+  const SyntheticReport r = report_over({{"whole", SyntheticRun{}}, {"one_step", one_step}});
+  ASSERT_EQ(r.result.runs.size(), 2u);
+  EXPECT_EQ(r.result.runs[0].failure.find("no sample period"), std::string::npos) << r.result.runs[0].failure;
+  EXPECT_EQ(r.result.runs[1].failure, "1 step recorded: no sample period, no metrics");
+  // One row per joint of the synthetic 2-joint arm, and the reason under the table.
+  EXPECT_NE(r.markdown.find("| synthetic | wavelet **FAILED** | 1 |"), std::string::npos) << r.markdown;
+  EXPECT_NE(r.markdown.find("| synthetic | wavelet **FAILED** | 2 |"), std::string::npos) << r.markdown;
+  EXPECT_NE(r.markdown.find("- synthetic × wavelet: 1 step recorded: no sample period, no metrics"), std::string::npos)
+      << r.markdown;
+  EXPECT_NE(r.csv.find("wavelet,synthetic,2,nan,"), std::string::npos) << r.csv;
 }
 
 }  // namespace

@@ -85,7 +85,7 @@ struct RunSeries {
   std::string controller;  ///< ControllerStatus.controller
   std::string scenario;    ///< the run_start Event's detail, else the file stem
   int dof = 0;
-  double sample_period = 0;  ///< s, from the state stamps
+  double sample_period = 0;  ///< s, from the state stamps; 0 when fewer than two steps tell it
   /// s; the run_start Event's value (the scenario duration), 0 if not recorded. Steps at or past
   /// it are left out: the plant's final state is answered but that command is never applied,
   /// and `adaptarm sim` runs round(duration / period) steps.
@@ -105,14 +105,18 @@ struct RunSeries {
   std::uint64_t safe_mode_periods = 0;  ///< PlantTruth.safe_mode set
   std::vector<Interval> intervals;      ///< by time
   /// Why the run failed (SPEC §11), from its first e-stop or invalid-state Event; empty if neither.
+  /// A run of fewer than two steps has failed too (it has no sample period, so no metrics).
   std::string failure;
+  bool has_sample_period() const { return sample_period > 0; }
 };
 
 /// Pairs statuses and commands by state_seq (first of each, so re-sent commands count once),
 /// adds q from the JointState of that seq, the truth, the markers and the intervals. Time is
 /// stack time either way: a realtime recording's CLOCK_MONOTONIC stamps are counted from step 0.
 /// Throws ReportError if the recording has no controller_status/joint_command pair or joint
-/// counts disagree.
+/// counts disagree. A recording of fewer than two steps with distinct stamps (an e-stop at the
+/// first step) is a failed run without a sample period: its steps and failure only, no
+/// truth, markers or intervals.
 RunSeries build_series(const DecodedRecording& recording);
 
 /// Accepted ParamEvents with request_id ≠ 0 (at the stamp of applied_at_seq), scheduled
@@ -128,6 +132,7 @@ std::string describe_control_gaps(const RunSeries& series);
 
 /// The metrics `adaptarm sim` computes (metrics::MetricsAccumulator), from e = status.error and
 /// τ = command.tau per step, at series.sample_period; window_start in s. failure = series.failure.
+/// Without a sample period every figure (and sample_period) is NaN: the failed row is still listed.
 metrics::RunMetrics compute_metrics(const RunSeries& series, double window_start);
 
 }  // namespace adaptarm::report
