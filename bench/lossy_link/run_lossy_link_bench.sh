@@ -31,9 +31,7 @@ while (($#)); do
 done
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 source "$REPO/tools/lib/script_support.sh"
-EQUALS_SIM="$BUILD/tests/netns/recording_equals_sim"
-RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
-start_bench lossy_link 182 "$EQUALS_SIM"
+start_sim_checked_bench lossy_link 182
 command -v nft >/dev/null || { echo "lossy_link: nftables 'nft' not installed" >&2; exit 1; }
 
 NS_A="adaptarm_la_$$" NS_B="adaptarm_lb_$$" VETH_A="la$$" VETH_B="lb$$" NET="10.0.$(($$ % 250 + 1))"

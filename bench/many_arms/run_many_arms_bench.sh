@@ -31,9 +31,7 @@ while (($#)); do
 done
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 source "$REPO/tools/lib/script_support.sh"
-EQUALS_SIM="$BUILD/tests/netns/recording_equals_sim"
-RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
-start_bench run_many_arms_bench 150 "$EQUALS_SIM"
+start_sim_checked_bench run_many_arms_bench 150
 
 # stacks N SEPARATION RUN_FILE DURATION -> "total_steps wall_s rate equal_count"
 stacks() {

@@ -12,7 +12,6 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 #include <unistd.h>
 
 #include "adaptarm/config/campaign_config.hpp"
@@ -82,7 +81,7 @@ void register_campaign(CLI::App& app, std::function<int()>& run) {
   struct Options {
     std::string file, output, case_name, controller;
     bool series = false;
-    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    int jobs = 1;  // add_jobs_option: every core
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -91,7 +90,7 @@ void register_campaign(CLI::App& app, std::function<int()>& run) {
       "friction levels, random trajectories and start states (fixed seed) and plant backends nobody tuned on, "
       "in-process (no DDS). Writes OUT/campaign.csv and OUT/campaign.md");
   cmd->add_option("campaign", o->file, "Campaign file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-j,--jobs", o->jobs, "Parallel runs (default: all cores)")->check(CLI::PositiveNumber)->capture_default_str();
+  add_jobs_option(*cmd, o->jobs);
   cmd->add_option("-o,--output", o->output, "Output directory")->required();
   cmd->add_option("--case", o->case_name,
                   "Run one case only, as campaign.csv names it: ARM/LEVEL/DRAW/PLANT (e.g. kinova_gen3/low/13/rk4)");

@@ -11,7 +11,6 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 #include "adaptarm/config/config_error.hpp"
 #include "adaptarm/config/run_config.hpp"
@@ -69,7 +68,7 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
   struct Options {
     std::string run_file, controller, grid, output;
     std::vector<std::string> held_out;
-    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    int jobs = 1;  // add_jobs_option: every core
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -86,7 +85,7 @@ void register_tune(CLI::App& app, std::function<int()>& run) {
                   "or source tree's)")->check(CLI::ExistingFile);
   cmd->add_option("--held-out", o->held_out, "More run files to evaluate every point on (reported, not ranked on)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-j,--jobs", o->jobs, "Parallel runs (default: all cores)")->check(CLI::PositiveNumber)->capture_default_str();
+  add_jobs_option(*cmd, o->jobs);
   cmd->add_option("-o,--output", o->output, "Output directory")->required();
   cmd->callback([o, &run] {
     run = [o]() -> int {

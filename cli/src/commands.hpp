@@ -2,7 +2,9 @@
 // Each `adaptarm <verb>` lives in its own cmd_<verb>.cpp and registers itself here; main() only
 // builds the CLI11 app from this list and runs the chosen verb.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <functional>
+#include <thread>
 
 namespace adaptarm::cli {
 
@@ -24,6 +26,12 @@ void register_demo(CLI::App& app, std::function<int()>& run);
 void register_bridge(CLI::App& app, std::function<int()>& run);
 void register_tune(CLI::App& app, std::function<int()>& run);
 void register_campaign(CLI::App& app, std::function<int()>& run);
+
+/// -j,--jobs N of the in-process verbs (tune, campaign): parallel runs, every core by default.
+inline CLI::Option* add_jobs_option(CLI::App& cmd, int& jobs) {
+  jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return cmd.add_option("-j,--jobs", jobs, "Parallel runs (default: all cores)")->check(CLI::PositiveNumber)->capture_default_str();
+}
 
 /// Every verb, in --help order.
 inline constexpr Register kAllVerbs[] = {register_sim, register_plant, register_controller, register_supervisor,

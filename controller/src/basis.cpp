@@ -6,6 +6,24 @@
 #include "adaptarm/detail/validation.hpp"
 
 namespace adaptarm::controller {
+namespace {
+
+// The gradient laws of the node positions (centres, translations) and sizes (widths,
+// dilations), both layers': one Euler step, projected so that every size stays ≥ size_min and
+// every position in the box around the initial grid.
+template <class Sizes>
+void projected_gradient_step(Eigen::MatrixXd& positions, Sizes& sizes, const Eigen::MatrixXd& d_positions,
+                             const Sizes& d_sizes, double position_rate, double size_rate, double dt, double size_min,
+                             const Eigen::VectorXd& box_low, const Eigen::VectorXd& box_high) {
+  positions.noalias() += (dt * position_rate) * d_positions;
+  sizes.noalias() += (dt * size_rate) * d_sizes;
+  sizes = sizes.cwiseMax(size_min);
+  for (Eigen::Index j = 0; j < positions.cols(); ++j) {
+    positions.col(j) = positions.col(j).cwiseMax(box_low).cwiseMin(box_high);
+  }
+}
+
+}  // namespace
 
 Eigen::MatrixXd build_centres(const CentreLayout& layout, int inputs, const std::string& field) {
   if (inputs < 1) detail::fail(field + ".inputs", inputs, "must be >= 1");
@@ -234,12 +252,8 @@ void GaussianLayer::apply_gradient(const Eigen::MatrixXd& d_centres,
                                    double width_rate, double dt, double width_min,
                                    const Eigen::VectorXd& box_low,
                                    const Eigen::VectorXd& box_high) {
-  centres_.noalias() += (dt * centre_rate) * d_centres;
-  widths_.noalias() += (dt * width_rate) * d_widths;
-  for (int j = 0; j < nodes(); ++j) {
-    widths_[j] = std::max(widths_[j], width_min);
-    centres_.col(j) = centres_.col(j).cwiseMax(box_low).cwiseMin(box_high);
-  }
+  projected_gradient_step(centres_, widths_, d_centres, d_widths, centre_rate, width_rate, dt, width_min, box_low,
+                          box_high);
   exponent_scale_ = (-0.5 * widths_.array().square().inverse()).matrix();
   find_runs();  // moved centres are (almost surely) no longer equally spaced
 }
@@ -305,11 +319,8 @@ void WaveletLayer::apply_gradient(const Eigen::MatrixXd& d_translations,
                                   double dilation_rate, double dt, double dilation_min,
                                   const Eigen::VectorXd& box_low,
                                   const Eigen::VectorXd& box_high) {
-  translations_.noalias() += (dt * translation_rate) * d_translations;
-  dilations_.noalias() += (dt * dilation_rate) * d_dilations;
-  dilations_ = dilations_.cwiseMax(dilation_min);
-  for (int j = 0; j < nodes(); ++j)
-    translations_.col(j) = translations_.col(j).cwiseMax(box_low).cwiseMin(box_high);
+  projected_gradient_step(translations_, dilations_, d_translations, d_dilations, translation_rate, dilation_rate, dt,
+                          dilation_min, box_low, box_high);
 }
 
 }  // namespace adaptarm::controller

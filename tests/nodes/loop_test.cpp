@@ -11,7 +11,9 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <optional>
 #include <thread>
+#include <utility>
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
@@ -45,6 +47,29 @@ std::unique_ptr<transport::Participant> memory(int domain) {
 config::RunConfig paper() {
   return config::make_run_config(kDir + "/robots/two_link_paper.yaml", kDir + "/controllers/rbf_smc.yaml",
                                  kDir + "/scenarios/paper_disturbance.yaml");
+}
+
+/// The paper run's controller on `stack`.
+ControllerNodeConfig paper_controller_config(const StackSettings& stack) {
+  const config::RunConfig run = paper();
+  return {run.robot, run.controller, run.scenario.trajectory, stack, "controller"};
+}
+/// The paper run's plant: its simulated arm from the scenario's start, on `stack`, running
+/// longer than any test here (the test ends it by stopping the loop).
+ArmNodeConfig paper_plant_config(const StackSettings& stack) {
+  ArmNodeConfig config;
+  config.stack = stack;
+  config.duration = 1000;
+  return config;
+}
+std::unique_ptr<SimArm> paper_arm(const StackSettings& stack) {
+  const config::RunConfig run = paper();
+  SimArmConfig arm;
+  arm.robot = run.robot;
+  arm.initial_q = run.scenario.initial_q;
+  arm.initial_qd = run.scenario.initial_qd;
+  arm.control_period = stack.control_period;
+  return std::make_unique<SimArm>(arm);
 }
 
 /// Runs a node's run() on a thread of its own (its loop thread), counting that thread's allocations.
@@ -94,6 +119,22 @@ class WriterThreads {
   std::unique_ptr<transport::RawSubscriber> raw_;
 };
 
+/// Takes `queue`'s samples (each popped) until `wanted` says one is the awaited one; false after
+/// 10 s without it (the test fails instead of hanging).
+template <class M, class Wanted>
+bool take_until(transport::QueuedSubscriber<M>& queue, Wanted wanted) {
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < until) {
+    queue.wait_for_data(100ms);
+    while (transport::Queued<M>* queued = queue.front()) {
+      const bool found = wanted(queued->sample);
+      queue.pop();
+      if (found) return true;
+    }
+  }
+  return false;
+}
+
 /// The test thread as the plant: sends state k, waits for the command answering it.
 class FakePlant {
  public:
@@ -116,23 +157,11 @@ class FakePlant {
     state_.q = {0.5 * std::sin(t), 0.5 * std::cos(t)};
     state_.qd = {0.5 * std::cos(t), -0.5 * std::sin(t)};
     if (!states_->publish(state_)) return false;
-    const auto until = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < until) {
-      commands_->wait_for_data(100ms);
-      while (transport::Queued<msg::JointCommand>* c = commands_->front()) {
-        const bool answer = c->sample.state_seq == seq;
-        commands_->pop();
-        if (answer && lose_first_answer) {
-          lose_first_answer = false;
-          continue;
-        }
-        if (answer) {
-          while (status_->front()) status_->pop();
-          return true;
-        }
-      }
-    }
-    return false;
+    const bool answered = take_until(*commands_, [&](const msg::JointCommand& c) {
+      return c.state_seq == seq && !std::exchange(lose_first_answer, false);
+    });
+    while (status_->front()) status_->pop();
+    return answered;
   }
 
  private:
@@ -153,25 +182,15 @@ class FakeController {
   }
   /// `lose_first_copy`: the first copy of state `seq` is discarded, as if lost on the way.
   bool answer(std::uint64_t seq, bool lose_first_copy = false) {
-    const auto until = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < until) {
-      states_->wait_for_data(100ms);
-      while (transport::Queued<msg::JointState>* s = states_->front()) {
-        const bool current = s->sample.seq == seq;
-        states_->pop();
-        if (!current) continue;
-        if (lose_first_copy) {
-          lose_first_copy = false;
-          continue;
-        }
-        while (truth_->front()) truth_->pop();
-        command_.seq = seq + 1;
-        command_.state_seq = seq;
-        command_.stamp_ns = seq * 1'000'000;
-        return static_cast<bool>(commands_->publish(command_));
-      }
-    }
-    return false;
+    const bool received = take_until(*states_, [&](const msg::JointState& state) {
+      return state.seq == seq && !std::exchange(lose_first_copy, false);
+    });
+    if (!received) return false;
+    while (truth_->front()) truth_->pop();
+    command_.seq = seq + 1;
+    command_.state_seq = seq;
+    command_.stamp_ns = seq * 1'000'000;
+    return static_cast<bool>(commands_->publish(command_));
   }
 
  private:
@@ -180,6 +199,26 @@ class FakeController {
   std::unique_ptr<transport::QueuedSubscriber<msg::PlantTruth>> truth_;
   msg::JointCommand command_;
 };
+
+/// The node's loop-thread allocations over kMeasured steps after kWarmUp; `step(k)` plays the
+/// other node's side of step k and says whether it was answered (nullopt, and a failure, if not).
+template <class Step>
+std::optional<std::uint64_t> steady_state_allocations(Step step) {
+  std::uint64_t before = 0;
+  for (std::uint64_t k = 0; k < kWarmUp + kMeasured; ++k) {
+    if (k == kWarmUp) before = counted_allocations();
+    if (!step(k)) {
+      ADD_FAILURE() << "step " << k << " was not answered";
+      return std::nullopt;
+    }
+  }
+  return counted_allocations() - before;
+}
+void expect_no_allocations_per_step(std::uint64_t allocations) {
+  const double per_step = static_cast<double>(allocations) / kMeasured;
+  ::testing::Test::RecordProperty("allocations_per_step", std::to_string(per_step));
+  EXPECT_EQ(allocations, 0u) << per_step << " allocations per step";
+}
 
 TEST(NodeLoop, TheCounterSeesAnAllocationOnACountingThread) {
   std::uint64_t counted = 0;
@@ -232,55 +271,57 @@ TEST(NodeLoop, TheCodecAllocatesNothingPerSample) {
 
 TEST(NodeLoop, TheControllersLawRunsOnItsLoopThreadAndAllocatesNothingPerStep) {
   auto node_p = memory(41), test_p = memory(41);
-  const config::RunConfig run = paper();
   StackSettings stack;
-  ControllerNode node({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *node_p);
+  ControllerNode node(paper_controller_config(stack), *node_p);
   FakePlant plant(*test_p, stack);
   WriterThreads command_writers(*test_p, transport::topics::kJointCommand, "adaptarm::msg::JointCommand",
                                 stack_qos(transport::topics::kJointCommand, stack));
   LoopThread loop(node);
-  for (std::uint64_t k = 0; k < kWarmUp; ++k) ASSERT_TRUE(plant.step(k)) << "no answer to state " << k;
-  const std::uint64_t before = counted_allocations();
-  for (std::uint64_t k = kWarmUp; k < kWarmUp + kMeasured; ++k) ASSERT_TRUE(plant.step(k)) << "no answer to state " << k;
-  const std::uint64_t allocations = counted_allocations() - before;
+  const std::optional<std::uint64_t> allocations = steady_state_allocations([&](std::uint64_t k) { return plant.step(k); });
+  ASSERT_TRUE(allocations);
   // Every command was written by the thread that called run(), never by the test's (middleware) thread.
   EXPECT_EQ(command_writers.first(), loop.id());
   EXPECT_NE(command_writers.first(), std::this_thread::get_id());
   EXPECT_FALSE(command_writers.mixed());
   EXPECT_EQ(loop.join(), 0);
   EXPECT_EQ(node.stats().commands, kWarmUp + kMeasured);
-  RecordProperty("allocations_per_step", std::to_string(static_cast<double>(allocations) / kMeasured));
-  EXPECT_EQ(allocations, 0u) << static_cast<double>(allocations) / kMeasured << " allocations per step";
+  expect_no_allocations_per_step(*allocations);
 }
 
 TEST(NodeLoop, ThePlantStepsOnItsLoopThreadAndAllocatesNothingPerStep) {
   auto node_p = memory(42), test_p = memory(42);
-  const config::RunConfig run = paper();
   StackSettings stack;
-  SimArmConfig arm;
-  arm.robot = run.robot;
-  arm.initial_q = run.scenario.initial_q;
-  arm.initial_qd = run.scenario.initial_qd;
-  arm.control_period = stack.control_period;
-  ArmNodeConfig config;
-  config.stack = stack;
-  config.duration = 1000;
+  ArmNodeConfig config = paper_plant_config(stack);
   config.wait_for_truth_readers = 1;  // the recorder's plant_truth path too
-  ArmNode node(config, std::make_unique<SimArm>(arm), *node_p);
+  ArmNode node(config, paper_arm(stack), *node_p);
   FakeController controller(*test_p, stack);
   WriterThreads state_writers(*test_p, transport::topics::kJointState, "adaptarm::msg::JointState",
                               stack_qos(transport::topics::kJointState, stack));
   LoopThread loop(node);
-  for (std::uint64_t k = 0; k < kWarmUp; ++k) ASSERT_TRUE(controller.answer(k)) << "no state " << k;
-  const std::uint64_t before = counted_allocations();
-  for (std::uint64_t k = kWarmUp; k < kWarmUp + kMeasured; ++k) ASSERT_TRUE(controller.answer(k)) << "no state " << k;
-  const std::uint64_t allocations = counted_allocations() - before;
+  const std::optional<std::uint64_t> allocations =
+      steady_state_allocations([&](std::uint64_t k) { return controller.answer(k); });
+  ASSERT_TRUE(allocations);
   EXPECT_EQ(state_writers.first(), loop.id());
   EXPECT_FALSE(state_writers.mixed());
   loop.join();
   EXPECT_EQ(node.stats().commands_applied, node.stats().steps);
-  RecordProperty("allocations_per_step", std::to_string(static_cast<double>(allocations) / kMeasured));
-  EXPECT_EQ(allocations, 0u) << static_cast<double>(allocations) / kMeasured << " allocations per step";
+  expect_no_allocations_per_step(*allocations);
+}
+
+/// Steps 0 … steps − 1, the sample of every 20th (k % 20 == 7) lost once on its way; `step(k, lose)`
+/// says whether step k completed all the same. How many were lost (nullopt, and a failure, if a step did not complete).
+template <class Step>
+std::optional<std::uint64_t> steps_with_losses(std::uint64_t steps, Step step) {
+  std::uint64_t lost = 0;
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    const bool lose = k % 20 == 7;
+    lost += lose ? 1 : 0;
+    if (!step(k, lose)) {
+      ADD_FAILURE() << "step " << k << (lose ? " (its sample lost once)" : "") << " did not complete";
+      return std::nullopt;
+    }
+  }
+  return lost;
 }
 
 // Lockstep never brakes for a lost sample (SPEC §11): each side repairs the other's loss. A state
@@ -288,49 +329,33 @@ TEST(NodeLoop, ThePlantStepsOnItsLoopThreadAndAllocatesNothingPerStep) {
 // without a deadline miss.
 TEST(NodeLoop, AStateLostOnTheWayIsResentByThePlantWithoutADeadlineMiss) {
   auto node_p = memory(43), test_p = memory(43);
-  const config::RunConfig run = paper();
   StackSettings stack;
-  SimArmConfig arm;
-  arm.robot = run.robot;
-  arm.initial_q = run.scenario.initial_q;
-  arm.initial_qd = run.scenario.initial_qd;
-  arm.control_period = stack.control_period;
-  ArmNodeConfig config;
-  config.stack = stack;
-  config.duration = 1000;
-  ArmNode node(config, std::make_unique<SimArm>(arm), *node_p);
+  ArmNode node(paper_plant_config(stack), paper_arm(stack), *node_p);
   FakeController controller(*test_p, stack);
   LoopThread loop(node);
-  std::uint64_t lost = 0;
-  for (std::uint64_t k = 0; k < 200; ++k) {
-    const bool lose = k % 20 == 7;
-    lost += lose ? 1 : 0;
-    ASSERT_TRUE(controller.answer(k, lose)) << "no state " << k;
-  }
+  const std::optional<std::uint64_t> lost =
+      steps_with_losses(200, [&](std::uint64_t k, bool lose) { return controller.answer(k, lose); });
+  ASSERT_TRUE(lost);
   loop.join();
   EXPECT_EQ(node.stats().deadline_misses, 0u);
   EXPECT_EQ(node.stats().safe_mode_entries, 0u);
-  EXPECT_GE(node.stats().states_resent, lost);
+  EXPECT_GE(node.stats().states_resent, *lost);
 }
 
 // A command lost on its way to a plant that does not re-send (or whose re-sends are lost too):
 // the controller sends its answer again when no new state follows it.
 TEST(NodeLoop, ACommandLostOnTheWayIsResentByTheControllerWhenThePlantStaysQuiet) {
   auto node_p = memory(44), test_p = memory(44);
-  const config::RunConfig run = paper();
   StackSettings stack;
-  ControllerNode node({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *node_p);
+  ControllerNode node(paper_controller_config(stack), *node_p);
   FakePlant plant(*test_p, stack);
   LoopThread loop(node);
-  std::uint64_t lost = 0;
-  for (std::uint64_t k = 0; k < 100; ++k) {
-    const bool lose = k % 20 == 7;
-    lost += lose ? 1 : 0;
-    ASSERT_TRUE(plant.step(k, lose)) << "state " << k << " never answered again";
-  }
+  const std::optional<std::uint64_t> lost =
+      steps_with_losses(100, [&](std::uint64_t k, bool lose) { return plant.step(k, lose); });
+  ASSERT_TRUE(lost);
   EXPECT_EQ(loop.join(), 0);
   EXPECT_EQ(node.stats().commands, 100u);  // one law step per state: the repeat is the cached answer
-  EXPECT_GE(node.stats().resent_on_silence, lost);
+  EXPECT_GE(node.stats().resent_on_silence, *lost);
 }
 
 }  // namespace

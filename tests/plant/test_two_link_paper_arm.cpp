@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace adaptarm::plant {
@@ -13,17 +14,27 @@ namespace {
 
 constexpr int kRandomStates = 200;
 
+// f(q, q̇) on kRandomStates states drawn from `seed`: |q_i| ≤ π rad, |q̇_i| ≤ 3 rad/s.
+template <class F>
+void for_random_states(std::uint64_t seed, F f) {
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < kRandomStates; ++trial) {
+    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
+    const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
+    f(q, qd);
+  }
+}
+
 TEST(TwoLinkPaperArm, MassMatrixIsSymmetricPositiveDefinite) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
   ArmData data = arm.make_data();
-  std::mt19937_64 rng(42);
   Eigen::MatrixXd M;
-  for (int trial = 0; trial < kRandomStates; ++trial) {
-    arm.mass_matrix(data, test::random_vector(rng, 2, M_PI), M);
+  for_random_states(42, [&](const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+    arm.mass_matrix(data, q, M);
     EXPECT_EQ((M - M.transpose()).norm(), 0.0);  // the off-diagonals are one computed value
     // det M = m2 l2² l1² (m1 + m2 s2²) ≥ m1 m2 l1² l2² = 3.84 > 0: far from 0, so 1e-3 is safe.
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 1e-3);
-  }
+  });
 }
 
 TEST(TwoLinkPaperArm, MassMatrixMatchesPaperAtZero) {
@@ -40,45 +51,37 @@ TEST(TwoLinkPaperArm, MassMatrixMatchesPaperAtZero) {
 TEST(TwoLinkPaperArm, MassRateMinusTwoCoriolisIsSkewSymmetric) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
   ArmData data = arm.make_data();
-  std::mt19937_64 rng(7);
   Eigen::MatrixXd C;
-  for (int trial = 0; trial < kRandomStates; ++trial) {
-    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
-    const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
+  for_random_states(7, [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
     arm.coriolis_matrix(data, q, qd, C);
     // ε = 1e-5: truncation ε²·|M'''|·|q̇|³ ≈ 1e-10·3.2·27 ≈ 1e-8, rounding 1e-16·8/1e-5 ≈ 1e-10.
     const Eigen::MatrixXd N = test::mass_matrix_rate(arm, data, q, qd, 1e-5) - 2 * C;
     EXPECT_LT((N + N.transpose()).norm(), 1e-7) << "q = " << q.transpose();
-  }
+  });
 }
 
 TEST(TwoLinkPaperArm, CoriolisVectorIsMatrixTimesVelocity) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
   ArmData data = arm.make_data();
-  std::mt19937_64 rng(11);
   Eigen::MatrixXd C;
   Eigen::VectorXd cqd;
-  for (int trial = 0; trial < kRandomStates; ++trial) {
-    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
-    const Eigen::VectorXd qd = test::random_vector(rng, 2, 3.0);
+  for_random_states(11, [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
     arm.coriolis_matrix(data, q, qd, C);
     arm.coriolis_vector(data, q, qd, cqd);
     // Same products in another order: a few ulp of |h q̇²| ≤ 1.6·9·2.
     EXPECT_LT((C * qd - cqd).norm(), 1e-12);
-  }
+  });
 }
 
 TEST(TwoLinkPaperArm, GravityIsGradientOfPotentialEnergy) {
   const TwoLinkPaperArm arm{TwoLinkParams{}};
   ArmData data = arm.make_data();
-  std::mt19937_64 rng(3);
   Eigen::VectorXd G;
-  for (int trial = 0; trial < kRandomStates; ++trial) {
-    const Eigen::VectorXd q = test::random_vector(rng, 2, M_PI);
+  for_random_states(3, [&](const Eigen::VectorXd& q, const Eigen::VectorXd&) {
     arm.gravity(data, q, G);
     // ε = 1e-6: truncation ε²·|V'''| ≈ 1e-12·70, rounding 1e-16·70/1e-6 ≈ 1e-8.
     EXPECT_LT((G - test::potential_gradient(arm, data, q, 1e-6)).norm(), 1e-7);
-  }
+  });
 }
 
 // The simulator integrates with dynamics_terms; the controllers' models and the truth topic use

@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -120,33 +121,41 @@ struct ThreeLinkReference {
     axes[2] = frames[2].linear() * Vector3d::UnitY();
   }
 
-  Eigen::Matrix3d mass(const Eigen::Vector3d& q) const {
+  // Each body's COM velocity and angular velocity Jacobians (world frame), and its rotation.
+  struct BodyJacobians {
+    Eigen::Matrix3d Jv = Eigen::Matrix3d::Zero(), Jw = Eigen::Matrix3d::Zero(), R;
+  };
+  std::array<BodyJacobians, 3> jacobians(const Eigen::Vector3d& q) const {
     Eigen::Isometry3d frames[3];
     Eigen::Vector3d axes[3];
     kinematics(q, frames, axes);
-    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    std::array<BodyJacobians, 3> out;
     for (int i = 0; i < 3; ++i) {
       const Eigen::Vector3d com = frames[i] * bodies[i].com;
-      Eigen::Matrix3d Jv = Eigen::Matrix3d::Zero(), Jw = Eigen::Matrix3d::Zero();
       for (int j = 0; j <= i; ++j) {
-        Jw.col(j) = axes[j];
-        Jv.col(j) = axes[j].cross(com - frames[j].translation());
+        out[i].Jw.col(j) = axes[j];
+        out[i].Jv.col(j) = axes[j].cross(com - frames[j].translation());
       }
-      const Eigen::Matrix3d R = frames[i].linear();
-      M += bodies[i].mass * Jv.transpose() * Jv + Jw.transpose() * R * bodies[i].inertia * R.transpose() * Jw;
+      out[i].R = frames[i].linear();
+    }
+    return out;
+  }
+
+  Eigen::Matrix3d mass(const Eigen::Vector3d& q) const {
+    const std::array<BodyJacobians, 3> J = jacobians(q);
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      M += bodies[i].mass * J[i].Jv.transpose() * J[i].Jv +
+           J[i].Jw.transpose() * J[i].R * bodies[i].inertia * J[i].R.transpose() * J[i].Jw;
     }
     return M;
   }
 
+  // G = −Σ m_i Jv_iᵀ g: the gradient of the potential energy.
   Eigen::Vector3d gravity_torque(const Eigen::Vector3d& q) const {
-    Eigen::Isometry3d frames[3];
-    Eigen::Vector3d axes[3];
-    kinematics(q, frames, axes);
+    const std::array<BodyJacobians, 3> J = jacobians(q);
     Eigen::Vector3d G = Eigen::Vector3d::Zero();
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d com = frames[i] * bodies[i].com;
-      for (int j = 0; j <= i; ++j) G[j] -= bodies[i].mass * gravity.dot(axes[j].cross(com - frames[j].translation()));
-    }
+    for (int i = 0; i < 3; ++i) G -= bodies[i].mass * J[i].Jv.transpose() * gravity;
     return G;
   }
 

@@ -320,6 +320,7 @@ bool indexed_recording(const std::string& path) {
 struct TrackingStack {
   std::unique_ptr<transport::Subscriber<msg::JointState>> states;
   std::unique_ptr<Child> launch;  // null (and a test failure) when it never tracked
+  pid_t plant = -1;               // the launched plant process
 };
 TrackingStack launch_tracking_stack(const TempDir& dir, Peer& peer) {
   TrackingStack stack;
@@ -330,6 +331,12 @@ TrackingStack launch_tracking_stack(const TempDir& dir, Peer& peer) {
       std::map<std::string, std::string>{}, dir.file("launch.log"));
   if (!wait_for(*stack.states, [](const msg::JointState& s) { return s.seq >= 1000 && s.tau[0] != 0.0; }, 60s)) {
     ADD_FAILURE() << "the launched stack never tracked\n" << read_file(dir.file("launch.log"));
+    stack.launch.reset();
+    return stack;
+  }
+  stack.plant = launched_child(stack.launch->pid(), "plant");
+  if (stack.plant <= 0) {
+    ADD_FAILURE() << "launch has no plant process\n" << read_file(dir.file("launch.log"));
     stack.launch.reset();
   }
   return stack;
@@ -349,14 +356,11 @@ TEST(LaunchPromises, SigintStopsEveryProcessCleanly) {
   Peer peer(65, transport::ClockMode::kRealtime);
   const TrackingStack stack = launch_tracking_stack(dir, peer);
   ASSERT_TRUE(stack.launch);
-  Child& launch = *stack.launch;
-  const pid_t plant = launched_child(launch.pid(), "plant");
-  ASSERT_GT(plant, 0) << read_file(dir.file("launch.log"));
-  launch.signal(SIGINT);
-  EXPECT_EQ(launch.wait(60), 0) << read_file(dir.file("launch.log"));
+  stack.launch->signal(SIGINT);
+  EXPECT_EQ(stack.launch->wait(60), 0) << read_file(dir.file("launch.log"));
   const std::string log = read_file(dir.file("launch.log"));
   EXPECT_EQ(log.find("FAILED"), std::string::npos) << log;
-  expect_stopped_cleanly(dir, plant, log);
+  expect_stopped_cleanly(dir, stack.plant, log);
 }
 
 // A process that crashes mid-run (the controller, SIGSEGV: not an e-stop) fails the run: launch
@@ -366,16 +370,14 @@ TEST(LaunchPromises, ACrashedProcessStopsTheStackAndFailsTheRun) {
   Peer peer(66, transport::ClockMode::kRealtime);
   const TrackingStack stack = launch_tracking_stack(dir, peer);
   ASSERT_TRUE(stack.launch);
-  Child& launch = *stack.launch;
-  const pid_t controller = launched_child(launch.pid(), "controller");
-  const pid_t plant = launched_child(launch.pid(), "plant");
+  const pid_t controller = launched_child(stack.launch->pid(), "controller");
   ASSERT_GT(controller, 0) << read_file(dir.file("launch.log"));
   ASSERT_EQ(::kill(controller, SIGSEGV), 0);
-  EXPECT_EQ(launch.wait(60), 1) << read_file(dir.file("launch.log"));
+  EXPECT_EQ(stack.launch->wait(60), 1) << read_file(dir.file("launch.log"));
   const std::string log = read_file(dir.file("launch.log"));
   EXPECT_NE(log.find("[launch] FAILED controller: killed by signal 11"), std::string::npos) << log;
   EXPECT_NE(log.find("[launch] run failed: controller: killed by signal 11"), std::string::npos) << log;
-  expect_stopped_cleanly(dir, plant, log);
+  expect_stopped_cleanly(dir, stack.plant, log);
 }
 
 // ---- the recorder ------------------------------------------------------------------------------

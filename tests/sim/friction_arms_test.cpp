@@ -33,6 +33,13 @@ config::CampaignConfig campaign(const std::string& arm, const std::string& plant
 class FrictionLevels
     : public ::testing::TestWithParam<std::tuple<const char*, const char*, int, std::string>> {};
 
+// ARM_CONTROLLER_LEVEL_PLANT, the arm's folder separator made a '_' (gtest names allow no '/').
+std::string case_name(const ::testing::TestParamInfo<FrictionLevels::ParamType>& info) {
+  std::string arm = std::get<0>(info.param);
+  std::replace(arm.begin(), arm.end(), '/', '_');
+  return arm + "_" + std::get<1>(info.param) + (std::get<2>(info.param) ? "_uniform_" : "_low_") + std::get<3>(info.param);
+}
+
 // Runs the baselines do not complete, measured on the first random case (rk4 plant) and not
 // hidden: the Kinova Gen3's 0.87 rad/s limit is crossed in the first 0.1 s by every method that
 // starts without a gravity model and learns it slower than RBF-SMC (its start transient); the exact
@@ -80,23 +87,13 @@ TEST_P(FrictionLevels, ShippedFileTracksTheFirstRandomCase) {
 INSTANTIATE_TEST_SUITE_P(Shipped, FrictionLevels,
                          ::testing::Combine(::testing::ValuesIn(kArms), ::testing::ValuesIn(kControllers),
                                             ::testing::Values(0, 1), ::testing::Values(std::string("rk4"))),
-                         [](const auto& info) {
-                           std::string arm = std::get<0>(info.param);
-                           std::replace(arm.begin(), arm.end(), '/', '_');
-                           return arm + "_" + std::get<1>(info.param) + (std::get<2>(info.param) ? "_uniform_" : "_low_") +
-                                  std::get<3>(info.param);
-                         });
+                         case_name);
 
 // Every controller on the second plant (MuJoCo: its own frictionloss and damping stepping the URDF).
 INSTANTIATE_TEST_SUITE_P(MuJoCo, FrictionLevels,
                          ::testing::Combine(::testing::ValuesIn(kUrdfArms), ::testing::ValuesIn(kControllers),
                                             ::testing::Values(0, 1), ::testing::Values(std::string("mujoco"))),
-                         [](const auto& info) {
-                           std::string arm = std::get<0>(info.param);
-                           std::replace(arm.begin(), arm.end(), '/', '_');
-                           return arm + "_" + std::get<1>(info.param) + (std::get<2>(info.param) ? "_uniform_" : "_low_") +
-                                  std::get<3>(info.param);
-                         });
+                         case_name);
 
 }  // namespace
 }  // namespace adaptarm::sim

@@ -44,6 +44,14 @@ start_bench() {
   start_work_dir "adaptarm_$name"
 }
 
+# start_sim_checked_bench NAME DEFAULT_DOMAIN: start_bench for a bench whose recordings are held
+# against `adaptarm sim` of the paper's nominal run: EQUALS_SIM (the checker), RUN_FILE (the run).
+start_sim_checked_bench() {
+  EQUALS_SIM="$BUILD/tests/netns/recording_equals_sim"
+  RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
+  start_bench "$1" "$2" "$EQUALS_SIM"
+}
+
 # join_namespaces NS_A NS_B VETH_A VETH_B NET: a veth pair between two existing network
 # namespaces, VETH_A = NET.1/24 in NS_A and VETH_B = NET.2/24 in NS_B, both ends and both
 # loopbacks up (two "hosts" on one machine: the netns test and the lossy-link bench).

@@ -142,10 +142,7 @@ class Bus {
       Topic& topic = topics_[key];
       topic.readers.push_back(reader);
       for (const auto& writer : topic.writers) {
-        if (!matches(*writer, *reader)) continue;
-        writer->readers.push_back(reader);
-        ++writer->matched_readers;
-        ++reader->matched_writers;
+        if (!connect(*writer, reader)) continue;
         matched.push_back(writer);
         if (reader->qos.durability == QosProfile::Durability::kTransientLocal) {
           writer->for_each_retained([&](const std::vector<std::uint8_t>& bytes) { replay.push_back(bytes); });
@@ -185,11 +182,7 @@ class Bus {
       Topic& topic = topics_[key];
       topic.writers.push_back(writer);
       for (const auto& reader : topic.readers) {
-        if (!matches(*writer, *reader)) continue;
-        writer->readers.push_back(reader);
-        ++writer->matched_readers;
-        ++reader->matched_writers;
-        matched.push_back(reader);
+        if (connect(*writer, reader)) matched.push_back(reader);
       }
     }
     if (!matched.empty()) notify_matched(writer);
@@ -236,6 +229,14 @@ class Bus {
 
   static bool matches(const WriterSlot& writer, const ReaderSlot& reader) {
     return writer.type_name == reader.type_name && offered_satisfies(writer.qos, reader.qos);
+  }
+  // Under mutex_: when they match, `writer` delivers to `reader` from now on, and each counts the other.
+  static bool connect(WriterSlot& writer, const std::shared_ptr<ReaderSlot>& reader) {
+    if (!matches(writer, *reader)) return false;
+    writer.readers.push_back(reader);
+    ++writer.matched_readers;
+    ++reader->matched_writers;
+    return true;
   }
   template <class T>
   static void erase(std::vector<T>& items, const T& item) {
@@ -288,13 +289,8 @@ class InMemoryParticipant final : public Participant {
                                                      RawCallbacks callbacks) override {
     auto subscriber =
         std::make_unique<InMemorySubscriber>(topic_name, type_name, qos, std::move(callbacks));
-    auto slot = std::make_shared<ReaderSlot>();
-    slot->type_name = type_name;
-    slot->qos = qos;
-    slot->owner = subscriber.get();
     const Bus::Key key{config().domain_id, config().partition, topic_name};
-    subscriber->attach(key, slot);
-    Bus::instance().add_reader(key, slot);
+    Bus::instance().add_reader(key, attached_slot<ReaderSlot>(*subscriber, key, type_name, qos));
     return subscriber;
   }
 
@@ -302,14 +298,22 @@ class InMemoryParticipant final : public Participant {
                                                    const std::string& type_name,
                                                    const QosProfile& qos) override {
     auto publisher = std::make_unique<InMemoryPublisher>(topic_name, type_name);
-    auto slot = std::make_shared<WriterSlot>();
+    const Bus::Key key{config().domain_id, config().partition, topic_name};
+    Bus::instance().add_writer(key, attached_slot<WriterSlot>(*publisher, key, type_name, qos));
+    return publisher;
+  }
+
+ private:
+  // The endpoint's place on the bus: what it matches by (type, QoS) and whom the bus calls.
+  template <class Slot, class Endpoint>
+  static std::shared_ptr<Slot> attached_slot(Endpoint& endpoint, const Bus::Key& key, const std::string& type_name,
+                                             const QosProfile& qos) {
+    auto slot = std::make_shared<Slot>();
     slot->type_name = type_name;
     slot->qos = qos;
-    slot->owner = publisher.get();
-    const Bus::Key key{config().domain_id, config().partition, topic_name};
-    publisher->attach(key, slot);
-    Bus::instance().add_writer(key, slot);
-    return publisher;
+    slot->owner = &endpoint;
+    endpoint.attach(key, slot);
+    return slot;
   }
 };
 

@@ -309,6 +309,21 @@ const dds_topic_descriptor_t& descriptor_of(const std::string& type_name) {
   return *descriptor;
 }
 
+// The topic a reader or writer of `type_name` is made on (each entity owns its own handle).
+dds_entity_t create_topic(dds_entity_t participant, const std::string& topic_name, const std::string& type_name) {
+  const dds_entity_t topic = dds_create_topic(participant, &descriptor_of(type_name), topic_name.c_str(), nullptr, nullptr);
+  if (topic < 0) throw std::runtime_error(cyclone_error("create_topic '" + topic_name + "'", topic));
+  return topic;
+}
+
+// `entity` (a reader or writer just made on `topic`), or, when making it failed, the topic
+// deleted and an error naming `what`.
+dds_entity_t made_on_topic(dds_entity_t topic, dds_entity_t entity, const std::string& what) {
+  if (entity >= 0) return entity;
+  dds_delete(topic);
+  throw std::runtime_error(cyclone_error(what, entity));
+}
+
 std::unique_ptr<SampleWriter> make_sample_writer(const std::string& type_name) {
   if (type_name == ros2::kJointStateTypeName) return std::make_unique<Ros2JointStateSampleWriter>();
   std::unique_ptr<SampleWriter> writer;
@@ -390,18 +405,13 @@ class CyclonePublisher final : public RawPublisher {
   CyclonePublisher(dds_entity_t participant, dds_entity_t publisher, const std::string& topic_name,
                    const std::string& type_name, const QosProfile& profile)
       : RawPublisher(topic_name, type_name), sample_writer_(make_sample_writer(type_name)) {
-    topic_ = dds_create_topic(participant, &descriptor_of(type_name), topic_name.c_str(), nullptr,
-                              nullptr);
-    if (topic_ < 0) throw std::runtime_error(cyclone_error("create_topic '" + topic_name + "'", topic_));
+    topic_ = create_topic(participant, topic_name, type_name);
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_publication_matched(listener, &CyclonePublisher::on_publication_matched);
     Qos qos(profile);
-    writer_ = dds_create_writer(publisher, topic_, qos.get(), listener);
+    const dds_entity_t writer = dds_create_writer(publisher, topic_, qos.get(), listener);
     dds_delete_listener(listener);
-    if (writer_ < 0) {
-      dds_delete(topic_);
-      throw std::runtime_error(cyclone_error("create_writer '" + topic_name + "'", writer_));
-    }
+    writer_ = made_on_topic(topic_, writer, "create_writer '" + topic_name + "'");
   }
   ~CyclonePublisher() override {
     dds_delete(writer_);  // waits for a listener call in progress
@@ -438,20 +448,15 @@ class CycloneSubscriber final : public RawSubscriber {
                     const std::string& topic_name, const std::string& type_name,
                     const QosProfile& profile, RawCallbacks callbacks)
       : RawSubscriber(topic_name, type_name, profile, std::move(callbacks)) {
-    topic_ = dds_create_topic(participant, &descriptor_of(type_name), topic_name.c_str(), nullptr,
-                              nullptr);
-    if (topic_ < 0) throw std::runtime_error(cyclone_error("create_topic '" + topic_name + "'", topic_));
+    topic_ = create_topic(participant, topic_name, type_name);
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &CycloneSubscriber::on_data_available);
     dds_lset_subscription_matched(listener, &CycloneSubscriber::on_subscription_matched);
     dds_lset_liveliness_changed(listener, &CycloneSubscriber::on_liveliness_changed);
     Qos qos(profile);
-    reader_ = dds_create_reader(subscriber, topic_, qos.get(), listener);
+    const dds_entity_t reader = dds_create_reader(subscriber, topic_, qos.get(), listener);
     dds_delete_listener(listener);
-    if (reader_ < 0) {
-      dds_delete(topic_);
-      throw std::runtime_error(cyclone_error("create_reader '" + topic_name + "'", reader_));
-    }
+    reader_ = made_on_topic(topic_, reader, "create_reader '" + topic_name + "'");
   }
   ~CycloneSubscriber() override {
     close();
