@@ -12,6 +12,8 @@
 #include <fstream>
 #include <mutex>
 #include <sched.h>
+#include <sstream>
+#include <type_traits>
 #include <thread>
 
 #include "adaptarm/nodes/controller_node.hpp"
@@ -113,6 +115,72 @@ class ReaderCount {
   CLI::Option* option_ = nullptr;
 };
 
+// The plant's parameter table (config::visit_arm_parameters) as flags: --damping, --safe-mode,
+// --deadline-grace, each checked against its entry's constraint. A flag not given keeps the run
+// file's value, else the table's default.
+class PlantParameterFlags {
+ public:
+  void add_to(CLI::App& cmd) {
+    const config::ArmParameters defaults;
+    config::visit_arm_parameters([&](const common::ParameterSpec& spec, auto member) {
+      std::string flag = "--" + spec.name;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      const std::string help = describe(spec.name) + (spec.units.empty() ? "" : " [" + spec.units + "]") +
+                               " (default: the run file's " + spec.name + ", else " + default_text(defaults.*member) + ")";
+      if constexpr (std::is_same_v<decltype(member), config::SafeMode config::ArmParameters::*>) {
+        options_.push_back(cmd.add_option(flag, safe_mode_, help)->check(CLI::IsMember({"hold", "damping"})));
+      } else {
+        options_.push_back(cmd.add_option(flag, given_.*member, help)->check(satisfying(spec)));
+      }
+    });
+  }
+  /// `base` with the flags given on the command line in place of its values.
+  config::ArmParameters over(config::ArmParameters base) const {
+    std::size_t k = 0;
+    config::visit_arm_parameters([&](const common::ParameterSpec&, auto member) {
+      if (options_[k++]->count() == 0) return;
+      if constexpr (std::is_same_v<decltype(member), config::SafeMode config::ArmParameters::*>) {
+        base.*member = config::safe_mode_from_string(safe_mode_);
+      } else {
+        base.*member = given_.*member;
+      }
+    });
+    return base;
+  }
+
+ private:
+  static std::string describe(const std::string& name) {
+    if (name == "damping") return "Damping D of the damping safe mode (τ = −D q̇)";
+    if (name == "safe_mode") return "What the arm does without commands: hold (brakes) or damping";
+    if (name == "deadline_grace") {
+      return "Realtime: hold the last command this long after a missed deadline before safe mode (0 = safe mode at once)";
+    }
+    return name;
+  }
+  static std::string default_text(double value) {
+    std::ostringstream text;
+    text << value;
+    return text.str();
+  }
+  static std::string default_text(config::SafeMode mode) { return std::string(config::to_string(mode)); }
+  // A CLI check from the table entry: its constraint's violation, named as the registry says it.
+  static CLI::Validator satisfying(const common::ParameterSpec& spec) {
+    const common::Constraint constraint = spec.constraint;
+    return CLI::Validator(
+        [constraint](std::string& text) {
+          char* end = nullptr;
+          const double value = std::strtod(text.c_str(), &end);
+          if (end == text.c_str() || *end != '\0') return std::string("not a number: " + text);
+          return common::violation(constraint, value);
+        },
+        "", "table constraint");
+  }
+
+  config::ArmParameters given_;
+  std::string safe_mode_;              // as typed: "hold" or "damping"
+  std::vector<CLI::Option*> options_;  // in table order
+};
+
 }  // namespace
 
 void register_plant(CLI::App& app, std::function<int()>& run) {
@@ -125,9 +193,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
     bool wait_for_supervisor = kNode.wait_for_supervisor;
     ReaderCount state_readers{transport::topics::kJointState, kNode.wait_for_readers};
     ReaderCount truth_readers{transport::topics::kPlantTruth, kNode.wait_for_truth_readers};
-    std::string safe_mode{nodes::to_string(kNode.safe_mode)};
-    double damping = kNode.damping;
-    std::optional<double> deadline_grace;
+    PlantParameterFlags parameters;
     double spin_us = kNode.spin_s * 1e6;
     int loop_cpu = -1;
     std::string stats_file;
@@ -146,13 +212,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
                           "joint_state readers to wait for before starting (default: the roster's, else 1)");
   o->truth_readers.add_to(*cmd, "--wait-for-truth-readers",
                           "plant_truth readers (recorder) to wait for (default: the roster's, else 0)");
-  cmd->add_option("--safe-mode", o->safe_mode, "What to do without commands")->check(CLI::IsMember({"hold", "damping"}))
-      ->capture_default_str();
-  cmd->add_option("--damping", o->damping, "Damping of the damping safe mode [N·m·s/rad]")->check(CLI::PositiveNumber);
-  cmd->add_option("--deadline-grace", o->deadline_grace,
-                  "Realtime: hold the last command this long after a missed deadline before safe mode [s] "
-                  "(default: the run file's deadline_grace, else 0.01; 0 = safe mode at once)")
-      ->check(CLI::NonNegativeNumber);
+  o->parameters.add_to(*cmd);
   cmd->add_option("--spin-us", o->spin_us,
                  "Realtime: busy-wait the last SPIN µs of each period instead of sleeping through it "
                  "(wake-up latency; costs that share of a core)")
@@ -177,9 +237,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
       c.wait_for_supervisor = o->wait_for_supervisor;
       c.wait_for_readers = o->state_readers.resolve(c.stack);
       c.wait_for_truth_readers = o->truth_readers.resolve(c.stack);
-      c.safe_mode = nodes::safe_mode_from_string(o->safe_mode);
-      c.damping = o->damping;
-      c.deadline_grace_s = o->deadline_grace ? *o->deadline_grace : o->stack.deadline_grace();
+      c.parameters = o->parameters.over(o->stack.plant_parameters());
       c.spin_s = o->spin_us * 1e-6;
       c.ros2_joint_states = o->ros2_joint_states;
       c.wait_for_ros2_readers = o->wait_for_ros2_readers;

@@ -196,8 +196,8 @@ std::string StackOptions::pick(const std::string& flag, const std::string& run_k
   return run.scenario.source_file;
 }
 
-double StackOptions::deadline_grace() const {
-  return run_file.empty() ? config::RunConfig{}.deadline_grace : config::load_run_config(run_file).deadline_grace;
+config::ArmParameters StackOptions::plant_parameters() const {
+  return run_file.empty() ? config::ArmParameters{} : config::load_run_config(run_file).plant;
 }
 
 config::RobotConfig StackOptions::robot() const {

@@ -65,8 +65,8 @@ struct StackOptions {
   /// the robot alone (config::derive_plant_substep without a controller).
   config::PlantSubstep plant_substep(double control_period) const;
   config::ScenarioConfig scenario(int dof) const;
-  /// The run file's deadline_grace [s], else its default.
-  double deadline_grace() const;
+  /// The run file's plant parameters (damping, safe_mode, deadline_grace), else their defaults.
+  config::ArmParameters plant_parameters() const;
   bool has_scenario() const { return !scenario_file.empty() || !run_file.empty(); }
 
  private:

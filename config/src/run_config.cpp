@@ -16,7 +16,7 @@ struct RunSource {
   std::string robot, controller, scenario;
   double period = RunConfig{}.control_period;
   std::optional<double> substep;  // none: derived from the arm (derive_plant_substep)
-  double deadline_grace = RunConfig{}.deadline_grace;
+  ArmParameters plant;
   std::vector<std::pair<YAML::Node, std::string>> overrides;  // (controller_overrides, its file), base first
   std::vector<std::string> chain;  // the run file, then the file each one extends, in turn
 };
@@ -53,7 +53,9 @@ void read_run_file(const std::string& path, RunSource& source, int depth, const 
   if (r.has("plant_substep")) source.substep = r.number("plant_substep", Bound::Positive);
   if (source.substep && *source.substep > source.period)
     r.fail_value("plant_substep", "expected plant_substep <= control_period", std::to_string(*source.substep));
-  source.deadline_grace = r.number_or("deadline_grace", source.deadline_grace, Bound::NonNegative);
+  visit_arm_parameters([&](const common::ParameterSpec& spec, auto member) {
+    detail::read_parameter(r, spec, source.plant.*member, 1);
+  });
   if (r.has("controller_overrides")) {
     r.map("controller_overrides");  // must be a mapping; read once the controller type is known
     source.overrides.emplace_back(r.raw("controller_overrides"), path);
@@ -101,7 +103,7 @@ RunConfig load_chain(const std::string& path, const RunFiles& replace, const std
                            replace.controller.empty() ? source.controller : replace.controller,
                            replace.scenario.empty() ? source.scenario : replace.scenario, source.period,
                            source.substep, source.overrides, replace.controller_over_overrides);
-  run.deadline_grace = source.deadline_grace;
+  run.plant = source.plant;
   run.source_file = path;
   run.run_chain = source.chain;
   for (const auto& [node, file] : source.overrides) run.controller_overrides_from.push_back(file);

@@ -308,6 +308,10 @@ void read_parameter(MapReader& r, const common::ParameterSpec& spec, std::vector
   value = r.numbers_or(spec.name, value, bound_of(spec.constraint), {1, dof});
 }
 
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, SafeMode& value, std::size_t /*dof*/) {
+  value = safe_mode_from_string(r.choice_or(spec.name, std::string(to_string(value)), {"hold", "damping"}));
+}
+
 YAML::Node load_yaml_file(const std::string& path) {
   // The non-throwing status(): a path the OS refuses to look up (a name too long, no permission
   // on a directory, a loop of links) is a ConfigError naming the path and the reason, not a

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "adaptarm/common/parameters.hpp"
+#include "adaptarm/config/arm_parameters.hpp"
 #include "adaptarm/config/config_error.hpp"
 
 namespace adaptarm::config::detail {
@@ -85,6 +86,8 @@ class MapReader {
 void read_parameter(MapReader& r, const common::ParameterSpec& spec, double& value, std::size_t dof);
 void read_parameter(MapReader& r, const common::ParameterSpec& spec, bool& value, std::size_t dof);
 void read_parameter(MapReader& r, const common::ParameterSpec& spec, std::vector<double>& value, std::size_t dof);
+/// The arm node's safe_mode flag: "hold" or "damping" in YAML (the words `adaptarm plant` takes).
+void read_parameter(MapReader& r, const common::ParameterSpec& spec, SafeMode& value, std::size_t dof);
 
 /// Loads a YAML file whose top level is a mapping; parse errors name the file and line.
 YAML::Node load_yaml_file(const std::string& path);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <type_traits>
 
 
 namespace adaptarm::nodes {
@@ -23,6 +24,12 @@ ArmInterface& configured(const std::unique_ptr<ArmInterface>& arm) {
   return *arm;
 }
 
+// The parameters, checked before the safe mode and the grace window are made from them.
+const config::ArmParameters& validated(const config::ArmParameters& parameters) {
+  config::validate(parameters);
+  return parameters;
+}
+
 // Clamped to the arm's effort limits: what write_torque() may be given.
 void clamp_to(const ArmLimits& limits, Eigen::VectorXd& tau) {
   if (limits.effort.size() == tau.size()) tau = tau.cwiseMax(-limits.effort).cwiseMin(limits.effort);
@@ -37,19 +44,30 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
       log_(spdlog::default_logger()->clone(cfg_.name)),
       events_(p, cfg_.name, cfg_.stack),
       params_(p, cfg_.name, cfg_.stack),
-      safe_(cfg_.safe_mode, cfg_.damping),
-      grace_(cfg_.deadline_grace_s, cfg_.stack.control_period),
+      safe_(validated(cfg_.parameters).safe_mode, cfg_.parameters.damping),
+      grace_(cfg_.parameters.deadline_grace, cfg_.stack.control_period),
       faults_(configured(arm_).dof(), cfg_.stack.control_period),
       registry_(cfg_.name, arm_->dof()) {
-  using common::Constraint;
-  registry_
-      .add_number("damping", Constraint::Positive, "N·m·s/rad",  // safe mode's τ = −D q̇
-                  [this] { return safe_.damping(); }, [this](double d) { safe_.set_damping(d); })
-      .add_flag("safe_mode",  // 0 = hold (brakes), 1 = damping
-                [this] { return safe_.behaviour() == SafeMode::Damping; },
-                [this](bool damping) { safe_.set_behaviour(damping ? SafeMode::Damping : SafeMode::Hold); })
-      .add_number("deadline_grace", Constraint::NonNegative, "s",
-                  [this] { return grace_.grace_s(); }, [this](double s) { grace_.set_grace(s); });
+  // The live half of the table: each entry reads and sets cfg_.parameters, which then goes to
+  // the safe mode and the grace window.
+  config::visit_arm_parameters([this](const common::ParameterSpec& spec, auto member) {
+    config::ArmParameters& p = cfg_.parameters;
+    if constexpr (std::is_same_v<decltype(member), SafeMode config::ArmParameters::*>) {
+      registry_.add_flag(
+          spec.name, [&p, member] { return p.*member == SafeMode::Damping; },
+          [this, &p, member](bool damping) {
+            p.*member = damping ? SafeMode::Damping : SafeMode::Hold;
+            apply_parameters();
+          });
+    } else {
+      registry_.add_number(
+          spec.name, spec.constraint, spec.units, [&p, member] { return p.*member; },
+          [this, &p, member](double value) {
+            p.*member = value;
+            apply_parameters();
+          });
+    }
+  });
   const auto& st = cfg_.stack;
   state_pub_ = p.create_publisher<msg::JointState>(recorded_qos(kJointState, st));
   truth_pub_ = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));
@@ -151,6 +169,13 @@ void ArmCore::handle_event(const msg::Event& e) {
     default:
       break;
   }
+}
+
+void ArmCore::apply_parameters() {
+  const config::ArmParameters& p = cfg_.parameters;
+  safe_.set_behaviour(p.safe_mode);
+  safe_.set_damping(p.damping);
+  grace_.set_grace(p.deadline_grace);
 }
 
 void ArmCore::handle_param(const msg::ParamRequest& r) {

@@ -76,6 +76,9 @@ class ArmCore {
   void abandon(std::string_view why);
   std::optional<std::uint64_t> end_seq() const { return end_seq_; }
   GraceWindow& grace() { return grace_; }
+  const SafeModeState& safe_mode() const { return safe_; }
+  /// The live parameters (cfg_.parameters through config::visit_arm_parameters).
+  common::ParameterRegistry& parameters() { return registry_; }
 
   /// The run's end: run_end when there is no supervisor, then flush the per-step topics.
   void finish(const std::atomic<bool>& stop, const ArmNodeStats& stats);
@@ -88,6 +91,8 @@ class ArmCore {
   void apply_schedule_item(const msg::Disturbance& d);
   void handle_event(const msg::Event& e);
   void handle_param(const msg::ParamRequest& r);
+  // cfg_.parameters (after a live set) into the safe mode and the grace window.
+  void apply_parameters();
   void set_safe(bool on, std::string_view why, ArmNodeStats& stats);
   std::uint64_t seq_of(double t) const;
 
@@ -114,7 +119,7 @@ class ArmCore {
   SafeModeState safe_;
   GraceWindow grace_;
   FaultInjector faults_;
-  common::ParameterRegistry registry_;  // damping, safe_mode, deadline_grace: live
+  common::ParameterRegistry registry_;  // cfg_.parameters, live (config::visit_arm_parameters)
   std::uint64_t held_streak_ = 0;  // periods of the current grace-window hold
   Eigen::VectorXd tau_;  // the torque being applied
   msg::JointState state_msg_;

@@ -7,14 +7,6 @@
 
 namespace adaptarm::nodes {
 
-SafeMode safe_mode_from_string(std::string_view name) {
-  if (name == "hold") return SafeMode::Hold;
-  if (name == "damping") return SafeMode::Damping;
-  throw std::invalid_argument("safe mode: expected 'hold' or 'damping', got '" + std::string(name) + "'");
-}
-
-std::string_view to_string(SafeMode mode) { return mode == SafeMode::Hold ? "hold" : "damping"; }
-
 bool SafeModeState::engage(bool on) {
   if (on == active_) return false;
   active_ = on;

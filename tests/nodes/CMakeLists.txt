@@ -4,7 +4,7 @@ target_compile_definitions(test_nodes PRIVATE ADAPTARM_CONFIG_DIR="${ADAPTARM_CO
 gtest_discover_tests(test_nodes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 add_executable(test_arm arm_test.cpp)
-target_link_libraries(test_arm PRIVATE adaptarm::nodes GTest::gtest_main adaptarm_warnings)
+target_link_libraries(test_arm PRIVATE adaptarm::nodes $<BUILD_INTERFACE:adaptarm::common> GTest::gtest_main adaptarm_warnings)
 target_include_directories(test_arm PRIVATE ${PROJECT_SOURCE_DIR}/nodes/src)  # ArmCore, white-box
 target_compile_definitions(test_arm PRIVATE ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
 gtest_discover_tests(test_arm DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

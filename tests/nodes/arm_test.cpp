@@ -3,14 +3,20 @@
 // in-memory transport in lockstep.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <future>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <thread>
 
+#include "adaptarm/config/config_error.hpp"
 #include "adaptarm/config/run_config.hpp"
+#include "adaptarm/detail/validation.hpp"
 #include "adaptarm/nodes/arm_driver_template.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
@@ -218,7 +224,7 @@ RealtimeRun run_realtime_periods(int domain, double grace_s, int back_after) {
   auto events = p->create_subscriber<msg::Event>(all);
   ArmNodeConfig config;
   config.stack = stack;
-  config.deadline_grace_s = grace_s;
+  config.parameters.deadline_grace = grace_s;
   auto fake = std::make_unique<FakeArm>(2, kPeriod, 50.0);
   const FakeArm& arm = *fake;
   ArmCore core(config, std::move(fake), *p);
@@ -336,6 +342,110 @@ TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
     EXPECT_EQ(arm.periods()[k].tau, expected) << "period " << k;
   }
   EXPECT_TRUE(truth_sub->take_all().empty()) << "an arm without ground truth sends no plant_truth";
+}
+
+// The arm node's table (config::visit_arm_parameters) walked through its surfaces: every entry
+// is a run-file key landing in RunConfig::plant, refused there, by the node's validation and by
+// its live registry for the same bad value (naming it), live with its units, and applied to the
+// safe mode or the grace window when set. The table's order is the registry's.
+TEST(ParameterTable, EveryPlantParameterLoadsIsRefusedIsLiveAndHasItsUnits) {
+  const std::string cfg = ADAPTARM_CONFIG_DIR;
+  const auto run_file = std::filesystem::temp_directory_path() / ("adaptarm_plant_table_" + std::to_string(::getpid()) + ".yaml");
+  // The run file with one more top-level line; what load_run_config made of it, or its refusal.
+  auto load = [&](const std::string& line, config::ArmParameters& out) -> std::string {
+    std::ofstream(run_file) << "robot: " << cfg << "/robots/two_link_paper.yaml\n"
+                            << "controller: " << cfg << "/controllers/pd_robust.yaml\n"
+                            << "scenario: " << cfg << "/scenarios/paper_nominal.yaml\n"
+                            << line << "\n";
+    try {
+      out = config::load_run_config(run_file.string()).plant;
+    } catch (const config::ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  transport::TransportConfig t;
+  t.vendor = transport::Vendor::kInMemory;
+  t.domain_id = 231;
+  auto p = transport::make_participant(t);
+  auto core_with = [&](const config::ArmParameters& parameters) {
+    ArmNodeConfig config;
+    config.parameters = parameters;
+    return std::make_unique<ArmCore>(config, std::make_unique<FakeArm>(2, kPeriod, 50.0), *p);
+  };
+  // What the node applies, as the registry's list of values (safe_mode: 1 = damping).
+  auto applied = [](ArmCore& core, const std::string& name) -> double {
+    if (name == "damping") return core.safe_mode().damping();
+    if (name == "safe_mode") return core.safe_mode().behaviour() == SafeMode::Damping ? 1.0 : 0.0;
+    return core.grace().grace_s();
+  };
+
+  std::vector<std::string> walked;
+  const config::ArmParameters defaults;
+  config::visit_arm_parameters([&](const common::ParameterSpec& spec, auto member) {
+    walked.push_back(spec.name);
+    SCOPED_TRACE(spec.name);
+    constexpr bool is_mode = std::is_same_v<decltype(member), SafeMode config::ArmParameters::*>;
+    // A good value other than the default, and a bad one, as YAML text and on the wire.
+    std::string good_text = "0.25", bad_text = "-1";
+    double good = 0.25, bad = -1.0;
+    if constexpr (is_mode) {
+      good_text = "damping", bad_text = "brake", good = 1.0, bad = 0.5;
+    } else if (spec.constraint == common::Constraint::Positive) {
+      bad_text = "0", bad = 0.0;
+    }
+
+    // Run file: the key lands in the member; the bad value is refused naming the key and value.
+    config::ArmParameters loaded;
+    ASSERT_EQ(load(spec.name + ": " + good_text, loaded), "");
+    config::ArmParameters expected = defaults;
+    if constexpr (is_mode) {
+      expected.*member = SafeMode::Damping;
+    } else {
+      expected.*member = good;
+    }
+    EXPECT_EQ(loaded.*member, expected.*member);
+    const std::string refused_yaml = load(spec.name + ": " + bad_text, loaded);
+    EXPECT_NE(refused_yaml.find(spec.name), std::string::npos) << refused_yaml;
+    EXPECT_NE(refused_yaml.find("'" + bad_text + "'"), std::string::npos) << refused_yaml;
+
+    // Validation: the node refuses the bad value in its config, naming field and value.
+    if constexpr (!is_mode) {
+      config::ArmParameters invalid = defaults;
+      invalid.*member = bad;
+      try {
+        core_with(invalid);
+        ADD_FAILURE() << "the node must refuse " << bad;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), spec.name + " = " + adaptarm::detail::format_value(bad) + ": " +
+                                             common::violation(spec.constraint, bad));
+      }
+    }
+
+    // Live: declared as the table says, set and applied, refused with the units, nothing changed.
+    auto core = core_with(defaults);
+    common::ParameterRegistry& live = core->parameters();
+    const common::ParameterSpec* declared = live.spec(spec.name);
+    ASSERT_NE(declared, nullptr);
+    EXPECT_EQ(declared->constraint, spec.constraint);
+    EXPECT_EQ(declared->units, spec.units);
+    EXPECT_EQ(declared->units.empty(), is_mode) << "every number has a unit, the flag none";
+    ASSERT_TRUE(live.set(spec.name, {good}));
+    EXPECT_EQ(applied(*core, spec.name), good);
+    const common::ParameterResult refused = live.set(spec.name, {bad});
+    EXPECT_EQ(refused.reason, spec.name + " = [" + adaptarm::detail::format_value(bad) + "]: " +
+                                  common::violation(spec.constraint, bad) + (spec.units.empty() ? "" : " (" + spec.units + ")"));
+    EXPECT_EQ(applied(*core, spec.name), good) << "a refusal changes nothing";
+
+    // The default satisfies the constraint, and is what an unconfigured node runs with.
+    if constexpr (!is_mode) EXPECT_TRUE(common::satisfies(spec.constraint, defaults.*member));
+    EXPECT_EQ(applied(*core_with(defaults), spec.name), is_mode ? 0.0 : static_cast<double>(defaults.*member));
+  });
+  std::filesystem::remove(run_file);
+  EXPECT_EQ(walked, (std::vector<std::string>{"damping", "safe_mode", "deadline_grace"}));
+  std::vector<std::string> listed;
+  for (const common::ParameterSpec& spec : core_with(defaults)->parameters().specs()) listed.push_back(spec.name);
+  EXPECT_EQ(listed, walked) << "the registry lists the table, in its order";
 }
 
 }  // namespace

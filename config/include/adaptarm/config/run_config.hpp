@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/config/arm_parameters.hpp"
 #include "adaptarm/config/controller_config.hpp"
 #include "adaptarm/config/plant_substep.hpp"
 #include "adaptarm/config/robot_config.hpp"
@@ -26,9 +27,9 @@ struct RunConfig {
   double plant_substep = 1e-4;   ///< s; RK4 step inside a control period
   /// Where plant_substep comes from: the run file's `plant_substep`, else derived from the arm.
   PlantSubstep plant_substep_origin;
-  /// s; realtime: the last command is held this long after a missed deadline before safe mode
-  /// (SPEC §11; 0 = safe mode at once).
-  double deadline_grace = 0.01;
+  /// The plant process's safe mode and deadline grace: the run file's top-level keys of the arm
+  /// node's table (damping, safe_mode, deadline_grace), else its defaults.
+  ArmParameters plant;
 };
 
 /// Files that replace a run file's own (empty = keep the run's), e.g. `sim --controller`.

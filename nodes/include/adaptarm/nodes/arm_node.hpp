@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "adaptarm/config/arm_parameters.hpp"
 #include "adaptarm/config/scenario_config.hpp"
 #include "adaptarm/nodes/arm_interface.hpp"
 #include "adaptarm/nodes/arm_safety.hpp"
@@ -33,11 +34,9 @@ struct ArmNodeConfig {
   /// its readers before starting.
   bool ros2_joint_states = false;
   int wait_for_ros2_readers = 0;
-  SafeMode safe_mode = SafeMode::Hold;
-  double damping = 10.0;  ///< N·m·s/rad, SafeMode::Damping
-  /// Realtime: after a missed command deadline, hold the last command this long before safe mode
-  /// [s] (0: safe mode at once). Lockstep brakes at once: its miss is already lockstep_deadline_s.
-  double deadline_grace_s = 0.01;
+  /// Safe mode (damping, safe_mode) and the realtime deadline_grace: the arm node's table,
+  /// validated at construction and live (`adaptarm param`).
+  config::ArmParameters parameters;
   /// Realtime: sleep until spin_s before each period's start, then busy-wait to it. A timer
   /// wake-up on a stock kernel (or a VM) comes tens of µs to ms late; spinning does not.
   double spin_s = 0;

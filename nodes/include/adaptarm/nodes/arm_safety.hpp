@@ -4,23 +4,17 @@
 // command a little before braking) and fault injection (scheduled drop/delay/freeze windows).
 #include <Eigen/Core>
 #include <cstdint>
-#include <string_view>
 #include <vector>
 
+#include "adaptarm/config/arm_parameters.hpp"
 #include "adaptarm/nodes/arm_interface.hpp"
 #include "adaptarm/stack/schedule_codec.hpp"
 
 namespace adaptarm::nodes {
 
+using config::SafeMode;
 using stack::FaultKind;
 using stack::ScheduledFault;
-
-enum class SafeMode {
-  Hold,     ///< brakes: q held, q̇ = 0 (what an arm's holding brakes do)
-  Damping,  ///< τ = −D q̇: the arm comes to rest but sinks under gravity
-};
-SafeMode safe_mode_from_string(std::string_view name);
-std::string_view to_string(SafeMode mode);
 
 /// Safe mode on or off, and one period of it on an arm.
 class SafeModeState {
