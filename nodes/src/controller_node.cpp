@@ -87,6 +87,7 @@ struct ControllerNode::Impl {
     // The middleware thread only deposits the state; run()'s loop thread answers it (SPEC §11).
     state_sub = transport::make_queued_subscriber<msg::JointState>(p, loop_reader_qos(kJointState, st), kStateQueue,
                                                                   std::move(state_callbacks));
+    if (st.mode == transport::ClockMode::kLockstep) state_sub->set_spin_limit(kLockstepPollLimit);
     event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
     q.setZero(runner.dof());
     qd.setZero(runner.dof());

@@ -1,6 +1,7 @@
 // The loop threads' queue (sample_queue.hpp) and the reader built on it: order, refusal when
-// full, buffers reused, a wait that returns on a commit and on its timeout, and a producer thread
-// racing a consumer thread loses and reorders nothing.
+// full, buffers reused, a wait that returns on a commit and on its timeout, a producer thread
+// racing a consumer thread loses and reorders nothing (sleeping or polling), and when polling
+// stops and resumes.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -104,6 +105,65 @@ TEST(SampleQueue, AProducerThreadAndAConsumerThreadLoseNothing) {
   }
   producer.join();
   EXPECT_EQ(expected, kCount);
+}
+
+TEST(SampleQueue, APollingConsumerLosesNothingEither) {
+  // The producer skips the futex wake while the consumer polls: every sample must still be seen.
+  constexpr std::uint64_t kCount = 200000;
+  SampleQueue<std::uint64_t> queue(8);
+  queue.set_spin_limit(1s);
+  std::thread producer([&] {
+    for (std::uint64_t i = 0; i < kCount;) {
+      if (queue.push(i)) ++i;
+    }
+  });
+  std::uint64_t expected = 0;
+  while (expected < kCount) {
+    if (!queue.wait_for(10s)) break;
+    while (const std::uint64_t* v = queue.front()) {
+      ASSERT_EQ(*v, expected);
+      ++expected;
+      queue.pop();
+    }
+  }
+  producer.join();
+  EXPECT_EQ(expected, kCount);
+  EXPECT_TRUE(queue.spinning());  // every sample came well within the second
+}
+
+TEST(SampleQueue, WakeEndsAPoll) {
+  SampleQueue<int> queue(4);
+  queue.set_spin_limit(60s);
+  std::thread waker([&] {
+    std::this_thread::sleep_for(10ms);
+    queue.wake();
+  });
+  EXPECT_FALSE(queue.wait_for(120s));  // neither the poll's limit nor the bound
+  waker.join();
+}
+
+TEST(SpinAdaptation, StopsAfterLateSamplesAndResumesAfterPromptOnes) {
+  SpinAdaptation spin;
+  EXPECT_TRUE(spin.polling());  // a new loop polls until its samples say otherwise
+  for (int i = 0; i < 20; ++i) spin.on_arrival(true);
+  for (int late = 1; late <= 5; ++late) {
+    EXPECT_TRUE(spin.polling()) << "stopped after " << late - 1 << " late samples";
+    spin.on_arrival(false);
+  }
+  EXPECT_FALSE(spin.polling());
+  for (int i = 0; i < 20; ++i) spin.on_arrival(false);
+  for (int prompt = 1; prompt <= 8; ++prompt) {
+    EXPECT_FALSE(spin.polling()) << "resumed after " << prompt - 1 << " prompt samples";
+    spin.on_arrival(true);
+  }
+  EXPECT_TRUE(spin.polling());
+  // One late sample in three keeps it polling; one in two does not.
+  for (int i = 0; i < 30; ++i) spin.on_arrival(i % 3 != 0);
+  EXPECT_TRUE(spin.polling());
+  for (int i = 0; i < 30; ++i) spin.on_arrival(i % 2 != 0);
+  EXPECT_FALSE(spin.polling());
+  spin.reset();
+  EXPECT_TRUE(spin.polling());
 }
 
 TEST(QueuedSubscriber, DepositsDecodedSamplesForTheLoopThread) {

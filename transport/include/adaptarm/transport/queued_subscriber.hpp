@@ -49,6 +49,9 @@ class QueuedSubscriber {
   bool wait_for_data(std::chrono::nanoseconds timeout) { return queue_.wait_for(timeout); }
   /// Ends the loop thread's wait_for_data() now (any thread).
   void wake() { queue_.wake(); }
+  /// wait_for_data() polls up to `limit` before it sleeps, while samples come within it
+  /// (SampleQueue::set_spin_limit). Loop thread only.
+  void set_spin_limit(std::chrono::nanoseconds limit) { queue_.set_spin_limit(limit); }
 
   int matched_count() const { return raw_->matched_count(); }
   bool wait_for_matched(int count, std::chrono::milliseconds timeout) const {

@@ -8,11 +8,20 @@
 //
 // A full queue refuses the new sample (counted): the loop is behind, and the samples it has not
 // read yet are the ones it must see first.
+//
+// Optionally the consumer polls before it sleeps (set_spin_limit): a sleep costs a futex wait and
+// a futex wake (two system calls, one thread wake-up) per sample, which a lockstep round trip pays
+// on both sides. The poll is bounded, yields the CPU between looks (on two cores the thread that
+// deposits the sample may need this one), and adapts: it runs only while recent samples arrived
+// within the limit, so a loop whose samples come seldom or late (realtime periods, a loaded
+// machine, a slower vendor) goes back to sleeping within a few samples.
 
 #include <linux/futex.h>
+#include <sched.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -39,6 +48,23 @@ void reserve_to_bounds(M& msg) {
     }
   });
 }
+
+/// Whether a consumer polls before it sleeps, from where its recent samples arrived: +1 for a
+/// sample within the poll's limit (a poll got it, or would have), -2 for a later one, so polling
+/// goes on while about two thirds of them come within it. Bounded, so a change of pace is
+/// followed within a few samples: from the top, 5 late ones in a row stop polling; from the
+/// bottom, 8 in a row within the limit resume it.
+class SpinAdaptation {
+ public:
+  bool polling() const { return score_ >= 0; }
+  void on_arrival(bool within_limit) { score_ = std::clamp(score_ + (within_limit ? 1 : -2), kMin, kMax); }
+  void reset() { score_ = 0; }
+
+ private:
+  static constexpr int kMin = -8;
+  static constexpr int kMax = 8;
+  int score_ = 0;
+};
 
 template <class T>
 class SampleQueue {
@@ -93,7 +119,15 @@ class SampleQueue {
 
   /// Blocks until a sample is queued, `timeout` passes or wake() is called; true if one is queued.
   bool wait_for(std::chrono::nanoseconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
+    const auto started = std::chrono::steady_clock::now();
+    const auto until = started + timeout;
+    if (spinning()) {
+      const auto spin_until = std::min(until, started + spin_limit_);
+      while (empty() && !woken_.load(std::memory_order_relaxed)) {
+        if (std::chrono::steady_clock::now() >= spin_until) break;
+        sched_yield();
+      }
+    }
     for (;;) {
       waiting_.store(true, std::memory_order_seq_cst);
       const std::uint32_t seen = signal_.load(std::memory_order_seq_cst);
@@ -106,8 +140,21 @@ class SampleQueue {
       futex_wait(seen, &relative);
     }
     waiting_.store(false, std::memory_order_relaxed);
-    return !empty();
+    const bool arrived = !empty();
+    if (arrived && spin_limit_ > std::chrono::nanoseconds::zero()) {
+      spin_.on_arrival(std::chrono::steady_clock::now() - started <= spin_limit_);
+    }
+    return arrived;
   }
+
+  /// Before sleeping, wait_for() polls for up to `limit` while samples keep arriving within it
+  /// (zero, the default: it sleeps at once). Consumer thread.
+  void set_spin_limit(std::chrono::nanoseconds limit) {
+    spin_limit_ = limit;
+    spin_.reset();
+  }
+  /// Whether the next wait_for() polls first (the adaptation's state; for tests).
+  bool spinning() const { return spin_limit_ > std::chrono::nanoseconds::zero() && spin_.polling(); }
   /// Ends a wait_for() now (another thread: stop, or a hand-over of work); a later wait_for()
   /// returns at once if no wait was under way.
   void wake() {
@@ -134,6 +181,9 @@ class SampleQueue {
   std::atomic<bool> waiting_{false};
   std::atomic<bool> woken_{false};
   std::atomic<std::uint64_t> refused_{0};
+  // Consumer's: the poll's bound and whether recent samples came within it.
+  std::chrono::nanoseconds spin_limit_{0};
+  SpinAdaptation spin_;
 };
 
 }  // namespace adaptarm::transport
