@@ -213,9 +213,11 @@ TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestart
   for (const auto& e : after) EXPECT_NE(e.kind, msg::EventKind::kSafeModeEnter) << "a second entry while the controller was gone";
   std::uint64_t resumed_at = 0;
   std::vector<double> errors[2];  // |q_d − q| over the second second after the restart
+  std::size_t braked = 0;          // ... of which states with q̇ = 0 (held by the brakes)
   ASSERT_TRUE(wait_for(*states, [&](const msg::JointState& s) {
     if (!resumed_at) resumed_at = s.seq;
     if (s.seq >= resumed_at + 1000) {
+      if (s.qd == std::vector<double>{0.0, 0.0}) ++braked;
       const double t = static_cast<double>(s.seq) * kPeriod;
       for (int i = 0; i < 2; ++i) errors[i].push_back(std::abs(0.5 * std::sin(t) - s.q[static_cast<std::size_t>(i)]));
     }
@@ -227,7 +229,10 @@ TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestart
   for (int i = 0; i < 2; ++i) {
     ASSERT_FALSE(errors[i].empty());
     std::nth_element(errors[i].begin(), errors[i].begin() + errors[i].size() / 2, errors[i].end());
-    EXPECT_LT(errors[i][errors[i].size() / 2], 0.05) << "joint " << i;
+    EXPECT_LT(errors[i][errors[i].size() / 2], 0.05)
+        << "joint " << i << ", from seq " << resumed_at + 1000 << ": " << errors[i].size() << " states, " << braked
+        << " braked\n"
+        << probe.log("plant.log") << probe.log("controller2.log");
   }
   plant->signal(SIGTERM);
   controller->signal(SIGTERM);
