@@ -11,9 +11,11 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "adaptarm/config/run_config.hpp"
 #include "adaptarm/nodes/arm_node.hpp"
@@ -356,6 +358,35 @@ TEST(NodeLoop, ACommandLostOnTheWayIsResentByTheControllerWhenThePlantStaysQuiet
   EXPECT_EQ(loop.join(), 0);
   EXPECT_EQ(node.stats().commands, 100u);  // one law step per state: the repeat is the cached answer
   EXPECT_GE(node.stats().resent_on_silence, *lost);
+}
+
+// A node's events are written by the EventPublisher's own thread, never by the loop thread
+// that publishes them (a reliable keep-all writer blocks while a reader stops acknowledging), in
+// the order published, each with its sequence number; flush() returns once they are written.
+TEST(NodeLoop, EventsAreWrittenByTheirOwnThreadInOrder) {
+  auto node_p = memory(45), test_p = memory(45);
+  const StackSettings stack;
+  std::mutex mutex;
+  std::vector<std::uint64_t> seqs;
+  std::vector<std::thread::id> writers;
+  transport::SubscriberCallbacks<msg::Event> callbacks;
+  callbacks.on_data = [&](const msg::Event& e) {  // the in-memory transport delivers on the writing thread
+    std::lock_guard<std::mutex> lock(mutex);
+    seqs.push_back(e.seq);
+    writers.push_back(std::this_thread::get_id());
+  };
+  auto sub = test_p->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack), std::move(callbacks));
+  {
+    EventPublisher events(*node_p, "plant", stack);
+    ASSERT_TRUE(events.wait_for_matched(1, 5s));
+    for (int i = 0; i < 20; ++i) events.publish(msg::EventKind::kInfo, static_cast<std::uint64_t>(i), "event");
+    EXPECT_TRUE(events.flush(10s));
+    std::lock_guard<std::mutex> lock(mutex);
+    ASSERT_EQ(seqs.size(), 20u);  // flushed: all written before flush() returned
+    EXPECT_EQ(events.dropped_count(), 0u);
+  }
+  for (std::size_t i = 0; i < seqs.size(); ++i) EXPECT_EQ(seqs[i], i + 1);
+  for (const std::thread::id& writer : writers) EXPECT_NE(writer, std::this_thread::get_id());
 }
 
 }  // namespace

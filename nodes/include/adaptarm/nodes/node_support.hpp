@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "adaptarm/common/parameters.hpp"
@@ -16,6 +17,7 @@
 #include "adaptarm/stack/stack_qos.hpp"
 #include "adaptarm/stack/stamps.hpp"
 #include "adaptarm/transport/participant.hpp"
+#include "adaptarm/transport/sample_queue.hpp"
 
 namespace adaptarm::nodes {
 
@@ -72,21 +74,40 @@ bool flush_writers(const std::atomic<bool>& stop, Writers*... writers) {
   }
 }
 
-/// Publishes events with a per-source sequence number.
+/// Publishes events with a per-source sequence number, from a writer thread of its own: the
+/// event topic is reliable keep-all, and such a writer blocks (up to the reliability's
+/// max_blocking_time, 100 ms) once a matched reader stops acknowledging — a killed controller
+/// until its lease expires, ~10 s. On the loop thread that stalled a realtime plant at ~10
+/// periods/s: each stall missed the command deadline, which published another event.
+/// publish() only copies the event into a preallocated queue slot (SPEC §11); a full queue drops
+/// it, counted and logged.
 class EventPublisher {
  public:
   EventPublisher(transport::Participant& participant, std::string source, const StackSettings& stack);
+  ~EventPublisher();  // writes what is queued first
+  EventPublisher(const EventPublisher&) = delete;
+  EventPublisher& operator=(const EventPublisher&) = delete;
+  /// One thread at a time (the node's loop thread).
   void publish(msg::EventKind kind, std::uint64_t stamp_ns, const std::string& detail, int joint = -1,
                double value = 0, double limit = 0);
   int matched_count() const { return pub_->matched_count(); }
   bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return pub_->wait_for_matched(n, timeout); }
-  /// Before exiting after a last event (run_end): until every reader acknowledged it.
-  bool flush(std::chrono::milliseconds timeout) { return pub_->wait_for_acknowledgments(timeout); }
+  /// Before exiting after a last event (run_end): until it is written and every reader
+  /// acknowledged it.
+  bool flush(std::chrono::milliseconds timeout);
+  /// Events dropped because the writer thread was that far behind.
+  std::uint64_t dropped_count() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
+  void write_queued();  // the writer thread
+
   std::string source_;
   std::uint64_t seq_ = 0;
   std::unique_ptr<transport::Publisher<msg::Event>> pub_;
+  transport::SampleQueue<msg::Event> queue_;
+  std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<bool> stop_{false};
+  std::thread writer_;  // last: started once the rest exists
 };
 
 /// Remembers recently handled param_request ids: a client that re-sends a request it got no
