@@ -86,25 +86,35 @@ TEST(SampleQueue, WaitReturnsOnACommitAndOnItsTimeout) {
   waker.join();
 }
 
-TEST(SampleQueue, AProducerThreadAndAConsumerThreadLoseNothing) {
-  constexpr std::uint64_t kCount = 200000;
-  SampleQueue<std::uint64_t> queue(8);
+// A producer thread pushes 0, 1, …, count − 1 (a full queue: it tries again, it may not drop);
+// this thread takes what comes until it has `count` or the queue stays empty for 10 s.
+struct Passed {
+  std::uint64_t taken = 0, out_of_order = 0;  // out of order: not the value its position expects
+};
+Passed pass_through(SampleQueue<std::uint64_t>& queue, std::uint64_t count) {
   std::thread producer([&] {
-    for (std::uint64_t i = 0; i < kCount;) {
-      if (queue.push(i)) ++i;  // a full queue: try again (the test's producer may not drop)
+    for (std::uint64_t i = 0; i < count;) {
+      if (queue.push(i)) ++i;
     }
   });
-  std::uint64_t expected = 0;
-  while (expected < kCount) {
-    if (!queue.wait_for(10s)) break;
+  Passed passed;
+  while (passed.taken < count && queue.wait_for(10s)) {
     while (const std::uint64_t* v = queue.front()) {
-      ASSERT_EQ(*v, expected);
-      ++expected;
+      passed.out_of_order += *v != passed.taken ? 1 : 0;
+      ++passed.taken;
       queue.pop();
     }
   }
   producer.join();
-  EXPECT_EQ(expected, kCount);
+  return passed;
+}
+
+TEST(SampleQueue, AProducerThreadAndAConsumerThreadLoseNothing) {
+  constexpr std::uint64_t kCount = 200000;
+  SampleQueue<std::uint64_t> queue(8);
+  const Passed passed = pass_through(queue, kCount);
+  EXPECT_EQ(passed.taken, kCount);
+  EXPECT_EQ(passed.out_of_order, 0u);
 }
 
 TEST(SampleQueue, APollingConsumerLosesNothingEither) {
@@ -112,22 +122,9 @@ TEST(SampleQueue, APollingConsumerLosesNothingEither) {
   constexpr std::uint64_t kCount = 200000;
   SampleQueue<std::uint64_t> queue(8);
   queue.set_spin_limit(1s);
-  std::thread producer([&] {
-    for (std::uint64_t i = 0; i < kCount;) {
-      if (queue.push(i)) ++i;
-    }
-  });
-  std::uint64_t expected = 0;
-  while (expected < kCount) {
-    if (!queue.wait_for(10s)) break;
-    while (const std::uint64_t* v = queue.front()) {
-      ASSERT_EQ(*v, expected);
-      ++expected;
-      queue.pop();
-    }
-  }
-  producer.join();
-  EXPECT_EQ(expected, kCount);
+  const Passed passed = pass_through(queue, kCount);
+  EXPECT_EQ(passed.taken, kCount);
+  EXPECT_EQ(passed.out_of_order, 0u);
   EXPECT_TRUE(queue.spinning());  // every sample came well within the second
 }
 
