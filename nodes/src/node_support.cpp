@@ -47,7 +47,9 @@ void EventPublisher::write_queued() {
   std::uint64_t reported_drops = 0;
   std::optional<std::chrono::steady_clock::time_point> give_up;  // set at stop
   for (;;) {
-    queue_.wait_for(std::chrono::milliseconds(100));
+    // Woken by each commit and by the destructor's wake(): no periodic wake-up (with
+    // --rt-priority this thread is SCHED_FIFO beside the middleware's).
+    queue_.wait_for(std::chrono::hours(1));
     if (stop_.load() && !give_up) give_up = std::chrono::steady_clock::now() + kStopFlush;
     while (msg::Event* e = queue_.front()) {
       // A node that stops writes what it queued, unless a blocked writer would hold it for long.
