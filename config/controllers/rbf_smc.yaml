@@ -3,5 +3,5 @@
 type: rbf_smc
 # Frame gains (Λ, K, K_s) are derived from the arm the file runs on (docs/control-law.md,
 # "Gains that follow the arm"); the same rule for every method (SPEC §2.3).
-frame: { boundary_layer: tanh, phi: 0.05 }
+frame: { boundary_layer: tanh, phi: 0.05, start_blend: 1.0 }
 rbf_smc: {}

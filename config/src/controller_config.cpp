@@ -47,6 +47,7 @@ void read_frame(MapReader r, controller::FrameConfig& f, size_t n) {
   if (bl == "saturation") f.boundary_layer = controller::BoundaryLayer::Saturation;
   if (bl == "tanh") f.boundary_layer = controller::BoundaryLayer::Tanh;
   f.dead_zone = r.boolean_or("dead_zone", f.dead_zone);
+  f.start_blend = r.number_or("start_blend", f.start_blend, detail::Bound::NonNegative);
   r.finish();
 }
 

@@ -32,6 +32,7 @@ FrameGains make_frame_gains(const FrameConfig& config, int dof) {
   gains.boundary_layer = config.boundary_layer;
   gains.phi = config.phi;
   gains.dead_zone = config.dead_zone;
+  gains.start_blend = config.start_blend;
   gains.effort_limit = config.effort_limit.empty()
                            ? Eigen::VectorXd::Constant(dof, std::numeric_limits<double>::infinity())
                            : broadcast(config.effort_limit, dof, "frame.effort_limit");

@@ -30,18 +30,28 @@ std::unique_ptr<Estimator> checked(std::unique_ptr<Estimator> estimator, int dof
 }
 }  // namespace
 
-Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator)
+Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator,
+                       std::shared_ptr<const plant::ArmModel> nominal_model)
     : frame_(dof, make_frame_gains(frame, dof)), estimator_(checked(std::move(estimator), dof)),
-      signals_(dof), f_hat_(Eigen::VectorXd::Zero(dof)), robust_(Eigen::VectorXd::Zero(dof)),
+      signals_(dof), start_blend_(dof), nominal_gravity_(Eigen::VectorXd::Zero(dof)),
+      f_hat_(Eigen::VectorXd::Zero(dof)), robust_(Eigen::VectorXd::Zero(dof)),
       tau_(Eigen::VectorXd::Zero(dof)), mass_(Eigen::MatrixXd::Identity(dof, dof)),
       mass_times_s_(Eigen::VectorXd::Zero(dof)),
       parameters_("controller " + std::string(estimator_->type()), dof) {
+  if (frame.start_blend > 0) {  // the start from the measured state seeds G(q(0))
+    if (!nominal_model) detail::fail("frame.start_blend", frame.start_blend, "> 0 needs the arm's nominal model (it seeds G(q(0)))");
+    if (nominal_model->dof() != dof)
+      detail::fail("nominal_model.dof", nominal_model->dof(), "must equal dof " + std::to_string(dof));
+    nominal_data_.emplace(nominal_model->make_data());
+    nominal_model_ = std::move(nominal_model);
+  }
   declare_parameters();
   reset();
 }
 
 void Controller::reset() {
   estimator_->reset();
+  start_blend_.reset();
   const int n = dof();
   telemetry_ = Telemetry{};
   telemetry_.e = telemetry_.s = telemetry_.f_hat = telemetry_.robust = telemetry_.tau =
@@ -84,8 +94,14 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   signals_.q_d = ref.q;
   signals_.qd_d = ref.qd;
   signals_.qdd_d = ref.qdd;
+  start_blend_.apply(t, frame_.gains().start_blend, signals_);
   frame_.compute_errors(signals_);
   estimator_->estimate(signals_, f_hat_);
+  if (telemetry_.steps == 0 && nominal_model_) {  // frame.start_blend: Ŵ(0) holds G(q(0))
+    nominal_model_->gravity(*nominal_data_, q, nominal_gravity_);
+    estimator_->seed_gravity(nominal_gravity_);
+    estimator_->estimate(signals_, f_hat_);
+  }
   if (!f_hat_.allFinite()) return telemetry_.status = StepStatus::NonFiniteEstimate;
   frame_.compute_torque(signals_, f_hat_, robust_, tau_);
   tau = tau_;
@@ -164,7 +180,8 @@ std::unique_ptr<Estimator> make_estimator(const ControllerConfig& config, int do
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config, int dof,
                                             std::shared_ptr<const plant::ArmModel> model,
                                             const plant::FrictionModel* friction) {
-  return std::make_unique<Controller>(dof, config.frame, make_estimator(config, dof, std::move(model), friction));
+  std::unique_ptr<Estimator> estimator = make_estimator(config, dof, model, friction);
+  return std::make_unique<Controller>(dof, config.frame, std::move(estimator), std::move(model));
 }
 
 }  // namespace adaptarm::controller

@@ -23,6 +23,17 @@ void Estimator::refresh_norms(WeightSet& set) {
   set.steps_since_refresh = 0;
 }
 
+void Estimator::seed_columns(int index, const Eigen::Ref<const Eigen::MatrixXd>& basis, const Eigen::VectorXd& target) {
+  WeightSet& set = weight_sets_[index];
+  for (Eigen::Index i = 0; i < set.weights.cols(); ++i) {
+    const auto h = basis.col(basis.cols() == 1 ? 0 : i);
+    const double h2 = h.squaredNorm();
+    if (!(h2 > 0)) continue;  // the input is outside every unit: nothing to move
+    set.weights.col(i) += h * ((target[i] - set.weights.col(i).dot(h)) / h2);
+  }
+  refresh_norms(set);
+}
+
 const WeightSet& Estimator::weight_set(int index) const {
   if (index < 0 || index >= weight_set_count()) detail::fail("weight_set.index", index, "out of range");
   return weight_sets_[index];

@@ -454,6 +454,11 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   }
 }
 
+void RbfStructured::seed_gravity(const Eigen::VectorXd& gravity) {
+  seed_columns(kGravity, basis_[kGravity], gravity);  // Ĝ's columns share one basis h_G(q̄)
+  elements_fresh_ = false;
+}
+
 void RbfStructured::compute_elements() {
   for (int p = 0; p < 4; ++p) {
     const Eigen::MatrixXd& w = weight_sets_[p].weights;

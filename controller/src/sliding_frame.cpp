@@ -15,8 +15,36 @@ FrameSignals::FrameSignals(int dof)
       qd_r(Eigen::VectorXd::Zero(dof)), qdd_r(Eigen::VectorXd::Zero(dof)),
       s_adapt(Eigen::VectorXd::Zero(dof)) {}
 
+StartBlend::StartBlend(int dof) : dq_(Eigen::VectorXd::Zero(dof)), dqd_(Eigen::VectorXd::Zero(dof)) {}
+
+void StartBlend::apply(double t, double duration, FrameSignals& signals) {
+  if (!(duration > 0)) return;
+  if (!captured_) {
+    captured_ = true;
+    start_time_ = t;
+    dq_ = signals.q - signals.q_d;
+    dqd_ = signals.qd - signals.qd_d;
+  }
+  const double tau = (t - start_time_) / duration;
+  if (tau >= 1 || tau < 0) return;
+  const double t2 = tau * tau, t3 = t2 * tau;
+  // h₀, h₁ and their derivatives in τ; d/dt = (1/T_b) d/dτ.
+  const double h0 = 1 - t3 * (10 - 15 * tau + 6 * t2);
+  const double h0_d = -30 * t2 * (1 - tau) * (1 - tau);
+  const double h0_dd = -60 * tau * (1 - tau) * (1 - 2 * tau);
+  const double h1 = tau - t3 * (6 - 8 * tau + 3 * t2);
+  const double h1_d = 1 - t2 * (18 - 32 * tau + 15 * t2);
+  const double h1_dd = -12 * tau * (3 - 8 * tau + 5 * t2);
+  const double inv_t = 1 / duration;
+  signals.q_d += h0 * dq_ + (duration * h1) * dqd_;
+  signals.qd_d += (h0_d * inv_t) * dq_ + h1_d * dqd_;
+  signals.qdd_d += (h0_dd * inv_t * inv_t) * dq_ + (h1_dd * inv_t) * dqd_;
+}
+
 void SlidingFrame::validate(int dof, const FrameGains& gains) {
   if (dof < 1) detail::fail("dof", dof, "must be >= 1");
+  if (!(gains.start_blend >= 0) || !std::isfinite(gains.start_blend))
+    detail::fail("frame.start_blend", gains.start_blend, "must be finite and >= 0");
   visit_frame_parameters<FrameGains>(
       [&](const common::ParameterSpec& spec, auto member) { common::require_valid(spec, "frame.", gains.*member, dof); });
 }

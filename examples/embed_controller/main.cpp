@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   const auto controller = controller::make_controller(
       controller::resolve_for_arm(config::load_controller_config(dir + "/controllers/rbf_smc.yaml", robot.dof),
                                *model, &friction, dt),
-      robot.dof);
+      robot.dof, std::shared_ptr<const plant::ArmModel>(config::make_arm_model(robot)));  // its G(q(0)) holds the start
 
   plant::ArmSimulator arm(std::move(model), friction);
   for (const auto& d : robot.disturbances) arm.disturbances().add(d);  // the paper's T_d

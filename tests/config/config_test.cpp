@@ -84,6 +84,11 @@ TEST(ConfigErrors, UnknownKeyNamesFileKeyAndLine) {
   expect_config_error([&] { load_controller_config(f.path(), 2); }, {f.path() + ":2", "frame.Kx", "unknown key"});
 }
 
+TEST(ConfigErrors, NegativeStartBlendNamesKeyAndValue) {
+  TempFile f("type: rbf_smc\nframe: { start_blend: -0.5 }\n");
+  expect_config_error([&] { load_controller_config(f.path(), 2); }, {f.path(), "frame.start_blend", "'-0.5'"});
+}
+
 TEST(ConfigErrors, NegativeGainNamesKeyAndValue) {
   TempFile f("type: rbf_smc\nframe: { K: -3 }\n");
   expect_config_error([&] { load_controller_config(f.path(), 2); }, {f.path(), "frame.K", "positive", "'-3'"});
@@ -240,6 +245,11 @@ TEST(RunOverrides, PaperRunsApplyThePaperGainsToEveryController) {
     EXPECT_EQ(run.controller.frame.K, (std::vector<double>{20.0})) << c;
     EXPECT_EQ(run.controller.frame.Ks, (std::vector<double>{1.0})) << c;
     EXPECT_FALSE(run.controller.frame.dead_zone) << c;
+    // The paper's case starts 0.1 rad off with zero weights: no start blend (nor gravity seed).
+    EXPECT_EQ(run.controller.frame.start_blend, 0.0) << c;
+    // The shipped file alone starts from the measured state (docs/control-law.md).
+    const controller::ControllerConfig shipped = load_controller_config(kDir + "/controllers/" + c + ".yaml", 2);
+    EXPECT_EQ(shipped.frame.start_blend, 1.0) << c;
   }
   const RunConfig smc = load_run_config(kDir + "/runs/paper_nominal.yaml");
   EXPECT_EQ(smc.controller.rbf_structured.gain_mass, 500.0);

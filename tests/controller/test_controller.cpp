@@ -4,6 +4,7 @@
 
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/controller/estimators.hpp"
+#include "adaptarm/plant/two_link_paper_arm.hpp"
 
 using namespace adaptarm::controller;
 
@@ -190,5 +191,48 @@ TEST(Controller, FreezeStopsAdaptation) {
     } else {
       EXPECT_GT(total_weight_norm(controller->estimator()), 0.0) << "the control case: without freeze it adapts";
     }
+  }
+}
+
+// frame.start_blend > 0: the first step's weights hold the nominal G(q(0)) — Ĝ of the structured
+// networks, f̂ itself of a per-joint network — whatever the start state; again after reset().
+// PD + robust has no weights (f̂ = 0) and computed torque has the model already.
+TEST(StartGravity, TheFirstEstimateHoldsTheNominalGravity) {
+  const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
+  adaptarm::plant::ArmData data = arm->make_data();
+  const SineTrajectory reference(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero(),
+                                 Eigen::Vector2d::Zero());
+  Reference ref;
+  reference.evaluate(0.0, ref);
+  for (const char* type : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet"}) {
+    ControllerConfig config = fixed_gains(type);
+    config.frame.start_blend = 1.0;
+    auto controller = make_controller(config, 2, arm);
+    for (const Eigen::Vector2d q0 : {Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.7, 1.2)}) {
+      Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(2), tau(2), gravity(2);
+      arm->gravity(data, q, gravity);
+      controller->reset();
+      ASSERT_EQ(controller->step(0.0, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+      const auto* structured = dynamic_cast<const RbfStructured*>(&controller->estimator());
+      const Eigen::VectorXd held = structured ? structured->gravity_estimate() : controller->telemetry().f_hat;
+      EXPECT_LT((held - gravity).norm(), 1e-12 * gravity.norm()) << type << " at q = " << q0.transpose();
+    }
+  }
+  ControllerConfig config = fixed_gains("pd_robust");
+  config.frame.start_blend = 1.0;
+  auto floor = make_controller(config, 2, arm);
+  Eigen::VectorXd q = Eigen::Vector2d(0.1, -0.1), qd = Eigen::VectorXd::Zero(2), tau(2);
+  ASSERT_EQ(floor->step(0.0, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+  EXPECT_EQ(floor->telemetry().f_hat.norm(), 0.0);
+}
+
+TEST(StartGravity, WithoutTheArmModelIsRefused) {
+  ControllerConfig config = fixed_gains();
+  config.frame.start_blend = 1.0;
+  try {
+    make_controller(config, 2);
+    ADD_FAILURE() << "accepted frame.start_blend without a model";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("frame.start_blend"), std::string::npos) << error.what();
   }
 }

@@ -76,6 +76,7 @@ TEST(ClosedLoop, UrdfArmGivesTheSameRunAsTheAnalyticArm) {
 TEST(ClosedLoop, ASafetyLimitBreachFailsTheRunAtThatStep) {
   auto run = paper_run("paper_nominal", "pd_robust");
   run.robot.safety.tracking_error = {0.05};  // q(0) = [0.1, -0.1] vs q_d(0) = 0: broken at step 0
+  run.controller.frame.start_blend = 0;      // (the shipped file's reference would start at q(0))
   const RunResult r = run_closed_loop(run);
   ASSERT_TRUE(r.failed());
   EXPECT_EQ(r.steps, 0u);

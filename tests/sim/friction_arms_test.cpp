@@ -41,8 +41,10 @@ std::string case_name(const ::testing::TestParamInfo<FrictionLevels::ParamType>&
 }
 
 // Runs the baselines do not complete, measured on the first random case (rk4 plant) and not
-// hidden: the Kinova Gen3's 0.87 rad/s limit is crossed in the first 0.1 s by every method that
-// starts without a gravity model and learns it slower than RBF-SMC (its start transient); the exact
+// hidden: on the Kinova Gen3 at low friction its 0.87 rad/s joint 3 is crossed by PD + robust at
+// 0.08 s (no estimate: nothing holds gravity), by the wavelet network at 0.15 s and by RBF global
+// and AF at 1.3 and 2.4 s, while they learn (every method starts from the measured state with
+// G(q(0)) in its weights: docs/control-law.md, "Start from the measured state"); the exact
 // model's sgn(q̇) feedforward chatters on the lightest wrists (UR5e 2.6e-4, Gen3 3.7e-4 kg·m²:
 // 2 F_c T/m ≥ 1.3 rad/s per period) up to their velocity limit at uniform friction.
 bool known_failure(const std::string& arm, const std::string& controller, int level) {
@@ -71,13 +73,13 @@ TEST_P(FrictionLevels, ShippedFileTracksTheFirstRandomCase) {
   ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite()) << what;
   double worst = 0;
   for (const auto& j : r.metrics.joints) worst = std::max(worst, j.rms_error_after);
-  // RBF-SMC: 0.015 rad, the worst measured + 25 % (a 25 % regression fails): SPEC §10.1's 0.01 rad
-  // holds on 293 of the campaign's 300 completed draws, the other 7 at 10.2–12.4 mrad, and on these
-  // cases but one (Gen3, uniform friction, RK4: 12.0 mrad; docs/control-law.md, "Held-out
-  // campaign"). The exact model (computed torque): 0.01 rad at low friction
-  // (the ideal; uniform friction makes its sgn(q̇) feedforward chatter, above). The other baselines
-  // have no Coulomb model: bounded only, the robot files' 1 rad tracking limit (their accuracy is
-  // the campaign's table, docs/control-law.md).
+  // RBF-SMC: 0.015 rad, the campaign's worst completed run (11.9 mrad, Gen3 low friction) + 25 %
+  // (a 25 % regression fails): SPEC §10.1's 0.01 rad holds on 312 of its 318 completed runs (the
+  // others at 10.7–11.9 mrad) and on every case here (worst 5.9 mrad: UR5e, uniform, MuJoCo;
+  // docs/control-law.md, "Start from the measured state"). The exact model (computed torque):
+  // 0.01 rad at low friction (the ideal; uniform friction makes its sgn(q̇) feedforward chatter,
+  // above). The other baselines have no Coulomb model: bounded only, the robot files' 1 rad
+  // tracking limit (their accuracy is the campaign's table, docs/control-law.md).
   double bound = 1.0;
   if (name == "rbf_smc") bound = 0.015;
   if (name == "computed_torque" && level == 0) bound = 0.01;

@@ -28,6 +28,11 @@ struct FrameConfig {
   /// the chatter of a discrete loop live) instead of s.
   bool dead_zone = true;
   std::vector<double> effort_limit;    ///< |τ| clamp > 0 [N·m]; empty = the arm's (or none)
+  /// T_b ≥ 0 [s]: start from the measured state. The tracked reference starts at the state of
+  /// the first step and blends into q_d over T_b (StartBlend), and that step's weights are moved
+  /// so that the estimate holds the nominal model's G(q(0)) (Estimator::seed_gravity; needs the
+  /// arm's model). 0 = track q_d from the first step with the initial weights (the paper).
+  double start_blend = 0;
 };
 
 /// RBF-SMC, structured (paper §4.1): networks for M̂(q), Ĉ(q, q̇), Ĝ(q), F̂(q̇).

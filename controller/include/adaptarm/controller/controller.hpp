@@ -52,8 +52,11 @@ struct Telemetry {
 
 class Controller {
  public:
-  /// Throws std::invalid_argument if `estimator` is null, of another dof, or a gain is bad.
-  Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator);
+  /// Throws std::invalid_argument if `estimator` is null, of another dof, or a gain is bad, or
+  /// frame.start_blend > 0 without `nominal_model` (the arm's model whose G(q(0)) the first
+  /// step's weights hold; shared, of dof n).
+  Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator,
+             std::shared_ptr<const plant::ArmModel> nominal_model = nullptr);
   // The parameter registry is bound to this controller.
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
@@ -100,8 +103,13 @@ class Controller {
   std::unique_ptr<Estimator> estimator_;
   std::shared_ptr<const plant::ArmModel> lyapunov_model_;
   std::optional<plant::ArmData> lyapunov_data_;  // set with lyapunov_model_
+  // frame.start_blend > 0: the model whose G(q(0)) the first step seeds, its data, G(q(0)).
+  std::shared_ptr<const plant::ArmModel> nominal_model_;
+  std::optional<plant::ArmData> nominal_data_;
+  Eigen::VectorXd nominal_gravity_;
   bool frozen_ = false;
   FrameSignals signals_;
+  StartBlend start_blend_;
   Eigen::VectorXd f_hat_, robust_, tau_;
   Eigen::MatrixXd mass_;  // workspaces of the Lyapunov diagnostic
   Eigen::VectorXd mass_times_s_;

@@ -70,6 +70,12 @@ class Estimator {
 
   virtual ModelNorms model_norms() const { return {}; }
 
+  /// Moves the weights (the minimum-norm change along the basis of the last estimate()) so that
+  /// the estimate at those signals holds `gravity` (size n, the nominal G(q(0)), frame.start_blend):
+  /// Ĝ of the structured networks, f̂_i itself of a per-joint network. Ŵ(0) is then the network's
+  /// start, not a term added to the law. Default (no weights: PD + robust, computed torque): nothing.
+  virtual void seed_gravity(const Eigen::VectorXd& /*gravity*/) {}
+
   // Adaptive weights, explicit so tests and tools can read, set and compare them.
   int weight_set_count() const { return static_cast<int>(weight_sets_.size()); }
   const WeightSet& weight_set(int index) const;
@@ -110,6 +116,9 @@ class Estimator {
   /// network per joint i.
   void integrate_joint_weights(int index, const Eigen::MatrixXd& basis, const Eigen::VectorXd& s,
                                double leak, double dt);
+  /// seed_gravity of set `index` whose column i is joint i's output with basis[:, i] (or
+  /// basis[:, 0] for every column when basis has one column): Ŵ[:, i] += h (target_i − Ŵ[:, i]ᵀh)/‖h‖².
+  void seed_columns(int index, const Eigen::Ref<const Eigen::MatrixXd>& basis, const Eigen::VectorXd& target);
   /// column_gain of a set from per-joint μ (size n): column c gets μ[c / per_joint].
   void set_row_gains(int index, const Eigen::VectorXd& joint_gain, int columns_per_joint);
   /// Projection of every column onto its ball, with exact column norms.

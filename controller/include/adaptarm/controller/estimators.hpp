@@ -45,6 +45,7 @@ class RbfStructured final : public Estimator {
   void adapt(const FrameSignals& signals, double dt) override;
   void reset() override;
   ModelNorms model_norms() const override;
+  void seed_gravity(const Eigen::VectorXd& gravity) override;
 
   const GaussianLayer& layer(Part part) const { return layers_[part]; }
   /// Writable: the layers may then differ from the ones they shared an evaluation with.
@@ -129,6 +130,7 @@ class RbfGlobal final : public Estimator {
 
   std::string_view type() const override { return "rbf_global"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void seed_gravity(const Eigen::VectorXd& gravity) override { seed_columns(0, basis_, gravity); }
   void adapt(const FrameSignals& signals, double dt) override;
   const GaussianLayer& layer() const { return layer_; }
 
@@ -150,6 +152,7 @@ class AdaptiveFuzzy final : public Estimator {
 
   std::string_view type() const override { return "adaptive_fuzzy"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void seed_gravity(const Eigen::VectorXd& gravity) override { seed_columns(0, basis_, gravity); }
   void adapt(const FrameSignals& signals, double dt) override;
   /// ξ of the last estimate(), rules × n (each column sums to 1).
   const Eigen::MatrixXd& basis() const { return basis_; }
@@ -173,6 +176,7 @@ class WaveletNetwork final : public Estimator {
 
   std::string_view type() const override { return "wavelet"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
+  void seed_gravity(const Eigen::VectorXd& gravity) override { seed_columns(0, basis_, gravity); }
   void adapt(const FrameSignals& signals, double dt) override;
   void reset() override;
   const WaveletLayer& layer(int joint) const { return layers_[joint]; }

@@ -28,13 +28,14 @@ struct FrameGains {
   double phi = 0.05;             ///< boundary-layer width φ > 0 [rad/s]; unused with Sign
   bool dead_zone = false;        ///< adaptation on s_Δ = s − φ sat(s/φ) (adaptation_signal)
   Eigen::VectorXd effort_limit;  ///< |τ_i| ≤ effort_limit_i > 0 [N·m]; +inf = no clamp
+  double start_blend = 0;        ///< T_b ≥ 0 [s] of StartBlend; 0 = off
 };
 
 /// The frame's parameter table (adaptarm/common/parameters.hpp): `visit(spec, &Frame::member)`
 /// for each tunable gain, in the order `adaptarm param` lists them. Frame is FrameGains (the
 /// validation, the live registry) or FrameConfig (the YAML `frame:` section): one table, the
 /// same names, constraints and units for all three. Defaults: the members' initial values.
-/// boundary_layer and dead_zone are chosen per run, not tuned live: not in the table.
+/// boundary_layer, dead_zone and start_blend are chosen per run, not tuned live: not in the table.
 template <class Frame, class Visit>
 void visit_frame_parameters(Visit&& visit) {
   using common::Constraint;
@@ -60,6 +61,27 @@ struct FrameSignals {
   Eigen::VectorXd s_adapt;
 
   explicit FrameSignals(int dof = 0);
+};
+
+/// The reference a run starts on (docs/control-law.md, "Start from the measured state"): at the
+/// first step the offset Δq = q(0) − q_d(0), Δq̇ = q̇(0) − q̇_d(0) is captured, and for t₀ ≤ t < t₀ + T_b
+///   q_d' = q_d + h₀(τ) Δq + T_b h₁(τ) Δq̇,  τ = (t − t₀)/T_b (and its two derivatives),
+/// h₀ = 1 − 10τ³ + 15τ⁴ − 6τ⁵, h₁ = τ − 6τ³ + 8τ⁴ − 3τ⁵ (quintic Hermite: h₀(0) = 1, h₁'(0) = 1,
+/// every other value and first and second derivative zero at τ = 0 and 1). So e(0) = ė(0) = 0,
+/// q̈_r(0) = q̈_d(0), and q_d' = q_d, C², from t₀ + T_b on.
+class StartBlend {
+ public:
+  explicit StartBlend(int dof = 0);
+  /// Forget the captured offset: the next apply() captures it again.
+  void reset() { captured_ = false; }
+  /// Replaces signals.q_d, qd_d, qdd_d by the blended reference at time t (capturing the
+  /// offset from signals.q, qd at the first call); a no-op for duration ≤ 0 or after the blend.
+  void apply(double t, double duration, FrameSignals& signals);
+
+ private:
+  bool captured_ = false;
+  double start_time_ = 0;
+  Eigen::VectorXd dq_, dqd_;
 };
 
 class SlidingFrame {
