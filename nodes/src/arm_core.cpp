@@ -257,10 +257,15 @@ void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
   }
   if (c.deadline_missed && !estop_) {
     ++stats.deadline_misses;
-    if (!safe_.active()) {
+    // Once per run of misses (value: the misses so far): under a loaded host commands come late
+    // for seconds, and one event per period would flood the event queue.
+    if (!safe_.active() && !miss_announced_) {
       events_.publish(msg::EventKind::kDeadlineMissed, stamp(arm_->seq()), c.held ? "holding the last joint_command" : reason,
                       -1, static_cast<double>(stats.deadline_misses));
+      miss_announced_ = true;
     }
+  } else if (c.tau && !c.held) {
+    miss_announced_ = false;
   }
   if (estop_) {
     set_safe(true, "e-stop", stats);
@@ -381,9 +386,11 @@ void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
                (stop ? kStopFlush : kEndOfRunFlush).count() / 1000.0);
   }
   log_->info(
-      "stopped at step {}: {} commands applied, {} deadline misses, {} held, {} safe-mode entries, {} dropped, {} stale",
+      "stopped at step {}: {} commands applied, {} deadline misses, {} held, {} safe-mode entries, {} dropped, {} stale, "
+      "{} periods skipped after overruns, {} events dropped, {} not taken by the middleware",
       arm_->seq(), stats.commands_applied, stats.deadline_misses, stats.held_periods, stats.safe_mode_entries,
-      stats.commands_dropped, stats.commands_stale);
+      stats.commands_dropped, stats.commands_stale, stats.periods_skipped, events_.dropped_count(),
+      events_.failed_count());
 }
 
 }  // namespace adaptarm::nodes

@@ -121,6 +121,7 @@ class ArmCore {
   FaultInjector faults_;
   common::ParameterRegistry registry_;  // cfg_.parameters, live (config::visit_arm_parameters)
   std::uint64_t held_streak_ = 0;  // periods of the current grace-window hold
+  bool miss_announced_ = false;  // a DeadlineMissed event went out for the current run of misses
   Eigen::VectorXd tau_;  // the torque being applied
   msg::JointState state_msg_;
   msg::PlantTruth truth_msg_;

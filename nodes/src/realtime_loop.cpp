@@ -41,6 +41,15 @@ class RealtimeLoop final : public LoopDriver {
     core_.publish_state();
     while (!stop && !core_.run_over()) {
       next += period;
+      // Overrun by a whole period or more (a stall of the process or the host): go on from now,
+      // as ros2_control's loop does. Running the missed periods back to back would hand the
+      // controller a burst of states faster than it answers, and each unanswered one is a
+      // deadline miss: one stall became a storm of safe-mode entries.
+      if (const auto late = Clock::now() - next; late >= period) {
+        const auto skipped = late / period;
+        next += skipped * period;
+        stats.periods_skipped += static_cast<std::uint64_t>(skipped);
+      }
       std::this_thread::sleep_until(next - spin);
       while (Clock::now() < next) {
       }

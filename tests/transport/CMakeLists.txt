@@ -4,7 +4,8 @@ add_executable(test_transport
   test_conformance.cpp
   test_ros2_joint_state.cpp
   test_environment.cpp
-  test_sample_queue.cpp)
+  test_sample_queue.cpp
+  test_queued_publisher.cpp)
 target_link_libraries(test_transport PRIVATE adaptarm::transport_all GTest::gtest_main adaptarm_warnings)
 # Byte-equality with fastddsgen's serializer (the Cyclone side is checked through the wire).
 if(TARGET adaptarm_fastdds_reference_types)

@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "adaptarm/common/parameters.hpp"
@@ -17,7 +16,7 @@
 #include "adaptarm/stack/stack_qos.hpp"
 #include "adaptarm/stack/stamps.hpp"
 #include "adaptarm/transport/participant.hpp"
-#include "adaptarm/transport/sample_queue.hpp"
+#include "adaptarm/transport/queued_publisher.hpp"
 
 namespace adaptarm::nodes {
 
@@ -55,12 +54,6 @@ bool wait_for_writers(std::chrono::milliseconds bound, Writers*... writers) {
 /// stopped by a signal flushes for kStopFlush only: a reader that died (a SIGKILLed recorder)
 /// stays matched until its lease ends and never acknowledges, and flush plus the bounded
 /// middleware teardown (3 s) must end within the 5 s `launch` grants after SIGTERM.
-/// How long a lockstep loop thread (plant, controller) polls its queue before it sleeps: a
-/// Cyclone/Cyclone round trip on loopback is ~25 µs, so the answer usually comes within it and
-/// the hand-off from the middleware thread costs no futex wake-up (docs/performance.md). The poll
-/// stops by itself where answers come later (transport::SampleQueue::set_spin_limit).
-inline constexpr std::chrono::microseconds kLockstepPollLimit{50};
-
 inline constexpr std::chrono::milliseconds kEndOfRunFlush{4000};
 inline constexpr std::chrono::milliseconds kStopFlush{1000};
 template <class... Writers>
@@ -74,40 +67,31 @@ bool flush_writers(const std::atomic<bool>& stop, Writers*... writers) {
   }
 }
 
-/// Publishes events with a per-source sequence number, from a writer thread of its own: the
-/// event topic is reliable keep-all, and such a writer blocks (up to the reliability's
-/// max_blocking_time, 100 ms) once a matched reader stops acknowledging — a killed controller
-/// until its lease expires, ~10 s. On the loop thread that stalled a realtime plant at ~10
-/// periods/s: each stall missed the command deadline, which published another event.
-/// publish() only copies the event into a preallocated queue slot (SPEC §11); a full queue drops
-/// it, counted and logged.
+/// Publishes events with a per-source sequence number. The caller never waits on the middleware:
+/// events queue for a sender thread (transport::QueuedPublisher), since a reliable write can
+/// block while a dead reader is still matched.
 class EventPublisher {
  public:
   EventPublisher(transport::Participant& participant, std::string source, const StackSettings& stack);
-  ~EventPublisher();  // writes what is queued first
-  EventPublisher(const EventPublisher&) = delete;
-  EventPublisher& operator=(const EventPublisher&) = delete;
-  /// One thread at a time (the node's loop thread).
   void publish(msg::EventKind kind, std::uint64_t stamp_ns, const std::string& detail, int joint = -1,
                double value = 0, double limit = 0);
-  int matched_count() const { return pub_->matched_count(); }
-  bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return pub_->wait_for_matched(n, timeout); }
-  /// Before exiting after a last event (run_end): until it is written and every reader
-  /// acknowledged it.
-  bool flush(std::chrono::milliseconds timeout);
-  /// Events dropped because the writer thread was that far behind.
-  std::uint64_t dropped_count() const { return dropped_.load(std::memory_order_relaxed); }
+  int matched_count() const { return pub_.matched_count(); }
+  bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return pub_.wait_for_matched(n, timeout); }
+  /// Before exiting after a last event (run_end): until it was sent and every reader acknowledged it.
+  bool flush(std::chrono::milliseconds timeout) { return pub_.flush(timeout); }
+  /// Events dropped because kQueueCapacity were already waiting for the sender.
+  std::uint64_t dropped_count() const { return pub_.refused_count(); }
+  /// Events the middleware did not take (a write that timed out on a reader that never acknowledged).
+  std::uint64_t failed_count() const { return pub_.failed_count(); }
+
+  // 10 s of a dead reader's lease at the event rate of a plant whose controller answers late on
+  // a loaded host (~300 events/s), while the sender's writes wait on that reader; ~1.3 MB.
+  static constexpr std::size_t kQueueCapacity = 4096;
 
  private:
-  void write_queued();  // the writer thread
-
   std::string source_;
-  std::uint64_t seq_ = 0;
-  std::unique_ptr<transport::Publisher<msg::Event>> pub_;
-  transport::SampleQueue<msg::Event> queue_;
-  std::atomic<std::uint64_t> dropped_{0};
-  std::atomic<bool> stop_{false};
-  std::thread writer_;  // last: started once the rest exists
+  std::atomic<std::uint64_t> seq_{0};
+  transport::QueuedPublisher<msg::Event> pub_;
 };
 
 /// Remembers recently handled param_request ids: a client that re-sends a request it got no
