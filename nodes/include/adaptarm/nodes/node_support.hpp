@@ -54,6 +54,12 @@ bool wait_for_writers(std::chrono::milliseconds bound, Writers*... writers) {
 /// stopped by a signal flushes for kStopFlush only: a reader that died (a SIGKILLed recorder)
 /// stays matched until its lease ends and never acknowledges, and flush plus the bounded
 /// middleware teardown (3 s) must end within the 5 s `launch` grants after SIGTERM.
+/// How long a lockstep loop thread (plant, controller) polls its queue before it sleeps: a
+/// Cyclone/Cyclone round trip on loopback is ~25 µs, so the answer usually comes within it and
+/// the hand-off from the middleware thread costs no futex wake-up (docs/performance.md). The poll
+/// stops by itself where answers come later (transport::SampleQueue::set_spin_limit).
+inline constexpr std::chrono::microseconds kLockstepPollLimit{50};
+
 inline constexpr std::chrono::milliseconds kEndOfRunFlush{4000};
 inline constexpr std::chrono::milliseconds kStopFlush{1000};
 template <class... Writers>
