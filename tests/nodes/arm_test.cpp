@@ -227,17 +227,19 @@ RealtimeRun run_realtime_periods(int domain, double grace_s, int back_after) {
   config.parameters.deadline_grace = grace_s;
   auto fake = std::make_unique<FakeArm>(2, kPeriod, 50.0);
   const FakeArm& arm = *fake;
-  ArmCore core(config, std::move(fake), *p);
   RealtimeRun run;
-  const Eigen::VectorXd command = Eigen::Vector2d(1.0, -1.0);
-  constexpr int kKilledAt = 100, kDeadline = 3;
-  for (int k = 0; k < 200; ++k) {
-    const bool answering = k < kKilledAt || (back_after > 0 && k >= kKilledAt + back_after);
-    const int silent = k - (kKilledAt - 1);
-    const bool missed = !answering && silent >= kDeadline && silent % kDeadline == 0;
-    core.advance(core.realtime_command(&command, answering, missed), run.stats);
-  }
-  run.periods = arm.periods();
+  {
+    ArmCore core(config, std::move(fake), *p);
+    const Eigen::VectorXd command = Eigen::Vector2d(1.0, -1.0);
+    constexpr int kKilledAt = 100, kDeadline = 3;
+    for (int k = 0; k < 200; ++k) {
+      const bool answering = k < kKilledAt || (back_after > 0 && k >= kKilledAt + back_after);
+      const int silent = k - (kKilledAt - 1);
+      const bool missed = !answering && silent >= kDeadline && silent % kDeadline == 0;
+      core.advance(core.realtime_command(&command, answering, missed), run.stats);
+    }
+    run.periods = arm.periods();
+  }  // the core's event sender writes what it queued before it stops
   run.events = events->take_all();
   return run;
 }

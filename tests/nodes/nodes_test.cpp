@@ -339,6 +339,7 @@ TEST(Nodes, TrackingErrorLimitTripsTheEstopAndThePlantSafeMode) {
   // loop runs on: 60 s of steps (≥ 0.3 s of wall time in memory) leave it the time.
   auto run = paper("paper_nominal", 60.0);
   run.robot.safety.tracking_error = {0.05};  // q(0) is 0.1 rad off the reference: trips at once
+  run.controller.frame.start_blend = 0;      // (the shipped file's reference would start at q(0))
   Stack stack(221, run, true);
   stack.start();
   stack.join();
