@@ -51,19 +51,19 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
   // The live half of the table: each entry reads and sets cfg_.parameters, which then goes to
   // the safe mode and the grace window.
   config::visit_arm_parameters([this](const common::ParameterSpec& spec, auto member) {
-    config::ArmParameters& p = cfg_.parameters;
+    config::ArmParameters& parameters = cfg_.parameters;
     if constexpr (std::is_same_v<decltype(member), SafeMode config::ArmParameters::*>) {
       registry_.add_flag(
-          spec.name, [&p, member] { return p.*member == SafeMode::Damping; },
-          [this, &p, member](bool damping) {
-            p.*member = damping ? SafeMode::Damping : SafeMode::Hold;
+          spec.name, [&parameters, member] { return parameters.*member == SafeMode::Damping; },
+          [this, &parameters, member](bool damping) {
+            parameters.*member = damping ? SafeMode::Damping : SafeMode::Hold;
             apply_parameters();
           });
     } else {
       registry_.add_number(
-          spec.name, spec.constraint, spec.units, [&p, member] { return p.*member; },
-          [this, &p, member](double value) {
-            p.*member = value;
+          spec.name, spec.constraint, spec.units, [&parameters, member] { return parameters.*member; },
+          [this, &parameters, member](double value) {
+            parameters.*member = value;
             apply_parameters();
           });
     }

@@ -440,7 +440,9 @@ TEST(ParameterTable, EveryPlantParameterLoadsIsRefusedIsLiveAndHasItsUnits) {
     EXPECT_EQ(applied(*core, spec.name), good) << "a refusal changes nothing";
 
     // The default satisfies the constraint, and is what an unconfigured node runs with.
-    if constexpr (!is_mode) EXPECT_TRUE(common::satisfies(spec.constraint, defaults.*member));
+    if constexpr (!is_mode) {
+      EXPECT_TRUE(common::satisfies(spec.constraint, defaults.*member));
+    }
     EXPECT_EQ(applied(*core_with(defaults), spec.name), is_mode ? 0.0 : static_cast<double>(defaults.*member));
   });
   std::filesystem::remove(run_file);
