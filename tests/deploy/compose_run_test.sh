@@ -49,6 +49,17 @@ seconds_since() { echo $((SECONDS - $1)); }
 elapsed_line() { printf '%-44s %4d s\n' "$1" "$2"; }
 timings=()
 
+# dockerd leaves its default bridge and that bridge's NAT/forward rules behind.
+remove_bridge() {
+  local table rule
+  ip link delete "$1" 2>/dev/null || true
+  for table in nat filter; do
+    iptables -t "$table" -S 2>/dev/null | grep -w -e "$1" | sed 's/^-A //' | while read -r rule; do
+      eval "iptables -t $table -D $rule" 2>/dev/null || true
+    done
+  done
+}
+
 # Every container of the project: its last log lines (what a failing stack said).
 print_last_logs() {
   local id
@@ -66,18 +77,22 @@ cleanup_more() {
   # A daemon that died leaves its overlay and netns mounts: unmount them before deleting.
   awk -v root="$WORK" -v data="$data_root" 'index($2, root "/") == 1 || index($2, data "/") == 1 {print $2}' /proc/mounts |
     sort -r | while read -r mount; do umount -l "$mount" 2>/dev/null || true; done
-  # dockerd leaves its default bridge and that bridge's NAT/forward rules behind.
-  ip link delete "$BRIDGE" 2>/dev/null || true
-  local table rule
-  for table in nat filter; do
-    iptables -t "$table" -S 2>/dev/null | grep -w -e "$BRIDGE" | sed 's/^-A //' | while read -r rule; do
-      eval "iptables -t $table -D $rule" 2>/dev/null || true
-    done
-  done
+  remove_bridge "$BRIDGE"
   [[ -n ${ADAPTARM_COMPOSE_DATA_ROOT:-} || -n ${KEEP_WORK:-} ]] || rm -rf "$data_root"
 }
 
 # ---- 1. a daemon of our own ----------------------------------------------------------------
+# A run killed before its cleanup (ctest's timeout kills, no trap runs) leaves its bridge holding
+# the same 172.31.254.1/24, and this run's containers then route through the dead one: their
+# image build could not resolve deb.debian.org. Remove the bridges of runs whose process is gone;
+# a run still alive holds the subnet: one compose test per machine.
+for stale in $(ip -br link show type bridge 2>/dev/null | awk '$1 ~ /^adk[0-9]+$/ {print $1}'); do
+  if kill -0 "${stale#adk}" 2>/dev/null; then
+    fail "bridge $stale (172.31.254.0/24) belongs to a compose test still running (pid ${stale#adk}): one at a time"
+  fi
+  echo "removing bridge $stale left by a compose test that is gone (pid ${stale#adk})"
+  remove_bridge "$stale"
+done
 ip link add "$BRIDGE" type bridge
 ip addr add 172.31.254.1/24 dev "$BRIDGE"
 ip link set "$BRIDGE" up
