@@ -56,7 +56,7 @@ remove_bridge() {
   for table in nat filter; do
     iptables -t "$table" -S 2>/dev/null | grep -w -e "$1" | sed 's/^-A //' | while read -r rule; do
       eval "iptables -t $table -D $rule" 2>/dev/null || true
-    done
+    done || true  # grep finds no rule: not an error (pipefail)
   done
 }
 
