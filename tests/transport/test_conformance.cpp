@@ -415,7 +415,8 @@ TEST_P(MixedVendors, ControlAndParameterTopicsCrossVendors) {
 TEST(MixedVendorsBuilt, FastWriterDeliversToTwoCycloneReadersSharingAMulticastGroup) {
   const auto available = vendors();
   for (Vendor v : {Vendor::kFastDds, Vendor::kCycloneDds}) {
-    if (std::find(available.begin(), available.end(), v) == available.end()) GTEST_SKIP() << "needs both vendors";
+    ASSERT_NE(std::find(available.begin(), available.end(), v), available.end())
+        << to_string(v) << " backend not built (tools/setup.sh installs it)";
   }
   constexpr int kSamples = 50;
   TransportConfig cyclone = config_for(Vendor::kCycloneDds);
