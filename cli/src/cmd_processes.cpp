@@ -20,6 +20,7 @@
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/frames/robot_frames.hpp"
 #include "adaptarm/nodes/recorder_node.hpp"
+#include "adaptarm/recorder/recording_metadata.hpp"
 #include "adaptarm/nodes/sim_arm.hpp"
 #include "adaptarm/nodes/supervisor_node.hpp"
 #include "adaptarm/launch/process_group.hpp"
@@ -402,8 +403,12 @@ recorder::RunDescription describe_recorded_run(const StackOptions& o, const node
   // Set by `adaptarm launch` for every process of a stack: which vendor each one runs.
   if (const char* vendors = std::getenv("ADAPTARM_STACK_VENDORS")) settings["stack_vendors"] = vendors;
   settings["started_utc"] = utc_now_iso();
-  if (!o.run_file.empty()) {
-    settings["plant_substep"] = exact(config::load_run_config(o.run_file).plant_substep);
+  // Which plant stepped the arm, and with which sub-step: the robot file's backend or --plant's
+  // (`launch --set plant=…` gives every process of the stack the same flag), and the sub-step the
+  // plant process derives for it (a plant's own --substep is not seen here).
+  if (!files.robot.empty()) {
+    settings[recorder::kPlantBackendKey] = o.robot().plant.backend;
+    settings["plant_substep"] = exact(o.plant_substep(stack.control_period).substep);
   }
   return recorder::describe_run(files, settings);
 }

@@ -104,8 +104,20 @@ RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::str
   const double period = number_or(meta->metadata, "control_period", 1e-3, source);
   const double substep = number_or(meta->metadata, "plant_substep", 1e-4, source);
   const std::string controller = controller_file.empty() ? extracted["controller"] : controller_file;
+  // The plant that made the recording (the robot file's backend, or the stack's --plant); a
+  // recording without the key (older recorders) steps the robot file's.
+  const std::string backend = value_of(recorder::kPlantBackendKey);
+  const auto with_recorded_plant = [&](config::RunConfig& run) {
+    if (backend.empty()) return;
+    try {
+      config::select_plant_backend(run.robot, backend);
+    } catch (const std::exception& e) {
+      throw ReportError(source + ": metadata " + recorder::kPlantBackendKey + " = '" + backend + "': " + e.what());
+    }
+  };
   if (extracted.count("run") == 0) {  // recorded from --robot/--controller/--scenario: no overrides
     out.run = config::make_run_config(extracted["robot"], controller, extracted["scenario"], period, substep);
+    with_recorded_plant(out.run);
     out.run.source_file = source;
     return out;
   }
@@ -158,6 +170,7 @@ RecordedRun load_recorded_run(const recorder::McapReader& reader, const std::str
   for (const std::string& file : out.run.controller_overrides_from) out.controller_overrides_from.push_back(label_of[file]);
   out.run.control_period = period;  // as the stack ran (a --period flag wins over the run file)
   out.run.plant_substep = substep;
+  with_recorded_plant(out.run);
   out.run.source_file = source;
   return out;
 }

@@ -31,3 +31,6 @@ set_tests_properties(cli_tune PROPERTIES TIMEOUT 180 RESOURCE_LOCK cpu_heavy)
 # `adaptarm campaign` and its one-case re-run (--case, --series): the row and the re-run agree.
 add_test(NAME cli_campaign_case COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_case_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR})
 set_tests_properties(cli_campaign_case PROPERTIES TIMEOUT 120)
+# The recorder names the plant backend (the robot file's or --plant's) and its sub-step in the run metadata.
+add_test(NAME cli_record_plant COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_plant_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR})
+set_tests_properties(cli_record_plant PROPERTIES TIMEOUT 60)

@@ -10,7 +10,8 @@ add_executable(test_report
   report_vs_sim_test.cpp
   realtime_series_test.cpp
   recording_roundtrip_test.cpp
-  run_chain_rerun_test.cpp)
+  run_chain_rerun_test.cpp
+  recorded_plant_test.cpp)
 target_link_libraries(test_report PRIVATE adaptarm::report adaptarm::sim adaptarm::config adaptarm::transport_all
   adaptarm_stack_harness
   GTest::gtest_main adaptarm_warnings)

@@ -118,7 +118,7 @@ TEST_F(RecordedStacks, InfoShowsTheAttachmentsTheRunMetadataAndTheChannelQos) {
   ASSERT_EQ(run({"info", file("lockstep.mcap")}, "info_lockstep.log", out), 0) << out;
   for (const char* expected : {"attachments:", "run/short_run.yaml  [application/yaml]", "robot/two_link_paper.yaml",
                                "controller/rbf_smc.yaml", "scenario/short_nominal.yaml", "metadata 'adaptarm.run':",
-                               "mode = lockstep", "control_period = 0.001", "adaptarm_version = ",
+                               "mode = lockstep", "control_period = 0.001", "plant_backend = rk4", "adaptarm_version = ",
                                "stack_vendors = recorder=", "library:     adaptarm ",
                                "dds_type=adaptarm::msg::JointState", "qos.durability=transient_local",
                                "qos.reliability=reliable"}) {

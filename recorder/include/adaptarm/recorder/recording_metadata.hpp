@@ -31,6 +31,9 @@ std::optional<transport::QosProfile> offered_qos_of(const recorder::KeyValueMap&
 
 /// Name of the Metadata record describing the run.
 inline constexpr char kRunMetadataName[] = "adaptarm.run";
+/// Run metadata key: the plant backend that stepped the arm (rk4 | mujoco), the robot file's
+/// plant.backend or the `--plant` flag's; `sim --from` steps the same one.
+inline constexpr char kPlantBackendKey[] = "plant_backend";
 /// Roles of the attached run files. The run metadata maps "file.<role>" to the attachment name
 /// (and "path.<role>" to where it was read from).
 inline constexpr const char* kRunFileRoles[] = {"run", "robot", "urdf", "controller", "scenario"};
