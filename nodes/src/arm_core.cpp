@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <thread>
 #include <type_traits>
 
 
@@ -16,6 +17,16 @@ using transport::topics::kDisturbance;
 using transport::topics::kEvent;
 using transport::topics::kJointState;
 using transport::topics::kPlantTruth;
+
+// run_end is a controller's one cue to stop, and an event on a volatile topic reaches only the
+// readers matched, in both directions, when it is written. Over a lossy link a reader's match can
+// complete late (a lost discovery sample waits for its repair): a run without an event before its
+// end then ends unseen, and the controller waits forever (seen once in netns_two_hosts at 5 %
+// loss). So the arm node repeats its run_end until the controller is seen to leave (it withdraws
+// its joint_command writer at run_end), within a bound; readers act on the first and ignore
+// repeats.
+constexpr auto kRunEndRepeatPeriod = std::chrono::milliseconds(200);
+constexpr auto kRunEndRepeatBound = std::chrono::seconds(3);
 
 // configure() first: the arm's dof, limits and first state are valid after it.
 ArmInterface& configured(const std::unique_ptr<ArmInterface>& arm) {
@@ -368,12 +379,30 @@ void ArmCore::abandon(std::string_view why) {
   events_.publish(msg::EventKind::kError, stamp(arm_->seq()), "run abandoned: " + std::string(why));
 }
 
+void ArmCore::end_run(const std::atomic<bool>& stop) {
+  const auto until = Clock::now() + kRunEndRepeatBound;
+  int sent = 0;
+  for (;;) {
+    events_.publish(msg::EventKind::kRunEnd, stamp(arm_->seq()), "duration reached");
+    ++sent;
+    const auto next = std::min(Clock::now() + kRunEndRepeatPeriod, until);
+    while (command_sub->matched_count() > 0 && !stop && Clock::now() < next) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the run is over: polling is fine
+    }
+    if (command_sub->matched_count() == 0 || stop || Clock::now() >= until) break;
+  }
+  if (!events_.flush(std::chrono::seconds(2))) log_->warn("run_end not acknowledged by every reader within 2 s");
+  if (command_sub->matched_count() > 0) {
+    log_->warn("run_end sent {} times; {} joint_command writer(s) still matched after {} s", sent,
+               command_sub->matched_count(), std::chrono::duration<double>(kRunEndRepeatBound).count());
+  } else if (sent > 1) {
+    log_->info("run_end sent {} times before the last joint_command writer left", sent);
+  }
+}
+
 void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
   // Without a supervisor the arm node ends the run itself; with one, it waits for its run_end.
-  if (finished() && !cfg_.wait_for_supervisor) {
-    events_.publish(msg::EventKind::kRunEnd, stamp(arm_->seq()), "duration reached");
-    if (!events_.flush(std::chrono::seconds(2))) log_->warn("run_end not acknowledged by every reader within 2 s");
-  }
+  if (finished() && !cfg_.wait_for_supervisor) end_run(stop);
   const auto end_wait = Clock::now() + std::chrono::seconds(30);
   while (cfg_.wait_for_supervisor && !run_ended_ && !abandoned_ && !stop && Clock::now() < end_wait) {
     event_sub_->wait_for_data(std::chrono::milliseconds(50));

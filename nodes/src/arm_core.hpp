@@ -82,6 +82,8 @@ class ArmCore {
 
   /// The run's end: run_end when there is no supervisor, then flush the per-step topics.
   void finish(const std::atomic<bool>& stop, const ArmNodeStats& stats);
+  /// Ends the run itself (no supervisor): run_end, repeated until the controller left.
+  void end_run(const std::atomic<bool>& stop);
 
   transport::QueuedSubscriber<msg::JointCommand>* command_sub = nullptr;  // owned by the loop driver
   /// Realtime: monotonic ns when state `seq` went out (indexed seq % size), for the latency.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <stdexcept>
 
 #include "adaptarm/sim/controller_runner.hpp"
 #include "adaptarm/transport/queued_subscriber.hpp"
@@ -258,6 +259,7 @@ const ControllerNodeStats& ControllerNode::stats() const { return impl_->stats; 
 
 int ControllerNode::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
+  if (!s.command_pub) throw std::logic_error("ControllerNode::run: this node's run has ended (a node runs once)");
   s.log->info("{} on {} joints, {} mode, period {} ms, vendor {}", s.cfg.controller.type, s.runner.dof(),
               s.cfg.stack.mode == transport::ClockMode::kLockstep ? "lockstep" : "realtime",
               s.cfg.stack.control_period * 1e3, transport::to_string(s.participant.vendor()));
@@ -340,6 +342,9 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     s.log->warn("joint_command/controller_status not acknowledged by every reader within {} s",
                 (stop ? kStopFlush : kEndOfRunFlush).count() / 1000.0);
   }
+  // The arm node repeats its run_end until it sees the controller leave: withdrawing the
+  // command writer is that sign, for a controller in the plant's process as for one elsewhere.
+  if (s.run_ended) s.command_pub.reset();
   s.log->info("stopped: {} commands, {} invalid states, {} re-sent ({} on silence), {} stale states, {} params accepted, "
               "{} refused, {} plant silences ({} joint_state deadline misses)",
               s.stats.commands, s.stats.invalid_states, s.stats.resent, s.stats.resent_on_silence, s.stats.stale_states,

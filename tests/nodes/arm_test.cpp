@@ -346,6 +346,69 @@ TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
   EXPECT_TRUE(truth_sub->take_all().empty()) << "an arm without ground truth sends no plant_truth";
 }
 
+// Without a supervisor the arm node ends the run, and run_end is the controller's one cue to stop.
+// A reader whose match completed after the first run_end (discovery repaired late over a lossy
+// link: netns_two_hosts) still gets one, because the arm node repeats it while a joint_command
+// writer is matched; the controller withdraws its writer at run_end, the repeats then stop.
+TEST(ArmNode, RepeatsRunEndUntilTheControllerLeavesSoALateEventReaderStillGetsIt) {
+  const std::string dir = ADAPTARM_CONFIG_DIR;
+  const auto run = config::make_run_config(dir + "/robots/two_link_paper.yaml", dir + "/controllers/rbf_smc.yaml",
+                                           dir + "/scenarios/paper_nominal.yaml");
+  auto participant = [](int domain) {
+    transport::TransportConfig t;
+    t.vendor = transport::Vendor::kInMemory;
+    t.domain_id = domain;
+    return transport::make_participant(t);
+  };
+  auto arm_p = participant(232), controller_p = participant(232), test_p = participant(232);
+  StackSettings stack;
+  ControllerNode controller({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *controller_p);
+  ArmNodeConfig config;
+  config.stack = stack;
+  config.duration = 0.05;
+  ArmNode node(config, std::make_unique<FakeArm>(2, stack.control_period, 50.0), *arm_p);
+  // A second joint_command writer that stays: it keeps the arm node repeating after the
+  // controller left, until the late reader has had its run_end.
+  auto stayer = test_p->create_publisher<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack));
+  auto early = test_p->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
+  auto commands = test_p->create_subscriber<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack));
+  auto run_ends = [](transport::Subscriber<msg::Event>& events) {
+    int n = 0;
+    for (const msg::Event& e : events.take_all()) n += e.kind == msg::EventKind::kRunEnd ? 1 : 0;
+    return n;
+  };
+
+  std::atomic<bool> stop{false};
+  auto controller_done = std::async(std::launch::async, [&] { return controller.run(stop); });
+  auto done = std::async(std::launch::async, [&] { return node.run(stop); });
+  const auto bound = std::chrono::steady_clock::now() + 60s;
+  int early_run_ends = 0;
+  while (early_run_ends == 0 && std::chrono::steady_clock::now() < bound) {
+    early->wait_for_data(10ms);
+    early_run_ends += run_ends(*early);
+  }
+  ASSERT_EQ(early_run_ends, 1) << "no run_end from the arm node";
+  auto late = test_p->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
+  int late_run_ends = 0;
+  while (late_run_ends == 0 && std::chrono::steady_clock::now() < bound) {
+    late->wait_for_data(10ms);
+    late_run_ends += run_ends(*late);
+  }
+  EXPECT_GE(late_run_ends, 1) << "a reader matched after the first run_end never got one";
+  // The controller stopped on the run_end and withdrew its writer: only the stayer is left.
+  const bool controller_ended = controller_done.wait_for(60s) == std::future_status::ready;
+  EXPECT_TRUE(controller_ended) << "the controller did not stop at run_end";
+  EXPECT_EQ(commands->matched_count(), 1) << "the controller's joint_command writer is still there";
+  stayer.reset();
+  const bool ended = done.wait_for(60s) == std::future_status::ready;
+  stop = true;
+  ASSERT_TRUE(ended) << "the arm node did not end after the last joint_command writer left";
+  EXPECT_EQ(done.get(), 0);
+  if (controller_ended) {
+    EXPECT_EQ(controller_done.get(), 0);
+  }
+}
+
 // The arm node's table (config::visit_arm_parameters) walked through its surfaces: every entry
 // is a run-file key landing in RunConfig::plant, refused there, by the node's validation and by
 // its live registry for the same bad value (naming it), live with its units, and applied to the

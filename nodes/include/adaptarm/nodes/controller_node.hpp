@@ -40,7 +40,8 @@ class ControllerNode {
  public:
   ControllerNode(ControllerNodeConfig config, transport::Participant& participant);
   ~ControllerNode();
-  /// Runs until run_end or `stop`; returns the exit code.
+  /// Runs until run_end or `stop`; returns the exit code. After run_end its joint_command
+  /// writer is withdrawn (the arm node's sign that its run_end arrived): a node runs once.
   int run(const std::atomic<bool>& stop);
   const ControllerNodeStats& stats() const;
 
