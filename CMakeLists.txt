@@ -35,6 +35,7 @@ adaptarm_install_library(adaptarm_version)
 
 if(ADAPTARM_BUILD_TESTS)
   enable_testing()
+  configure_file(cmake/CTestCustom.cmake ${CMAKE_BINARY_DIR}/CTestCustom.cmake COPYONLY)
   find_package(GTest REQUIRED)
   include(GoogleTest)
 endif()

@@ -12,6 +12,8 @@ junit="$(cd "$BUILD" && pwd)/ctest_results.xml"
 rm -f "$junit"
 rc=0
 ctest --test-dir "$BUILD" -j2 --timeout 300 --output-on-failure --output-junit "$junit" "$@" || rc=$?
+# The figures of the whole-stack tests (their output is kept in the JUnit file when they pass).
+[[ -f $junit ]] && tools/print_test_output.py "$junit" deploy_compose_run netns_two_hosts || true
 strict=()
 [[ ${ADAPTARM_FULL_SUITE:-0} == 1 ]] && strict=(--strict)
 check=(tools/check_required_tests.py "$BUILD" tests/required_tests.txt "${strict[@]}")
