@@ -33,7 +33,7 @@ std::unique_ptr<Estimator> checked(std::unique_ptr<Estimator> estimator, int dof
 Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator,
                        std::shared_ptr<const plant::ArmModel> nominal_model)
     : frame_(dof, make_frame_gains(frame, dof)), estimator_(checked(std::move(estimator), dof)),
-      signals_(dof), start_blend_(dof), nominal_gravity_(Eigen::VectorXd::Zero(dof)),
+      nominal_gravity_(Eigen::VectorXd::Zero(dof)), signals_(dof), start_blend_(dof),
       f_hat_(Eigen::VectorXd::Zero(dof)), robust_(Eigen::VectorXd::Zero(dof)),
       tau_(Eigen::VectorXd::Zero(dof)), mass_(Eigen::MatrixXd::Identity(dof, dof)),
       mass_times_s_(Eigen::VectorXd::Zero(dof)),

@@ -344,7 +344,6 @@ void RbfStructured::project_two_by_two() {
 }
 
 void RbfStructured::correct_mass_weights() {
-  const int n = dof();
   // Minimum-norm weight change that makes the network output the projected M̂ at this q:
   // Ŵ_M[:, c] += h_M Δ_c/‖h_M‖², so the raw estimate cannot wind up outside the band where
   // the arm is. It is part of the adaptation step: adapt() applies it in the same pass as the
@@ -451,6 +450,16 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   if (coulomb_) {  // F̂'s gain (a live parameter), without the normalisation: |tanh| ≤ 1 bounds the rate
     weight_sets_[kCoulomb].gain = weight_sets_[kFriction].gain;
     integrate_joint_weights(kCoulomb, coulomb_basis_, s, config_.leakage * s_norm, dt);
+    // Coulomb friction dissipates, F_c ≥ 0: the projection onto ŵ_c ≥ 0 (a convex set holding the
+    // ideal weight, so ‖W̃‖ does not grow). A negative weight would make the feature a relay that
+    // pushes along q̇_r = q̇_d + Λe, positive feedback on e ("Friction that learns").
+    WeightSet& coulomb = weight_sets_[kCoulomb];
+    for (int k = 0; k < n; ++k) {
+      if (coulomb.weights(0, k) < 0) {
+        coulomb.weights(0, k) = 0;
+        coulomb.column_norm2[k] = 0;
+      }
+    }
   }
 }
 

@@ -110,3 +110,37 @@ TEST(CoulombFeature, FrictionEstimateLearnsACoulombStepOnALightJoint) {
   EXPECT_GT(smooth.rms_after, 3 * learned.rms_after);
 }
 
+
+// A joint pushed ahead of its reference by a bias the model lacks (gravity it has not learnt: s < 0
+// while q̇_r > 0) drives ŵ_c down. Coulomb friction dissipates, so ŵ_c stays ≥ 0 (the projection)
+// and the bias goes to the networks that can hold it; a negative ŵ_c made F̂ a relay along
+// q̇_r = q̇_d + Λe, positive feedback on e (Kinova Gen3, held-out campaign: an e-stop at 3.25 s).
+TEST(CoulombFeature, TheCoulombWeightStaysNonNegativeUnderABiasAlongTheMotion) {
+  const auto arm = std::make_shared<const LightJoint>();
+  plant::JointFriction joint;
+  joint.coulomb = kCoulomb;
+  const plant::FrictionModel friction = plant::FrictionModel::uniform(1, joint);
+  ControllerConfig config;
+  config = resolve_for_arm(config, *arm, &friction, 1e-3);
+  auto estimator = make_estimator(config, 1, arm, &friction);
+  auto& rbf = dynamic_cast<RbfStructured&>(*estimator);
+  FrameSignals at(1);
+  at.q.setZero();
+  at.qd.setConstant(0.3);
+  at.qd_r.setConstant(0.2);
+  at.qdd_r.setZero();
+  at.s.setConstant(-0.1);
+  at.s_adapt = at.s;
+  Eigen::VectorXd f_hat(1);
+  estimator->estimate(at, f_hat);
+  const double f_start = f_hat[0];
+  for (int k = 0; k < 2000; ++k) {
+    estimator->estimate(at, f_hat);
+    estimator->adapt(at, 1e-3);
+    ASSERT_GE(rbf.weight_set(RbfStructured::kCoulomb).weights(0, 0), 0.0) << "step " << k;
+  }
+  EXPECT_EQ(rbf.weight_set(RbfStructured::kCoulomb).weights(0, 0), 0.0);
+  // The law still follows the bias, through the other networks: f̂ went down.
+  estimator->estimate(at, f_hat);
+  EXPECT_LT(f_hat[0], f_start - 1e-3);
+}
