@@ -14,5 +14,8 @@ if [[ ${1:-} == --print-targets ]]; then
   exit 0
 fi
 
-tools/setup.sh --packages demo --targets "${DEMO_TARGETS[*]}"
-exec "${BUILD_DIR:-build}/cli/adaptarm" demo --output results "$@"
+# Its own tree (build-demo/, CMakePresets.json `demo`): -O2 without debug info, Ninja, no tests;
+# tools/test.sh's build/ is RelWithDebInfo with every test.
+export BUILD_DIR=${BUILD_DIR:-build-demo}
+tools/setup.sh --packages demo --preset demo --targets "${DEMO_TARGETS[*]}"
+exec "$BUILD_DIR/cli/adaptarm" demo --output results "$@"

@@ -1,25 +1,28 @@
 #!/usr/bin/env bash
-# tools/setup.sh [--packages build|demo|all] [--no-build] [--targets "T1 T2 ..."]
+# tools/setup.sh [--packages build|demo|all] [--no-build] [--targets "T1 T2 ..."] [--preset NAME]
 # Installs the Debian 12 packages adaptarm needs (only those missing), then configures and builds
 # into ${BUILD_DIR:-build}. Idempotent; used by tools/demo.sh, tools/test.sh and docker/Dockerfile.
 #   --packages build  only what compiling and packaging the product needs (the image's build stage,
 #                     configured with ADAPTARM_BUILD_TESTS=OFF, ADAPTARM_BUILD_BENCH=OFF)
-#   --packages demo   build + what configuring the default tree (tests on: GoogleTest, Google
-#                     Benchmark are looked up) and the demo's plots need; no clang, Node, Chromium,
-#                     docker (tools/demo.sh)
+#   --packages demo   build + what the demo's tree (CMakePresets.json `demo`: Ninja, no tests or
+#                     benchmarks) and its plots need; no GoogleTest, clang, Node, Chromium, docker
+#                     (tools/demo.sh)
 #   --packages all    that plus the tests', benchmarks', fuzzers' and deployment tests' tools (default)
 #   --no-build        install only (the image installs its packages in a layer of their own)
 #   --targets         build only these targets (default: everything)
+#   --preset          configure with this CMakePresets.json preset (into ${BUILD_DIR}, which
+#                     overrides the preset's folder) instead of the default tree
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-package_set=all build=1 targets=""
+package_set=all build=1 targets="" preset=""
 while (($#)); do
   case $1 in
     --packages) package_set=${2:-}; shift $(($# > 1 ? 2 : 1)) ;;
     --no-build) build=0; shift ;;
     --targets) targets=${2:-}; shift $(($# > 1 ? 2 : 1)) ;;
-    *) echo "setup.sh: unknown argument '$1' (--packages build|demo|all, --no-build, --targets \"T...\")" >&2; exit 2 ;;
+    --preset) preset=${2:-}; shift $(($# > 1 ? 2 : 1)) ;;
+    *) echo "setup.sh: unknown argument '$1' (--packages build|demo|all, --no-build, --targets \"T...\", --preset NAME)" >&2; exit 2 ;;
   esac
 done
 [[ $package_set == build || $package_set == demo || $package_set == all ]] ||
@@ -36,11 +39,12 @@ BUILD_PACKAGES=(
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev
 )
 DEMO_PACKAGES=(
-  git                                         # the version's git describe
-  libgtest-dev libgmock-dev libbenchmark-dev  # found when the default tree is configured
-  gnuplot-nox                                 # the demo's plots
+  git          # the version's git describe
+  ninja-build  # the demo's tree (CMakePresets.json): both cores busy to the end, unlike make's target order
+  gnuplot-nox  # the demo's plots
 )
 TEST_PACKAGES=(
+  libgtest-dev libgmock-dev libbenchmark-dev  # the default tree's tests and benchmarks
   fastdds-tools
   nodejs npm iproute2 openssl python3-yaml clang libclang-rt-14-dev
   rt-tests nftables               # cyclictest for bench/realtime; nft for the lossy-link tests (tests/netns)
@@ -70,7 +74,13 @@ fi
 ((build)) || exit 0
 BUILD_DIR=${BUILD_DIR:-build}
 started=$SECONDS
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} ${CMAKE_ARGS:-} >/dev/null
+if [[ -n $preset ]]; then
+  # shellcheck disable=SC2086  # CMAKE_ARGS splits on spaces
+  cmake --preset "$preset" -B "$BUILD_DIR" ${CMAKE_ARGS:-} >/dev/null
+else
+  # shellcheck disable=SC2086
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} ${CMAKE_ARGS:-} >/dev/null
+fi
 # shellcheck disable=SC2086  # the target list splits on spaces
 cmake --build "$BUILD_DIR" -j"${JOBS:-$(nproc)}" ${targets:+--target $targets}
 echo "setup: configured and built ${targets:-everything} in $((SECONDS - started)) s"
