@@ -15,6 +15,11 @@ add_library(adaptarm_cli_verbs STATIC
   src/cmd_info.cpp
   src/cmd_replay.cpp
   src/cmd_report.cpp)
+# The verbs as two translation units (unity build): each cmd_*.cpp includes CLI11 and most
+# libraries' headers, and compiled their inline code again (14 files, 113 of the demo tree's
+# 389 CPU-seconds at -O2).
+option(ADAPTARM_UNITY_CLI "Compile the CLI's verbs as a unity build" ON)
+set_target_properties(adaptarm_cli_verbs PROPERTIES UNITY_BUILD ${ADAPTARM_UNITY_CLI} UNITY_BUILD_BATCH_SIZE 7)
 target_link_libraries(adaptarm_cli_verbs
   PUBLIC adaptarm::sim adaptarm::config adaptarm::metrics adaptarm::nodes adaptarm::bridge adaptarm::report adaptarm::launch adaptarm::transport_all adaptarm::version CLI11::CLI11
   PRIVATE adaptarm_warnings)
