@@ -7,17 +7,23 @@
 // (12 MB per 7-DOF run; `adaptarm report REC.mcap` re-creates them), and one recording per arm
 // is kept: the first controller (the paper's RBF-SMC) on the arm's first case; it re-runs bit for
 // bit with `sim --from` and opens in Foxglove, the arm in 3D at 50 Hz. --all-recordings keeps all
-// (4 MB per 2-link run, 8 MB per 7-DOF run).
+// (4 MB per 2-link run, 8 MB per 7-DOF run). The first arm's cases (the paper's table) run first
+// and their table is printed before the 7-DOF runs start; --jobs stacks run side by side.
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <set>
 #include <string_view>
+#include <thread>
 
 #include "adaptarm/config/run_config.hpp"
+#include "adaptarm/metrics/tables.hpp"
 #include "adaptarm/nodes/node_support.hpp"
 #include "adaptarm/report/recording_series.hpp"
+#include "adaptarm/report/report.hpp"
 #include "commands.hpp"
 #include "launch_stack.hpp"
 
@@ -87,6 +93,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
     int domain_base = 100;
     bool series = false;
     bool all_recordings = false;
+    int jobs = 1;  // add_jobs_option: every core
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -107,6 +114,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}))->capture_default_str();
   cmd->add_option("--domain-base", o->domain_base, "First DDS domain id (one per run)")->check(CLI::Range(0, 200))
       ->capture_default_str();
+  add_jobs_option(*cmd, o->jobs);
   cmd->add_flag("--series", o->series,
                 "Keep the per-step series CSVs the plots are drawn from (<run>_series.csv, <run>_truth.csv)");
   cmd->add_flag("--all-recordings", o->all_recordings,
@@ -127,16 +135,22 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
           (void)config::load_run_config(k.source_file, {"", controller_files.back(), ""});
         }
       }
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::size_t total = o->controllers.size() * cases.size();
-      std::size_t index = 0;
-      std::vector<std::string> recordings, failed_runs, broken_runs;
+      // Every run, in the table's order: the cases in turn, each with every controller.
+      struct DemoRun {
+        std::string label;  // "case × controller"
+        std::string mcap;
+        config::StackConfig stack;
+        StackOutcome outcome;
+        double seconds = 0;
+      };
+      std::vector<DemoRun> runs;
       std::set<std::string> kept_recordings, arms_kept;  // one per arm: the first controller, its first case
-      for (std::size_t k = 0; k < cases.size(); ++k) {
-        const config::RunConfig& c = cases[k];
+      std::size_t first_arm_runs = 0;  // the leading cases on the first case's arm (the paper's two-link arm)
+      bool first_arm_ended = false;
+      for (const config::RunConfig& c : cases) {
         const std::string case_name = fs::path(c.source_file).stem().string();
+        first_arm_ended = first_arm_ended || c.robot.source_file != cases.front().robot.source_file;
         for (std::size_t j = 0; j < controller_files.size(); ++j) {
-          if (nodes::ShutdownFlag::requested()) return 130;
           const std::string controller = fs::path(controller_files[j]).stem().string();
           const std::string name = case_name + "__" + controller;
           const fs::path run_file = out / "runs" / (name + ".yaml");
@@ -144,47 +158,116 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
           // controller_overrides the case is reported with (the paper's gains) all carry over.
           std::ofstream(run_file) << "extends: " << fs::absolute(c.source_file).string() << "\n"
                                   << "controller: " << controller_files[j] << "\n";
-          const std::string mcap = (out / "recordings" / (name + ".mcap")).string();
-          if (j == 0 && arms_kept.insert(c.robot.source_file).second) kept_recordings.insert(mcap);
-          config::StackConfig stack;
-          stack.name = name;
-          stack.defaults = {{"run", run_file.string()},
-                            {"domain", std::to_string(o->domain_base + static_cast<int>(index % 100))},
-                            {"mode", "lockstep"}};
+          DemoRun r;
+          r.label = case_name + " × " + controller;
+          r.mcap = (out / "recordings" / (name + ".mcap")).string();
+          if (j == 0 && arms_kept.insert(c.robot.source_file).second) kept_recordings.insert(r.mcap);
+          r.stack.name = name;
+          // A domain per run: runs side by side (--jobs) never see each other.
+          r.stack.defaults = {{"run", run_file.string()},
+                              {"domain", std::to_string(o->domain_base + static_cast<int>(runs.size() % 100))},
+                              {"mode", "lockstep"}};
           const std::map<std::string, std::string> plant_env{{"ADAPTARM_DDS", o->plant_dds}};
-          stack.processes = {
+          r.stack.processes = {
               // tf for 3D viewers at 50 Hz: smooth to look at, 2 % of the file instead of 45 %.
-              {"recorder", "record", {"--output", mcap, "--overwrite", "--frames-period", "0.02"}, plant_env, false},
+              {"recorder", "record", {"--output", r.mcap, "--overwrite", "--frames-period", "0.02"}, plant_env, false},
               {"supervisor", "supervisor", {}, plant_env, true},
               {"plant", "plant", {"--wait-for-supervisor"}, plant_env, false},
-              {"controller", "controller", {},
-               {{"ADAPTARM_DDS", o->controller_dds}}, false},
+              {"controller", "controller", {}, {{"ADAPTARM_DDS", o->controller_dds}}, false},
           };
-          ++index;
-          std::cout << "[demo " << index << "/" << total << "] " << case_name << " × " << controller << " ... " << std::flush;
-          const auto start = std::chrono::steady_clock::now();
-          const fs::path log_file = out / "logs" / (name + ".log");
-          std::ofstream log(log_file);
-          const StackOutcome outcome = run_stack(stack_processes(stack, {}), log, 5.0);
-          const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          if (outcome.exit_code == 0) {
-            std::cout << "done in " << secs << " s\n";
-            recordings.push_back(mcap);
+          runs.push_back(std::move(r));
+          if (!first_arm_ended) first_arm_runs = runs.size();
+        }
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto since_start = [&t0] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      };
+      const std::size_t total = runs.size();
+      // Runs [begin, end) with up to --jobs stacks at a time. A lockstep run's results do not
+      // depend on its timing, and one mostly waits on its round trips, so two share 2 cores
+      // well. Each line is printed when its run ends.
+      std::mutex print_mutex;
+      const auto run_all = [&](std::size_t begin, std::size_t end) {
+        std::atomic<std::size_t> next{begin};
+        const auto worker = [&] {
+          while (!nodes::ShutdownFlag::requested()) {
+            const std::size_t i = next++;
+            if (i >= end) return;
+            DemoRun& r = runs[i];
+            const auto start = std::chrono::steady_clock::now();
+            const fs::path log_file = out / "logs" / (r.stack.name + ".log");
+            std::ofstream log(log_file);
+            r.outcome = run_stack(stack_processes(r.stack, {}), log, 5.0);
+            r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const std::lock_guard<std::mutex> lock(print_mutex);
+            std::cout << "[demo " << i + 1 << "/" << total << "] " << r.label << ": ";
+            if (r.outcome.exit_code == 0) {
+              std::cout << "done in " << r.seconds << " s\n" << std::flush;
+            } else {
+              std::cout << "FAILED in " << r.seconds << " s: " << r.outcome.failure << " (log: " << log_file.string()
+                        << ")\n" << std::flush;
+            }
+          }
+        };
+        // The stacks' processes are forked from these threads, which outlive them (launch's
+        // children stop when the thread that forked them ends).
+        std::vector<std::thread> workers;
+        for (int w = 1; w < o->jobs && begin + static_cast<std::size_t>(w) < end; ++w) workers.emplace_back(worker);
+        worker();
+        for (auto& t : workers) t.join();
+      };
+      // The reportable recordings of runs [0, end), in the table's order.
+      std::vector<std::string> failed_runs, broken_runs;
+      const auto recordings_of = [&](std::size_t end, bool note_failures) {
+        std::vector<std::string> recordings;
+        for (std::size_t i = 0; i < end; ++i) {
+          const DemoRun& r = runs[i];
+          if (r.outcome.exit_code == 0) {
+            recordings.push_back(r.mcap);
             continue;
           }
-          std::cout << "FAILED in " << secs << " s: " << outcome.failure << " (log: " << log_file.string() << ")\n";
-          (outcome.exit_code == launch::kRunFailedExitCode ? failed_runs : broken_runs)
-              .push_back(case_name + " × " + controller + ": " + outcome.failure);
+          if (note_failures) {
+            (r.outcome.exit_code == launch::kRunFailedExitCode ? failed_runs : broken_runs)
+                .push_back(r.label + ": " + r.outcome.failure);
+          }
           // A failed run is reported too (its table row marked), if its recording can be read.
           try {
-            (void)report::build_series(report::load_recording(mcap));
-            recordings.push_back(mcap);
+            (void)report::build_series(report::load_recording(r.mcap));
+            recordings.push_back(r.mcap);
           } catch (const std::exception& e) {
-            std::cout << "  not in the report: " << e.what() << '\n';
+            if (note_failures) std::cout << "[demo] " << r.label << " not in the report: " << e.what() << '\n';
+          }
+        }
+        return recordings;
+      };
+
+      // The first arm's cases (the paper's table) first: their table is printed (and written to
+      // metrics.md) before the longer 7-DOF and MuJoCo runs start.
+      run_all(0, first_arm_runs);
+      if (nodes::ShutdownFlag::requested()) return 130;
+      if (first_arm_runs < total) {
+        const std::vector<std::string> first = recordings_of(first_arm_runs, false);
+        if (!first.empty()) {
+          report::ReportOptions table;
+          table.output_dir = out.string();
+          table.plots = false;  // the final report draws every figure once
+          std::ofstream log(out / "logs" / "first_table.log");
+          try {
+            const report::ReportResult result = report::write_report(first, table, log);
+            std::cout << "[demo] first table (" << first.size() << " runs, " << since_start() << " s; " << total - first_arm_runs
+                      << " runs to go, then every run's table and plots):\n"
+                      << metrics::to_markdown(result.runs) << std::flush;
+          } catch (const std::exception& e) {
+            std::cout << "[demo] no first table: " << e.what() << '\n';
           }
         }
       }
-      std::cout << "[demo] report over " << recordings.size() << " recordings ...\n" << std::flush;
+      run_all(first_arm_runs, total);
+      if (nodes::ShutdownFlag::requested()) return 130;
+      const std::vector<std::string> recordings = recordings_of(total, true);
+      std::cout << "[demo] " << total << " runs in " << since_start() << " s; report over " << recordings.size()
+                << " recordings ...\n" << std::flush;
       int report_rc = 0;
       if (!recordings.empty()) {
         std::vector<std::string> argv{self_executable(), "report", "-o", out.string()};
@@ -195,9 +278,9 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       if (!o->series) remove_series_csvs(out);
       if (!o->all_recordings) remove_recordings_except(out / "recordings", kept_recordings);
       std::cout << "[demo] " << out.string() << ": " << folder_bytes(out) / 1000000 << " MB\n";
-      const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double total_s = since_start();
       const std::size_t failures = failed_runs.size() + broken_runs.size();
-      std::cout << "[demo] " << index - failures << "/" << total << " runs succeeded in " << total_s << " s; results in "
+      std::cout << "[demo] " << total - failures << "/" << total << " runs succeeded in " << total_s << " s; results in "
                 << out.string() << " (metrics.md, metrics.csv, plots, recordings/)\n";
       if (fs::exists(out / "metrics.md")) std::cout << std::ifstream(out / "metrics.md").rdbuf();
       for (const auto& f : failed_runs) std::cout << "[demo] run failed: " << f << '\n';
