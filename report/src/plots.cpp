@@ -168,8 +168,11 @@ std::string interval_legend(const std::vector<Interval>& intervals) {
          (safe ? " orange = safe mode" : "") + "]";
 }
 
+// 1000 px wide, 280 px per panel row: a third fewer bytes than 1200 × 330 (a paper run's 11
+// figures 368 kB instead of 577 kB), text as legible; the demo's ~290 figures are most of its
+// results folder (SPEC §12: ≤ 50 MB).
 std::string preamble() {
-  return "set terminal pngcairo noenhanced size 1200,%H font \"Sans,10\"\n"
+  return "set terminal pngcairo noenhanced size 1000,%H font \"Sans,10\"\n"
          "set datafile separator \",\"\n"
          "set grid lc rgb \"#dddddd\"\n"
          "set key top right box opaque\n"
@@ -182,7 +185,7 @@ std::pair<int, int> joint_layout(int dof) { return dof <= 2 ? std::pair{dof, 1} 
 
 std::string terminal(int rows) {
   std::string p = preamble();
-  p.replace(p.find("%H"), 2, std::to_string(std::max(rows, 1) * 330 + 60));
+  p.replace(p.find("%H"), 2, std::to_string(std::max(rows, 1) * 280 + 60));
   return p;
 }
 
