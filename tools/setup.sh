@@ -73,14 +73,18 @@ fi
 
 ((build)) || exit 0
 BUILD_DIR=${BUILD_DIR:-build}
-started=$SECONDS
-if [[ -n $preset ]]; then
-  # shellcheck disable=SC2086  # CMAKE_ARGS splits on spaces
-  cmake --preset "$preset" -B "$BUILD_DIR" ${CMAKE_ARGS:-} >/dev/null
-else
-  # shellcheck disable=SC2086
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} ${CMAKE_ARGS:-} >/dev/null
-fi
-# shellcheck disable=SC2086  # the target list splits on spaces
-cmake --build "$BUILD_DIR" -j"${JOBS:-$(nproc)}" ${targets:+--target $targets}
-echo "setup: configured and built ${targets:-everything} in $((SECONDS - started)) s"
+configure_and_build() {
+  if [[ -n $preset ]]; then
+    # shellcheck disable=SC2086  # CMAKE_ARGS splits on spaces
+    cmake --preset "$preset" -B "$BUILD_DIR" ${CMAKE_ARGS:-} >/dev/null
+  else
+    # shellcheck disable=SC2086
+    cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} ${CMAKE_ARGS:-} >/dev/null
+  fi
+  # shellcheck disable=SC2086  # the target list splits on spaces
+  cmake --build "$BUILD_DIR" -j"${JOBS:-$(nproc)}" ${targets:+--target $targets}
+}
+# CPU time (the compilers' user + sys) beside the wall time: on a shared machine it is the figure
+# that does not depend on the load (an idle 2-core machine takes about half of it in wall time).
+TIMEFORMAT="setup: configured and built ${targets:-everything} in %R s (CPU %U s user + %S s sys)"
+time configure_and_build
