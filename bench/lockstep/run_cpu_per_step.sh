@@ -10,35 +10,24 @@
 # (steps / the plant's "after X s of stepping").
 set -uo pipefail
 
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+source "$REPO/tools/lib/script_support.sh"
 BUILD=build
 PAIRINGS="cyclonedds-cyclonedds fastdds-fastdds"
 SHORT=2
 LONG=20
-while (($#)); do
-  case "$1" in
-    --pairings) PAIRINGS=${2:?}; shift 2 ;;
-    --short) SHORT=${2:?}; shift 2 ;;
-    --long) LONG=${2:?}; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
-    *) BUILD=$1; shift ;;
-  esac
-done
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-EXE="$BUILD/cli/adaptarm"
+parse_options 2,11 --pairings=PAIRINGS --short=SHORT --long=LONG @BUILD -- "$@"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
-DOMAIN=${ADAPTARM_BENCH_DOMAIN:-100}
-[[ -x $EXE ]] || { echo "run_cpu_per_step: $EXE not found (build the adaptarm target)" >&2; exit 1; }
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/run_cpu_per_step.XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
+start_bench run_cpu_per_step 100
 
 # one PLANT_VENDOR CONTROLLER_VENDOR DURATION -> "steps stepping_s plant_cpu_s controller_cpu_s"
 one() {
   local dom=$DOMAIN
   DOMAIN=$((DOMAIN + 1))
-  /usr/bin/time -f "%U %S" -o "$WORK/c.time" "$EXE" controller --run "$RUN_FILE" --mode lockstep --dds "$2" \
+  /usr/bin/time -f "%U %S" -o "$WORK/c.time" "$ADAPTARM" controller --run "$RUN_FILE" --mode lockstep --dds "$2" \
     --domain "$dom" --log-level info >"$WORK/c.log" 2>&1 &
   local cpid=$!
-  /usr/bin/time -f "%U %S" -o "$WORK/p.time" "$EXE" plant --run "$RUN_FILE" --mode lockstep --dds "$1" \
+  /usr/bin/time -f "%U %S" -o "$WORK/p.time" "$ADAPTARM" plant --run "$RUN_FILE" --mode lockstep --dds "$1" \
     --domain "$dom" --duration "$3" --wait-for-readers 1 --stats "$WORK/p.json" --log-level info >"$WORK/p.log" 2>&1
   wait "$cpid"
   local steps stepping

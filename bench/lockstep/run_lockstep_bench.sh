@@ -23,26 +23,14 @@
 #  (d) realtime 1 kHz Cyclone/Cyclone: deadline misses, state->command latency, period jitter.
 set -uo pipefail
 
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+source "$REPO/tools/lib/script_support.sh"
 BUILD=build
 RUN_SECONDS=15
 REALTIME_SECONDS=60
 REPEAT=1
-PAIRINGS="fast-fast cyclone-cyclone fast-cyclone cyclone-fast"
-positional=()
-while (($#)); do
-  case "$1" in
-    --realtime) REALTIME_SECONDS=${2:?--realtime needs seconds}; shift 2 ;;
-    --repeat) REPEAT=${2:?--repeat needs a count}; shift 2 ;;
-    --pairings) PAIRINGS=${2-}; shift 2 ;;  # "" = none (realtime only)
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
-    *) positional+=("$1"); shift ;;
-  esac
-done
-((${#positional[@]} > 0)) && BUILD=${positional[0]}
-((${#positional[@]} > 1)) && RUN_SECONDS=${positional[1]}
-
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-source "$REPO/tools/lib/script_support.sh"
+PAIRINGS="fast-fast cyclone-cyclone fast-cyclone cyclone-fast"  # --pairings "" = none (realtime only)
+parse_options 2,20 --realtime=REALTIME_SECONDS --repeat=REPEAT --pairings=PAIRINGS @BUILD @RUN_SECONDS -- "$@"
 PINGPONG="$BUILD/bench/transport/bench_pingpong"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
 start_bench run_lockstep_bench 205 "$PINGPONG"

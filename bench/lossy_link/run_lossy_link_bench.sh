@@ -14,23 +14,14 @@
 # also compared state by state with `adaptarm sim` (recording_equals_sim): "equal" counts them.
 set -uo pipefail
 
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+source "$REPO/tools/lib/script_support.sh"
 BUILD=build
 PAIRINGS="cyclonedds-cyclonedds fastdds-fastdds fastdds-cyclonedds"
 FAULTS="0 1 5 cut"
 REPEAT=3
 DURATION=3
-while (($#)); do
-  case "$1" in
-    --pairings) PAIRINGS=${2:?}; shift 2 ;;
-    --faults) FAULTS=${2:?}; shift 2 ;;
-    --repeat) REPEAT=${2:?}; shift 2 ;;
-    --duration) DURATION=${2:?}; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
-    *) BUILD=$1; shift ;;
-  esac
-done
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-source "$REPO/tools/lib/script_support.sh"
+parse_options 2,15 --pairings=PAIRINGS --faults=FAULTS --repeat=REPEAT --duration=DURATION @BUILD -- "$@"
 start_sim_checked_bench lossy_link 182
 command -v nft >/dev/null || { echo "lossy_link: nftables 'nft' not installed" >&2; exit 1; }
 

@@ -12,25 +12,16 @@
 # log times in ms: discovery is not counted, each stack's run_end flush partly is.
 set -uo pipefail
 
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+source "$REPO/tools/lib/script_support.sh"
 BUILD=build
 NS="1 2 4 8"
 SEPARATIONS="partition prefix"
 DURATION=2
 DDS=cyclonedds
 JOINTS=1
-while (($#)); do
-  case "$1" in
-    --n) NS=${2:?}; shift 2 ;;
-    --separation) SEPARATIONS=${2:?}; shift 2 ;;
-    --duration) DURATION=${2:?}; shift 2 ;;
-    --dds) DDS=${2:?}; shift 2 ;;
-    --no-joints) JOINTS=0; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
-    *) BUILD=$1; shift ;;
-  esac
-done
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-source "$REPO/tools/lib/script_support.sh"
+parse_options 2,14 --n=NS --separation=SEPARATIONS --duration=DURATION --dds=DDS --no-joints=JOINTS:0 @BUILD \
+  -- "$@"
 start_sim_checked_bench run_many_arms_bench 150
 
 # stacks N SEPARATION RUN_FILE DURATION -> "total_steps wall_s rate equal_count"

@@ -24,26 +24,16 @@
 # no safe-mode entry from a stall shorter than the grace window.
 set -uo pipefail
 
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+source "$REPO/tools/lib/script_support.sh"
 BUILD=build
 SECONDS_PER_WINDOW=60
 PAIRINGS="cyclone-cyclone fast-cyclone"
 VARIANTS="plain spin rt spin+rt"
 INTERLEAVE=0
 PERIOD=0.001
-while (($#)); do
-  case "$1" in
-    --seconds) SECONDS_PER_WINDOW=${2:?}; shift 2 ;;
-    --pairings) PAIRINGS=${2:?}; shift 2 ;;
-    --variants) VARIANTS=${2:?}; shift 2 ;;
-    --interleave) INTERLEAVE=1; shift ;;
-    --period) PERIOD=${2:?}; shift 2 ;;
-    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
-    *) BUILD=$1; shift ;;
-  esac
-done
-
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-source "$REPO/tools/lib/script_support.sh"
+parse_options 2,25 --seconds=SECONDS_PER_WINDOW --pairings=PAIRINGS --variants=VARIANTS \
+  --interleave=INTERLEAVE:1 --period=PERIOD @BUILD -- "$@"
 RUN_FILE=${RUN_FILE:-$REPO/bench/realtime/run_computed_torque.yaml}  # paper arm + computed torque (see the file)
 SPIN_US=${SPIN_US:-200}
 RT_PRIORITY=${RT_PRIORITY:-80}

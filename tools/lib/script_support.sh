@@ -14,6 +14,53 @@ require_executables() {
   done
 }
 
+# parse_options HELP_LINES SPEC... -- ARG...: the bench scripts' one command-line reader. A SPEC
+# is `--flag=VAR` (VAR = the next argument, which may be empty), `--flag=VAR:VALUE` (a switch:
+# VAR = VALUE) or `@VAR` (the next bare argument, in order: `@BUILD @SECONDS`); -h/--help prints
+# the script's lines HELP_LINES (its usage comment) and exits 0. An unknown flag, a flag without
+# its value or one bare argument too many exits 1 naming it.
+parse_options() {
+  local help=$1 spec flag var arg
+  local -A takes_value=() switch=()
+  local positional=()
+  shift
+  while (($#)) && [[ $1 != -- ]]; do
+    spec=$1
+    shift
+    case $spec in
+      @*) positional+=("${spec#@}") ;;
+      --*=*:*) flag=${spec%%=*} var=${spec#*=}; switch[$flag]=$var ;;
+      --*=*) takes_value[${spec%%=*}]=${spec#*=} ;;
+      *) echo "parse_options: bad spec '$spec'" >&2; exit 2 ;;
+    esac
+  done
+  shift  # --
+  while (($#)); do
+    arg=$1
+    shift
+    if [[ $arg == -h || $arg == --help ]]; then
+      sed -n "${help}p" "$0"
+      exit 0
+    elif [[ -n ${takes_value[$arg]+set} ]]; then
+      (($#)) || { echo "$(basename "$0"): $arg needs a value" >&2; exit 1; }
+      printf -v "${takes_value[$arg]}" '%s' "$1"
+      shift
+    elif [[ -n ${switch[$arg]+set} ]]; then
+      var=${switch[$arg]}
+      printf -v "${var%%:*}" '%s' "${var#*:}"
+    elif [[ $arg == -* ]]; then
+      echo "$(basename "$0"): unknown option '$arg' (--help lists them)" >&2
+      exit 1
+    elif ((${#positional[@]})); then
+      printf -v "${positional[0]}" '%s' "$arg"
+      positional=("${positional[@]:1}")
+    else
+      echo "$(basename "$0"): unexpected argument '$arg' (--help lists the arguments)" >&2
+      exit 1
+    fi
+  done
+}
+
 # start_work_dir NAME: WORK = a fresh directory under TMPDIR. Append the pid of every background
 # process to BG; on exit they are killed and waited for, then the script's own `cleanup_more`
 # runs if it defines one, then WORK is removed (kept when KEEP_WORK is set). Works under set -e.
