@@ -126,7 +126,7 @@ class PlantParameterFlags {
     config::visit_arm_parameters([&](const common::ParameterSpec& spec, auto member) {
       std::string flag = "--" + spec.name;
       std::replace(flag.begin(), flag.end(), '_', '-');
-      const std::string help = describe(spec.name) + (spec.units.empty() ? "" : " [" + spec.units + "]") +
+      const std::string help = spec.description + (spec.units.empty() ? "" : " [" + spec.units + "]") +
                                " (default: the run file's " + spec.name + ", else " + default_text(defaults.*member) + ")";
       if constexpr (std::is_same_v<decltype(member), config::SafeMode config::ArmParameters::*>) {
         options_.push_back(cmd.add_option(flag, safe_mode_, help)->check(CLI::IsMember({"hold", "damping"})));
@@ -150,29 +150,24 @@ class PlantParameterFlags {
   }
 
  private:
-  static std::string describe(const std::string& name) {
-    if (name == "damping") return "Damping D of the damping safe mode (τ = −D q̇)";
-    if (name == "safe_mode") return "What the arm does without commands: hold (brakes) or damping";
-    if (name == "deadline_grace") {
-      return "Realtime: hold the last command this long after a missed deadline before safe mode (0 = safe mode at once)";
-    }
-    return name;
-  }
   static std::string default_text(double value) {
     std::ostringstream text;
     text << value;
     return text.str();
   }
   static std::string default_text(config::SafeMode mode) { return std::string(config::to_string(mode)); }
-  // A CLI check from the table entry: its constraint's violation, named as the registry says it.
+  // A CLI check from the table entry: its constraint's violation, named as the registry says it
+  // ("--deadline-grace: -1: must be >= 0 (s)").
   static CLI::Validator satisfying(const common::ParameterSpec& spec) {
     const common::Constraint constraint = spec.constraint;
+    const std::string in_units = spec.units.empty() ? "" : " (" + spec.units + ")";
     return CLI::Validator(
-        [constraint](std::string& text) {
+        [constraint, in_units](std::string& text) {
           char* end = nullptr;
           const double value = std::strtod(text.c_str(), &end);
           if (end == text.c_str() || *end != '\0') return std::string("not a number: " + text);
-          return common::violation(constraint, value);
+          const std::string why = common::violation(constraint, value);
+          return why.empty() ? why : text + ": " + why + in_units;
         },
         "", "table constraint");
   }

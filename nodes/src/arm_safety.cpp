@@ -30,9 +30,8 @@ GraceWindow::GraceWindow(double grace_s, double period_s) : period_s_(period_s) 
 }
 
 void GraceWindow::set_grace(double grace_s) {
-  if (!(std::isfinite(grace_s) && grace_s >= 0)) {
-    throw std::invalid_argument("deadline_grace: must be finite and >= 0 s, got " + std::to_string(grace_s));
-  }
+  // The plant table's constraint and name, as the run file and the live registry check it.
+  common::require_valid(config::arm_parameter_spec(&config::ArmParameters::deadline_grace), "", grace_s);
   grace_s_ = grace_s;
   // Whole periods; the epsilon keeps 0.01 / 0.001 at 10, not 9.
   grace_periods_ = static_cast<std::uint64_t>(std::floor(grace_s / period_s_ + 1e-9));

@@ -96,13 +96,24 @@ TEST(GraceWindow, AKilledControllerBrakesWithinGracePlusOneDeadline) {
   }
 }
 
-TEST(GraceWindow, RefusesANegativeOrNonFiniteGraceNamingIt) {
+// The window checks its grace with the plant table's entry: the same refusal, word for word, as a
+// run file's deadline_grace gets (config::validate walks the same table).
+TEST(GraceWindow, RefusesANegativeOrNonFiniteGraceAsThePlantTableDoes) {
+  config::ArmParameters from_run_file;
+  from_run_file.deadline_grace = -0.001;
+  std::string table_says;
+  try {
+    config::validate(from_run_file);
+  } catch (const std::invalid_argument& e) {
+    table_says = e.what();
+  }
+  ASSERT_NE(table_says.find("deadline_grace"), std::string::npos) << table_says;
+  ASSERT_NE(table_says.find("-0.001"), std::string::npos) << table_says;
   try {
     GraceWindow(-0.001, kPeriod);
     FAIL() << "a negative grace was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("deadline_grace"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("-0.001"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()), table_says);
   }
   GraceWindow grace(0.01, kPeriod);
   EXPECT_THROW(grace.set_grace(std::numeric_limits<double>::infinity()), std::invalid_argument);

@@ -44,6 +44,8 @@ struct ParameterSpec {
   /// A table entry the registry exposes; false: set by the YAML and validated at construction
   /// only (a structural choice, a bound of the basis, an initial value).
   bool live = true;
+  /// What it does, one sentence for help texts (the `adaptarm plant` flags); may be empty.
+  std::string description = "";
 };
 
 /// The C++ type a parameter is read and set as: number (double), per_joint (Eigen::VectorXd of
@@ -100,13 +102,17 @@ inline void require_valid(const ParameterSpec& spec, const std::string& prefix, 
 inline void require_valid(const ParameterSpec& /*spec*/, const std::string& /*prefix*/, bool /*value*/, int /*dof*/) {}
 
 /// Table shorthands: `per_joint("K", Constraint::Positive, "N·m·s/rad")`.
-inline ParameterSpec number(std::string name, Constraint constraint, std::string units = "") {
-  return {std::move(name), constraint, false, std::move(units)};
+inline ParameterSpec number(std::string name, Constraint constraint, std::string units = "",
+                            std::string description = "") {
+  return {std::move(name), constraint, false, std::move(units), true, std::move(description)};
 }
-inline ParameterSpec per_joint(std::string name, Constraint constraint, std::string units = "") {
-  return {std::move(name), constraint, true, std::move(units)};
+inline ParameterSpec per_joint(std::string name, Constraint constraint, std::string units = "",
+                               std::string description = "") {
+  return {std::move(name), constraint, true, std::move(units), true, std::move(description)};
 }
-inline ParameterSpec flag(std::string name) { return {std::move(name), Constraint::Boolean, false}; }
+inline ParameterSpec flag(std::string name, std::string description = "") {
+  return {std::move(name), Constraint::Boolean, false, "", true, std::move(description)};
+}
 /// `spec` as a table entry that is not tuned live.
 inline ParameterSpec at_construction(ParameterSpec spec) {
   spec.live = false;

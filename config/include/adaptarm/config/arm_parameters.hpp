@@ -3,8 +3,11 @@
 /// The arm node's parameters (SPEC §11: its safe mode and the realtime deadline grace), declared
 /// once in one table (adaptarm/common/parameters.hpp): the run file's keys (load_run_config), the
 /// node's validation and live registry (nodes::ArmNode) and the `adaptarm plant` flags all walk
-/// visit_arm_parameters, so they share each name, constraint, unit and default.
+/// visit_arm_parameters, so they share each name, constraint, unit, description and default.
+#include <optional>
+#include <stdexcept>
 #include <string_view>
+#include <type_traits>
 
 #include "adaptarm/common/parameters.hpp"
 
@@ -33,9 +36,28 @@ struct ArmParameters {
 template <class Visit>
 void visit_arm_parameters(Visit&& visit) {
   using common::Constraint;
-  visit(common::number("damping", Constraint::Positive, "N·m·s/rad"), &ArmParameters::damping);
-  visit(common::flag("safe_mode"), &ArmParameters::safe_mode);
-  visit(common::number("deadline_grace", Constraint::NonNegative, "s"), &ArmParameters::deadline_grace);
+  visit(common::number("damping", Constraint::Positive, "N·m·s/rad", "Damping D of the damping safe mode (τ = −D q̇)"),
+        &ArmParameters::damping);
+  visit(common::flag("safe_mode", "What the arm does without commands: hold (brakes) or damping"),
+        &ArmParameters::safe_mode);
+  visit(common::number("deadline_grace", Constraint::NonNegative, "s",
+                       "Realtime: hold the last command this long after a missed deadline before safe mode "
+                       "(0 = safe mode at once)"),
+        &ArmParameters::deadline_grace);
+}
+
+/// The table's entry for one member (`arm_parameter_spec(&ArmParameters::deadline_grace)`): for
+/// code that takes a single value (the grace window) and checks it against the same constraint.
+template <class T>
+common::ParameterSpec arm_parameter_spec(T ArmParameters::*member) {
+  std::optional<common::ParameterSpec> found;
+  visit_arm_parameters([&](const common::ParameterSpec& spec, auto visited) {
+    if constexpr (std::is_same_v<decltype(visited), T ArmParameters::*>) {
+      if (visited == member) found = spec;
+    }
+  });
+  if (!found) throw std::logic_error("arm_parameter_spec: the member is not in visit_arm_parameters");
+  return *found;
 }
 
 /// The validation half of the table: throws std::invalid_argument "<name> = <value>: <why>" for

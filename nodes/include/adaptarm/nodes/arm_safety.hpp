@@ -46,6 +46,8 @@ class GraceWindow {
  public:
   /// grace_s ≥ 0 [s] (0: brake at once); period_s > 0. Throws std::invalid_argument otherwise.
   GraceWindow(double grace_s, double period_s);
+  /// grace_s checked against the plant table's deadline_grace entry (config::visit_arm_parameters):
+  /// a refusal reads as the run file's and the registry's, "deadline_grace = <value>: <why>".
   void set_grace(double grace_s);
   double grace_s() const { return grace_s_; }
   std::uint64_t grace_periods() const { return grace_periods_; }
