@@ -65,9 +65,9 @@ Options parse(int argc, char** argv) {
 // Exactly the QoS of a lockstep stack (SPEC §10 compares like with like): the loop writers'
 // recorded_qos (reliable, transient-local, keep-last 4096) and the loop readers' stack_qos
 // (volatile, with the lockstep deadline watchdog).
-const adaptarm::nodes::StackSettings kLockstep{};
-QosProfile writer_qos(std::string_view topic) { return adaptarm::nodes::recorded_qos(topic, kLockstep); }
-QosProfile reader_qos(std::string_view topic) { return adaptarm::nodes::stack_qos(topic, kLockstep); }
+const adaptarm::stack::StackSettings kLockstep{};
+QosProfile writer_qos(std::string_view topic) { return adaptarm::stack::recorded_qos(topic, kLockstep); }
+QosProfile reader_qos(std::string_view topic) { return adaptarm::stack::stack_qos(topic, kLockstep); }
 
 int run_pong(Participant& participant, const Options& options) {
   auto commands = participant.create_publisher<msg::JointCommand>(writer_qos(topics::kJointCommand));

@@ -64,7 +64,7 @@ void register_bridge(CLI::App& app, std::function<int()>& run) {
       }
       auto participant = o->stack.participant();
       auto node = std::make_unique<bridge::BridgeNode>(o->bridge, *participant);
-      const int rc = node->run(nodes::ShutdownFlag::flag());
+      const int rc = node->run(stack::ShutdownFlag::flag());
       node.reset();
       participant.reset();
       return rc;

@@ -140,7 +140,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
                 "Keep every run's recording (default: one per arm, the first controller on its first case)");
   cmd->callback([o, &run] {
     run = [o]() -> int {
-      nodes::ShutdownFlag::install();
+      stack::ShutdownFlag::install();
       const std::string cfg = config_root();
       const fs::path out = fs::absolute(o->output);
       for (const char* d : {"recordings", "runs", "logs"}) fs::create_directories(out / d);
@@ -207,7 +207,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       const auto run_all = [&](std::size_t begin, std::size_t end) {
         std::atomic<std::size_t> next{begin};
         const auto worker = [&] {
-          while (!nodes::ShutdownFlag::requested()) {
+          while (!stack::ShutdownFlag::requested()) {
             const std::size_t i = next++;
             if (i >= end) return;
             DemoRun& r = runs[i];
@@ -261,7 +261,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       // The first arm's cases (the paper's table) first: their table is printed (and written to
       // metrics.md) before the longer 7-DOF and MuJoCo runs start.
       run_all(0, first_arm_runs);
-      if (nodes::ShutdownFlag::requested()) return 130;
+      if (stack::ShutdownFlag::requested()) return 130;
       if (first_arm_runs < total) {
         const std::vector<std::string> first = recordings_of(first_arm_runs, false);
         if (!first.empty()) {
@@ -280,7 +280,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
         }
       }
       run_all(first_arm_runs, total);
-      if (nodes::ShutdownFlag::requested()) return 130;
+      if (stack::ShutdownFlag::requested()) return 130;
       const std::vector<std::string> recordings = recordings_of(total, true);
       std::cout << "[demo] " << total << " runs in " << wall_and_cpu(t0) << "; report over " << recordings.size()
                 << " recordings ...\n" << std::flush;

@@ -52,10 +52,10 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
     vendors += (vendors.empty() ? "" : ",") + p.name + "=" + vendor;
   }
   // The stack's roster, from its process list: what each process waits for derives from it.
-  nodes::Roster roster;
+  stack::Roster roster;
   for (const auto& p : stack.processes) {
-    nodes::Role role;
-    if (nodes::Roster::role_of_verb(p.verb, role)) roster.add(role);
+    stack::Role role;
+    if (stack::Roster::role_of_verb(p.verb, role)) roster.add(role);
   }
   std::vector<launch::ProcessSpec> out;
   for (const auto& p : stack.processes) {
@@ -70,7 +70,7 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
     spec.env = stack.environment;
     for (const auto& [k, v] : p.env) spec.env[k] = v;
     spec.env["ADAPTARM_STACK_VENDORS"] = vendors;
-    if (!spec.env.count(nodes::kRosterEnv)) spec.env[nodes::kRosterEnv] = roster.to_string();
+    if (!spec.env.count(stack::kRosterEnv)) spec.env[stack::kRosterEnv] = roster.to_string();
     spec.ends_run = p.ends_run;
     out.push_back(std::move(spec));
   }
@@ -80,7 +80,7 @@ std::vector<launch::ProcessSpec> stack_processes(const config::StackConfig& stac
 StackOutcome run_stack(const std::vector<launch::ProcessSpec>& specs, std::ostream& out, double grace_s) {
   launch::ProcessGroup group(out);
   for (const auto& s : specs) group.start(s);
-  const auto results = group.wait(nodes::ShutdownFlag::flag(), std::chrono::milliseconds(std::llround(grace_s * 1e3)));
+  const auto results = group.wait(stack::ShutdownFlag::flag(), std::chrono::milliseconds(std::llround(grace_s * 1e3)));
   StackOutcome outcome;
   std::string verdict, other;  // the run's verdict (e-stop, divergence) explains more than a stopped process
   for (const auto& r : results) {
@@ -109,7 +109,7 @@ void register_launch(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->callback([o, &run] {
     run = [o] {
-      nodes::ShutdownFlag::install();
+      stack::ShutdownFlag::install();
       const config::StackConfig stack = config::load_stack_config(o->stack_file);
       std::map<std::string, std::string> overrides;
       for (const auto& s : o->sets) {

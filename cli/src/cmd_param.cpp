@@ -68,13 +68,13 @@ void register_param(CLI::App& app, std::function<int()>& run) {
       if (o->action != "list" && o->name.empty()) throw std::invalid_argument("param " + o->action + ": NAME is required");
       if (o->action == "set" && o->values.empty()) throw std::invalid_argument("param set: VALUES are required");
       auto participant = o->stack.participant();
-      const nodes::StackSettings stack = o->stack.stack();
-      auto events = participant->create_subscriber<msg::ParamEvent>(nodes::stack_qos(transport::topics::kParamEvent, stack));
-      auto requests = participant->create_publisher<msg::ParamRequest>(nodes::stack_qos(transport::topics::kParamRequest, stack));
+      const stack::StackSettings stack = o->stack.stack();
+      auto events = participant->create_subscriber<msg::ParamEvent>(stack::stack_qos(transport::topics::kParamEvent, stack));
+      auto requests = participant->create_publisher<msg::ParamRequest>(stack::stack_qos(transport::topics::kParamRequest, stack));
       const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o->timeout));
       // The target's current set arrives first (transient-local): it also proves the target is there.
       std::optional<msg::ParamEvent> current;
-      while (!current && Clock::now() < deadline && !nodes::ShutdownFlag::requested()) {
+      while (!current && Clock::now() < deadline && !stack::ShutdownFlag::requested()) {
         events->wait_for_data(std::chrono::milliseconds(100));
         for (auto& ev : events->take_all()) {
           if (ev.target == o->target) current = ev;
@@ -100,7 +100,7 @@ void register_param(CLI::App& app, std::function<int()>& run) {
       req.name = o->name;
       req.values = o->values;
       auto last_send = Clock::time_point{};
-      while (Clock::now() < deadline && !nodes::ShutdownFlag::requested()) {
+      while (Clock::now() < deadline && !stack::ShutdownFlag::requested()) {
         // Re-send until answered: a request written before the target's reader matched is lost
         // (volatile); the target ignores repeats of an id it already handled.
         if (Clock::now() - last_send > std::chrono::milliseconds(500)) {

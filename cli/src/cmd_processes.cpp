@@ -65,7 +65,7 @@ int bounded_teardown(int rc, std::unique_ptr<Node>& node, std::unique_ptr<transp
 constexpr int kParticipantRecreations = 3;
 
 /// Builds the participant and the node (`make(stack, participant)`), runs it, and while the node
-/// asks for it (nodes::kRecreateParticipant) and recreations remain, tears both down and starts
+/// asks for it (stack::kRecreateParticipant) and recreations remain, tears both down and starts
 /// over; `finish(node, rc)` gives the exit code. --start-timeout stays the process's: each
 /// attempt gets what is left of it.
 template <class Make, class Finish>
@@ -74,15 +74,15 @@ int run_node(const StackOptions& options, bool bulk_receiver, Make make, Finish 
   const auto started = Clock::now();
   for (int attempt = 0;; ++attempt) {
     auto participant = options.participant(bulk_receiver);
-    nodes::StackSettings stack = options.stack();
+    stack::StackSettings stack = options.stack();
     if (participant->secure() && attempt < kParticipantRecreations) stack.rediscover_after_s = options.rediscover_after;
     stack.start_spent_s = std::chrono::duration<double>(Clock::now() - started).count();
     if (attempt > 0) spdlog::info("new participant {} (attempt {})", participant->guid(), attempt + 1);
     auto node = make(stack, *participant);
-    const int rc = node->run(nodes::ShutdownFlag::flag());
-    if (rc != nodes::kRecreateParticipant) return bounded_teardown(finish(*node, rc), node, participant);
+    const int rc = node->run(stack::ShutdownFlag::flag());
+    if (rc != stack::kRecreateParticipant) return bounded_teardown(finish(*node, rc), node, participant);
     const std::string old_guid = participant->guid();
-    (void)bounded_teardown(nodes::kStartTimeoutExitCode, node, participant);
+    (void)bounded_teardown(stack::kStartTimeoutExitCode, node, participant);
     spdlog::warn("secure discovery did not match the stack's peers within {} s: recreating participant {} "
                  "(new GUID, fresh handshakes; {} of {})",
                  options.rediscover_after, old_guid, attempt + 1, kParticipantRecreations);
@@ -106,7 +106,7 @@ class ReaderCount {
               const CLI::Validator& check = CLI::NonNegativeNumber) {
     option_ = cmd.add_option(flag, count_, help)->check(check);
   }
-  int resolve(const nodes::StackSettings& stack) const {
+  int resolve(const stack::StackSettings& stack) const {
     return option_->count() > 0 || stack.roster.empty() ? count_ : stack.roster.readers_of(topic_);
   }
 
@@ -244,7 +244,7 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
         // With a supervisor the schedule comes over DDS; without one the arm node applies it itself.
         if (!o->wait_for_supervisor) c.scenario = sc;
       }
-      auto make = [&](const nodes::StackSettings& stack, transport::Participant& participant) {
+      auto make = [&](const stack::StackSettings& stack, transport::Participant& participant) {
         nodes::ArmNodeConfig attempt = c;
         attempt.stack = stack;
         auto node = std::make_unique<nodes::ArmNode>(std::move(attempt), std::make_unique<nodes::SimArm>(arm), participant);
@@ -286,7 +286,7 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.wait_for_command_readers = o->command_readers.resolve(c.stack);
       c.wait_for_status_readers = o->status_readers.resolve(c.stack);
-      auto make = [&](const nodes::StackSettings& stack, transport::Participant& participant) {
+      auto make = [&](const stack::StackSettings& stack, transport::Participant& participant) {
         nodes::ControllerNodeConfig attempt = c;
         attempt.stack = stack;
         auto node = std::make_unique<nodes::ControllerNode>(std::move(attempt), participant);
@@ -320,7 +320,7 @@ void register_supervisor(CLI::App& app, std::function<int()>& run) {
       c.limits = sim::safety_limits_for(robot);
       c.stack = o->stack.stack();
       c.expect_event_readers = o->event_readers.resolve(c.stack);
-      auto make = [&](const nodes::StackSettings& stack, transport::Participant& participant) {
+      auto make = [&](const stack::StackSettings& stack, transport::Participant& participant) {
         nodes::SupervisorNodeConfig attempt = c;
         attempt.stack = stack;
         return std::make_unique<nodes::SupervisorNode>(std::move(attempt), participant);
@@ -373,7 +373,7 @@ std::string exact(double v) {
 }
 
 /// The run files this recorder was given (directly or through --run) and the stack settings.
-recorder::RunDescription describe_recorded_run(const StackOptions& o, const nodes::StackSettings& stack,
+recorder::RunDescription describe_recorded_run(const StackOptions& o, const stack::StackSettings& stack,
                                             const transport::Participant& participant) {
   recorder::RunFiles files;
   files.run = o.run_file;
@@ -465,7 +465,7 @@ void register_recorder(CLI::App& app, std::function<int()>& run) {
                    t.partition.empty() ? std::string() : ", partition " + t.partition, o->stack.mode, t.topic_prefix,
                    c.stop_on_run_end ? "; stops after its run ends, or on Ctrl-C" : "; stops on Ctrl-C (--keep-running)");
       auto node = std::make_unique<nodes::RecorderNode>(std::move(c), *participant);
-      return bounded_teardown(node->run(nodes::ShutdownFlag::flag()), node, participant);
+      return bounded_teardown(node->run(stack::ShutdownFlag::flag()), node, participant);
     };
   });
 }

@@ -57,7 +57,7 @@ void register_replay(CLI::App& app, std::function<int()>& run) {
           spdlog::info("{}: recorded by an older build without {}: re-encoded with it empty", t.recorded_topic, field);
         }
       }
-      const auto& stop = nodes::ShutdownFlag::flag();
+      const auto& stop = stack::ShutdownFlag::flag();
       if (o->wait_for_readers) {
         const auto timeout = std::chrono::milliseconds(std::llround(o->reader_timeout * 1e3));
         const std::vector<std::string> unmatched = replayer.wait_for_readers(timeout, stop);

@@ -91,7 +91,7 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need, Verb verb) {
                  "derive from it (default: $ADAPTARM_ROSTER, which `launch` sets; explicit --wait-for-*/--expect win)")
       ->check([](const std::string& v) {
         try {
-          (void)nodes::Roster::parse(v);
+          (void)stack::Roster::parse(v);
           return std::string();
         } catch (const std::invalid_argument& e) {
           return std::string(e.what());
@@ -120,7 +120,7 @@ void StackOptions::start_process() const {
   // The verb's own lines (not a node's) under its name, not an empty "[]".
   spdlog::set_default_logger(spdlog::default_logger()->clone(logger_name_));
   spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
-  nodes::ShutdownFlag::install();
+  stack::ShutdownFlag::install();
   if (rt_priority > 0) {
     // Like ros2_control's thread_priority + lock_memory: the loop must not wait for the
     // scheduler or a page fault. Threads created later (the middleware's) inherit the policy,
@@ -149,8 +149,8 @@ void StackOptions::raise_loop_thread() const {
   }
 }
 
-nodes::StackSettings StackOptions::stack() const {
-  nodes::StackSettings s;
+stack::StackSettings StackOptions::stack() const {
+  stack::StackSettings s;
   s.mode = transport::clock_mode_from_string(mode);
   s.control_period = period;
   if (period_option_ && period_option_->count() == 0 && !run_file.empty()) {
@@ -160,12 +160,12 @@ nodes::StackSettings StackOptions::stack() const {
   s.start_timeout_s = start_timeout;
   std::string list = roster;
   if (list.empty()) {
-    if (const char* env = std::getenv(nodes::kRosterEnv)) list = env;
+    if (const char* env = std::getenv(stack::kRosterEnv)) list = env;
   }
   try {
-    s.roster = nodes::Roster::parse(list);
+    s.roster = stack::Roster::parse(list);
   } catch (const std::invalid_argument& e) {
-    throw config::ConfigError(std::string("$") + nodes::kRosterEnv + ": " + e.what());
+    throw config::ConfigError(std::string("$") + stack::kRosterEnv + ": " + e.what());
   }
   return s;
 }

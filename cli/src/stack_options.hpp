@@ -31,7 +31,7 @@ struct StackOptions {
   double period = 1e-3;  ///< --period, else the run file's control_period, else 1 ms
   double lockstep_deadline = 2.0;
   std::string roster;  ///< --roster, else $ADAPTARM_ROSTER
-  double start_timeout = static_cast<double>(nodes::kDefaultStartTimeout.count());
+  double start_timeout = static_cast<double>(stack::kDefaultStartTimeout.count());
   /// Secure participants: recreate the participant when the stack's peers have not all matched
   /// after this long [s] (StackSettings::rediscover_after_s); 0 = never.
   double rediscover_after = 10.0;
@@ -52,7 +52,7 @@ struct StackOptions {
   /// --rt-priority N: the calling thread (the node's loop thread, after the participant and the
   /// node made their threads at N − 1) to SCHED_FIFO N.
   void raise_loop_thread() const;
-  nodes::StackSettings stack() const;
+  stack::StackSettings stack() const;
   /// `bulk_receiver`: see TransportConfig::bulk_receiver (the recorder).
   std::unique_ptr<transport::Participant> participant(bool bulk_receiver = false) const;
   /// --domain if given, else $ADAPTARM_DOMAIN_ID (transport::environment_domain_id()), else 0.

@@ -8,6 +8,8 @@
 #include <thread>
 #include <type_traits>
 
+#include "adaptarm/stack/flush.hpp"
+
 
 namespace adaptarm::nodes {
 namespace {
@@ -80,10 +82,10 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
     }
   });
   const auto& st = cfg_.stack;
-  state_pub_ = p.create_publisher<msg::JointState>(recorded_qos(kJointState, st));
-  truth_pub_ = p.create_publisher<msg::PlantTruth>(recorded_qos(kPlantTruth, st));
-  disturbance_sub_ = p.create_subscriber<msg::Disturbance>(stack_qos(kDisturbance, st));
-  event_sub_ = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
+  state_pub_ = p.create_publisher<msg::JointState>(stack::recorded_qos(kJointState, st));
+  truth_pub_ = p.create_publisher<msg::PlantTruth>(stack::recorded_qos(kPlantTruth, st));
+  disturbance_sub_ = p.create_subscriber<msg::Disturbance>(stack::stack_qos(kDisturbance, st));
+  event_sub_ = p.create_subscriber<msg::Event>(stack::stack_qos(kEvent, st));
   if (cfg_.ros2_joint_states) ros2_pub_ = std::make_unique<Ros2JointStatePublisher>(p, arm_->joint_names(), st);
   tau_.setZero(arm_->dof());
   if (cfg_.duration) end_seq_ = seq_of(*cfg_.duration);
@@ -100,7 +102,7 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
     }
     for (const auto& d : sc.disturbances) sim->add_disturbance(d);
     for (const auto& e : sc.payloads) sim->add_payload_event(e);
-    for (const auto& f : sc.faults) faults_.add(ScheduledFault{f.kind, f.at, f.at + f.duration, f.delay_s});
+    for (const auto& f : sc.faults) faults_.add(stack::ScheduledFault{f.kind, f.at, f.at + f.duration, f.delay_s});
     if (!cfg_.duration) end_seq_ = seq_of(sc.duration);
   }
   params_.announce(registry_.values());
@@ -111,7 +113,7 @@ std::uint64_t ArmCore::seq_of(double t) const {
 }
 
 std::uint64_t ArmCore::stamp(std::uint64_t seq) const {
-  return lockstep() ? step_stamp_ns(seq, cfg_.stack.control_period) : monotonic_ns();
+  return lockstep() ? stack::step_stamp_ns(seq, cfg_.stack.control_period) : stack::monotonic_ns();
 }
 
 // --- inputs at a step boundary ------------------------------------------------------------------
@@ -134,7 +136,7 @@ void ArmCore::apply_schedule_item(const msg::Disturbance& d) {
     return;
   }
   try {
-    const ScheduleItem item = decode_schedule_item(d, arm_->dof());
+    const stack::ScheduleItem item = stack::decode_schedule_item(d, arm_->dof());
     std::visit(
         [this, sim](const auto& x) {
           using T = std::decay_t<decltype(x)>;
@@ -142,7 +144,7 @@ void ArmCore::apply_schedule_item(const msg::Disturbance& d) {
             sim->add_disturbance(x);
           } else if constexpr (std::is_same_v<T, config::PayloadEvent>) {
             sim->add_payload_event(x);
-          } else if constexpr (std::is_same_v<T, ScheduledFault>) {
+          } else if constexpr (std::is_same_v<T, stack::ScheduledFault>) {
             faults_.add(x);
           } else {
             sim->remove_disturbance(x.id);
@@ -218,7 +220,7 @@ ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
     if (timed_out || rediscover || Clock::now() - last_log > std::chrono::seconds(5)) {
       std::string missing;
       auto lacks = [&](std::string_view topic, int matched, int wanted) {
-        if (matched < wanted) missing += (missing.empty() ? "" : "; ") + readers_missing(topic, matched, wanted, cfg_.stack);
+        if (matched < wanted) missing += (missing.empty() ? "" : "; ") + stack::readers_missing(topic, matched, wanted, cfg_.stack);
       };
       lacks(transport::topics::kJointState, state_pub_->matched_count(), cfg_.wait_for_readers);
       lacks(transport::topics::kPlantTruth, truth_pub_->matched_count(), cfg_.wait_for_truth_readers);
@@ -259,7 +261,7 @@ void ArmCore::set_safe(bool on, std::string_view why, ArmNodeStats& stats) {
 void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
   const double t = arm_->time_s();
   const char* reason = c.reason;
-  if (c.tau && faults_.active(FaultKind::DropCommands, t)) {
+  if (c.tau && faults_.active(stack::FaultKind::DropCommands, t)) {
     c.tau = nullptr;
     c.held = false;
     c.deadline_missed = true;  // a dropped command is one that never came
@@ -339,7 +341,7 @@ void ArmCore::publish_state() {
   assign(state_msg_.q, arm_->q());
   assign(state_msg_.qd, arm_->qd());
   assign(state_msg_.tau, arm_->applied_torque());
-  publish_ns_ring_[seq % publish_ns_ring_.size()] = static_cast<std::int64_t>(monotonic_ns());
+  publish_ns_ring_[seq % publish_ns_ring_.size()] = static_cast<std::int64_t>(stack::monotonic_ns());
   if (auto s = state_pub_->publish(state_msg_); !s) log_->error("joint_state not sent: {}", s.message());
   if (ros2_pub_) {
     if (auto s = ros2_pub_->publish(state_msg_.stamp_ns, arm_->q(), arm_->qd(), arm_->applied_torque()); !s) {
@@ -369,7 +371,7 @@ void ArmCore::resend_state() {
 }
 
 bool ArmCore::wait_for_state_readers(std::chrono::milliseconds bound) {
-  return wait_for_writers(bound, state_pub_.get(), truth_pub_.get());
+  return stack::wait_for_writers(bound, state_pub_.get(), truth_pub_.get());
 }
 
 void ArmCore::abandon(std::string_view why) {
@@ -410,9 +412,9 @@ void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
   }
   // Samples still unacknowledged (a recorder a few steps behind) die with the writer: flush
   // the per-step topics before going (bounded: a reader that left never acknowledges).
-  if (!flush_writers(stop, state_pub_.get(), truth_pub_.get(), ros2_pub_.get())) {
+  if (!stack::flush_writers(stop, state_pub_.get(), truth_pub_.get(), ros2_pub_.get())) {
     log_->warn("joint_state/plant_truth/rt/joint_states not acknowledged by every reader within {} s",
-               (stop ? kStopFlush : kEndOfRunFlush).count() / 1000.0);
+               (stop ? stack::kStopFlush : stack::kEndOfRunFlush).count() / 1000.0);
   }
   log_->info(
       "stopped at step {}: {} commands applied, {} deadline misses, {} held, {} safe-mode entries, {} dropped, {} stale, "

@@ -41,7 +41,7 @@ class ArmCore {
   enum class Start { kReady, kStopped, kTimedOut, kRediscover };
   /// Blocks until the stack is ready (readers matched, supervisor's run_start), the process is
   /// stopped, or the stack's start timeout passed (logged as an error naming what is missing);
-  /// kRediscover: peers still unmatched after StackSettings::rediscover_after_s.
+  /// kRediscover: peers still unmatched after stack::StackSettings::rediscover_after_s.
   Start wait_for_start(const std::atomic<bool>& stop);
 
   /// One control period: safe mode or the command (through the fault injection), then state k+1
@@ -68,7 +68,7 @@ class ArmCore {
 
   bool estop() const { return estop_; }
   bool safe() const { return safe_.active(); }
-  bool state_frozen() const { return faults_.active(FaultKind::FreezeState, arm_->time_s()) != nullptr; }
+  bool state_frozen() const { return faults_.active(stack::FaultKind::FreezeState, arm_->time_s()) != nullptr; }
   bool finished() const { return end_seq_ && arm_->seq() >= *end_seq_; }
   bool run_over() const { return finished() || run_ended_ || abandoned_; }
   /// Ends the run before its end (lockstep: the controller is gone, nothing can answer): logged

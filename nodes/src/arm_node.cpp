@@ -30,8 +30,8 @@ int ArmNode::run(const std::atomic<bool>& stop) {
   switch (core.wait_for_start(stop)) {
     case ArmCore::Start::kReady: break;
     case ArmCore::Start::kStopped: return 0;
-    case ArmCore::Start::kTimedOut: return kStartTimeoutExitCode;
-    case ArmCore::Start::kRediscover: return kRecreateParticipant;
+    case ArmCore::Start::kTimedOut: return stack::kStartTimeoutExitCode;
+    case ArmCore::Start::kRediscover: return stack::kRecreateParticipant;
   }
   const auto end = core.end_seq();
   core.log().info("starting at t = 0 (run end: {})",

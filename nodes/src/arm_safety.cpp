@@ -56,7 +56,7 @@ GraceWindow::Action GraceWindow::next(bool fresh, bool missed, bool safe) {
 FaultInjector::FaultInjector(int dof, double period_s)
     : period_s_(period_s), ring_(kHistory, Eigen::VectorXd::Zero(dof)), out_(Eigen::VectorXd::Zero(dof)) {}
 
-const ScheduledFault* FaultInjector::active(FaultKind kind, double t) const {
+const stack::ScheduledFault* FaultInjector::active(stack::FaultKind kind, double t) const {
   for (const auto& f : faults_) {
     if (f.kind == kind && t >= f.start - 1e-12 && t < f.end - 1e-12) return &f;
   }
@@ -65,7 +65,7 @@ const ScheduledFault* FaultInjector::active(FaultKind kind, double t) const {
 
 const Eigen::VectorXd& FaultInjector::delayed(const Eigen::VectorXd& command, double t) {
   ring_[stored_++ % kHistory] = command;
-  const ScheduledFault* delay = active(FaultKind::DelayCommands, t);
+  const stack::ScheduledFault* delay = active(stack::FaultKind::DelayCommands, t);
   if (!delay) return command;
   // The command that answered the state `lag` periods ago: a transport delay of delay_s (lag 0 is
   // the current command).

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "adaptarm/sim/controller_runner.hpp"
+#include "adaptarm/stack/flush.hpp"
 #include "adaptarm/transport/queued_subscriber.hpp"
 
 namespace adaptarm::nodes {
@@ -81,15 +82,15 @@ struct ControllerNode::Impl {
         events(p, cfg.name, cfg.stack),
         params(p, cfg.name, cfg.stack) {
     const auto& st = cfg.stack;
-    command_pub = p.create_publisher<msg::JointCommand>(recorded_qos(kJointCommand, st));
-    status_pub = p.create_publisher<msg::ControllerStatus>(recorded_qos(kControllerStatus, st));
+    command_pub = p.create_publisher<msg::JointCommand>(stack::recorded_qos(kJointCommand, st));
+    status_pub = p.create_publisher<msg::ControllerStatus>(stack::recorded_qos(kControllerStatus, st));
     transport::ReaderStatusCallbacks state_callbacks;
     state_callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_misses.fetch_add(1); };
     // The middleware thread only deposits the state; run()'s loop thread answers it (SPEC §11).
-    state_sub = transport::make_queued_subscriber<msg::JointState>(p, loop_reader_qos(kJointState, st), kStateQueue,
+    state_sub = transport::make_queued_subscriber<msg::JointState>(p, stack::loop_reader_qos(kJointState, st), kStateQueue,
                                                                   std::move(state_callbacks));
     if (st.mode == transport::ClockMode::kLockstep) state_sub->set_spin_limit(kLockstepPollLimit);
-    event_sub = p.create_subscriber<msg::Event>(stack_qos(kEvent, st));
+    event_sub = p.create_subscriber<msg::Event>(stack::stack_qos(kEvent, st));
     q.setZero(runner.dof());
     qd.setZero(runner.dof());
     tau.setZero(runner.dof());
@@ -152,8 +153,8 @@ struct ControllerNode::Impl {
   }
 
   std::uint64_t step_stamp(std::uint64_t seq) const {
-    return cfg.stack.mode == transport::ClockMode::kLockstep ? step_stamp_ns(seq, cfg.stack.control_period)
-                                                             : monotonic_ns();
+    return cfg.stack.mode == transport::ClockMode::kLockstep ? stack::step_stamp_ns(seq, cfg.stack.control_period)
+                                                             : stack::monotonic_ns();
   }
 
   void process(const msg::JointState& s) {
@@ -295,12 +296,12 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
                               now - waiting_since > std::chrono::duration<double>(s.cfg.stack.rediscover_after_s);
       if (rediscover || now - last_wait_log > std::chrono::seconds(5)) {
         const std::string missing =
-            readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers, s.cfg.stack) +
+            stack::readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers, s.cfg.stack) +
             "; " +
-            readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers, s.cfg.stack);
+            stack::readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers, s.cfg.stack);
         if (rediscover) {
           s.log->warn("secure discovery incomplete after {} s: {}", s.cfg.stack.rediscover_after_s, missing);
-          return kRecreateParticipant;
+          return stack::kRecreateParticipant;
         }
         s.log->info("waiting before answering: {}", missing);
         last_wait_log = now;
@@ -338,9 +339,9 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     }
   }
   // As the plant: what a recorder has not acknowledged yet would die with the writers.
-  if (!flush_writers(stop, s.command_pub.get(), s.status_pub.get())) {
+  if (!stack::flush_writers(stop, s.command_pub.get(), s.status_pub.get())) {
     s.log->warn("joint_command/controller_status not acknowledged by every reader within {} s",
-                (stop ? kStopFlush : kEndOfRunFlush).count() / 1000.0);
+                (stop ? stack::kStopFlush : stack::kEndOfRunFlush).count() / 1000.0);
   }
   // The arm node repeats its run_end until it sees the controller leave: withdrawing the
   // command writer is that sign, for a controller in the plant's process as for one elsewhere.

@@ -41,7 +41,7 @@ class LockstepLoop final : public LoopDriver {
   LockstepLoop(ArmCore& core, transport::Participant& p)
       : core_(core), pace_to_readers_(!core.state_writers_pace_to_readers()) {
     commands_ = transport::make_queued_subscriber<msg::JointCommand>(
-        p, loop_reader_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueue);
+        p, stack::loop_reader_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueue);
     commands_->set_spin_limit(kLockstepPollLimit);
     core_.command_sub = commands_.get();
     command_tau_.setZero(core_.arm().dof());

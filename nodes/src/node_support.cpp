@@ -2,9 +2,9 @@
 
 
 namespace adaptarm::nodes {
-EventPublisher::EventPublisher(transport::Participant& participant, std::string source, const StackSettings& stack)
+EventPublisher::EventPublisher(transport::Participant& participant, std::string source, const stack::StackSettings& stack)
     : source_(std::move(source)),
-      pub_(participant.create_publisher<msg::Event>(stack_qos(transport::topics::kEvent, stack)), kQueueCapacity) {}
+      pub_(participant.create_publisher<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack)), kQueueCapacity) {}
 
 void EventPublisher::publish(msg::EventKind kind, std::uint64_t stamp_ns, const std::string& detail, int joint,
                              double value, double limit) {
@@ -37,10 +37,10 @@ bool RequestDeduper::first_time(std::uint64_t id) {
   return true;
 }
 
-ParameterChannel::ParameterChannel(transport::Participant& participant, std::string target, const StackSettings& stack)
+ParameterChannel::ParameterChannel(transport::Participant& participant, std::string target, const stack::StackSettings& stack)
     : target_(std::move(target)),
-      pub_(participant.create_publisher<msg::ParamEvent>(stack_qos(transport::topics::kParamEvent, stack))),
-      sub_(participant.create_subscriber<msg::ParamRequest>(stack_qos(transport::topics::kParamRequest, stack))) {}
+      pub_(participant.create_publisher<msg::ParamEvent>(stack::stack_qos(transport::topics::kParamEvent, stack))),
+      sub_(participant.create_subscriber<msg::ParamRequest>(stack::stack_qos(transport::topics::kParamRequest, stack))) {}
 
 std::vector<msg::ParamRequest> ParameterChannel::take_requests() {
   std::vector<msg::ParamRequest> mine;

@@ -22,7 +22,7 @@ class RealtimeLoop final : public LoopDriver {
     transport::ReaderStatusCallbacks callbacks;
     callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_signals_.fetch_add(1); };
     commands_ = transport::make_queued_subscriber<msg::JointCommand>(
-        p, stack_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueue, std::move(callbacks));
+        p, stack::stack_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueue, std::move(callbacks));
     core_.command_sub = commands_.get();
   }
 

@@ -135,12 +135,12 @@ struct RecorderNode::Impl {
       if (auto st = recording.add_attachment(f.name, f.media_type, f.data, now_ns); !st) throw std::runtime_error(st.message());
     }
     if (auto st = recording.add_metadata(recorder::kRunMetadataName, cfg.run.metadata); !st) throw std::runtime_error(st.message());
-    for (const auto& [suffix, type] : recordable_topics()) {
+    for (const auto& [suffix, type] : stack::recordable_topics()) {
       if (!cfg.topics.empty() && std::find(cfg.topics.begin(), cfg.topics.end(), suffix) == cfg.topics.end()) continue;
       const std::string topic = p.topic_name(suffix);
-      // What the stack's writers of this topic offer (they use recorded_qos too).
+      // What the stack's writers of this topic offer (they use stack::recorded_qos too).
       recording.add_topic(topic, type, std::string(recorder::adaptarm_idl_text()),
-                          recorder::channel_metadata(recorded_qos(suffix, cfg.stack), "adaptarm::msg::" + type));
+                          recorder::channel_metadata(stack::recorded_qos(suffix, cfg.stack), "adaptarm::msg::" + type));
       const std::size_t topic_index = topic_names.size();
       topic_names.push_back(topic);
       transport::RawCallbacks callbacks;
@@ -174,7 +174,7 @@ struct RecorderNode::Impl {
           }
         }
       };
-      transport::QosProfile qos = recorded_qos(suffix, cfg.stack);
+      transport::QosProfile qos = stack::recorded_qos(suffix, cfg.stack);
       qos.deadline_s.reset();  // the recorder only listens; the loop's deadlines are not its business
       subs.push_back(p.create_raw_subscriber(suffix, "adaptarm::msg::" + type, qos, std::move(callbacks)));
     }

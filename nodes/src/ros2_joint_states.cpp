@@ -5,7 +5,7 @@
 namespace adaptarm::nodes {
 
 Ros2JointStatePublisher::Ros2JointStatePublisher(transport::Participant& participant,
-                                                 std::vector<std::string> joint_names, const StackSettings& stack,
+                                                 std::vector<std::string> joint_names, const stack::StackSettings& stack,
                                                  std::string frame_id) {
   message_.name = std::move(joint_names);
   message_.frame_id = std::move(frame_id);
@@ -13,7 +13,7 @@ Ros2JointStatePublisher::Ros2JointStatePublisher(transport::Participant& partici
   message_.velocity = message_.effort = message_.position;
   if (auto s = ros2::encode(message_, bytes_); !s) throw std::invalid_argument("--ros2-joint-states: " + s.message());
   writer_ = participant.create_raw_publisher(std::string(ros2::kJointStatesTopic), std::string(ros2::kJointStateTypeName),
-                                             ros2_joint_states_qos(stack));
+                                             stack::ros2_joint_states_qos(stack));
 }
 
 transport::Status Ros2JointStatePublisher::publish(std::uint64_t stamp_ns, const Eigen::VectorXd& q,

@@ -35,17 +35,17 @@ struct SupervisorNode::Impl {
         logic(cfg.limits, static_cast<std::uint64_t>(std::llround(cfg.scenario.duration / cfg.stack.control_period)),
               cfg.name, [this](const supervisor::Transition& t) { publish(t); }) {
     using namespace transport::topics;
-    schedule_pub = p.create_publisher<msg::Disturbance>(stack_qos(kDisturbance, cfg.stack));
+    schedule_pub = p.create_publisher<msg::Disturbance>(stack::stack_qos(kDisturbance, cfg.stack));
     // Every state matters to the monitor: reliable even in realtime would add latency to the
     // plant's writer; best-effort (the default there) may skip one, never block the loop.
-    state_sub = p.create_subscriber<msg::JointState>(stack_qos(kJointState, cfg.stack));
-    status_sub = p.create_subscriber<msg::ControllerStatus>(stack_qos(kControllerStatus, cfg.stack));
+    state_sub = p.create_subscriber<msg::JointState>(stack::stack_qos(kJointState, cfg.stack));
+    status_sub = p.create_subscriber<msg::ControllerStatus>(stack::stack_qos(kControllerStatus, cfg.stack));
     params.announce(logic.parameters().values());
   }
 
   std::uint64_t stamp(std::uint64_t seq) const {
-    return cfg.stack.mode == transport::ClockMode::kLockstep ? step_stamp_ns(seq, cfg.stack.control_period)
-                                                             : monotonic_ns();
+    return cfg.stack.mode == transport::ClockMode::kLockstep ? stack::step_stamp_ns(seq, cfg.stack.control_period)
+                                                             : stack::monotonic_ns();
   }
 
   void publish(const supervisor::Transition& t) {
@@ -74,7 +74,7 @@ const SupervisorNodeStats& SupervisorNode::stats() const { return impl_->logic.s
 
 int SupervisorNode::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
-  const auto schedule = encode_schedule(s.cfg.scenario);
+  const auto schedule = stack::encode_schedule(s.cfg.scenario);
   for (const auto& d : schedule) {
     if (auto r = s.schedule_pub->publish(d); !r) throw std::runtime_error("schedule item '" + d.id + "': " + r.message());
   }
@@ -85,16 +85,16 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   auto last_log = waiting_since;
   while (!stop && !s.events.wait_for_matched(s.cfg.expect_event_readers, std::chrono::milliseconds(100))) {
     const std::string missing =
-        readers_missing(transport::topics::kEvent, s.events.matched_count(), s.cfg.expect_event_readers, s.cfg.stack);
+        stack::readers_missing(transport::topics::kEvent, s.events.matched_count(), s.cfg.expect_event_readers, s.cfg.stack);
     if (s.cfg.stack.start_timeout_s > 0 &&
         Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.start_timeout_s - s.cfg.stack.start_spent_s)) {
       s.log->error("the stack did not assemble within {} s (--start-timeout): {}", s.cfg.stack.start_timeout_s, missing);
-      return kStartTimeoutExitCode;
+      return stack::kStartTimeoutExitCode;
     }
     if (s.cfg.stack.rediscover_after_s > 0 &&
         Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.rediscover_after_s)) {
       s.log->warn("secure discovery incomplete after {} s: {}", s.cfg.stack.rediscover_after_s, missing);
-      return kRecreateParticipant;
+      return stack::kRecreateParticipant;
     }
     if (Clock::now() - last_log > std::chrono::seconds(5)) {
       s.log->info("waiting: {}", missing);

@@ -107,7 +107,7 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
                                      "--wait-for-supervisor", "--start-timeout", "1"},
                                     dir.file("plant.log"), 60, roster);
   const std::string plant_log = read_file(dir.file("plant.log"));
-  EXPECT_EQ(plant_rc, nodes::kStartTimeoutExitCode) << plant_log;
+  EXPECT_EQ(plant_rc, stack::kStartTimeoutExitCode) << plant_log;
   EXPECT_NE(plant_log.find("the stack did not assemble within 1 s"), std::string::npos) << plant_log;
   EXPECT_NE(plant_log.find("joint_state 0 of 3 readers (roster: controller, supervisor, recorder)"), std::string::npos)
       << plant_log;
@@ -120,7 +120,7 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
                     "--roster", "supervisor,plant,controller", "--start-timeout", "1"},
                    dir.file("supervisor.log"), 60);
   const std::string supervisor_log = read_file(dir.file("supervisor.log"));
-  EXPECT_EQ(supervisor_rc, nodes::kStartTimeoutExitCode) << supervisor_log;
+  EXPECT_EQ(supervisor_rc, stack::kStartTimeoutExitCode) << supervisor_log;
   EXPECT_NE(supervisor_log.find("event 0 of 2 readers (roster: plant, controller)"), std::string::npos) << supervisor_log;
 
   // A roster entry that is no role is refused by name.

@@ -168,7 +168,7 @@ TEST(RealtimeFailure, KilledControllerBrakesWithinGracePlusOneDeadlineAndRestart
       << probe.log("plant.log");
   events->take_all();  // start-up history (safe mode before the first command, if any)
 
-  const std::uint64_t killed_ns = nodes::monotonic_ns();
+  const std::uint64_t killed_ns = stack::monotonic_ns();
   controller->signal(SIGKILL);
   controller->wait(10);
   std::vector<msg::Event> seen;
@@ -251,7 +251,7 @@ TEST(RealtimeFailure, NanStateGetsNoCommand) {
   auto state = [](std::uint64_t seq, std::vector<double> q) {
     msg::JointState s;
     s.seq = seq;
-    s.stamp_ns = nodes::monotonic_ns();
+    s.stamp_ns = stack::monotonic_ns();
     s.qd.assign(q.size(), 0.0);
     s.q = std::move(q);
     s.tau.assign(s.q.size(), 0.0);

@@ -137,17 +137,17 @@ TEST(SafeModeState, HoldBrakesAndDampingAppliesMinusDTimesQd) {
 
 TEST(FaultInjector, DelayReturnsTheCommandOfLagPeriodsBeforeOnlyInItsWindow) {
   FaultInjector faults(1, kPeriod);
-  faults.add({FaultKind::DelayCommands, 0.010, 0.020, 0.003});
-  faults.add({FaultKind::DropCommands, 0.030, 0.031, 0.0});
+  faults.add({stack::FaultKind::DelayCommands, 0.010, 0.020, 0.003});
+  faults.add({stack::FaultKind::DropCommands, 0.030, 0.031, 0.0});
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd command = Eigen::VectorXd::Constant(1, k);
     const double expected = k < 10 ? k : k - 3;
     EXPECT_EQ(faults.delayed(command, k * kPeriod)[0], expected) << "period " << k;
   }
   EXPECT_EQ(faults.delayed(Eigen::VectorXd::Constant(1, 20), 0.020)[0], 20.0) << "the window is [start, end)";
-  EXPECT_NE(faults.active(FaultKind::DropCommands, 0.030), nullptr);
-  EXPECT_EQ(faults.active(FaultKind::DropCommands, 0.031), nullptr);
-  EXPECT_EQ(faults.active(FaultKind::FreezeState, 0.0305), nullptr);
+  EXPECT_NE(faults.active(stack::FaultKind::DropCommands, 0.030), nullptr);
+  EXPECT_EQ(faults.active(stack::FaultKind::DropCommands, 0.031), nullptr);
+  EXPECT_EQ(faults.active(stack::FaultKind::FreezeState, 0.0305), nullptr);
 }
 
 TEST(ResendTimer, WaitsOneMillisecondUntilARoundTripIsMeasured) {
@@ -229,9 +229,9 @@ RealtimeRun run_realtime_periods(int domain, double grace_s, int back_after) {
   t.vendor = transport::Vendor::kInMemory;
   t.domain_id = domain;
   auto p = transport::make_participant(t);
-  StackSettings stack;
+  stack::StackSettings stack;
   stack.mode = transport::ClockMode::kRealtime;
-  transport::QosProfile all = stack_qos(transport::topics::kEvent, stack);
+  transport::QosProfile all = stack::stack_qos(transport::topics::kEvent, stack);
   auto events = p->create_subscriber<msg::Event>(all);
   ArmNodeConfig config;
   config.stack = stack;
@@ -312,7 +312,7 @@ TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
     return transport::make_participant(t);
   };
   auto arm_p = participant(231), controller_p = participant(231), test_p = participant(231);
-  StackSettings stack;
+  stack::StackSettings stack;
   ControllerNode controller({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *controller_p);
   auto fake = std::make_unique<FakeArm>(2, stack.control_period, 50.0);
   const FakeArm& arm = *fake;
@@ -328,11 +328,11 @@ TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
     std::lock_guard<std::mutex> lock(m);
     command_for_state[c.state_seq] = c.tau;
   };
-  transport::QosProfile all = stack_qos(transport::topics::kJointCommand, stack);
+  transport::QosProfile all = stack::stack_qos(transport::topics::kJointCommand, stack);
   all.history = transport::QosProfile::History::kKeepAll;
   all.deadline_s.reset();
   auto command_sub = test_p->create_subscriber<msg::JointCommand>(all, commands);
-  auto truth_sub = test_p->create_subscriber<msg::PlantTruth>(stack_qos(transport::topics::kPlantTruth, stack));
+  auto truth_sub = test_p->create_subscriber<msg::PlantTruth>(stack::stack_qos(transport::topics::kPlantTruth, stack));
 
   std::atomic<bool> stop{false};
   std::thread controller_thread([&] { controller.run(stop); });
@@ -372,7 +372,7 @@ TEST(ArmNode, RepeatsRunEndUntilTheControllerLeavesSoALateEventReaderStillGetsIt
     return transport::make_participant(t);
   };
   auto arm_p = participant(232), controller_p = participant(232), test_p = participant(232);
-  StackSettings stack;
+  stack::StackSettings stack;
   ControllerNode controller({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *controller_p);
   ArmNodeConfig config;
   config.stack = stack;
@@ -380,9 +380,9 @@ TEST(ArmNode, RepeatsRunEndUntilTheControllerLeavesSoALateEventReaderStillGetsIt
   ArmNode node(config, std::make_unique<FakeArm>(2, stack.control_period, 50.0), *arm_p);
   // A second joint_command writer that stays: it keeps the arm node repeating after the
   // controller left, until the late reader has had its run_end.
-  auto stayer = test_p->create_publisher<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack));
-  auto early = test_p->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
-  auto commands = test_p->create_subscriber<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack));
+  auto stayer = test_p->create_publisher<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack));
+  auto early = test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
+  auto commands = test_p->create_subscriber<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack));
   auto run_ends = [](transport::Subscriber<msg::Event>& events) {
     int n = 0;
     for (const msg::Event& e : events.take_all()) n += e.kind == msg::EventKind::kRunEnd ? 1 : 0;
@@ -399,7 +399,7 @@ TEST(ArmNode, RepeatsRunEndUntilTheControllerLeavesSoALateEventReaderStillGetsIt
     early_run_ends += run_ends(*early);
   }
   ASSERT_EQ(early_run_ends, 1) << "no run_end from the arm node";
-  auto late = test_p->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
+  auto late = test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
   int late_run_ends = 0;
   while (late_run_ends == 0 && std::chrono::steady_clock::now() < bound) {
     late->wait_for_data(10ms);

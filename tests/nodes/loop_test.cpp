@@ -33,9 +33,9 @@ using testing::counted_allocations;
 const std::string kDir = ADAPTARM_CONFIG_DIR;
 
 // Start-up: the first samples grow the buffers; and every transient-local writer (lockstep's
-// per-step topics, keep-last kLockstepHistoryDepth) stores each sample in a buffer of its own
+// per-step topics, keep-last stack::kLockstepHistoryDepth) stores each sample in a buffer of its own
 // until its history is full, then reuses the oldest — the in-memory backend as the DDS vendors do.
-constexpr std::uint64_t kWarmUp = kLockstepHistoryDepth + 200;
+constexpr std::uint64_t kWarmUp = stack::kLockstepHistoryDepth + 200;
 constexpr std::uint64_t kMeasured = 2000;
 
 std::unique_ptr<transport::Participant> memory(int domain) {
@@ -52,19 +52,19 @@ config::RunConfig paper() {
 }
 
 /// The paper run's controller on `stack`.
-ControllerNodeConfig paper_controller_config(const StackSettings& stack) {
+ControllerNodeConfig paper_controller_config(const stack::StackSettings& stack) {
   const config::RunConfig run = paper();
   return {run.robot, run.controller, run.scenario.trajectory, stack, "controller"};
 }
 /// The paper run's plant: its simulated arm from the scenario's start, on `stack`, running
 /// longer than any test here (the test ends it by stopping the loop).
-ArmNodeConfig paper_plant_config(const StackSettings& stack) {
+ArmNodeConfig paper_plant_config(const stack::StackSettings& stack) {
   ArmNodeConfig config;
   config.stack = stack;
   config.duration = 1000;
   return config;
 }
-std::unique_ptr<SimArm> paper_arm(const StackSettings& stack) {
+std::unique_ptr<SimArm> paper_arm(const stack::StackSettings& stack) {
   const config::RunConfig run = paper();
   SimArmConfig arm;
   arm.robot = run.robot;
@@ -140,12 +140,12 @@ bool take_until(transport::QueuedSubscriber<M>& queue, Wanted wanted) {
 /// The test thread as the plant: sends state k, waits for the command answering it.
 class FakePlant {
  public:
-  FakePlant(transport::Participant& p, const StackSettings& stack)
-      : states_(p.create_publisher<msg::JointState>(stack_qos(transport::topics::kJointState, stack))),
+  FakePlant(transport::Participant& p, const stack::StackSettings& stack)
+      : states_(p.create_publisher<msg::JointState>(stack::stack_qos(transport::topics::kJointState, stack))),
         commands_(transport::make_queued_subscriber<msg::JointCommand>(
-            p, stack_qos(transport::topics::kJointCommand, stack), 16)),
+            p, stack::stack_qos(transport::topics::kJointCommand, stack), 16)),
         status_(transport::make_queued_subscriber<msg::ControllerStatus>(
-            p, stack_qos(transport::topics::kControllerStatus, stack), 16)) {
+            p, stack::stack_qos(transport::topics::kControllerStatus, stack), 16)) {
     state_.q.resize(2);
     state_.qd.resize(2);
     state_.tau.resize(2);
@@ -176,10 +176,10 @@ class FakePlant {
 /// The test thread as the controller: waits for state k, answers it.
 class FakeController {
  public:
-  FakeController(transport::Participant& p, const StackSettings& stack)
-      : commands_(p.create_publisher<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack))),
-        states_(transport::make_queued_subscriber<msg::JointState>(p, stack_qos(transport::topics::kJointState, stack), 16)),
-        truth_(transport::make_queued_subscriber<msg::PlantTruth>(p, stack_qos(transport::topics::kPlantTruth, stack), 16)) {
+  FakeController(transport::Participant& p, const stack::StackSettings& stack)
+      : commands_(p.create_publisher<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack))),
+        states_(transport::make_queued_subscriber<msg::JointState>(p, stack::stack_qos(transport::topics::kJointState, stack), 16)),
+        truth_(transport::make_queued_subscriber<msg::PlantTruth>(p, stack::stack_qos(transport::topics::kPlantTruth, stack), 16)) {
     command_.tau = {0.1, -0.1};
   }
   /// `lose_first_copy`: the first copy of state `seq` is discarded, as if lost on the way.
@@ -273,11 +273,11 @@ TEST(NodeLoop, TheCodecAllocatesNothingPerSample) {
 
 TEST(NodeLoop, TheControllersLawRunsOnItsLoopThreadAndAllocatesNothingPerStep) {
   auto node_p = memory(41), test_p = memory(41);
-  StackSettings stack;
+  stack::StackSettings stack;
   ControllerNode node(paper_controller_config(stack), *node_p);
   FakePlant plant(*test_p, stack);
   WriterThreads command_writers(*test_p, transport::topics::kJointCommand, "adaptarm::msg::JointCommand",
-                                stack_qos(transport::topics::kJointCommand, stack));
+                                stack::stack_qos(transport::topics::kJointCommand, stack));
   LoopThread loop(node);
   const std::optional<std::uint64_t> allocations = steady_state_allocations([&](std::uint64_t k) { return plant.step(k); });
   ASSERT_TRUE(allocations);
@@ -292,13 +292,13 @@ TEST(NodeLoop, TheControllersLawRunsOnItsLoopThreadAndAllocatesNothingPerStep) {
 
 TEST(NodeLoop, ThePlantStepsOnItsLoopThreadAndAllocatesNothingPerStep) {
   auto node_p = memory(42), test_p = memory(42);
-  StackSettings stack;
+  stack::StackSettings stack;
   ArmNodeConfig config = paper_plant_config(stack);
   config.wait_for_truth_readers = 1;  // the recorder's plant_truth path too
   ArmNode node(config, paper_arm(stack), *node_p);
   FakeController controller(*test_p, stack);
   WriterThreads state_writers(*test_p, transport::topics::kJointState, "adaptarm::msg::JointState",
-                              stack_qos(transport::topics::kJointState, stack));
+                              stack::stack_qos(transport::topics::kJointState, stack));
   LoopThread loop(node);
   const std::optional<std::uint64_t> allocations =
       steady_state_allocations([&](std::uint64_t k) { return controller.answer(k); });
@@ -331,7 +331,7 @@ std::optional<std::uint64_t> steps_with_losses(std::uint64_t steps, Step step) {
 // without a deadline miss.
 TEST(NodeLoop, AStateLostOnTheWayIsResentByThePlantWithoutADeadlineMiss) {
   auto node_p = memory(43), test_p = memory(43);
-  StackSettings stack;
+  stack::StackSettings stack;
   ArmNode node(paper_plant_config(stack), paper_arm(stack), *node_p);
   FakeController controller(*test_p, stack);
   LoopThread loop(node);
@@ -348,7 +348,7 @@ TEST(NodeLoop, AStateLostOnTheWayIsResentByThePlantWithoutADeadlineMiss) {
 // the controller sends its answer again when no new state follows it.
 TEST(NodeLoop, ACommandLostOnTheWayIsResentByTheControllerWhenThePlantStaysQuiet) {
   auto node_p = memory(44), test_p = memory(44);
-  StackSettings stack;
+  stack::StackSettings stack;
   ControllerNode node(paper_controller_config(stack), *node_p);
   FakePlant plant(*test_p, stack);
   LoopThread loop(node);
@@ -365,7 +365,7 @@ TEST(NodeLoop, ACommandLostOnTheWayIsResentByTheControllerWhenThePlantStaysQuiet
 // the order published, each with its sequence number; flush() returns once they are written.
 TEST(NodeLoop, EventsAreWrittenByTheirOwnThreadInOrder) {
   auto node_p = memory(45), test_p = memory(45);
-  const StackSettings stack;
+  const stack::StackSettings stack;
   std::mutex mutex;
   std::vector<std::uint64_t> seqs;
   std::vector<std::thread::id> writers;
@@ -375,7 +375,7 @@ TEST(NodeLoop, EventsAreWrittenByTheirOwnThreadInOrder) {
     seqs.push_back(e.seq);
     writers.push_back(std::this_thread::get_id());
   };
-  auto sub = test_p->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack), std::move(callbacks));
+  auto sub = test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack), std::move(callbacks));
   {
     EventPublisher events(*node_p, "plant", stack);
     ASSERT_TRUE(events.wait_for_matched(1, 5s));

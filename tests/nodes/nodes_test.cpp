@@ -49,7 +49,7 @@ class Stack {
  public:
   Stack(int domain, const config::RunConfig& run, bool with_supervisor)
       : plant_p_(memory(domain)), controller_p_(memory(domain)), supervisor_p_(memory(domain)), test_p_(memory(domain)) {
-    StackSettings stack;
+    stack::StackSettings stack;
     ControllerNodeConfig cc{run.robot, run.controller, run.scenario.trajectory, stack, "controller"};
     controller_ = std::make_unique<ControllerNode>(cc, *controller_p_);
     SimArmConfig arm;
@@ -72,12 +72,12 @@ class Stack {
       pc.scenario = run.scenario;
     }
     plant_ = std::make_unique<ArmNode>(pc, std::make_unique<SimArm>(arm), *plant_p_);
-    events = test_p_->create_subscriber<msg::Event>(stack_qos(transport::topics::kEvent, stack));
-    transport::QosProfile every_answer = stack_qos(transport::topics::kParamEvent, stack);
+    events = test_p_->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
+    transport::QosProfile every_answer = stack::stack_qos(transport::topics::kParamEvent, stack);
     every_answer.history = transport::QosProfile::History::kKeepAll;  // the test reads them all at the end
     param_events = test_p_->create_subscriber<msg::ParamEvent>(every_answer);
-    states = test_p_->create_subscriber<msg::JointState>(stack_qos(transport::topics::kJointState, stack));
-    requests = test_p_->create_publisher<msg::ParamRequest>(stack_qos(transport::topics::kParamRequest, stack));
+    states = test_p_->create_subscriber<msg::JointState>(stack::stack_qos(transport::topics::kJointState, stack));
+    requests = test_p_->create_publisher<msg::ParamRequest>(stack::stack_qos(transport::topics::kParamRequest, stack));
   }
   void start() {
     threads_.emplace_back([this] { controller_->run(stop_); });
@@ -122,21 +122,21 @@ class Stack {
 // satisfy every request.
 TEST(Nodes, Ros2JointStatesKeepEveryLockstepStepForLateReaders) {
   using Q = transport::QosProfile;
-  StackSettings lockstep;
+  stack::StackSettings lockstep;
   lockstep.mode = transport::ClockMode::kLockstep;
-  const Q l = ros2_joint_states_qos(lockstep);
-  const Q recorded = recorded_qos(transport::topics::kJointState, lockstep);
+  const Q l = stack::ros2_joint_states_qos(lockstep);
+  const Q recorded = stack::recorded_qos(transport::topics::kJointState, lockstep);
   EXPECT_EQ(l.reliability, Q::Reliability::kReliable);
   EXPECT_EQ(l.durability, Q::Durability::kTransientLocal);
   EXPECT_EQ(l.durability, recorded.durability);
   EXPECT_EQ(l.history, Q::History::kKeepLast);
-  EXPECT_EQ(l.depth, kLockstepHistoryDepth);
+  EXPECT_EQ(l.depth, stack::kLockstepHistoryDepth);
   EXPECT_EQ(l.depth, recorded.depth);
 
-  StackSettings realtime;
+  stack::StackSettings realtime;
   realtime.mode = transport::ClockMode::kRealtime;
-  const Q r = ros2_joint_states_qos(realtime);
-  const Q ros = ros2_default_qos();
+  const Q r = stack::ros2_joint_states_qos(realtime);
+  const Q ros = stack::ros2_default_qos();
   EXPECT_EQ(r.reliability, ros.reliability);
   EXPECT_EQ(r.durability, Q::Durability::kVolatile);
   EXPECT_EQ(r.depth, 10);
@@ -170,7 +170,7 @@ std::vector<msg::JointCommand> commands_of_run(int domain, F&& during, std::vect
   t.vendor = transport::Vendor::kInMemory;
   t.domain_id = domain;
   auto p = transport::make_participant(t);
-  transport::QosProfile all = stack_qos(transport::topics::kJointCommand, StackSettings{});
+  transport::QosProfile all = stack::stack_qos(transport::topics::kJointCommand, stack::StackSettings{});
   all.history = transport::QosProfile::History::kKeepAll;
   all.deadline_s.reset();
   std::vector<msg::JointCommand> got;
@@ -393,13 +393,13 @@ TEST(Nodes, ARepeatedlySilentPlantIsLoggedOnceThenSummarised) {
   auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text);
   spdlog::default_logger()->sinks().push_back(sink);  // the node's logger is a clone: it shares them
   const auto run = paper("paper_nominal", 1.0);
-  StackSettings stack;
+  stack::StackSettings stack;
   stack.mode = transport::ClockMode::kRealtime;  // joint_state deadline: 2 periods
   auto controller_p = memory(95), test_p = memory(95);
   ControllerNodeConfig cc{run.robot, run.controller, run.scenario.trajectory, stack, "controller"};
   auto controller = std::make_unique<ControllerNode>(cc, *controller_p);
-  auto states = test_p->create_publisher<msg::JointState>(stack_qos(transport::topics::kJointState, stack));
-  auto commands = test_p->create_subscriber<msg::JointCommand>(stack_qos(transport::topics::kJointCommand, stack));
+  auto states = test_p->create_publisher<msg::JointState>(stack::stack_qos(transport::topics::kJointState, stack));
+  auto commands = test_p->create_subscriber<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack));
   std::atomic<bool> stop{false};
   const auto started = std::chrono::steady_clock::now();
   std::thread node([&] { controller->run(stop); });
@@ -457,7 +457,7 @@ TEST(Nodes, DelayCommandsFaultAppliesTheCommandOfLagStepsBefore) {
     std::lock_guard<std::mutex> lock(m);
     if (s.seq > 0) applied_after[s.seq - 1] = s.tau;  // the torque of the period that ended at s
   };
-  transport::QosProfile all = stack_qos(transport::topics::kJointCommand, StackSettings{});
+  transport::QosProfile all = stack::stack_qos(transport::topics::kJointCommand, stack::StackSettings{});
   all.history = transport::QosProfile::History::kKeepAll;
   all.deadline_s.reset();
   auto command_sub = p->create_subscriber<msg::JointCommand>(all, commands);
@@ -475,7 +475,7 @@ TEST(Nodes, DelayCommandsFaultAppliesTheCommandOfLagStepsBefore) {
 }
 
 TEST(Roster, ReaderCountsDeriveFromTheRoles) {
-  const Roster roster = Roster::parse("recorder, supervisor,plant,controller");
+  const stack::Roster roster = stack::Roster::parse("recorder, supervisor,plant,controller");
   EXPECT_EQ(roster.readers_of(transport::topics::kJointState), 3);  // controller, supervisor, recorder
   EXPECT_EQ(roster.readers_of(transport::topics::kPlantTruth), 1);
   EXPECT_EQ(roster.readers_of(transport::topics::kJointCommand), 2);      // plant, recorder
@@ -483,19 +483,19 @@ TEST(Roster, ReaderCountsDeriveFromTheRoles) {
   EXPECT_EQ(roster.readers_of(transport::topics::kEvent), 3);             // not the supervisor itself
   EXPECT_EQ(roster.reader_roles(transport::topics::kJointState), "controller, supervisor, recorder");
   EXPECT_EQ(roster.to_string(), "plant,controller,supervisor,recorder");
-  EXPECT_EQ(Roster::parse(roster.to_string()).to_string(), roster.to_string());
+  EXPECT_EQ(stack::Roster::parse(roster.to_string()).to_string(), roster.to_string());
 
   // Without a recorder nobody reads plant_truth; two recorders are two readers.
-  const Roster lean = Roster::parse("plant,controller,supervisor");
+  const stack::Roster lean = stack::Roster::parse("plant,controller,supervisor");
   EXPECT_EQ(lean.readers_of(transport::topics::kPlantTruth), 0);
   EXPECT_EQ(lean.reader_roles(transport::topics::kPlantTruth), "none");
-  EXPECT_EQ(Roster::parse("record,recorder,plant").readers_of(transport::topics::kJointState), 2);
-  EXPECT_TRUE(Roster::parse("").empty());
+  EXPECT_EQ(stack::Roster::parse("record,recorder,plant").readers_of(transport::topics::kJointState), 2);
+  EXPECT_TRUE(stack::Roster::parse("").empty());
 }
 
 TEST(Roster, AnUnknownRoleIsRefusedByName) {
   try {
-    (void)Roster::parse("plant,robot");
+    (void)stack::Roster::parse("plant,robot");
     FAIL() << "parsed";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'robot' is no role"), std::string::npos) << e.what();

@@ -83,7 +83,7 @@ int param(const TempDir& dir, int domain, std::vector<std::string> args, std::st
 msg::JointState state(std::uint64_t seq, std::vector<double> q, std::vector<double> tau = {0.0, 0.0}) {
   msg::JointState s;
   s.seq = seq;
-  s.stamp_ns = nodes::step_stamp_ns(seq, kPeriod);
+  s.stamp_ns = stack::step_stamp_ns(seq, kPeriod);
   s.qd.assign(q.size(), 0.0);
   s.q = std::move(q);
   s.tau = std::move(tau);

@@ -19,7 +19,7 @@
 namespace adaptarm::nodes {
 
 struct ArmNodeConfig {
-  StackSettings stack;
+  stack::StackSettings stack;
   /// Run end in stack time [s]; the supervisor's run_start overrides it. Unset: run until stopped.
   std::optional<double> duration;
   /// Scenario events applied directly (a stack without supervisor); the supervisor sends them otherwise.

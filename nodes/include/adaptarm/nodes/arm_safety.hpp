@@ -74,9 +74,9 @@ class GraceWindow {
 class FaultInjector {
  public:
   FaultInjector(int dof, double period_s);
-  void add(const ScheduledFault& fault) { faults_.push_back(fault); }
+  void add(const stack::ScheduledFault& fault) { faults_.push_back(fault); }
   /// The fault of `kind` whose window [start, end) holds t, or null.
-  const ScheduledFault* active(FaultKind kind, double t) const;
+  const stack::ScheduledFault* active(stack::FaultKind kind, double t) const;
 
   /// The command the arm gets at t: `command` itself or, in a delay window, the one recorded
   /// delay_s earlier (zero torque if none is that old). Records `command` for later delays.
@@ -85,7 +85,7 @@ class FaultInjector {
  private:
   // The last kHistory commands (a ring: no allocation per step).
   static constexpr std::size_t kHistory = 4096;
-  std::vector<ScheduledFault> faults_;
+  std::vector<stack::ScheduledFault> faults_;
   double period_s_;
   std::vector<Eigen::VectorXd> ring_;
   std::size_t stored_ = 0;

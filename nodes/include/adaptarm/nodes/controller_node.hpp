@@ -17,7 +17,7 @@ struct ControllerNodeConfig {
   config::RobotConfig robot;  ///< nominal model (computed torque, Lyapunov diagnostic), dof
   controller::ControllerConfig controller;
   config::TrajectoryConfig trajectory;
-  StackSettings stack;
+  stack::StackSettings stack;
   std::string name = "controller";  ///< also the param_request target it answers
   /// Answer no state before this many joint_command / controller_status readers matched
   /// (plant + recorder; recorder + supervisor), so a recording starts at step 0. The plant

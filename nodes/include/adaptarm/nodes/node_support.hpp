@@ -1,6 +1,6 @@
 #pragma once
-// What every node shares beside the stack policy (adaptarm/stack/): message <-> Eigen conversion,
-// the end-of-run flush, events and the parameter channel.
+// What every node shares beside the stack policy (adaptarm/stack/, spelled stack::): message <->
+// Eigen conversion, the lockstep poll limit, events and the parameter channel.
 #include <Eigen/Core>
 #include <algorithm>
 #include <atomic>
@@ -20,9 +20,6 @@
 
 namespace adaptarm::nodes {
 
-// The nodes are built on the stack policy: its names are theirs.
-using namespace adaptarm::stack;
-
 inline Eigen::VectorXd to_eigen(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
@@ -33,52 +30,18 @@ inline void assign(Eigen::VectorXd& to, const std::vector<double>& from) {
   to = Eigen::Map<const Eigen::VectorXd>(from.data(), static_cast<Eigen::Index>(from.size()));
 }
 
-/// Waits until every matched reliable reader acknowledged everything each writer (null: skipped)
-/// wrote, within one shared `bound`; a reader that left never acknowledges. True when every
-/// writer was acknowledged.
-template <class... Writers>
-bool wait_for_writers(std::chrono::milliseconds bound, Writers*... writers) {
-  using Clock = std::chrono::steady_clock;
-  const auto end = Clock::now() + bound;
-  auto left = [&] {
-    return std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()));
-  };
-  bool all = true;
-  ((all = (writers == nullptr || writers->wait_for_acknowledgments(left())) && all), ...);
-  return all;
-}
-
-/// Before a node exits, what its readers have not acknowledged yet dies with its writers: a
-/// recorder thousands of steps behind a lockstep loop on a loaded machine (a secure one decrypts
-/// every sample), or one waiting for a repair. The bound is below `launch`'s 5 s grace. A node
-/// stopped by a signal flushes for kStopFlush only: a reader that died (a SIGKILLed recorder)
-/// stays matched until its lease ends and never acknowledges, and flush plus the bounded
-/// middleware teardown (3 s) must end within the 5 s `launch` grants after SIGTERM.
 /// How long a lockstep loop thread (plant, controller) polls its queue before it sleeps: a
 /// Cyclone/Cyclone round trip on loopback is ~25 µs, so the answer usually comes within it and
 /// the hand-off from the middleware thread costs no futex wake-up (docs/performance.md). The poll
 /// stops by itself where answers come later (transport::SampleQueue::set_spin_limit).
 inline constexpr std::chrono::microseconds kLockstepPollLimit{50};
 
-inline constexpr std::chrono::milliseconds kEndOfRunFlush{4000};
-inline constexpr std::chrono::milliseconds kStopFlush{1000};
-template <class... Writers>
-bool flush_writers(const std::atomic<bool>& stop, Writers*... writers) {
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
-  for (;;) {  // in slices, so a signal during the flush shortens it too
-    if (wait_for_writers(std::chrono::milliseconds(100), writers...)) return true;
-    const auto spent = Clock::now() - started;
-    if (spent >= kEndOfRunFlush || (stop && spent >= kStopFlush)) return false;
-  }
-}
-
 /// Publishes events with a per-source sequence number. The caller never waits on the middleware:
 /// events queue for a sender thread (transport::QueuedPublisher), since a reliable write can
 /// block while a dead reader is still matched.
 class EventPublisher {
  public:
-  EventPublisher(transport::Participant& participant, std::string source, const StackSettings& stack);
+  EventPublisher(transport::Participant& participant, std::string source, const stack::StackSettings& stack);
   void publish(msg::EventKind kind, std::uint64_t stamp_ns, const std::string& detail, int joint = -1,
                double value = 0, double limit = 0);
   int matched_count() const { return pub_.matched_count(); }
@@ -117,7 +80,7 @@ class RequestDeduper {
 /// its answers, which always carry the node's full current parameter set.
 class ParameterChannel {
  public:
-  ParameterChannel(transport::Participant& participant, std::string target, const StackSettings& stack);
+  ParameterChannel(transport::Participant& participant, std::string target, const stack::StackSettings& stack);
   /// Requests for this node not seen before, in arrival order.
   std::vector<msg::ParamRequest> take_requests();
   /// Answers request `request_id` about `name` (0 and "": the unsolicited current set).

@@ -17,7 +17,7 @@ struct RecorderNodeConfig {
   std::string path;                 ///< the .mcap file to write
   std::vector<std::string> topics;  ///< suffixes to record; empty = all eight
   recorder::RecordingOptions options;
-  StackSettings stack;
+  stack::StackSettings stack;
   /// Attached and written as the "adaptarm.run" metadata when the file is created.
   recorder::RunDescription run;
   /// The arm (the run's robot): also records `<prefix>robot_description` (its URDF, once) and

@@ -1,7 +1,7 @@
 #pragma once
 // The arm's state as ROS 2's /joint_states (opt-in, --ros2-joint-states): DDS topic
 // rt/joint_states, type sensor_msgs::msg::dds_::JointState_, so ros2 topic echo / rviz2 on the
-// same domain see the arm (QoS: ros2_joint_states_qos). Separate from the stack's own
+// same domain see the arm (QoS: stack::ros2_joint_states_qos). Separate from the stack's own
 // joint_state, which keeps its name, type and QoS.
 #include <Eigen/Core>
 #include <chrono>
@@ -21,7 +21,7 @@ class Ros2JointStatePublisher {
   /// `joint_names`: ArmModel::joint_names() (the URDF's). Throws std::invalid_argument for more
   /// than 16 joints or a name the ROS 2 cap refuses.
   Ros2JointStatePublisher(transport::Participant& participant, std::vector<std::string> joint_names,
-                          const StackSettings& stack, std::string frame_id = "base_link");
+                          const stack::StackSettings& stack, std::string frame_id = "base_link");
   /// header.stamp = stamp_ns (the stack clock), position q, velocity q̇, effort τ.
   transport::Status publish(std::uint64_t stamp_ns, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                             const Eigen::VectorXd& tau);

@@ -16,7 +16,7 @@ namespace adaptarm::nodes {
 struct SupervisorNodeConfig {
   config::ScenarioConfig scenario;  ///< bound to the arm (bind_scenario)
   supervisor::SafetyLimits limits;
-  StackSettings stack;
+  stack::StackSettings stack;
   /// Start only when this many event readers matched (plant, controller, recorder, …), so no
   /// process misses run_start.
   int expect_event_readers = 2;
