@@ -44,3 +44,5 @@ add_subdirectory(netns)
 add_subdirectory(demo)
 # Every command block of README.md, run as written.
 add_subdirectory(readme)
+# The repository's tools: bench script options, the required-tests check.
+add_subdirectory(tools)

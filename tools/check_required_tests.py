@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The suite did not shrink: every test of tests/required_tests.txt is registered in the build
-(`ctest --show-only=json-v1`) and, in the ctest run's JUnit file, was not skipped or disabled.
+(`ctest --show-only=json-v1`) and, in the ctest run's JUnit file, ran: it is there (a run with
+-R/-E that left it out did not run it) and was not skipped or disabled.
 
   tools/check_required_tests.py BUILD_DIR REQUIRED_LIST [--junit FILE] [--strict]
   tools/check_required_tests.py BUILD_DIR REQUIRED_LIST --print-registered   (the list's lines)
@@ -46,10 +47,14 @@ def registered_tests(build_dir):
     return {normalised(t["name"]) for t in json.loads(out).get("tests", [])}
 
 
-def skipped_tests(junit):
+def junit_cases(junit):
+    return list(ET.parse(junit).getroot().iter("testcase"))
+
+
+def skipped_tests(cases):
     """Names whose JUnit status is neither run nor fail (ctest writes notrun or disabled)."""
     skipped = {}
-    for case in ET.parse(junit).getroot().iter("testcase"):
+    for case in cases:
         status = case.get("status", "run")
         if status in ("run", "fail"):
             continue
@@ -75,21 +80,31 @@ def main():
     required = read_required(a.required_list)
     registered = registered_tests(a.build_dir)
     missing = [n for n in required if n not in registered]
-    skipped = skipped_tests(a.junit) if a.junit else {}
+    cases = junit_cases(a.junit) if a.junit else []
+    skipped = skipped_tests(cases)
     skipped_required = [(n, skipped[n]) for n in required if n in skipped]
+    # Registered but absent from the run's results: the run was narrowed (ctest -R/-E) past it.
+    ran = {normalised(c.get("name")) for c in cases}
+    not_run = [n for n in required if a.junit and n in registered and n not in ran]
 
     print(f"check_required_tests: {len(required)} required, {len(registered)} registered, "
-          f"{len(missing)} required not registered, {len(skipped_required)} required skipped")
+          f"{len(missing)} required not registered, {len(skipped_required)} required skipped"
+          + (f", {len(not_run)} required not run" if a.junit else ""))
     for n in missing:
         print(f"  not registered: {n}")
     for n, why in skipped_required:
         print(f"  skipped: {n} ({why})")
-    if not missing and not skipped_required:
+    shown = 20  # a developer's `tools/test.sh -R one_test` leaves out hundreds
+    for n in not_run[:shown]:
+        print(f"  not run: {n} (registered, but not in {a.junit})")
+    if len(not_run) > shown:
+        print(f"  not run: ... and {len(not_run) - shown} more")
+    if not missing and not skipped_required and not not_run:
         return 0
     if a.strict:
-        print("check_required_tests: FAIL: the suite shrank (a tool missing at configure time, or a test skipping: "
-              "install what tools/setup.sh lists, run as root; a renamed test: change its line in "
-              f"{a.required_list})")
+        print("check_required_tests: FAIL: the suite shrank (a tool missing at configure time, a test skipping "
+              "or left out of the run: install what tools/setup.sh lists, run as root, run ctest without -R/-E; "
+              f"a renamed test: change its line in {a.required_list})")
         return 1
     print("check_required_tests: a developer machine may skip these (CI may not: ADAPTARM_FULL_SUITE=1)")
     return 0

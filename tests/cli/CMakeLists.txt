@@ -34,10 +34,6 @@ set_tests_properties(cli_campaign_case PROPERTIES TIMEOUT 120)
 # The recorder names the plant backend (the robot file's or --plant's) and its sub-step in the run metadata.
 add_test(NAME cli_record_plant COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_plant_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR})
 set_tests_properties(cli_record_plant PROPERTIES TIMEOUT 60)
-# The bench scripts' command line (tools/lib/script_support.sh parse_options) and each bench
-# script's --help and refusal of an unknown flag (no build needed).
-add_test(NAME bench_script_options COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_options_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(bench_script_options PROPERTIES TIMEOUT 60)
 # `adaptarm plant`'s parameter flags: help and refusals from the plant's parameter table.
 add_test(NAME cli_plant_flags COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plant_flags_test.sh $<TARGET_FILE:adaptarm>)
 set_tests_properties(cli_plant_flags PROPERTIES TIMEOUT 60)
