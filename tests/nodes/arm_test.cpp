@@ -299,27 +299,47 @@ TEST(ArmCoreRealtime, ZeroGraceBrakesAtTheFirstMissedDeadline) {
   EXPECT_EQ(run.stats.safe_mode_entries, 1u);
 }
 
-// The arm node drives any ArmInterface: with the test double and the paper's controller in
-// lockstep, every period applies exactly the command that answered that period's state.
-TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
-  const std::string dir = ADAPTARM_CONFIG_DIR;
-  const auto run = config::make_run_config(dir + "/robots/two_link_paper.yaml", dir + "/controllers/rbf_smc.yaml",
-                                           dir + "/scenarios/paper_nominal.yaml");
-  auto participant = [](int domain) {
+// The setting of the ArmNode tests below: the paper's lockstep run, three participants on one
+// in-memory domain (the arm node's, the controller's, the test's) and the controller node.
+struct PaperControllerInMemory {
+  explicit PaperControllerInMemory(int domain)
+      : run(paper_run()),
+        arm_p(participant(domain)),
+        controller_p(participant(domain)),
+        test_p(participant(domain)),
+        controller({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *controller_p) {}
+  ArmNodeConfig arm_config(double duration) const {
+    ArmNodeConfig config;
+    config.stack = stack;
+    config.duration = duration;
+    return config;
+  }
+  static config::RunConfig paper_run() {
+    const std::string dir = ADAPTARM_CONFIG_DIR;
+    return config::make_run_config(dir + "/robots/two_link_paper.yaml", dir + "/controllers/rbf_smc.yaml",
+                                   dir + "/scenarios/paper_nominal.yaml");
+  }
+  static std::unique_ptr<transport::Participant> participant(int domain) {
     transport::TransportConfig t;
     t.vendor = transport::Vendor::kInMemory;
     t.domain_id = domain;
     return transport::make_participant(t);
-  };
-  auto arm_p = participant(231), controller_p = participant(231), test_p = participant(231);
+  }
+
+  config::RunConfig run;
   stack::StackSettings stack;
-  ControllerNode controller({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *controller_p);
+  std::unique_ptr<transport::Participant> arm_p, controller_p, test_p;
+  ControllerNode controller;
+};
+
+// The arm node drives any ArmInterface: with the test double and the paper's controller in
+// lockstep, every period applies exactly the command that answered that period's state.
+TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
+  PaperControllerInMemory s(231);
+  const stack::StackSettings& stack = s.stack;
   auto fake = std::make_unique<FakeArm>(2, stack.control_period, 50.0);
   const FakeArm& arm = *fake;
-  ArmNodeConfig config;
-  config.stack = stack;
-  config.duration = 0.3;
-  ArmNode node(config, std::move(fake), *arm_p);
+  ArmNode node(s.arm_config(0.3), std::move(fake), *s.arm_p);
 
   std::mutex m;
   std::map<std::uint64_t, std::vector<double>> command_for_state;
@@ -331,11 +351,11 @@ TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
   transport::QosProfile all = stack::stack_qos(transport::topics::kJointCommand, stack);
   all.history = transport::QosProfile::History::kKeepAll;
   all.deadline_s.reset();
-  auto command_sub = test_p->create_subscriber<msg::JointCommand>(all, commands);
-  auto truth_sub = test_p->create_subscriber<msg::PlantTruth>(stack::stack_qos(transport::topics::kPlantTruth, stack));
+  auto command_sub = s.test_p->create_subscriber<msg::JointCommand>(all, commands);
+  auto truth_sub = s.test_p->create_subscriber<msg::PlantTruth>(stack::stack_qos(transport::topics::kPlantTruth, stack));
 
   std::atomic<bool> stop{false};
-  std::thread controller_thread([&] { controller.run(stop); });
+  std::thread controller_thread([&] { s.controller.run(stop); });
   auto done = std::async(std::launch::async, [&] { return node.run(stop); });
   const bool ended = done.wait_for(60s) == std::future_status::ready;
   stop = true;
@@ -362,27 +382,14 @@ TEST(ArmNode, DrivesATestDoubleArmWithTheCommandAnsweringEachState) {
 // link: netns_two_hosts) still gets one, because the arm node repeats it while a joint_command
 // writer is matched; the controller withdraws its writer at run_end, the repeats then stop.
 TEST(ArmNode, RepeatsRunEndUntilTheControllerLeavesSoALateEventReaderStillGetsIt) {
-  const std::string dir = ADAPTARM_CONFIG_DIR;
-  const auto run = config::make_run_config(dir + "/robots/two_link_paper.yaml", dir + "/controllers/rbf_smc.yaml",
-                                           dir + "/scenarios/paper_nominal.yaml");
-  auto participant = [](int domain) {
-    transport::TransportConfig t;
-    t.vendor = transport::Vendor::kInMemory;
-    t.domain_id = domain;
-    return transport::make_participant(t);
-  };
-  auto arm_p = participant(232), controller_p = participant(232), test_p = participant(232);
-  stack::StackSettings stack;
-  ControllerNode controller({run.robot, run.controller, run.scenario.trajectory, stack, "controller"}, *controller_p);
-  ArmNodeConfig config;
-  config.stack = stack;
-  config.duration = 0.05;
-  ArmNode node(config, std::make_unique<FakeArm>(2, stack.control_period, 50.0), *arm_p);
+  PaperControllerInMemory s(232);
+  const stack::StackSettings& stack = s.stack;
+  ArmNode node(s.arm_config(0.05), std::make_unique<FakeArm>(2, stack.control_period, 50.0), *s.arm_p);
   // A second joint_command writer that stays: it keeps the arm node repeating after the
   // controller left, until the late reader has had its run_end.
-  auto stayer = test_p->create_publisher<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack));
-  auto early = test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
-  auto commands = test_p->create_subscriber<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack));
+  auto stayer = s.test_p->create_publisher<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack));
+  auto early = s.test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
+  auto commands = s.test_p->create_subscriber<msg::JointCommand>(stack::stack_qos(transport::topics::kJointCommand, stack));
   auto run_ends = [](transport::Subscriber<msg::Event>& events) {
     int n = 0;
     for (const msg::Event& e : events.take_all()) n += e.kind == msg::EventKind::kRunEnd ? 1 : 0;
@@ -390,7 +397,7 @@ TEST(ArmNode, RepeatsRunEndUntilTheControllerLeavesSoALateEventReaderStillGetsIt
   };
 
   std::atomic<bool> stop{false};
-  auto controller_done = std::async(std::launch::async, [&] { return controller.run(stop); });
+  auto controller_done = std::async(std::launch::async, [&] { return s.controller.run(stop); });
   auto done = std::async(std::launch::async, [&] { return node.run(stop); });
   const auto bound = std::chrono::steady_clock::now() + 60s;
   int early_run_ends = 0;
@@ -399,7 +406,7 @@ TEST(ArmNode, RepeatsRunEndUntilTheControllerLeavesSoALateEventReaderStillGetsIt
     early_run_ends += run_ends(*early);
   }
   ASSERT_EQ(early_run_ends, 1) << "no run_end from the arm node";
-  auto late = test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
+  auto late = s.test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
   int late_run_ends = 0;
   while (late_run_ends == 0 && std::chrono::steady_clock::now() < bound) {
     late->wait_for_data(10ms);
