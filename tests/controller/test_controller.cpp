@@ -208,7 +208,7 @@ TEST(StartGravity, TheFirstEstimateHoldsTheNominalGravity) {
     ControllerConfig config = fixed_gains(type);
     config.frame.start_blend = 1.0;
     auto controller = make_controller(config, 2, arm);
-    for (const Eigen::Vector2d q0 : {Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.7, 1.2)}) {
+    for (const Eigen::Vector2d& q0 : {Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.7, 1.2)}) {
       Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(2), tau(2), gravity(2);
       arm->gravity(data, q, gravity);
       controller->reset();
