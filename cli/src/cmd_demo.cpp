@@ -75,21 +75,31 @@ void remove_recordings_except(const fs::path& dir, const std::set<std::string>& 
   }
 }
 
-// "12.3 s (CPU 20.1 s)": wall time since `t0` and the CPU time (user + sys) of this process and
-// of the children it has waited for (every finished stack, the report): on a machine shared with
-// other work the CPU figure is the one that does not depend on the load.
-std::string wall_and_cpu(std::chrono::steady_clock::time_point t0) {
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// CPU time (user + sys) of this process and of the children it has waited for: every finished
+// stack, the report, and (getrusage keeps them across exec) what the shell that exec'd it ran
+// before, e.g. tools/demo.sh's build.
+double cpu_seconds() {
   double cpu = 0;
   for (const int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
     rusage usage{};
     ::getrusage(who, &usage);
     for (const timeval& t : {usage.ru_utime, usage.ru_stime}) cpu += static_cast<double>(t.tv_sec) + t.tv_usec * 1e-6;
   }
-  char text[64];
-  std::snprintf(text, sizeof text, "%.1f s (CPU %.1f s)", wall, cpu);
-  return text;
+  return cpu;
 }
+
+// A phase's time: what a clock shows and the CPU it took ("12.3 s (CPU 20.1 s)"); on a machine
+// shared with other work the CPU figure is the one that does not depend on the load.
+struct Stopwatch {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  double cpu = cpu_seconds();
+  std::string since() const {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.1f s (CPU %.1f s)",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count(), cpu_seconds() - cpu);
+    return text;
+  }
+};
 
 std::uintmax_t folder_bytes(const fs::path& dir) {
   std::uintmax_t bytes = 0;
@@ -198,7 +208,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
           if (!first_arm_ended) first_arm_runs = runs.size();
         }
       }
-      const auto t0 = std::chrono::steady_clock::now();
+      const Stopwatch t0;
       const std::size_t total = runs.size();
       // Runs [begin, end) with up to --jobs stacks at a time. A lockstep run's results do not
       // depend on its timing, and one mostly waits on its round trips, so two share 2 cores
@@ -271,7 +281,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
           std::ofstream log(out / "logs" / "first_table.log");
           try {
             const report::ReportResult result = report::write_report(first, table, log);
-            std::cout << "[demo] first table (" << first.size() << " runs, " << wall_and_cpu(t0) << "; " << total - first_arm_runs
+            std::cout << "[demo] first table (" << first.size() << " runs, " << t0.since() << "; " << total - first_arm_runs
                       << " runs to go, then every run's table and plots):\n"
                       << metrics::to_markdown(result.runs) << std::flush;
           } catch (const std::exception& e) {
@@ -282,7 +292,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       run_all(first_arm_runs, total);
       if (stack::ShutdownFlag::requested()) return 130;
       const std::vector<std::string> recordings = recordings_of(total, true);
-      std::cout << "[demo] " << total << " runs in " << wall_and_cpu(t0) << "; report over " << recordings.size()
+      std::cout << "[demo] " << total << " runs in " << t0.since() << "; report over " << recordings.size()
                 << " recordings ...\n" << std::flush;
       int report_rc = 0;
       if (!recordings.empty()) {
@@ -295,7 +305,7 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
       if (!o->all_recordings) remove_recordings_except(out / "recordings", kept_recordings);
       std::cout << "[demo] " << out.string() << ": " << folder_bytes(out) / 1000000 << " MB\n";
       const std::size_t failures = failed_runs.size() + broken_runs.size();
-      std::cout << "[demo] " << total - failures << "/" << total << " runs succeeded in " << wall_and_cpu(t0) << "; results in "
+      std::cout << "[demo] " << total - failures << "/" << total << " runs succeeded in " << t0.since() << "; results in "
                 << out.string() << " (metrics.md, metrics.csv, plots, recordings/)\n";
       if (fs::exists(out / "metrics.md")) std::cout << std::ifstream(out / "metrics.md").rdbuf();
       for (const auto& f : failed_runs) std::cout << "[demo] run failed: " << f << '\n';

@@ -168,9 +168,9 @@ std::string interval_legend(const std::vector<Interval>& intervals) {
          (safe ? " orange = safe mode" : "") + "]";
 }
 
-// 1000 px wide, 280 px per panel row: a third fewer bytes than 1200 × 330 (a paper run's 11
-// figures 368 kB instead of 577 kB), text as legible; the demo's ~290 figures are most of its
-// results folder (SPEC §12: ≤ 50 MB).
+// 1000 px wide, 280 px per panel row: 12 % fewer bytes than 1200 × 330 (a paper run's 8 figures
+// 368 kB instead of 421 kB; the demo's 288 figures 27 MB instead of 30.5), text as legible; the
+// figures are most of the demo's results folder (SPEC §12: ≤ 50 MB).
 std::string preamble() {
   return "set terminal pngcairo noenhanced size 1000,%H font \"Sans,10\"\n"
          "set datafile separator \",\"\n"
