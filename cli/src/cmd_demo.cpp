@@ -119,7 +119,10 @@ void register_demo(CLI::App& app, std::function<int()>& run) {
                                   "seven_dof_nominal", "seven_dof_payload", "seven_dof_disturbance",
                                   "seven_dof_mujoco"};  // the 7-DOF arm on the MuJoCo plant
     std::string plant_dds = "cyclonedds", controller_dds = "cyclonedds";
-    int domain_base = 100;
+    // Domains 50..84 for the default 35 runs. Both vendors put domain d on UDP ports 7400 + 250·d
+    // + …; above domain 101 those lie in Linux's ephemeral range (32768–60999), where any other
+    // socket may hold one (seen: "failed to bind to ANY:40651: address in use", domain 133).
+    int domain_base = 50;
     bool series = false;
     bool all_recordings = false;
     int jobs = 1;  // add_jobs_option: every core
