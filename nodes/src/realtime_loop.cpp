@@ -4,7 +4,9 @@
 // only decodes each joint_command into a preallocated slot of the subscriber's queue.
 #include <sys/prctl.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "loop_drivers.hpp"
@@ -33,6 +35,7 @@ class RealtimeLoop final : public LoopDriver {
     bool have_command = false;
     std::uint64_t seen_signals = deadline_signals_.load();
     Eigen::VectorXd held = Eigen::VectorXd::Zero(core_.arm().dof());
+    CommandDeadline deadline(deadline_periods());
     stats.latency_ns.reserve(1 << 17);
     stats.period_error_ns.reserve(1 << 17);
     // The default 50 µs timer slack of a normal thread would add to every wake-up.
@@ -70,8 +73,9 @@ class RealtimeLoop final : public LoopDriver {
         commands_->pop();
       }
       const std::uint64_t signals = deadline_signals_.load();
-      const bool missed = signals != seen_signals;
+      const bool signalled = signals != seen_signals;
       seen_signals = signals;
+      const bool missed = have_command ? deadline.next(fresh, signalled) : signalled;
       if (!have_command && !missed) {
         core_.idle_period(stats);  // before the first command
         continue;
@@ -81,6 +85,14 @@ class RealtimeLoop final : public LoopDriver {
   }
 
  private:
+  // joint_command's deadline (SPEC §4: 3 periods) in whole periods, for the loop's own count.
+  std::uint64_t deadline_periods() const {
+    const stack::StackSettings& stack = core_.config().stack;
+    const auto qos = stack_qos(transport::topics::kJointCommand, stack);
+    if (!qos.deadline_s) return 0;
+    return static_cast<std::uint64_t>(std::max(1.0, std::round(*qos.deadline_s / stack.control_period)));
+  }
+
   ArmCore& core_;
   std::atomic<std::uint64_t> deadline_signals_{0};  // bumped by the deadline watchdog's thread
   std::unique_ptr<transport::QueuedSubscriber<msg::JointCommand>> commands_;  // last: no callback outlives the rest

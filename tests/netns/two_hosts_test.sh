@@ -13,7 +13,8 @@
 # qdiscs): random loss on each veth end's input, and a cut (drop all) of 500 ms. Every drop rule
 # has an nftables counter, so each run asserts that the fault happened: the loss rules dropped
 # between a third of and three times their share of the packets the veth ends received, the cut
-# rule dropped packets in both namespaces, and the cut lay inside the plant's stepping window
+# rule dropped packets (in both namespaces in lockstep, where the controller re-sends on silence;
+# in B in realtime, where it only answers states), and the cut lay inside the plant's stepping window
 # (placed by traffic: once the controller's end has received CUT_AFTER_PACKETS, about a third of
 # the run; checked against the plant's "starting"/"run over"/"stopped" log lines). With the
 # recorder beside the plant in A, for Cyclone/Cyclone and Fast plant/Cyclone controller:
@@ -212,13 +213,20 @@ cut_link() {  # rx of B at the run's start, packets, result file
   echo "$on $off $drops_a $drops_b" >"$3"
   echo "two_hosts: link cut for $(ms_between "$on" "$off") ms ($drops_a packets dropped in A, $drops_b in B)"
 }
-# The cut (its result file) dropped packets on both ends and lay inside the plant's stepping
-# window: after its first step, before its end line. Prints the cut's "on off" (ms).
-check_cut() {  # tag, result file, plant log, plant's end line
+# The cut (its result file) dropped packets and lay inside the plant's stepping window: after its
+# first step, before its end line. Prints the cut's "on off" (ms). B (the controller's end) always
+# loses states; A loses packets only where the controller has something to send through a cut:
+# in lockstep it re-sends its last answer on silence ("both"), in realtime it only answers states
+# and may send nothing at all for the cut's 0.5 s ("b": seen, 0 in A and 509 in B).
+check_cut() {  # tag, result file, plant log, plant's end line, both|b
   local tag=$1 on off da db t0 t1
   if [[ ! -s $2 ]]; then fail "$tag" "the link was not cut"; return; fi
   read -r on off da db <"$2"
-  (( da > 0 && db > 0 )) || fail "$tag" "the cut dropped $da packets in A and $db in B (expected some in both)"
+  if [[ $5 == both ]]; then
+    (( da > 0 && db > 0 )) || fail "$tag" "the cut dropped $da packets in A and $db in B (expected some in both)"
+  else
+    (( db > 0 )) || fail "$tag" "the cut dropped $db packets in B (expected the states of the cut)"
+  fi
   t0=$(log_ms "$3" "starting at t = 0" || true)
   t1=$(log_ms "$3" "$4" || true)
   if [[ -z "$t0" || -z "$t1" ]]; then fail "$tag" "no 'starting at t = 0' or '$4' line in the plant log"; return; fi
@@ -259,7 +267,7 @@ lockstep_fault() {  # plant vendor, controller vendor, domain, loss %, cut (0/1)
   (( loss == 0 )) || check_loss "$tag" "$loss" "$rx_a0" "$rx_b0"
   set_loss 0
   [[ $cutrc -eq 0 ]] || fail "$tag" "cutting the link failed (rc $cutrc)"
-  (( ! cut )) || check_cut "$tag" "$cutres" "$plog" "run over at step"
+  (( ! cut )) || check_cut "$tag" "$cutres" "$plog" "run over at step" both
   local equal erc=0 misses entries resent rate ref
   equal=$("$EQUALS_SIM" "$RUN_FILE" "$rec" "$FAULT_DURATION" 2>&1) || erc=$?
   misses=$(json_int "$stats" deadline_misses)
@@ -318,7 +326,7 @@ realtime_fault() {  # plant vendor, controller vendor, domain
   check_loss "$tag" 5 "$rx_a0" "$rx_b0"
   set_loss 0
   [[ $cutrc -eq 0 ]] || fail "$tag" "cutting the link failed (rc $cutrc)"
-  check_cut "$tag" "$cutres" "$plog" "stopped at step"
+  check_cut "$tag" "$cutres" "$plog" "stopped at step" b
   local steps applied misses entries held
   steps=$(json_int "$stats" steps)
   applied=$(json_int "$stats" commands_applied)

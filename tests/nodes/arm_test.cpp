@@ -67,6 +67,23 @@ TEST(GraceWindow, AMissHoldsTheLastCommandForTheGraceThenBrakes) {
   EXPECT_EQ(grace.next(false, true, false), Action::kHold) << "and a later miss gets the whole window again";
 }
 
+// The loop's own deadline count beside the middleware's signal: a starved vendor timer thread
+// (no signal through a link cut) must not leave the arm on its last command for ever.
+TEST(CommandDeadline, APeriodWithoutFreshCommandsPastTheDeadlineIsAMissWithoutAnySignal) {
+  CommandDeadline deadline(3);
+  EXPECT_FALSE(deadline.next(true, false));
+  std::vector<bool> misses;
+  for (int k = 1; k <= 7; ++k) misses.push_back(deadline.next(false, false));
+  EXPECT_EQ(misses, (std::vector<bool>{false, false, true, false, false, true, false})) << "one per deadline of silence";
+  EXPECT_FALSE(deadline.next(true, false)) << "a fresh command ends the silence";
+  EXPECT_FALSE(deadline.next(false, false));
+  EXPECT_TRUE(deadline.next(false, true)) << "the middleware's signal counts at once";
+  EXPECT_TRUE(deadline.next(true, true)) << "a signal that came with a late command is still a miss";
+  CommandDeadline signal_only(0);
+  for (int k = 0; k < 10; ++k) EXPECT_FALSE(signal_only.next(false, false)) << k;
+  EXPECT_TRUE(signal_only.next(false, true));
+}
+
 TEST(GraceWindow, ZeroGraceBrakesAtOnce) {
   GraceWindow grace(0.0, kPeriod);
   EXPECT_EQ(grace.next(true, false, false), Action::kApply);

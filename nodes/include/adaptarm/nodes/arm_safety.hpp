@@ -40,6 +40,32 @@ class SafeModeState {
   Eigen::VectorXd tau_;  // −D q̇, kept so a damping period does not allocate
 };
 
+/// The command deadline as the plant's loop sees it, period by period: the middleware's deadline
+/// signal (SPEC §4) or the loop's own count of periods without a fresh command, whichever comes.
+/// A vendor signals from its timer thread, which a loaded host can starve: a Fast DDS plant once
+/// counted 12 signals through a 548 ms link cut and never braked. The loop's count cannot be
+/// starved apart from the loop itself.
+class CommandDeadline {
+ public:
+  /// deadline_periods: periods without a fresh command that make a miss (0: the signal only).
+  explicit CommandDeadline(std::uint64_t deadline_periods) : deadline_periods_(deadline_periods) {}
+  /// One period: `fresh` = a command newer than the last arrived; `signalled` = the middleware
+  /// signalled a missed deadline since the previous period. True: this period is a miss — a
+  /// signal, or the deadline's count reached (and each further deadline of the silence).
+  bool next(bool fresh, bool signalled) {
+    if (fresh) {
+      silent_ = 0;
+      return signalled;
+    }
+    ++silent_;
+    return signalled || (deadline_periods_ > 0 && silent_ % deadline_periods_ == 0);
+  }
+
+ private:
+  std::uint64_t deadline_periods_;
+  std::uint64_t silent_ = 0;
+};
+
 /// Realtime grace window: after a missed command deadline the arm keeps the last command
 /// (zero-order hold) for up to `grace` before it brakes; a fresh command ends the miss.
 class GraceWindow {
