@@ -279,7 +279,6 @@ struct BridgeNode::Impl {
         }
         if (description) {  // latched: the description now, once
           c.subscriptions[sub.id] = sub.channel_id;
-          std::vector<std::uint8_t> frame;
           encode_message_data(sub.id, static_cast<std::uint64_t>(wall_ns()), description_payload.data(),
                               description_payload.size(), frame);
           c.queue.push(frame);
