@@ -16,7 +16,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using transport::topics::kDisturbance;
-using transport::topics::kEvent;
 using transport::topics::kJointState;
 using transport::topics::kPlantTruth;
 
@@ -55,8 +54,7 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
       participant_(p),
       arm_(std::move(arm)),
       log_(spdlog::default_logger()->clone(cfg_.name)),
-      events_(p, cfg_.name, cfg_.stack),
-      params_(p, cfg_.name, cfg_.stack),
+      channels_(p, cfg_.name, cfg_.stack, NodeChannels::EventInput::kRead),
       safe_(validated(cfg_.parameters).safe_mode, cfg_.parameters.damping),
       grace_(cfg_.parameters.deadline_grace, cfg_.stack.control_period),
       faults_(configured(arm_).dof(), cfg_.stack.control_period),
@@ -85,7 +83,6 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
   state_pub_ = p.create_publisher<msg::JointState>(stack::recorded_qos(kJointState, st));
   truth_pub_ = p.create_publisher<msg::PlantTruth>(stack::recorded_qos(kPlantTruth, st));
   disturbance_sub_ = p.create_subscriber<msg::Disturbance>(stack::stack_qos(kDisturbance, st));
-  event_sub_ = p.create_subscriber<msg::Event>(stack::stack_qos(kEvent, st));
   if (cfg_.ros2_joint_states) ros2_pub_ = std::make_unique<Ros2JointStatePublisher>(p, arm_->joint_names(), st);
   tau_.setZero(arm_->dof());
   if (cfg_.duration) end_seq_ = seq_of(*cfg_.duration);
@@ -105,23 +102,19 @@ ArmCore::ArmCore(ArmNodeConfig c, std::unique_ptr<ArmInterface> arm, transport::
     for (const auto& f : sc.faults) faults_.add(stack::ScheduledFault{f.kind, f.at, f.at + f.duration, f.delay_s});
     if (!cfg_.duration) end_seq_ = seq_of(sc.duration);
   }
-  params_.announce(registry_.values());
+  channels_.params().announce(registry_.values());
 }
 
 std::uint64_t ArmCore::seq_of(double t) const {
   return static_cast<std::uint64_t>(std::llround(t / cfg_.stack.control_period));
 }
 
-std::uint64_t ArmCore::stamp(std::uint64_t seq) const {
-  return lockstep() ? stack::step_stamp_ns(seq, cfg_.stack.control_period) : stack::monotonic_ns();
-}
-
 // --- inputs at a step boundary ------------------------------------------------------------------
 
 void ArmCore::handle_inputs() {
   for (const msg::Disturbance& d : disturbance_sub_->take_all()) apply_schedule_item(d);
-  for (const msg::Event& e : event_sub_->take_all()) handle_event(e);
-  for (const msg::ParamRequest& r : params_.take_requests()) handle_param(r);
+  channels_.take_events(*log_, [this](const msg::Event& e) { handle_run_start(e); });
+  channels_.params().apply_requests(registry_, arm_->seq(), *log_);
 }
 
 void ArmCore::apply_schedule_item(const msg::Disturbance& d) {
@@ -132,7 +125,7 @@ void ArmCore::apply_schedule_item(const msg::Disturbance& d) {
     const std::string why = arm_->describe() + " is not a simulated arm: scheduled disturbances, payload changes and "
                                                "faults need one";
     log_->error("refused schedule item '{}': {}", d.id, why);
-    events_.publish(msg::EventKind::kError, stamp(arm_->seq()), "schedule item '" + d.id + "' refused: " + why);
+    channels_.events().publish(msg::EventKind::kError, stamp(arm_->seq()), "schedule item '" + d.id + "' refused: " + why);
     return;
   }
   try {
@@ -154,34 +147,17 @@ void ArmCore::apply_schedule_item(const msg::Disturbance& d) {
     log_->debug("schedule item '{}' accepted", d.id);
   } catch (const std::exception& e) {
     log_->error("refused disturbance '{}': {}", d.id, e.what());
-    events_.publish(msg::EventKind::kError, stamp(arm_->seq()), "disturbance '" + d.id + "' refused: " + e.what());
+    channels_.events().publish(msg::EventKind::kError, stamp(arm_->seq()), "disturbance '" + d.id + "' refused: " + e.what());
   }
 }
 
-void ArmCore::handle_event(const msg::Event& e) {
-  if (e.source == cfg_.name) return;
-  switch (e.kind) {
-    case msg::EventKind::kRunStart:
-      if (run_started_) break;  // the supervisor repeats it until the run is under way
-      run_started_ = true;
-      if (e.value > 0) end_seq_ = seq_of(e.value);
-      schedule_expected_ = e.limit > 0 ? static_cast<std::size_t>(e.limit) : 0;
-      log_->info("run '{}' started by {}: {} s, {} scheduled items", e.detail, e.source, e.value, schedule_expected_);
-      break;
-    case msg::EventKind::kRunEnd:
-      run_ended_ = true;
-      break;
-    case msg::EventKind::kEstop:
-      if (!estop_) log_->warn("e-stop from {}: {}", e.source, e.detail);
-      estop_ = true;
-      break;
-    case msg::EventKind::kEstopClear:
-      if (estop_) log_->info("e-stop cleared by {}", e.source);
-      estop_ = false;
-      break;
-    default:
-      break;
-  }
+void ArmCore::handle_run_start(const msg::Event& e) {
+  // The supervisor repeats it until the run is under way.
+  if (e.kind != msg::EventKind::kRunStart || run_started_) return;
+  run_started_ = true;
+  if (e.value > 0) end_seq_ = seq_of(e.value);
+  schedule_expected_ = e.limit > 0 ? static_cast<std::size_t>(e.limit) : 0;
+  log_->info("run '{}' started by {}: {} s, {} scheduled items", e.detail, e.source, e.value, schedule_expected_);
 }
 
 void ArmCore::apply_parameters() {
@@ -189,16 +165,6 @@ void ArmCore::apply_parameters() {
   safe_.set_behaviour(p.safe_mode);
   safe_.set_damping(p.damping);
   grace_.set_grace(p.deadline_grace);
-}
-
-void ArmCore::handle_param(const msg::ParamRequest& r) {
-  const common::ParameterResult result = registry_.set(r.name, r.values);
-  if (result) {
-    log_->info("parameter {} = {} applied at step {}", r.name, common::format_values(r.values), arm_->seq());
-  } else {
-    log_->warn("parameter request refused: {}", result.reason);
-  }
-  params_.answer(r.request_id, r.name, result, arm_->seq(), registry_.values());
 }
 
 ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
@@ -250,11 +216,11 @@ void ArmCore::set_safe(bool on, std::string_view why, ArmNodeStats& stats) {
   if (on) {
     ++stats.safe_mode_entries;
     log_->warn("safe mode ({}) at t = {:.3f} s: {}", to_string(safe_.behaviour()), arm_->time_s(), why);
-    events_.publish(msg::EventKind::kSafeModeEnter, stamp(arm_->seq()), std::string(why), -1,
+    channels_.events().publish(msg::EventKind::kSafeModeEnter, stamp(arm_->seq()), std::string(why), -1,
                     static_cast<double>(stats.safe_mode_entries));
   } else {
     log_->info("safe mode left at t = {:.3f} s: {}", arm_->time_s(), why);
-    events_.publish(msg::EventKind::kSafeModeExit, stamp(arm_->seq()), std::string(why));
+    channels_.events().publish(msg::EventKind::kSafeModeExit, stamp(arm_->seq()), std::string(why));
   }
 }
 
@@ -268,19 +234,19 @@ void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
     ++stats.commands_dropped;
     reason = "fault injection: commands dropped";
   }
-  if (c.deadline_missed && !estop_) {
+  if (c.deadline_missed && !channels_.estop()) {
     ++stats.deadline_misses;
     // Once per run of misses (value: the misses so far): under a loaded host commands come late
     // for seconds, and one event per period would flood the event queue.
     if (!safe_.active() && !miss_announced_) {
-      events_.publish(msg::EventKind::kDeadlineMissed, stamp(arm_->seq()), c.held ? "holding the last joint_command" : reason,
+      channels_.events().publish(msg::EventKind::kDeadlineMissed, stamp(arm_->seq()), c.held ? "holding the last joint_command" : reason,
                       -1, static_cast<double>(stats.deadline_misses));
       miss_announced_ = true;
     }
   } else if (c.tau && !c.held) {
     miss_announced_ = false;
   }
-  if (estop_) {
+  if (channels_.estop()) {
     set_safe(true, "e-stop", stats);
   } else if (c.tau) {
     set_safe(false, "commands resumed", stats);
@@ -291,7 +257,7 @@ void ArmCore::advance(PeriodCommand c, ArmNodeStats& stats) {
   }
   if (!safe_.active() && !c.held && held_streak_ > 0) {
     // The controller came back within the grace window: the arm never braked.
-    events_.publish(msg::EventKind::kInfo, stamp(arm_->seq()),
+    channels_.events().publish(msg::EventKind::kInfo, stamp(arm_->seq()),
                     "commands resumed after " + std::to_string(held_streak_) + " periods held (deadline_grace)", -1,
                     static_cast<double>(held_streak_), static_cast<double>(stats.held_periods));
   }
@@ -378,14 +344,14 @@ void ArmCore::abandon(std::string_view why) {
   if (abandoned_) return;
   abandoned_ = true;
   log_->error("run abandoned at step {}: {}", arm_->seq(), why);
-  events_.publish(msg::EventKind::kError, stamp(arm_->seq()), "run abandoned: " + std::string(why));
+  channels_.events().publish(msg::EventKind::kError, stamp(arm_->seq()), "run abandoned: " + std::string(why));
 }
 
 void ArmCore::end_run(const std::atomic<bool>& stop) {
   const auto until = Clock::now() + kRunEndRepeatBound;
   int sent = 0;
   for (;;) {
-    events_.publish(msg::EventKind::kRunEnd, stamp(arm_->seq()), "duration reached");
+    channels_.events().publish(msg::EventKind::kRunEnd, stamp(arm_->seq()), "duration reached");
     ++sent;
     const auto next = std::min(Clock::now() + kRunEndRepeatPeriod, until);
     while (command_sub->matched_count() > 0 && !stop && Clock::now() < next) {
@@ -393,7 +359,7 @@ void ArmCore::end_run(const std::atomic<bool>& stop) {
     }
     if (command_sub->matched_count() == 0 || stop || Clock::now() >= until) break;
   }
-  if (!events_.flush(std::chrono::seconds(2))) log_->warn("run_end not acknowledged by every reader within 2 s");
+  if (!channels_.events().flush(std::chrono::seconds(2))) log_->warn("run_end not acknowledged by every reader within 2 s");
   if (command_sub->matched_count() > 0) {
     log_->warn("run_end sent {} times; {} joint_command writer(s) still matched after {} s", sent,
                command_sub->matched_count(), std::chrono::duration<double>(kRunEndRepeatBound).count());
@@ -406,8 +372,8 @@ void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
   // Without a supervisor the arm node ends the run itself; with one, it waits for its run_end.
   if (finished() && !cfg_.wait_for_supervisor) end_run(stop);
   const auto end_wait = Clock::now() + std::chrono::seconds(30);
-  while (cfg_.wait_for_supervisor && !run_ended_ && !abandoned_ && !stop && Clock::now() < end_wait) {
-    event_sub_->wait_for_data(std::chrono::milliseconds(50));
+  while (cfg_.wait_for_supervisor && !channels_.run_ended() && !abandoned_ && !stop && Clock::now() < end_wait) {
+    channels_.wait_for_events(std::chrono::milliseconds(50));
     handle_inputs();
   }
   // Samples still unacknowledged (a recorder a few steps behind) die with the writer: flush
@@ -420,8 +386,8 @@ void ArmCore::finish(const std::atomic<bool>& stop, const ArmNodeStats& stats) {
       "stopped at step {}: {} commands applied, {} deadline misses, {} held, {} safe-mode entries, {} dropped, {} stale, "
       "{} periods skipped after overruns, {} events dropped, {} not taken by the middleware",
       arm_->seq(), stats.commands_applied, stats.deadline_misses, stats.held_periods, stats.safe_mode_entries,
-      stats.commands_dropped, stats.commands_stale, stats.periods_skipped, events_.dropped_count(),
-      events_.failed_count());
+      stats.commands_dropped, stats.commands_stale, stats.periods_skipped, channels_.events().dropped_count(),
+      channels_.events().failed_count());
 }
 
 }  // namespace adaptarm::nodes

@@ -34,7 +34,7 @@ class ArmCore {
   spdlog::logger& log() { return *log_; }
   bool lockstep() const { return cfg_.stack.mode == transport::ClockMode::kLockstep; }
   /// Stack time of state `seq` (lockstep) or now (realtime), in ns.
-  std::uint64_t stamp(std::uint64_t seq) const;
+  std::uint64_t stamp(std::uint64_t seq) const { return channels_.stamp(seq); }
 
   /// Takes the non-loop topics (schedule, events, parameter requests): at a step boundary.
   void handle_inputs();
@@ -66,11 +66,11 @@ class ArmCore {
     return state_pub_->paces_to_slow_readers() && truth_pub_->paces_to_slow_readers();
   }
 
-  bool estop() const { return estop_; }
+  bool estop() const { return channels_.estop(); }
   bool safe() const { return safe_.active(); }
   bool state_frozen() const { return faults_.active(stack::FaultKind::FreezeState, arm_->time_s()) != nullptr; }
   bool finished() const { return end_seq_ && arm_->seq() >= *end_seq_; }
-  bool run_over() const { return finished() || run_ended_ || abandoned_; }
+  bool run_over() const { return finished() || channels_.run_ended() || abandoned_; }
   /// Ends the run before its end (lockstep: the controller is gone, nothing can answer): logged
   /// and announced as an error event; the node then exits as a run that deviated.
   void abandon(std::string_view why);
@@ -91,8 +91,7 @@ class ArmCore {
 
  private:
   void apply_schedule_item(const msg::Disturbance& d);
-  void handle_event(const msg::Event& e);
-  void handle_param(const msg::ParamRequest& r);
+  void handle_run_start(const msg::Event& e);
   // cfg_.parameters (after a live set) into the safe mode and the grace window.
   void apply_parameters();
   void set_safe(bool on, std::string_view why, ArmNodeStats& stats);
@@ -105,16 +104,12 @@ class ArmCore {
 
   std::unique_ptr<transport::Publisher<msg::JointState>> state_pub_;
   std::unique_ptr<transport::Publisher<msg::PlantTruth>> truth_pub_;
-  EventPublisher events_;
+  NodeChannels channels_;  // events out and in (run_end, e-stop latch), parameter requests
   std::unique_ptr<transport::Subscriber<msg::Disturbance>> disturbance_sub_;
-  std::unique_ptr<transport::Subscriber<msg::Event>> event_sub_;
-  ParameterChannel params_;
   std::unique_ptr<Ros2JointStatePublisher> ros2_pub_;  // --ros2-joint-states
 
   bool run_started_ = false;
-  bool run_ended_ = false;
   bool abandoned_ = false;
-  bool estop_ = false;
   std::size_t schedule_expected_ = 0, schedule_received_ = 0;
   std::optional<std::uint64_t> end_seq_;
 

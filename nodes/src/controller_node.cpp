@@ -15,7 +15,6 @@ namespace adaptarm::nodes {
 namespace {
 
 using transport::topics::kControllerStatus;
-using transport::topics::kEvent;
 using transport::topics::kJointCommand;
 using transport::topics::kJointState;
 
@@ -54,14 +53,11 @@ struct ControllerNode::Impl {
 
   std::unique_ptr<transport::Publisher<msg::JointCommand>> command_pub;
   std::unique_ptr<transport::Publisher<msg::ControllerStatus>> status_pub;
-  EventPublisher events;
+  NodeChannels channels;  // events out and in (run_end, e-stop latch), parameter requests
   std::unique_ptr<transport::QueuedSubscriber<msg::JointState>> state_sub;
-  std::unique_ptr<transport::Subscriber<msg::Event>> event_sub;
-  ParameterChannel params;
   std::atomic<std::uint64_t> deadline_misses{0};  // bumped by the deadline watchdog's thread
   std::uint64_t states_seen = 0;
 
-  bool estop = false, run_ended = false;
   bool have_last = false;
   std::uint64_t last_state_seq = 0;
   std::uint64_t command_seq = 0;
@@ -79,8 +75,7 @@ struct ControllerNode::Impl {
         participant(p),
         runner(cfg.robot, cfg.controller, cfg.trajectory, cfg.stack.control_period),
         log(spdlog::default_logger()->clone(cfg.name)),
-        events(p, cfg.name, cfg.stack),
-        params(p, cfg.name, cfg.stack) {
+        channels(p, cfg.name, cfg.stack, NodeChannels::EventInput::kRead) {
     const auto& st = cfg.stack;
     command_pub = p.create_publisher<msg::JointCommand>(stack::recorded_qos(kJointCommand, st));
     status_pub = p.create_publisher<msg::ControllerStatus>(stack::recorded_qos(kControllerStatus, st));
@@ -90,14 +85,13 @@ struct ControllerNode::Impl {
     state_sub = transport::make_queued_subscriber<msg::JointState>(p, stack::loop_reader_qos(kJointState, st), kStateQueue,
                                                                   std::move(state_callbacks));
     if (st.mode == transport::ClockMode::kLockstep) state_sub->set_spin_limit(kLockstepPollLimit);
-    event_sub = p.create_subscriber<msg::Event>(stack::stack_qos(kEvent, st));
     q.setZero(runner.dof());
     qd.setZero(runner.dof());
     tau.setZero(runner.dof());
     transport::reserve_to_bounds(command);
     transport::reserve_to_bounds(status);
     status.controller = cfg.controller.type;
-    params.announce(runner.controller().parameters().values());
+    channels.params().announce(runner.controller().parameters().values());
   }
 
   // Writer-side matched counts: only the writer knows when its samples will be delivered
@@ -111,24 +105,14 @@ struct ControllerNode::Impl {
   }
 
   void handle_inputs() {
-    for (const msg::Event& e : event_sub->take_all()) {
-      if (e.kind == msg::EventKind::kRunEnd) run_ended = true;
-      if (e.kind == msg::EventKind::kEstop && !estop) {
-        estop = true;
-        log->warn("e-stop from {}: {} — commands stop", e.source, e.detail);
-      }
-      if (e.kind == msg::EventKind::kEstopClear && estop) {
-        estop = false;
-        log->info("e-stop cleared by {}", e.source);
-      }
-    }
-    for (msg::ParamRequest& r : params.take_requests()) {
+    channels.take_events(*log);  // an e-stop stops the commands until it is cleared
+    for (msg::ParamRequest& r : channels.params().take_requests()) {
       // Refuse at once what can never apply; the rest waits for the next step boundary.
       const common::ParameterResult check = runner.controller().parameters().check(r.name, r.values);
       if (!check) {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, check.reason);
-        params.answer(r.request_id, r.name, check, 0, runner.controller().parameters().values());
+        channels.params().answer(r.request_id, r.name, check, 0, runner.controller().parameters().values());
       } else {
         pending.push_back(std::move(r));
       }
@@ -143,22 +127,18 @@ struct ControllerNode::Impl {
       if (result) {
         ++stats.params_accepted;
         log->info("parameter {} = {} applied from step {}", r.name, common::format_values(r.values), seq);
-        events.publish(msg::EventKind::kParamChanged, step_stamp(seq), r.name + " = " + common::format_values(r.values));
+        channels.events().publish(msg::EventKind::kParamChanged, channels.stamp(seq),
+                                  r.name + " = " + common::format_values(r.values));
       } else {
         ++stats.params_refused;
         log->warn("parameter request {} refused: {}", r.request_id, result.reason);
       }
-      params.answer(r.request_id, r.name, result, result ? seq : 0, runner.controller().parameters().values());
+      channels.params().answer(r.request_id, r.name, result, result ? seq : 0, runner.controller().parameters().values());
     }
   }
 
-  std::uint64_t step_stamp(std::uint64_t seq) const {
-    return cfg.stack.mode == transport::ClockMode::kLockstep ? stack::step_stamp_ns(seq, cfg.stack.control_period)
-                                                             : stack::monotonic_ns();
-  }
-
   void process(const msg::JointState& s) {
-    if (estop) return;
+    if (channels.estop()) return;
     if (have_last && s.seq == last_state_seq) {
       (void)command_pub->publish(command);  // the plant re-sent a state: re-send its answer
       ++stats.resent;
@@ -177,7 +157,7 @@ struct ControllerNode::Impl {
       ++stats.invalid_states;
       if (invalid_streak++ == 0) {
         log->error("no command: {}", invalid);
-        events.publish(msg::EventKind::kInvalidState, s.stamp_ns, invalid);
+        channels.events().publish(msg::EventKind::kInvalidState, s.stamp_ns, invalid);
       }
       return;
     }
@@ -191,7 +171,7 @@ struct ControllerNode::Impl {
         const std::string why = "joint_state " + std::to_string(s.seq) + ": controller refused: " +
                                 std::string(controller::to_string(st));
         log->error("no command: {}", why);
-        events.publish(msg::EventKind::kInvalidState, s.stamp_ns, why);
+        channels.events().publish(msg::EventKind::kInvalidState, s.stamp_ns, why);
       }
       return;
     }
@@ -220,7 +200,7 @@ struct ControllerNode::Impl {
   // Lockstep, no new state since the answer for resend_wait: the answer again.
   std::chrono::steady_clock::time_point resend_due() const { return answered_at + resend_wait; }
   void resend_if_silent(std::chrono::steady_clock::time_point now) {
-    if (!lockstep() || !have_last || estop || run_ended || now < resend_due()) return;
+    if (!lockstep() || !have_last || channels.estop() || channels.run_ended() || now < resend_due()) return;
     (void)command_pub->publish(command);
     ++stats.resent_on_silence;
     answered(false);
@@ -282,13 +262,13 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     s.handle_inputs();
     // What arrived before a stop is answered first: the last state before it gets its command.
     while (transport::Queued<msg::JointState>* queued = s.state_sub->front()) {
-      if (s.readers_ready() && !s.run_ended) {  // until the readers matched, the plant re-sends
+      if (s.readers_ready() && !s.channels.run_ended()) {  // until the readers matched, the plant re-sends
         s.process(queued->sample);
         ++s.states_seen;
       }
       s.state_sub->pop();
     }
-    if (stop || s.run_ended) break;
+    if (stop || s.channels.run_ended()) break;
     s.resend_if_silent(std::chrono::steady_clock::now());
     if (!s.readers_ready()) {
       const auto now = std::chrono::steady_clock::now();
@@ -345,7 +325,7 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   }
   // The arm node repeats its run_end until it sees the controller leave: withdrawing the
   // command writer is that sign, for a controller in the plant's process as for one elsewhere.
-  if (s.run_ended) s.command_pub.reset();
+  if (s.channels.run_ended()) s.command_pub.reset();
   s.log->info("stopped: {} commands, {} invalid states, {} re-sent ({} on silence), {} stale states, {} params accepted, "
               "{} refused, {} plant silences ({} joint_state deadline misses)",
               s.stats.commands, s.stats.invalid_states, s.stats.resent, s.stats.resent_on_silence, s.stats.stale_states,

@@ -1,6 +1,5 @@
 #include "adaptarm/nodes/node_support.hpp"
 
-
 namespace adaptarm::nodes {
 EventPublisher::EventPublisher(transport::Participant& participant, std::string source, const stack::StackSettings& stack)
     : source_(std::move(source)),
@@ -67,6 +66,56 @@ void ParameterChannel::answer(std::uint64_t request_id, const std::string& name,
         {v.name.substr(0, msg::kNameStringBound), std::move(values), v.units.substr(0, msg::kShortStringBound)});
   }
   (void)pub_->publish(ev);  // an answer that cannot be sent is re-asked for by the client
+}
+
+void ParameterChannel::apply_requests(common::ParameterRegistry& registry, std::uint64_t seq, spdlog::logger& log) {
+  for (const msg::ParamRequest& r : take_requests()) {
+    const common::ParameterResult result = registry.set(r.name, r.values);
+    if (result) {
+      log.info("parameter {} = {} applied at step {}", r.name, common::format_values(r.values), seq);
+    } else {
+      log.warn("parameter request {} refused: {}", r.request_id, result.reason);
+    }
+    answer(r.request_id, r.name, result, seq, registry.values());
+  }
+}
+
+NodeChannels::NodeChannels(transport::Participant& participant, std::string name, const stack::StackSettings& stack,
+                           EventInput input)
+    : name_(std::move(name)),
+      mode_(stack.mode),
+      period_(stack.control_period),
+      events_(participant, name_, stack),
+      params_(participant, name_, stack) {
+  if (input == EventInput::kRead) {
+    event_sub_ = participant.create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
+  }
+}
+
+std::uint64_t NodeChannels::stamp(std::uint64_t seq) const {
+  return mode_ == transport::ClockMode::kLockstep ? stack::step_stamp_ns(seq, period_) : stack::monotonic_ns();
+}
+
+bool NodeChannels::wait_for_events(std::chrono::milliseconds timeout) {
+  return event_sub_ && event_sub_->wait_for_data(timeout);
+}
+
+void NodeChannels::keep(const msg::Event& e, spdlog::logger& log) {
+  switch (e.kind) {
+    case msg::EventKind::kRunEnd:
+      run_ended_ = true;
+      break;
+    case msg::EventKind::kEstop:
+      if (!estop_) log.warn("e-stop from {}: {}", e.source, e.detail);
+      estop_ = true;
+      break;
+    case msg::EventKind::kEstopClear:
+      if (estop_) log.info("e-stop cleared by {}", e.source);
+      estop_ = false;
+      break;
+    default:
+      break;
+  }
 }
 
 }  // namespace adaptarm::nodes

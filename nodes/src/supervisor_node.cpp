@@ -20,18 +20,18 @@ using Clock = std::chrono::steady_clock;
 struct SupervisorNode::Impl {
   SupervisorNodeConfig cfg;
   std::shared_ptr<spdlog::logger> log;
-  EventPublisher events;
+  // Events out and parameter requests; no event reader of its own, so every event reader
+  // matched is another process (the start waits for them).
+  NodeChannels channels;
   std::unique_ptr<transport::Publisher<msg::Disturbance>> schedule_pub;
   std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
   std::unique_ptr<transport::Subscriber<msg::ControllerStatus>> status_sub;
-  ParameterChannel params;
   supervisor::Supervisor logic;
 
   Impl(SupervisorNodeConfig c, transport::Participant& p)
       : cfg(std::move(c)),
         log(spdlog::default_logger()->clone(cfg.name)),
-        events(p, cfg.name, cfg.stack),
-        params(p, cfg.name, cfg.stack),
+        channels(p, cfg.name, cfg.stack, NodeChannels::EventInput::kNone),
         logic(cfg.limits, static_cast<std::uint64_t>(std::llround(cfg.scenario.duration / cfg.stack.control_period)),
               cfg.name, [this](const supervisor::Transition& t) { publish(t); }) {
     using namespace transport::topics;
@@ -40,31 +40,21 @@ struct SupervisorNode::Impl {
     // plant's writer; best-effort (the default there) may skip one, never block the loop.
     state_sub = p.create_subscriber<msg::JointState>(stack::stack_qos(kJointState, cfg.stack));
     status_sub = p.create_subscriber<msg::ControllerStatus>(stack::stack_qos(kControllerStatus, cfg.stack));
-    params.announce(logic.parameters().values());
-  }
-
-  std::uint64_t stamp(std::uint64_t seq) const {
-    return cfg.stack.mode == transport::ClockMode::kLockstep ? stack::step_stamp_ns(seq, cfg.stack.control_period)
-                                                             : stack::monotonic_ns();
+    channels.params().announce(logic.parameters().values());
   }
 
   void publish(const supervisor::Transition& t) {
     if (t.kind == supervisor::Transition::Kind::Estop) {
       log->error("E-STOP at step {}: {}", t.seq, t.what);
-      events.publish(msg::EventKind::kEstop, stamp(t.seq), t.what, t.breach.joint, t.breach.value, t.breach.bound);
+      channels.events().publish(msg::EventKind::kEstop, channels.stamp(t.seq), t.what, t.breach.joint, t.breach.value,
+                                t.breach.bound);
     } else {
       log->info("e-stop {}", t.what);
-      events.publish(msg::EventKind::kEstopClear, stamp(t.seq), t.what);
+      channels.events().publish(msg::EventKind::kEstopClear, channels.stamp(t.seq), t.what);
     }
   }
 
-  void handle_params() {
-    for (const msg::ParamRequest& r : params.take_requests()) {
-      const common::ParameterResult result = logic.parameters().set(r.name, r.values);
-      if (!result) log->warn("parameter request {} refused: {}", r.request_id, result.reason);
-      params.answer(r.request_id, r.name, result, logic.stats().last_seq, logic.parameters().values());
-    }
-  }
+  void handle_params() { channels.params().apply_requests(logic.parameters(), logic.stats().last_seq, *log); }
 };
 
 SupervisorNode::SupervisorNode(SupervisorNodeConfig config, transport::Participant& participant)
@@ -80,12 +70,12 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   }
   s.log->info("scenario '{}': {} s, {} scheduled items; waiting for {} event readers", s.cfg.scenario.name,
               s.cfg.scenario.duration, schedule.size(), s.cfg.expect_event_readers);
-  // The supervisor has no event reader of its own, so every matched reader is another process.
+  // The supervisor has no event reader of its own (EventInput::kNone): every matched one is another process.
   const auto waiting_since = Clock::now();
   auto last_log = waiting_since;
-  while (!stop && !s.events.wait_for_matched(s.cfg.expect_event_readers, std::chrono::milliseconds(100))) {
+  while (!stop && !s.channels.events().wait_for_matched(s.cfg.expect_event_readers, std::chrono::milliseconds(100))) {
     const std::string missing =
-        stack::readers_missing(transport::topics::kEvent, s.events.matched_count(), s.cfg.expect_event_readers, s.cfg.stack);
+        stack::readers_missing(transport::topics::kEvent, s.channels.events().matched_count(), s.cfg.expect_event_readers, s.cfg.stack);
     if (s.cfg.stack.start_timeout_s > 0 &&
         Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.start_timeout_s - s.cfg.stack.start_spent_s)) {
       s.log->error("the stack did not assemble within {} s (--start-timeout): {}", s.cfg.stack.start_timeout_s, missing);
@@ -103,8 +93,8 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   }
   if (stop) return 0;
   auto announce = [&] {
-    s.events.publish(msg::EventKind::kRunStart, s.stamp(0), s.cfg.scenario.name, -1, s.cfg.scenario.duration,
-                     static_cast<double>(schedule.size()));
+    s.channels.events().publish(msg::EventKind::kRunStart, s.channels.stamp(0), s.cfg.scenario.name, -1,
+                                s.cfg.scenario.duration, static_cast<double>(schedule.size()));
   };
   announce();
   auto last_announce = Clock::now();
@@ -129,9 +119,9 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
     s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops)", s.cfg.scenario.name, stats.last_seq,
                 stats.states, stats.estops);
     // value: the last state's seq, so a recorder knows when it has the whole run.
-    s.events.publish(msg::EventKind::kRunEnd, s.stamp(stats.last_seq), s.cfg.scenario.name, -1,
-                     static_cast<double>(stats.last_seq));
-    if (!s.events.flush(std::chrono::seconds(2))) s.log->warn("run_end not acknowledged by every reader within 2 s");
+    s.channels.events().publish(msg::EventKind::kRunEnd, s.channels.stamp(stats.last_seq), s.cfg.scenario.name, -1,
+                                static_cast<double>(stats.last_seq));
+    if (!s.channels.events().flush(std::chrono::seconds(2))) s.log->warn("run_end not acknowledged by every reader within 2 s");
   }
   return 0;
 }

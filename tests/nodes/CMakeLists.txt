@@ -1,4 +1,4 @@
-add_executable(test_nodes nodes_test.cpp)
+add_executable(test_nodes nodes_test.cpp node_channels_test.cpp)
 target_link_libraries(test_nodes PRIVATE adaptarm::nodes adaptarm::sim GTest::gtest_main adaptarm_warnings)
 target_compile_definitions(test_nodes PRIVATE ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
 gtest_discover_tests(test_nodes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

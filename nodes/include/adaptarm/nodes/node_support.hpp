@@ -1,7 +1,10 @@
 #pragma once
 // What every node shares beside the stack policy (adaptarm/stack/, spelled stack::): message <->
-// Eigen conversion, the lockstep poll limit, events and the parameter channel.
+// Eigen conversion, the lockstep poll limit, events and the parameter channel, and NodeChannels,
+// the one wiring of both that the plant, controller and supervisor nodes hold.
 #include <Eigen/Core>
+#include <spdlog/logger.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -90,6 +93,10 @@ class ParameterChannel {
   void announce(const std::vector<common::ParameterValue>& current) {
     answer(0, "", common::ParameterResult::accepted(), 0, current);
   }
+  /// Applies each new request to `registry` at once and answers it as applied at step `seq`,
+  /// logging the change or the refusal (the plant and the supervisor; the controller checks at
+  /// once and applies at its next step, with take_requests and answer).
+  void apply_requests(common::ParameterRegistry& registry, std::uint64_t seq, spdlog::logger& log);
 
  private:
   std::string target_;
@@ -97,5 +104,61 @@ class ParameterChannel {
   std::unique_ptr<transport::Publisher<msg::ParamEvent>> pub_;
   std::unique_ptr<transport::Subscriber<msg::ParamRequest>> sub_;
 };
+
+/// A node's end of the topics every process of the stack shares, wired the same way for the
+/// plant, the controller and the supervisor: its events out, stamped in stack time; the other
+/// processes' events in, of which it keeps the run's end and the e-stop latch; its parameter
+/// channel. A node adds only its own topics, its library and what it does with them.
+class NodeChannels {
+ public:
+  /// kNone: the node reads no events (the supervisor: every event reader matched to it is then
+  /// another process, which is what its start waits for).
+  enum class EventInput { kRead, kNone };
+  NodeChannels(transport::Participant& participant, std::string name, const stack::StackSettings& stack,
+               EventInput input);
+
+  const std::string& name() const { return name_; }
+  /// Stack time of step `seq` (lockstep) or now (realtime), in ns: what the node's events carry.
+  std::uint64_t stamp(std::uint64_t seq) const;
+  EventPublisher& events() { return events_; }
+  const EventPublisher& events() const { return events_; }
+  ParameterChannel& params() { return params_; }
+
+  /// Takes the other processes' events, oldest first (the node's own are skipped): run_end and
+  /// e-stop/e-stop clear update run_ended() and estop() (logged on `log`); `also` then sees each.
+  template <class Also>
+  void take_events(spdlog::logger& log, Also&& also);
+  void take_events(spdlog::logger& log) {
+    take_events(log, [](const msg::Event&) {});
+  }
+  /// Until an event arrived or `timeout` passed; false at once without an event reader.
+  bool wait_for_events(std::chrono::milliseconds timeout);
+  /// A run_end came (from the supervisor, or the plant of a stack without one).
+  bool run_ended() const { return run_ended_; }
+  /// Latched by an e-stop event, released by an e-stop clear.
+  bool estop() const { return estop_; }
+
+ private:
+  void keep(const msg::Event& e, spdlog::logger& log);
+
+  std::string name_;
+  transport::ClockMode mode_;
+  double period_;
+  EventPublisher events_;
+  std::unique_ptr<transport::Subscriber<msg::Event>> event_sub_;  // null: EventInput::kNone
+  ParameterChannel params_;
+  bool run_ended_ = false;
+  bool estop_ = false;
+};
+
+template <class Also>
+void NodeChannels::take_events(spdlog::logger& log, Also&& also) {
+  if (!event_sub_) return;
+  for (const msg::Event& e : event_sub_->take_all()) {
+    if (e.source == name_) continue;
+    keep(e, log);
+    also(e);
+  }
+}
 
 }  // namespace adaptarm::nodes
