@@ -98,13 +98,14 @@ void add_loop_cpu_option(CLI::App& cmd, int& cpu) {
 }
 
 /// A wait's reader count (`--wait-for-*`): as given on the command line, else the stack roster's
-/// readers of `topic`, else (no roster) the default.
+/// readers of `topic`, else (no roster) the node config's default, which the help names.
 class ReaderCount {
  public:
   ReaderCount(std::string_view topic, int fallback) : topic_(topic), count_(fallback) {}
   void add_to(CLI::App& cmd, const std::string& flag, const std::string& help,
               const CLI::Validator& check = CLI::NonNegativeNumber) {
-    option_ = cmd.add_option(flag, count_, help)->check(check);
+    option_ = cmd.add_option(flag, count_, help + " (default: the roster's, else " + std::to_string(count_) + ")")
+                  ->check(check);
   }
   int resolve(const stack::StackSettings& stack) const {
     return option_->count() > 0 || stack.roster.empty() ? count_ : stack.roster.readers_of(topic_);
@@ -205,9 +206,9 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--duration", o->duration, "Run end [s] (default: scenario duration or the supervisor's run_start)");
   cmd->add_flag("--wait-for-supervisor", o->wait_for_supervisor, "Start only after the supervisor's run_start and schedule");
   o->state_readers.add_to(*cmd, "--wait-for-readers",
-                          "joint_state readers to wait for before starting (default: the roster's, else 1)");
+                          "joint_state readers to wait for before starting");
   o->truth_readers.add_to(*cmd, "--wait-for-truth-readers",
-                          "plant_truth readers (recorder) to wait for (default: the roster's, else 0)");
+                          "plant_truth readers (recorder) to wait for");
   o->parameters.add_to(*cmd);
   cmd->add_option("--spin-us", o->spin_us,
                  "Realtime: busy-wait the last SPIN µs of each period instead of sleeping through it "
@@ -262,19 +263,20 @@ void register_plant(CLI::App& app, std::function<int()>& run) {
 }
 
 void register_controller(CLI::App& app, std::function<int()>& run) {
+  static const nodes::ControllerNodeConfig kNode;  // its defaults, never a copy of them
   struct Options {
     StackOptions stack;
     int loop_cpu = -1;
-    ReaderCount command_readers{transport::topics::kJointCommand, 1};
-    ReaderCount status_readers{transport::topics::kControllerStatus, 0};
+    ReaderCount command_readers{transport::topics::kJointCommand, kNode.wait_for_command_readers};
+    ReaderCount status_readers{transport::topics::kControllerStatus, kNode.wait_for_status_readers};
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("controller", "The controller on DDS: answers each joint_state with a joint_command");
   o->stack.add_to(*cmd, "rcs");
   o->command_readers.add_to(*cmd, "--wait-for-readers",
-                            "joint_command readers (plant, recorder) before answering (default: the roster's, else 1)");
+                            "joint_command readers (plant, recorder) before answering");
   o->status_readers.add_to(*cmd, "--wait-for-status-readers",
-                           "controller_status readers (recorder, supervisor) (default: the roster's, else 0)");
+                           "controller_status readers (recorder, supervisor)");
   add_loop_cpu_option(*cmd, o->loop_cpu);
   cmd->callback([o, &run] {
     run = [o] {
@@ -300,16 +302,16 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
 }
 
 void register_supervisor(CLI::App& app, std::function<int()>& run) {
+  static const nodes::SupervisorNodeConfig kNode;  // its defaults, never a copy of them
   struct Options {
     StackOptions stack;
-    ReaderCount event_readers{transport::topics::kEvent, 2};
+    ReaderCount event_readers{transport::topics::kEvent, kNode.expect_event_readers};
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("supervisor", "Runs the scenario timeline and the safety monitor; ends the run");
   o->stack.add_to(*cmd, "rs");
   o->event_readers.add_to(*cmd, "--expect",
-                          "Event readers (plant, controller, recorder…) to wait for before run_start "
-                          "(default: the roster's, else 2)",
+                          "Event readers (plant, controller, recorder…) to wait for before run_start",
                           CLI::PositiveNumber);
   cmd->callback([o, &run] {
     run = [o] {
