@@ -172,6 +172,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
     mass_high_ = arm.normalised_mass_max * config.mass_bound_margin;
   }
   mass_work_ = Eigen::MatrixXd::Zero(n, n);
+  mass_work_high_ = Eigen::MatrixXd::Zero(n, n);
   mass_scaled_ = Eigen::MatrixXd::Zero(n, n);
   mass_projected_ = Eigen::MatrixXd::Zero(n, n);
   eigenvalues_ = Eigen::VectorXd::Zero(n);
@@ -198,6 +199,10 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
 
 bool RbfStructured::positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift) {
   return small_dense::positive_definite_shifted(a, sign, shift, mass_work_);
+}
+
+bool RbfStructured::inside_band(const Eigen::MatrixXd& a) {
+  return small_dense::inside_band(a, mass_low_, mass_high_, mass_work_, mass_work_high_);
 }
 
 // M̂ that sits on the band's edge (the adaptation pushes one direction out, the projection puts
@@ -240,9 +245,7 @@ bool RbfStructured::project_single_edge() {
       for (int r = 0; r < n; ++r) mass_projected_(r, c) = mass_scaled_(r, c) + delta * v[r] * v[c];
   };
   add_along_edge(0.5 * (mass_low_ + mass_high_) - rho);
-  if (!positive_definite_shifted(mass_projected_, 1, mass_low_) ||
-      !positive_definite_shifted(mass_projected_, -1, -mass_high_))
-    return false;
+  if (!inside_band(mass_projected_)) return false;
   add_along_edge(clamped - rho);
   mass_work_.noalias() = sqrt_inertia_.asDiagonal() * mass_projected_ * sqrt_inertia_.asDiagonal();
   mass_projected_ = mass_work_;
@@ -280,9 +283,7 @@ void RbfStructured::project_mass_estimate() {
     disc_high = std::max(disc_high, mass_scaled_(i, i) + radius);
   }
   const bool inside = (disc_low > mass_low_ && disc_high < mass_high_) ||
-                      (disc_high > mass_low_ && disc_low < mass_high_ &&
-                       positive_definite_shifted(mass_scaled_, 1, mass_low_) &&
-                       positive_definite_shifted(mass_scaled_, -1, -mass_high_));
+                      (disc_high > mass_low_ && disc_low < mass_high_ && inside_band(mass_scaled_));
   if (inside) {
     mass_projected_ = 0.5 * (mass_hat_ + mass_hat_.transpose());  // P(M̂) = sym(M̂)
     ++projection_counts_.inside;

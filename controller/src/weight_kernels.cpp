@@ -168,16 +168,24 @@ ADAPTARM_ELEMENTWISE_CLONES
 void step_coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,
                        double leak, const double* projection, double basis2, const double* bound, double* norm2,
                        double* step, double* scale) {
-  double last_gain = NAN, mu = 0, b = 1;
-  for (int c = 0; c < cols; ++c) {
-    // Leakage implicit, Ŵ_{k+1} = (Ŵ_k + a h)/(1 + μ leak): a contraction for every μ leak ≥ 0,
-    // where the explicit factor 1 − μ leak flips the weights' sign past 1 and amplifies them.
-    // The gain is per joint (runs of equal columns): one division per run.
-    if (!(gain[c] == last_gain)) {
-      last_gain = gain[c];
-      mu = rate * last_gain;
-      b = 1 / (1 + mu * leak);
-    }
+  // Leakage implicit, Ŵ_{k+1} = (Ŵ_k + a h)/(1 + μ leak): a contraction for every μ leak ≥ 0,
+  // where the explicit factor 1 − μ leak flips the weights' sign past 1 and amplifies them.
+  // Four columns per pass, each lane the scalar tail's expressions (a division per column: in
+  // vector lanes that costs less than the branch that reused it along a run of equal gains).
+  int c = 0;
+  const Vec4 rate4 = splat(rate), leak4 = splat(leak), basis2_4 = splat(basis2), one = splat(1), zero = splat(0);
+  for (; c + 4 <= cols; c += 4) {
+    const Vec4 mu = rate4 * load(gain + c);
+    const Vec4 b = one / (one + mu * leak4);
+    const Vec4 a = extra ? mu * load(grad + c) + load(extra + c) : mu * load(grad + c);
+    const Vec4 n2 = b * b * (load(norm2 + c) + a * (splat(2) * load(projection + c) + a * basis2_4));
+    store(step + c, a);
+    store(scale + c, b);
+    store(norm2 + c, n2 > zero ? n2 : zero);
+  }
+  for (; c < cols; ++c) {
+    const double mu = rate * gain[c];
+    const double b = 1 / (1 + mu * leak);
     const double a = extra ? mu * grad[c] + extra[c] : mu * grad[c];
     const double n2 = b * b * (norm2[c] + a * (2 * projection[c] + a * basis2));
     step[c] = a;
@@ -186,7 +194,7 @@ void step_coefficients(int cols, double rate, const double* gain, const double* 
   }
   // The ball's rescale where the stepped column leaves it: a few columns, scalar (a vector
   // square root and division over every column would cost more).
-  for (int c = 0; c < cols; ++c) {
+  for (c = 0; c < cols; ++c) {
     const double bound2 = bound[c] * bound[c];
     if (norm2[c] > bound2) {
       scale[c] *= bound[c] / std::sqrt(norm2[c]);

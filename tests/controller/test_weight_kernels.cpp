@@ -162,4 +162,31 @@ TEST(WeightKernelClones, Avx2AndBaselineGiveTheSameBits) {
       kernels_baseline::rank_one_step(stepped_b.data(), rows, cols, h.data(), step.data(), scale.data());
       EXPECT_EQ(stepped_a, stepped_b) << rows << "x" << cols;
     }
+  // The coefficients four columns per pass (the vector lanes) and in the scalar tail, each
+  // clone against the scalar definition: every column count from 1 to 13.
+  for (int cols = 1; cols <= 13; ++cols) {
+    std::vector<double> gain(cols), bound(cols), norm2(cols);
+    for (int c = 0; c < cols; ++c) {
+      gain[c] = 0.3 + 0.1 * (c % 4);
+      bound[c] = c % 3 == 0 ? INFINITY : 0.8;
+      norm2[c] = 0.2 + 0.05 * c;
+    }
+    const std::vector<double> grad = random_vector(random, cols, 50), extra = random_vector(random, cols, 0.1),
+                              projection = random_vector(random, cols);
+    for (const bool with_extra : {false, true}) {
+      std::vector<double> norm2_a = norm2, norm2_b = norm2, step_a(cols), step_b(cols), scale_a(cols), scale_b(cols);
+      const double* extra_step = with_extra ? extra.data() : nullptr;
+      kernels_avx2::step_coefficients(cols, 2e-3, gain.data(), grad.data(), extra_step, 3, projection.data(), 1.7,
+                                      bound.data(), norm2_a.data(), step_a.data(), scale_a.data());
+      kernels_baseline::step_coefficients(cols, 2e-3, gain.data(), grad.data(), extra_step, 3, projection.data(), 1.7,
+                                          bound.data(), norm2_b.data(), step_b.data(), scale_b.data());
+      EXPECT_EQ(step_a, step_b) << cols;
+      EXPECT_EQ(scale_a, scale_b) << cols;
+      EXPECT_EQ(norm2_a, norm2_b) << cols;
+      for (int c = 0; c < cols; ++c) {
+        const double mu = 2e-3 * gain[c], a = with_extra ? mu * grad[c] + extra[c] : mu * grad[c];
+        EXPECT_EQ(step_a[c], a) << cols << " " << c;
+      }
+    }
+  }
 }

@@ -83,13 +83,14 @@ class RbfStructured final : public Estimator {
   void project_two_by_two();
   void correct_mass_weights();  // the weight change that makes Ŵ_Mᵀh_M the projected M̂; M̂ ← it
   bool positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift);
+  bool inside_band(const Eigen::MatrixXd& a);  // mass_low_ I ≺ a ≺ mass_high_ I (two Cholesky tests)
 
   RbfStructuredConfig config_;
   Eigen::VectorXd position_centre_, position_scale_, velocity_scale_;  // input normalisation
   bool project_mass_ = false;
   double mass_low_ = 0, mass_high_ = 0;
   Eigen::VectorXd inverse_sqrt_inertia_, sqrt_inertia_;
-  Eigen::MatrixXd mass_work_, mass_scaled_, mass_projected_;
+  Eigen::MatrixXd mass_work_, mass_work_high_, mass_scaled_, mass_projected_;
   Eigen::MatrixXd eigenvectors_;  // of the last eigen-solve: the next one's warm start
   Eigen::VectorXd eigenvalues_;
   // The eigenvector of the one eigenvalue the last projection clamped (edge_known_): the start
