@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "adaptarm/detail/validation.hpp"
+#include "weight_kernels.hpp"
 
 namespace adaptarm::controller {
 namespace {
@@ -200,7 +201,7 @@ void GaussianLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const
       h[2 * r] = -0.5 * u * u;
       h[2 * r + 1] = u * run.spacing;
     }
-    h.head(2 * runs) = h.head(2 * runs).array().exp();
+    kernels::exp_in_place(h.data(), static_cast<int>(2 * runs));  // Eigen's packet exp, four at a time
     for (Eigen::Index r = runs - 1; r >= 0; --r) {
       const Run& run = runs_[static_cast<std::size_t>(r)];
       double value = h[2 * r];
@@ -226,7 +227,7 @@ void GaussianLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const
     const double d = a >= 0 ? x[a] - centres_(a, j) : 0;
     h[j] = (a >= 0 ? d * d : (x - centres_.col(j)).squaredNorm()) * exponent_scale_[j];
   }
-  h = h.array().exp();  // Eigen's packet exp: two units per instruction, within an ulp of std::exp
+  h = h.array().exp();  // Eigen's packet exp: two units per instruction, within 2 ulp of std::exp
 }
 
 void GaussianLayer::output_gradient(const Eigen::VectorXd& x, const Eigen::VectorXd& h,

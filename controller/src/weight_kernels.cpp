@@ -33,6 +33,48 @@ ADAPTARM_INLINE Vec4 load(const double* p) { return *reinterpret_cast<const Vec4
 ADAPTARM_INLINE void store(double* p, Vec4 v) { *reinterpret_cast<Vec4*>(p) = v; }
 ADAPTARM_INLINE Vec4 splat(double x) { return Vec4{x, x, x, x}; }
 
+typedef long long Long4 __attribute__((vector_size(32), aligned(8), may_alias));
+typedef int Int4 __attribute__((vector_size(16), aligned(4), may_alias));
+
+// Eigen 3.4's packet exp (pexp_double on SSE2, without FMA: the code the Gaussian layers ran
+// through Eigen's array exp) lane by lane, operation for operation: its min/max (NaN order
+// included), its floor by ±2^52 and its ldexp by four power-of-two factors.
+ADAPTARM_INLINE Vec4 exp4(Vec4 x_in) {
+  const Vec4 one = splat(1), zero = splat(0);
+  const Vec4 high = splat(709.784), low = splat(-709.784);
+  Vec4 x = high < x_in ? high : x_in;  // pmin(x, high)
+  x = low > x ? low : x;               // pmax(x, low)
+  Vec4 fx = splat(1.4426950408889634073599) * x + splat(0.5);
+  {  // pfloor: print(fx) = (|fx| + 2^52) − 2^52 with fx's sign (fx itself past 2^52), less one where above
+    const Vec4 limit = splat(4503599627370496.0);
+    const Vec4 magnitude = reinterpret_cast<Vec4>(reinterpret_cast<Long4>(fx) & 0x7fffffffffffffffLL);
+    Vec4 rounded = (magnitude + limit) - limit;  // (IEEE: not folded, there is no -ffast-math here)
+    rounded = magnitude < limit ? (fx < zero ? -rounded : rounded) : fx;
+    fx = rounded - (rounded > fx ? one : zero);
+  }
+  x = x - fx * splat(0.693145751953125);
+  x = x - fx * splat(1.42860682030941723212e-6);
+  const Vec4 x2 = x * x;
+  Vec4 px = splat(1.26177193074810590878e-4) * x2 + splat(3.02994407707441961300e-2);
+  px = px * x2 + splat(9.99999999999999999910e-1);
+  px = px * x;
+  Vec4 qx = splat(3.00198505138664455042e-6) * x2 + splat(2.52448340349684104192e-3);
+  qx = qx * x2 + splat(2.27265548208155028766e-1);
+  qx = qx * x2 + splat(2.00000000000000000009e0);
+  x = px / (qx - px);
+  x = splat(2) * x + one;
+  // pldexp(x, fx): the exponent clamped to ±2099, then 2^b three times and 2^(e − 3b), b = ⌊e/4⌋.
+  Vec4 e = splat(-2099) > fx ? splat(-2099) : fx;
+  e = splat(2099) < e ? splat(2099) : e;
+  const Int4 exponent = __builtin_convertvector(e, Int4);
+  const Int4 quarter = exponent >> 2;
+  const Int4 rest = exponent - quarter - quarter - quarter;
+  const Vec4 c = reinterpret_cast<Vec4>(__builtin_convertvector(quarter + 1023, Long4) << 52);
+  const Vec4 c_rest = reinterpret_cast<Vec4>(__builtin_convertvector(rest + 1023, Long4) << 52);
+  const Vec4 out = x * c * c * c * c_rest;
+  return x_in > out ? x_in : out;  // pmax(out, x): ±inf and NaN inputs
+}
+
 // The fixed combination of a column's eight partial sums (lanes 0–3 in lo, 4–7 in hi).
 ADAPTARM_INLINE double combine(Vec4 lo, Vec4 hi) {
   const Vec4 pair = lo + hi;  // lanes l and l + 4
@@ -200,6 +242,18 @@ void step_coefficients(int cols, double rate, const double* gain, const double* 
       scale[c] *= bound[c] / std::sqrt(norm2[c]);
       norm2[c] = bound2;
     }
+  }
+}
+
+ADAPTARM_ELEMENTWISE_CLONES
+void exp_in_place(double* x, int count) {
+  int i = 0;
+  for (; i + 4 <= count; i += 4) store(x + i, exp4(load(x + i)));
+  if (i < count) {  // the last one to three in the lanes of one more (each lane on its own)
+    double lanes[4] = {0, 0, 0, 0};
+    for (int l = 0; i + l < count; ++l) lanes[l] = x[i + l];
+    store(lanes, exp4(load(lanes)));
+    for (int l = 0; i + l < count; ++l) x[i + l] = lanes[l];
   }
 }
 

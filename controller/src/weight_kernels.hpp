@@ -33,4 +33,9 @@ void step_coefficients(int cols, double rate, const double* gain, const double* 
                        double leak, const double* projection, double basis2, const double* bound, double* norm2,
                        double* step, double* scale);
 
+/// x[i] ← e^{x[i]} for i < count, each exactly as Eigen 3.4's packet exp on SSE2 without FMA
+/// (pexp_double: the value the Gaussian layers got from Eigen's array exp), in both clones; within
+/// 2 ulp of std::exp, not equal to it. Four per pass in the AVX2 clone.
+void exp_in_place(double* x, int count);
+
 }  // namespace adaptarm::controller::kernels

@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -24,6 +27,7 @@ using namespace adaptarm::controller;
   void step_coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,     \
                          double leak, const double* projection, double basis2, const double* bound, double* norm2, \
                          double* step, double* scale);                                                           \
+  void exp_in_place(double* x, int count);                                                                      \
   }
 ADAPTARM_DECLARE_KERNELS(kernels_avx2)
 ADAPTARM_DECLARE_KERNELS(kernels_baseline)
@@ -187,6 +191,43 @@ TEST(WeightKernelClones, Avx2AndBaselineGiveTheSameBits) {
         const double mu = 2e-3 * gain[c], a = with_extra ? mu * grad[c] + extra[c] : mu * grad[c];
         EXPECT_EQ(step_a[c], a) << cols << " " << c;
       }
+    }
+  }
+}
+
+// The Gaussian layers' exponential: Eigen's packet exp (this test is built, as the library, without
+// -march, so Eigen's array exp here is its SSE2 packet path), the same bits in every clone, over
+// the layers' arguments (−u²/2, uδ), both ends of the range (overflow, subnormal results,
+// underflow to 0), ±0, ±inf and NaN; every count 1 … 9 for the lanes past the last four.
+TEST(WeightKernelClones, ExpIsEigensPacketExpInEveryClone) {
+  std::mt19937 random(13);
+  std::uniform_real_distribution<double> layer(-60, 12), wide(-760, 760);
+  std::vector<double> x;
+  for (int i = 0; i < 4000; ++i) x.push_back(i % 2 ? layer(random) : wide(random));
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double v : {0.0, -0.0, inf, -inf, std::numeric_limits<double>::quiet_NaN(), 709.78, 709.79, -708.5,
+                         -709.79, -744.0, -746.0, 1e-300, -1e-300, 0.5, -0.5, 1.0, -1.0})
+    x.push_back(v);
+  if (x.size() % 2) x.push_back(0.25);  // even and aligned: Eigen takes every element through its packets
+  Eigen::VectorXd eigen_in = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
+  const Eigen::VectorXd expected = eigen_in.array().exp().matrix();
+  const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::vector<void (*)(double*, int)> clones = {&kernels::exp_in_place, &kernels_baseline::exp_in_place};
+  if (__builtin_cpu_supports("avx2")) clones.push_back(&kernels_avx2::exp_in_place);
+  for (const auto exp_clone : clones) {
+    std::vector<double> y = x;
+    exp_clone(y.data(), static_cast<int>(y.size()));
+    int differ = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!same_bits(y[i], expected[static_cast<Eigen::Index>(i)])) {
+        if (++differ <= 5) ADD_FAILURE() << "exp(" << x[i] << ") = " << y[i] << ", Eigen " << expected[static_cast<Eigen::Index>(i)];
+      }
+    EXPECT_EQ(differ, 0);
+    for (int count = 1; count <= 9; ++count) {  // the tail lanes: each value on its own
+      std::vector<double> part(x.end() - 17, x.end() - 17 + count);
+      exp_clone(part.data(), count);
+      for (int i = 0; i < count; ++i)
+        EXPECT_TRUE(same_bits(part[i], expected[static_cast<Eigen::Index>(x.size()) - 17 + i])) << count << " " << i;
     }
   }
 }
