@@ -206,10 +206,12 @@ void column_squared_norms(const double* w, int rows, int cols, double* out) {
   for (; c < cols; ++c) squared_norms_block<1>(w + static_cast<std::ptrdiff_t>(c) * rows, rows, r, out + c);
 }
 
-ADAPTARM_ELEMENTWISE_CLONES
-void step_coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,
-                       double leak, const double* projection, double basis2, const double* bound, double* norm2,
-                       double* step, double* scale) {
+namespace {
+// (The vector code in an inline helper, as the blocks above: Clang refuses 256-bit values in the
+// clone function's own body when it is compiled for one ISA alone, weight_kernels_avx2.cpp.)
+ADAPTARM_INLINE void coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,
+                                  double leak, const double* projection, double basis2, const double* bound,
+                                  double* norm2, double* step, double* scale) {
   // Leakage implicit, Ŵ_{k+1} = (Ŵ_k + a h)/(1 + μ leak): a contraction for every μ leak ≥ 0,
   // where the explicit factor 1 − μ leak flips the weights' sign past 1 and amplifies them.
   // Four columns per pass, each lane the scalar tail's expressions (a division per column: in
@@ -245,8 +247,7 @@ void step_coefficients(int cols, double rate, const double* gain, const double* 
   }
 }
 
-ADAPTARM_ELEMENTWISE_CLONES
-void exp_in_place(double* x, int count) {
+ADAPTARM_INLINE void exp_lanes(double* x, int count) {
   int i = 0;
   for (; i + 4 <= count; i += 4) store(x + i, exp4(load(x + i)));
   if (i < count) {  // the last one to three in the lanes of one more (each lane on its own)
@@ -256,5 +257,17 @@ void exp_in_place(double* x, int count) {
     for (int l = 0; i + l < count; ++l) x[i + l] = lanes[l];
   }
 }
+
+}  // namespace
+
+ADAPTARM_ELEMENTWISE_CLONES
+void step_coefficients(int cols, double rate, const double* gain, const double* grad, const double* extra,
+                       double leak, const double* projection, double basis2, const double* bound, double* norm2,
+                       double* step, double* scale) {
+  coefficients(cols, rate, gain, grad, extra, leak, projection, basis2, bound, norm2, step, scale);
+}
+
+ADAPTARM_ELEMENTWISE_CLONES
+void exp_in_place(double* x, int count) { exp_lanes(x, count); }
 
 }  // namespace adaptarm::controller::kernels
