@@ -30,9 +30,6 @@ constexpr auto kStartupResend = std::chrono::milliseconds(50);
 // heartbeat round trip when it keeps up, and a reader that left costs kAckWait per window.
 constexpr std::uint64_t kAckWindow = 1024;
 constexpr auto kAckWait = std::chrono::milliseconds(1000);
-// Commands the middleware can deposit before the loop takes them: the answer plus the copies
-// that answer re-sends; a full queue refuses more (the loop re-sends the state again).
-constexpr std::size_t kCommandQueue = 16;
 // The longest the loop thread sleeps without looking at `stop` (not ours to notify).
 constexpr auto kStopPoll = std::chrono::milliseconds(50);
 
@@ -41,7 +38,7 @@ class LockstepLoop final : public LoopDriver {
   LockstepLoop(ArmCore& core, transport::Participant& p)
       : core_(core), pace_to_readers_(!core.state_writers_pace_to_readers()) {
     commands_ = transport::make_queued_subscriber<msg::JointCommand>(
-        p, stack::loop_reader_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueue);
+        p, stack::loop_reader_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueueCapacity);
     commands_->set_spin_limit(kLockstepPollLimit);
     core_.command_sub = commands_.get();
     command_tau_.setZero(core_.arm().dof());

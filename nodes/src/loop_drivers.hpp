@@ -1,14 +1,21 @@
 #pragma once
-// Internal: the two ways a control period is clocked, as thin drivers around ArmCore::advance().
-// Lockstep: one period per command answering the current state, stepped in the middleware thread
-// that delivers it (lockstep_loop.cpp). Realtime: a wall-clock period with zero-order hold and the
-// grace window (realtime_loop.cpp). Each owns the joint_command subscriber it is called back by.
+// Internal: the two ways a control period is clocked, as thin drivers around ArmCore::advance(),
+// both plain loops on the node's loop thread (the thread that called ArmNode::run()). Lockstep:
+// one period per command answering the current state (lockstep_loop.cpp). Realtime: a wall-clock
+// period with zero-order hold and the grace window (realtime_loop.cpp). Each owns the
+// joint_command queue the middleware thread deposits into (transport::QueuedSubscriber).
 #include <atomic>
+#include <cstddef>
 #include <memory>
 
 #include "arm_core.hpp"
 
 namespace adaptarm::nodes {
+
+// Commands the middleware can deposit before the loop thread takes them: realtime, one per period
+// is normal; lockstep, the answer plus the copies its re-sends bring. A full queue refuses more
+// (a lockstep loop then re-sends the state again).
+inline constexpr std::size_t kCommandQueueCapacity = 16;
 
 class LoopDriver {
  public:

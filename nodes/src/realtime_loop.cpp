@@ -15,8 +15,6 @@ namespace adaptarm::nodes {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Commands the middleware can deposit between two periods (one per period is normal).
-constexpr std::size_t kCommandQueue = 16;
 
 class RealtimeLoop final : public LoopDriver {
  public:
@@ -24,7 +22,8 @@ class RealtimeLoop final : public LoopDriver {
     transport::ReaderStatusCallbacks callbacks;
     callbacks.on_deadline_missed = [this](std::uint64_t) { deadline_signals_.fetch_add(1); };
     commands_ = transport::make_queued_subscriber<msg::JointCommand>(
-        p, stack::stack_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueue, std::move(callbacks));
+        p, stack::stack_qos(transport::topics::kJointCommand, core.config().stack), kCommandQueueCapacity,
+        std::move(callbacks));
     core_.command_sub = commands_.get();
   }
 
