@@ -168,9 +168,7 @@ void ArmCore::apply_parameters() {
 }
 
 ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
-  const auto started = Clock::now();
-  const auto timeout = std::chrono::duration<double>(cfg_.stack.start_timeout_s - cfg_.stack.start_spent_s);
-  auto last_log = started;
+  StartWait wait(cfg_.stack, *log_);
   while (!stop) {
     handle_inputs();
     const bool readers = state_pub_->matched_count() >= cfg_.wait_for_readers &&
@@ -179,30 +177,21 @@ ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
                          command_sub->matched_count() >= 1;
     const bool supervisor = !cfg_.wait_for_supervisor || (run_started_ && schedule_received_ >= schedule_expected_);
     if (readers && supervisor) return Start::kReady;
-    const bool timed_out = cfg_.stack.start_timeout_s > 0 && Clock::now() - started > timeout;
-    // Peers not matched (the supervisor's run_start waits on the supervisor's own peers).
-    const bool rediscover = !readers && cfg_.stack.rediscover_after_s > 0 &&
-                            Clock::now() - started > std::chrono::duration<double>(cfg_.stack.rediscover_after_s);
-    if (timed_out || rediscover || Clock::now() - last_log > std::chrono::seconds(5)) {
-      std::string missing;
+    auto missing = [&] {
+      std::string what;
       auto lacks = [&](std::string_view topic, int matched, int wanted) {
-        if (matched < wanted) missing += (missing.empty() ? "" : "; ") + stack::readers_missing(topic, matched, wanted, cfg_.stack);
+        if (matched < wanted) what += (what.empty() ? "" : "; ") + stack::readers_missing(topic, matched, wanted, cfg_.stack);
       };
       lacks(transport::topics::kJointState, state_pub_->matched_count(), cfg_.wait_for_readers);
       lacks(transport::topics::kPlantTruth, truth_pub_->matched_count(), cfg_.wait_for_truth_readers);
       if (ros2_pub_) lacks("rt/joint_states", ros2_pub_->matched_count(), cfg_.wait_for_ros2_readers);
-      if (command_sub->matched_count() < 1) missing += std::string(missing.empty() ? "" : "; ") + "no joint_command writer (controller)";
-      if (!supervisor) missing += std::string(missing.empty() ? "" : "; ") + "no run_start and schedule yet (supervisor)";
-      if (timed_out) {
-        log_->error("the stack did not assemble within {} s (--start-timeout): {}", cfg_.stack.start_timeout_s, missing);
-        return Start::kTimedOut;
-      }
-      if (rediscover) {
-        log_->warn("secure discovery incomplete after {} s: {}", cfg_.stack.rediscover_after_s, missing);
-        return Start::kRediscover;
-      }
-      log_->info("waiting: {}", missing);
-      last_log = Clock::now();
+      if (command_sub->matched_count() < 1) what += std::string(what.empty() ? "" : "; ") + "no joint_command writer (controller)";
+      if (!supervisor) what += std::string(what.empty() ? "" : "; ") + "no run_start and schedule yet (supervisor)";
+      return what;
+    };
+    // Only unmatched peers are worth a new participant: run_start waits on the supervisor's own.
+    if (const std::optional<int> rc = wait.check(missing, !readers)) {
+      return *rc == stack::kRecreateParticipant ? Start::kRediscover : Start::kTimedOut;
     }
     state_pub_->wait_for_matched(cfg_.wait_for_readers, std::chrono::milliseconds(20));
   }

@@ -250,8 +250,7 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
   constexpr auto kSilenceLogPeriod = std::chrono::seconds(5);
   std::uint64_t silences = 0, silences_unlogged = 0;
   auto silence_logged = std::chrono::steady_clock::time_point{};
-  const auto waiting_since = std::chrono::steady_clock::now();
-  auto last_wait_log = waiting_since;
+  StartWait start_wait(s.cfg.stack, *s.log);  // until the readers matched
   for (;;) {
     // The node's loop thread: sleeps on the state queue, answers each state in arrival order.
     std::chrono::steady_clock::duration wake = kIdleWake;
@@ -271,21 +270,14 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     if (stop || s.channels.run_ended()) break;
     s.resend_if_silent(std::chrono::steady_clock::now());
     if (!s.readers_ready()) {
-      const auto now = std::chrono::steady_clock::now();
-      const bool rediscover = s.cfg.stack.rediscover_after_s > 0 &&
-                              now - waiting_since > std::chrono::duration<double>(s.cfg.stack.rediscover_after_s);
-      if (rediscover || now - last_wait_log > std::chrono::seconds(5)) {
-        const std::string missing =
-            stack::readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers, s.cfg.stack) +
-            "; " +
-            stack::readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers, s.cfg.stack);
-        if (rediscover) {
-          s.log->warn("secure discovery incomplete after {} s: {}", s.cfg.stack.rediscover_after_s, missing);
-          return stack::kRecreateParticipant;
-        }
-        s.log->info("waiting before answering: {}", missing);
-        last_wait_log = now;
-      }
+      auto missing = [&] {
+        return stack::readers_missing(kJointCommand, s.command_pub->matched_count(), s.cfg.wait_for_command_readers,
+                                      s.cfg.stack) +
+               "; " +
+               stack::readers_missing(kControllerStatus, s.status_pub->matched_count(), s.cfg.wait_for_status_readers,
+                                      s.cfg.stack);
+      };
+      if (const std::optional<int> rc = start_wait.check(missing)) return *rc;
     }
     const std::uint64_t seen = s.states_seen;
     if (seen != last_seen) silent = false;

@@ -1,6 +1,42 @@
 #include "adaptarm/nodes/node_support.hpp"
 
 namespace adaptarm::nodes {
+
+StartWait::StartWait(const stack::StackSettings& stack, spdlog::logger& log, Clock::time_point started)
+    : start_timeout_s_(stack.start_timeout_s),
+      left_s_(stack.start_timeout_s - stack.start_spent_s),
+      rediscover_after_s_(stack.rediscover_after_s),
+      log_(log),
+      started_(started),
+      reported_(started_) {}
+
+StartWait::Due StartWait::next_due(bool peers_missing, Clock::time_point now) const {
+  const auto waited = now - started_;
+  if (start_timeout_s_ > 0 && waited > std::chrono::duration<double>(left_s_)) return Due::kTimedOut;
+  if (peers_missing && rediscover_after_s_ > 0 && waited > std::chrono::duration<double>(rediscover_after_s_)) {
+    return Due::kRediscover;
+  }
+  return now - reported_ > kReportPeriod ? Due::kReport : Due::kNothing;
+}
+
+std::optional<int> StartWait::report(Due due, const std::string& missing, Clock::time_point now) {
+  switch (due) {
+    case Due::kTimedOut:
+      log_.error("the stack did not assemble within {} s (--start-timeout): {}", start_timeout_s_, missing);
+      return stack::kStartTimeoutExitCode;
+    case Due::kRediscover:
+      log_.warn("secure discovery incomplete after {} s: {}", rediscover_after_s_, missing);
+      return stack::kRecreateParticipant;
+    case Due::kReport:
+      log_.info("waiting: {}", missing);
+      reported_ = now;
+      break;
+    case Due::kNothing:
+      break;
+  }
+  return std::nullopt;
+}
+
 EventPublisher::EventPublisher(transport::Participant& participant, std::string source, const stack::StackSettings& stack)
     : source_(std::move(source)),
       pub_(participant.create_publisher<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack)), kQueueCapacity) {}

@@ -71,25 +71,13 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   s.log->info("scenario '{}': {} s, {} scheduled items; waiting for {} event readers", s.cfg.scenario.name,
               s.cfg.scenario.duration, schedule.size(), s.cfg.expect_event_readers);
   // The supervisor has no event reader of its own (EventInput::kNone): every matched one is another process.
-  const auto waiting_since = Clock::now();
-  auto last_log = waiting_since;
+  StartWait wait(s.cfg.stack, *s.log);
   while (!stop && !s.channels.events().wait_for_matched(s.cfg.expect_event_readers, std::chrono::milliseconds(100))) {
-    const std::string missing =
-        stack::readers_missing(transport::topics::kEvent, s.channels.events().matched_count(), s.cfg.expect_event_readers, s.cfg.stack);
-    if (s.cfg.stack.start_timeout_s > 0 &&
-        Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.start_timeout_s - s.cfg.stack.start_spent_s)) {
-      s.log->error("the stack did not assemble within {} s (--start-timeout): {}", s.cfg.stack.start_timeout_s, missing);
-      return stack::kStartTimeoutExitCode;
-    }
-    if (s.cfg.stack.rediscover_after_s > 0 &&
-        Clock::now() - waiting_since > std::chrono::duration<double>(s.cfg.stack.rediscover_after_s)) {
-      s.log->warn("secure discovery incomplete after {} s: {}", s.cfg.stack.rediscover_after_s, missing);
-      return stack::kRecreateParticipant;
-    }
-    if (Clock::now() - last_log > std::chrono::seconds(5)) {
-      s.log->info("waiting: {}", missing);
-      last_log = Clock::now();
-    }
+    auto missing = [&] {
+      return stack::readers_missing(transport::topics::kEvent, s.channels.events().matched_count(),
+                                    s.cfg.expect_event_readers, s.cfg.stack);
+    };
+    if (const std::optional<int> rc = wait.check(missing)) return *rc;
   }
   if (stop) return 0;
   auto announce = [&] {

@@ -95,7 +95,7 @@ TEST(Failure, KilledControllerPutsPlantInSafeModeAndRestartResumesTracking) {
   EXPECT_EQ(controller->wait(20), 0);
 }
 
-// A stack whose processes never all come does not hang: the plant and the supervisor give up
+// A stack whose processes never all come does not hang: the plant, the supervisor and the controller give up
 // after --start-timeout with exit 4, naming the roles of the roster they are still waiting for.
 // Alone on their domain, nobody can ever join them: the timeout is certain, whatever the load.
 TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
@@ -122,6 +122,19 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
   const std::string supervisor_log = read_file(dir.file("supervisor.log"));
   EXPECT_EQ(supervisor_rc, stack::kStartTimeoutExitCode) << supervisor_log;
   EXPECT_NE(supervisor_log.find("event 0 of 2 readers (roster: plant, controller)"), std::string::npos) << supervisor_log;
+
+  // The controller as well, waiting for its readers before it answers.
+  const int controller_rc =
+      run_adaptarm({"controller", "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
+                    "--roster", "plant,controller,recorder", "--start-timeout", "1"},
+                   dir.file("controller.log"), 60);
+  const std::string controller_log = read_file(dir.file("controller.log"));
+  EXPECT_EQ(controller_rc, stack::kStartTimeoutExitCode) << controller_log;
+  EXPECT_NE(controller_log.find("the stack did not assemble within 1 s"), std::string::npos) << controller_log;
+  EXPECT_NE(controller_log.find("joint_command 0 of 2 readers (roster: plant, recorder); controller_status 0 of 1 readers "
+                                "(roster: recorder)"),
+            std::string::npos)
+      << controller_log;
 
   // A roster entry that is no role is refused by name.
   const int bad_rc = run_adaptarm({"plant", "--run", run, "--domain", std::to_string(kDomain), "--roster", "plant,robot"},

@@ -1,11 +1,13 @@
-// NodeChannels: the events and the parameter channel that the plant, controller and supervisor
-// nodes share, over the in-memory transport (delivery is synchronous on the writing thread, and
-// an event is written once EventPublisher::flush returned, so every check here is lockstep).
+// What the plant, controller and supervisor nodes share: NodeChannels, their events and parameter
+// channel, over the in-memory transport (delivery is synchronous on the writing thread, and an
+// event is written once EventPublisher::flush returned, so every check here is lockstep); and
+// StartWait, their bounded start-up wait, on time points the test gives.
 #include <gtest/gtest.h>
 
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <optional>
 #include <sstream>
 
 #include "adaptarm/nodes/node_support.hpp"
@@ -135,6 +137,42 @@ TEST(NodeChannels, AppliesEachRequestForTheNodeOnceAndAnswersWithItsFullSetAtThe
   EXPECT_EQ(got[1].parameters[0].values, std::vector<double>{8});
   EXPECT_EQ(captured.count("parameter damping = [8] applied at step 42"), 1u) << captured.lines.str();
   EXPECT_EQ(captured.count("parameter request 9 refused: damping = [-1]"), 1u) << captured.lines.str();
+}
+
+// The start-up wait's bounds, on the test's clock: who is missing every 5 s, a new participant
+// after rediscover_after_s while peers are missing (not while only run_start is), and the start
+// timeout, less what earlier attempts spent, as an error naming the whole timeout.
+TEST(StartWait, ReportsWhoIsMissingThenRecreatesTheParticipantThenGivesUpAtTheStartTimeout) {
+  stack::StackSettings stack;
+  stack.start_timeout_s = 20;
+  stack.start_spent_s = 5;  // an earlier attempt's
+  stack.rediscover_after_s = 10;
+  CapturedLog captured;
+  const StartWait::Clock::time_point t0{};
+  StartWait wait(stack, captured.log, t0);
+  int asked = 0;
+  auto missing = [&] {
+    ++asked;
+    return std::string("joint_state 0 of 1 readers");
+  };
+  EXPECT_EQ(wait.check(missing, true, t0 + 4s), std::nullopt);
+  EXPECT_EQ(asked, 0);  // nothing to say yet: not built
+  EXPECT_EQ(wait.check(missing, true, t0 + 6s), std::nullopt);
+  EXPECT_EQ(wait.check(missing, true, t0 + 7s), std::nullopt);
+  EXPECT_EQ(captured.count("waiting: joint_state 0 of 1 readers"), 1u) << captured.lines.str();
+  EXPECT_EQ(wait.check(missing, false, t0 + 11s), std::nullopt);  // only run_start missing
+  EXPECT_EQ(wait.check(missing, true, t0 + 11s), stack::kRecreateParticipant);
+  EXPECT_EQ(captured.count("secure discovery incomplete after 10 s: joint_state 0 of 1 readers"), 1u)
+      << captured.lines.str();
+  EXPECT_EQ(wait.check(missing, false, t0 + 14s), std::nullopt);
+  EXPECT_EQ(wait.check(missing, false, t0 + 16s), stack::kStartTimeoutExitCode);
+  EXPECT_EQ(captured.count("the stack did not assemble within 20 s (--start-timeout): joint_state 0 of 1 readers"), 1u)
+      << captured.lines.str();
+
+  stack.start_timeout_s = 0;  // wait forever
+  stack.rediscover_after_s = 0;
+  StartWait forever(stack, captured.log, t0);
+  EXPECT_EQ(forever.check(missing, true, t0 + 24h), std::nullopt);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
 // What every node shares beside the stack policy (adaptarm/stack/, spelled stack::): message <->
-// Eigen conversion, the lockstep poll limit, events and the parameter channel, and NodeChannels,
-// the one wiring of both that the plant, controller and supervisor nodes hold.
+// Eigen conversion, the lockstep poll limit, events and the parameter channel; NodeChannels, the
+// one wiring of both that the plant, controller and supervisor nodes hold, and StartWait, their
+// one bounded start-up wait.
 #include <Eigen/Core>
 #include <spdlog/logger.h>
 
@@ -10,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,39 @@ inline void assign(Eigen::VectorXd& to, const std::vector<double>& from) {
 /// the hand-off from the middleware thread costs no futex wake-up (docs/performance.md). The poll
 /// stops by itself where answers come later (transport::SampleQueue::set_spin_limit).
 inline constexpr std::chrono::microseconds kLockstepPollLimit{50};
+
+/// A node's wait for its stack at start-up (plant, controller, supervisor), bounded as the stack's
+/// settings say and logged the same way by each: past start_timeout_s (less what earlier attempts
+/// of the process spent) the node gives up, with an error naming who is missing; past
+/// rediscover_after_s (a secure participant) while peers are missing, the process is to recreate
+/// its participant, with a warning; until then, who is missing every kReportPeriod.
+class StartWait {
+ public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::chrono::seconds kReportPeriod{5};
+  /// The wait starts at `started`.
+  StartWait(const stack::StackSettings& stack, spdlog::logger& log, Clock::time_point started = Clock::now());
+  /// While the node still waits: the exit code that ends the wait (stack::kStartTimeoutExitCode,
+  /// stack::kRecreateParticipant), else nullopt. `missing()` says who is missing (called only to
+  /// log it). `peers_missing`: false while the node waits only for what its peers wait on
+  /// themselves (the plant for the supervisor's run_start): a new participant would not help.
+  template <class Missing>
+  std::optional<int> check(Missing&& missing, bool peers_missing = true, Clock::time_point now = Clock::now()) {
+    const Due due = next_due(peers_missing, now);
+    return due == Due::kNothing ? std::nullopt : report(due, missing(), now);
+  }
+
+ private:
+  enum class Due { kNothing, kReport, kTimedOut, kRediscover };
+  Due next_due(bool peers_missing, Clock::time_point now) const;
+  std::optional<int> report(Due due, const std::string& missing, Clock::time_point now);
+
+  double start_timeout_s_;  // 0: none
+  double left_s_;           // of it, what earlier attempts did not spend
+  double rediscover_after_s_;
+  spdlog::logger& log_;
+  Clock::time_point started_, reported_;
+};
 
 /// Publishes events with a per-source sequence number. The caller never waits on the middleware:
 /// events queue for a sender thread (transport::QueuedPublisher), since a reliable write can
