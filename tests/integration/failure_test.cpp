@@ -102,35 +102,28 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
   constexpr int kDomain = 79;
   TempDir dir;
   const std::string run = config_dir() + "/runs/paper_nominal.yaml";
-  const std::map<std::string, std::string> roster{{"ADAPTARM_ROSTER", "recorder,supervisor,plant,controller"}};
-  const int plant_rc = run_adaptarm({"plant", "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
-                                     "--wait-for-supervisor", "--start-timeout", "1"},
-                                    dir.file("plant.log"), 60, roster);
-  const std::string plant_log = read_file(dir.file("plant.log"));
-  EXPECT_EQ(plant_rc, stack::kStartTimeoutExitCode) << plant_log;
-  EXPECT_NE(plant_log.find("the stack did not assemble within 1 s"), std::string::npos) << plant_log;
+  // `adaptarm VERB` alone on the domain with a 1 s start timeout: it must exit 4 saying so; its log.
+  auto alone = [&](const std::string& verb, std::vector<std::string> args,
+                   const std::map<std::string, std::string>& env = {}) {
+    args.insert(args.begin(), {verb, "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
+                               "--start-timeout", "1"});
+    const int rc = run_adaptarm(args, dir.file(verb + ".log"), 60, env);
+    const std::string log = read_file(dir.file(verb + ".log"));
+    EXPECT_EQ(rc, stack::kStartTimeoutExitCode) << log;
+    EXPECT_NE(log.find("the stack did not assemble within 1 s"), std::string::npos) << log;
+    return log;
+  };
+  const std::string plant_log =
+      alone("plant", {"--wait-for-supervisor"}, {{"ADAPTARM_ROSTER", "recorder,supervisor,plant,controller"}});
   EXPECT_NE(plant_log.find("joint_state 0 of 3 readers (roster: controller, supervisor, recorder)"), std::string::npos)
       << plant_log;
   EXPECT_NE(plant_log.find("plant_truth 0 of 1 readers (roster: recorder)"), std::string::npos) << plant_log;
   EXPECT_NE(plant_log.find("no run_start and schedule yet (supervisor)"), std::string::npos) << plant_log;
 
-  // The supervisor on its own, the roster given on the command line.
-  const int supervisor_rc =
-      run_adaptarm({"supervisor", "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
-                    "--roster", "supervisor,plant,controller", "--start-timeout", "1"},
-                   dir.file("supervisor.log"), 60);
-  const std::string supervisor_log = read_file(dir.file("supervisor.log"));
-  EXPECT_EQ(supervisor_rc, stack::kStartTimeoutExitCode) << supervisor_log;
+  // The supervisor and the controller on their own, the roster given on the command line.
+  const std::string supervisor_log = alone("supervisor", {"--roster", "supervisor,plant,controller"});
   EXPECT_NE(supervisor_log.find("event 0 of 2 readers (roster: plant, controller)"), std::string::npos) << supervisor_log;
-
-  // The controller as well, waiting for its readers before it answers.
-  const int controller_rc =
-      run_adaptarm({"controller", "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
-                    "--roster", "plant,controller,recorder", "--start-timeout", "1"},
-                   dir.file("controller.log"), 60);
-  const std::string controller_log = read_file(dir.file("controller.log"));
-  EXPECT_EQ(controller_rc, stack::kStartTimeoutExitCode) << controller_log;
-  EXPECT_NE(controller_log.find("the stack did not assemble within 1 s"), std::string::npos) << controller_log;
+  const std::string controller_log = alone("controller", {"--roster", "plant,controller,recorder"});
   EXPECT_NE(controller_log.find("joint_command 0 of 2 readers (roster: plant, recorder); controller_status 0 of 1 readers "
                                 "(roster: recorder)"),
             std::string::npos)
