@@ -108,8 +108,9 @@ void Estimator::set_row_gains(int index, const Eigen::VectorXd& joint_gain, int 
 }
 
 void Estimator::bound_columns(WeightSet& set) {
+  const bool single_row = set.weights.rows() == 1;  // (‖w‖² = w·w: Eigen's reduction of one element)
   for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
-    const double norm2 = set.weights.col(c).squaredNorm();
+    const double norm2 = single_row ? set.weights(0, c) * set.weights(0, c) : set.weights.col(c).squaredNorm();
     const double bound = set.column_bound[c];
     if (norm2 > bound * bound) {
       set.weights.col(c) *= bound / std::sqrt(norm2);
@@ -153,10 +154,19 @@ void Estimator::integrate_joint_weights(int index, const Eigen::MatrixXd& basis,
   WeightSet& set = weight_sets_[index];
   const double rate = dt * set.gain;
   if (rate == 0) return;
+  // Plain loops, each weight w + (rate μ_c s_c) h then / (1 + rate μ_c leak), as the column
+  // expressions were (one weight per column for the Coulomb feature: Eigen's per-column set-up cost more).
+  const Eigen::Index rows = set.weights.rows();
   for (Eigen::Index c = 0; c < set.weights.cols(); ++c) {
     const double column_rate = rate * set.column_gain[c];
-    set.weights.col(c) += (column_rate * s[c]) * basis.col(c);
-    if (leak > 0) set.weights.col(c) /= 1 + column_rate * leak;  // implicit, as above
+    const double step = column_rate * s[c];
+    double* w = set.weights.col(c).data();
+    const double* h = basis.col(c).data();
+    for (Eigen::Index j = 0; j < rows; ++j) w[j] += step * h[j];
+    if (leak > 0) {  // implicit, as above
+      const double divisor = 1 + column_rate * leak;
+      for (Eigen::Index j = 0; j < rows; ++j) w[j] /= divisor;
+    }
   }
   bound_columns(set);
 }

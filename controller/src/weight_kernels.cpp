@@ -216,34 +216,43 @@ ADAPTARM_INLINE void coefficients(int cols, double rate, const double* gain, con
   // where the explicit factor 1 − μ leak flips the weights' sign past 1 and amplifies them.
   // Four columns per pass, each lane the scalar tail's expressions (a division per column: in
   // vector lanes that costs less than the branch that reused it along a run of equal gains).
+  // Where a stepped column leaves its ball, the rescale bound/√n joins the leakage: columns that
+  // sit on their balls do so in groups (a saturated part), so their square roots and divisions
+  // go four at a time too.
   int c = 0;
   const Vec4 rate4 = splat(rate), leak4 = splat(leak), basis2_4 = splat(basis2), one = splat(1), zero = splat(0);
   for (; c + 4 <= cols; c += 4) {
     const Vec4 mu = rate4 * load(gain + c);
-    const Vec4 b = one / (one + mu * leak4);
     const Vec4 a = extra ? mu * load(grad + c) + load(extra + c) : mu * load(grad + c);
-    const Vec4 n2 = b * b * (load(norm2 + c) + a * (splat(2) * load(projection + c) + a * basis2_4));
+    Vec4 b = one / (one + mu * leak4);
+    Vec4 n2 = b * b * (load(norm2 + c) + a * (splat(2) * load(projection + c) + a * basis2_4));
+    n2 = n2 > zero ? n2 : zero;
+    const Vec4 radius = load(bound + c), radius2 = radius * radius;
+    const auto outside = n2 > radius2;
+    if (outside[0] | outside[1] | outside[2] | outside[3]) {
+      Vec4 root;
+      for (int l = 0; l < 4; ++l) root[l] = std::sqrt(n2[l]);
+      b = outside ? b * (radius / root) : b;  // (the other lanes' quotients are not used)
+      n2 = outside ? radius2 : n2;
+    }
     store(step + c, a);
     store(scale + c, b);
-    store(norm2 + c, n2 > zero ? n2 : zero);
+    store(norm2 + c, n2);
   }
   for (; c < cols; ++c) {
     const double mu = rate * gain[c];
-    const double b = 1 / (1 + mu * leak);
     const double a = extra ? mu * grad[c] + extra[c] : mu * grad[c];
-    const double n2 = b * b * (norm2[c] + a * (2 * projection[c] + a * basis2));
+    double b = 1 / (1 + mu * leak);
+    double n2 = b * b * (norm2[c] + a * (2 * projection[c] + a * basis2));
+    n2 = n2 > 0 ? n2 : 0;
+    const double radius2 = bound[c] * bound[c];
+    if (n2 > radius2) {
+      b *= bound[c] / std::sqrt(n2);
+      n2 = radius2;
+    }
     step[c] = a;
     scale[c] = b;
-    norm2[c] = n2 > 0 ? n2 : 0;
-  }
-  // The ball's rescale where the stepped column leaves it: a few columns, scalar (a vector
-  // square root and division over every column would cost more).
-  for (c = 0; c < cols; ++c) {
-    const double bound2 = bound[c] * bound[c];
-    if (norm2[c] > bound2) {
-      scale[c] *= bound[c] / std::sqrt(norm2[c]);
-      norm2[c] = bound2;
-    }
+    norm2[c] = n2;
   }
 }
 

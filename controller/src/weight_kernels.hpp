@@ -23,7 +23,7 @@ void rank_one_step(double* w, int rows, int cols, const double* h, const double*
 void column_squared_norms(const double* w, int rows, int cols, double* out);
 
 /// The per-column coefficients of one step of the laws (the O(columns) part, four columns per
-/// pass; a square root and a division more only where a column leaves its ball). With μ_c = rate·gain[c], a_c = μ_c·grad[c] + extra[c] (extra may be null) and the
+/// pass; a square root and a division more where a column of the four leaves its ball). With μ_c = rate·gain[c], a_c = μ_c·grad[c] + extra[c] (extra may be null) and the
 /// implicit leakage b_c = 1/(1 + μ_c·leak), the stepped column b(w + a h) has the squared norm
 /// n_c = b²(‖w‖² + a(2 wᵀh + a‖h‖²)) — from norm2[c] = ‖w‖², projection[c] = wᵀh and
 /// basis2 = ‖h‖², without a pass over w. Where n_c exceeds bound[c]², the ball's rescale
