@@ -189,37 +189,45 @@ int GaussianLayer::slice_of(const GaussianLayer& other, int input_offset) const 
   return -1;
 }
 
+void GaussianLayer::run_exponents(const Eigen::VectorXd& x, double* exponents) const {
+  for (std::size_t r = 0; r < runs_.size(); ++r) {  // run r's two: e^{−u²/2} and e^{uδ}
+    const Run& run = runs_[r];
+    const double u = (x[run.axis] - run.origin) * run.inverse_width;
+    exponents[2 * r] = -0.5 * u * u;
+    exponents[2 * r + 1] = u * run.spacing;
+  }
+}
+
+void GaussianLayer::evaluate_runs(const Eigen::VectorXd& x, const double* exponentials, Eigen::VectorXd& h) const {
+  h.resize(nodes());
+  // From the last run back: exponentials may be h itself (run r's two in h[2r], h[2r + 1]; a run
+  // has ≥ 3 nodes, so run r starts at node ≥ 3r and no unread exponential is overwritten).
+  for (auto r = static_cast<std::ptrdiff_t>(runs_.size()) - 1; r >= 0; --r) {
+    const Run& run = runs_[static_cast<std::size_t>(r)];
+    double value = exponentials[2 * r];
+    const double ratio = exponentials[2 * r + 1];
+    if (!(value > 1e-300 && ratio < 1e300)) {  // far out on the axis: node by node, no 0·∞
+      for (int l = 0; l < run.count; ++l) {
+        const int j = run.first + l;
+        const double d = x[run.axis] - centres_(run.axis, j);
+        h[j] = std::exp(d * d * exponent_scale_[j]);
+      }
+      continue;
+    }
+    h[run.first] = value;
+    for (int l = 1; l < run.count; ++l) {  // (ratio·factor off the chain: one multiply per node on it)
+      value *= ratio * run_factors_[static_cast<std::size_t>(run.first + l)];
+      h[run.first + l] = value;
+    }
+  }
+}
+
 void GaussianLayer::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& h) const {
   h.resize(nodes());
   if (!runs_.empty()) {
-    // The two exponents of run r in h[2r], h[2r + 1] (a run has ≥ 3 nodes, so run r starts at
-    // node ≥ 3r and filling the runs from the last one back never overwrites an unread exponent).
-    const auto runs = static_cast<Eigen::Index>(runs_.size());
-    for (Eigen::Index r = 0; r < runs; ++r) {
-      const Run& run = runs_[static_cast<std::size_t>(r)];
-      const double u = (x[run.axis] - run.origin) * run.inverse_width;
-      h[2 * r] = -0.5 * u * u;
-      h[2 * r + 1] = u * run.spacing;
-    }
-    kernels::exp_in_place(h.data(), static_cast<int>(2 * runs));  // Eigen's packet exp, four at a time
-    for (Eigen::Index r = runs - 1; r >= 0; --r) {
-      const Run& run = runs_[static_cast<std::size_t>(r)];
-      double value = h[2 * r];
-      const double ratio = h[2 * r + 1];
-      if (!(value > 1e-300 && ratio < 1e300)) {  // far out on the axis: node by node, no 0·∞
-        for (int l = 0; l < run.count; ++l) {
-          const int j = run.first + l;
-          const double d = x[run.axis] - centres_(run.axis, j);
-          h[j] = std::exp(d * d * exponent_scale_[j]);
-        }
-        continue;
-      }
-      h[run.first] = value;
-      for (int l = 1; l < run.count; ++l) {  // (ratio·factor off the chain: one multiply per node on it)
-        value *= ratio * run_factors_[static_cast<std::size_t>(run.first + l)];
-        h[run.first + l] = value;
-      }
-    }
+    run_exponents(x, h.data());
+    kernels::exp_in_place(h.data(), exponent_count());  // Eigen's packet exp, four at a time
+    evaluate_runs(x, h.data(), h);
     return;
   }
   for (int j = 0; j < nodes(); ++j) {

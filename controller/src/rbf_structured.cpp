@@ -172,6 +172,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
     mass_high_ = arm.normalised_mass_max * config.mass_bound_margin;
   }
   mass_work_ = Eigen::MatrixXd::Zero(n, n);
+  exponentials_ = Eigen::VectorXd::Zero(layers_[0].nodes() + layers_[1].nodes() + layers_[2].nodes() + layers_[3].nodes());
   mass_work_high_ = Eigen::MatrixXd::Zero(n, n);
   mass_scaled_ = Eigen::MatrixXd::Zero(n, n);
   mass_projected_ = Eigen::MatrixXd::Zero(n, n);
@@ -365,10 +366,23 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   input_[kFriction] = friction_velocity.cwiseProduct(velocity_scale_);
   input_[kMass] = input_[kGravity];
   input_[kCoriolis] << input_[kGravity], signals.qd.cwiseProduct(velocity_scale_);
+  // The layers that evaluate by runs put their exponents side by side: one pass of exponentials
+  // for all of them (the same values as one pass each).
+  const auto copied = [&](int p) { return shared_basis_[p].source >= 0 && !layers_moved_; };
+  int exponents = 0;
+  int first_exponent[4] = {};
+  for (int p = 0; p < 4; ++p) {
+    if (copied(p) || !layers_[p].evaluates_by_runs()) continue;
+    first_exponent[p] = exponents;
+    layers_[p].run_exponents(input_[p], exponentials_.data() + exponents);
+    exponents += layers_[p].exponent_count();
+  }
+  kernels::exp_in_place(exponentials_.data(), exponents);
   for (const int p : {kCoriolis, kGravity, kMass, kFriction}) {  // a shared basis after its source
-    const SharedBasis& shared = shared_basis_[p];
-    if (shared.source >= 0 && !layers_moved_)
-      basis_[p] = basis_[shared.source].segment(shared.node_offset, basis_[p].size());
+    if (copied(p))
+      basis_[p] = basis_[shared_basis_[p].source].segment(shared_basis_[p].node_offset, basis_[p].size());
+    else if (layers_[p].evaluates_by_runs())
+      layers_[p].evaluate_runs(input_[p], exponentials_.data() + first_exponent[p], basis_[p]);
     else
       layers_[p].evaluate(input_[p], basis_[p]);
   }

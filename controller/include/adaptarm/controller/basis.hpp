@@ -71,6 +71,12 @@ class GaussianLayer {
   /// Whether evaluate() uses the per-input recurrence (every node in a run of ≥ 3 equally
   /// spaced levels on one axis with one width: the per-input layouts).
   bool evaluates_by_runs() const { return !runs_.empty(); }
+  /// evaluate() by runs in two halves, so that several layers' exponentials go through one pass:
+  /// the exponent_count() exponents at x (two per run; 0 unless evaluates_by_runs()), then h
+  /// from their exponentials (`exponentials` may alias h's storage, as evaluate() uses it).
+  int exponent_count() const { return 2 * static_cast<int>(runs_.size()); }
+  void run_exponents(const Eigen::VectorXd& x, double* exponents) const;
+  void evaluate_runs(const Eigen::VectorXd& x, const double* exponentials, Eigen::VectorXd& h) const;
 
   /// Gradient of y = aᵀh(x) with respect to the centres and widths, given h = h(x):
   /// ∂y/∂c_j = a_j h_j (x − c_j)/d_j²  (D × m),   ∂y/∂d_j = a_j h_j ‖x − c_j‖²/d_j³  (m).

@@ -106,6 +106,7 @@ class RbfStructured final : public Estimator {
   Eigen::VectorXd box_low_[4], box_high_[4];
   // Workspaces (sized at construction).
   Eigen::VectorXd input_[4], basis_[4], output_grad_[4], node_gain_[4], d_widths_[4];
+  Eigen::VectorXd exponentials_;  // estimate(): the layers' run exponents, then their exponentials (≤ Σ nodes)
   double basis_norm2_[4] = {};  // ‖basis_[p]‖², with the basis
   Eigen::MatrixXd d_centres_[4];
   Eigen::MatrixXd mass_hat_, coriolis_hat_;
