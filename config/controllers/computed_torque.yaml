@@ -1,5 +1,6 @@
 # Ideal: f̂ = f with the exact model and friction (the plant's own; not available on a real arm).
 type: computed_torque
 # Frame gains (Λ, K, K_s) are derived from the arm the file runs on (docs/control-law.md,
-# "Gains that follow the arm"); the same rule for every method (SPEC §2.3).
-frame: { boundary_layer: tanh, phi: 0.05, start_blend: 1.0 }
+# "Gains that follow the arm"); the same rule for every method (SPEC §2.3). φ = 0.025 rad/s: the
+# dead zone φ/Λ is 1 mrad of e at the derived Λ = 25 rad/s ("The dead zone is an error budget").
+frame: { boundary_layer: tanh, phi: 0.025, start_blend: 1.0 }

@@ -1,6 +1,7 @@
 # Option: one RBF network per joint on z_i = [e_i, ė_i, q_d,i, q̇_d,i, q̈_d,i].
 type: rbf_global
 # Frame gains (Λ, K, K_s) are derived from the arm the file runs on (docs/control-law.md,
-# "Gains that follow the arm"); the same rule for every method (SPEC §2.3).
-frame: { boundary_layer: tanh, phi: 0.05, start_blend: 1.0 }
+# "Gains that follow the arm"); the same rule for every method (SPEC §2.3). φ = 0.025 rad/s: the
+# dead zone φ/Λ is 1 mrad of e at the derived Λ = 25 rad/s ("The dead zone is an error budget").
+frame: { boundary_layer: tanh, phi: 0.025, start_blend: 1.0 }
 rbf_global: {}

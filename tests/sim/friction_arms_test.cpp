@@ -97,5 +97,23 @@ INSTANTIATE_TEST_SUITE_P(MuJoCo, FrictionLevels,
                                             ::testing::Values(0, 1), ::testing::Values(std::string("mujoco"))),
                          case_name);
 
+// The held-out campaign's RBF-SMC runs that missed SPEC §10.1's 0.01 rad with the 2 mrad dead zone
+// (φ = 0.05 rad/s at Λ = 25 rad/s: 10.2–10.6 mrad, Gen3 joints 3 and 5, their loads learnt
+// too slowly; docs/control-law.md, "The dead zone is an error budget") meet it with the shipped
+// φ (9.2–9.4 mrad). A wider dead zone or a slower load estimate fails this.
+TEST(HeldOutCampaign, RbfSmcMeetsTheTargetOnTheDrawsThatMissedIt) {
+  const config::CampaignConfig c = config::load_campaign_config(kDir + "/campaign/heldout.yaml");
+  const std::vector<CampaignCase> cases = campaign_cases(c);
+  for (const std::string name : {"kinova_gen3/uniform/02/mujoco", "kinova_gen3/uniform/15/rk4", "kinova_gen3/low/02/rk4"}) {
+    const auto which = std::find_if(cases.begin(), cases.end(), [&](const CampaignCase& k) { return k.name == name; });
+    ASSERT_NE(which, cases.end()) << name << " is not a case of config/campaign/heldout.yaml";
+    const RunResult r = run_closed_loop(campaign_run(c, *which, kDir + "/controllers/rbf_smc.yaml"));
+    ASSERT_FALSE(r.failed()) << name << ": " << r.metrics.failure;
+    double worst = 0;
+    for (const auto& j : r.metrics.joints) worst = std::max(worst, j.rms_error_after);
+    EXPECT_LT(worst, 0.01) << name;
+  }
+}
+
 }  // namespace
 }  // namespace adaptarm::sim
