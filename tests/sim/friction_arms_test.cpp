@@ -73,15 +73,14 @@ TEST_P(FrictionLevels, ShippedFileTracksTheFirstRandomCase) {
   ASSERT_TRUE(r.final_q.allFinite() && r.final_qd.allFinite()) << what;
   double worst = 0;
   for (const auto& j : r.metrics.joints) worst = std::max(worst, j.rms_error_after);
-  // RBF-SMC: 0.015 rad, the campaign's worst completed run (11.9 mrad, Gen3 low friction) + 25 %
-  // (a 25 % regression fails): SPEC §10.1's 0.01 rad holds on 312 of its 318 completed runs (the
-  // others at 10.7–11.9 mrad) and on every case here (worst 5.9 mrad: UR5e, uniform, MuJoCo;
-  // docs/control-law.md, "Start from the measured state"). The exact model (computed torque):
+  // RBF-SMC: 0.0125 rad, the campaign's worst run (10.2 mrad, Gen3 low friction draw 9, joint 3)
+  // + 25 % (a 25 % regression fails): SPEC §10.1's 0.01 rad holds on 319 of its 320 runs and on
+  // every case here (docs/control-law.md, "The dead zone is an error budget"). The exact model (computed torque):
   // 0.01 rad at low friction (the ideal; uniform friction makes its sgn(q̇) feedforward chatter,
   // above). The other baselines have no Coulomb model: bounded only, the robot files' 1 rad
   // tracking limit (their accuracy is the campaign's table, docs/control-law.md).
   double bound = 1.0;
-  if (name == "rbf_smc") bound = 0.015;
+  if (name == "rbf_smc") bound = 0.0125;
   if (name == "computed_torque" && level == 0) bound = 0.01;
   EXPECT_LT(worst, bound) << what;
 }
