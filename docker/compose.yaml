@@ -2,6 +2,8 @@
 # (config/stacks/compose_mirror.yaml is the same stack for `adaptarm launch`; a test keeps them equal):
 #   docker-compose -f docker/compose.yaml up --build --exit-code-from supervisor
 #   PLANT_DDS=fastdds CONTROLLER_DDS=cyclonedds ADAPTARM_DOMAIN=7 docker-compose -f docker/compose.yaml up
+# The image builds with BuildKit (docker/Dockerfile): `export DOCKER_BUILDKIT=1` first with
+# docker.io 20.10 (Docker 23+ with buildx uses it by default).
 # The recording lands in the named volume `recordings` (recordings/paper_lockstep.mcap).
 # Containers share no /dev/shm: Fast DDS uses the UDP-only profile (FASTRTPS_DEFAULT_PROFILES_FILE),
 # Cyclone (no shared memory in Debian's build) config/qos/cyclonedds.xml. Host networking with

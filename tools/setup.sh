@@ -2,8 +2,8 @@
 # tools/setup.sh [--packages build|demo|all] [--no-build] [--targets "T1 T2 ..."] [--preset NAME]
 # Installs the Debian 12 packages adaptarm needs (only those missing), then configures and builds
 # into ${BUILD_DIR:-build}. Idempotent; used by tools/demo.sh, tools/test.sh and docker/Dockerfile.
-#   --packages build  only what compiling and packaging the product needs (the image's build stage,
-#                     configured with ADAPTARM_BUILD_TESTS=OFF, ADAPTARM_BUILD_BENCH=OFF)
+#   --packages build  only what compiling and packaging the product needs (the image's build stage:
+#                     the `demo` preset, no tests or benchmarks, through ccache)
 #   --packages demo   build + what the demo's tree (CMakePresets.json `demo`: Ninja, no tests or
 #                     benchmarks) and its plots need; no GoogleTest, clang, Node, Chromium, docker
 #                     (tools/demo.sh)
@@ -30,6 +30,8 @@ done
 
 BUILD_PACKAGES=(
   build-essential cmake pkg-config file  # file + dpkg-dev (build-essential): cpack's dpkg-shlibdeps
+  ninja-build  # the `demo` preset (CMakePresets.json): both cores busy to the end, unlike make's target order
+  ccache       # the image's compiler cache (docker/Dockerfile: a BuildKit cache mount)
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   liborocos-kdl-dev liburdfdom-dev
   libmujoco-dev libqhull-dev libgl-dev  # the MuJoCo plant; mujocoConfig.cmake needs qhull's and OpenGL's
@@ -40,7 +42,6 @@ BUILD_PACKAGES=(
 )
 DEMO_PACKAGES=(
   git          # the version's git describe
-  ninja-build  # the demo's tree (CMakePresets.json): both cores busy to the end, unlike make's target order
   gnuplot-nox  # the demo's plots
 )
 TEST_PACKAGES=(

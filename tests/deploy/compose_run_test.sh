@@ -17,9 +17,11 @@
 #   6. a failing stack: a scenario that starts 3 rad off the trajectory e-stops; the exit code 2
 #      must come through --exit-code-from and the test prints the containers' last log lines
 # A failing `up` fails the test and prints each container's last log lines.
+# The image needs BuildKit: DOCKER_BUILDKIT=1, and a docker CLI that has it (below).
 # Exit 77 (ctest: skipped, with the reason) when this host cannot run Docker: not root, or
-# dockerd / docker / docker-compose / mmdebstrap missing (tools/setup.sh installs them). CI lists
-# this test in tests/required_tests.txt, so a skip there fails the run.
+# dockerd / docker / docker-compose / mmdebstrap missing (tools/setup.sh installs them), or no
+# docker CLI with BuildKit. CI lists this test in tests/required_tests.txt, so a skip there fails
+# the run.
 # ADAPTARM_COMPOSE_DATA_ROOT=DIR keeps the daemon's data (layer cache, base image) in DIR between
 # runs on a developer machine; by default it lives and dies with the test.
 set -euo pipefail
@@ -41,6 +43,28 @@ BRIDGE=adk$$  # the daemon's default bridge: a name of its own (≤ 15 character
 HOST_DOMAIN=200       # host networking shares the host's network: a domain no other test uses
 start_work_dir adaptarm_compose
 data_root=${ADAPTARM_COMPOSE_DATA_ROOT:-$WORK/data}
+
+# The Dockerfile needs BuildKit (its cache and bind mounts): docker-compose runs `docker build`
+# (COMPOSE_DOCKER_CLI_BUILD=1) with DOCKER_BUILDKIT=1. A docker CLI of 23 or later has BuildKit
+# only through its buildx plugin; without one the test takes the CLI of dockerd's own package
+# (docker.io 20.10: BuildKit built in, /usr/bin/docker beside /usr/sbin/dockerd).
+cli_has_buildkit() {
+  local major
+  "$1" buildx version >/dev/null 2>&1 && return 0
+  major=$("$1" --version 2>/dev/null | sed -n 's/^Docker version \([0-9]*\)\..*/\1/p')
+  [[ -n $major ]] && ((major < 23))
+}
+if ! cli_has_buildkit docker; then
+  path_cli=$(command -v docker)
+  package_cli=$(realpath -m "$(dirname "$(command -v dockerd)")/../bin/docker")
+  [[ -x $package_cli ]] && cli_has_buildkit "$package_cli" ||
+    skip "$path_cli ($(docker --version)) has no buildx plugin and dockerd has no docker CLI beside it: the image needs BuildKit"
+  mkdir "$WORK/bin"
+  ln -s "$package_cli" "$WORK/bin/docker"
+  PATH=$WORK/bin:$PATH
+  echo "docker CLI: $package_cli ($(docker --version)): $path_cli has no buildx plugin"
+fi
+export DOCKER_BUILDKIT=1 COMPOSE_DOCKER_CLI_BUILD=1
 export DOCKER_HOST=unix://$WORK/docker.sock
 compose=(docker-compose -p adaptarm_test -f "$repo/docker/compose.yaml")
 dockerd_pid=""
@@ -127,6 +151,7 @@ export GIT_DESCRIBE
   { tail -40 "$WORK/build.log"; echo "FAIL: image build"; exit 1; }
 timings+=("$(elapsed_line "image build" "$(seconds_since $started)")")
 docker image ls adaptarm --format 'image {{.Repository}}:{{.Tag}} {{.Size}}'
+docker system df --format '{{.Type}}: {{.Size}}' | grep -F 'Build Cache' || true  # the build stage and the compiler cache
 
 # up_stack NAME EXPECTED_EXIT [compose -f files...] -- [env...]: the README's command; on an exit
 # other than EXPECTED_EXIT it prints the containers' last log lines and fails the test.
