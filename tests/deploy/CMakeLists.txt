@@ -34,7 +34,8 @@ set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120 RESOURC
 # docker-compose, mmdebstrap; skipped, saying why, without them): the image built once, each vendor
 # pairing's recording equal to sim, the live profile's bridge from the host (Foxglove's client from
 # tests/bridge/ws_js, when registered), host networking, a failing stack. The image build is most of
-# its time (~7 min on 2 cores); cpu_heavy keeps the timing-sensitive tests off its cores.
+# its time (867 s of 1209 s at load 7-13, docs/deployment.md); cpu_heavy keeps the timing-sensitive
+# tests off its cores.
 # (if(TEST) does not see tests/bridge's tests: the node/npm lookup decides, as it does there.)
 set(compose_live_args "")
 if(ADAPTARM_NODE AND ADAPTARM_NPM)

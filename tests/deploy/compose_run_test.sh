@@ -57,8 +57,9 @@ cli_has_buildkit() {
 if ! cli_has_buildkit docker; then
   path_cli=$(command -v docker)
   package_cli=$(realpath -m "$(dirname "$(command -v dockerd)")/../bin/docker")
-  [[ -x $package_cli ]] && cli_has_buildkit "$package_cli" ||
-    skip "$path_cli ($(docker --version)) has no buildx plugin and dockerd has no docker CLI beside it: the image needs BuildKit"
+  if [[ ! -x $package_cli ]] || ! cli_has_buildkit "$package_cli"; then
+    skip "$path_cli ($(docker --version)) has no buildx plugin and dockerd has no docker CLI with BuildKit beside it: the image needs BuildKit"
+  fi
   mkdir "$WORK/bin"
   ln -s "$package_cli" "$WORK/bin/docker"
   PATH=$WORK/bin:$PATH
