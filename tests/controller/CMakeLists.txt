@@ -7,6 +7,7 @@ add_executable(test_controller
   test_adaptive_laws.cpp
   test_parameters.cpp
   test_weight_kernels.cpp
+  test_small_dense.cpp
   weight_kernels_avx2.cpp
   weight_kernels_baseline.cpp
   test_friction.cpp)
