@@ -1,7 +1,7 @@
 // The loop threads' queue (sample_queue.hpp) and the reader built on it: order, refusal when
 // full, buffers reused, a wait that returns on a commit and on its timeout, a producer thread
-// racing a consumer thread loses and reorders nothing (sleeping or polling), and when polling
-// stops and resumes.
+// racing a consumer thread loses and reorders nothing (sleeping or polling), when polling
+// stops and resumes, and what a full reader's refusal handler hears.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "adaptarm/transport/queued_subscriber.hpp"
 #include "adaptarm/transport/sample_queue.hpp"
@@ -191,6 +192,33 @@ TEST(QueuedSubscriber, DepositsDecodedSamplesForTheLoopThread) {
     reader->pop();
   }
   EXPECT_EQ(reader->front(), nullptr);
+}
+
+// A reader whose every sample matters learns what its full queue refused: each refused sample,
+// decoded, on the middleware thread (here the writer's: in-memory delivery is synchronous).
+TEST(QueuedSubscriber, HandsEachRefusedSampleDecodedToItsHandler) {
+  TransportConfig config;
+  config.vendor = Vendor::kInMemory;
+  config.domain_id = 12;
+  config.topic_prefix = "queued_subscriber_test_" + std::to_string(::getpid()) + "/";
+  auto p = make_participant(config);
+  QosProfile qos;
+  qos.reliability = QosProfile::Reliability::kReliable;
+  std::vector<std::uint64_t> refused;
+  auto reader = make_queued_subscriber<msg::JointCommand>(
+      *p, qos, 1, {}, [&](const msg::JointCommand& c) { refused.push_back(c.seq); });
+  auto writer = p->create_publisher<msg::JointCommand>(qos);
+  ASSERT_TRUE(writer->wait_for_matched(1, 1000ms));
+  msg::JointCommand c;
+  for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+    c.seq = seq;
+    ASSERT_TRUE(writer->publish(c));
+  }
+  EXPECT_EQ(refused, (std::vector<std::uint64_t>{2, 3}));
+  EXPECT_EQ(reader->overflow_count(), 2u);
+  EXPECT_EQ(reader->capacity(), 1u);
+  ASSERT_NE(reader->front(), nullptr);
+  EXPECT_EQ(reader->front()->sample.seq, 1u);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -24,6 +25,11 @@ struct Queued {
   std::int64_t received_ns = 0;
 };
 
+/// Hears, on the middleware thread, each sample a full queue refused (decoded into a sample of its
+/// own), so a reader whose every sample matters can still learn what it missed (its seq).
+template <class T>
+using OnRefused = std::function<void(const T&)>;
+
 /// Typed reader for a node's loop thread: the middleware thread only decodes each sample into a
 /// preallocated slot of a SampleQueue and deposits it (no lock, no allocation); the loop thread
 /// takes them in arrival order, in place, and blocks on the queue between steps.
@@ -32,8 +38,10 @@ class QueuedSubscriber {
  public:
   /// Use make_queued_subscriber.
   template <class MakeRaw>
-  QueuedSubscriber(std::size_t capacity, ReaderStatusCallbacks callbacks, MakeRaw&& make_raw)
-      : queue_(capacity, [](Queued<T>& slot) { reserve_to_bounds(slot.sample); }) {
+  QueuedSubscriber(std::size_t capacity, ReaderStatusCallbacks callbacks, MakeRaw&& make_raw,
+                   OnRefused<T> on_refused = {})
+      : queue_(capacity, [](Queued<T>& slot) { reserve_to_bounds(slot.sample); }), on_refused_(std::move(on_refused)) {
+    if (on_refused_) reserve_to_bounds(refused_);
     RawCallbacks raw_callbacks;
     static_cast<ReaderStatusCallbacks&>(raw_callbacks) = std::move(callbacks);
     raw_callbacks.on_sample = [this](const RawSample& sample) { deposit(sample); };
@@ -62,13 +70,17 @@ class QueuedSubscriber {
   std::uint64_t decode_error_count() const { return decode_errors_.load(std::memory_order_relaxed); }
   /// Samples dropped because the loop had not taken the queue's capacity of earlier ones.
   std::uint64_t overflow_count() const { return queue_.refused_count(); }
+  std::size_t capacity() const { return queue_.capacity(); }
   const std::string& topic_name() const { return raw_->topic_name(); }
 
  private:
   // Middleware thread (one at a time: a subscriber's callbacks never run concurrently).
   void deposit(const RawSample& sample) {
     Queued<T>* slot = queue_.producer_slot();
-    if (!slot) return;
+    if (!slot) {
+      if (on_refused_ && cdr_decode(sample.data, sample.size, refused_)) on_refused_(refused_);
+      return;
+    }
     if (!cdr_decode(sample.data, sample.size, slot->sample)) {
       decode_errors_.fetch_add(1, std::memory_order_relaxed);
       return;  // the slot is not committed: the next sample overwrites it
@@ -80,6 +92,8 @@ class QueuedSubscriber {
   }
 
   SampleQueue<Queued<T>> queue_;
+  OnRefused<T> on_refused_;
+  T refused_;  // middleware thread's: a refused sample, decoded for on_refused_
   std::atomic<std::uint64_t> decode_errors_{0};
   std::unique_ptr<RawSubscriber> raw_;  // last: destroyed first, so no callback outlives queue_
 };
@@ -88,11 +102,15 @@ class QueuedSubscriber {
 /// as Participant::create_subscriber.
 template <class T>
 std::unique_ptr<QueuedSubscriber<T>> make_queued_subscriber(Participant& participant, const QosProfile& qos,
-                                                            std::size_t capacity, ReaderStatusCallbacks callbacks = {}) {
-  return std::make_unique<QueuedSubscriber<T>>(capacity, std::move(callbacks), [&](RawCallbacks raw) {
-    return participant.create_raw_subscriber(std::string(TopicTraits<T>::kTopic), std::string(TopicTraits<T>::kTypeName),
-                                             qos, std::move(raw));
-  });
+                                                            std::size_t capacity, ReaderStatusCallbacks callbacks = {},
+                                                            OnRefused<T> on_refused = {}) {
+  return std::make_unique<QueuedSubscriber<T>>(
+      capacity, std::move(callbacks),
+      [&](RawCallbacks raw) {
+        return participant.create_raw_subscriber(std::string(TopicTraits<T>::kTopic),
+                                                 std::string(TopicTraits<T>::kTypeName), qos, std::move(raw));
+      },
+      std::move(on_refused));
 }
 
 }  // namespace adaptarm::transport
