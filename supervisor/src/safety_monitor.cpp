@@ -45,6 +45,8 @@ std::string to_string(SafetyBreach::Limit limit) {
     case SafetyBreach::Limit::TrackingError: return "tracking_error";
     case SafetyBreach::Limit::NonFinite: return "non_finite";
     case SafetyBreach::Limit::Operator: return "operator";
+    case SafetyBreach::Limit::UncheckedStates: return "unchecked_states";
+    case SafetyBreach::Limit::UncheckedTracking: return "unchecked_tracking";
   }
   return "?";
 }
@@ -55,6 +57,12 @@ std::string SafetyBreach::describe() const {
                      : limit == Limit::TrackingError ? "|e|" : "q";
   const char* cmp = limit == Limit::PositionMin ? "<" : ">";
   if (limit == Limit::Operator) return "operator e-stop (estop parameter set to 1)";
+  if (limit == Limit::UncheckedStates || limit == Limit::UncheckedTracking) {
+    std::snprintf(buf, sizeof buf, "safety monitor overflow: %.0f %s never checked (its queue of %.0f was full)", value,
+                  limit == Limit::UncheckedStates ? "joint_state samples" : "controller_status samples (tracking error)",
+                  bound);
+    return buf;
+  }
   if (limit == Limit::NonFinite && joint < 0) {
     std::snprintf(buf, sizeof buf, "wrong-size state: %g values for %g joints", value, bound);
   } else if (limit == Limit::NonFinite) {
@@ -67,6 +75,10 @@ std::string SafetyBreach::describe() const {
 }
 
 SafetyBreach SafetyBreach::operator_request() { return SafetyBreach{Limit::Operator, -1, 0, 0}; }
+
+SafetyBreach SafetyBreach::unchecked(Limit limit, std::uint64_t count, std::size_t capacity) {
+  return SafetyBreach{limit, -1, static_cast<double>(count), static_cast<double>(capacity)};
+}
 
 SafetyMonitor::SafetyMonitor(SafetyLimits limits) : limits_(std::move(limits)) {
   const int n = static_cast<int>(limits_.torque.size());
@@ -84,8 +96,7 @@ SafetyMonitor::SafetyMonitor(SafetyLimits limits) : limits_(std::move(limits)) {
   }
 }
 
-std::optional<SafetyBreach> SafetyMonitor::check_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                                       const Eigen::VectorXd& tau) const {
+std::optional<SafetyBreach> SafetyMonitor::check_state(const Joints& q, const Joints& qd, const Joints& tau) const {
   const int n = dof();
   if (q.size() != n || qd.size() != n || tau.size() != n) {
     return SafetyBreach{SafetyBreach::Limit::NonFinite, -1, static_cast<double>(q.size()), static_cast<double>(n)};
@@ -103,7 +114,7 @@ std::optional<SafetyBreach> SafetyMonitor::check_state(const Eigen::VectorXd& q,
   return std::nullopt;
 }
 
-std::optional<SafetyBreach> SafetyMonitor::check_tracking(const Eigen::VectorXd& error) const {
+std::optional<SafetyBreach> SafetyMonitor::check_tracking(const Joints& error) const {
   for (int i = 0; i < std::min<int>(dof(), static_cast<int>(error.size())); ++i) {
     if (!std::isfinite(error[i])) return SafetyBreach{SafetyBreach::Limit::NonFinite, i, error[i], 0};
     if (std::abs(error[i]) > limits_.tracking_error[i]) {

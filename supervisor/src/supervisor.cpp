@@ -17,15 +17,25 @@ Supervisor::Supervisor(SafetyLimits limits, std::uint64_t end_seq, std::string n
   registry_.add_flag("estop", [this] { return estop_; }, [this](bool on) { set_estop(on); });
 }
 
-void Supervisor::on_state(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                          const Eigen::VectorXd& tau) {
+void Supervisor::on_state(std::uint64_t seq, const Joints& q, const Joints& qd, const Joints& tau) {
   ++stats_.states;
   stats_.last_seq = std::max(stats_.last_seq, seq);
   if (auto breach = monitor_.check_state(q, qd, tau)) trip(*breach, seq);
 }
 
-void Supervisor::on_tracking_error(std::uint64_t state_seq, const Eigen::VectorXd& error) {
+void Supervisor::on_tracking_error(std::uint64_t state_seq, const Joints& error) {
   if (auto breach = monitor_.check_tracking(error)) trip(*breach, state_seq);
+}
+
+void Supervisor::on_unchecked(SafetyBreach::Limit which, std::uint64_t count, std::uint64_t newest_seq,
+                              std::size_t capacity) {
+  if (which == SafetyBreach::Limit::UncheckedStates) {
+    stats_.states_unchecked += count;
+    stats_.last_seq = std::max(stats_.last_seq, newest_seq);
+  } else {
+    stats_.tracking_unchecked += count;
+  }
+  if (count > 0) trip(SafetyBreach::unchecked(which, count, capacity), stats_.last_seq);
 }
 
 void Supervisor::trip(const SafetyBreach& breach, std::uint64_t seq) {

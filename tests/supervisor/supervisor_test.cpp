@@ -1,6 +1,6 @@
 // The supervisor's logic without a transport: the limits' table walked by the validation and the
 // live registry, the e-stop latch (the first breach counts, the operator trips and clears it),
-// the run's end.
+// the run's end, and the monitor's own failure (samples its node's queue could not take).
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -103,6 +103,36 @@ TEST(Supervisor, TheRunIsOverAtItsLastStep) {
   run.logic.on_state(10, zero, zero, zero);
   EXPECT_TRUE(run.logic.run_over());
   EXPECT_EQ(run.logic.stats().states, 2u);
+}
+
+// States the node's queue refused were never checked: the monitor failed, which trips the e-stop
+// naming it (latched: once), and is counted per topic. The newest refused state still ends the run.
+TEST(Supervisor, SamplesItsQueueRefusedTripTheEstopAndStillCountTowardTheRunsEnd) {
+  Watched run;
+  const Eigen::Vector2d zero(0, 0);
+  run.logic.on_state(4, zero, zero, zero);
+  run.logic.on_unchecked(SafetyBreach::Limit::UncheckedStates, 0, 0, 16);
+  EXPECT_TRUE(run.heard.empty()) << "nothing refused, nothing to report";
+  run.logic.on_unchecked(SafetyBreach::Limit::UncheckedStates, 5, 9, 16);
+  run.logic.on_unchecked(SafetyBreach::Limit::UncheckedTracking, 2, 0, 16);
+  run.logic.on_unchecked(SafetyBreach::Limit::UncheckedStates, 0, 10, 16);  // a newest seq that came after its count
+  ASSERT_EQ(run.heard.size(), 1u);
+  EXPECT_EQ(run.heard[0].kind, Transition::Kind::Estop);
+  EXPECT_EQ(run.heard[0].seq, 9u);
+  EXPECT_EQ(run.heard[0].breach.limit, SafetyBreach::Limit::UncheckedStates);
+  EXPECT_EQ(run.heard[0].breach.joint, -1);
+  EXPECT_EQ(run.heard[0].breach.value, 5.0);
+  EXPECT_EQ(run.heard[0].breach.bound, 16.0);
+  EXPECT_EQ(run.heard[0].what, "safety monitor overflow: 5 joint_state samples never checked (its queue of 16 was full)");
+  EXPECT_EQ(to_string(SafetyBreach::Limit::UncheckedTracking), "unchecked_tracking");
+  EXPECT_EQ(SafetyBreach::unchecked(SafetyBreach::Limit::UncheckedTracking, 2, 16).describe(),
+            "safety monitor overflow: 2 controller_status samples (tracking error) never checked (its queue of 16 was full)");
+  EXPECT_EQ(run.logic.stats().states, 1u);
+  EXPECT_EQ(run.logic.stats().states_unchecked, 5u);
+  EXPECT_EQ(run.logic.stats().tracking_unchecked, 2u);
+  EXPECT_EQ(run.logic.stats().estops, 1u);
+  EXPECT_EQ(run.logic.stats().last_seq, 10u);
+  EXPECT_TRUE(run.logic.run_over()) << "the run's last state was among the unchecked";
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // The supervisor's safety monitor (SPEC §8, §11): checks every joint state and tracking error
 // against limits and says which limit, which joint and which value broke it. Pure; no I/O.
 #include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -34,15 +36,21 @@ void visit_limit_parameters(Visit&& visit) {
 
 struct SafetyBreach {
   /// Operator: a manual e-stop (`adaptarm param set supervisor estop 1`), no measurement broke a limit.
-  enum class Limit { Torque, PositionMin, PositionMax, Velocity, TrackingError, NonFinite, Operator };
+  /// UncheckedStates / UncheckedTracking: the monitor itself failed — that many joint states
+  /// (controller statuses) arrived while its queue was full and were never checked.
+  enum class Limit { Torque, PositionMin, PositionMax, Velocity, TrackingError, NonFinite, Operator, UncheckedStates,
+                     UncheckedTracking };
   Limit limit;
-  int joint;     ///< 0-based; -1: not about one joint (wrong-size state, operator)
-  double value;  ///< the offending measurement
-  double bound;  ///< the limit it crossed
+  int joint;     ///< 0-based; -1: not about one joint (wrong-size state, operator, unchecked)
+  double value;  ///< the offending measurement (unchecked: how many samples)
+  double bound;  ///< the limit it crossed (unchecked: the queue's capacity)
   /// e.g. "velocity limit on joint 2: |q̇| = 3.2 rad/s > 3 rad/s"
   std::string describe() const;
   /// A manual e-stop (the supervisor's `estop` parameter set to 1).
   static SafetyBreach operator_request();
+  /// `count` samples of `limit`'s topic (UncheckedStates: joint_state, UncheckedTracking:
+  /// controller_status) refused by the monitor's full queue of `capacity`.
+  static SafetyBreach unchecked(Limit limit, std::uint64_t count, std::size_t capacity);
 };
 
 std::string to_string(SafetyBreach::Limit limit);
@@ -56,11 +64,12 @@ class SafetyMonitor {
   int dof() const { return static_cast<int>(limits_.torque.size()); }
   const SafetyLimits& limits() const { return limits_; }
 
+  /// Views of a joint vector: an Eigen vector, or a Map over a received sample's buffer (no copy).
+  using Joints = Eigen::Ref<const Eigen::VectorXd>;
   /// First breach of the state (position, velocity, applied torque, NaN), if any.
-  std::optional<SafetyBreach> check_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                          const Eigen::VectorXd& tau) const;
+  std::optional<SafetyBreach> check_state(const Joints& q, const Joints& qd, const Joints& tau) const;
   /// First breach of the tracking error, if any.
-  std::optional<SafetyBreach> check_tracking(const Eigen::VectorXd& error) const;
+  std::optional<SafetyBreach> check_tracking(const Joints& error) const;
 
  private:
   SafetyLimits limits_;

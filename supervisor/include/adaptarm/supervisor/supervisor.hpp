@@ -13,9 +13,11 @@
 namespace adaptarm::supervisor {
 
 struct SupervisorStats {
-  std::uint64_t states = 0;
+  std::uint64_t states = 0;  ///< checked
   std::uint64_t estops = 0;
-  std::uint64_t last_seq = 0;
+  std::uint64_t last_seq = 0;  ///< the newest state's seq, checked or not (the run's end)
+  std::uint64_t states_unchecked = 0;    ///< joint states refused by the node's full queue
+  std::uint64_t tracking_unchecked = 0;  ///< controller statuses refused by the node's full queue
   std::string first_estop;  ///< "e-stop at step k: <breach>" of the first e-stop, empty if none
 };
 
@@ -42,10 +44,16 @@ class Supervisor {
   common::ParameterRegistry& parameters() { return registry_; }
   const common::ParameterRegistry& parameters() const { return registry_; }
 
+  using Joints = SafetyMonitor::Joints;
   /// A joint state of step `seq` (q, q̇, applied τ): checked against the limits.
-  void on_state(std::uint64_t seq, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& tau);
+  void on_state(std::uint64_t seq, const Joints& q, const Joints& qd, const Joints& tau);
   /// The controller's tracking error at the state of step `state_seq`.
-  void on_tracking_error(std::uint64_t state_seq, const Eigen::VectorXd& error);
+  void on_tracking_error(std::uint64_t state_seq, const Joints& error);
+  /// `count` more joint states (UncheckedStates) or controller statuses (UncheckedTracking) were
+  /// never checked: the node's queue of `capacity` was full. The monitor failed, so the e-stop
+  /// trips (SafetyBreach::unchecked) unless `count` is 0. `newest_seq`: the newest unchecked
+  /// state's seq (states only): it still counts toward the run's end.
+  void on_unchecked(SafetyBreach::Limit which, std::uint64_t count, std::uint64_t newest_seq, std::size_t capacity);
 
   /// A state at or past the run's end arrived.
   bool run_over() const { return stats_.last_seq >= end_seq_ && stats_.states > 0; }
