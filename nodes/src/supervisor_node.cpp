@@ -7,11 +7,42 @@
 #include <limits>
 
 #include "adaptarm/stack/schedule_codec.hpp"
+#include "adaptarm/transport/queued_subscriber.hpp"
 
 namespace adaptarm::nodes {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A received joint vector as the monitor reads it: in place, no copy.
+Eigen::Map<const Eigen::VectorXd> joints(const std::vector<double>& v) {
+  return {v.data(), static_cast<Eigen::Index>(v.size())};
+}
+
+// A queue's refusals not yet reported to the logic; the first is logged (the run's end line has the total).
+class Refusals {
+ public:
+  Refusals(const char* topic, supervisor::SafetyBreach::Limit limit) : topic_(topic), limit_(limit) {}
+  template <class T>
+  void report(const transport::QueuedSubscriber<T>& queue, std::uint64_t newest_seq, supervisor::Supervisor& logic,
+              spdlog::logger& log) {
+    const std::uint64_t refused = queue.overflow_count();
+    if (refused == 0) return;
+    // Also with none new: the newest refused seq may land after its count (the middleware thread
+    // counts, then decodes), and it must still reach the run's end.
+    if (reported_ == 0) {
+      log.error("{} queue full ({} samples): {} not checked, the safety monitor failed", topic_, queue.capacity(),
+                refused);
+    }
+    logic.on_unchecked(limit_, refused - reported_, newest_seq, queue.capacity());
+    reported_ = refused;
+  }
+
+ private:
+  const char* topic_;
+  supervisor::SafetyBreach::Limit limit_;
+  std::uint64_t reported_ = 0;
+};
 
 }  // namespace
 
@@ -24,9 +55,15 @@ struct SupervisorNode::Impl {
   // matched is another process (the start waits for them).
   NodeChannels channels;
   std::unique_ptr<transport::Publisher<msg::Disturbance>> schedule_pub;
-  std::unique_ptr<transport::Subscriber<msg::JointState>> state_sub;
-  std::unique_ptr<transport::Subscriber<msg::ControllerStatus>> status_sub;
   supervisor::Supervisor logic;
+  // The middleware threads only decode into these queues' preallocated samples (SPEC §11); run()'s
+  // loop thread checks them in place, in arrival order.
+  std::atomic<std::uint64_t> newest_refused_seq{0};  // middleware thread's, read by the loop
+  std::atomic<std::uint64_t> states_checked{0};
+  Refusals refused_states{"joint_state", supervisor::SafetyBreach::Limit::UncheckedStates};
+  Refusals refused_statuses{"controller_status", supervisor::SafetyBreach::Limit::UncheckedTracking};
+  std::unique_ptr<transport::QueuedSubscriber<msg::JointState>> state_sub;
+  std::unique_ptr<transport::QueuedSubscriber<msg::ControllerStatus>> status_sub;
 
   Impl(SupervisorNodeConfig c, transport::Participant& p)
       : cfg(std::move(c)),
@@ -37,9 +74,14 @@ struct SupervisorNode::Impl {
     using namespace transport::topics;
     schedule_pub = p.create_publisher<msg::Disturbance>(stack::stack_qos(kDisturbance, cfg.stack));
     // Every state matters to the monitor: reliable even in realtime would add latency to the
-    // plant's writer; best-effort (the default there) may skip one, never block the loop.
-    state_sub = p.create_subscriber<msg::JointState>(stack::stack_qos(kJointState, cfg.stack));
-    status_sub = p.create_subscriber<msg::ControllerStatus>(stack::stack_qos(kControllerStatus, cfg.stack));
+    // plant's writer; best-effort (the default there) may skip one, never block the loop. A state
+    // the full queue refuses still counts toward the run's end (its seq), and trips the e-stop.
+    state_sub = transport::make_queued_subscriber<msg::JointState>(
+        p, stack::stack_qos(kJointState, cfg.stack), kSupervisorQueueCapacity, {}, [this](const msg::JointState& st) {
+          if (st.seq > newest_refused_seq.load(std::memory_order_relaxed)) newest_refused_seq.store(st.seq);
+        });
+    status_sub = transport::make_queued_subscriber<msg::ControllerStatus>(
+        p, stack::stack_qos(kControllerStatus, cfg.stack), kSupervisorQueueCapacity);
     channels.params().announce(logic.parameters().values());
   }
 
@@ -55,12 +97,32 @@ struct SupervisorNode::Impl {
   }
 
   void handle_params() { channels.params().apply_requests(logic.parameters(), logic.stats().last_seq, *log); }
+
+  // What the queues hold, oldest first; then what they refused. True if a state came.
+  bool check_queued() {
+    std::uint64_t states = 0;
+    while (transport::Queued<msg::JointState>* queued = state_sub->front()) {
+      const msg::JointState& st = queued->sample;
+      logic.on_state(st.seq, joints(st.q), joints(st.qd), joints(st.tau));
+      state_sub->pop();
+      ++states;
+    }
+    while (transport::Queued<msg::ControllerStatus>* queued = status_sub->front()) {
+      logic.on_tracking_error(queued->sample.state_seq, joints(queued->sample.error));
+      status_sub->pop();
+    }
+    refused_states.report(*state_sub, newest_refused_seq.load(), logic, *log);
+    refused_statuses.report(*status_sub, 0, logic, *log);
+    states_checked.fetch_add(states, std::memory_order_release);
+    return states > 0;
+  }
 };
 
 SupervisorNode::SupervisorNode(SupervisorNodeConfig config, transport::Participant& participant)
     : impl_(std::make_unique<Impl>(std::move(config), participant)) {}
 SupervisorNode::~SupervisorNode() = default;
 const SupervisorNodeStats& SupervisorNode::stats() const { return impl_->logic.stats(); }
+std::uint64_t SupervisorNode::states_checked() const { return impl_->states_checked.load(std::memory_order_acquire); }
 
 int SupervisorNode::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
@@ -88,24 +150,19 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   auto last_announce = Clock::now();
   bool started = false;
   while (!stop && !s.logic.run_over()) {
-    const bool got = s.state_sub->wait_for_data(std::chrono::milliseconds(20));
+    s.state_sub->wait_for_data(std::chrono::milliseconds(20));
     s.handle_params();
     if (!started && Clock::now() - last_announce > std::chrono::milliseconds(200)) {
       announce();  // a reader that matched late still gets it; the plant ignores repeats
       last_announce = Clock::now();
     }
-    if (got) {
-      for (const msg::JointState& st : s.state_sub->take_all()) {
-        started = true;
-        s.logic.on_state(st.seq, to_eigen(st.q), to_eigen(st.qd), to_eigen(st.tau));
-      }
-    }
-    for (const msg::ControllerStatus& cs : s.status_sub->take_all()) s.logic.on_tracking_error(cs.state_seq, to_eigen(cs.error));
+    if (s.check_queued()) started = true;
   }
   if (s.logic.run_over()) {
     const supervisor::SupervisorStats& stats = s.logic.stats();
-    s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops)", s.cfg.scenario.name, stats.last_seq,
-                stats.states, stats.estops);
+    s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops; {} states and {} statuses never checked)",
+                s.cfg.scenario.name, stats.last_seq, stats.states, stats.estops, stats.states_unchecked,
+                stats.tracking_unchecked);
     // value: the last state's seq, so a recorder knows when it has the whole run.
     s.channels.events().publish(msg::EventKind::kRunEnd, s.channels.stamp(stats.last_seq), s.cfg.scenario.name, -1,
                                 static_cast<double>(stats.last_seq));

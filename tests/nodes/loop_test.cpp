@@ -1,4 +1,4 @@
-// The per-step path of the plant and controller nodes (SPEC §11): it runs on the node's own loop
+// The per-step path of the plant, controller and supervisor nodes (SPEC §11): it runs on the node's own loop
 // thread — the thread that called run(), which --rt-priority and --loop-cpu apply to — and,
 // after start-up, allocates nothing there: take, decode, law (or the arm's step), encode, write.
 // The test thread plays the other node over the in-memory transport, whose delivery is
@@ -21,6 +21,7 @@
 #include "adaptarm/nodes/arm_node.hpp"
 #include "adaptarm/nodes/controller_node.hpp"
 #include "adaptarm/nodes/sim_arm.hpp"
+#include "adaptarm/nodes/supervisor_node.hpp"
 #include "adaptarm/transport/queued_subscriber.hpp"
 #include "allocation_counter.hpp"
 
@@ -307,6 +308,70 @@ TEST(NodeLoop, ThePlantStepsOnItsLoopThreadAndAllocatesNothingPerStep) {
   EXPECT_FALSE(state_writers.mixed());
   loop.join();
   EXPECT_EQ(node.stats().commands_applied, node.stats().steps);
+  expect_no_allocations_per_step(*allocations);
+}
+
+/// The test thread as the plant and controller of a supervised run: sends state k and the
+/// controller's status for it, waits until the supervisor has checked it.
+class FakeSupervised {
+ public:
+  FakeSupervised(transport::Participant& p, const stack::StackSettings& stack, const SupervisorNode& supervisor)
+      : supervisor_(supervisor),
+        events_(p.create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack))),
+        states_(p.create_publisher<msg::JointState>(stack::stack_qos(transport::topics::kJointState, stack))),
+        statuses_(p.create_publisher<msg::ControllerStatus>(stack::stack_qos(transport::topics::kControllerStatus, stack))) {
+    state_.tau = {0.1, -0.1};
+    status_.error = {0.01, -0.01};
+  }
+  /// False when the supervisor did not check state `seq` within a bound (the test fails instead of hanging).
+  bool step(std::uint64_t seq) {
+    const double t = static_cast<double>(seq) * 1e-3;
+    state_.seq = seq;
+    state_.stamp_ns = seq * 1'000'000;
+    state_.q = {0.5 * std::sin(t), 0.5 * std::cos(t)};
+    state_.qd = {0.5 * std::cos(t), -0.5 * std::sin(t)};
+    status_.state_seq = seq;
+    status_.seq = seq + 1;
+    // The status first: states_checked() counts a state once its batch, statuses included, is done.
+    if (!statuses_->publish(status_) || !states_->publish(state_)) return false;
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (supervisor_.states_checked() <= seq) {
+      if (std::chrono::steady_clock::now() >= until) return false;
+      std::this_thread::yield();
+    }
+    return true;
+  }
+
+ private:
+  const SupervisorNode& supervisor_;
+  std::unique_ptr<transport::Subscriber<msg::Event>> events_;  // the event reader the supervisor waits for
+  std::unique_ptr<transport::Publisher<msg::JointState>> states_;
+  std::unique_ptr<transport::Publisher<msg::ControllerStatus>> statuses_;
+  msg::JointState state_;
+  msg::ControllerStatus status_;
+};
+
+TEST(NodeLoop, TheSupervisorChecksEveryStateAndAllocatesNothingPerState) {
+  auto node_p = memory(43), test_p = memory(43);
+  stack::StackSettings stack;
+  SupervisorNodeConfig config;
+  config.scenario = paper().scenario;
+  config.scenario.duration = 1000;  // longer than the test: it ends the run by stopping the loop
+  config.limits = supervisor::SafetyLimits::unbounded(2);
+  config.limits.velocity.setConstant(10);  // finite limits: every check runs, none trips
+  config.limits.torque.setConstant(10);
+  config.limits.tracking_error.setConstant(1);
+  config.stack = stack;
+  config.expect_event_readers = 1;
+  SupervisorNode node(config, *node_p);
+  FakeSupervised supervised(*test_p, stack, node);
+  LoopThread loop(node);
+  const std::optional<std::uint64_t> allocations = steady_state_allocations([&](std::uint64_t k) { return supervised.step(k); });
+  ASSERT_TRUE(allocations);
+  EXPECT_EQ(loop.join(), 0);
+  EXPECT_EQ(node.stats().states, kWarmUp + kMeasured);
+  EXPECT_EQ(node.stats().estops, 0u);
+  EXPECT_EQ(node.stats().states_unchecked + node.stats().tracking_unchecked, 0u);
   expect_no_allocations_per_step(*allocations);
 }
 

@@ -334,6 +334,58 @@ TEST(Nodes, SupervisorLimitsAreLiveParametersWithUnits) {
   EXPECT_EQ(value_of(answers[52], "tracking_error_limit"), to_std(tracking_limit)) << "the running limit stays";
 }
 
+// The supervisor checks what its queues hold, oldest first; what a full queue refused was never
+// checked, so the monitor failed: counted per topic, an e-stop naming it, and the newest refused
+// state still ends the run. Deterministic: every sample goes in before run(), so none is taken
+// until the queues are full.
+TEST(Nodes, SamplesBeyondTheSupervisorsQueuesAreCountedAndEstopTheRun) {
+  auto supervisor_p = memory(231), test_p = memory(231);
+  const stack::StackSettings stack;
+  constexpr std::uint64_t kStatesOver = 5, kStatusesOver = 3;
+  constexpr std::uint64_t kLast = kSupervisorQueueCapacity + kStatesOver - 1;  // states 0 … kLast
+  SupervisorNodeConfig sc;
+  sc.scenario = paper("paper_nominal", 1.0).scenario;
+  sc.scenario.duration = static_cast<double>(kLast) * stack.control_period;  // its last step: kLast
+  sc.limits = supervisor::SafetyLimits::unbounded(2);
+  sc.stack = stack;
+  sc.expect_event_readers = 1;
+  SupervisorNode node(sc, *supervisor_p);
+  auto events = test_p->create_subscriber<msg::Event>(stack::stack_qos(transport::topics::kEvent, stack));
+  auto states = test_p->create_publisher<msg::JointState>(stack::stack_qos(transport::topics::kJointState, stack));
+  auto statuses =
+      test_p->create_publisher<msg::ControllerStatus>(stack::stack_qos(transport::topics::kControllerStatus, stack));
+  msg::JointState state;
+  state.q = state.qd = state.tau = {0.0, 0.0};
+  for (std::uint64_t seq = 0; seq <= kLast; ++seq) {
+    state.seq = seq;
+    ASSERT_TRUE(states->publish(state));
+  }
+  msg::ControllerStatus status;
+  status.error = {0.0, 0.0};
+  for (std::uint64_t seq = 0; seq < kSupervisorQueueCapacity + kStatusesOver; ++seq) {
+    status.state_seq = seq;
+    ASSERT_TRUE(statuses->publish(status));
+  }
+  const std::atomic<bool> stop{false};
+  EXPECT_EQ(node.run(stop), 0);  // by itself: the run's last state was among the refused
+  const SupervisorNodeStats& stats = node.stats();
+  EXPECT_EQ(stats.states, kSupervisorQueueCapacity);
+  EXPECT_EQ(stats.states_unchecked, kStatesOver);
+  EXPECT_EQ(stats.tracking_unchecked, kStatusesOver);
+  EXPECT_EQ(stats.last_seq, kLast);
+  EXPECT_EQ(stats.estops, 1u) << "latched: the statuses' overflow is counted, not a second e-stop";
+  std::vector<msg::Event> estops;
+  for (msg::Event& e : events->take_all()) {
+    if (e.kind == msg::EventKind::kEstop) estops.push_back(std::move(e));
+  }
+  ASSERT_EQ(estops.size(), 1u);
+  EXPECT_EQ(estops[0].detail, "safety monitor overflow: 5 joint_state samples never checked (its queue of " +
+                                  std::to_string(kSupervisorQueueCapacity) + " was full)");
+  EXPECT_EQ(estops[0].joint, -1);
+  EXPECT_EQ(estops[0].value, static_cast<double>(kStatesOver));
+  EXPECT_EQ(estops[0].limit, static_cast<double>(kSupervisorQueueCapacity));
+}
+
 TEST(Nodes, TrackingErrorLimitTripsTheEstopAndThePlantSafeMode) {
   // The supervisor's verdict arrives whenever its thread gets to state 0, while the lockstep
   // loop runs on: 60 s of steps (≥ 0.3 s of wall time in memory) leave it the time.
