@@ -1,7 +1,9 @@
 // Controller step time (SPEC §10: RBF-SMC structured ≤ 1 µs median at 2 links; at 7 within 2× the
 // arithmetic floor of its weights, which the weight_passes rows measure).
-// The controllers are the shipped defaults resolved for the paper arm (2 links) and
-// config/robots/seven_dof.urdf (7 links): derived gains, inertia scaling, M̂ projection.
+// The controllers are ControllerConfig's defaults resolved for the paper arm (2 links) and
+// config/robots/seven_dof.urdf (7 links): derived gains, inertia scaling, M̂ projection. The
+// shipped files differ in frame.phi (0.025) and start_blend (1 s), which change no step's work
+// (measured: 2.48/2.53 µs with φ = 0.025 against 2.49/2.55 at 7 links).
 // Run: bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -17,7 +19,7 @@
 using namespace adaptarm::controller;
 
 namespace {
-/// The shipped controller of `type` resolved for the paper arm (n = 2) or seven_dof.urdf (n = 7).
+/// The default controller of `type` resolved for the paper arm (n = 2) or seven_dof.urdf (n = 7).
 std::unique_ptr<Controller> shipped_controller(const std::string& type, int n) {
   std::shared_ptr<const adaptarm::plant::ArmModel> arm;
   if (n == 2) arm = std::make_unique<adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
