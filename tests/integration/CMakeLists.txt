@@ -4,7 +4,7 @@ target_link_libraries(adaptarm_stack_harness PUBLIC adaptarm::transport adaptarm
   adaptarm::transport_all adaptarm_warnings)
 target_compile_definitions(adaptarm_stack_harness PRIVATE
   ADAPTARM_EXE="$<TARGET_FILE:adaptarm>" ADAPTARM_CONFIG_DIR="${ADAPTARM_CONFIG_DIR}")
-target_include_directories(adaptarm_stack_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(adaptarm_stack_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(adaptarm_stack_harness adaptarm)
 
 add_executable(test_integration lockstep_test.cpp failure_test.cpp realtime_test.cpp many_arms_test.cpp

@@ -105,7 +105,7 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
   // `adaptarm VERB` alone on the domain with a 1 s start timeout: it must exit 4 saying so; its log.
   auto alone = [&](const std::string& verb, std::vector<std::string> args,
                    const std::map<std::string, std::string>& env = {}) {
-    args.insert(args.begin(), {verb, "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(kDomain),
+    args.insert(args.begin(), {verb, "--run", run, "--dds", "cyclonedds", "--domain", test_domain_text(kDomain),
                                "--start-timeout", "1"});
     const int rc = run_adaptarm(args, dir.file(verb + ".log"), 60, env);
     const std::string log = read_file(dir.file(verb + ".log"));
@@ -130,7 +130,7 @@ TEST(Failure, AStackThatNeverAssemblesFailsNamingWhoIsMissing) {
       << controller_log;
 
   // A roster entry that is no role is refused by name.
-  const int bad_rc = run_adaptarm({"plant", "--run", run, "--domain", std::to_string(kDomain), "--roster", "plant,robot"},
+  const int bad_rc = run_adaptarm({"plant", "--run", run, "--domain", test_domain_text(kDomain), "--roster", "plant,robot"},
                                   dir.file("bad.log"), 60);
   EXPECT_NE(bad_rc, 0);
   EXPECT_NE(read_file(dir.file("bad.log")).find("'robot' is no role"), std::string::npos) << read_file(dir.file("bad.log"));
@@ -187,7 +187,7 @@ TEST(Failure, ALaunchedStackWhoseRecorderWasKilledStopsWithinTheGrace) {
   {
     std::ofstream stack(dir.file("stack.yaml"));
     stack << "name: recorder_killed\n"
-          << "defaults: { run: " << config_dir() << "/runs/paper_nominal.yaml, domain: \"" << kDomain
+          << "defaults: { run: " << config_dir() << "/runs/paper_nominal.yaml, domain: \"" << test_domain(kDomain)
           << "\", mode: realtime, dds: fastdds }\n"
           << "processes:\n"
           << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "] }\n"

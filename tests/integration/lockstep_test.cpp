@@ -30,7 +30,7 @@ std::string write_stack(const TempDir& dir, const Case& c) {
   g << "name: lockstep_test\n"
     << "defaults:\n"
     << "  run: " << dir.file("run.yaml") << "\n"
-    << "  domain: \"" << c.domain << "\"\n"
+    << "  domain: \"" << test_domain(c.domain) << "\"\n"
     << "  mode: lockstep\n"
     << "processes:\n"
     << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "], env: { ADAPTARM_DDS: "

@@ -28,7 +28,7 @@ TEST_P(ManyArms, TwoStacksOnOneDomainEachEqualTheirSim) {
   const std::string stack = dir.file("stack.yaml");
   {
     std::ofstream g(stack);
-    g << "name: many_arms\ndefaults: { domain: \"" << sep.domain << "\", mode: lockstep }\nprocesses:\n";
+    g << "name: many_arms\ndefaults: { domain: \"" << test_domain(sep.domain) << "\", mode: lockstep }\nprocesses:\n";
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const std::string arm = "arm" + std::to_string(i);
       const std::string split = sep.mode == "partition" ? "--partition, " + arm : "--prefix, " + arm + "/";

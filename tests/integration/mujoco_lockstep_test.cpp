@@ -41,7 +41,7 @@ TEST_P(MujocoLockstep, RecordedStatesEqualMujocoSimBitForBit) {
   TempDir dir;
   const std::string run = write_files(dir, c, c.robot);
   const std::string stack = dir.file("stack.yaml");
-  std::ofstream(stack) << "name: mujoco_lockstep\ndefaults:\n  run: " << run << "\n  domain: \"" << c.domain
+  std::ofstream(stack) << "name: mujoco_lockstep\ndefaults:\n  run: " << run << "\n  domain: \"" << test_domain(c.domain)
                        << "\"\n  mode: lockstep\nenvironment: { ADAPTARM_DDS: cyclonedds }\nprocesses:\n"
                        << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "] }\n"
                        << "  - { name: supervisor, verb: supervisor, ends_run: true }\n"

@@ -63,7 +63,7 @@ std::string write_stack(const TempDir& dir, int domain, const std::string& plant
   std::ofstream g(path);
   auto env = [](const std::string& dds) { return "env: { ADAPTARM_DDS: " + dds + " }"; };
   g << "name: realtime_test\n"
-    << "defaults: { run: " << dir.file("run.yaml") << ", domain: \"" << domain << "\", mode: realtime }\n"
+    << "defaults: { run: " << dir.file("run.yaml") << ", domain: \"" << test_domain(domain) << "\", mode: realtime }\n"
     << "processes:\n"
     << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "], " << env(plant_dds) << " }\n"
     << "  - { name: supervisor, verb: supervisor, args: [--expect, \"3\"], ends_run: true, " << env(plant_dds) << " }\n"

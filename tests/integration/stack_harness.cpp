@@ -32,13 +32,13 @@ std::unique_ptr<transport::Participant> cyclone_participant(int domain) {
   transport::register_builtin_backends();
   transport::TransportConfig t;
   t.vendor = transport::Vendor::kCycloneDds;
-  t.domain_id = domain;
+  t.domain_id = test_domain(domain);
   return transport::make_participant(t);
 }
 
 std::vector<std::string> cyclone_process(const std::string& verb, const std::string& run, int domain,
                                          const std::vector<std::string>& extra) {
-  std::vector<std::string> args{adaptarm_exe(), verb, "--run", run, "--dds", "cyclonedds", "--domain", std::to_string(domain)};
+  std::vector<std::string> args{adaptarm_exe(), verb, "--run", run, "--dds", "cyclonedds", "--domain", test_domain_text(domain)};
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }

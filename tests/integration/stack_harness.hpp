@@ -15,6 +15,7 @@
 #include "adaptarm/stack/stack_qos.hpp"
 #include "adaptarm/transport/messages.hpp"
 #include "adaptarm/transport/participant.hpp"
+#include "test_domain.hpp"  // test_domain(): the domains a test may use (tests/support)
 
 namespace adaptarm::testing {
 

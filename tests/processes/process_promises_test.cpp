@@ -73,7 +73,7 @@ int param(const TempDir& dir, int domain, std::vector<std::string> args, std::st
   const std::string log = dir.file("param" + std::to_string(++n) + ".log");
   args.insert(args.begin(), "param");
   for (const std::string a : {"--dds", "cyclonedds", "--domain"}) args.push_back(a);
-  args.push_back(std::to_string(domain));
+  args.push_back(test_domain_text(domain));
   args.insert(args.end(), {"--timeout", "30"});
   const int rc = run_adaptarm(args, log, 60);
   out = read_file(log);
@@ -285,7 +285,7 @@ std::string write_stack(const TempDir& dir, int domain, const std::string& run) 
   const std::string path = dir.file("stack.yaml");
   std::ofstream g(path);
   g << "name: promises\n"
-    << "defaults: { run: " << run << ", domain: \"" << domain << "\", dds: cyclonedds, mode: realtime }\n"
+    << "defaults: { run: " << run << ", domain: \"" << test_domain(domain) << "\", dds: cyclonedds, mode: realtime }\n"
     << "processes:\n"
     << "  - { name: recorder, verb: record, args: [--output, " << dir.file("run.mcap") << "] }\n"
     << "  - { name: plant, verb: plant, args: [--wait-for-readers, \"3\"] }\n"

@@ -98,8 +98,8 @@ class RecordedStacks : public ::testing::Test {
     ASSERT_TRUE(setup_failure_.empty()) << setup_failure_;
   }
 
-  /// This test process's domains (apart from other test runs on the machine) and partition.
-  static std::string domain(int k) { return std::to_string(190 + static_cast<int>(::getpid() % 20) + k * 20); }
+  /// This test's domains (docs/testing.md) and partition (apart from other test runs on the machine).
+  static std::string domain(int k) { return adaptarm::testing::test_domain_text(93 + k); }
   static std::string partition() { return "roundtrip" + std::to_string(::getpid()); }
   static std::string file(const std::string& name) { return dir_->file(name); }
 

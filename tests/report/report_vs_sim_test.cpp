@@ -17,6 +17,7 @@
 #include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
 #include "synthetic_recording.hpp"
+#include "test_domain.hpp"
 
 namespace adaptarm::report {
 namespace {
@@ -73,9 +74,9 @@ TEST(ReportVsSim, LockstepRecordingGivesTheSimMetrics) {
                                          << "controller: " << config_dir << "/controllers/rbf_smc.yaml\n"
                                          << "scenario: " << dir << "/short_nominal.yaml\n"
                                          << "control_period: 0.001\nplant_substep: 0.0001\n";
-  const int domain = 150 + static_cast<int>(::getpid() % 80);
+  const int domain = 90;  // its own (docs/testing.md); other test runs on the machine: the pid partition
   const int rc = run_process({ADAPTARM_EXE, "launch", config_dir + "/stacks/paper_lockstep.yaml", "--set",
-                              "domain=" + std::to_string(domain), "--set", "partition=vs_sim" + std::to_string(::getpid()),
+                              "domain=" + adaptarm::testing::test_domain_text(domain), "--set", "partition=vs_sim" + std::to_string(::getpid()),
                               "--set", "dds=" + dds, "--set",
                               "run=" + dir + "/short_run.yaml"},
                              dir);

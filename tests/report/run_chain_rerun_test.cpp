@@ -205,7 +205,8 @@ class RunChainRecordings : public ::testing::Test {
 
   void TearDown() override { dir_.reset(); }
 
-  static std::string domain(int k) { return std::to_string(120 + static_cast<int>(::getpid() % 10) * 7 + k); }
+  // A domain of this test's own (docs/testing.md); other test runs on the machine: the pid partition.
+  static std::string domain(int k) { return adaptarm::testing::test_domain_text(83 + k); }
   static std::string partition() { return "chain" + std::to_string(::getpid()); }
   static std::string file(const std::string& name) { return dir_->file(name); }
 

@@ -7,6 +7,7 @@ add_executable(test_transport
   test_sample_queue.cpp
   test_queued_publisher.cpp)
 target_link_libraries(test_transport PRIVATE adaptarm::transport_all GTest::gtest_main adaptarm_warnings)
+target_include_directories(test_transport PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # test_domain.hpp
 # Byte-equality with fastddsgen's serializer (the Cyclone side is checked through the wire).
 if(TARGET adaptarm_fastdds_reference_types)
   target_sources(test_transport PRIVATE test_fastdds_reference.cpp)

@@ -1,6 +1,6 @@
 // One conformance suite run against every available backend, plus mixed-vendor pairs and the
-// Cyclone serializer byte check. Each test uses its own domain id and topic prefix, so parallel
-// ctest processes never see each other's samples. Waits are on conditions with generous timeouts
+// Cyclone serializer byte check. Each test uses a domain from its name and a topic prefix of its
+// process, so parallel ctest processes never see each other's samples. Waits are on conditions with generous timeouts
 // (discovery can take ~3 s); nothing sleeps.
 
 #include <gtest/gtest.h>
@@ -19,6 +19,7 @@
 
 #include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
+#include "test_domain.hpp"
 #include "test_samples.hpp"
 
 namespace adaptarm::transport {
@@ -34,13 +35,14 @@ std::vector<Vendor> vendors() {
   return available_vendors();
 }
 
-/// Distinct per test and process: domain from the test name, prefix from the pid.
+/// Distinct per test and process: the prefix from the pid (what keeps tests apart), the domain from
+/// the test name (spreads discovery traffic; 10..29, below the ephemeral ports: docs/testing.md).
 TransportConfig config_for(Vendor vendor) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string name = std::string(info->test_suite_name()) + "." + info->name();
   TransportConfig config;
   config.vendor = vendor;
-  config.domain_id = 10 + int(std::hash<std::string>{}(name) % 200);
+  config.domain_id = adaptarm::testing::test_domain(10 + int(std::hash<std::string>{}(name) % 20));
   config.topic_prefix = "adaptarm_test_" + std::to_string(::getpid()) + "/";
   return config;
 }

@@ -151,7 +151,7 @@ TEST(VendorConfig, ShippedConfigFilesLoad) {
     if (!available(vendor)) continue;
     TransportConfig config;
     config.vendor = vendor;
-    config.domain_id = 231;
+    config.domain_id = 224;
     config.vendor_config_file = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/" + file;
     EXPECT_NO_THROW(make_participant(config)) << file;
   }
@@ -214,7 +214,7 @@ TEST(VendorConfig, MissingFileIsReportedWithItsName) {
     if (!available(vendor)) continue;
     TransportConfig config;
     config.vendor = vendor;
-    config.domain_id = 230;
+    config.domain_id = 225;
     config.vendor_config_file = "/nonexistent/adaptarm.xml";
     try {
       make_participant(config);
