@@ -8,7 +8,7 @@
 // BRIDGE_ARGS: extra bridge flags, e.g. "--reliable".
 // Usage (node_modules from tests/bridge/ws_js, e.g. the build tree's copy):
 //   NODE_PATH=build/tests/bridge/ws_js/node_modules node bench/bridge/bench_bridge.mjs \
-//     build/cli/adaptarm config/runs/paper_nominal.yaml [SIM_SECONDS=20] [DDS=fastdds] [DOMAIN=195] [REPEAT=3]
+//     build/cli/adaptarm config/runs/paper_nominal.yaml [SIM_SECONDS=20] [DDS=fastdds] [DOMAIN=95] [REPEAT=3]
 import { spawn } from "node:child_process";
 import { createRequire } from "node:module";
 import path from "node:path";
@@ -17,7 +17,7 @@ const require = createRequire(path.resolve(process.env.NODE_PATH ?? ".", "x.js")
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const WebSocket = require("ws");
 
-const [adaptarm, runFile, simSeconds = "20", dds = "fastdds", domain = "195", repeat = "3"] = process.argv.slice(2);
+const [adaptarm, runFile, simSeconds = "20", dds = "fastdds", domain = "95", repeat = "3"] = process.argv.slice(2);
 if (!runFile) throw new Error("usage: node bench_bridge.mjs ADAPTARM RUN_FILE [SIM_SECONDS] [DDS] [DOMAIN]");
 const flags = ["--domain", domain, "--partition", `bridge_bench_${process.pid}`, "--dds", dds, "--run", runFile];
 

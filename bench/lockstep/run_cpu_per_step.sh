@@ -5,7 +5,7 @@
 # of their steps, so start-up and discovery cancel out.
 #   bench/lockstep/run_cpu_per_step.sh [BUILD_DIR] [--pairings "cyclonedds-cyclonedds fastdds-fastdds"]
 #       [--short 2] [--long 20]
-# Env: ADAPTARM_BENCH_DOMAIN first domain (default 100; two per pairing).
+# Env: ADAPTARM_BENCH_DOMAIN first domain (default 80; two per pairing).
 # Prints per pairing: plant and controller µs of CPU per step, and the long run's stepping rate
 # (steps / the plant's "after X s of stepping").
 set -uo pipefail
@@ -18,12 +18,12 @@ SHORT=2
 LONG=20
 parse_options 2,11 --pairings=PAIRINGS --short=SHORT --long=LONG @BUILD -- "$@"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
-start_bench run_cpu_per_step 100
+start_bench run_cpu_per_step 80
 
 # one PLANT_VENDOR CONTROLLER_VENDOR DURATION -> "steps stepping_s plant_cpu_s controller_cpu_s"
 one() {
   local dom=$DOMAIN
-  DOMAIN=$((DOMAIN + 1))
+  DOMAIN=$(next_domain "$DOMAIN")
   /usr/bin/time -f "%U %S" -o "$WORK/c.time" "$ADAPTARM" controller --run "$RUN_FILE" --mode lockstep --dds "$2" \
     --domain "$dom" --log-level info >"$WORK/c.log" 2>&1 &
   local cpid=$!

@@ -7,7 +7,7 @@
 #     --repeat N lockstep + ping-pong alternated N times per pairing, best rate of each kept
 #                (a loaded machine slows one phase more than the other; default 1)
 #     --pairings "fast-fast cyclone-cyclone ..." the pairings to run (default: all four)
-# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 205; one fresh domain per run, ~14 used);
+# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 10; one fresh domain per run, ~14 used);
 #      REALTIME_PLANT_ARGS extra plant flags for (d), e.g. "--spin-us 200" or "--rt-priority 80".
 #
 # For every pairing plant/controller = fast/fast, cyclone/cyclone, fast/cyclone, cyclone/fast:
@@ -33,14 +33,14 @@ PAIRINGS="fast-fast cyclone-cyclone fast-cyclone cyclone-fast"  # --pairings "" 
 parse_options 2,20 --realtime=REALTIME_SECONDS --repeat=REPEAT --pairings=PAIRINGS @BUILD @RUN_SECONDS -- "$@"
 PINGPONG="$BUILD/bench/transport/bench_pingpong"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
-start_bench run_lockstep_bench 205 "$PINGPONG"
+start_bench run_lockstep_bench 10 "$PINGPONG"
 
 short() { [[ $1 == fastdds ]] && echo fast || echo cyclone; }
 
 # lockstep PLANT_VENDOR CONTROLLER_VENDOR DURATION TAG -> "steps wall_s rate misses" (or "fail")
 lockstep() {
   local pv=$1 cv=$2 dur=$3 tag=$4 dom=$DOMAIN
-  DOMAIN=$((DOMAIN + 1))
+  DOMAIN=$(next_domain "$DOMAIN")
   local plog="$WORK/$tag.plant.log" clog="$WORK/$tag.controller.log" stats="$WORK/$tag.json"
   timeout $((RUN_SECONDS * 4 + 60)) "$ADAPTARM" controller --run "$RUN_FILE" --mode lockstep --dds "$cv" \
     --domain "$dom" --log-level info >"$clog" 2>&1 &
@@ -75,7 +75,7 @@ lockstep() {
 # pingpong PING_VENDOR PONG_VENDOR SECONDS WAIT(callback|thread) -> "rate median_us p99_us" (or "fail")
 pingpong() {
   local ping=$1 pong=$2 secs=$3 wait=$4 dom=$DOMAIN
-  DOMAIN=$((DOMAIN + 1))
+  DOMAIN=$(next_domain "$DOMAIN")
   "$PINGPONG" --role pong --dds "$pong" --domain "$dom" --joints 2 --seconds "$(awk -v s="$secs" 'BEGIN{print s + 30}')" \
     >/dev/null 2>&1 &
   local pid=$!
@@ -126,7 +126,7 @@ done
 dd_rate="n/a"
 dd_half=""
 if command -v ddsperf >/dev/null; then
-  dom=$DOMAIN; DOMAIN=$((DOMAIN + 1))
+  dom=$DOMAIN; DOMAIN=$(next_domain "$DOMAIN")
   ddsperf -i "$dom" -D $((RUN_SECONDS + 5)) pong >/dev/null 2>&1 &
   pid=$!; BG+=("$pid")
   ddsperf -i "$dom" -D "$RUN_SECONDS" ping size 136 >"$WORK/ddsperf.log" 2>&1
@@ -157,7 +157,7 @@ done
 
 # (d) realtime 1 kHz, Cyclone/Cyclone.
 if ((REALTIME_SECONDS > 0)); then
-  dom=$DOMAIN; DOMAIN=$((DOMAIN + 1))
+  dom=$DOMAIN; DOMAIN=$(next_domain "$DOMAIN")
   stats="$WORK/realtime.json"
   timeout $((REALTIME_SECONDS + 60)) "$ADAPTARM" controller --run "$RUN_FILE" --mode realtime --period 0.001 \
     --dds cyclonedds --domain "$dom" >"$WORK/rt.controller.log" 2>&1 &

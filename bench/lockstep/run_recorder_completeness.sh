@@ -4,7 +4,7 @@
 #     BUILD_DIR  default build (needs cli/adaptarm)
 #     RUNS       stacks to run (default 5)
 #     vendors    fastdds | cyclonedds each (default: fastdds fastdds fastdds)
-# Env: ADAPTARM_BENCH_DOMAIN (default 177), RECORDER_ARGS extra YAML list items for the recorder
+# Env: ADAPTARM_BENCH_DOMAIN (default 50, one per run), RECORDER_ARGS extra YAML list items for the recorder
 # (e.g. ', --vendor-config, FILE').
 #
 # Each run: `adaptarm launch` of recorder + supervisor + plant + controller, 10 s paper disturbance
@@ -18,7 +18,7 @@ RUNS=${2:-5}
 PLANT=${3:-fastdds} CONTROLLER=${4:-fastdds} RECORDER=${5:-fastdds}
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 source "$REPO/tools/lib/script_support.sh"
-start_bench run_recorder_completeness 177
+start_bench run_recorder_completeness 50
 
 CFG="$REPO/config"
 cat >"$WORK/run.yaml" <<EOF
@@ -52,8 +52,7 @@ EOF
         print good ? "complete" : "INCOMPLETE" }')
   [[ $rc -eq 0 && $ok == complete ]] && complete=$((complete + 1))
   echo "run $i: launch rc $rc, $ok: $counts"
-  DOMAIN=$((DOMAIN + 1))
-  ((DOMAIN > 232)) && DOMAIN=100
+  DOMAIN=$(next_domain "$DOMAIN")
 done
 echo "$complete of $RUNS recordings complete"
 ((complete == RUNS))

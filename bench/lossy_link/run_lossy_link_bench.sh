@@ -9,7 +9,7 @@
 #     --faults   loss percentages and/or "cut" (default "0 1 5 cut")
 #     --repeat   runs per cell, the median rate is reported (default 3)
 #     --duration scenario seconds (default 3: 3000 steps of paper_nominal)
-# Env: ADAPTARM_BENCH_DOMAIN (default 182; one domain per run, reused run after run).
+# Env: ADAPTARM_BENCH_DOMAIN (default 24; one domain per run, reused run after run).
 # Rate = steps / (plant's "starting at t = 0" .. "run over at step"), log times in ms. Each run is
 # also compared state by state with `adaptarm sim` (recording_equals_sim): "equal" counts them.
 set -uo pipefail
@@ -22,7 +22,7 @@ FAULTS="0 1 5 cut"
 REPEAT=3
 DURATION=3
 parse_options 2,15 --pairings=PAIRINGS --faults=FAULTS --repeat=REPEAT --duration=DURATION @BUILD -- "$@"
-start_sim_checked_bench lossy_link 182
+start_sim_checked_bench lossy_link 24
 command -v nft >/dev/null || { echo "lossy_link: nftables 'nft' not installed" >&2; exit 1; }
 
 NS_A="adaptarm_la_$$" NS_B="adaptarm_lb_$$" VETH_A="la$$" VETH_B="lb$$" NET="10.0.$(($$ % 250 + 1))"

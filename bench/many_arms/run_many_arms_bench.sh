@@ -7,7 +7,7 @@
 #       [--duration S] [--dds cyclonedds|fastdds] [--no-joints]
 #     BUILD_DIR    default build (needs cli/adaptarm and tests/netns/recording_equals_sim)
 #     --duration   scenario seconds per stack (default 2: 2000 steps of paper_nominal)
-# Env: ADAPTARM_BENCH_DOMAIN (default 150; one domain for all stacks of a row, a fresh one per row).
+# Env: ADAPTARM_BENCH_DOMAIN (default 40; one domain for all stacks of a row, a fresh one per row).
 # Aggregate rate = total steps / (first plant's "starting at t = 0" .. last controller "stopped"),
 # log times in ms: discovery is not counted, each stack's run_end flush partly is.
 set -uo pipefail
@@ -22,12 +22,12 @@ DDS=cyclonedds
 JOINTS=1
 parse_options 2,14 --n=NS --separation=SEPARATIONS --duration=DURATION --dds=DDS --no-joints=JOINTS:0 @BUILD \
   -- "$@"
-start_sim_checked_bench run_many_arms_bench 150
+start_sim_checked_bench run_many_arms_bench 40
 
 # stacks N SEPARATION RUN_FILE DURATION -> "total_steps wall_s rate equal_count"
 stacks() {
   local n=$1 sep=$2 run=$3 dur=$4 dom=$DOMAIN i
-  DOMAIN=$((DOMAIN + 1))
+  DOMAIN=$(next_domain "$DOMAIN")
   local dir="$WORK/$sep.$n.$(basename "$run" .yaml)"
   mkdir -p "$dir"
   local pids=()

@@ -11,7 +11,7 @@
 #                controller --rt-priority $RT_PRIORITY (default 80, needs root/CAP_SYS_NICE);
 #                spin+rt: both (default "plain spin rt spin+rt")
 # Env: RUN_FILE (default bench/realtime/run_computed_torque.yaml); ADAPTARM_BENCH_DOMAIN first
-#      domain (default 160; one per loop run); PLANT_ARGS and
+#      domain (default 30; one per loop run); PLANT_ARGS and
 #      CONTROLLER_ARGS extra flags for every loop run (e.g. "--cpus 2 --loop-cpu 3" on a host with
 #      isolated cores, docs/performance.md); CYCLICTEST_ARGS extra cyclictest flags (e.g. "-a 3").
 #
@@ -40,7 +40,7 @@ RT_PRIORITY=${RT_PRIORITY:-80}
 command -v cyclictest >/dev/null || { echo "run_realtime_bench: cyclictest not found (Debian: rt-tests)" >&2; exit 1; }
 PERIOD_US=$(awk -v p="$PERIOD" 'BEGIN { printf "%d", p * 1e6 + 0.5 }')
 LATE_US=$((2 * PERIOD_US))  # deadline (3 periods) - period
-start_bench run_realtime_bench 160
+start_bench run_realtime_bench 30
 
 long() { [[ $1 == fast ]] && echo fastdds || echo cyclonedds; }
 
@@ -65,7 +65,7 @@ cyclictest_window() {  # SECONDS OUT
 # loop_window PLANT_VENDOR CONTROLLER_VENDOR VARIANT TAG -> stats file (empty on failure)
 loop_window() {
   local pv=$1 cv=$2 variant=$3 tag=$4 dom=$DOMAIN
-  DOMAIN=$((DOMAIN + 1))
+  DOMAIN=$(next_domain "$DOMAIN")
   local pextra="${PLANT_ARGS:-}" cextra="${CONTROLLER_ARGS:-}"
   [[ $variant == *spin* ]] && pextra+=" --spin-us $SPIN_US"
   [[ $variant == *rt* ]] && { pextra+=" --rt-priority $RT_PRIORITY"; cextra+=" --rt-priority $RT_PRIORITY"; }

@@ -1,6 +1,6 @@
 # The verbs as a user runs them (exit codes, messages, files): scripts over the built `adaptarm`.
 add_test(NAME cli_failed_run
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failed_run_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR} 185)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failed_run_test.sh $<TARGET_FILE:adaptarm> ${ADAPTARM_CONFIG_DIR} 53)
 # Two lockstep stacks (launch, demo): alone, like the other multi-process tests.
 set_tests_properties(cli_failed_run PROPERTIES TIMEOUT 240 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
 # Process-wide flags: --version on every executable, ADAPTARM_DOMAIN_ID beside --domain.
@@ -17,10 +17,10 @@ add_test(NAME cli_version_without_git
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/version_without_git_test.sh ${CMAKE_COMMAND} ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
 set_tests_properties(cli_version_without_git PROPERTIES TIMEOUT 60)
 # Bad values, flag precedence, and the variable really choosing the domain of a process and of
-# `launch` (Cyclone DDS, domains 177 and 178, a partition of its own); `adaptarm param list/get/set`
+# `launch` (Cyclone DDS, domains 69 and 70, a partition of its own); `adaptarm param list/get/set`
 # against a waiting lockstep controller, plant and supervisor shows each value with its units.
 add_test(NAME cli_domain_environment
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/domain_environment_test.sh $<TARGET_FILE:adaptarm> ${PROJECT_SOURCE_DIR} 177 178)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/domain_environment_test.sh $<TARGET_FILE:adaptarm> ${PROJECT_SOURCE_DIR} 69 70)
 set_tests_properties(cli_domain_environment PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy)
 # `adaptarm sim -o DIR --series` and `adaptarm tune` from the command line (in-process, no DDS):
 # the files the README names, their contents checked against independent runs.

@@ -4,6 +4,8 @@
 set -euo pipefail
 exe=$1 repo=$2 domain_a=$3 domain_b=$4
 source "$repo/tools/lib/script_support.sh"
+require_domains domain_environment_test.sh "$domain_a" 1
+require_domains domain_environment_test.sh "$domain_b" 1
 start_work_dir adaptarm_domain_env
 partition=domain_env_$$
 run=$repo/config/runs/paper_nominal.yaml

@@ -23,11 +23,11 @@ target_link_libraries(rogue_publisher PRIVATE adaptarm::transport_all adaptarm_w
 add_executable(recorded_torque_scan recorded_torque_scan.cpp)
 target_link_libraries(recorded_torque_scan PRIVATE adaptarm::mcap adaptarm::transport adaptarm_warnings)
 
-# The stack mirroring docker/compose.yaml really runs and records (domain 151); recording_equals_sim
+# The stack mirroring docker/compose.yaml really runs and records (domain 56); recording_equals_sim
 # is tests/netns's (same conditions as this directory's).
 add_test(NAME deploy_compose_mirror_launch
          COMMAND ${deploy_dir}/compose_mirror_launch_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
-                 $<TARGET_FILE:recording_equals_sim> 151)
+                 $<TARGET_FILE:recording_equals_sim> 56)
 set_tests_properties(deploy_compose_mirror_launch PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
 
 # docker/compose.yaml for real on a Docker daemon of the test's own (needs root, docker.io,
@@ -50,10 +50,10 @@ endif()
 
 # Secure mode: a rogue without identity, one with a valid identity but no grant for
 # joint_command, and one with a self-signed grant; the plant must never apply their torque.
-# One vendor per test (domains 152, 153). Mixed Fast DDS <-> Cyclone secure stacks fail the
+# One vendor per test (domains 57, 58). Mixed Fast DDS <-> Cyclone secure stacks fail the
 # authentication handshake in these versions (docs/security.md); `secure_rogue_test.sh ... mixed`
 # reproduces it.
-set(secure_domain 152)
+set(secure_domain 57)
 foreach(pairing fastdds cyclonedds)
   add_test(NAME deploy_secure_rogue_${pairing}
            COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
@@ -63,12 +63,12 @@ foreach(pairing fastdds cyclonedds)
   set_tests_properties(deploy_secure_rogue_${pairing} PROPERTIES TIMEOUT 300 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
   math(EXPR secure_domain "${secure_domain} + 1")
 endforeach()
-# A secure process whose peers never all match recreates its participant, at most 3 times (domain 156).
+# A secure process whose peers never all match recreates its participant, at most 3 times (domain 60).
 add_test(NAME deploy_secure_rediscovery
-         COMMAND ${deploy_dir}/secure_rediscovery_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm> 156)
+         COMMAND ${deploy_dir}/secure_rediscovery_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm> 60)
 set_tests_properties(deploy_secure_rediscovery PROPERTIES TIMEOUT 180)
 # The same rogue without security: proves the test above can fail (the plant applies its torque).
 add_test(NAME deploy_insecure_rogue_is_applied
          COMMAND ${deploy_dir}/secure_rogue_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:adaptarm>
-                 $<TARGET_FILE:rogue_publisher> $<TARGET_FILE:recorded_torque_scan> insecure 155)
+                 $<TARGET_FILE:rogue_publisher> $<TARGET_FILE:recorded_torque_scan> insecure 59)
 set_tests_properties(deploy_insecure_rogue_is_applied PROPERTIES TIMEOUT 120 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)

@@ -40,7 +40,7 @@ done
 unset ADAPTARM_DOMAIN PLANT_DDS CONTROLLER_DDS SUPERVISOR_DDS RECORDER_DDS BRIDGE_DDS BRIDGE_PORT
 RUN_FILE=config/runs/paper_nominal.yaml DURATION_S=10 EXPECTED_STATES=10001  # 10 s at 1 ms: seqs 0..10000
 BRIDGE=adk$$  # the daemon's default bridge: a name of its own (≤ 15 characters)
-HOST_DOMAIN=200       # host networking shares the host's network: a domain no other test uses
+HOST_DOMAIN=219       # host networking shares the host's network: a domain no other test uses (docs/testing.md)
 start_work_dir adaptarm_compose
 data_root=${ADAPTARM_COMPOSE_DATA_ROOT:-$WORK/data}
 

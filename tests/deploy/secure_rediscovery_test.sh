@@ -8,6 +8,7 @@
 set -euo pipefail
 repo=$1 adaptarm=$2 domain=$3
 source "$repo/tools/lib/script_support.sh"
+require_domains secure_rediscovery_test.sh "$domain" 1
 start_work_dir adaptarm_secure_rediscovery
 ids=$WORK/identities
 "$repo/tools/security/make_identities.sh" "$ids" > /dev/null

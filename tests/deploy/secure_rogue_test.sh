@@ -17,6 +17,7 @@ set -euo pipefail
 repo=$1 adaptarm=$2 rogue=$3 scan=$4 pairing=$5 domain=$6
 readonly rogue_torque=10000
 source "$repo/tools/lib/script_support.sh"
+require_domains secure_rogue_test.sh "$domain" 1
 start_work_dir adaptarm_secure_rogue
 
 case $pairing in

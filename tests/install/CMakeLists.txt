@@ -29,10 +29,10 @@ add_test(NAME install_all_components
 set_tests_properties(install_all_components PROPERTIES FIXTURES_REQUIRED adaptarm_installed TIMEOUT 300
                      RESOURCE_LOCK cpu_heavy)
 
-# One demo run (recorder, supervisor, plant, controller over DDS, domain 176) from an empty
+# One demo run (recorder, supervisor, plant, controller over DDS, domain 55) from an empty
 # directory: it must find <prefix>/share/adaptarm/config.
 add_test(NAME install_runs_from_any_directory
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_adaptarm_test.sh ${prefix} ${PROJECT_VERSION} 176)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_adaptarm_test.sh ${prefix} ${PROJECT_VERSION} 55)
 set_tests_properties(install_runs_from_any_directory PROPERTIES FIXTURES_REQUIRED adaptarm_installed TIMEOUT 180
                      RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)
 

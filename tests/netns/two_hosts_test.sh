@@ -42,6 +42,7 @@ REPO=${2:?usage: two_hosts_test.sh ADAPTARM_EXE REPO_DIR DOMAIN}
 DOMAIN=${3:?usage: two_hosts_test.sh ADAPTARM_EXE REPO_DIR DOMAIN}
 EQUALS_SIM=${4:-}
 source "$REPO/tools/lib/script_support.sh"
+require_domains two_hosts_test.sh "$DOMAIN" 16  # DOMAIN..DOMAIN+15: pairings, faults, no multicast
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
 STEPS=2000  # --duration 2 at the run file's 1 ms period
 PROC_TIMEOUT=35

@@ -7,5 +7,5 @@ endif()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME readme_commands
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.py --readme ${PROJECT_SOURCE_DIR}/README.md
-                 --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR} --domain 141 --timeout 900)
+                 --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR} --domain 46 --timeout 900)
 set_tests_properties(readme_commands PROPERTIES TIMEOUT 960 RESOURCE_LOCK cpu_heavy RUN_SERIAL TRUE)

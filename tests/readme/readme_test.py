@@ -162,7 +162,7 @@ def main():
     ap.add_argument("--readme", required=True)
     ap.add_argument("--source", required=True, help="repository root (config/, tools/ are copied)")
     ap.add_argument("--build", required=True, help="build tree (build/cli/adaptarm, ...)")
-    ap.add_argument("--domain", type=int, default=140)
+    ap.add_argument("--domain", type=int, default=46)
     ap.add_argument("--timeout", type=float, default=1200, help="for the whole README [s]")
     ap.add_argument("--keep", action="store_true", help="keep the scratch directory")
     ap.add_argument("--list", action="store_true", help="print the blocks and commands, run nothing")

@@ -78,13 +78,35 @@ stop_background_and_clean() {
   [[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"
 }
 
+# DDS domains of scripts: 0..100 and 215..232 only. Both vendors put domain d on UDP ports
+# 7400 + 250·d + {0, 1, 10 + 2p, 11 + 2p}: for 101..214 inside Linux's ephemeral range
+# (32768–60999), where any socket may hold one; past 232 beyond 65535 (docs/testing.md).
+# usable_domain D: true when D is such a domain.
+usable_domain() { [[ $1 =~ ^[0-9]+$ ]] && (( $1 <= 100 || ($1 >= 215 && $1 <= 232) )); }
+# require_domains WHAT FIRST COUNT: exit 1 naming WHAT unless FIRST..FIRST+COUNT-1 are all usable.
+require_domains() {
+  local what=$1 first=$2 count=$3 d
+  [[ $first =~ ^[0-9]+$ ]] || fail "$what: domain '$first' is not a number"
+  for ((d = first; d < first + count; d++)); do
+    usable_domain "$d" || fail "$what: domain $d (of $first..$((first + count - 1))) has its UDP ports in Linux's ephemeral range or past 65535: use 0..100 or 215..232 (docs/testing.md)"
+  done
+}
+# next_domain D: the usable domain after D (100 -> 215, 232 -> 1): a fresh domain per run.
+next_domain() {
+  local d=$(($1 + 1))
+  ((d == 101)) && d=215
+  ((d > 232)) && d=1
+  echo "$d"
+}
+
 # start_bench NAME DEFAULT_DOMAIN [EXE...]: the start of a bench script NAME once BUILD is set:
-# ADAPTARM=$BUILD/cli/adaptarm, DOMAIN=$ADAPTARM_BENCH_DOMAIN (or DEFAULT_DOMAIN), exit 1 unless
-# ADAPTARM and every EXE can be run, then start_work_dir adaptarm_NAME.
+# ADAPTARM=$BUILD/cli/adaptarm, DOMAIN=$ADAPTARM_BENCH_DOMAIN (or DEFAULT_DOMAIN; refused outside
+# the usable domains), exit 1 unless ADAPTARM and every EXE can be run, then start_work_dir adaptarm_NAME.
 start_bench() {
   local name=$1 exe names=""
   ADAPTARM="$BUILD/cli/adaptarm"
   DOMAIN=${ADAPTARM_BENCH_DOMAIN:-$2}
+  require_domains "$name: ADAPTARM_BENCH_DOMAIN" "$DOMAIN" 1
   shift 2
   for exe in "$ADAPTARM" "$@"; do names+="${names:+ }$(basename "$exe")"; done
   require_executables "$name" "build $names" "$ADAPTARM" "$@"
