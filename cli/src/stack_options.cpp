@@ -175,6 +175,8 @@ std::unique_ptr<transport::Participant> StackOptions::participant(bool bulk_rece
   transport::TransportConfig t;
   t.vendor = dds.empty() ? transport::default_vendor() : transport::vendor_from_string(dds);
   t.domain_id = domain_id();
+  if (const auto range = transport::ephemeral_ports())
+    if (const auto warning = transport::ephemeral_port_warning(t.domain_id, *range)) spdlog::warn("{}", *warning);
   t.topic_prefix = prefix;
   t.partition = partition;
   t.vendor_config_file = vendor_config;

@@ -44,5 +44,21 @@ TEST_F(DomainEnvironment, RefusesWhatIsNotADomainNamingVariableAndValue) {
   }
 }
 
+// Domain 133's ports (40650-40899) are where a demo run once lost "address in use" to another
+// socket: in Linux's default ephemeral range 32768-60999, so the processes warn; 0-100 and
+// 215-232 lie outside it (101's block, 32650-32899, reaches into it from its 60th participant).
+TEST(EphemeralPorts, ADomainWhosePortsLieInTheEphemeralRangeIsWarnedAboutNamingPortsAndRange) {
+  const PortRange linux_default{32768, 60999};
+  const auto warning = ephemeral_port_warning(133, linux_default);
+  ASSERT_TRUE(warning.has_value());
+  EXPECT_NE(warning->find("DDS domain 133"), std::string::npos) << *warning;
+  EXPECT_NE(warning->find("40650-40899"), std::string::npos) << *warning;
+  EXPECT_NE(warning->find("32768-60999"), std::string::npos) << *warning;
+  for (int domain : {0, 50, 100, 101, 214})
+    EXPECT_EQ(ephemeral_port_warning(domain, linux_default).has_value(), domain >= 101) << domain;
+  for (int domain : {215, 232}) EXPECT_FALSE(ephemeral_port_warning(domain, linux_default)) << domain;
+  EXPECT_TRUE(ephemeral_port_warning(0, {7000, 8000}));  // a host whose range starts low
+}
+
 }  // namespace
 }  // namespace adaptarm::transport

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -94,6 +95,26 @@ std::optional<int> environment_domain_id() {
                                 "': not a DDS domain id (an integer in 0..232)");
   }
   return domain;
+}
+
+PortRange domain_ports(int domain) { return {7400 + 250 * domain, 7400 + 250 * domain + 249}; }
+
+std::optional<PortRange> ephemeral_ports() {
+  std::ifstream file("/proc/sys/net/ipv4/ip_local_port_range");
+  PortRange range;
+  if (!(file >> range.low >> range.high) || range.low > range.high) return std::nullopt;
+  return range;
+}
+
+std::optional<std::string> ephemeral_port_warning(int domain, PortRange ephemeral) {
+  const PortRange ports = domain_ports(domain);
+  if (ports.high < ephemeral.low || ports.low > ephemeral.high) return std::nullopt;
+  return "DDS domain " + std::to_string(domain) + ": its UDP ports " + std::to_string(ports.low) + "-" +
+         std::to_string(ports.high) + " lie in this host's ephemeral range " + std::to_string(ephemeral.low) + "-" +
+         std::to_string(ephemeral.high) +
+         " (net.ipv4.ip_local_port_range), where another socket may already hold one; choose a domain whose "
+         "ports lie outside it (0-100 or 215-232 with Linux's default range) or reserve them "
+         "(net.ipv4.ip_local_reserved_ports)";
 }
 
 std::unique_ptr<Participant> make_participant(const TransportConfig& config) {

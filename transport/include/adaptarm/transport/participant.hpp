@@ -46,6 +46,18 @@ Vendor default_vendor();
 /// domain of every process started from this shell whose --domain does not say otherwise.
 std::optional<int> environment_domain_id();
 
+/// The UDP ports RTPS's default mapping gives domain `domain`: 7400 + 250·d + {0, 1, 10 + 2p,
+/// 11 + 2p} for participant p — the block [7400 + 250·d, 7400 + 250·d + 249] (Fast DDS and
+/// Cyclone DDS alike).
+struct PortRange { int low = 0, high = 0; };
+PortRange domain_ports(int domain);
+/// Linux's ephemeral range (/proc/sys/net/ipv4/ip_local_port_range), nullopt where it cannot be read.
+std::optional<PortRange> ephemeral_ports();
+/// Why `domain` is a poor choice on this host, or nullopt: its ports overlap `ephemeral`, where
+/// any socket of the machine may already hold one ("address in use", or a participant on another
+/// port than its peers expect). ROS 2 advises domains 0–101 on Linux for the same reason.
+std::optional<std::string> ephemeral_port_warning(int domain, PortRange ephemeral);
+
 struct TransportConfig {
   Vendor vendor = Vendor::kInMemory;
   /// DDS domain id (0..232 for the RTPS port mapping).
