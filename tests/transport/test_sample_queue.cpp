@@ -164,14 +164,24 @@ TEST(SpinAdaptation, StopsAfterLateSamplesAndResumesAfterPromptOnes) {
   EXPECT_TRUE(spin.polling());
 }
 
-TEST(QueuedSubscriber, DepositsDecodedSamplesForTheLoopThread) {
+// An in-memory participant of this process's own topics (worktrees run the suite side by side).
+std::unique_ptr<Participant> in_memory_participant(int domain) {
   TransportConfig config;
   config.vendor = Vendor::kInMemory;
-  config.domain_id = 11;
+  config.domain_id = domain;
   config.topic_prefix = "queued_subscriber_test_" + std::to_string(::getpid()) + "/";
-  auto p = make_participant(config);
+  return make_participant(config);
+}
+
+QosProfile reliable() {
   QosProfile qos;
   qos.reliability = QosProfile::Reliability::kReliable;
+  return qos;
+}
+
+TEST(QueuedSubscriber, DepositsDecodedSamplesForTheLoopThread) {
+  auto p = in_memory_participant(11);
+  const QosProfile qos = reliable();
   auto reader = make_queued_subscriber<msg::JointCommand>(*p, qos, 2);
   auto writer = p->create_publisher<msg::JointCommand>(qos);
   ASSERT_TRUE(writer->wait_for_matched(1, 1000ms));
@@ -197,13 +207,8 @@ TEST(QueuedSubscriber, DepositsDecodedSamplesForTheLoopThread) {
 // A reader whose every sample matters learns what its full queue refused: each refused sample,
 // decoded, on the middleware thread (here the writer's: in-memory delivery is synchronous).
 TEST(QueuedSubscriber, HandsEachRefusedSampleDecodedToItsHandler) {
-  TransportConfig config;
-  config.vendor = Vendor::kInMemory;
-  config.domain_id = 12;
-  config.topic_prefix = "queued_subscriber_test_" + std::to_string(::getpid()) + "/";
-  auto p = make_participant(config);
-  QosProfile qos;
-  qos.reliability = QosProfile::Reliability::kReliable;
+  auto p = in_memory_participant(12);
+  const QosProfile qos = reliable();
   std::vector<std::uint64_t> refused;
   auto reader = make_queued_subscriber<msg::JointCommand>(
       *p, qos, 1, {}, [&](const msg::JointCommand& c) { refused.push_back(c.seq); });
