@@ -38,35 +38,13 @@ vendor_config() {  # ROLE VENDOR -> --vendor-config FILE (nothing when insecure)
   printf -- '--vendor-config, %s' "$file"
 }
 
-# The forged rogue: its own "permissions CA" signs a grant for everything; locally consistent,
-# so its participant starts, but every legitimate peer checks grants against the real CA.
-forge_rogue() {
-  local forged=$ids/rogue_forged
-  mkdir -p "$forged"
-  openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$forged/ca.key" 2>/dev/null
-  openssl req -x509 -new -key "$forged/ca.key" -subj "/O=adaptarm/CN=adaptarm permissions CA" -days 30 \
-    -out "$forged/permissions_ca.pem"
-  sed -e '/<publish>/,/<\/subscribe>/d' "$ids/rogue/permissions.xml" |
-    sed -e 's|</domains>|</domains>\n        <publish><topics><topic>*</topic></topics></publish>\n        <subscribe><topics><topic>*</topic></topics></subscribe>|' \
-    > "$forged/permissions.xml"
-  for doc in permissions:"$forged/permissions.xml" governance:"$ids/governance.xml"; do
-    openssl smime -sign -text -in "${doc#*:}" -out "$forged/${doc%%:*}.p7s" \
-      -signer "$forged/permissions_ca.pem" -inkey "$forged/ca.key"
-  done
-  for vendor in fastdds cyclonedds; do
-    [[ -f $ids/rogue/$vendor.xml ]] || continue
-    sed -e "s|$ids/permissions_ca.pem|$forged/permissions_ca.pem|" \
-        -e "s|$ids/governance.p7s|$forged/governance.p7s|" \
-        -e "s|$ids/rogue/permissions.p7s|$forged/permissions.p7s|" \
-        "$ids/rogue/$vendor.xml" > "$forged/$vendor.xml"
-  done
-}
-[[ $pairing == insecure ]] || forge_rogue
+# The forged rogue: its own "permissions CA" signs a grant for everything (tools/security/forge_rogue.sh).
+[[ $pairing == insecure ]] || "$repo/tools/security/forge_rogue.sh" "$ids"
 
-# Secure handshakes here take under 2 s. Fast DDS 2.9 now and then never finishes one: a process
-# whose peers have not all matched after --rediscover-after (10 s) recreates its participant and
-# says so, at most 3 times (docs/security.md); a stack still not assembled after start_timeout
-# fails, every process exiting 4 naming who is missing.
+# Secure handshakes here take under 2 s. A process whose peers have not all matched after
+# --rediscover-after (10 s) recreates its participant and says so, at most 3 times
+# (docs/security.md: the last line of defence, not expected to act; the count is printed); a stack
+# still not assembled after start_timeout fails, every process exiting 4 naming who is missing.
 readonly start_timeout=60
 process() {  # NAME VERB ROLE VENDOR ARGS...
   local name=$1 verb=$2 role=$3 vendor=$4; shift 4
