@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include <stdlib.h>
 
 #include "adaptarm/transport/builtin_backends.hpp"
 #include "adaptarm/transport/participant.hpp"
@@ -207,6 +211,66 @@ TEST(VendorConfig, FastDdsUdpOnlyProfileUsesNoSharedMemory) {
   const auto builtin = exchanging_participant(config);
   EXPECT_GT(mapped_fastdds_shm_files(), 0) << "the builtin transports mapped no /dev/shm/fastrtps_* file: "
                                               "the check above cannot tell";
+}
+
+/// The local UDP ports bound by any socket of this network namespace (/proc/net/udp, IPv4).
+std::set<int> bound_udp_ports() {
+  std::ifstream table("/proc/net/udp");
+  std::set<int> ports;
+  std::string line;
+  std::getline(table, line);  // header
+  while (std::getline(table, line)) {
+    std::istringstream fields(line);
+    std::string slot, local;
+    fields >> slot >> local;  // "0100007F:F1CC"
+    const auto colon = local.find(':');
+    if (colon != std::string::npos) ports.insert(std::stoi(local.substr(colon + 1), nullptr, 16));
+  }
+  return ports;
+}
+
+/// A fresh directory under TMPDIR, removed with the object.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    const char* base = std::getenv("TMPDIR");
+    std::string pattern = std::string(base != nullptr && *base != '\0' ? base : "/tmp") + "/adaptarm_secure_profile.XXXXXX";
+    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp " + pattern + " failed");
+    path = pattern;
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+};
+
+// The secure Fast DDS profile (tools/security/make_identities.sh) takes in discovery on one
+// port: the RTPS metatraffic multicast port (7400 + 250·d) stays unbound, the participant's own
+// unicast discovery port is bound. On two ports Fast DDS 2.9.1 handles newly discovered
+// participants on two threads at once and now and then mismatches one peer's handshake endpoints
+// for good (docs/security.md). The same participant without the profile binds the multicast
+// port: the check can see it when it is there. Domain 218 is this test's alone.
+TEST(VendorConfig, FastDdsSecureProfileTakesDiscoveryOnOnePort) {
+  if (!available(Vendor::kFastDds)) return;
+  const TempDir ids;
+  const std::string make = std::string(ADAPTARM_SOURCE_DIR) + "/tools/security/make_identities.sh " + ids.path +
+                           " > /dev/null";
+  ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  constexpr int kDomain = 218;
+  constexpr int kMulticastPort = 7400 + 250 * kDomain;  // RTPS default port mapping
+  constexpr int kFirstUnicastPort = kMulticastPort + 10;  // participant index 0
+  TransportConfig config;
+  config.vendor = Vendor::kFastDds;
+  config.domain_id = kDomain;
+  config.vendor_config_file = ids.path + "/plant/fastdds.xml";
+  {
+    const auto secure = make_participant(config);
+    ASSERT_TRUE(secure->secure()) << config.vendor_config_file << " loads no authentication plugin";
+    const auto ports = bound_udp_ports();
+    EXPECT_EQ(ports.count(kMulticastPort), 0u) << "the secure profile's participant bound the multicast port " << kMulticastPort;
+    EXPECT_EQ(ports.count(kFirstUnicastPort), 1u) << "the secure profile's participant bound no discovery port " << kFirstUnicastPort;
+  }
+  config.vendor_config_file.clear();
+  const auto plain = make_participant(config);
+  EXPECT_EQ(bound_udp_ports().count(kMulticastPort), 1u)
+      << "a default participant bound no multicast port " << kMulticastPort << ": the check above cannot tell";
 }
 
 TEST(VendorConfig, MissingFileIsReportedWithItsName) {

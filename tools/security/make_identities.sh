@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Throw-away DDS Security material for adaptarm's secure mode (docs/security.md):
-#   tools/security/make_identities.sh OUTDIR
+#   tools/security/make_identities.sh OUTDIR [PEER...]
 # writes into OUTDIR (absolute paths are baked into the per-identity vendor configs):
 #   identity_ca.pem, permissions_ca.pem      the two CAs (their keys stay in OUTDIR/private/)
 #   governance.p7s                           config/security/governance.xml, S/MIME signed
@@ -8,13 +8,23 @@
 #   <role>/permissions.xml .p7s              grant from config/security/roles.txt, signed
 #   <role>/fastdds.xml cyclonedds.xml        --vendor-config files for either vendor
 # for every role of roles.txt (plant, controller, supervisor, recorder, operator, rogue).
+# PEER: an IPv4 address of a host the stack's Fast DDS participants run on (default 127.0.0.1,
+# one host). The secure Fast DDS profile discovers by unicast to these peers only, no multicast
+# (config/security/fastdds_secure.xml.in says why); Cyclone's configs keep their multicast discovery.
 # Keys are unencrypted and CAs self-signed: for tests and demos, not for a real deployment.
 set -euo pipefail
 
-if [[ $# -ne 1 ]]; then
-  echo "usage: $0 OUTDIR" >&2
+if [[ $# -lt 1 ]]; then
+  echo "usage: $0 OUTDIR [PEER...]" >&2
   exit 2
 fi
+peers=("${@:2}")
+[[ ${#peers[@]} -gt 0 ]] || peers=(127.0.0.1)
+PEER_LOCATORS=""
+for peer in "${peers[@]}"; do
+  [[ $peer =~ ^[0-9]{1,3}(\.[0-9]{1,3}){3}$ ]] || { echo "make_identities: PEER '$peer' is not an IPv4 address" >&2; exit 2; }
+  PEER_LOCATORS+="${PEER_LOCATORS:+\n}          <locator><udpv4><address>$peer</address></udpv4></locator>"
+done
 command -v openssl >/dev/null || { echo "make_identities: openssl is not installed" >&2; exit 1; }
 TEMPLATES="$(cd "$(dirname "$0")/../../config/security" && pwd)"
 mkdir -p "$1/private"
@@ -81,7 +91,8 @@ for role in $roles; do
         -e "s|@NOT_BEFORE@|$NOT_BEFORE|g" -e "s|@NOT_AFTER@|$NOT_AFTER|g" > "$dir/permissions.xml"
   smime_sign "$dir/permissions.xml" "$dir/permissions.p7s"
 
-  sed -e "s|@DIR@|$OUT|g" -e "s|@NAME@|$role|g" "$TEMPLATES/fastdds_secure.xml.in" > "$dir/fastdds.xml"
+  sed -e "s|@DIR@|$OUT|g" -e "s|@NAME@|$role|g" -e "s|^@PEERS@\$|$PEER_LOCATORS|" \
+    "$TEMPLATES/fastdds_secure.xml.in" > "$dir/fastdds.xml"
   if [[ -n $PLUGIN_DIR ]]; then
     sed -e "s|@DIR@|$OUT|g" -e "s|@NAME@|$role|g" -e "s|@PLUGIN_DIR@|$PLUGIN_DIR|g" \
       "$TEMPLATES/cyclonedds_secure.xml.in" > "$dir/cyclonedds.xml"
