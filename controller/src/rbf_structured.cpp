@@ -12,6 +12,13 @@ namespace adaptarm::controller {
 namespace {
 constexpr const char* kPartNames[4] = {"mass", "coriolis", "gravity", "friction"};
 
+// η/‖Â‖_F, how far inside the band the single-edge projection puts the clamped eigenvalue: the
+// margin its band test needs, above that test's rounding (≈ nε‖Â‖) and the Rayleigh quotient's
+// error ‖r‖²/gap (≤ ε‖Â‖²/gap at the accepted residual: below η for every gap over 2.2e-4‖Â‖;
+// one solve typically leaves 1e-10‖Â‖, enough for any gap over 1e-8‖Â‖). A clamped eigenvalue
+// closer than that to the next fails the test and is solved exactly.
+constexpr double kEdgeMargin = 1e-12;
+
 // tan of the Jacobi rotation that zeroes a_pq of the symmetric [[a_pp, a_pq], [a_pq, a_qq]]
 // (the smaller of the two angles; a_pq ≠ 0).
 double rotation_tangent(double app, double aqq, double apq) {
@@ -209,47 +216,46 @@ bool RbfStructured::inside_band(const Eigen::MatrixXd& a) {
 // M̂ that sits on the band's edge (the adaptation pushes one direction out, the projection puts
 // it back, step after step: 70 % of the 7-DOF run's steps) has one eigenvalue out of the band,
 // along nearly the direction clamped at the last step. Rayleigh quotient iteration from that
-// vector converges cubically (one or two n³/3 LU solves from the last step's vector, against
-// two to four Jacobi sweeps); then Π(Â) = Â + (clamp(ρ) − ρ) v vᵀ exactly when the rest of the
-// spectrum is inside, which two Cholesky tests check with v's eigenvalue moved to mid-band.
-// Returns false (nothing changed but edge_vector_) when any of that fails: the caller solves.
-// Not at n ≤ 2, where the Jacobi solve is a single rotation (measured: cheaper than the LU solves).
+// vector converges cubically: one n³/3 LU solve from the last step's vector brings the residual
+// r = Âv − ρv under √ε‖Â‖, where ρ is λ to ‖r‖²/gap (Kato–Temple), i.e. to rounding. Then
+// Â + (t − ρ) v vᵀ, t = α + η below the band (β − η above), is the projection onto the
+// half-space vᵀXv ≥ t, which holds the true M (docs/control-law.md, 3.); it is kept when two
+// Cholesky tests show it inside the band, its clamped eigenvalue included (η: the margin that
+// test needs). Returns false (nothing changed but edge_vector_) when any of that fails: the
+// caller solves. Not at n ≤ 2, where the exact solve is a single rotation.
 bool RbfStructured::project_single_edge() {
   if (!edge_known_ || dof() < 3) return false;
   const int n = dof();
   Eigen::VectorXd& v = edge_vector_;
   Eigen::VectorXd& w = edge_work_;
-  // A residual of a few ε‖Â‖ is what the Jacobi solve leaves too (its backward error).
-  const double tolerance = 32 * std::numeric_limits<double>::epsilon() * mass_scaled_.norm();
+  const double norm = mass_scaled_.norm();
+  const double tolerance = std::sqrt(std::numeric_limits<double>::epsilon()) * norm;
   double rho = 0;
   for (int iteration = 0;; ++iteration) {
-    w.noalias() = mass_scaled_ * v;
+    w.noalias() = mass_scaled_.lazyProduct(v);
     rho = v.dot(w);
     w -= rho * v;
     if (w.norm() <= tolerance) break;
     if (iteration == 3) return false;
     // Â − ρI may be exactly singular in floating point (a zero pivot, an infinite solution):
     // then the shift moves by the tolerance, still far closer to λ than to any other eigenvalue.
-    double norm = 0;
-    for (const double shift : {rho, rho + tolerance}) {
+    double solution_norm = 0;
+    for (const double shift : {rho, rho + 32 * std::numeric_limits<double>::epsilon() * norm}) {
       small_dense::solve_shifted(mass_scaled_, shift, v, mass_work_, w);
-      norm = w.norm();
-      if (norm > 0 && std::isfinite(norm)) break;
+      solution_norm = w.norm();
+      if (solution_norm > 0 && std::isfinite(solution_norm)) break;
     }
-    if (!(norm > 0 && std::isfinite(norm))) return false;
-    v = w / norm;
+    if (!(solution_norm > 0 && std::isfinite(solution_norm))) return false;
+    v = w / solution_norm;
   }
-  const double clamped = std::clamp(rho, mass_low_, mass_high_);
-  if (clamped == rho) return false;  // v's eigenvalue is inside: another one is out
-  const auto add_along_edge = [&](double delta) {  // mass_projected_ = Â + delta v vᵀ
-    for (int c = 0; c < n; ++c)
-      for (int r = 0; r < n; ++r) mass_projected_(r, c) = mass_scaled_(r, c) + delta * v[r] * v[c];
-  };
-  add_along_edge(0.5 * (mass_low_ + mass_high_) - rho);
+  if (rho >= mass_low_ && rho <= mass_high_) return false;  // v's eigenvalue is inside: another one is out
+  const double target = rho < mass_low_ ? mass_low_ + kEdgeMargin * norm : mass_high_ - kEdgeMargin * norm;
+  const double delta = target - rho;
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < n; ++r) mass_projected_(r, c) = mass_scaled_(r, c) + delta * (v[r] * v[c]);
   if (!inside_band(mass_projected_)) return false;
-  add_along_edge(clamped - rho);
-  mass_work_.noalias() = sqrt_inertia_.asDiagonal() * mass_projected_ * sqrt_inertia_.asDiagonal();
-  mass_projected_ = mass_work_;
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < n; ++r) mass_projected_(r, c) *= sqrt_inertia_[r] * sqrt_inertia_[c];  // D^{1/2} · D^{1/2}
   return true;
 }
 

@@ -10,59 +10,61 @@
 namespace adaptarm::controller::small_dense {
 
 /// Whether sign·a − shift·I (a symmetric; its lower triangle is read) is positive definite:
-/// Cholesky, stopping at the first pivot that is not > 0 (a NaN pivot counts as not).
-/// `work` (n × n) receives the partial factor, transposed (Lᵀ in its upper triangle: the dot
-/// products run down contiguous columns).
+/// LDLᵀ elimination (Cholesky's pivots squared: no square roots, one division per pivot),
+/// stopping at the first pivot that is not > 0 (a NaN pivot counts as not). Right-looking:
+/// each pivot's column updates the trailing lower triangle at once, so the chain from one pivot
+/// to the next is a division, a multiply and a multiply-subtract. `work` (n × n) receives the
+/// partial elimination in its lower triangle.
 inline bool positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift, Eigen::MatrixXd& work) {
   const Eigen::Index n = a.rows();
+  for (Eigen::Index c = 0; c < n; ++c) {
+    work(c, c) = sign * a(c, c) - shift;
+    for (Eigen::Index r = c + 1; r < n; ++r) work(r, c) = sign * a(r, c);
+  }
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double* lj = &work(0, j);
-    double pivot = sign * a(j, j) - shift;
-    for (Eigen::Index k = 0; k < j; ++k) pivot -= lj[k] * lj[k];
+    const double pivot = work(j, j);
     if (!(pivot > 0)) return false;
-    const double root = std::sqrt(pivot);
-    work(j, j) = root;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double* li = &work(0, i);
-      double x = sign * a(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) x -= li[k] * lj[k];
-      work(j, i) = x / root;
+    const double inverse = 1 / pivot;
+    const double* column = &work(0, j);
+    for (Eigen::Index c = j + 1; c < n; ++c) {
+      const double factor = column[c] * inverse;
+      double* trailing = &work(0, c);
+      for (Eigen::Index r = c; r < n; ++r) trailing[r] -= factor * column[r];
     }
   }
   return true;
 }
 
 /// Whether a − low·I and high·I − a are both positive definite: positive_definite_shifted(a, 1,
-/// low) && positive_definite_shifted(a, −1, −high), the two factorisations interleaved. Every
-/// factor entry comes from the same operations as there (so the answer is the same); the two
-/// independent chains of square roots and divisions hide each other's latency. `work_low`,
-/// `work_high` (n × n) receive the partial factors as positive_definite_shifted's `work`.
+/// low) && positive_definite_shifted(a, −1, −high), the two eliminations interleaved. Every
+/// entry comes from the same operations as there (so the answer is the same); the two
+/// independent chains of divisions hide each other's latency. `work_low`, `work_high` (n × n)
+/// receive the partial eliminations as positive_definite_shifted's `work`.
 inline bool inside_band(const Eigen::MatrixXd& a, double low, double high, Eigen::MatrixXd& work_low,
                         Eigen::MatrixXd& work_high) {
   const Eigen::Index n = a.rows();
-  const double sign_low = 1, shift_low = low, sign_high = -1, shift_high = -high;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double* lj = &work_low(0, j);
-    const double* uj = &work_high(0, j);
-    double pivot_low = sign_low * a(j, j) - shift_low, pivot_high = sign_high * a(j, j) - shift_high;
-    for (Eigen::Index k = 0; k < j; ++k) {
-      pivot_low -= lj[k] * lj[k];
-      pivot_high -= uj[k] * uj[k];
+  for (Eigen::Index c = 0; c < n; ++c) {
+    work_low(c, c) = a(c, c) - low;  // (= 1·a − low and −1·a − (−high) exactly)
+    work_high(c, c) = high - a(c, c);
+    for (Eigen::Index r = c + 1; r < n; ++r) {
+      work_low(r, c) = a(r, c);
+      work_high(r, c) = -a(r, c);
     }
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double pivot_low = work_low(j, j), pivot_high = work_high(j, j);
     if (!(pivot_low > 0) || !(pivot_high > 0)) return false;
-    const double root_low = std::sqrt(pivot_low), root_high = std::sqrt(pivot_high);
-    work_low(j, j) = root_low;
-    work_high(j, j) = root_high;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double* li = &work_low(0, i);
-      const double* ui = &work_high(0, i);
-      double x_low = sign_low * a(i, j), x_high = sign_high * a(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) {
-        x_low -= li[k] * lj[k];
-        x_high -= ui[k] * uj[k];
+    const double inverse_low = 1 / pivot_low, inverse_high = 1 / pivot_high;
+    const double* column_low = &work_low(0, j);
+    const double* column_high = &work_high(0, j);
+    for (Eigen::Index c = j + 1; c < n; ++c) {
+      const double factor_low = column_low[c] * inverse_low, factor_high = column_high[c] * inverse_high;
+      double* trailing_low = &work_low(0, c);
+      double* trailing_high = &work_high(0, c);
+      for (Eigen::Index r = c; r < n; ++r) {
+        trailing_low[r] -= factor_low * column_low[r];
+        trailing_high[r] -= factor_high * column_high[r];
       }
-      work_low(j, i) = x_low / root_low;
-      work_high(j, i) = x_high / root_high;
     }
   }
   return true;

@@ -242,8 +242,10 @@ INSTANTIATE_TEST_SUITE_P(Joints, AdversarialProjection, ::testing::Values(2, 3))
 // M̂ held on the band's lower edge: from mid-band, s = −q̈_r/4 with q̈_r along one joint pushes
 // M̂ down step after step, so the projection clamps nearly the same direction again
 // and again — the case the Rayleigh-quotient shortcut serves instead of the eigen-solve. Every
-// step's M̂ must equal the cold eigen-solve's projection, and the shortcut must have served most
-// steps (one never taken, or taken wrongly, fails).
+// step's M̂ must be inside the band and equal the cold eigen-solve's projection to the
+// shortcut's bound (docs/control-law.md, 3.: the clamped eigenvalue η = 1e-12‖Â‖ inside, its
+// vector to an angle ‖r‖/gap with ‖r‖ ≤ √ε‖Â‖; 3.1e-10 relative at worst here, so 1e-9), and the
+// shortcut must have served most steps (one never taken, or taken wrongly, fails).
 TEST(StructuredProjection, SingleEdgeShortcutEqualsTheEigenSolve) {
   const int n = 7;
   const ArmScales arm = synthetic_arm(n);
@@ -280,7 +282,13 @@ TEST(StructuredProjection, SingleEdgeShortcutEqualsTheEigenSolve) {
     signals.s_adapt = signals.s;
     const Eigen::MatrixXd expected = cold_projection(estimator, arm, signals.q);
     estimator.estimate(signals, f_hat);
-    ASSERT_LT((estimator.mass_estimate() - expected).norm(), 1e-10 * expected.norm()) << "step " << k;
+    const Eigen::MatrixXd& m = estimator.mass_estimate();
+    ASSERT_LT((m - expected).norm(), 1e-9 * expected.norm()) << "step " << k;
+    const Eigen::VectorXd& scale = estimator.mass_band_scale();
+    const Eigen::VectorXd eig =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scale.asDiagonal() * m * scale.asDiagonal()).eigenvalues();
+    ASSERT_GE(eig.minCoeff(), estimator.mass_band_low() * (1 - 1e-12)) << "step " << k;
+    ASSERT_LE(eig.maxCoeff(), estimator.mass_band_high() * (1 + 1e-12)) << "step " << k;
     estimator.adapt(signals, 1e-3);
   }
   const RbfStructured::ProjectionCounts& counts = estimator.projection_counts();

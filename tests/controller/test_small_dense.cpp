@@ -1,8 +1,8 @@
-// The M̂ projection's dense kernels (controller/src/small_dense.hpp) against the plain forms they
-// replace, bit for bit: the interleaved band test against the two Cholesky tests one after the
-// other, the LU solve against row-by-row elimination (each entry the same operations, so the
-// projection, and every run after it, keeps its bits).
+// The M̂ projection's dense kernels (controller/src/small_dense.hpp): the band test against the
+// eigenvalues, and against the two LDLᵀ tests one after the other (the same operations
+// interleaved); the LU solve against row-by-row elimination, bit for bit.
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,7 +56,7 @@ Eigen::MatrixXd draw(std::mt19937& random, int n, double spread) {
 }
 }  // namespace
 
-TEST(SmallDense, InsideBandIsTheTwoCholeskyTests) {
+TEST(SmallDense, InsideBandIsTheTwoShiftedTests) {
   std::mt19937 random(21);
   int inside = 0, outside = 0;
   for (const int n : {1, 2, 3, 5, 7, 9})
@@ -66,6 +66,28 @@ TEST(SmallDense, InsideBandIsTheTwoCholeskyTests) {
       Eigen::MatrixXd work(n, n), work_low(n, n), work_high(n, n);
       const bool expected = small_dense::positive_definite_shifted(a, 1, low, work) &&
                             small_dense::positive_definite_shifted(a, -1, -high, work);
+      EXPECT_EQ(small_dense::inside_band(a, low, high, work_low, work_high), expected) << n << " " << draw_index;
+      (expected ? inside : outside) += 1;
+    }
+  EXPECT_GT(inside, 100) << "the draws must cover both answers";
+  EXPECT_GT(outside, 100);
+}
+
+// Away from the band's edges (by more than the elimination's rounding) the answer is the
+// eigenvalues': low < λ_min and λ_max < high. Draws within 1e-9 of an edge are skipped.
+TEST(SmallDense, InsideBandAgreesWithTheEigenvalues) {
+  std::mt19937 random(23);
+  int inside = 0, outside = 0;
+  for (const int n : {1, 2, 3, 5, 7, 9, 16})
+    for (int draw_index = 0; draw_index < 200; ++draw_index) {
+      const Eigen::MatrixXd a = draw(random, n, 0.8);
+      const double low = 0.2 + 0.2 * (draw_index % 3), high = 1.6 + 0.2 * (draw_index % 4);
+      Eigen::MatrixXd lower = a.triangularView<Eigen::Lower>();
+      lower.triangularView<Eigen::StrictlyUpper>() = lower.transpose().triangularView<Eigen::StrictlyUpper>();
+      const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(lower).eigenvalues();
+      if (std::abs(eig.minCoeff() - low) < 1e-9 || std::abs(eig.maxCoeff() - high) < 1e-9) continue;
+      const bool expected = eig.minCoeff() > low && eig.maxCoeff() < high;
+      Eigen::MatrixXd work_low(n, n), work_high(n, n);
       EXPECT_EQ(small_dense::inside_band(a, low, high, work_low, work_high), expected) << n << " " << draw_index;
       (expected ? inside : outside) += 1;
     }
