@@ -129,6 +129,36 @@ TEST(SampleQueue, APollingConsumerLosesNothingEither) {
   EXPECT_TRUE(queue.spinning());  // every sample came well within the second
 }
 
+TEST(SampleQueue, ThePollIsJudgedByWhenEachSampleWasDeposited) {
+  // A consumer that slept sees a sample a wake-up after its deposit; judging by that moment kept
+  // the poll off where it would have caught the samples. The stamps given to commit() decide.
+  SampleQueue<int> queue(4);
+  queue.set_spin_limit(50us);
+  const auto deposit_then = [&](std::int64_t at_ns) {
+    int* slot = queue.producer_slot();
+    ASSERT_NE(slot, nullptr);
+    *slot = 1;
+    queue.commit(at_ns);
+    ASSERT_TRUE(queue.wait_for(0s));  // queued already: the wait returns at once
+    queue.pop();
+  };
+  const std::int64_t in_an_hour =
+      std::chrono::duration_cast<std::chrono::nanoseconds>((std::chrono::steady_clock::now() + 1h).time_since_epoch())
+          .count();
+  for (int i = 0; i < 8; ++i) deposit_then(0);  // deposited long before the wait began: prompt
+  for (int late = 0; late < 5; ++late) {
+    EXPECT_TRUE(queue.spinning()) << "stopped after " << late << " late deposits";
+    deposit_then(in_an_hour);  // seen at once, deposited (by its stamp) an hour after the wait began
+  }
+  EXPECT_FALSE(queue.spinning());
+  for (int i = 0; i < 8; ++i) deposit_then(in_an_hour);
+  for (int prompt = 0; prompt < 8; ++prompt) {
+    EXPECT_FALSE(queue.spinning()) << "resumed after " << prompt << " prompt deposits";
+    deposit_then(0);
+  }
+  EXPECT_TRUE(queue.spinning());
+}
+
 TEST(SampleQueue, WakeEndsAPoll) {
   SampleQueue<int> queue(4);
   queue.set_spin_limit(60s);

@@ -88,7 +88,7 @@ class QueuedSubscriber {
     slot->received_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                             std::chrono::steady_clock::now().time_since_epoch())
                             .count();
-    queue_.commit();
+    queue_.commit(slot->received_ns);
   }
 
   SampleQueue<Queued<T>> queue_;

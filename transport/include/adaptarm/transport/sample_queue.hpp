@@ -12,8 +12,9 @@
 // Optionally the consumer polls before it sleeps (set_spin_limit): a sleep costs a futex wait and
 // a futex wake (two system calls, one thread wake-up) per sample, which a lockstep round trip pays
 // on both sides. The poll is bounded, yields the CPU between looks (on two cores the thread that
-// deposits the sample may need this one), and adapts: it runs only while recent samples arrived
-// within the limit, so a loop whose samples come seldom or late (realtime periods, a loaded
+// deposits the sample may need this one), and adapts: it runs only while recent samples came
+// within the limit (those the poll caught by when it saw them, the others by the producer's commit
+// time: whether a poll would have caught them), so a loop whose samples come seldom or late (realtime periods, a loaded
 // machine, a slower vendor) goes back to sleeping within a few samples.
 
 #include <linux/futex.h>
@@ -49,8 +50,9 @@ void reserve_to_bounds(M& msg) {
   });
 }
 
-/// Whether a consumer polls before it sleeps, from where its recent samples arrived: +1 for a
-/// sample within the poll's limit (a poll got it, or would have), -2 for a later one, so polling
+/// Whether a consumer polls before it sleeps, from when its recent samples were deposited: +1 for
+/// a sample committed within the poll's limit of the wait's start (a poll got it, or would have),
+/// -2 for a later one, so polling
 /// goes on while about two thirds of them come within it. Bounded, so a change of pace is
 /// followed within a few samples: from the top, 5 late ones in a row stop polling; from the
 /// bottom, 8 in a row within the limit resume it.
@@ -71,7 +73,7 @@ class SampleQueue {
  public:
   /// `capacity` ≥ 1 slots, each made ready by `prepare` (reserve_to_bounds: no allocation later).
   template <class Prepare>
-  SampleQueue(std::size_t capacity, Prepare&& prepare) : slots_(capacity + 1) {
+  SampleQueue(std::size_t capacity, Prepare&& prepare) : slots_(capacity + 1), committed_ns_(capacity + 1, 0) {
     if (capacity == 0) throw std::invalid_argument("SampleQueue: capacity must be at least 1, got 0");
     for (T& slot : slots_) prepare(slot);
   }
@@ -91,9 +93,12 @@ class SampleQueue {
     }
     return &slots_[tail];
   }
-  /// Makes the slot of producer_slot() visible to the consumer and wakes it if it waits.
-  void commit() {
-    tail_.store(next(tail_.load(std::memory_order_relaxed)), std::memory_order_seq_cst);
+  /// Makes the slot of producer_slot() visible to the consumer and wakes it if it waits. `at_ns`:
+  /// when it was deposited (steady_clock ns), for a producer that already read the clock.
+  void commit(std::int64_t at_ns = steady_ns()) {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    committed_ns_[tail] = at_ns;  // published to the consumer by the tail store below
+    tail_.store(next(tail), std::memory_order_seq_cst);
     signal_.fetch_add(1, std::memory_order_seq_cst);
     if (waiting_.load(std::memory_order_seq_cst)) futex(FUTEX_WAKE_PRIVATE, INT32_MAX, nullptr);
   }
@@ -121,13 +126,16 @@ class SampleQueue {
   bool wait_for(std::chrono::nanoseconds timeout) {
     const auto started = std::chrono::steady_clock::now();
     const auto until = started + timeout;
+    bool polled = false;  // the poll looked at an empty queue at least once
     if (spinning()) {
       const auto spin_until = std::min(until, started + spin_limit_);
       while (empty() && !woken_.load(std::memory_order_relaxed)) {
         if (std::chrono::steady_clock::now() >= spin_until) break;
+        polled = true;
         sched_yield();
       }
     }
+    const bool caught_by_poll = polled && !empty();
     for (;;) {
       waiting_.store(true, std::memory_order_seq_cst);
       const std::uint32_t seen = signal_.load(std::memory_order_seq_cst);
@@ -142,12 +150,19 @@ class SampleQueue {
     waiting_.store(false, std::memory_order_relaxed);
     const bool arrived = !empty();
     if (arrived && spin_limit_ > std::chrono::nanoseconds::zero()) {
-      spin_.on_arrival(std::chrono::steady_clock::now() - started <= spin_limit_);
+      // A sample the poll caught counts by when the poll saw it: a yield that handed the CPU to
+      // another process for its time slice makes the poll late, and then sleeping (woken at the
+      // deposit) is better. Any other by when it was deposited: after a sleep, seeing it took a
+      // futex wake-up more (10-20 µs on a VM), and judging by that kept a poll off that would have
+      // caught the samples (docs/performance.md).
+      const std::int64_t waited_ns = caught_by_poll ? to_ns(std::chrono::steady_clock::now()) - to_ns(started)
+                                                    : committed_ns_[head_.load(std::memory_order_relaxed)] - to_ns(started);
+      spin_.on_arrival(waited_ns <= spin_limit_.count());
     }
     return arrived;
   }
 
-  /// Before sleeping, wait_for() polls for up to `limit` while samples keep arriving within it
+  /// Before sleeping, wait_for() polls for up to `limit` while samples keep being deposited within it
   /// (zero, the default: it sleeps at once). Consumer thread.
   void set_spin_limit(std::chrono::nanoseconds limit) {
     spin_limit_ = limit;
@@ -167,6 +182,10 @@ class SampleQueue {
   std::uint64_t refused_count() const { return refused_.load(std::memory_order_relaxed); }
 
  private:
+  static std::int64_t to_ns(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+  }
+  static std::int64_t steady_ns() { return to_ns(std::chrono::steady_clock::now()); }
   std::size_t next(std::size_t i) const { return i + 1 == slots_.size() ? 0 : i + 1; }
   long futex(int op, std::uint32_t value, const timespec* timeout) {
     static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t), "futex word");
@@ -175,6 +194,7 @@ class SampleQueue {
   void futex_wait(std::uint32_t seen, const timespec* timeout) { (void)futex(FUTEX_WAIT_PRIVATE, seen, timeout); }
 
   std::vector<T> slots_;  // one more than the capacity: head == tail means empty
+  std::vector<std::int64_t> committed_ns_;  // per slot: when the producer committed it
   alignas(64) std::atomic<std::size_t> head_{0};  // consumer's
   alignas(64) std::atomic<std::size_t> tail_{0};  // producer's
   alignas(64) std::atomic<std::uint32_t> signal_{0};  // futex word: bumped on every commit and wake
