@@ -220,7 +220,7 @@ bool RbfStructured::inside_band(const Eigen::MatrixXd& a) {
 // r = Âv − ρv under √ε‖Â‖, where ρ is λ to ‖r‖²/gap (Kato–Temple), i.e. to rounding. Then
 // Â + (t − ρ) v vᵀ, t = α + η below the band (β − η above), is the projection onto the
 // half-space vᵀXv ≥ t, which holds the true M (docs/control-law.md, 3.); it is kept when two
-// Cholesky tests show it inside the band, its clamped eigenvalue included (η: the margin that
+// LDLᵀ tests show it inside the band, its clamped eigenvalue included (η: the margin that
 // test needs). Returns false (nothing changed but edge_vector_) when any of that fails: the
 // caller solves. Not at n ≤ 2, where the exact solve is a single rotation.
 bool RbfStructured::project_single_edge() {
@@ -232,7 +232,11 @@ bool RbfStructured::project_single_edge() {
   const double tolerance = std::sqrt(std::numeric_limits<double>::epsilon()) * norm;
   double rho = 0;
   for (int iteration = 0;; ++iteration) {
-    w.noalias() = mass_scaled_.lazyProduct(v);
+    w.setZero();  // w = Âv column by column (contiguous; Eigen's coefficient-based product reads rows)
+    for (int c = 0; c < n; ++c) {
+      const double* column = &mass_scaled_(0, c);
+      for (int r = 0; r < n; ++r) w[r] += column[r] * v[c];
+    }
     rho = v.dot(w);
     w -= rho * v;
     if (w.norm() <= tolerance) break;
@@ -261,7 +265,7 @@ bool RbfStructured::project_single_edge() {
 
 void RbfStructured::project_mass_estimate() {
   const int n = dof();
-  // Â = D^{-1/2} sym(M̂) D^{-1/2}. Four Cholesky tests (each ≈ n³/3 flops) settle the common
+  // Â = D^{-1/2} sym(M̂) D^{-1/2}. Four LDLᵀ tests (each ≈ n³/6 multiply-adds) settle the common
   // cases without an eigen-solve: inside the band when Â − αI and βI − Â are positive definite;
   // wholly below (αI − Â ≻ 0: every eigenvalue < α) or wholly above (Â − βI ≻ 0) the projection
   // is exactly αI or βI. One eigenvalue out along the last clamped direction: project_single_edge().
@@ -328,7 +332,7 @@ void RbfStructured::project_mass_estimate() {
 }
 
 // Two joints: the eigen-decomposition of Â = [[a, b], [b, c]] in closed form (one Jacobi
-// rotation, the solve's own formulas), cheaper than the Cholesky tests that would avoid it.
+// rotation, the solve's own formulas), cheaper than the LDLᵀ tests that would avoid it.
 void RbfStructured::project_two_by_two() {
   const double a = mass_scaled_(0, 0), b = mass_scaled_(1, 0), c = mass_scaled_(1, 1);
   const double t = b != 0 ? rotation_tangent(a, c, b) : 0;  // 0: already diagonal

@@ -70,8 +70,9 @@ inline bool inside_band(const Eigen::MatrixXd& a, double low, double high, Eigen
   return true;
 }
 
-/// x = (a − shift·I)⁻¹ b by Gaussian elimination with partial pivoting. A singular matrix gives
-/// non-finite entries (the caller checks). `work` (n × n) and `x` (n) are overwritten.
+/// x = (a − shift·I)⁻¹ b by Gaussian elimination with partial pivoting, the back substitution
+/// multiplying by the pivots' inverses. A singular matrix gives non-finite entries (the caller
+/// checks). `work` (n × n) and `x` (n) are overwritten.
 inline void solve_shifted(const Eigen::MatrixXd& a, double shift, const Eigen::VectorXd& b, Eigen::MatrixXd& work,
                           Eigen::VectorXd& x) {
   const Eigen::Index n = a.rows();
@@ -94,7 +95,8 @@ inline void solve_shifted(const Eigen::MatrixXd& a, double shift, const Eigen::V
     }
     // The multipliers in column k below the pivot (not read again), then the update column by
     // column: contiguous, and each entry the same a_ic − factor_i·a_kc as row by row.
-    const double inverse_pivot = 1 / work(k, k);
+    // The pivot's inverse takes its place (read again only by the back substitution).
+    const double inverse_pivot = work(k, k) = 1 / work(k, k);
     double* factor = &work(0, k);
     for (Eigen::Index i = k + 1; i < n; ++i) factor[i] *= inverse_pivot;
     for (Eigen::Index c = k + 1; c < n; ++c) {
@@ -107,7 +109,7 @@ inline void solve_shifted(const Eigen::MatrixXd& a, double shift, const Eigen::V
   for (Eigen::Index k = n - 1; k >= 0; --k) {
     double sum = x[k];
     for (Eigen::Index c = k + 1; c < n; ++c) sum -= work(k, c) * x[c];
-    x[k] = sum / work(k, k);
+    x[k] = sum * work(k, k);
   }
 }
 

@@ -15,7 +15,8 @@
 using namespace adaptarm::controller;
 
 namespace {
-// Gaussian elimination with partial pivoting, rows updated one by one (the solve's earlier form).
+// Gaussian elimination with partial pivoting, rows updated one by one (the solve's earlier form),
+// the back substitution by the pivots' inverses.
 Eigen::VectorXd row_by_row_solve(const Eigen::MatrixXd& a, double shift, const Eigen::VectorXd& b) {
   const Eigen::Index n = a.rows();
   Eigen::MatrixXd work = a;
@@ -39,7 +40,7 @@ Eigen::VectorXd row_by_row_solve(const Eigen::MatrixXd& a, double shift, const E
   for (Eigen::Index k = n - 1; k >= 0; --k) {
     double sum = x[k];
     for (Eigen::Index c = k + 1; c < n; ++c) sum -= work(k, c) * x[c];
-    x[k] = sum / work(k, k);
+    x[k] = sum * (1 / work(k, k));
   }
   return x;
 }

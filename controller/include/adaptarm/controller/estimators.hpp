@@ -69,9 +69,9 @@ class RbfStructured final : public Estimator {
 
   /// How the M̂ projection settled each estimate() since construction or reset().
   struct ProjectionCounts {
-    long inside = 0;       ///< already in the band (Gershgorin discs or two Cholesky tests)
+    long inside = 0;       ///< already in the band (Gershgorin discs or two LDLᵀ tests)
     long uniform = 0;      ///< wholly below or above: αD or βD
-    long single_edge = 0;  ///< one eigenvalue out, along the last clamped direction (Rayleigh quotient)
+    long single_edge = 0;  ///< one eigenvalue out, along the last clamped direction (Rayleigh quotient, half-space)
     long eigen_solve = 0;  ///< the full (warm-started Jacobi) eigen-decomposition
   };
   const ProjectionCounts& projection_counts() const { return projection_counts_; }
@@ -83,7 +83,7 @@ class RbfStructured final : public Estimator {
   void project_two_by_two();
   void correct_mass_weights();  // the weight change that makes Ŵ_Mᵀh_M the projected M̂; M̂ ← it
   bool positive_definite_shifted(const Eigen::MatrixXd& a, double sign, double shift);
-  bool inside_band(const Eigen::MatrixXd& a);  // mass_low_ I ≺ a ≺ mass_high_ I (two Cholesky tests)
+  bool inside_band(const Eigen::MatrixXd& a);  // mass_low_ I ≺ a ≺ mass_high_ I (two LDLᵀ tests)
 
   RbfStructuredConfig config_;
   Eigen::VectorXd position_centre_, position_scale_, velocity_scale_;  // input normalisation
