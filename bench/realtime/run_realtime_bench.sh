@@ -7,7 +7,7 @@
 #     BUILD_DIR  default build (needs cli/adaptarm)
 #     --seconds  window length (default 60)
 #     --pairings plant-controller vendors (default "cyclone-cyclone fast-cyclone")
-#     --variants plain: no flags; spin: plant --spin-us $SPIN_US (default 200); rt: plant and
+#     --variants plain: no flags; spin: plant and controller --spin-us $SPIN_US (default 200); rt: plant and
 #                controller --rt-priority $RT_PRIORITY (default 80, needs root/CAP_SYS_NICE);
 #                spin+rt: both (default "plain spin rt spin+rt")
 # Env: RUN_FILE (default bench/realtime/run_computed_torque.yaml); ADAPTARM_BENCH_DOMAIN first
@@ -67,7 +67,7 @@ loop_window() {
   local pv=$1 cv=$2 variant=$3 tag=$4 dom=$DOMAIN
   DOMAIN=$(next_domain "$DOMAIN")
   local pextra="${PLANT_ARGS:-}" cextra="${CONTROLLER_ARGS:-}"
-  [[ $variant == *spin* ]] && pextra+=" --spin-us $SPIN_US"
+  [[ $variant == *spin* ]] && pextra+=" --spin-us $SPIN_US" && cextra+=" --spin-us $SPIN_US"
   [[ $variant == *rt* ]] && { pextra+=" --rt-priority $RT_PRIORITY"; cextra+=" --rt-priority $RT_PRIORITY"; }
   local stats="$WORK/$tag.json"
   timeout $((SECONDS_PER_WINDOW + 60)) "$ADAPTARM" controller --run "$RUN_FILE" --mode realtime --period "$PERIOD" \

@@ -267,6 +267,7 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
   struct Options {
     StackOptions stack;
     int loop_cpu = -1;
+    double spin_us = kNode.spin_s * 1e6;
     ReaderCount command_readers{transport::topics::kJointCommand, kNode.wait_for_command_readers};
     ReaderCount status_readers{transport::topics::kControllerStatus, kNode.wait_for_status_readers};
   };
@@ -278,6 +279,11 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
   o->status_readers.add_to(*cmd, "--wait-for-status-readers",
                            "controller_status readers (recorder, supervisor)");
   add_loop_cpu_option(*cmd, o->loop_cpu);
+  cmd->add_option("--spin-us", o->spin_us,
+                  "Realtime: poll for each joint_state from SPIN µs before it is due (a period after the last) "
+                  "until SPIN µs after, instead of sleeping until it comes (its arrival then wakes no thread; costs "
+                  "about that share of a core)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   cmd->callback([o, &run] {
     run = [o] {
       o->stack.start_process();
@@ -288,6 +294,7 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
       c.stack = o->stack.stack();
       c.wait_for_command_readers = o->command_readers.resolve(c.stack);
       c.wait_for_status_readers = o->status_readers.resolve(c.stack);
+      c.spin_s = o->spin_us * 1e-6;
       auto make = [&](const stack::StackSettings& stack, transport::Participant& participant) {
         nodes::ControllerNodeConfig attempt = c;
         attempt.stack = stack;

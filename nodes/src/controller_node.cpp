@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <sched.h>
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -65,6 +67,7 @@ struct ControllerNode::Impl {
   bool readers_matched = false;
   std::chrono::steady_clock::time_point answered_at;  // the last answer went out (lockstep re-send)
   std::chrono::steady_clock::duration resend_wait = kResendFirst;
+  std::int64_t last_state_ns = 0;  // steady ns when the newest state answered was deposited
   std::deque<msg::ParamRequest> pending;  // accepted by validation, applied at the next step
   Eigen::VectorXd q, qd, tau;
   msg::JointCommand command;
@@ -192,6 +195,25 @@ struct ControllerNode::Impl {
   }
 
   bool lockstep() const { return cfg.stack.mode == transport::ClockMode::kLockstep; }
+
+  // Realtime with spin_s: sleeps until spin_s before the next state is due, then polls for it
+  // until spin_s after (SCHED_FIFO: the yield lets only threads of our priority in). False when
+  // it did not wait (no state answered yet, spin_s = 0, or the state is later than the poll): the
+  // caller sleeps on the queue.
+  bool poll_for_next_state() {
+    if (lockstep() || cfg.spin_s <= 0 || last_state_ns == 0) return false;
+    const std::int64_t spin_ns = std::llround(cfg.spin_s * 1e9);
+    const std::int64_t due = last_state_ns + std::llround(cfg.stack.control_period * 1e9);
+    const std::int64_t now = steady_ns();
+    if (now > due + spin_ns) return false;
+    if (now < due - spin_ns && state_sub->wait_for_data(std::chrono::nanoseconds(due - spin_ns - now))) return true;
+    while (!state_sub->front() && steady_ns() < due + spin_ns) sched_yield();
+    return true;
+  }
+  static std::int64_t steady_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
   // The answer to last_state_seq went out now; `fresh`: prompted by a state (the wait restarts).
   void answered(bool fresh) {
     answered_at = std::chrono::steady_clock::now();
@@ -257,12 +279,13 @@ int ControllerNode::run(const std::atomic<bool>& stop) {
     if (s.lockstep() && s.have_last) {
       wake = std::clamp(s.resend_due() - std::chrono::steady_clock::now(), std::chrono::steady_clock::duration::zero(), wake);
     }
-    s.state_sub->wait_for_data(wake);
+    if (!s.poll_for_next_state()) s.state_sub->wait_for_data(wake);
     s.handle_inputs();
     // What arrived before a stop is answered first: the last state before it gets its command.
     while (transport::Queued<msg::JointState>* queued = s.state_sub->front()) {
       if (s.readers_ready() && !s.channels.run_ended()) {  // until the readers matched, the plant re-sends
         s.process(queued->sample);
+        s.last_state_ns = queued->received_ns;
         ++s.states_seen;
       }
       s.state_sub->pop();

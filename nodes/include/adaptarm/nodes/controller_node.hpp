@@ -24,6 +24,11 @@ struct ControllerNodeConfig {
   /// re-sends its first state until answered, so waiting costs nothing.
   int wait_for_command_readers = 1;
   int wait_for_status_readers = 0;
+  /// Realtime: from this long before the next joint_state is due (one control period after the
+  /// last one arrived) until as long after it, the loop thread polls for it instead of sleeping,
+  /// so its arrival wakes no thread (the hand-over from the middleware thread costs a wake-up:
+  /// 20-40 µs on a VM, docs/performance.md). Costs about that share of a core; 0 = sleep.
+  double spin_s = 0.0;
 };
 
 struct ControllerNodeStats {
