@@ -13,6 +13,7 @@ same_as:
   rbf_smc.gain_coriolis: rbf_smc.gain_mass
   rbf_smc.gain_gravity: rbf_smc.gain_mass
   rbf_smc.gain_friction: rbf_smc.gain_mass
+  rbf_smc.gain_coulomb: rbf_smc.gain_mass   # the Coulomb feature learnt with F̂ (its own gain since issue 19)
 held_out:
   - { run: ../runs/paper_payload.yaml }
   - { run: ../runs/paper_disturbance.yaml }

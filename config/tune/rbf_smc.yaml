@@ -10,6 +10,7 @@ same_as:
   rbf_smc.gain_coriolis: rbf_smc.gain_mass
   rbf_smc.gain_gravity: rbf_smc.gain_mass
   rbf_smc.gain_friction: rbf_smc.gain_mass
+  rbf_smc.gain_coulomb: rbf_smc.gain_mass   # the Coulomb feature learnt with F̂ (its own gain since issue 19)
 # The tuning run's arm at the held-out campaign's two friction levels (docs/control-law.md,
 # "Friction that learns"): the same Coulomb + viscous on every joint, low and uniform.
 held_out:

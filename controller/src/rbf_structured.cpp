@@ -121,7 +121,7 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   const bool known = arm.known();
   coulomb_ = config.coulomb_width > 0;
   if (coulomb_) {
-    add_weight_set("coulomb", 1, n, config.initial_weight, config.gain_friction);
+    add_weight_set("coulomb", 1, n, config.initial_weight, config.gain_coulomb);
     const Eigen::VectorXd range = known ? arm.velocity_range : Eigen::VectorXd::Ones(n);
     coulomb_inverse_width_ = (config.coulomb_width * range).cwiseInverse();
     coulomb_basis_ = Eigen::MatrixXd::Zero(1, n);
@@ -472,8 +472,7 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
                                 box_high_[p]);
   }
   mass_correction_pending_ = false;
-  if (coulomb_) {  // F̂'s gain (a live parameter), without the normalisation: |tanh| ≤ 1 bounds the rate
-    weight_sets_[kCoulomb].gain = weight_sets_[kFriction].gain;
+  if (coulomb_) {  // gain_coulomb (live), without the normalisation: |tanh| ≤ 1 bounds the rate
     integrate_joint_weights(kCoulomb, coulomb_basis_, s, config_.leakage * s_norm, dt);
     // Coulomb friction dissipates, F_c ≥ 0: the projection onto ŵ_c ≥ 0 (a convex set holding the
     // ideal weight, so ‖W̃‖ does not grow). A negative weight would make the feature a relay that
@@ -518,9 +517,10 @@ ModelNorms RbfStructured::model_norms() const {
 }
 
 void RbfStructured::declare_parameters(common::ParameterRegistry& registry) {
-  using C = RbfStructuredConfig;  // sets 0-3 (kMass … kFriction) adapt with these gains
-  visit_rbf_structured_parameters(
-      live_parameters(registry, config_, {&C::gain_mass, &C::gain_coriolis, &C::gain_gravity, &C::gain_friction}));
+  using C = RbfStructuredConfig;  // sets 0-3 (kMass … kFriction) and 4 (kCoulomb) adapt with these gains
+  std::vector<double C::*> set_gains = {&C::gain_mass, &C::gain_coriolis, &C::gain_gravity, &C::gain_friction};
+  if (coulomb_) set_gains.push_back(&C::gain_coulomb);  // without the feature, a setting kept for when it is on
+  visit_rbf_structured_parameters(live_parameters(registry, config_, set_gains));
 }
 
 }  // namespace adaptarm::controller

@@ -19,7 +19,7 @@ const char* kAdaptiveMethods[] = {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wa
 // Sets the method's adaptation gain(s) and leakage: the only tuned knobs.
 void set_adaptation(ControllerConfig& config, double gain, double leakage) {
   auto& rbf = config.rbf_structured;
-  rbf.gain_mass = rbf.gain_coriolis = rbf.gain_gravity = rbf.gain_friction = gain;
+  rbf.gain_mass = rbf.gain_coriolis = rbf.gain_gravity = rbf.gain_friction = rbf.gain_coulomb = gain;
   rbf.leakage = leakage;
   config.rbf_global.gain = gain;
   config.rbf_global.leakage = leakage;

@@ -224,7 +224,7 @@ TEST(ParameterTable, EveryEstimatorParameterLoadsIsValidatedAndIsLiveOrNot) {
                        [](auto&& visit) { controller::visit_fuzzy_parameters(visit); }, walked);
   walk_estimator_table("wavelet", &controller::ControllerConfig::wavelet, "wavelet",
                        [](auto&& visit) { controller::visit_wavelet_parameters(visit); }, walked);
-  EXPECT_EQ(walked.size(), 20u + 4u + 4u + 8u);
+  EXPECT_EQ(walked.size(), 21u + 4u + 4u + 8u);
 }
 
 // What the registry lists for each type is the frame's table, the controller's own two, then the
@@ -232,7 +232,7 @@ TEST(ParameterTable, EveryEstimatorParameterLoadsIsValidatedAndIsLiveOrNot) {
 TEST(ParameterTable, TheRegistryListsTheLiveEntriesInTableOrder) {
   const std::vector<std::string> frame = {"lambda", "K", "Ks", "phi", "effort_limit", "freeze_adaptation", "reset_weights"};
   const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
-      {"rbf_smc", {"gain_mass", "gain_coriolis", "gain_gravity", "gain_friction", "leakage", "normalisation",
+      {"rbf_smc", {"gain_mass", "gain_coriolis", "gain_gravity", "gain_friction", "gain_coulomb", "leakage", "normalisation",
                    "adapt_centres", "centre_rate", "width_rate", "width_min"}},
       {"rbf_global", {"gain", "leakage"}},
       {"adaptive_fuzzy", {"gain", "leakage"}},

@@ -50,7 +50,7 @@ TEST(ImplicitLeakage, StableAndAtTheContinuousEquilibriumForHugeStep) {
     config.rbf_global.leakage = config.wavelet.leakage = 1e3;
     config.wavelet.translation_rate = config.wavelet.dilation_rate = 0;  // a fixed basis
     auto& rbf = config.rbf_structured;
-    rbf.gain_mass = rbf.gain_coriolis = rbf.gain_gravity = rbf.gain_friction = 1e3;
+    rbf.gain_mass = rbf.gain_coriolis = rbf.gain_gravity = rbf.gain_friction = rbf.gain_coulomb = 1e3;
     rbf.leakage = 1e3;
     auto controller = make_controller(config, n);
     ConstantCase c(n);
@@ -187,7 +187,7 @@ TEST_P(AdversarialProjection, MassEstimateStaysSpdAndBoundedUnderAdversarialSign
   const int n = GetParam();
   const ArmScales arm = synthetic_arm(n);
   RbfStructuredConfig config;
-  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 1e6;
+  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = config.gain_coulomb = 1e6;
   config.leakage = 0;
   config.normalisation = 0;  // the raw, unnormalised law: the worst case for the projection
   RbfStructured estimator(n, config, arm);
@@ -250,7 +250,7 @@ TEST(StructuredProjection, SingleEdgeShortcutEqualsTheEigenSolve) {
   const int n = 7;
   const ArmScales arm = synthetic_arm(n);
   RbfStructuredConfig config;
-  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 0.1;
+  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = config.gain_coulomb = 0.1;
   config.leakage = 0;
   config.normalisation = 0;
   // The same rate on every row. With s = −q̈_r/4 the symmetric law's step is ΔM̂ = −c(2 q̈_r q̈_rᵀ −
@@ -336,7 +336,7 @@ TEST(StructuredProjection, WeightCorrectionComesWithTheAdaptationStep) {
 TEST(StructuredProjection, KeptColumnNormsTrackTheWeights) {
   const int n = 7;
   RbfStructuredConfig config;
-  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 2e4;
+  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = config.gain_coulomb = 2e4;
   config.leakage = 0.3;
   RbfStructured estimator(n, config, synthetic_arm(n));
   std::mt19937 random(11);

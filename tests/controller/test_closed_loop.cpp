@@ -107,7 +107,7 @@ TEST_P(LyapunovDecrease, VIsNonIncreasingWhenFIsRepresentable) {
   config.gain_mass = 20;
   config.gain_gravity = 20;
   config.gain_coriolis = 0;  // C = 0 and F = 0: those networks stay at their exact value 0
-  config.gain_friction = 0;
+  config.gain_friction = config.gain_coulomb = 0;
   config.leakage = 0;
   config.normalisation = 0;  // the plain gradient: the law whose W̃ terms cancel exactly
   auto estimator = std::make_unique<RbfStructured>(n, config);

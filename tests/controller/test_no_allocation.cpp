@@ -74,7 +74,7 @@ TEST(NoAllocation, MassProjectionOnTheBandEdge) {
   arm.normalised_mass_min = 0.4;
   arm.normalised_mass_max = 1.6;
   RbfStructuredConfig config;
-  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = 0.1;
+  config.gain_mass = config.gain_coriolis = config.gain_gravity = config.gain_friction = config.gain_coulomb = 0.1;
   config.normalisation = 0;
   config.scale_by_inertia = false;
   config.weight_bound_margin = 0;  // no element bounds in this ArmScales

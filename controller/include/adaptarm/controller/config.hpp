@@ -48,6 +48,10 @@ struct RbfStructuredConfig {
   double gain_coriolis = 500.0;  ///< Φ_C ≥ 0
   double gain_gravity = 500.0;   ///< Φ_G ≥ 0
   double gain_friction = 500.0;  ///< Φ_F ≥ 0
+  /// Φ_Fc ≥ 0 of the Coulomb feature (× μ_k, not normalised). With the frame's s-loop its learning
+  /// loop is λ² + ω_s λ + Φ_Fc = 0 (ω_s = K_k/m_k = 100/s at the derived 1 kHz frame), damped
+  /// ζ = ω_s/(2√Φ_Fc) = 2.2 at 500 (docs/control-law.md, "The second held-out set").
+  double gain_coulomb = 500.0;
   double leakage = 0.01;        ///< e-modification k ≥ 0 (Ŵ̇ ∋ −k Φ ‖s‖ Ŵ)
   /// Row k's columns adapt with Φ·m_k (m_k the joint's effective inertia, ArmScales): the same
   /// adaptation speed on a 3 kg·m² shoulder and a 0.001 kg·m² wrist. Off: Φ for every row.
@@ -72,7 +76,7 @@ struct RbfStructuredConfig {
   /// ŵ_k tanh(q̇_k/ε_k), one weight per joint on its own velocity, ε_k = coulomb_width × the
   /// joint's velocity range (1 rad/s on an unknown arm): a smooth network cannot represent the
   /// step F_c sgn(q̇) (its error near q̇ = 0 is F_c), this feature can (error only at |q̇| ≲ 3ε).
-  /// Adapted with gain_friction (× μ_k), not normalised (|tanh| ≤ 1 bounds its rate). 0 = off
+  /// Adapted with gain_coulomb (× μ_k), not normalised (|tanh| ≤ 1 bounds its rate). 0 = off
   /// (the paper's F̂).
   double coulomb_width = 0.005;
   /// F̂ (its network and the Coulomb feature) evaluated at the reference velocity q̇_r = q̇_d + Λe
@@ -142,6 +146,7 @@ void visit_rbf_structured_parameters(Visit&& visit) {
   visit(number("gain_coriolis", Constraint::NonNegative), &C::gain_coriolis);
   visit(number("gain_gravity", Constraint::NonNegative), &C::gain_gravity);
   visit(number("gain_friction", Constraint::NonNegative), &C::gain_friction);
+  visit(number("gain_coulomb", Constraint::NonNegative), &C::gain_coulomb);
   visit(number("leakage", Constraint::NonNegative), &C::leakage);
   visit(at_construction(flag("scale_by_inertia")), &C::scale_by_inertia);
   visit(number("normalisation", Constraint::NonNegative), &C::normalisation);
