@@ -59,9 +59,11 @@ int bounded_teardown(int rc, std::unique_ptr<Node>& node, std::unique_ptr<transp
   return rc;
 }
 
-// Secure discovery that did not match the stack's peers (Fast DDS 2.9 now and then never
-// finishes a handshake it started: docs/security.md) is recovered with a new participant: a new
-// GUID, so every peer begins a fresh handshake with it. At most this many times per process.
+// Secure discovery that did not match the stack's peers is recovered with a new participant: a
+// new GUID, so every peer begins a fresh handshake with it. At most this many times per process.
+// The last line of defence: the stall it was written for (Fast DDS 2.9.1 matching two peers
+// discovered at once on two receive threads) is avoided by the secure profile's single discovery
+// port (docs/security.md); a user's own profile with multicast can still meet it.
 constexpr int kParticipantRecreations = 3;
 
 /// Builds the participant and the node (`make(stack, participant)`), runs it, and while the node

@@ -32,7 +32,8 @@ struct StackSettings {
 
 /// What a node's run() returns when its stack did not assemble within
 /// StackSettings::rediscover_after_s: never an exit code, the process main recreates the
-/// participant and the node (a Fast DDS 2.9 handshake that stalled: docs/security.md).
+/// participant and the node (the last line of defence against a secure handshake that never
+/// completes: docs/security.md).
 inline constexpr int kRecreateParticipant = -1;
 
 /// "joint_state 2 of 3 readers (roster: controller, supervisor, recorder)": what a wait for
