@@ -204,15 +204,11 @@ struct ControllerNode::Impl {
     if (lockstep() || cfg.spin_s <= 0 || last_state_ns == 0) return false;
     const std::int64_t spin_ns = std::llround(cfg.spin_s * 1e9);
     const std::int64_t due = last_state_ns + std::llround(cfg.stack.control_period * 1e9);
-    const std::int64_t now = steady_ns();
+    const std::int64_t now = transport::steady_ns();
     if (now > due + spin_ns) return false;
     if (now < due - spin_ns && state_sub->wait_for_data(std::chrono::nanoseconds(due - spin_ns - now))) return true;
-    while (!state_sub->front() && steady_ns() < due + spin_ns) sched_yield();
+    while (!state_sub->front() && transport::steady_ns() < due + spin_ns) sched_yield();
     return true;
-  }
-  static std::int64_t steady_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
   }
   // The answer to last_state_seq went out now; `fresh`: prompted by a state (the wait restarts).
   void answered(bool fresh) {

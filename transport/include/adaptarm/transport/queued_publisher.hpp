@@ -33,7 +33,7 @@ class QueuedPublisher {
   }
   /// Sends what is still queued (for at most kDrainBound), then stops the sender.
   ~QueuedPublisher() {
-    stop_at_ns_.store(now_ns() + std::chrono::duration_cast<std::chrono::nanoseconds>(kDrainBound).count());
+    stop_at_ns_.store(steady_ns() + std::chrono::duration_cast<std::chrono::nanoseconds>(kDrainBound).count());
     queue_.wake();
     sender_.join();
   }
@@ -80,15 +80,10 @@ class QueuedPublisher {
 
  private:
   static constexpr std::chrono::seconds kDrainBound{2};
-  static std::int64_t now_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
-
   void send_all() {
     for (;;) {
       const std::int64_t stop_at = stop_at_ns_.load();
-      if (stop_at != 0 && (queue_.empty() || now_ns() >= stop_at)) return;
+      if (stop_at != 0 && (queue_.empty() || steady_ns() >= stop_at)) return;
       T* sample = queue_.front();
       if (!sample) {
         // Woken by each commit and by the destructor's wake(): no periodic wake-up (with

@@ -85,9 +85,7 @@ class QueuedSubscriber {
       decode_errors_.fetch_add(1, std::memory_order_relaxed);
       return;  // the slot is not committed: the next sample overwrites it
     }
-    slot->received_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                            std::chrono::steady_clock::now().time_since_epoch())
-                            .count();
+    slot->received_ns = steady_ns();
     queue_.commit(slot->received_ns);
   }
 

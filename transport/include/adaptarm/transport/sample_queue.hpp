@@ -37,6 +37,13 @@
 
 namespace adaptarm::transport {
 
+/// steady_clock now in ns since its epoch: the one stamp the queues, their producers and the node
+/// loops compare (SampleQueue::commit's deposit time, Queued::received_ns).
+inline std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 /// Grows every sequence and string of `msg` to its IDL bound, so decoding into it never allocates.
 template <class M>
 void reserve_to_bounds(M& msg) {
@@ -185,7 +192,6 @@ class SampleQueue {
   static std::int64_t to_ns(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
   }
-  static std::int64_t steady_ns() { return to_ns(std::chrono::steady_clock::now()); }
   std::size_t next(std::size_t i) const { return i + 1 == slots_.size() ? 0 : i + 1; }
   long futex(int op, std::uint32_t value, const timespec* timeout) {
     static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t), "futex word");
