@@ -123,9 +123,15 @@ void register_campaign(CLI::App& app, std::function<int()>& run) {
       std::filesystem::create_directories(out);
       std::ofstream(out / "campaign.csv") << sim::campaign_csv(campaign, result);
       const std::string table = sim::campaign_markdown(campaign, result);
-      std::ofstream(out / "campaign.md") << "# adaptarm campaign " << o->file << "\n\n- seed " << campaign.seed << ", "
-                                         << cases << " cases, " << wall << " s wall on " << o->jobs << " threads\n\n"
-                                         << table;
+      const config::CampaignRange& error = campaign.nominal_friction_error;
+      std::ofstream(out / "campaign.md")
+          << "# adaptarm campaign " << o->file << "\n\n- seed " << campaign.seed << ", " << cases << " cases, " << wall
+          << " s wall on " << o->jobs << " threads\n"
+          << (error.low != 0 || error.high != 0
+                  ? "- the controllers' nominal friction = the plant's x (1 + u), u in [" + metrics::format_number(error.low) +
+                        ", " + metrics::format_number(error.high) + "] per joint and component\n"
+                  : std::string())
+          << "\n" << table;
       std::cout << table << "- wrote " << (out / "campaign.csv").string() << ", " << (out / "campaign.md").string() << "\n";
       return 0;
     };

@@ -203,7 +203,10 @@ config::ArmParameters StackOptions::plant_parameters() const {
 }
 
 config::RobotConfig StackOptions::robot() const {
-  config::RobotConfig robot = config::load_robot_config(pick(robot_file, "robot"));
+  // Through the run file when there is one: its plant_friction is the plant process's (the
+  // controller's nominal stays the robot file's friction), as in `adaptarm sim`.
+  config::RobotConfig robot = run_file.empty() ? config::load_robot_config(pick(robot_file, "robot"))
+                                               : config::load_run_config(run_file, {robot_file, controller_file, scenario_file}).robot;
   if (!plant.empty()) config::select_plant_backend(robot, plant);
   return robot;
 }

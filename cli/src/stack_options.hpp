@@ -58,7 +58,8 @@ struct StackOptions {
   /// --domain if given, else $ADAPTARM_DOMAIN_ID (transport::environment_domain_id()), else 0.
   int domain_id() const;
   /// robot/controller/scenario from --run, each overridable by its own flag; the scenario is bound
-  /// to the robot. Throws config::ConfigError if a needed file is missing.
+  /// to the robot; the robot carries the run's plant_friction (robot.plant.friction), which only the
+  /// plant steps. Throws config::ConfigError if a needed file is missing.
   config::RobotConfig robot() const;
   controller::ControllerConfig controller(int dof) const;
   /// The RK4 sub-step: the run file's (given or derived, as `sim` has it), else derived from

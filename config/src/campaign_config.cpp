@@ -77,6 +77,13 @@ CampaignConfig load_campaign_config(const std::string& path) {
     c.friction.push_back(level);
   }
   if (c.friction.empty()) r.fail("friction", "expected at least one friction level");
+  if (r.has("nominal_friction_error")) {  // relative: (1 + u) > 0 keeps every nominal a friction
+    const std::vector<double> e = r.numbers("nominal_friction_error", Bound::Any, {2});
+    const std::string value = std::to_string(e[0]) + ", " + std::to_string(e[1]);
+    if (!(e[0] > -1)) r.fail_value("nominal_friction_error", "expected [low, high] with low > -1", value);
+    if (e[0] > e[1]) r.fail_value("nominal_friction_error", "expected [low, high] with low <= high", value);
+    c.nominal_friction_error = {e[0], e[1]};
+  }
   if (auto t = r.optional_map("trajectory")) {
     c.amplitude = read_range(*t, "amplitude", c.amplitude);
     c.omega = read_range(*t, "omega", c.omega);

@@ -47,6 +47,7 @@ PlantSubstep derive_plant_substep(const RobotConfig& robot, const controller::Co
   }
   controller::FrameGains gains;
   if (controller) gains = controller::make_frame_gains(controller->frame, scales.dof());
+  const std::vector<plant::JointFriction>& stepped = plant_friction(robot);
   PlantSubstep result;
   result.derived = true;
   for (int i = 0; i < scales.dof(); ++i) {
@@ -55,8 +56,8 @@ PlantSubstep derive_plant_substep(const RobotConfig& robot, const controller::Co
       damping += gains.K[i];
       if (gains.boundary_layer != controller::BoundaryLayer::Sign) damping += gains.Ks[i] / gains.phi;
     }
-    if (!friction.joints().empty()) {
-      const plant::JointFriction& f = friction.joints()[static_cast<std::size_t>(i)];
+    if (!stepped.empty()) {  // the plant integrates its own friction (plant.friction, else the robot file's)
+      const plant::JointFriction& f = stepped[static_cast<std::size_t>(i)];
       damping += f.viscous + stribeck_slope(f);
     }
     const double rate = damping / scales.effective_inertia[i];

@@ -5,6 +5,7 @@
 #include "adaptarm/config/config_error.hpp"
 #include "adaptarm/plant/urdf_arm.hpp"
 #include "disturbance_reader.hpp"
+#include "friction_reader.hpp"
 #include "yaml_reader.hpp"
 
 namespace adaptarm::config {
@@ -29,16 +30,6 @@ void read_plant(MapReader p, RobotConfig& robot) {
   plant.frictionloss = p.numbers_or("frictionloss", {}, Bound::NonNegative, sizes);
   plant.armature = p.numbers_or("armature", {}, Bound::NonNegative, sizes);
   p.finish();
-}
-
-plant::JointFriction read_friction(MapReader r) {
-  plant::JointFriction f;
-  f.coulomb = r.number_or("coulomb", 0, Bound::NonNegative);
-  f.viscous = r.number_or("viscous", 0, Bound::NonNegative);
-  f.stribeck = r.number_or("stribeck", 0, Bound::NonNegative);
-  f.stribeck_velocity = r.number_or("stribeck_velocity", 0.1, Bound::Positive);
-  r.finish();
-  return f;
 }
 
 void read_robot(MapReader& r, RobotConfig& robot) {
@@ -76,18 +67,8 @@ void read_robot(MapReader& r, RobotConfig& robot) {
     }
   }
   const auto n = static_cast<size_t>(robot.dof);
-  // friction: one mapping for all joints, or a list of one per joint.
-  if (r.has("friction") && r.raw("friction").IsSequence()) {
-    auto list = r.list("friction");
-    if (list.size() != n) {
-      r.fail_value("friction", "expected 1 or " + std::to_string(n) + " entries",
-                   std::to_string(list.size()));
-    }
-    for (auto& item : list) robot.friction.push_back(read_friction(item));
-  } else {
-    const plant::JointFriction f = r.has("friction") ? read_friction(r.map("friction")) : plant::JointFriction{};
-    robot.friction.assign(n, f);
-  }
+  robot.friction = r.has("friction") ? detail::read_joint_frictions(r, "friction", n)
+                                     : std::vector<plant::JointFriction>(n, plant::JointFriction{});
   for (auto& d : r.list_or_empty("disturbances")) {
     robot.disturbances.push_back(detail::read_disturbance(d, robot.dof));
   }
@@ -102,6 +83,25 @@ void read_robot(MapReader& r, RobotConfig& robot) {
   }
   if (auto p = r.optional_map("plant")) read_plant(*p, robot);
   select_plant_backend(robot, robot.plant.backend);
+}
+
+// The plant's own friction (plant.friction) on MuJoCo: damping + frictionloss, so no Stribeck term,
+// and not beside the robot file's explicit plant.damping/frictionloss (two answers to one question).
+void check_mujoco_plant_friction(const RobotConfig& robot) {
+  if (robot.plant.friction.empty()) return;
+  if (!robot.plant.damping.empty() || !robot.plant.frictionloss.empty()) {
+    throw ConfigError(robot.source_file + ": plant.damping/frictionloss set MuJoCo's friction, and so does the plant friction "
+                      "given beside the robot file (a run's plant_friction, a campaign's nominal_friction_error): "
+                      "give one of them");
+  }
+  for (std::size_t i = 0; i < robot.plant.friction.size(); ++i) {
+    if (robot.plant.friction[i].stribeck != 0) {
+      throw ConfigError(robot.source_file + ": plant friction of joint " + std::to_string(i + 1) + ": stribeck = " +
+                        std::to_string(robot.plant.friction[i].stribeck) +
+                        ": the MuJoCo plant has no Stribeck term (its friction is damping + frictionloss); "
+                        "set it to 0 or use plant backend rk4");
+    }
+  }
 }
 
 }  // namespace
@@ -140,10 +140,24 @@ void select_plant_backend(RobotConfig& robot, const std::string& backend) {
                           "set it to 0 or use plant backend rk4");
       }
     }
+    check_mujoco_plant_friction(robot);
   }
   robot.plant.backend = backend;
 }
 
 plant::FrictionModel make_friction(const RobotConfig& robot) { return plant::FrictionModel(robot.friction); }
+
+const std::vector<plant::JointFriction>& plant_friction(const RobotConfig& robot) {
+  return robot.plant.friction.empty() ? robot.friction : robot.plant.friction;
+}
+
+void set_plant_friction(RobotConfig& robot, std::vector<plant::JointFriction> friction) {
+  if (friction.size() != static_cast<std::size_t>(robot.dof)) {
+    throw ConfigError(robot.source_file + ": plant friction for " + std::to_string(friction.size()) + " joints, the arm has " +
+                      std::to_string(robot.dof));
+  }
+  robot.plant.friction = std::move(friction);
+  if (robot.plant.backend == "mujoco") check_mujoco_plant_friction(robot);
+}
 
 }  // namespace adaptarm::config

@@ -5,6 +5,7 @@
 
 #include "adaptarm/config/config_error.hpp"
 #include "controller_reader.hpp"
+#include "friction_reader.hpp"
 
 namespace adaptarm::config {
 namespace {
@@ -18,6 +19,8 @@ struct RunSource {
   std::optional<double> substep;  // none: derived from the arm (derive_plant_substep)
   ArmParameters plant;
   std::vector<std::pair<YAML::Node, std::string>> overrides;  // (controller_overrides, its file), base first
+  // (the run file's mapping, its path) of the last file of the chain with plant_friction: read once the arm's dof is known
+  std::optional<std::pair<YAML::Node, std::string>> plant_friction;
   std::vector<std::string> chain;  // the run file, then the file each one extends, in turn
 };
 
@@ -27,7 +30,8 @@ constexpr int kMaxExtendsDepth = 8;
 /// files a recording carries; the `extends:` value then only has to be there), else the path the
 /// value names.
 void read_run_file(const std::string& path, RunSource& source, int depth, const std::vector<std::string>& given) {
-  detail::MapReader r(detail::load_yaml_file(path), path, "");
+  const YAML::Node document = detail::load_yaml_file(path);
+  detail::MapReader r(document, path, "");
   source.chain.push_back(path);
   if (r.has("extends")) {
     if (depth >= kMaxExtendsDepth) r.fail("extends", "more than " + std::to_string(kMaxExtendsDepth) + " levels (a cycle?)");
@@ -60,15 +64,33 @@ void read_run_file(const std::string& path, RunSource& source, int depth, const 
     r.map("controller_overrides");  // must be a mapping; read once the controller type is known
     source.overrides.emplace_back(r.raw("controller_overrides"), path);
   }
+  if (r.has("plant_friction")) {
+    const YAML::Node friction = r.raw("plant_friction");
+    if (!friction.IsMap() && !friction.IsSequence())
+      r.fail_value("plant_friction", "expected a mapping (every joint) or a list (one per joint), as a robot file's friction",
+                   friction.IsScalar() ? friction.Scalar() : "?");
+    source.plant_friction.emplace(document, path);
+  }
   r.finish();
 }
 
 RunConfig assemble(const std::string& robot_file, const std::string& controller_file,
                    const std::string& scenario_file, double control_period, std::optional<double> plant_substep,
                    const std::vector<std::pair<YAML::Node, std::string>>& overrides,
+                   const std::optional<std::pair<YAML::Node, std::string>>& plant_friction = std::nullopt,
                    bool controller_over_overrides = false) {
   RunConfig run;
   run.robot = load_robot_config(robot_file);
+  if (plant_friction) {  // the plant's own friction; the controllers below keep the robot file's as their nominal
+    detail::MapReader r(plant_friction->first, plant_friction->second, "");
+    std::vector<plant::JointFriction> friction =
+        detail::read_joint_frictions(r, "plant_friction", static_cast<std::size_t>(run.robot.dof));
+    try {
+      set_plant_friction(run.robot, std::move(friction));
+    } catch (const ConfigError& e) {
+      throw ConfigError(plant_friction->second + ": key 'plant_friction' on robot " + robot_file + ": " + e.what());
+    }
+  }
   run.controller_file = controller_file;
   run.controller = load_controller_config(controller_file, run.robot.dof);
   for (const auto& [node, file] : overrides) {
@@ -102,7 +124,7 @@ RunConfig load_chain(const std::string& path, const RunFiles& replace, const std
   RunConfig run = assemble(replace.robot.empty() ? source.robot : replace.robot,
                            replace.controller.empty() ? source.controller : replace.controller,
                            replace.scenario.empty() ? source.scenario : replace.scenario, source.period,
-                           source.substep, source.overrides, replace.controller_over_overrides);
+                           source.substep, source.overrides, source.plant_friction, replace.controller_over_overrides);
   run.plant = source.plant;
   run.source_file = path;
   run.run_chain = source.chain;

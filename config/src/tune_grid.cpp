@@ -213,6 +213,8 @@ RunConfig load_tune_run(const TuneCase& c, const std::string& point_controller_f
     run.scenario = bind_scenario(s, run.robot.dof);
   }
   if (!c.friction.empty()) {  // the arm's friction replaced: the controller's arm figures follow it
+    if (!run.robot.plant.friction.empty())  // which would the plant step: the case's, or the run's own?
+      throw ConfigError(c.run_file + ": plant_friction, and a tune case replaces the arm's friction: give one of them");
     run.robot.friction.assign(static_cast<std::size_t>(run.robot.dof), c.friction.front());
     run.controller.arm = {};
     run.controller = controller_for_robot(run.controller, run.robot, run.control_period);

@@ -38,7 +38,7 @@ class Draws {
   std::uint64_t state_;
 };
 
-constexpr std::uint64_t kTrajectoryStream = 1, kFrictionStream = 2;
+constexpr std::uint64_t kTrajectoryStream = 1, kFrictionStream = 2, kNominalFrictionStream = 3;
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -78,6 +78,18 @@ config::RunConfig campaign_run(const config::CampaignConfig& campaign, const Cam
     joint = plant::JointFriction{};
     joint.coulomb = friction.uniform(level.coulomb);
     joint.viscous = friction.uniform(level.viscous);
+  }
+  // A real arm's friction is an estimate: the plant keeps the level's draw, the controllers are
+  // told it off by a relative error, drawn from a stream of its own so the plant's draws stay.
+  const config::CampaignRange& error = campaign.nominal_friction_error;
+  if (error.low != 0 || error.high != 0) {
+    std::vector<plant::JointFriction> stepped = run.robot.friction;
+    Draws nominal(campaign.seed, c.arm, c.draw * 64 + c.friction, kNominalFrictionStream);
+    for (auto& joint : run.robot.friction) {
+      joint.coulomb *= 1 + nominal.uniform(error);
+      joint.viscous *= 1 + nominal.uniform(error);
+    }
+    config::set_plant_friction(run.robot, std::move(stepped));
   }
 
   // A sine per joint around a posture inside the range, slow enough for the joint's velocity limit.

@@ -24,13 +24,13 @@ plant::MujocoPlantOptions mujoco_options(const config::RobotConfig& robot, doubl
   options.urdf_text = arm.chain_urdf;
   options.payload_sites = arm.payload_sites;
   options.gravity = Eigen::Vector3d(robot.gravity[0], robot.gravity[1], robot.gravity[2]);
-  // The same arm on both plants: the robot's friction becomes MuJoCo's damping (viscous) and
-  // frictionloss (Coulomb) unless plant: sets them.
+  // The same arm on both plants: the plant's friction (the robot's, or its own plant.friction)
+  // becomes MuJoCo's damping (viscous) and frictionloss (Coulomb) unless plant: sets them.
   if (options.damping.empty()) {
-    for (const plant::JointFriction& f : robot.friction) options.damping.push_back(f.viscous);
+    for (const plant::JointFriction& f : config::plant_friction(robot)) options.damping.push_back(f.viscous);
   }
   if (options.frictionloss.empty()) {
-    for (const plant::JointFriction& f : robot.friction) options.frictionloss.push_back(f.coulomb);
+    for (const plant::JointFriction& f : config::plant_friction(robot)) options.frictionloss.push_back(f.coulomb);
   }
   return options;
 }
@@ -38,7 +38,7 @@ plant::MujocoPlantOptions mujoco_options(const config::RobotConfig& robot, doubl
 std::unique_ptr<plant::PlantSimulator> make_plant_simulator(const config::RobotConfig& robot, double substep) {
   std::shared_ptr<const plant::ArmModel> model = config::make_arm_model(robot);
   if (robot.plant.backend != "mujoco") {
-    return std::make_unique<plant::ArmSimulator>(std::move(model), config::make_friction(robot),
+    return std::make_unique<plant::ArmSimulator>(std::move(model), plant::FrictionModel(config::plant_friction(robot)),
                                                  plant::SimulatorOptions{substep});
   }
   try {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `adaptarm campaign FILE -o DIR` and `--case ARM/LEVEL/DRAW/PLANT --controller C` (README, "Arms
 # nobody here chose"): a one-case re-run reports the same worst-joint RMS e as the campaign's row,
-# writes its series with --series; a case or controller that does not exist, and --series without
+# writes its series with --series, also with a nominal_friction_error; a case or controller that does not exist, and --series without
 # --case, are errors naming the value (exit 1).
 # usage: campaign_case_test.sh ADAPTARM CONFIG_DIR
 set -euo pipefail
@@ -48,6 +48,27 @@ for controller in rbf_smc wavelet; do
   [[ $(wc -l <"$WORK/$controller/series.csv") -eq 1501 ]] || fail "$controller series.csv: $(wc -l <"$WORK/$controller/series.csv") lines, expected 1 + 1500 steps"
 done
 
+# With nominal_friction_error the controllers are told a friction off the plant's: a row still re-runs
+# from --case alone, and differs from the same case with the exact nominal (computed torque, which
+# feeds its nominal friction forward; RBF-SMC only sizes its weight bounds from it).
+sed -e 's/^pass:/nominal_friction_error: [-0.5, 0.5]\npass:/' \
+    -e "s|^controllers: .*|controllers: [$config/controllers/computed_torque.yaml]|" "$WORK/small.yaml" >"$WORK/error.yaml"
+grep -q '^nominal_friction_error: \[-0.5, 0.5\]$' "$WORK/error.yaml" || fail "error.yaml: $(cat "$WORK/error.yaml")"
+"$exe" campaign "$WORK/error.yaml" -j 2 -o "$WORK/error" >"$WORK/error.out" 2>&1 || { cat "$WORK/error.out"; fail "campaign with nominal_friction_error exited non-zero"; }
+grep -q "nominal friction = the plant's x (1 + u), u in \[-0.5, 0.5\]" "$WORK/error/campaign.md" || fail "campaign.md does not state the error: $(head -5 "$WORK/error/campaign.md")"
+expected=$(awk -F, '$1 == "computed_torque" && $4 == 2 { print $6 }' "$WORK/error/campaign.csv")
+worst_of() {  # worst_of DIR: the worst joint's RMS e after the window of a --case run's metrics.csv (column 8)
+  awk -F, 'NR > 1 && $8 > w { w = $8 } END { printf "%.10g", w }' "$1/metrics.csv"
+}
+for file in small error; do
+  "$exe" campaign "$WORK/$file.yaml" --case three_link/uniform/2/rk4 --controller "$config/controllers/computed_torque.yaml" \
+    -o "$WORK/ct_$file" >"$WORK/ct_$file.out" 2>&1 || { cat "$WORK/ct_$file.out"; fail "--case computed_torque on $file.yaml exited non-zero"; }
+done
+awk -v a="$expected" -v b="$(worst_of "$WORK/ct_error")" 'BEGIN { exit !(a > 0 && (a - b) * (a - b) <= (5e-4 * a) * (5e-4 * a)) }' ||
+  fail "computed_torque draw 2 with nominal_friction_error: --case worst RMS e $(worst_of "$WORK/ct_error"), campaign.csv $expected"
+[[ $(worst_of "$WORK/ct_error") != "$(worst_of "$WORK/ct_small")" ]] ||
+  fail "computed_torque draw 2: the same worst RMS e with and without nominal_friction_error ($(worst_of "$WORK/ct_small"))"
+
 expect_error() {  # expect_error MESSAGE ARGS...: exit 1 and MESSAGE on stderr
   local message=$1; shift
   set +e; "$exe" campaign "$WORK/small.yaml" "$@" >"$WORK/err.out" 2>&1; local rc=$?; set -e
@@ -58,4 +79,4 @@ expect_error "--case 'three_link/uniform/3/rk4': no such case" --case three_link
 expect_error "--case 'three_link': expected ARM/LEVEL/DRAW/PLANT" --case three_link --controller rbf_smc -o "$WORK/x"
 expect_error "--controller 'nope': neither a controller of" --case three_link/uniform/1/rk4 --controller nope -o "$WORK/x"
 expect_error "--controller and --series need --case" --series -o "$WORK/x"
-echo "PASS: campaign --case equals its campaign row for rbf_smc and wavelet; bad cases refused"
+echo "PASS: campaign --case equals its campaign row for rbf_smc and wavelet, and with nominal_friction_error; bad cases refused"

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "adaptarm/config/campaign_config.hpp"
 #include "adaptarm/config/config_error.hpp"
 #include "adaptarm/config/run_config.hpp"
 
@@ -159,7 +160,7 @@ TEST(ConfigErrors, RobotErrors) {
   expect_file_error("model: urdf\nurdf: { file: missing.urdf, base_link: a, tip_link: b }\n", load_robot_config,
                     {"urdf.file", "missing.urdf"});
   expect_file_error("model: two_link_paper\nfriction: [ {coulomb: 1}, {coulomb: 1}, {coulomb: 1} ]\n", load_robot_config,
-                    {"friction", "1 or 2"});
+                    {"friction", "a list of 2", "'3 entries'"});
 }
 
 TEST(ConfigErrors, RunFileErrors) {
@@ -169,6 +170,94 @@ TEST(ConfigErrors, RunFileErrors) {
   expect_file_error("robot: r.yaml\ncontroller: c.yaml\n", load_run, {"scenario", "missing"});
 }
 
+// A run's plant_friction (robot file `friction:` format) is the plant's: robot.plant.friction,
+// while robot.friction, the controllers' nominal, stays the robot file's; absent, nothing changes.
+TEST(PlantFriction, RunKeyGivesThePlantItsOwnFrictionAndKeepsTheNominal) {
+  const std::string base = "robot: " + kDir + "/robots/three_link.yaml\ncontroller: " + kDir +
+                           "/controllers/computed_torque.yaml\nscenario: " + kDir + "/scenarios/three_link_nominal.yaml\n";
+  TempFile none(base, "r.yaml");
+  const RunConfig without = load_run_config(none.path());
+  EXPECT_TRUE(without.robot.plant.friction.empty());
+  EXPECT_EQ(&plant_friction(without.robot), &without.robot.friction);
+
+  TempFile one(base + "plant_friction: { coulomb: 0.25, viscous: 0.4 }\n", "r.yaml");
+  const RunConfig every = load_run_config(one.path());
+  ASSERT_EQ(every.robot.plant.friction.size(), 3u);
+  for (const plant::JointFriction& f : every.robot.plant.friction) {
+    EXPECT_EQ(f.coulomb, 0.25);
+    EXPECT_EQ(f.viscous, 0.4);
+  }
+  EXPECT_EQ(every.robot.friction[0].coulomb, 0.3);  // three_link.yaml's, the nominal
+  EXPECT_EQ(every.robot.friction[2].viscous, 0.02);
+  EXPECT_TRUE(every.controller.arm.friction_max == without.controller.arm.friction_max);  // sized from the nominal
+
+  TempFile list(base + "plant_friction:\n  - { coulomb: 0.1 }\n  - { viscous: 0.2 }\n  - { coulomb: 0.3, viscous: 0.4 }\n",
+                "r.yaml");
+  const RunConfig listed = load_run_config(list.path());
+  const std::vector<plant::JointFriction>& joints = plant_friction(listed.robot);
+  ASSERT_EQ(joints.size(), 3u);
+  EXPECT_EQ(joints[0].coulomb, 0.1);
+  EXPECT_EQ(joints[0].viscous, 0.0);
+  EXPECT_EQ(joints[1].viscous, 0.2);
+  EXPECT_EQ(joints[2].coulomb, 0.3);
+
+  // A run that extends it keeps it, and may replace it.
+  TempFile child("extends: " + one.path() + "\n", "child.yaml");
+  EXPECT_EQ(load_run_config(child.path()).robot.plant.friction.at(1).viscous, 0.4);
+  TempFile replaced("extends: " + one.path() + "\nplant_friction: { coulomb: 0.5 }\n", "child.yaml");
+  EXPECT_EQ(load_run_config(replaced.path()).robot.plant.friction.at(1).coulomb, 0.5);
+}
+
+TEST(PlantFriction, BadPlantFrictionIsRefusedNamingKeyAndValue) {
+  const std::string base = "robot: " + kDir + "/robots/three_link.yaml\ncontroller: " + kDir +
+                           "/controllers/rbf_smc.yaml\nscenario: " + kDir + "/scenarios/three_link_nominal.yaml\n";
+  const auto load_run = [](const std::string& path) { return load_run_config(path); };
+  expect_file_error(base + "plant_friction: { coulomb: -0.1 }\n", load_run, {"plant_friction.coulomb", "'-0.1'"});
+  expect_file_error(base + "plant_friction: { viscous: .nan }\n", load_run, {"plant_friction.viscous", "'.nan'"});
+  expect_file_error(base + "plant_friction: { coulom: 0.1 }\n", load_run, {"plant_friction.coulom", "unknown key"});
+  expect_file_error(base + "plant_friction: [ {coulomb: 1}, {coulomb: 1} ]\n", load_run,
+                    {"plant_friction", "a list of 3", "'2 entries'"});
+  expect_file_error(base + "plant_friction: [ {coulomb: 1}, {coulomb: 1}, {coulomb: x} ]\n", load_run,
+                    {"plant_friction[2].coulomb", "'x'"});
+  expect_file_error(base + "plant_friction: 0.2\n", load_run, {"plant_friction", "expected a mapping", "'0.2'"});
+  // MuJoCo steps damping + frictionloss: no Stribeck term, and not beside the robot file's own.
+  const std::string mujoco = "robot: " + kDir + "/robots/seven_dof_mujoco.yaml\ncontroller: " + kDir +
+                             "/controllers/rbf_smc.yaml\nscenario: " + kDir + "/scenarios/seven_dof_nominal.yaml\n";
+  expect_file_error(mujoco + "plant_friction: { coulomb: 0.1, stribeck: 0.05 }\n", load_run,
+                    {"plant_friction", "joint 1", "stribeck", "no Stribeck term"});
+  RobotConfig robot = load_robot_config(kDir + "/robots/seven_dof_mujoco.yaml");
+  robot.plant.damping = {0.1};
+  expect_config_error([&] { set_plant_friction(robot, std::vector<plant::JointFriction>(7)); },
+                      {"plant.damping/frictionloss", "give one of them"});
+  RobotConfig rk4 = load_robot_config(kDir + "/robots/three_link.yaml");
+  expect_config_error([&] { set_plant_friction(rk4, std::vector<plant::JointFriction>(2)); }, {"2 joints", "has 3"});
+  std::vector<plant::JointFriction> stribeck(3);
+  stribeck[1].stribeck = 0.05;
+  set_plant_friction(rk4, stribeck);  // RK4 has the Stribeck term ...
+  expect_config_error([&] { select_plant_backend(rk4, "mujoco"); }, {"joint 2", "no Stribeck term"});  // ... MuJoCo not
+}
+
+// nominal_friction_error: [low, high], low > -1 (a nominal stays a friction), low <= high, finite.
+TEST(CampaignConfig, NominalFrictionErrorIsOptionalAndChecked) {
+  const std::string base = "arms: [" + kDir + "/robots/three_link.yaml]\ncontrollers: [" + kDir +
+                           "/controllers/rbf_smc.yaml]\nfriction: [ { name: low, coulomb: [0.01, 0.03] } ]\n";
+  TempFile none(base, "c.yaml");
+  const CampaignConfig without = load_campaign_config(none.path());
+  EXPECT_EQ(without.nominal_friction_error.low, 0.0);
+  EXPECT_EQ(without.nominal_friction_error.high, 0.0);
+  TempFile given(base + "nominal_friction_error: [-0.5, 0.25]\n", "c.yaml");
+  const CampaignConfig with = load_campaign_config(given.path());
+  EXPECT_EQ(with.nominal_friction_error.low, -0.5);
+  EXPECT_EQ(with.nominal_friction_error.high, 0.25);
+  expect_file_error(base + "nominal_friction_error: [-1, 0.5]\n", load_campaign_config,
+                    {"nominal_friction_error", "low > -1", "-1.000000, 0.500000"});
+  expect_file_error(base + "nominal_friction_error: [0.5, -0.5]\n", load_campaign_config,
+                    {"nominal_friction_error", "low <= high", "0.500000, -0.500000"});
+  expect_file_error(base + "nominal_friction_error: [.inf, 0.5]\n", load_campaign_config,
+                    {"nominal_friction_error[0]", "'.inf'"});
+  expect_file_error(base + "nominal_friction_error: [0.5]\n", load_campaign_config, {"nominal_friction_error", "2 values"});
+  expect_file_error(base + "nominal_friction_error: 0.5\n", load_campaign_config, {"nominal_friction_error", "2 values"});
+}
 
 // SPEC §10.1: the shipped controller files give no frame numbers; on every shipped arm the
 // derived gains satisfy the discrete-time bound the loader enforces on explicit ones.

@@ -18,10 +18,13 @@ namespace {
 struct Case {
   std::string plant_dds, controller_dds, scenario, controller;
   int domain;
+  std::string variant = "";    // the test name's suffix for run_extra
+  std::string run_extra = "";  // more keys of the run file
 };
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  return info.param.plant_dds + "_" + info.param.controller_dds + "_" + info.param.scenario + "_" + info.param.controller;
+  return info.param.plant_dds + "_" + info.param.controller_dds + "_" + info.param.scenario + "_" + info.param.controller +
+         (info.param.variant.empty() ? "" : "_" + info.param.variant);
 }
 
 std::string write_stack(const TempDir& dir, const Case& c) {
@@ -43,7 +46,8 @@ std::string write_stack(const TempDir& dir, const Case& c) {
   std::ofstream run(dir.file("run.yaml"));
   run << "robot: " << config_dir() << "/robots/two_link_paper.yaml\n"
       << "controller: " << config_dir() << "/controllers/" << c.controller << ".yaml\n"
-      << "scenario: " << config_dir() << "/scenarios/" << c.scenario << ".yaml\n";
+      << "scenario: " << config_dir() << "/scenarios/" << c.scenario << ".yaml\n"
+      << c.run_extra;
   return path;
 }
 
@@ -120,7 +124,11 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"fastdds", "cyclonedds", "paper_disturbance", "rbf_smc", 63},
                       Case{"cyclonedds", "fastdds", "paper_disturbance", "rbf_smc", 64},
                       Case{"cyclonedds", "cyclonedds", "paper_payload", "wavelet", 65},
-                      Case{"fastdds", "cyclonedds", "paper_nominal", "adaptive_fuzzy", 66}),
+                      Case{"fastdds", "cyclonedds", "paper_nominal", "adaptive_fuzzy", 66},
+                      // The plant process steps the run's plant_friction, the controller process
+                      // feeds the robot file's forward (computed torque): as `sim` does.
+                      Case{"cyclonedds", "cyclonedds", "paper_nominal", "computed_torque", 67, "plant_friction",
+                           "plant_friction: { coulomb: 0.8, viscous: 0.3 }\n"}),
     case_name);
 
 }  // namespace

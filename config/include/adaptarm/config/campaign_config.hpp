@@ -12,9 +12,12 @@
 //   plants: [rk4, mujoco]           # plant backends (robot file `plant: backend`), each case on every one
 //   arms: [../robots/public/kuka_iiwa14.yaml, ...]          # robot files (friction replaced)
 //   controllers: [../controllers/rbf_smc.yaml, ...]
-//   friction:                       # levels: each case draws per joint in [low, high]
+//   friction:                       # levels: each case draws the plant's per joint in [low, high]
 //     - { name: low, coulomb: [0.01, 0.03], viscous: [0.005, 0.05] }
 //     - { name: uniform, coulomb: [0.2, 0.3], viscous: [0.1, 0.5] }
+//   nominal_friction_error: [-0.5, 0.5]  # optional: the controllers' nominal friction (the robot
+//                                   # file's) = the plant's × (1 + u), u in [low, high] per joint and
+//                                   # component (Coulomb, viscous), low > -1; absent: the plant's exactly
 //   trajectory:                     # per joint: q_d = offset + A sin(ω t + phase)
 //     amplitude: [0.1, 0.3]         # [rad]
 //     omega: [0.5, 1.5]             # [rad/s], lowered where A ω exceeds velocity_fraction × limit
@@ -48,6 +51,9 @@ struct CampaignConfig {
   std::vector<std::string> arms;         ///< robot files, absolute
   std::vector<std::string> controllers;  ///< controller files, absolute
   std::vector<CampaignFriction> friction;
+  /// The controllers' nominal friction = the plant's × (1 + u), u ~ U(low, high) per joint and per
+  /// component, from its own random stream (the plant's draws do not move); {0, 0}: the plant's.
+  CampaignRange nominal_friction_error;
   CampaignRange amplitude{0.1, 0.3}, omega{0.5, 1.5}, start_error{0.01, 0.05};
   /// |e(0)| ≤ start_error_time × the joint's velocity limit: the frame turns a start error into
   /// |ė| ≈ Λ|e(0)| (Λ = 25 1/s derived at 1 kHz), so 0.016 s keeps that at 40 % of the limit.

@@ -31,6 +31,10 @@ struct PlantConfig {
   /// entries. Empty damping/frictionloss: the robot's friction (viscous, Coulomb) with a URDF,
   /// the MJCF's own with an MJCF; empty armature: 0 (URDF) or the MJCF's.
   std::vector<double> damping, frictionloss, armature;
+  /// The friction the plant steps with when it is not the robot file's (a model error the
+  /// controllers are not told: a run file's `plant_friction:`, a campaign's
+  /// nominal_friction_error), one per joint; empty: RobotConfig::friction. Set with set_plant_friction.
+  std::vector<plant::JointFriction> friction;
 };
 
 struct RobotConfig {
@@ -47,7 +51,9 @@ struct RobotConfig {
   /// inertia): the processes print each once at start.
   std::vector<std::string> notes;
   int dof = 2;                       ///< joints of the chain (known after loading the model)
-  std::vector<plant::JointFriction> friction;  ///< size dof
+  /// The robot file's friction, size dof: the nominal every controller is given (make_friction),
+  /// and the plant's too unless plant.friction says otherwise (plant_friction).
+  std::vector<plant::JointFriction> friction;
   /// Torque disturbances that are part of the plant itself (the paper's T_d = 0.5 sin t).
   std::vector<plant::DisturbanceProfile> disturbances;
   /// Optional override of the model's effort limits [N·m], 1 or dof entries: a URDF model's
@@ -65,9 +71,16 @@ std::unique_ptr<plant::ArmModel> make_arm_model(const RobotConfig& robot);
 /// A URDF robot's model with what another engine needs of it (chain text, payload sites).
 plant::UrdfArm load_urdf_arm(const RobotConfig& robot);
 /// Selects the plant backend ("rk4" | "mujoco", the `--plant` flag), checking that the robot can
-/// have it: MuJoCo needs a URDF model (the controller's nominal) and has no Stribeck term.
+/// have it: MuJoCo needs a URDF model (the controller's nominal) and has no Stribeck term (in
+/// friction or plant.friction), and its plant.damping/frictionloss exclude plant.friction.
 /// Throws ConfigError naming the robot file.
 void select_plant_backend(RobotConfig& robot, const std::string& backend);
+/// The robot file's friction: the controllers' nominal.
 plant::FrictionModel make_friction(const RobotConfig& robot);
+/// The friction the plant steps with: plant.friction, else the robot file's.
+const std::vector<plant::JointFriction>& plant_friction(const RobotConfig& robot);
+/// Gives the plant its own friction (size dof), checked against the backend as select_plant_backend
+/// does. Throws ConfigError naming the robot file.
+void set_plant_friction(RobotConfig& robot, std::vector<plant::JointFriction> friction);
 
 }  // namespace adaptarm::config

@@ -45,7 +45,10 @@ struct RunFiles {
 /// `controller_overrides:` — a `frame:` and per-type sections (`rbf_smc:`, `wavelet:`, …) applied
 /// on top of whichever controller file the run uses (the section of its type only; the others
 /// are checked and ignored), so e.g. the paper's gains stay with the paper runs. The controller
-/// is then resolved for the robot (controller_for_robot). Without `plant_substep` the RK4 sub-step
+/// is then resolved for the robot (controller_for_robot). `plant_friction:` (a robot file's
+/// `friction:` format: one mapping for every joint or a list of one per joint) is the friction the
+/// plant steps with (robot.plant.friction, a model error like a payload): the controllers keep the
+/// robot file's friction as their nominal. Without `plant_substep` the RK4 sub-step
 /// is derived from the arm and the resolved controller (derive_plant_substep). `replace` swaps
 /// the run's files; the overrides still apply.
 RunConfig load_run_config(const std::string& path, const RunFiles& replace = {});

@@ -13,7 +13,7 @@ namespace adaptarm::sim {
 
 /// One case: an arm (index into CampaignConfig::arms), a friction level, a random draw, a plant.
 /// The trajectory and start state of (arm, draw) are the same at every friction level and plant,
-/// the friction of (arm, level, draw) the same on every plant.
+/// the friction of (arm, level, draw) — the plant's and the controllers' nominal — the same on every plant.
 struct CampaignCase {
   int arm = 0;
   int friction = 0;
@@ -26,7 +26,8 @@ struct CampaignCase {
 std::vector<CampaignCase> campaign_cases(const config::CampaignConfig& campaign);
 
 /// The run of `c` with `controller_file`: the arm's robot file with the level's friction drawn per
-/// joint, a random sine per joint (amplitude, frequency within the velocity fraction of the joint's
+/// joint (with nominal_friction_error: the plant's, robot.plant.friction, while robot.friction —
+/// what the controllers are told — is it × (1 + u) per joint and component), a random sine per joint (amplitude, frequency within the velocity fraction of the joint's
 /// limit, phase, offset around the middle of its range) and a start state off the reference, the
 /// campaign's timing. Deterministic: depends on the seed and the case only (splitmix64 draws).
 config::RunConfig campaign_run(const config::CampaignConfig& campaign, const CampaignCase& c,

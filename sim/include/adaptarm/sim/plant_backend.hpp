@@ -10,9 +10,10 @@
 
 namespace adaptarm::sim {
 
-/// rk4: plant::ArmSimulator on the robot's model and friction, RK4 at `substep`. mujoco:
-/// plant::MujocoSimulator of the URDF chain (or plant.mjcf) with timestep `substep`, its damping
-/// and frictionloss the robot's friction (viscous, Coulomb) unless plant: gives them.
+/// rk4: plant::ArmSimulator on the robot's model and the plant's friction (config::plant_friction:
+/// plant.friction, else the robot file's), RK4 at `substep`. mujoco: plant::MujocoSimulator of the
+/// URDF chain (or plant.mjcf) with timestep `substep`, its damping and frictionloss the plant's
+/// friction (viscous, Coulomb) unless plant: gives them.
 std::unique_ptr<plant::PlantSimulator> make_plant_simulator(const config::RobotConfig& robot, double substep);
 
 /// The MuJoCo options make_plant_simulator uses for a robot (also what the agreement tests load).
