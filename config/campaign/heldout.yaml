@@ -26,6 +26,10 @@ friction:
   # low: what config/robots/seven_dof.yaml gives a wrist; uniform: harmonic-drive joints, wrist included
   - { name: low, coulomb: [0.01, 0.03], viscous: [0.005, 0.02] }
   - { name: uniform, coulomb: [0.2, 0.3], viscous: [0.1, 0.5] }
+# The controllers are told a friction off the plant's (a real arm's is known to ± tens of % and
+# drifts with temperature): per joint and component, the plant's draw × (1 + u), u in [-0.5, 0.5],
+# from its own stream (trajectories, starts and plant frictions as without the key).
+nominal_friction_error: [-0.5, 0.5]
 trajectory:
   amplitude: [0.1, 0.3]
   omega: [0.5, 1.5]
