@@ -1,5 +1,5 @@
 // Bare ping-pong through adaptarm::transport with the lockstep loop's message types and QoS:
-// JointState (ping -> pong) answered by JointCommand (pong -> ping), reliable, keep-last 1.
+// JointState (ping -> pong) answered by JointCommand (pong -> ping), with the lockstep stack's QoS.
 // Two processes, one per role:
 //   bench_pingpong --role pong --dds cyclonedds --domain 42 --seconds 8 &
 //   bench_pingpong --role ping --dds fastdds    --domain 42 --seconds 5
@@ -63,11 +63,15 @@ Options parse(int argc, char** argv) {
 }
 
 // Exactly the QoS of a lockstep stack (SPEC §10 compares like with like): the loop writers'
-// recorded_qos (reliable, transient-local, keep-last 4096) and the loop readers' stack_qos
-// (volatile, with the lockstep deadline watchdog).
+// recorded_qos (reliable, transient-local, keep-last 16384) and the loop readers' loop_reader_qos
+// (best-effort, volatile, with the lockstep deadline watchdog). A best-effort reader does not
+// get a lost sample repaired: the ping sends the next state after kLostReply, as the lockstep
+// plant re-sends an unanswered one, and counts it (timeouts=).
 const adaptarm::stack::StackSettings kLockstep{};
 QosProfile writer_qos(std::string_view topic) { return adaptarm::stack::recorded_qos(topic, kLockstep); }
-QosProfile reader_qos(std::string_view topic) { return adaptarm::stack::stack_qos(topic, kLockstep); }
+QosProfile reader_qos(std::string_view topic) { return adaptarm::stack::loop_reader_qos(topic, kLockstep); }
+// No reply this long after a state: it or its reply was lost (best-effort readers).
+constexpr auto kLostReply = std::chrono::milliseconds(20);
 
 int run_pong(Participant& participant, const Options& options) {
   auto commands = participant.create_publisher<msg::JointCommand>(writer_qos(topics::kJointCommand));
@@ -134,9 +138,9 @@ int run_ping(Participant& participant, const Options& options) {
     state.seq = seq;
     state.stamp_ns = std::uint64_t(Clock::now().time_since_epoch().count());
     if (!states->publish(state).ok()) return false;
-    const auto give_up = Clock::now() + std::chrono::seconds(1);
+    const auto give_up = Clock::now() + kLostReply;
     while (Clock::now() < give_up) {
-      if (!commands->wait_for_data(std::chrono::milliseconds(100))) continue;
+      if (!commands->wait_for_data(give_up - Clock::now())) continue;
       const auto reply = commands->take_latest();
       if (reply && reply->state_seq == seq) return true;
     }
@@ -212,9 +216,9 @@ int run_ping_callback(Participant& participant, const Options& options) {
   std::uint64_t timeouts = 0;
   send_next();
   while (!finished) {
-    // A lost reply (none expected: reliable) would stall the chain: re-send after 1 s.
+    // A lost state or reply would stall the chain: the next state after kLostReply.
     const std::uint64_t before = seq;
-    if (!done.wait_for(lock, std::chrono::seconds(1), [&] { return finished || seq != before; })) {
+    if (!done.wait_for(lock, kLostReply, [&] { return finished || seq != before; })) {
       ++timeouts;
       send_next();
     }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Ping-pong of JointState -> JointCommand (reliable, keep-last 1) through adaptarm::transport for
+# Ping-pong of JointState -> JointCommand (the lockstep stack's QoS) through adaptarm::transport for
 # every vendor pairing, with Cyclone's ddsperf ping/pong beside it as the outside anchor, in one run.
 #   bench/transport/run_pingpong.sh [path/to/bench_pingpong] [seconds]
 # ddsperf prints half the round trip (RTT/2); its lines are shown as printed.
