@@ -85,19 +85,23 @@ void read_robot(MapReader& r, RobotConfig& robot) {
   select_plant_backend(robot, robot.plant.backend);
 }
 
-// The plant's own friction (plant.friction) on MuJoCo: damping + frictionloss, so no Stribeck term,
-// and not beside the robot file's explicit plant.damping/frictionloss (two answers to one question).
-void check_mujoco_plant_friction(const RobotConfig& robot) {
-  if (robot.plant.friction.empty()) return;
-  if (!robot.plant.damping.empty() || !robot.plant.frictionloss.empty()) {
+// What MuJoCo steps (damping + frictionloss) can be the plant's friction: no Stribeck term in it,
+// and a plant.friction of its own not beside the robot file's explicit plant.damping/frictionloss
+// (two answers to one question). The nominal of a plant with its own friction is the controllers' only.
+void check_mujoco_friction(const RobotConfig& robot) {
+  const bool own = !robot.plant.friction.empty();
+  if (own && (!robot.plant.damping.empty() || !robot.plant.frictionloss.empty())) {
     throw ConfigError(robot.source_file + ": plant.damping/frictionloss set MuJoCo's friction, and so does the plant friction "
                       "given beside the robot file (a run's plant_friction, a campaign's nominal_friction_error): "
                       "give one of them");
   }
-  for (std::size_t i = 0; i < robot.plant.friction.size(); ++i) {
-    if (robot.plant.friction[i].stribeck != 0) {
-      throw ConfigError(robot.source_file + ": plant friction of joint " + std::to_string(i + 1) + ": stribeck = " +
-                        std::to_string(robot.plant.friction[i].stribeck) +
+  const std::vector<plant::JointFriction>& stepped = own ? robot.plant.friction : robot.friction;
+  for (std::size_t i = 0; i < stepped.size(); ++i) {
+    if (stepped[i].stribeck != 0) {
+      throw ConfigError(robot.source_file + ": " +
+                        (own ? "plant friction of joint " + std::to_string(i + 1) + ": stribeck"
+                             : "friction[" + std::to_string(i) + "].stribeck") +
+                        " = " + std::to_string(stepped[i].stribeck) +
                         ": the MuJoCo plant has no Stribeck term (its friction is damping + frictionloss); "
                         "set it to 0 or use plant backend rk4");
     }
@@ -132,15 +136,7 @@ void select_plant_backend(RobotConfig& robot, const std::string& backend) {
       throw ConfigError(robot.source_file + ": plant backend mujoco needs model: urdf (the controller's nominal "
                         "model, and the arm MuJoCo loads unless plant.mjcf names another), got model: " + robot.model);
     }
-    for (std::size_t i = 0; i < robot.friction.size(); ++i) {
-      if (robot.friction[i].stribeck != 0) {
-        throw ConfigError(robot.source_file + ": friction[" + std::to_string(i) + "].stribeck = " +
-                          std::to_string(robot.friction[i].stribeck) +
-                          ": the MuJoCo plant has no Stribeck term (its friction is damping + frictionloss); "
-                          "set it to 0 or use plant backend rk4");
-      }
-    }
-    check_mujoco_plant_friction(robot);
+    check_mujoco_friction(robot);
   }
   robot.plant.backend = backend;
 }
@@ -157,7 +153,7 @@ void set_plant_friction(RobotConfig& robot, std::vector<plant::JointFriction> fr
                       std::to_string(robot.dof));
   }
   robot.plant.friction = std::move(friction);
-  if (robot.plant.backend == "mujoco") check_mujoco_plant_friction(robot);
+  if (robot.plant.backend == "mujoco") check_mujoco_friction(robot);
 }
 
 }  // namespace adaptarm::config

@@ -235,6 +235,12 @@ TEST(PlantFriction, BadPlantFrictionIsRefusedNamingKeyAndValue) {
   stribeck[1].stribeck = 0.05;
   set_plant_friction(rk4, stribeck);  // RK4 has the Stribeck term ...
   expect_config_error([&] { select_plant_backend(rk4, "mujoco"); }, {"joint 2", "no Stribeck term"});  // ... MuJoCo not
+  // A Stribeck term in the nominal alone is the controllers' business, not MuJoCo's.
+  RobotConfig nominal_stribeck = load_robot_config(kDir + "/robots/three_link.yaml");
+  nominal_stribeck.friction[0].stribeck = 0.05;
+  expect_config_error([&] { select_plant_backend(nominal_stribeck, "mujoco"); }, {"friction[0].stribeck", "no Stribeck term"});
+  set_plant_friction(nominal_stribeck, std::vector<plant::JointFriction>(3));
+  EXPECT_NO_THROW(select_plant_backend(nominal_stribeck, "mujoco"));
 }
 
 // nominal_friction_error: [low, high], low > -1 (a nominal stays a friction), low <= high, finite.

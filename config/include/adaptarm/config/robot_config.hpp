@@ -71,8 +71,8 @@ std::unique_ptr<plant::ArmModel> make_arm_model(const RobotConfig& robot);
 /// A URDF robot's model with what another engine needs of it (chain text, payload sites).
 plant::UrdfArm load_urdf_arm(const RobotConfig& robot);
 /// Selects the plant backend ("rk4" | "mujoco", the `--plant` flag), checking that the robot can
-/// have it: MuJoCo needs a URDF model (the controller's nominal) and has no Stribeck term (in
-/// friction or plant.friction), and its plant.damping/frictionloss exclude plant.friction.
+/// have it: MuJoCo needs a URDF model (the controller's nominal) and has no Stribeck term (in the
+/// friction it steps, plant_friction()), and its plant.damping/frictionloss exclude plant.friction.
 /// Throws ConfigError naming the robot file.
 void select_plant_backend(RobotConfig& robot, const std::string& backend);
 /// The robot file's friction: the controllers' nominal.
