@@ -7,6 +7,9 @@
 #     --repeat N lockstep + ping-pong alternated N times per pairing, best rate of each kept
 #                (a loaded machine slows one phase more than the other; default 1)
 #     --pairings "fast-fast cyclone-cyclone ..." the pairings to run (default: all four)
+#     --cpus LIST every process of the lockstep runs, the ping-pongs and ddsperf on these CPUs
+#                (adaptarm --cpus, taskset -c), e.g. 0: one placement for numerator and
+#                denominator (default: wherever the scheduler puts them)
 # Env: ADAPTARM_BENCH_DOMAIN first domain id (default 10; one fresh domain per run, ~14 used);
 #      REALTIME_PLANT_ARGS extra plant flags for (d), e.g. "--spin-us 200" or "--rt-priority 80".
 #
@@ -30,12 +33,14 @@ RUN_SECONDS=15
 REALTIME_SECONDS=60
 REPEAT=1
 PAIRINGS="fast-fast cyclone-cyclone fast-cyclone cyclone-fast"  # --pairings "" = none (realtime only)
-parse_options 2,20 --realtime=REALTIME_SECONDS --repeat=REPEAT --pairings=PAIRINGS @BUILD @RUN_SECONDS -- "$@"
+CPUS=""
+parse_options 2,23 --cpus=CPUS --realtime=REALTIME_SECONDS --repeat=REPEAT --pairings=PAIRINGS @BUILD @RUN_SECONDS -- "$@"
 PINGPONG="$BUILD/bench/transport/bench_pingpong"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
 start_bench run_lockstep_bench 10 "$PINGPONG"
 
 short() { [[ $1 == fastdds ]] && echo fast || echo cyclone; }
+PLACE=${CPUS:+taskset -c $CPUS}  # the ping-pongs' and ddsperf's placement (--cpus)
 
 # lockstep PLANT_VENDOR CONTROLLER_VENDOR DURATION TAG -> "steps wall_s rate misses" (or "fail")
 lockstep() {
@@ -43,11 +48,11 @@ lockstep() {
   DOMAIN=$(next_domain "$DOMAIN")
   local plog="$WORK/$tag.plant.log" clog="$WORK/$tag.controller.log" stats="$WORK/$tag.json"
   timeout $((RUN_SECONDS * 4 + 60)) "$ADAPTARM" controller --run "$RUN_FILE" --mode lockstep --dds "$cv" \
-    --domain "$dom" --log-level info >"$clog" 2>&1 &
+    --domain "$dom" --log-level info ${CPUS:+--cpus "$CPUS"} >"$clog" 2>&1 &
   local cpid=$!
   BG+=("$cpid")
   timeout $((RUN_SECONDS * 4 + 60)) "$ADAPTARM" plant --run "$RUN_FILE" --mode lockstep --dds "$pv" --domain "$dom" \
-    --duration "$dur" --wait-for-readers 1 --stats "$stats" --log-level info >"$plog" 2>&1
+    --duration "$dur" --wait-for-readers 1 --stats "$stats" --log-level info ${CPUS:+--cpus "$CPUS"} >"$plog" 2>&1
   local prc=$?
   wait "$cpid" 2>/dev/null
   BG=()
@@ -76,12 +81,12 @@ lockstep() {
 pingpong() {
   local ping=$1 pong=$2 secs=$3 wait=$4 dom=$DOMAIN
   DOMAIN=$(next_domain "$DOMAIN")
-  "$PINGPONG" --role pong --dds "$pong" --domain "$dom" --joints 2 --seconds "$(awk -v s="$secs" 'BEGIN{print s + 30}')" \
+  $PLACE "$PINGPONG" --role pong --dds "$pong" --domain "$dom" --joints 2 --seconds "$(awk -v s="$secs" 'BEGIN{print s + 30}')" \
     >/dev/null 2>&1 &
   local pid=$!
   BG+=("$pid")
   local out
-  out=$("$PINGPONG" --role ping --dds "$ping" --domain "$dom" --joints 2 --seconds "$secs" --wait "$wait" 2>&1)
+  out=$($PLACE "$PINGPONG" --role ping --dds "$ping" --domain "$dom" --joints 2 --seconds "$secs" --wait "$wait" 2>&1)
   wait "$pid" 2>/dev/null
   BG=()
   local rate med p99
@@ -93,7 +98,7 @@ pingpong() {
 }
 
 echo "# adaptarm lockstep bench: $(date -u '+%Y-%m-%d %H:%M:%S UTC'), $(nproc) CPUs, load average $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "# ${RUN_SECONDS} s per phase; run file $(basename "$RUN_FILE")"
+echo "# ${RUN_SECONDS} s per phase; run file $(basename "$RUN_FILE")${CPUS:+; every process on CPUs $CPUS}"
 rows=()
 long() { [[ $1 == fast ]] && echo fastdds || echo cyclonedds; }
 for name in $PAIRINGS; do
@@ -127,9 +132,9 @@ dd_rate="n/a"
 dd_half=""
 if command -v ddsperf >/dev/null; then
   dom=$DOMAIN; DOMAIN=$(next_domain "$DOMAIN")
-  ddsperf -i "$dom" -D $((RUN_SECONDS + 5)) pong >/dev/null 2>&1 &
+  $PLACE ddsperf -i "$dom" -D $((RUN_SECONDS + 5)) pong >/dev/null 2>&1 &
   pid=$!; BG+=("$pid")
-  ddsperf -i "$dom" -D "$RUN_SECONDS" ping size 136 >"$WORK/ddsperf.log" 2>&1
+  $PLACE ddsperf -i "$dom" -D "$RUN_SECONDS" ping size 136 >"$WORK/ddsperf.log" 2>&1
   wait "$pid" 2>/dev/null; BG=()
   # Per-second lines "... size 136 mean 21.0us min ... 50% 20.2us ... cnt 23621"; skip the first.
   read -r dd_rate dd_half <<<"$(awk '/ size [0-9]+ mean / {n++; c1 = 0; h1 = 0; for (i = 1; i < NF; i++) {
