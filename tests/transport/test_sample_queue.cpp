@@ -3,8 +3,6 @@
 // racing a consumer thread loses and reorders nothing (sleeping or polling), when polling
 // stops and resumes, and what a full reader's refusal handler hears.
 #include <gtest/gtest.h>
-
-#include <sched.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -128,6 +126,7 @@ TEST(SampleQueue, APollingConsumerLosesNothingEither) {
   const Passed passed = pass_through(queue, kCount);
   EXPECT_EQ(passed.taken, kCount);
   EXPECT_EQ(passed.out_of_order, 0u);
+  EXPECT_TRUE(queue.spinning());  // every sample came well within the second
 }
 
 TEST(SampleQueue, ThePollIsJudgedByWhenEachSampleWasDeposited) {
@@ -139,7 +138,7 @@ TEST(SampleQueue, ThePollIsJudgedByWhenEachSampleWasDeposited) {
     int* slot = queue.producer_slot();
     ASSERT_NE(slot, nullptr);
     *slot = 1;
-    queue.commit(at_ns, -1);  // from another CPU
+    queue.commit(at_ns);
     ASSERT_TRUE(queue.wait_for(0s));  // queued already: the wait returns at once
     queue.pop();
   };
@@ -158,42 +157,6 @@ TEST(SampleQueue, ThePollIsJudgedByWhenEachSampleWasDeposited) {
     deposit_then(0);
   }
   EXPECT_TRUE(queue.spinning());
-}
-
-TEST(SampleQueue, ThePollStopsForSamplesDepositedOnItsOwnCpu) {
-  // A producer on the consumer's CPU ran instead of the poll: polling for it only took turns with
-  // it for that CPU. This thread stays on one CPU meanwhile, so "its own" is well defined.
-  cpu_set_t before;
-  ASSERT_EQ(sched_getaffinity(0, sizeof before, &before), 0);
-  const int cpu = sched_getcpu();
-  ASSERT_GE(cpu, 0);
-  cpu_set_t one;
-  CPU_ZERO(&one);
-  CPU_SET(cpu, &one);
-  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
-  SampleQueue<int> queue(4);
-  queue.set_spin_limit(50us);
-  const auto deposit_from = [&](int from_cpu) {
-    int* slot = queue.producer_slot();
-    ASSERT_NE(slot, nullptr);
-    *slot = 1;
-    queue.commit(0, from_cpu);  // stamped long before the wait: prompt
-    ASSERT_TRUE(queue.wait_for(0s));
-    queue.pop();
-  };
-  for (int i = 0; i < 8; ++i) deposit_from(-1);
-  for (int own = 0; own < 5; ++own) {
-    EXPECT_TRUE(queue.spinning()) << "stopped after " << own << " deposits on this CPU";
-    deposit_from(cpu);
-  }
-  EXPECT_FALSE(queue.spinning());
-  for (int i = 0; i < 8; ++i) deposit_from(cpu);
-  for (int other = 0; other < 8; ++other) {
-    EXPECT_FALSE(queue.spinning()) << "resumed after " << other << " deposits on another CPU";
-    deposit_from(-1);
-  }
-  EXPECT_TRUE(queue.spinning());
-  ASSERT_EQ(sched_setaffinity(0, sizeof before, &before), 0);
 }
 
 TEST(SampleQueue, WakeEndsAPoll) {

@@ -15,10 +15,8 @@
 // every kPollYield (on two cores the thread that deposits the sample may need this one; a yield
 // per look made each look a system call, ~1 µs on a VM), and adapts: it runs only while recent samples came
 // within the limit (those the poll caught by when it saw them, the others by the producer's commit
-// time: whether a poll would have caught them) and were deposited on another CPU (on this one the
-// producer had to take the CPU from the poll: polling only wasted it), so a loop whose samples
-// come seldom or late (realtime periods, a loaded machine, a slower vendor) or from its own CPU
-// goes back to sleeping within a few samples.
+// time: whether a poll would have caught them), so a loop whose samples come seldom or late (realtime periods, a loaded
+// machine, a slower vendor) goes back to sleeping within a few samples.
 
 #include <linux/futex.h>
 #include <sched.h>
@@ -86,8 +84,7 @@ class SampleQueue {
  public:
   /// `capacity` ≥ 1 slots, each made ready by `prepare` (reserve_to_bounds: no allocation later).
   template <class Prepare>
-  SampleQueue(std::size_t capacity, Prepare&& prepare)
-      : slots_(capacity + 1), committed_ns_(capacity + 1, 0), committed_cpu_(capacity + 1, -1) {
+  SampleQueue(std::size_t capacity, Prepare&& prepare) : slots_(capacity + 1), committed_ns_(capacity + 1, 0) {
     if (capacity == 0) throw std::invalid_argument("SampleQueue: capacity must be at least 1, got 0");
     for (T& slot : slots_) prepare(slot);
   }
@@ -108,12 +105,10 @@ class SampleQueue {
     return &slots_[tail];
   }
   /// Makes the slot of producer_slot() visible to the consumer and wakes it if it waits. `at_ns`:
-  /// when it was deposited (steady_clock ns), for a producer that already read the clock; `cpu`:
-  /// where (-1: unknown, counts as another CPU than the consumer's).
-  void commit(std::int64_t at_ns = steady_ns(), int cpu = sched_getcpu()) {
+  /// when it was deposited (steady_clock ns), for a producer that already read the clock.
+  void commit(std::int64_t at_ns = steady_ns()) {
     const std::size_t tail = tail_.load(std::memory_order_relaxed);
     committed_ns_[tail] = at_ns;  // published to the consumer by the tail store below
-    committed_cpu_[tail] = cpu;
     tail_.store(next(tail), std::memory_order_seq_cst);
     signal_.fetch_add(1, std::memory_order_seq_cst);
     if (waiting_.load(std::memory_order_seq_cst)) futex(FUTEX_WAKE_PRIVATE, INT32_MAX, nullptr);
@@ -177,13 +172,10 @@ class SampleQueue {
       // another process for its time slice makes the poll late, and then sleeping (woken at the
       // deposit) is better. Any other by when it was deposited: after a sleep, seeing it took a
       // futex wake-up more (10-20 µs on a VM), and judging by that kept a poll off that would have
-      // caught the samples (docs/performance.md). And only a sample deposited on another CPU
-      // than this one counts for polling: on the same CPU the producer ran instead of the poll,
-      // which only took turns with it (and with the threads it feeds) for that CPU.
-      const std::size_t head = head_.load(std::memory_order_relaxed);
+      // caught the samples (docs/performance.md).
       const std::int64_t waited_ns = caught_by_poll ? to_ns(std::chrono::steady_clock::now()) - to_ns(started)
-                                                    : committed_ns_[head] - to_ns(started);
-      spin_.on_arrival(waited_ns <= spin_limit_.count() && committed_cpu_[head] != sched_getcpu());
+                                                    : committed_ns_[head_.load(std::memory_order_relaxed)] - to_ns(started);
+      spin_.on_arrival(waited_ns <= spin_limit_.count());
     }
     return arrived;
   }
@@ -227,7 +219,6 @@ class SampleQueue {
 
   std::vector<T> slots_;  // one more than the capacity: head == tail means empty
   std::vector<std::int64_t> committed_ns_;  // per slot: when the producer committed it
-  std::vector<int> committed_cpu_;          // ... and on which CPU
   alignas(64) std::atomic<std::size_t> head_{0};  // consumer's
   alignas(64) std::atomic<std::size_t> tail_{0};  // producer's
   alignas(64) std::atomic<std::uint32_t> signal_{0};  // futex word: bumped on every commit and wake
