@@ -11,9 +11,8 @@
 //
 // Optionally the consumer polls before it sleeps (set_spin_limit): a sleep costs a futex wait and
 // a futex wake (two system calls, one thread wake-up) per sample, which a lockstep round trip pays
-// on both sides. The poll is bounded, looks with a CPU pause between looks and yields the CPU
-// every kPollYield (on two cores the thread that deposits the sample may need this one; a yield
-// per look made each look a system call, ~1 µs on a VM), and adapts: it runs only while recent samples came
+// on both sides. The poll is bounded, yields the CPU between looks (on two cores the thread that
+// deposits the sample may need this one), and adapts: it runs only while recent samples came
 // within the limit (those the poll caught by when it saw them, the others by the producer's commit
 // time: whether a poll would have caught them), so a loop whose samples come seldom or late (realtime periods, a loaded
 // machine, a slower vendor) goes back to sleeping within a few samples.
@@ -76,9 +75,6 @@ class SpinAdaptation {
   int score_ = 0;
 };
 
-/// While a SampleQueue polls, how often it yields the CPU (between, it spins with a CPU pause).
-inline constexpr std::chrono::nanoseconds kPollYield{3000};
-
 template <class T>
 class SampleQueue {
  public:
@@ -140,17 +136,10 @@ class SampleQueue {
     bool polled = false;  // the poll looked at an empty queue at least once
     if (spinning()) {
       const auto spin_until = std::min(until, started + spin_limit_);
-      auto yield_at = started + kPollYield;
       while (empty() && !woken_.load(std::memory_order_relaxed)) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now >= spin_until) break;
+        if (std::chrono::steady_clock::now() >= spin_until) break;
         polled = true;
-        if (now >= yield_at) {
-          sched_yield();
-          yield_at = now + kPollYield;
-        } else {
-          cpu_relax();
-        }
+        sched_yield();
       }
     }
     const bool caught_by_poll = polled && !empty();
@@ -200,13 +189,6 @@ class SampleQueue {
   std::uint64_t refused_count() const { return refused_.load(std::memory_order_relaxed); }
 
  private:
-  static void cpu_relax() {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#elif defined(__aarch64__)
-    __asm__ __volatile__("yield");
-#endif
-  }
   static std::int64_t to_ns(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
   }
