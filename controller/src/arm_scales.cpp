@@ -54,6 +54,7 @@ ArmScales sample_arm(const plant::ArmModel& model, const plant::FrictionModel* f
   a.coriolis_element_max = Eigen::MatrixXd::Zero(n, n);
   a.gravity_max = Eigen::VectorXd::Zero(n);
   a.friction_max = Eigen::VectorXd::Zero(n);
+  a.coulomb = Eigen::VectorXd::Zero(n);
   std::vector<Eigen::MatrixXd> masses;
   Eigen::VectorXd q(n), qd(n), g(n);
   Eigen::MatrixXd M(n, n), C(n, n);
@@ -95,6 +96,7 @@ ArmScales sample_arm(const plant::ArmModel& model, const plant::FrictionModel* f
       friction->evaluate(sign * a.velocity_range, f);
       a.friction_max = a.friction_max.cwiseMax(f.cwiseAbs());
     }
+    for (int k = 0; k < n; ++k) a.coulomb[k] = friction->joints()[static_cast<std::size_t>(k)].coulomb;
   }
   return a;
 }

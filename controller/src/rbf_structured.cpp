@@ -125,6 +125,12 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
     const Eigen::VectorXd range = known ? arm.velocity_range : Eigen::VectorXd::Ones(n);
     coulomb_inverse_width_ = (config.coulomb_width * range).cwiseInverse();
     coulomb_basis_ = Eigen::MatrixXd::Zero(1, n);
+    if (known && arm.coulomb.size() == n && config.coulomb_seed > 0) {
+      WeightSet& coulomb = weight_sets_[kCoulomb];
+      coulomb.initial.row(0) += config.coulomb_seed * arm.coulomb.transpose();
+      coulomb.weights = coulomb.initial;
+      refresh_norms(coulomb);
+    }
   }
 
   // What the arm tells: input ranges, per-row adaptation gains, weight balls, the M̂ band.

@@ -46,18 +46,24 @@ class LightJoint final : public plant::ArmModel {
 
 struct CoulombRun {
   double rms_after = 0;    // RMS e over t ≥ 5 s [rad]
+  double start_peak = 0;   // max |e| over 0.2 ≤ t < 2.5 s [rad]: the start-up stick and first reversal
   double odd_part = 0;     // (F̂(+v) − F̂(−v))/2 at v = 0.2 rad/s after the run [N·m]
 };
 
-CoulombRun track(double coulomb_width) {
+// `nominal_scale`: the controller's nominal Coulomb friction (the robot file's) over the plant's.
+CoulombRun track(double coulomb_width, double coulomb_seed = RbfStructuredConfig{}.coulomb_seed,
+                 double nominal_scale = 1.0) {
   const auto arm = std::make_shared<const LightJoint>();
   plant::JointFriction joint;
   joint.coulomb = kCoulomb;
   const plant::FrictionModel friction = plant::FrictionModel::uniform(1, joint);
+  joint.coulomb = nominal_scale * kCoulomb;
+  const plant::FrictionModel nominal = plant::FrictionModel::uniform(1, joint);
   ControllerConfig config;  // the shipped file's settings (config/controllers/rbf_smc.yaml is `rbf_smc: {}`)
   config.rbf_structured.coulomb_width = coulomb_width;
-  config = resolve_for_arm(config, *arm, &friction, 1e-3);
-  auto controller = make_controller(config, 1, arm, &friction);
+  config.rbf_structured.coulomb_seed = coulomb_seed;
+  config = resolve_for_arm(config, *arm, &nominal, 1e-3);
+  auto controller = make_controller(config, 1, arm, &nominal);
   plant::ArmSimulator sim(arm, friction, {});
   // q_d = 0.3 sin(1.2 t): |q̇_d| ≤ 0.36 rad/s, a velocity reversal every 2.6 s.
   const SineTrajectory reference(Eigen::VectorXd::Constant(1, 0.3), Eigen::VectorXd::Constant(1, 1.2),
@@ -65,19 +71,20 @@ CoulombRun track(double coulomb_width) {
   sim.reset(Eigen::VectorXd::Constant(1, 0.05), Eigen::VectorXd::Zero(1));
   Reference ref(1);
   Eigen::VectorXd tau(1);
+  CoulombRun run;
   double sum2 = 0;
   int samples = 0;
   for (int k = 0; k < 12000; ++k) {
     const double t = 1e-3 * k;
     reference.evaluate(t, ref);
     EXPECT_EQ(controller->step(t, sim.q(), sim.qd(), ref, 1e-3, tau), StepStatus::Ok);
+    if (t >= 0.2 && t < 2.5) run.start_peak = std::max(run.start_peak, controller->telemetry().e.cwiseAbs().maxCoeff());
     if (t >= 5.0) {
       sum2 += controller->telemetry().e.squaredNorm();
       ++samples;
     }
     sim.step(tau, 1e-3);
   }
-  CoulombRun run;
   run.rms_after = std::sqrt(sum2 / samples);
   auto& estimator = dynamic_cast<RbfStructured&>(controller->estimator());
   FrameSignals at(1);
@@ -98,7 +105,7 @@ CoulombRun track(double coulomb_width) {
 }  // namespace
 
 TEST(CoulombFeature, FrictionEstimateLearnsACoulombStepOnALightJoint) {
-  const CoulombRun learned = track(RbfStructuredConfig{}.coulomb_width);
+  const CoulombRun learned = track(RbfStructuredConfig{}.coulomb_width, 0.0);
   // The dead zone stops the laws once |s| ≤ φ, so what is left is the layer's |e| ≲ φ/Λ =
   // 0.05/25 = 2 mrad (Λ = ω_s/4 = 25 at 1 kHz); measured 1.1 mrad. The smooth F̂ alone: 91 mrad.
   EXPECT_LT(learned.rms_after, 2e-3);
@@ -106,10 +113,59 @@ TEST(CoulombFeature, FrictionEstimateLearnsACoulombStepOnALightJoint) {
   // (the dead zone leaves up to (K + K_s/φ)φ = 0.01 N·m unlearnt; the Gaussian part may share it).
   EXPECT_NEAR(learned.odd_part, kCoulomb, 0.2 * kCoulomb);
   // Without the feature (the paper's smooth F̂) the same joint does not get there: what makes it pass.
-  const CoulombRun smooth = track(0.0);
+  const CoulombRun smooth = track(0.0, 0.0);
   EXPECT_GT(smooth.rms_after, 3 * learned.rms_after);
 }
 
+// A start that does not stick (docs/control-law.md): ŵ_c(0) = coulomb_seed × the nominal F_c. From
+// zero the joint is held by its friction until K s + ŵ_c reach F_c; seeded, the feature gives the
+// breakaway torque at the first step. The nominal is the robot file's, not the plant's: seeded from
+// a friction 50 % too high or too low the law still learns the plant's, and the start still improves.
+TEST(CoulombFeature, ASeededCoulombWeightStartsWithoutSticking) {
+  const double width = RbfStructuredConfig{}.coulomb_width;
+  const CoulombRun from_zero = track(width, 0.0);
+  const CoulombRun exact = track(width, 1.0);
+  // From zero the stick lets e overshoot once the initial 50 mrad has closed (51 mrad at 0.3 s)
+  // before ŵ_c catches up; seeded exactly, ≤ 4 mrad; from 0.5 / 1.5 × F_c, 23 / 13 mrad.
+  EXPECT_GT(from_zero.start_peak, 0.03);
+  EXPECT_LT(exact.start_peak, 0.25 * from_zero.start_peak);
+  for (const double scale : {0.5, 1.5}) {
+    const CoulombRun off = track(width, 1.0, scale);
+    EXPECT_LT(off.start_peak, from_zero.start_peak) << "nominal " << scale << " × F_c";
+    EXPECT_LT(off.rms_after, 2e-3) << "nominal " << scale << " × F_c";
+    EXPECT_NEAR(off.odd_part, kCoulomb, 0.2 * kCoulomb) << "nominal " << scale << " × F_c";
+  }
+}
+
+TEST(CoulombFeature, TheSeedIsTheInitialWeightAndResetRestoresIt) {
+  const auto arm = std::make_shared<const LightJoint>();
+  plant::JointFriction joint;
+  joint.coulomb = kCoulomb;
+  const plant::FrictionModel nominal = plant::FrictionModel::uniform(1, joint);
+  ControllerConfig config;
+  config.rbf_structured.coulomb_seed = 0.8;
+  config = resolve_for_arm(config, *arm, &nominal, 1e-3);
+  auto estimator = make_estimator(config, 1, arm, &nominal);
+  auto& rbf = dynamic_cast<RbfStructured&>(*estimator);
+  const WeightSet& coulomb = rbf.weight_set(RbfStructured::kCoulomb);
+  EXPECT_DOUBLE_EQ(coulomb.weights(0, 0), 0.8 * kCoulomb);
+  EXPECT_DOUBLE_EQ(coulomb.column_norm2[0], 0.8 * kCoulomb * 0.8 * kCoulomb);
+  FrameSignals at(1);
+  at.q.setZero();
+  at.qd.setConstant(0.3);
+  at.qd_r.setConstant(0.2);
+  at.qdd_r.setZero();
+  at.s.setConstant(0.5);
+  at.s_adapt = at.s;
+  Eigen::VectorXd f_hat(1);
+  for (int k = 0; k < 100; ++k) {
+    estimator->estimate(at, f_hat);
+    estimator->adapt(at, 1e-3);
+  }
+  EXPECT_GT(coulomb.weights(0, 0), 0.8 * kCoulomb);
+  estimator->reset();
+  EXPECT_DOUBLE_EQ(coulomb.weights(0, 0), 0.8 * kCoulomb);
+}
 
 // A joint pushed ahead of its reference by a bias the model lacks (gravity it has not learnt: s < 0
 // while q̇_r > 0) drives ŵ_c down. Coulomb friction dissipates, so ŵ_c stays ≥ 0 (the projection)

@@ -27,6 +27,7 @@ struct ArmScales {
   Eigen::MatrixXd coriolis_element_max;  ///< max |C_kl| over the sample, q̇ within velocity_range
   Eigen::VectorXd gravity_max;           ///< max |G_k| over the sample [N·m]
   Eigen::VectorXd friction_max;          ///< max |F_k| at ±velocity_range [N·m]
+  Eigen::VectorXd coulomb;               ///< the friction model's Coulomb torque F_c,k [N·m] (0: none)
 
   int dof() const { return static_cast<int>(lightest_inertia.size()); }
   bool known() const { return dof() > 0; }

@@ -79,6 +79,10 @@ struct RbfStructuredConfig {
   /// Adapted with gain_coulomb (× μ_k), not normalised (|tanh| ≤ 1 bounds its rate). 0 = off
   /// (the paper's F̂).
   double coulomb_width = 0.005;
+  /// ŵ_c,k(0) = coulomb_seed × the robot file's Coulomb friction F_c,k (the controller's nominal,
+  /// never the plant's; 0 where the file gives none): a start that does not stick (docs/
+  /// control-law.md, "A start that does not stick"). 0 = from zero, as every other weight.
+  double coulomb_seed = 0.0;
   /// F̂ (its network and the Coulomb feature) evaluated at the reference velocity q̇_r = q̇_d + Λe
   /// instead of the measured q̇ (docs/control-law.md, "Friction at the reference velocity"): the
   /// residual F(q̇) − F(q̇_r) of a monotone friction is dissipative (sᵀ(F(q̇_r) − F(q̇)) ≥ 0, since
@@ -156,6 +160,7 @@ void visit_rbf_structured_parameters(Visit&& visit) {
   visit(at_construction(number("weight_bound_margin", Constraint::NonNegative)), &C::weight_bound_margin);
   visit(at_construction(flag("symmetric_mass")), &C::symmetric_mass);
   visit(at_construction(number("coulomb_width", Constraint::NonNegative)), &C::coulomb_width);
+  visit(at_construction(number("coulomb_seed", Constraint::NonNegative)), &C::coulomb_seed);
   visit(at_construction(flag("friction_at_reference")), &C::friction_at_reference);
   visit(at_construction(number("initial_weight", Constraint::Finite)), &C::initial_weight);
   visit(flag("adapt_centres"), &C::adapt_centres);
