@@ -44,6 +44,8 @@ Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estima
       detail::fail("nominal_model.dof", nominal_model->dof(), "must equal dof " + std::to_string(dof));
     nominal_data_.emplace(nominal_model->make_data());
     nominal_model_ = std::move(nominal_model);
+    nominal_gravity_jacobian_ = Eigen::MatrixXd::Zero(dof, dof);
+    gravity_probe_q_ = gravity_probe_plus_ = gravity_probe_minus_ = Eigen::VectorXd::Zero(dof);
   }
   declare_parameters();
   reset();
@@ -83,6 +85,21 @@ StepStatus Controller::check_inputs(double t, const Eigen::VectorXd& q, const Ei
   return StepStatus::Ok;
 }
 
+// ∂G/∂q of the nominal model by central differences (once, at the start): G is smooth, and a
+// step of 1e-5 rad leaves truncation and rounding both ≈ 1e-10 of G.
+void Controller::nominal_gravity_slope(const Eigen::VectorXd& q) {
+  constexpr double kStep = 1e-5;
+  gravity_probe_q_ = q;
+  for (int a = 0; a < dof(); ++a) {
+    gravity_probe_q_[a] = q[a] + kStep;
+    nominal_model_->gravity(*nominal_data_, gravity_probe_q_, gravity_probe_plus_);
+    gravity_probe_q_[a] = q[a] - kStep;
+    nominal_model_->gravity(*nominal_data_, gravity_probe_q_, gravity_probe_minus_);
+    gravity_probe_q_[a] = q[a];
+    nominal_gravity_jacobian_.col(a) = (gravity_probe_plus_ - gravity_probe_minus_) / (2 * kStep);
+  }
+}
+
 StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                             const Reference& ref, double dt, Eigen::VectorXd& tau) {
   const auto start = std::chrono::steady_clock::now();
@@ -99,7 +116,8 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   estimator_->estimate(signals_, f_hat_);
   if (telemetry_.steps == 0 && nominal_model_) {  // frame.start_blend: Ŵ(0) holds G(q(0))
     nominal_model_->gravity(*nominal_data_, q, nominal_gravity_);
-    estimator_->seed_gravity(nominal_gravity_);
+    nominal_gravity_slope(q);
+    estimator_->seed_gravity(nominal_gravity_, nominal_gravity_jacobian_);
     estimator_->estimate(signals_, f_hat_);
   }
   if (!f_hat_.allFinite()) return telemetry_.status = StepStatus::NonFiniteEstimate;

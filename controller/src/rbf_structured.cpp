@@ -2,6 +2,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
+
 #include "adaptarm/controller/estimators.hpp"
 #include "adaptarm/detail/validation.hpp"
 #include "small_dense.hpp"
@@ -493,8 +495,37 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   }
 }
 
-void RbfStructured::seed_gravity(const Eigen::VectorXd& gravity) {
-  seed_columns(kGravity, basis_[kGravity], gravity);  // Ĝ's columns share one basis h_G(q̄)
+void RbfStructured::seed_gravity(const Eigen::VectorXd& gravity, const Eigen::MatrixXd& gravity_jacobian) {
+  if (!config_.gravity_seed_slope) {
+    seed_columns(kGravity, basis_[kGravity], gravity);  // Ĝ's columns share one basis h_G(q̄)
+    elements_fresh_ = false;
+    return;
+  }
+  // The minimum-norm change of every column Ŵ_G[:, k] with Ĝ_k(q) = G_k(q) and ∂Ĝ_k/∂q = ∂G_k/∂q
+  // at q(0): A ΔW = B with A's rows hᵀ and (∂h/∂q_a)ᵀ (shared by the columns, one basis), solved
+  // as ΔW = Aᵀ (A Aᵀ + δI)⁻¹ B (δ: rank-deficient rows, e.g. an axis far from every unit).
+  const int n = dof();
+  const GaussianLayer& layer = layers_[kGravity];
+  const Eigen::VectorXd& x = input_[kGravity];
+  const Eigen::VectorXd& h = basis_[kGravity];
+  const int m = layer.nodes();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + 1, m);
+  A.row(0) = h.transpose();
+  for (int j = 0; j < m; ++j) {
+    const double inverse_width2 = 1 / (layer.widths()[j] * layer.widths()[j]);
+    for (int a = 0; a < n; ++a)
+      if (layer.axes().size() == 0 || layer.axes()[j] < 0 || layer.axes()[j] == a)
+        A(1 + a, j) = -h[j] * (x[a] - layer.centres()(a, j)) * inverse_width2 * position_scale_[a];
+  }
+  const Eigen::MatrixXd& W = weight_sets_[kGravity].weights;
+  Eigen::MatrixXd B(n + 1, n);
+  B.row(0) = gravity.transpose() - h.transpose() * W;
+  B.bottomRows(n) = gravity_jacobian.transpose() - A.bottomRows(n) * W;
+  Eigen::MatrixXd normal = A * A.transpose();
+  normal.diagonal().array() += 1e-9 * normal.trace() / (n + 1);
+  weight_sets_[kGravity].weights += A.transpose() * normal.ldlt().solve(B);
+  // δ leaves ≈ 1e-9 of G at q(0): the value-only step makes it exact, as without the slope.
+  seed_columns(kGravity, basis_[kGravity], gravity);
   elements_fresh_ = false;
 }
 

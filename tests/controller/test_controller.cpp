@@ -226,6 +226,57 @@ TEST(StartGravity, TheFirstEstimateHoldsTheNominalGravity) {
   EXPECT_EQ(floor->telemetry().f_hat.norm(), 0.0);
 }
 
+// rbf_smc.gravity_seed_slope: Ĝ's start also takes the nominal ∂G/∂q at q(0), so Ĝ is G to first
+// order where the arm starts; off, only the value (its slope is whatever the zero weights give).
+TEST(StartGravity, WithTheSlopeTheFirstEstimateHoldsGravityToFirstOrder) {
+  const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
+  adaptarm::plant::ArmData data = arm->make_data();
+  const SineTrajectory reference(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero(),
+                                 Eigen::Vector2d::Zero());
+  Reference ref;
+  reference.evaluate(0.0, ref);
+  const Eigen::VectorXd q0 = Eigen::Vector2d(-0.7, 1.2);
+  Eigen::MatrixXd slope(2, 2);  // the model's ∂G/∂q at q0
+  for (int a = 0; a < 2; ++a) {
+    Eigen::VectorXd plus = q0, minus = q0, g_plus(2), g_minus(2);
+    plus[a] += 1e-6;
+    minus[a] -= 1e-6;
+    arm->gravity(data, plus, g_plus);
+    arm->gravity(data, minus, g_minus);
+    slope.col(a) = (g_plus - g_minus) / 2e-6;
+  }
+  Eigen::VectorXd gravity(2);
+  arm->gravity(data, q0, gravity);
+  for (const bool with_slope : {true, false}) {
+    ControllerConfig config = fixed_gains("rbf_smc");
+    config.frame.start_blend = 1.0;
+    config.rbf_structured.gravity_seed_slope = with_slope;
+    auto controller = make_controller(config, 2, arm);
+    Eigen::VectorXd qd = Eigen::VectorXd::Zero(2), tau(2);
+    ASSERT_EQ(controller->step(0.0, q0, qd, ref, 1e-3, tau), StepStatus::Ok);
+    auto& structured = dynamic_cast<RbfStructured&>(controller->estimator());
+    EXPECT_LT((structured.gravity_estimate() - gravity).norm(), 1e-9 * gravity.norm()) << "slope " << with_slope;
+    // Ĝ's own slope, by differences of the seeded network (the weights do not move in estimate()).
+    Eigen::MatrixXd estimated(2, 2);
+    FrameSignals at(2);
+    Eigen::VectorXd f_hat(2);
+    for (int a = 0; a < 2; ++a) {
+      at.q = q0;
+      at.q[a] += 1e-5;
+      structured.estimate(at, f_hat);
+      const Eigen::VectorXd plus = structured.gravity_estimate();
+      at.q[a] -= 2e-5;
+      structured.estimate(at, f_hat);
+      estimated.col(a) = (plus - structured.gravity_estimate()) / 2e-5;
+    }
+    if (with_slope) {
+      EXPECT_LT((estimated - slope).norm(), 1e-6 * slope.norm()) << "seeded slope\n" << estimated << "\nmodel\n" << slope;
+    } else {
+      EXPECT_GT((estimated - slope).norm(), 0.1 * slope.norm()) << "the control case: the value alone leaves the slope";
+    }
+  }
+}
+
 TEST(StartGravity, WithoutTheArmModelIsRefused) {
   ControllerConfig config = fixed_gains();
   config.frame.start_blend = 1.0;

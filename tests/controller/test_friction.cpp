@@ -117,7 +117,7 @@ TEST(CoulombFeature, FrictionEstimateLearnsACoulombStepOnALightJoint) {
   EXPECT_GT(smooth.rms_after, 3 * learned.rms_after);
 }
 
-// A start that does not stick (docs/control-law.md): ŵ_c(0) = coulomb_seed × the nominal F_c. From
+// A start that does not stick (docs/control-law.md, "A start from the nominal model"): ŵ_c(0) = coulomb_seed × the nominal F_c. From
 // zero the joint is held by its friction until K s + ŵ_c reach F_c; seeded, the feature gives the
 // breakaway torque at the first step. The nominal is the robot file's, not the plant's: seeded from
 // a friction 50 % too high or too low the law still learns the plant's, and the start still improves.
@@ -177,6 +177,7 @@ TEST(CoulombFeature, TheCoulombWeightStaysNonNegativeUnderABiasAlongTheMotion) {
   joint.coulomb = kCoulomb;
   const plant::FrictionModel friction = plant::FrictionModel::uniform(1, joint);
   ControllerConfig config;
+  config.rbf_structured.coulomb_seed = 0;  // from zero: the bias pushes ŵ_c onto the projection at once
   config = resolve_for_arm(config, *arm, &friction, 1e-3);
   auto estimator = make_estimator(config, 1, arm, &friction);
   auto& rbf = dynamic_cast<RbfStructured&>(*estimator);

@@ -81,8 +81,13 @@ struct RbfStructuredConfig {
   double coulomb_width = 0.005;
   /// ŵ_c,k(0) = coulomb_seed × the robot file's Coulomb friction F_c,k (the controller's nominal,
   /// never the plant's; 0 where the file gives none): a start that does not stick (docs/
-  /// control-law.md, "A start that does not stick"). 0 = from zero, as every other weight.
-  double coulomb_seed = 0.0;
+  /// control-law.md, "A start from the nominal model"). 0 = from zero, as every other weight.
+  double coulomb_seed = 1.0;
+  /// With frame.start_blend, Ĝ's start holds the nominal G(q(0)) and its slope ∂G/∂q there (the
+  /// minimum-norm weights for both): G to first order over the sine's few tenths of a radian
+  /// before any reversal has told gravity and Coulomb friction apart (docs/control-law.md,
+  /// "A start from the nominal model"). Off: G(q(0)) only.
+  bool gravity_seed_slope = true;
   /// F̂ (its network and the Coulomb feature) evaluated at the reference velocity q̇_r = q̇_d + Λe
   /// instead of the measured q̇ (docs/control-law.md, "Friction at the reference velocity"): the
   /// residual F(q̇) − F(q̇_r) of a monotone friction is dissipative (sᵀ(F(q̇_r) − F(q̇)) ≥ 0, since
@@ -161,6 +166,7 @@ void visit_rbf_structured_parameters(Visit&& visit) {
   visit(at_construction(flag("symmetric_mass")), &C::symmetric_mass);
   visit(at_construction(number("coulomb_width", Constraint::NonNegative)), &C::coulomb_width);
   visit(at_construction(number("coulomb_seed", Constraint::NonNegative)), &C::coulomb_seed);
+  visit(at_construction(flag("gravity_seed_slope")), &C::gravity_seed_slope);
   visit(at_construction(flag("friction_at_reference")), &C::friction_at_reference);
   visit(at_construction(number("initial_weight", Constraint::Finite)), &C::initial_weight);
   visit(flag("adapt_centres"), &C::adapt_centres);

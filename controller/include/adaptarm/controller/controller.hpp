@@ -107,6 +107,9 @@ class Controller {
   std::shared_ptr<const plant::ArmModel> nominal_model_;
   std::optional<plant::ArmData> nominal_data_;
   Eigen::VectorXd nominal_gravity_;
+  Eigen::MatrixXd nominal_gravity_jacobian_;  ///< ∂G/∂q at q(0) (start_blend's seed)
+  Eigen::VectorXd gravity_probe_q_, gravity_probe_plus_, gravity_probe_minus_;
+  void nominal_gravity_slope(const Eigen::VectorXd& q);
   bool frozen_ = false;
   FrameSignals signals_;
   StartBlend start_blend_;

@@ -72,9 +72,12 @@ class Estimator {
 
   /// Moves the weights (the minimum-norm change along the basis of the last estimate()) so that
   /// the estimate at those signals holds `gravity` (size n, the nominal G(q(0)), frame.start_blend):
-  /// Ĝ of the structured networks, f̂_i itself of a per-joint network. Ŵ(0) is then the network's
-  /// start, not a term added to the law. Default (no weights: PD + robust, computed torque): nothing.
-  virtual void seed_gravity(const Eigen::VectorXd& /*gravity*/) {}
+  /// Ĝ of the structured networks, f̂_i itself of a per-joint network. `gravity_jacobian` (n × n,
+  /// ∂G_k/∂q_a of the nominal model there): a network on q may also take G's slope (RBF-SMC's Ĝ,
+  /// rbf_smc.gravity_seed_slope); the per-joint networks (inputs e, ė, q_d, … of their own joint)
+  /// ignore it. Ŵ(0) is then the network's start, not a term added to the law. Default (no
+  /// weights: PD + robust, computed torque): nothing.
+  virtual void seed_gravity(const Eigen::VectorXd& /*gravity*/, const Eigen::MatrixXd& /*gravity_jacobian*/) {}
 
   // Adaptive weights, explicit so tests and tools can read, set and compare them.
   int weight_set_count() const { return static_cast<int>(weight_sets_.size()); }

@@ -45,7 +45,7 @@ class RbfStructured final : public Estimator {
   void adapt(const FrameSignals& signals, double dt) override;
   void reset() override;
   ModelNorms model_norms() const override;
-  void seed_gravity(const Eigen::VectorXd& gravity) override;
+  void seed_gravity(const Eigen::VectorXd& gravity, const Eigen::MatrixXd& gravity_jacobian) override;
 
   const GaussianLayer& layer(Part part) const { return layers_[part]; }
   /// Writable: the layers may then differ from the ones they shared an evaluation with.
@@ -132,7 +132,7 @@ class RbfGlobal final : public Estimator {
 
   std::string_view type() const override { return "rbf_global"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
-  void seed_gravity(const Eigen::VectorXd& gravity) override { seed_columns(0, basis_, gravity); }
+  void seed_gravity(const Eigen::VectorXd& gravity, const Eigen::MatrixXd&) override { seed_columns(0, basis_, gravity); }
   void adapt(const FrameSignals& signals, double dt) override;
   const GaussianLayer& layer() const { return layer_; }
 
@@ -154,7 +154,7 @@ class AdaptiveFuzzy final : public Estimator {
 
   std::string_view type() const override { return "adaptive_fuzzy"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
-  void seed_gravity(const Eigen::VectorXd& gravity) override { seed_columns(0, basis_, gravity); }
+  void seed_gravity(const Eigen::VectorXd& gravity, const Eigen::MatrixXd&) override { seed_columns(0, basis_, gravity); }
   void adapt(const FrameSignals& signals, double dt) override;
   /// ξ of the last estimate(), rules × n (each column sums to 1).
   const Eigen::MatrixXd& basis() const { return basis_; }
@@ -178,7 +178,7 @@ class WaveletNetwork final : public Estimator {
 
   std::string_view type() const override { return "wavelet"; }
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
-  void seed_gravity(const Eigen::VectorXd& gravity) override { seed_columns(0, basis_, gravity); }
+  void seed_gravity(const Eigen::VectorXd& gravity, const Eigen::MatrixXd&) override { seed_columns(0, basis_, gravity); }
   void adapt(const FrameSignals& signals, double dt) override;
   void reset() override;
   const WaveletLayer& layer(int joint) const { return layers_[joint]; }
