@@ -194,16 +194,24 @@ TEST(Controller, FreezeStopsAdaptation) {
   }
 }
 
+namespace {
+// The 2-link sine reference at t = 0 (what the StartGravity tests' first step tracks).
+Reference sine_at_start() {
+  const SineTrajectory reference(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero(),
+                                 Eigen::Vector2d::Zero());
+  Reference ref;
+  reference.evaluate(0.0, ref);
+  return ref;
+}
+}  // namespace
+
 // frame.start_blend > 0: the first step's weights hold the nominal G(q(0)) — Ĝ of the structured
 // networks, f̂ itself of a per-joint network — whatever the start state; again after reset().
 // PD + robust has no weights (f̂ = 0) and computed torque has the model already.
 TEST(StartGravity, TheFirstEstimateHoldsTheNominalGravity) {
   const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
   adaptarm::plant::ArmData data = arm->make_data();
-  const SineTrajectory reference(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero(),
-                                 Eigen::Vector2d::Zero());
-  Reference ref;
-  reference.evaluate(0.0, ref);
+  const Reference ref = sine_at_start();
   for (const char* type : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet"}) {
     ControllerConfig config = fixed_gains(type);
     config.frame.start_blend = 1.0;
@@ -231,10 +239,7 @@ TEST(StartGravity, TheFirstEstimateHoldsTheNominalGravity) {
 TEST(StartGravity, WithTheSlopeTheFirstEstimateHoldsGravityToFirstOrder) {
   const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
   adaptarm::plant::ArmData data = arm->make_data();
-  const SineTrajectory reference(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero(),
-                                 Eigen::Vector2d::Zero());
-  Reference ref;
-  reference.evaluate(0.0, ref);
+  const Reference ref = sine_at_start();
   const Eigen::VectorXd q0 = Eigen::Vector2d(-0.7, 1.2);
   Eigen::MatrixXd slope(2, 2);  // the model's ∂G/∂q at q0
   for (int a = 0; a < 2; ++a) {

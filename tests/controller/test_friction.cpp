@@ -102,6 +102,18 @@ CoulombRun track(double coulomb_width, double coulomb_seed = RbfStructuredConfig
   return run;
 }
 
+// The light joint moving at q̇ = 0.3 rad/s along q̇_r = 0.2 rad/s with sliding variable s.
+FrameSignals moving_at(double s) {
+  FrameSignals at(1);
+  at.q.setZero();
+  at.qd.setConstant(0.3);
+  at.qd_r.setConstant(0.2);
+  at.qdd_r.setZero();
+  at.s.setConstant(s);
+  at.s_adapt = at.s;
+  return at;
+}
+
 }  // namespace
 
 TEST(CoulombFeature, FrictionEstimateLearnsACoulombStepOnALightJoint) {
@@ -150,13 +162,7 @@ TEST(CoulombFeature, TheSeedIsTheInitialWeightAndResetRestoresIt) {
   const WeightSet& coulomb = rbf.weight_set(RbfStructured::kCoulomb);
   EXPECT_DOUBLE_EQ(coulomb.weights(0, 0), 0.8 * kCoulomb);
   EXPECT_DOUBLE_EQ(coulomb.column_norm2[0], 0.8 * kCoulomb * 0.8 * kCoulomb);
-  FrameSignals at(1);
-  at.q.setZero();
-  at.qd.setConstant(0.3);
-  at.qd_r.setConstant(0.2);
-  at.qdd_r.setZero();
-  at.s.setConstant(0.5);
-  at.s_adapt = at.s;
+  const FrameSignals at = moving_at(0.5);
   Eigen::VectorXd f_hat(1);
   for (int k = 0; k < 100; ++k) {
     estimator->estimate(at, f_hat);
@@ -181,13 +187,7 @@ TEST(CoulombFeature, TheCoulombWeightStaysNonNegativeUnderABiasAlongTheMotion) {
   config = resolve_for_arm(config, *arm, &friction, 1e-3);
   auto estimator = make_estimator(config, 1, arm, &friction);
   auto& rbf = dynamic_cast<RbfStructured&>(*estimator);
-  FrameSignals at(1);
-  at.q.setZero();
-  at.qd.setConstant(0.3);
-  at.qd_r.setConstant(0.2);
-  at.qdd_r.setZero();
-  at.s.setConstant(-0.1);
-  at.s_adapt = at.s;
+  const FrameSignals at = moving_at(-0.1);
   Eigen::VectorXd f_hat(1);
   estimator->estimate(at, f_hat);
   const double f_start = f_hat[0];
