@@ -3,14 +3,17 @@
 #include <cmath>
 #include <cstddef>
 
-// An AVX2 clone beside the baseline ISA, chosen at load time (GCC on x86-64; elsewhere one plain
-// function). "avx2" does not enable FMA, and this file is compiled with -ffp-contract=off anyway.
-// The weight-kernel test compiles this file once per ISA with both macros given (one clone each,
-// called explicitly, the AVX2 one with this same target: tests/controller/weight_kernels_*.cpp).
+// AVX-512 and AVX2 clones beside the baseline ISA, chosen at load time (GCC on x86-64; elsewhere
+// one plain function). Neither "avx512f" nor "avx2" enables FMA, and this file is compiled with
+// -ffp-contract=off anyway. The weight-kernel test compiles this file once per ISA with both
+// macros given (one clone each, called explicitly, with these same targets:
+// tests/controller/weight_kernels_*.cpp).
 #define ADAPTARM_AVX2_TARGET "avx2"
+#define ADAPTARM_AVX512_TARGET "avx512f"
 #ifndef ADAPTARM_ELEMENTWISE_CLONES
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define ADAPTARM_ELEMENTWISE_CLONES __attribute__((target_clones(ADAPTARM_AVX2_TARGET, "default")))
+#define ADAPTARM_ELEMENTWISE_CLONES \
+  __attribute__((target_clones(ADAPTARM_AVX512_TARGET, ADAPTARM_AVX2_TARGET, "default")))
 #define ADAPTARM_INLINE inline __attribute__((always_inline))  // compiled into each clone
 #else
 #define ADAPTARM_ELEMENTWISE_CLONES
@@ -26,58 +29,75 @@ namespace {
 // bits. Loaded and stored unaligned, and may alias double.
 typedef double Vec4 __attribute__((vector_size(32), aligned(8), may_alias));
 
-constexpr int kLanes = 8;  // partial sums per column: two Vec4
+constexpr int kLanes = 8;  // partial sums per column: one Vec8
 constexpr int kBlock = 4;  // columns per pass: independent chains, each load of h serves all four
+
+// Eight doubles, a column's eight partial sums (and the exponential's widest pass): one AVX-512
+// register in the avx512f clone, two AVX2 or four SSE2 registers in the others.
+typedef double Vec8 __attribute__((vector_size(64), aligned(8), may_alias));
 
 ADAPTARM_INLINE Vec4 load(const double* p) { return *reinterpret_cast<const Vec4*>(p); }
 ADAPTARM_INLINE void store(double* p, Vec4 v) { *reinterpret_cast<Vec4*>(p) = v; }
 ADAPTARM_INLINE Vec4 splat(double x) { return Vec4{x, x, x, x}; }
+ADAPTARM_INLINE Vec8 load8(const double* p) { return *reinterpret_cast<const Vec8*>(p); }
+ADAPTARM_INLINE void store8(double* p, Vec8 v) { *reinterpret_cast<Vec8*>(p) = v; }
+ADAPTARM_INLINE Vec8 splat8(double x) { return Vec8{} + x; }
 
 typedef long long Long4 __attribute__((vector_size(32), aligned(8), may_alias));
 typedef int Int4 __attribute__((vector_size(16), aligned(4), may_alias));
+typedef long long Long8 __attribute__((vector_size(64), aligned(8), may_alias));
+typedef int Int8 __attribute__((vector_size(32), aligned(4), may_alias));
+template <int N> struct Lanes;  // (by count: a vector type with attributes is no template argument)
+template <> struct Lanes<4> { typedef Vec4 Double; typedef Long4 Long; typedef Int4 Int; };
+template <> struct Lanes<8> { typedef Vec8 Double; typedef Long8 Long; typedef Int8 Int; };
 
 // Eigen 3.4's packet exp (pexp_double on SSE2, without FMA: the code the Gaussian layers ran
 // through Eigen's array exp) lane by lane, operation for operation: its min/max (NaN order
 // included), its floor by ±2^52 and its ldexp by four power-of-two factors.
-ADAPTARM_INLINE Vec4 exp4(Vec4 x_in) {
-  const Vec4 one = splat(1), zero = splat(0);
-  const Vec4 high = splat(709.784), low = splat(-709.784);
-  Vec4 x = high < x_in ? high : x_in;  // pmin(x, high)
-  x = low > x ? low : x;               // pmax(x, low)
-  Vec4 fx = splat(1.4426950408889634073599) * x + splat(0.5);
+template <int N>
+ADAPTARM_INLINE typename Lanes<N>::Double exp_packet(typename Lanes<N>::Double x_in) {
+  typedef typename Lanes<N>::Double V;
+  typedef typename Lanes<N>::Long Long;
+  typedef typename Lanes<N>::Int Int;
+  const auto splat = [](double value) { return V{} + value; };
+  const V one = splat(1), zero = splat(0);
+  const V high = splat(709.784), low = splat(-709.784);
+  V x = high < x_in ? high : x_in;  // pmin(x, high)
+  x = low > x ? low : x;            // pmax(x, low)
+  V fx = splat(1.4426950408889634073599) * x + splat(0.5);
   {  // pfloor: print(fx) = (|fx| + 2^52) − 2^52 with fx's sign (fx itself past 2^52), less one where above
-    const Vec4 limit = splat(4503599627370496.0);
-    const Vec4 magnitude = reinterpret_cast<Vec4>(reinterpret_cast<Long4>(fx) & 0x7fffffffffffffffLL);
-    Vec4 rounded = (magnitude + limit) - limit;  // (IEEE: not folded, there is no -ffast-math here)
+    const V limit = splat(4503599627370496.0);
+    const V magnitude = reinterpret_cast<V>(reinterpret_cast<Long>(fx) & 0x7fffffffffffffffLL);
+    V rounded = (magnitude + limit) - limit;  // (IEEE: not folded, there is no -ffast-math here)
     rounded = magnitude < limit ? (fx < zero ? -rounded : rounded) : fx;
     fx = rounded - (rounded > fx ? one : zero);
   }
   x = x - fx * splat(0.693145751953125);
   x = x - fx * splat(1.42860682030941723212e-6);
-  const Vec4 x2 = x * x;
-  Vec4 px = splat(1.26177193074810590878e-4) * x2 + splat(3.02994407707441961300e-2);
+  const V x2 = x * x;
+  V px = splat(1.26177193074810590878e-4) * x2 + splat(3.02994407707441961300e-2);
   px = px * x2 + splat(9.99999999999999999910e-1);
   px = px * x;
-  Vec4 qx = splat(3.00198505138664455042e-6) * x2 + splat(2.52448340349684104192e-3);
+  V qx = splat(3.00198505138664455042e-6) * x2 + splat(2.52448340349684104192e-3);
   qx = qx * x2 + splat(2.27265548208155028766e-1);
   qx = qx * x2 + splat(2.00000000000000000009e0);
   x = px / (qx - px);
   x = splat(2) * x + one;
   // pldexp(x, fx): the exponent clamped to ±2099, then 2^b three times and 2^(e − 3b), b = ⌊e/4⌋.
-  Vec4 e = splat(-2099) > fx ? splat(-2099) : fx;
+  V e = splat(-2099) > fx ? splat(-2099) : fx;
   e = splat(2099) < e ? splat(2099) : e;
-  const Int4 exponent = __builtin_convertvector(e, Int4);
-  const Int4 quarter = exponent >> 2;
-  const Int4 rest = exponent - quarter - quarter - quarter;
-  const Vec4 c = reinterpret_cast<Vec4>(__builtin_convertvector(quarter + 1023, Long4) << 52);
-  const Vec4 c_rest = reinterpret_cast<Vec4>(__builtin_convertvector(rest + 1023, Long4) << 52);
-  const Vec4 out = x * c * c * c * c_rest;
+  const Int exponent = __builtin_convertvector(e, Int);
+  const Int quarter = exponent >> 2;
+  const Int rest = exponent - quarter - quarter - quarter;
+  const V c = reinterpret_cast<V>(__builtin_convertvector(quarter + 1023, Long) << 52);
+  const V c_rest = reinterpret_cast<V>(__builtin_convertvector(rest + 1023, Long) << 52);
+  const V out = x * c * c * c * c_rest;
   return x_in > out ? x_in : out;  // pmax(out, x): ±inf and NaN inputs
 }
 
-// The fixed combination of a column's eight partial sums (lanes 0–3 in lo, 4–7 in hi).
-ADAPTARM_INLINE double combine(Vec4 lo, Vec4 hi) {
-  const Vec4 pair = lo + hi;  // lanes l and l + 4
+// The fixed combination of a column's eight partial sums.
+ADAPTARM_INLINE double combine(Vec8 lanes) {
+  const Vec4 pair = Vec4{lanes[0], lanes[1], lanes[2], lanes[3]} + Vec4{lanes[4], lanes[5], lanes[6], lanes[7]};  // l, l + 4
   return (pair[0] + pair[2]) + (pair[1] + pair[3]);
 }
 
@@ -86,85 +106,73 @@ ADAPTARM_INLINE double combine(Vec4 lo, Vec4 hi) {
 // with the first 8 − r lanes masked (rows ≥ 8: no copy, no read past the column).
 struct Rows {
   int full = 0, rest = 0, last = 0;  // rows in full groups, rows after them, first of the last eight
-  Vec4 keep_lo, keep_hi;             // 1 in the lanes of the last eight that are rest rows, else 0
-  Vec4 h_lo, h_hi;                   // h of the last eight rows × keep
+  Vec8 keep;                         // 1 in the lanes of the last eight that are rest rows, else 0
+  Vec8 h_last;                       // h of the last eight rows × keep
   Rows(int rows, const double* h) : full(rows / kLanes * kLanes), rest(rows % kLanes), last(rows - kLanes) {
-    for (int l = 0; l < 4; ++l) {
-      keep_lo[l] = l >= kLanes - rest ? 1.0 : 0.0;
-      keep_hi[l] = l + 4 >= kLanes - rest ? 1.0 : 0.0;
-      h_lo[l] = keep_lo[l] != 0 ? h[last + l] : 0.0;
-      h_hi[l] = keep_hi[l] != 0 ? h[last + l + 4] : 0.0;
+    for (int l = 0; l < kLanes; ++l) {
+      keep[l] = l >= kLanes - rest ? 1.0 : 0.0;
+      h_last[l] = keep[l] != 0 ? h[last + l] : 0.0;
     }
   }
 };
 
 template <int Columns>
 ADAPTARM_INLINE void dots_block(const double* w, int rows, const double* h, const Rows& r, double* out) {
-  Vec4 lo[Columns], hi[Columns];
-  for (int q = 0; q < Columns; ++q) lo[q] = hi[q] = splat(0);
+  Vec8 sum[Columns];
+  for (int q = 0; q < Columns; ++q) sum[q] = splat8(0);
   const int full = r.full;
   for (int j = 0; j < full; j += kLanes) {
-    const Vec4 h_lo = load(h + j), h_hi = load(h + j + 4);
-    for (int q = 0; q < Columns; ++q) {
-      lo[q] += load(w + q * rows + j) * h_lo;
-      hi[q] += load(w + q * rows + j + 4) * h_hi;
-    }
+    const Vec8 h8 = load8(h + j);
+    for (int q = 0; q < Columns; ++q) sum[q] += load8(w + q * rows + j) * h8;
   }
-  if (r.rest > 0)
-    for (int q = 0; q < Columns; ++q) {  // masked lanes add w·0 = ±0: the sums do not change
-      lo[q] += load(w + q * rows + r.last) * r.h_lo;
-      hi[q] += load(w + q * rows + r.last + 4) * r.h_hi;
-    }
-  for (int q = 0; q < Columns; ++q) out[q] = combine(lo[q], hi[q]);
+  if (r.rest > 0)  // masked lanes add w·0 = ±0: the sums do not change
+    for (int q = 0; q < Columns; ++q) sum[q] += load8(w + q * rows + r.last) * r.h_last;
+  for (int q = 0; q < Columns; ++q) out[q] = combine(sum[q]);
 }
 
 // w[:, c] ← (w[:, c] + a_c h)·b_c on `Columns` columns. Elementwise: the rest rows run scalar
 // (a masked vector over the last eight would load what the group before just stored, a
-// store-forwarding stall).
+// store-forwarding stall; the last full group and the last eight loaded together and both stored
+// measured slower still).
 template <int Columns>
 ADAPTARM_INLINE void step_block(double* __restrict w, int rows, const double* __restrict h, int full,
                                 const double* step, const double* scale) {
-  Vec4 a[Columns], b[Columns];
-  for (int q = 0; q < Columns; ++q) a[q] = splat(step[q]), b[q] = splat(scale[q]);
+  Vec8 a[Columns], b[Columns];
+  for (int q = 0; q < Columns; ++q) a[q] = splat8(step[q]), b[q] = splat8(scale[q]);
   for (int j = 0; j < full; j += kLanes) {
-    const Vec4 h_lo = load(h + j), h_hi = load(h + j + 4);
+    const Vec8 h8 = load8(h + j);
     for (int q = 0; q < Columns; ++q) {
       double* x = w + q * rows + j;
-      const Vec4 u_lo = (load(x) + a[q] * h_lo) * b[q], u_hi = (load(x + 4) + a[q] * h_hi) * b[q];
-      store(x, u_lo);
-      store(x + 4, u_hi);
+      store8(x, (load8(x) + a[q] * h8) * b[q]);
     }
   }
   for (int j = full; j < rows; ++j)
-    for (int q = 0; q < Columns; ++q) w[q * rows + j] = (w[q * rows + j] + a[q][0] * h[j]) * b[q][0];
+    for (int q = 0; q < Columns; ++q) w[q * rows + j] = (w[q * rows + j] + step[q] * h[j]) * scale[q];
 }
 
 template <int Columns>
 ADAPTARM_INLINE void squared_norms_block(const double* w, int rows, const Rows& r, double* out) {
-  Vec4 lo[Columns], hi[Columns];
-  for (int q = 0; q < Columns; ++q) lo[q] = hi[q] = splat(0);
+  Vec8 sum[Columns];
+  for (int q = 0; q < Columns; ++q) sum[q] = splat8(0);
   const int full = r.full;
   for (int j = 0; j < full; j += kLanes)
     for (int q = 0; q < Columns; ++q) {
-      const Vec4 x_lo = load(w + q * rows + j), x_hi = load(w + q * rows + j + 4);
-      lo[q] += x_lo * x_lo;
-      hi[q] += x_hi * x_hi;
+      const Vec8 x = load8(w + q * rows + j);
+      sum[q] += x * x;
     }
   if (r.rest > 0)
     for (int q = 0; q < Columns; ++q) {
-      const Vec4 x_lo = load(w + q * rows + r.last) * r.keep_lo;  // x·0 = ±0 squares to 0
-      const Vec4 x_hi = load(w + q * rows + r.last + 4) * r.keep_hi;
-      lo[q] += x_lo * x_lo;
-      hi[q] += x_hi * x_hi;
+      const Vec8 x = load8(w + q * rows + r.last) * r.keep;  // x·0 = ±0 squares to 0
+      sum[q] += x * x;
     }
-  for (int q = 0; q < Columns; ++q) out[q] = combine(lo[q], hi[q]);
+  for (int q = 0; q < Columns; ++q) out[q] = combine(sum[q]);
 }
 
 // Fewer than eight rows (small arms' layers): the same lanes (row j into lane 8 − rows + j), scalar.
 inline double short_dot(const double* x, const double* y, int rows) {
-  alignas(32) double lanes[kLanes] = {};
+  alignas(64) double lanes[kLanes] = {};
   for (int j = 0; j < rows; ++j) lanes[kLanes - rows + j] += x[j] * y[j];
-  return combine(load(lanes), load(lanes + 4));
+  return combine(load8(lanes));
 }
 }  // namespace
 
@@ -258,11 +266,12 @@ ADAPTARM_INLINE void coefficients(int cols, double rate, const double* gain, con
 
 ADAPTARM_INLINE void exp_lanes(double* x, int count) {
   int i = 0;
-  for (; i + 4 <= count; i += 4) store(x + i, exp4(load(x + i)));
+  for (; i + 8 <= count; i += 8) store8(x + i, exp_packet<8>(load8(x + i)));
+  for (; i + 4 <= count; i += 4) store(x + i, exp_packet<4>(load(x + i)));
   if (i < count) {  // the last one to three in the lanes of one more (each lane on its own)
     double lanes[4] = {0, 0, 0, 0};
     for (int l = 0; i + l < count; ++l) lanes[l] = x[i + l];
-    store(lanes, exp4(load(lanes)));
+    store(lanes, exp_packet<4>(load(lanes)));
     for (int l = 0; i + l < count; ++l) x[i + l] = lanes[l];
   }
 }

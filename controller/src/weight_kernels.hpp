@@ -35,7 +35,7 @@ void step_coefficients(int cols, double rate, const double* gain, const double* 
 
 /// x[i] ← e^{x[i]} for i < count, each exactly as Eigen 3.4's packet exp on SSE2 without FMA
 /// (pexp_double: the value the Gaussian layers got from Eigen's array exp), in both clones; within
-/// 2 ulp of std::exp, not equal to it. Four per pass in the AVX2 clone.
+/// 2 ulp of std::exp, not equal to it. Eight per pass (an AVX-512 clone where the CPU has it, elsewhere two or four registers), then four.
 void exp_in_place(double* x, int count);
 
 }  // namespace adaptarm::controller::kernels

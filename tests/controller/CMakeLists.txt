@@ -10,12 +10,13 @@ add_executable(test_controller
   test_small_dense.cpp
   weight_kernels_avx2.cpp
   weight_kernels_baseline.cpp
+  weight_kernels_avx512.cpp
   test_friction.cpp)
 # controller/src: the private weight kernels, tested against their documented definitions, each
 # ISA clone compiled on its own (weight_kernels_*.cpp) with the library's options for that file.
 get_source_file_property(weight_kernel_options ${PROJECT_SOURCE_DIR}/controller/src/weight_kernels.cpp
   DIRECTORY ${PROJECT_SOURCE_DIR}/controller COMPILE_OPTIONS)
-set_source_files_properties(weight_kernels_avx2.cpp weight_kernels_baseline.cpp PROPERTIES
+set_source_files_properties(weight_kernels_avx2.cpp weight_kernels_baseline.cpp weight_kernels_avx512.cpp PROPERTIES
   COMPILE_OPTIONS "${weight_kernel_options}")
 target_include_directories(test_controller PRIVATE ${PROJECT_SOURCE_DIR}/controller/tools ${PROJECT_SOURCE_DIR}/controller/src)
 target_link_libraries(test_controller PRIVATE adaptarm::controller adaptarm::plant adaptarm_warnings

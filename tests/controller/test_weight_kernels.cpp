@@ -1,7 +1,8 @@
 // The weight kernels against plain scalar loops written from their documented definitions:
-// equal bit for bit, so whichever clone (AVX2 or baseline) a machine picks gives the same run.
-// Each clone is called explicitly (weight_kernels_avx2.cpp, weight_kernels_baseline.cpp compile
-// the library's source for one ISA each), beside the dispatched function the library exports.
+// equal bit for bit, so whichever clone (AVX-512, AVX2 or baseline) a machine picks gives the same
+// run. Each clone is called explicitly (weight_kernels_avx512.cpp, weight_kernels_avx2.cpp,
+// weight_kernels_baseline.cpp compile the library's source for one ISA each), beside the
+// dispatched function the library exports.
 
 #include <gtest/gtest.h>
 
@@ -31,6 +32,7 @@ using namespace adaptarm::controller;
   }
 ADAPTARM_DECLARE_KERNELS(kernels_avx2)
 ADAPTARM_DECLARE_KERNELS(kernels_baseline)
+ADAPTARM_DECLARE_KERNELS(kernels_avx512)
 
 namespace {
 // Σ_j x_j y_j in the documented order: rows of the full groups of eight into lane j mod 8, the
@@ -67,6 +69,9 @@ class WeightKernels : public ::testing::TestWithParam<Kernels> {
   void SetUp() override {
     if (GetParam().name == "kernels_avx2" && !__builtin_cpu_supports("avx2")) {
       GTEST_SKIP() << "this CPU has no AVX2: its clone cannot run here";
+    }
+    if (GetParam().name == "kernels_avx512" && !__builtin_cpu_supports("avx512f")) {
+      GTEST_SKIP() << "this CPU has no AVX-512: its clone cannot run here";
     }
   }
   const Kernels& k() const { return GetParam(); }
@@ -142,27 +147,27 @@ TEST_P(WeightKernels, StepCoefficientsApplyLeakageAndBall) {
 
 INSTANTIATE_TEST_SUITE_P(Clones, WeightKernels,
                          ::testing::Values(ADAPTARM_KERNELS(kernels), ADAPTARM_KERNELS(kernels_avx2),
-                                           ADAPTARM_KERNELS(kernels_baseline)),
+                                           ADAPTARM_KERNELS(kernels_avx512), ADAPTARM_KERNELS(kernels_baseline)),
                          [](const auto& param_info) { return param_info.param.name; });
 
-// The two clones against each other on a larger draw, beside the references above: the same bits
-// from every kernel, the reduction order included.
-TEST(WeightKernelClones, Avx2AndBaselineGiveTheSameBits) {
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2: its clone cannot run here";
+// A vector clone against the baseline one on a larger draw, beside the references above: the same
+// bits from every kernel, the reduction order included.
+void expect_baseline_bits(const Kernels& clone) {
+  SCOPED_TRACE(clone.name);
   std::mt19937 random(11);
   for (const int rows : {5, 8, 13, 64, 130})
     for (const int cols : {1, 6, 49}) {
       const std::vector<double> w = random_vector(random, rows * cols), h = random_vector(random, rows),
                                 step = random_vector(random, cols, 1e-3), scale = random_vector(random, cols);
       std::vector<double> dots_a(cols), dots_b(cols), norms_a(cols), norms_b(cols);
-      kernels_avx2::column_dots(w.data(), rows, cols, h.data(), dots_a.data());
+      clone.column_dots(w.data(), rows, cols, h.data(), dots_a.data());
       kernels_baseline::column_dots(w.data(), rows, cols, h.data(), dots_b.data());
-      kernels_avx2::column_squared_norms(w.data(), rows, cols, norms_a.data());
+      clone.column_squared_norms(w.data(), rows, cols, norms_a.data());
       kernels_baseline::column_squared_norms(w.data(), rows, cols, norms_b.data());
       EXPECT_EQ(dots_a, dots_b) << rows << "x" << cols;
       EXPECT_EQ(norms_a, norms_b) << rows << "x" << cols;
       std::vector<double> stepped_a = w, stepped_b = w;
-      kernels_avx2::rank_one_step(stepped_a.data(), rows, cols, h.data(), step.data(), scale.data());
+      clone.rank_one_step(stepped_a.data(), rows, cols, h.data(), step.data(), scale.data());
       kernels_baseline::rank_one_step(stepped_b.data(), rows, cols, h.data(), step.data(), scale.data());
       EXPECT_EQ(stepped_a, stepped_b) << rows << "x" << cols;
     }
@@ -180,8 +185,8 @@ TEST(WeightKernelClones, Avx2AndBaselineGiveTheSameBits) {
     for (const bool with_extra : {false, true}) {
       std::vector<double> norm2_a = norm2, norm2_b = norm2, step_a(cols), step_b(cols), scale_a(cols), scale_b(cols);
       const double* extra_step = with_extra ? extra.data() : nullptr;
-      kernels_avx2::step_coefficients(cols, 2e-3, gain.data(), grad.data(), extra_step, 3, projection.data(), 1.7,
-                                      bound.data(), norm2_a.data(), step_a.data(), scale_a.data());
+      clone.step_coefficients(cols, 2e-3, gain.data(), grad.data(), extra_step, 3, projection.data(), 1.7,
+                              bound.data(), norm2_a.data(), step_a.data(), scale_a.data());
       kernels_baseline::step_coefficients(cols, 2e-3, gain.data(), grad.data(), extra_step, 3, projection.data(), 1.7,
                                           bound.data(), norm2_b.data(), step_b.data(), scale_b.data());
       EXPECT_EQ(step_a, step_b) << cols;
@@ -195,10 +200,20 @@ TEST(WeightKernelClones, Avx2AndBaselineGiveTheSameBits) {
   }
 }
 
+TEST(WeightKernelClones, Avx2AndBaselineGiveTheSameBits) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2: its clone cannot run here";
+  expect_baseline_bits(ADAPTARM_KERNELS(kernels_avx2));
+}
+
+TEST(WeightKernelClones, Avx512AndBaselineGiveTheSameBits) {
+  if (!__builtin_cpu_supports("avx512f")) GTEST_SKIP() << "this CPU has no AVX-512: its clone cannot run here";
+  expect_baseline_bits(ADAPTARM_KERNELS(kernels_avx512));
+}
+
 // The Gaussian layers' exponential: Eigen's packet exp (this test is built, as the library, without
 // -march, so Eigen's array exp here is its SSE2 packet path), the same bits in every clone, over
 // the layers' arguments (−u²/2, uδ), both ends of the range (overflow, subnormal results,
-// underflow to 0), ±0, ±inf and NaN; every count 1 … 9 for the lanes past the last four.
+// underflow to 0), ±0, ±inf and NaN; every count 1 … 17 for the lanes past the eights and fours.
 TEST(WeightKernelClones, ExpIsEigensPacketExpInEveryClone) {
   std::mt19937 random(13);
   std::uniform_real_distribution<double> layer(-60, 12), wide(-760, 760);
@@ -214,6 +229,7 @@ TEST(WeightKernelClones, ExpIsEigensPacketExpInEveryClone) {
   const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
   std::vector<void (*)(double*, int)> clones = {&kernels::exp_in_place, &kernels_baseline::exp_in_place};
   if (__builtin_cpu_supports("avx2")) clones.push_back(&kernels_avx2::exp_in_place);
+  if (__builtin_cpu_supports("avx512f")) clones.push_back(&kernels_avx512::exp_in_place);
   for (const auto exp_clone : clones) {
     std::vector<double> y = x;
     exp_clone(y.data(), static_cast<int>(y.size()));
@@ -223,7 +239,7 @@ TEST(WeightKernelClones, ExpIsEigensPacketExpInEveryClone) {
         if (++differ <= 5) ADD_FAILURE() << "exp(" << x[i] << ") = " << y[i] << ", Eigen " << expected[static_cast<Eigen::Index>(i)];
       }
     EXPECT_EQ(differ, 0);
-    for (int count = 1; count <= 9; ++count) {  // the tail lanes: each value on its own
+    for (int count = 1; count <= 17; ++count) {  // the lanes past the eights and fours: each value on its own
       std::vector<double> part(x.end() - 17, x.end() - 17 + count);
       exp_clone(part.data(), count);
       for (int i = 0; i < count; ++i)
