@@ -140,10 +140,8 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   } else {
     telemetry_.lyapunov_tracking = 0.5 * signals_.s.dot(signals_.s);  // M = I
   }
-  telemetry_.lyapunov_weights = estimator_->weight_lyapunov();
+  telemetry_.lyapunov_weights = estimator_->weight_telemetry(telemetry_.weight_norms.data());
   telemetry_.lyapunov = telemetry_.lyapunov_tracking + telemetry_.lyapunov_weights;
-  for (int i = 0; i < estimator_->weight_set_count(); ++i)
-    telemetry_.weight_norms[i] = estimator_->weight_norm(i);
   telemetry_.model_norms = estimator_->model_norms();
   telemetry_.compute_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                    std::chrono::steady_clock::now() - start).count();

@@ -60,21 +60,41 @@ void Estimator::set_reference_weights(int index, const Eigen::MatrixXd& referenc
   weight_sets_[index].reference_is_zero = reference.isZero(0);
 }
 
-double Estimator::weight_lyapunov() const {
+double Estimator::weight_norm(int index) const { return std::sqrt(weight_set(index).column_norm2.sum()); }
+
+double Estimator::weight_telemetry(double* norms) const {
+  // One pass over the kept column norms for both figures, four chains of adds per sum (Eigen's
+  // sum() and dot() on short dynamic vectors cost more than the adds).
   double total = 0;
-  for (const auto& set : weight_sets_) {
+  for (std::size_t i = 0; i < weight_sets_.size(); ++i) {
+    const WeightSet& set = weight_sets_[i];
+    const double* norm2 = set.column_norm2.data();
+    const double* gain_inverse = set.column_gain_inverse.data();
+    const auto columns = set.column_norm2.size();
+    double sum[4] = {}, weighted[4] = {};
+    Eigen::Index c = 0;
+    for (; c + 4 <= columns; c += 4)
+      for (int l = 0; l < 4; ++l) {
+        sum[l] += norm2[c + l];
+        weighted[l] += norm2[c + l] * gain_inverse[c + l];
+      }
+    for (; c < columns; ++c) {
+      sum[0] += norm2[c];
+      weighted[0] += norm2[c] * gain_inverse[c];
+    }
+    norms[i] = std::sqrt((sum[0] + sum[1]) + (sum[2] + sum[3]));
+    const double weighted_total = (weighted[0] + weighted[1]) + (weighted[2] + weighted[3]);
     if (!(set.gain > 0)) continue;
     if (set.reference_is_zero) {
-      total += set.column_norm2.dot(set.column_gain_inverse) / set.gain;
+      total += weighted_total / set.gain;
       continue;
     }
-    for (Eigen::Index c = 0; c < set.weights.cols(); ++c)
-      total += (set.reference.col(c) - set.weights.col(c)).squaredNorm() / (set.gain * set.column_gain[c]);
+    for (Eigen::Index column = 0; column < set.weights.cols(); ++column)
+      total += (set.reference.col(column) - set.weights.col(column)).squaredNorm() /
+               (set.gain * set.column_gain[column]);
   }
   return 0.5 * total;
 }
-
-double Estimator::weight_norm(int index) const { return std::sqrt(weight_set(index).column_norm2.sum()); }
 
 int Estimator::add_weight_set(std::string name, int nodes, int outputs, double initial,
                               double gain) {

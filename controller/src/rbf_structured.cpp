@@ -197,9 +197,10 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
   edge_work_ = Eigen::VectorXd::Zero(n);
   correction_step_ = Eigen::VectorXd::Zero(mass_outputs);
   mass_hat_ = Eigen::MatrixXd::Zero(n, n);
-  coriolis_hat_ = Eigen::MatrixXd::Zero(n, n);
+  coriolis_hat_.setZero(n, n);
   gravity_hat_ = Eigen::VectorXd::Zero(n);
   friction_hat_ = Eigen::VectorXd::Zero(n);
+  product_work_ = Eigen::VectorXd::Zero(n);
 
   // Layers with the same nodes on the same inputs (by default Ĝ's and M̂'s, both on q̄; F̂'s
   // and the q̄̇ half of Ĉ's) share one evaluation: half the exponentials, bit-identical.
@@ -414,8 +415,7 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   else
     for (int c = 0; c < n * n; ++c) mass_hat_(mass_row_[c], mass_col_[c]) = elements_[kMass][c];
   if (project_mass_) project_mass_estimate();
-  for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) coriolis_hat_(k, l) = elements_[kCoriolis][k * n + l];
+  std::copy_n(elements_[kCoriolis].data(), n * n, coriolis_hat_.data());  // (row-major: Ĉ_kl at k n + l)
   gravity_hat_ = elements_[kGravity];
   friction_hat_ = elements_[kFriction];
   if (coulomb_) {
@@ -427,10 +427,24 @@ void RbfStructured::estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat
   }
   elements_fresh_ = true;
 
-  f_hat = gravity_hat_ + friction_hat_;
-  // n × n by n: coefficient-based products (Eigen's gemv call costs more than the arithmetic).
-  f_hat.noalias() += mass_hat_.lazyProduct(signals.qdd_r);
-  f_hat.noalias() += coriolis_hat_.lazyProduct(signals.qd_r);
+  // f̂ = ((Ĝ + F̂) + M̂ q̈_r) + Ĉ q̇_r, each product's row sum from column 0 up (the order of
+  // Eigen's coefficient-based product, which this replaces: its dynamic-size set-up cost more
+  // than the arithmetic), M̂ by its contiguous columns, Ĉ by its contiguous rows.
+  f_hat.resize(n);
+  double* __restrict mass_product = product_work_.data();
+  const double* __restrict qdd_r = signals.qdd_r.data();
+  for (int k = 0; k < n; ++k) mass_product[k] = 0;
+  for (int l = 0; l < n; ++l) {
+    const double* __restrict column = &mass_hat_(0, l);
+    for (int k = 0; k < n; ++k) mass_product[k] += column[k] * qdd_r[l];
+  }
+  const double* __restrict coriolis = coriolis_hat_.data();
+  const double* __restrict qd_r = signals.qd_r.data();
+  for (int k = 0; k < n; ++k) {
+    double sum = 0;
+    for (int l = 0; l < n; ++l) sum += coriolis[k * n + l] * qd_r[l];
+    f_hat[k] = ((gravity_hat_[k] + friction_hat_[k]) + mass_product[k]) + sum;
+  }
 }
 
 void RbfStructured::adapt(const FrameSignals& signals, double dt) {
@@ -550,7 +564,17 @@ void RbfStructured::reset() {
 }
 
 ModelNorms RbfStructured::model_norms() const {
-  return {mass_hat_.norm(), coriolis_hat_.norm(), gravity_hat_.norm(), friction_hat_.norm()};
+  // Plain sums (read every step by the telemetry; Eigen's dynamic-size reductions cost more).
+  const auto norm = [](const double* x, Eigen::Index size) {
+    double sums[4] = {};  // four chains of adds, not one
+    Eigen::Index i = 0;
+    for (; i + 4 <= size; i += 4)
+      for (int l = 0; l < 4; ++l) sums[l] += x[i + l] * x[i + l];
+    for (; i < size; ++i) sums[0] += x[i] * x[i];
+    return std::sqrt((sums[0] + sums[1]) + (sums[2] + sums[3]));
+  };
+  return {norm(mass_hat_.data(), mass_hat_.size()), norm(coriolis_hat_.data(), coriolis_hat_.size()),
+          norm(gravity_hat_.data(), gravity_hat_.size()), norm(friction_hat_.data(), friction_hat_.size())};
 }
 
 void RbfStructured::declare_parameters(common::ParameterRegistry& registry) {

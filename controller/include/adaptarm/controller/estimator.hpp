@@ -85,11 +85,13 @@ class Estimator {
   /// Throws std::invalid_argument on a bad index, a shape mismatch or a non-finite entry.
   void set_weights(int index, const Eigen::MatrixXd& weights);
   void set_reference_weights(int index, const Eigen::MatrixXd& reference);
-  /// Weight part of paper eq 20: ½ Σ_i tr(W̃_iᵀ Γ_i⁻¹ W̃_i) = ½ Σ_i Σ_c ‖W*_i − Ŵ_i‖²_c/(Φ_i μ_c),
-  /// over the sets with Φ_i > 0 (Γ_i = Φ_i diag(μ)).
-  double weight_lyapunov() const;
   /// ‖Ŵ_i‖_F of set `index` from the kept column norms (telemetry; relative error ≲ 1e-12).
   double weight_norm(int index) const;
+  /// The step's telemetry in one pass over the sets: returns the weight part of paper eq 20,
+  /// ½ Σ_i tr(W̃_iᵀ Γ_i⁻¹ W̃_i) = ½ Σ_i Σ_c ‖W*_i − Ŵ_i‖²_c/(Φ_i μ_c) over the sets with Φ_i > 0
+  /// (Γ_i = Φ_i diag(μ)), and writes every set's weight_norm() (to rounding) into
+  /// norms[0 … weight_set_count()).
+  double weight_telemetry(double* norms) const;
   /// Steps between exact recomputations of the incrementally kept norms (bounds their drift
   /// to ~kNormRefreshSteps·ε relative).
   static constexpr int kNormRefreshSteps = 256;

@@ -55,7 +55,8 @@ class RbfStructured final : public Estimator {
   }
   /// The latest M̂ (after projection) and Ĉ (n × n), Ĝ and F̂ (n).
   const Eigen::MatrixXd& mass_estimate() const { return mass_hat_; }
-  const Eigen::MatrixXd& coriolis_estimate() const { return coriolis_hat_; }
+  /// (Ĉ row-major: its elements in the order of the coriolis weight set's columns, k n + l.)
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& coriolis_estimate() const { return coriolis_hat_; }
   const Eigen::VectorXd& gravity_estimate() const { return gravity_hat_; }
   const Eigen::VectorXd& friction_estimate() const { return friction_hat_; }
 
@@ -106,10 +107,12 @@ class RbfStructured final : public Estimator {
   Eigen::VectorXd box_low_[4], box_high_[4];
   // Workspaces (sized at construction).
   Eigen::VectorXd input_[4], basis_[4], output_grad_[4], node_gain_[4], d_widths_[4];
+  Eigen::VectorXd product_work_;  // estimate(): M̂ q̈_r
   Eigen::VectorXd exponentials_;  // estimate(): the layers' run exponents, then their exponentials (≤ Σ nodes)
   double basis_norm2_[4] = {};  // ‖basis_[p]‖², with the basis
   Eigen::MatrixXd d_centres_[4];
-  Eigen::MatrixXd mass_hat_, coriolis_hat_;
+  Eigen::MatrixXd mass_hat_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> coriolis_hat_;
   Eigen::VectorXd gravity_hat_, friction_hat_;
   Eigen::VectorXd elements_[4];  // Ŵ_pᵀ h_p of the raw weights (M̂'s before the projection)
   Eigen::VectorXi mass_row_, mass_col_;  // (k, l) of each M̂ column (k ≤ l when symmetric)
