@@ -86,6 +86,18 @@ std::vector<T> take_n(Subscriber<T>& sub, std::size_t count) {
   return all;
 }
 
+/// Takes until the sample with seq `last` arrived (or kDataTimeout), returning everything taken.
+template <class T>
+std::vector<T> take_through_seq(Subscriber<T>& sub, std::uint64_t last) {
+  std::vector<T> all;
+  const auto deadline = std::chrono::steady_clock::now() + kDataTimeout;
+  while ((all.empty() || all.back().seq != last) && std::chrono::steady_clock::now() < deadline) {
+    if (!sub.wait_for_data(100ms)) continue;
+    for (T& m : sub.take_all()) all.push_back(std::move(m));
+  }
+  return all;
+}
+
 class Conformance : public ::testing::TestWithParam<Vendor> {
  protected:
   void SetUp() override {
@@ -383,26 +395,45 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, Conformance, ::testing::ValuesIn(vendors()
 
 class MixedVendors : public ::testing::TestWithParam<std::tuple<Vendor, Vendor>> {};
 
+// The control and parameter topics with the stack's QoS (SPEC §4), across vendors, written the
+// moment both sides report matched. That moment promises less than it seems: a Cyclone DDS 0.10
+// reader reports a Fast DDS writer matched before its proxy writer takes data, and the first
+// heartbeat it then accepts marks everything up to it as history, so a volatile sample written in
+// between is dropped for good (seen under load: "no readers", then "in sync" past it;
+// docs/dds-interop.md, "Right after matching"). Transient-local param_event is not exposed: its
+// reader fetches the writer's history. For volatile joint_state the stack re-sends lockstep state 0
+// until it is answered, and relies on what the test checks: once the reader acknowledged one
+// sample, it gets every later one.
 TEST_P(MixedVendors, ControlAndParameterTopicsCrossVendors) {
   const auto [writer_vendor, reader_vendor] = GetParam();
   auto writer_side = make_participant(config_for(writer_vendor));
   auto reader_side = make_participant(config_for(reader_vendor));
-  auto state_sub = reader_side->create_subscriber<msg::JointState>(QosProfile{});
-  auto event_sub = reader_side->create_subscriber<msg::ParamEvent>(reliable_keep_all());
-  auto state_pub = writer_side->create_publisher<msg::JointState>(QosProfile{});
-  auto event_pub = writer_side->create_publisher<msg::ParamEvent>(reliable_keep_all());
+  const QosProfile state_qos = default_qos(topics::kJointState, ClockMode::kLockstep, 1e-3);
+  const QosProfile event_qos = default_qos(topics::kParamEvent, ClockMode::kLockstep, 1e-3);
+  auto state_sub = reader_side->create_subscriber<msg::JointState>(reader_qos(state_qos));
+  auto event_sub = reader_side->create_subscriber<msg::ParamEvent>(reader_qos(event_qos));
+  auto state_pub = writer_side->create_publisher<msg::JointState>(state_qos);
+  auto event_pub = writer_side->create_publisher<msg::ParamEvent>(event_qos);
   ASSERT_TRUE(state_pub->wait_for_matched(1, kMatchTimeout));
   ASSERT_TRUE(state_sub->wait_for_matched(1, kMatchTimeout));
   ASSERT_TRUE(event_pub->wait_for_matched(1, kMatchTimeout));
   ASSERT_TRUE(event_sub->wait_for_matched(1, kMatchTimeout));
-  ASSERT_TRUE(state_pub->publish(make_sample<msg::JointState>(1)).ok());
   ASSERT_TRUE(event_pub->publish(make_sample<msg::ParamEvent>(1)).ok());
-  const auto states = take_n(*state_sub, 1);
+  ASSERT_TRUE(state_pub->publish(make_sample<msg::JointState>(1)).ok());
+  // Delivered or skipped, state 1 is acknowledged once the reader is in step with the writer.
+  ASSERT_TRUE(state_pub->wait_for_acknowledgments(kDataTimeout));
+  ASSERT_TRUE(state_pub->publish(make_sample<msg::JointState>(2)).ok());
   const auto events = take_n(*event_sub, 1);
-  ASSERT_EQ(states.size(), 1u);
   ASSERT_EQ(events.size(), 1u);
-  EXPECT_EQ(states[0], make_sample<msg::JointState>(1));
   EXPECT_EQ(events[0], make_sample<msg::ParamEvent>(1));
+  // Keep-last 1: state 1, if it came, may have been replaced by state 2 before a take.
+  const std::vector<msg::JointState> states = take_through_seq(*state_sub, 2);
+  ASSERT_FALSE(states.empty()) << "state 2, written after the reader acknowledged state 1, never came";
+  EXPECT_EQ(states.back(), make_sample<msg::JointState>(2));
+  ASSERT_LE(states.size(), 2u);
+  if (states.size() == 2) {
+    EXPECT_EQ(states.front(), make_sample<msg::JointState>(1));
+  }
 }
 
 // Two Cyclone readers (in processes of their own, as a controller and a supervisor are) of one
@@ -423,9 +454,11 @@ TEST(MixedVendorsBuilt, FastWriterDeliversToTwoCycloneReadersSharingAMulticastGr
   constexpr int kSamples = 50;
   TransportConfig cyclone = config_for(Vendor::kCycloneDds);
   cyclone.vendor_config_file = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/cyclonedds.xml";
-  // Each reader process writes one byte to `matched` once it has matched the writer (a volatile
-  // reader gets only what is written after that) and exits 0 once it has every sample, 1
-  // otherwise. Forked before any participant exists in this process.
+  // Each reader process writes one byte to `matched` once it has matched the writer and exits 0
+  // once it has samples 1..kSamples in order, 1 otherwise. Sample 0 is written first and
+  // acknowledged by both: a volatile Cyclone reader of a Fast writer may skip what comes before
+  // that (see ControlAndParameterTopicsCrossVendors), never what comes after. Forked before any
+  // participant exists in this process.
   int matched[2];
   ASSERT_EQ(::pipe(matched), 0);
   std::vector<pid_t> readers;
@@ -439,7 +472,15 @@ TEST(MixedVendorsBuilt, FastWriterDeliversToTwoCycloneReadersSharingAMulticastGr
         auto sub = side->create_subscriber<msg::JointState>(reliable_keep_all());
         if (sub->wait_for_matched(1, kMatchTimeout)) {
           const char byte = 'm';
-          if (::write(matched[1], &byte, 1) == 1 && take_n(*sub, kSamples).size() == kSamples) code = 0;
+          if (::write(matched[1], &byte, 1) == 1) {
+            std::vector<msg::JointState> got = take_through_seq(*sub, kSamples);
+            if (!got.empty() && got.front().seq == 0) got.erase(got.begin());
+            std::vector<std::uint64_t> seqs;
+            for (const msg::JointState& s : got) seqs.push_back(s.seq);
+            std::vector<std::uint64_t> expected(kSamples);
+            for (int i = 0; i < kSamples; ++i) expected[i] = static_cast<std::uint64_t>(i + 1);
+            if (seqs == expected) code = 0;
+          }
         }
       } catch (...) {
       }
@@ -460,6 +501,8 @@ TEST(MixedVendorsBuilt, FastWriterDeliversToTwoCycloneReadersSharingAMulticastGr
     while (readers_matched < 2 && ::read(matched[0], &byte, 1) == 1) ++readers_matched;
     ::close(matched[0]);
     EXPECT_EQ(readers_matched, 2) << "a Cyclone reader never matched the Fast writer";
+    EXPECT_TRUE(writer->publish(make_sample<msg::JointState>(0)).ok());
+    EXPECT_TRUE(writer->wait_for_acknowledgments(kDataTimeout)) << "a Cyclone reader never acknowledged sample 0";
     for (int i = 1; i <= kSamples; ++i) EXPECT_TRUE(writer->publish(make_sample<msg::JointState>(i)).ok());
     for (const pid_t pid : readers) {
       int status = 0;
