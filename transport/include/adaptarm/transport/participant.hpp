@@ -145,6 +145,9 @@ class RawPublisher {
 
   int matched_count() const;
   /// Blocks until at least `count` readers are matched or `timeout` passes; true if matched.
+  /// A volatile sample written right after may still be lost to a Cyclone reader of a Fast DDS
+  /// writer; what it writes after a reader acknowledged a sample, that reader gets
+  /// (docs/dds-interop.md, "Right after matching").
   bool wait_for_matched(int count, std::chrono::milliseconds timeout) const;
   const std::string& topic_name() const { return topic_name_; }
   const std::string& type_name() const { return type_name_; }
