@@ -68,22 +68,22 @@ double Estimator::weight_telemetry(double* norms) const {
   double total = 0;
   for (std::size_t i = 0; i < weight_sets_.size(); ++i) {
     const WeightSet& set = weight_sets_[i];
-    const double* norm2 = set.column_norm2.data();
-    const double* gain_inverse = set.column_gain_inverse.data();
+    const double* __restrict norm2 = set.column_norm2.data();
+    const double* __restrict gain_inverse = set.column_gain_inverse.data();
     const auto columns = set.column_norm2.size();
-    double sum[4] = {}, weighted[4] = {};
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, w0 = 0, w1 = 0, w2 = 0, w3 = 0;  // (locals: kept in registers)
     Eigen::Index c = 0;
-    for (; c + 4 <= columns; c += 4)
-      for (int l = 0; l < 4; ++l) {
-        sum[l] += norm2[c + l];
-        weighted[l] += norm2[c + l] * gain_inverse[c + l];
-      }
-    for (; c < columns; ++c) {
-      sum[0] += norm2[c];
-      weighted[0] += norm2[c] * gain_inverse[c];
+    for (; c + 4 <= columns; c += 4) {
+      s0 += norm2[c], s1 += norm2[c + 1], s2 += norm2[c + 2], s3 += norm2[c + 3];
+      w0 += norm2[c] * gain_inverse[c], w1 += norm2[c + 1] * gain_inverse[c + 1];
+      w2 += norm2[c + 2] * gain_inverse[c + 2], w3 += norm2[c + 3] * gain_inverse[c + 3];
     }
-    norms[i] = std::sqrt((sum[0] + sum[1]) + (sum[2] + sum[3]));
-    const double weighted_total = (weighted[0] + weighted[1]) + (weighted[2] + weighted[3]);
+    for (; c < columns; ++c) {
+      s0 += norm2[c];
+      w0 += norm2[c] * gain_inverse[c];
+    }
+    norms[i] = std::sqrt((s0 + s1) + (s2 + s3));
+    const double weighted_total = (w0 + w1) + (w2 + w3);
     if (!(set.gain > 0)) continue;
     if (set.reference_is_zero) {
       total += weighted_total / set.gain;

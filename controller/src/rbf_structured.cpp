@@ -241,10 +241,17 @@ bool RbfStructured::project_single_edge() {
   const double tolerance = std::sqrt(std::numeric_limits<double>::epsilon()) * norm;
   double rho = 0;
   for (int iteration = 0;; ++iteration) {
-    w.setZero();  // w = Âv column by column (contiguous; Eigen's coefficient-based product reads rows)
-    for (int c = 0; c < n; ++c) {
-      const double* column = &mass_scaled_(0, c);
-      for (int r = 0; r < n; ++r) w[r] += column[r] * v[c];
+    // w = Âv column by column (contiguous; Eigen's coefficient-based product reads rows). The
+    // loops here read and write through __restrict pointers: distinct arrays, so the compiler
+    // keeps them in registers instead of storing and reloading after every write.
+    {
+      double* __restrict product = w.data();
+      const double* __restrict vector = v.data();
+      for (int r = 0; r < n; ++r) product[r] = 0;
+      for (int c = 0; c < n; ++c) {
+        const double* __restrict column = &mass_scaled_(0, c);
+        for (int r = 0; r < n; ++r) product[r] += column[r] * vector[c];
+      }
     }
     rho = v.dot(w);
     w -= rho * v;
@@ -264,11 +271,18 @@ bool RbfStructured::project_single_edge() {
   if (rho >= mass_low_ && rho <= mass_high_) return false;  // v's eigenvalue is inside: another one is out
   const double target = rho < mass_low_ ? mass_low_ + kEdgeMargin * norm : mass_high_ - kEdgeMargin * norm;
   const double delta = target - rho;
-  for (int c = 0; c < n; ++c)
-    for (int r = 0; r < n; ++r) mass_projected_(r, c) = mass_scaled_(r, c) + delta * (v[r] * v[c]);
+  const double* __restrict vector = v.data();
+  for (int c = 0; c < n; ++c) {
+    double* __restrict projected = &mass_projected_(0, c);
+    const double* __restrict scaled = &mass_scaled_(0, c);
+    for (int r = 0; r < n; ++r) projected[r] = scaled[r] + delta * (vector[r] * vector[c]);
+  }
   if (!inside_band(mass_projected_)) return false;
-  for (int c = 0; c < n; ++c)
-    for (int r = 0; r < n; ++r) mass_projected_(r, c) *= sqrt_inertia_[r] * sqrt_inertia_[c];  // D^{1/2} · D^{1/2}
+  const double* __restrict root = sqrt_inertia_.data();
+  for (int c = 0; c < n; ++c) {
+    double* __restrict projected = &mass_projected_(0, c);
+    for (int r = 0; r < n; ++r) projected[r] *= root[r] * root[c];  // D^{1/2} · D^{1/2}
+  }
   return true;
 }
 
@@ -279,9 +293,15 @@ void RbfStructured::project_mass_estimate() {
   // wholly below (αI − Â ≻ 0: every eigenvalue < α) or wholly above (Â − βI ≻ 0) the projection
   // is exactly αI or βI. One eigenvalue out along the last clamped direction: project_single_edge().
   // Only the rest needs all the eigenvectors.
-  for (int c = 0; c < n; ++c)
-    for (int r = 0; r < n; ++r)
-      mass_scaled_(r, c) = 0.5 * (mass_hat_(r, c) + mass_hat_(c, r)) * inverse_sqrt_inertia_[r] * inverse_sqrt_inertia_[c];
+  {
+    const double* __restrict mass = mass_hat_.data();
+    const double* __restrict inverse_root = inverse_sqrt_inertia_.data();
+    for (int c = 0; c < n; ++c) {
+      double* __restrict scaled = &mass_scaled_(0, c);
+      for (int r = 0; r < n; ++r)
+        scaled[r] = 0.5 * (mass[r + c * n] + mass[c + r * n]) * inverse_root[r] * inverse_root[c];
+    }
+  }
   if (n == 2) {
     project_two_by_two();
     correct_mass_weights();
@@ -371,9 +391,18 @@ void RbfStructured::correct_mass_weights() {
   // gradient step (integrate_weights' extra step; a frozen adaptation leaves the weights alone).
   const double h2 = basis_norm2_[kMass];
   mass_correction_pending_ = h2 > 1e-12;
-  if (mass_correction_pending_)
-    for (int c = 0; c < static_cast<int>(mass_row_.size()); ++c)
-      correction_step_[c] = (mass_projected_(mass_row_[c], mass_col_[c]) - mass_hat_(mass_row_[c], mass_col_[c])) / h2;
+  if (mass_correction_pending_) {
+    const int n = dof();
+    const double* __restrict projected = mass_projected_.data();
+    const double* __restrict mass = mass_hat_.data();
+    const int* __restrict row = mass_row_.data();
+    const int* __restrict col = mass_col_.data();
+    double* __restrict step = correction_step_.data();
+    for (int c = 0; c < static_cast<int>(mass_row_.size()); ++c) {
+      const int at = row[c] + col[c] * n;
+      step[c] = (projected[at] - mass[at]) / h2;
+    }
+  }
   mass_hat_ = mass_projected_;
 }
 
@@ -452,13 +481,20 @@ void RbfStructured::adapt(const FrameSignals& signals, double dt) {
   const Eigen::VectorXd& s = signals.s_adapt;
   // ∂(sᵀ f̂)/∂(column): s_k q̈_r,l + s_l q̈_r,k for M̂_kl = M̂_lk (s_k q̈_r,k on the diagonal),
   // s_k q̇_r,l for Ĉ_kl, s_k for Ĝ_k and F̂_k.
-  for (int c = 0; c < static_cast<int>(mass_row_.size()); ++c) {
-    const int k = mass_row_[c], l = mass_col_[c];
-    output_grad_[kMass][c] = k == l || !config_.symmetric_mass ? s[k] * signals.qdd_r[l]
-                                                               : s[k] * signals.qdd_r[l] + s[l] * signals.qdd_r[k];
+  {
+    const double* __restrict s_k = s.data();
+    const double* __restrict qdd_r = signals.qdd_r.data();
+    const double* __restrict qd_r = signals.qd_r.data();
+    double* __restrict mass_grad = output_grad_[kMass].data();
+    double* __restrict coriolis_grad = output_grad_[kCoriolis].data();
+    const bool symmetric = config_.symmetric_mass;
+    for (int c = 0; c < static_cast<int>(mass_row_.size()); ++c) {
+      const int k = mass_row_[c], l = mass_col_[c];
+      mass_grad[c] = k == l || !symmetric ? s_k[k] * qdd_r[l] : s_k[k] * qdd_r[l] + s_k[l] * qdd_r[k];
+    }
+    for (int k = 0; k < n; ++k)
+      for (int l = 0; l < n; ++l) coriolis_grad[k * n + l] = s_k[k] * qd_r[l];
   }
-  for (int k = 0; k < n; ++k)
-    for (int l = 0; l < n; ++l) output_grad_[kCoriolis][k * n + l] = s[k] * signals.qd_r[l];
   output_grad_[kGravity] = s;
   output_grad_[kFriction] = s;
 
@@ -566,12 +602,11 @@ void RbfStructured::reset() {
 ModelNorms RbfStructured::model_norms() const {
   // Plain sums (read every step by the telemetry; Eigen's dynamic-size reductions cost more).
   const auto norm = [](const double* x, Eigen::Index size) {
-    double sums[4] = {};  // four chains of adds, not one
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;  // four chains of adds, not one
     Eigen::Index i = 0;
-    for (; i + 4 <= size; i += 4)
-      for (int l = 0; l < 4; ++l) sums[l] += x[i + l] * x[i + l];
-    for (; i < size; ++i) sums[0] += x[i] * x[i];
-    return std::sqrt((sums[0] + sums[1]) + (sums[2] + sums[3]));
+    for (; i + 4 <= size; i += 4) s0 += x[i] * x[i], s1 += x[i + 1] * x[i + 1], s2 += x[i + 2] * x[i + 2], s3 += x[i + 3] * x[i + 3];
+    for (; i < size; ++i) s0 += x[i] * x[i];
+    return std::sqrt((s0 + s1) + (s2 + s3));
   };
   return {norm(mass_hat_.data(), mass_hat_.size()), norm(coriolis_hat_.data(), coriolis_hat_.size()),
           norm(gravity_hat_.data(), gravity_hat_.size()), norm(friction_hat_.data(), friction_hat_.size())};

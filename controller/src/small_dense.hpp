@@ -25,10 +25,10 @@ inline bool positive_definite_shifted(const Eigen::MatrixXd& a, double sign, dou
     const double pivot = work(j, j);
     if (!(pivot > 0)) return false;
     const double inverse = 1 / pivot;
-    const double* column = &work(0, j);
+    const double* __restrict column = &work(0, j);
     for (Eigen::Index c = j + 1; c < n; ++c) {
       const double factor = column[c] * inverse;
-      double* trailing = &work(0, c);
+      double* __restrict trailing = &work(0, c);  // (another column: no overlap)
       for (Eigen::Index r = c; r < n; ++r) trailing[r] -= factor * column[r];
     }
   }
@@ -55,12 +55,12 @@ inline bool inside_band(const Eigen::MatrixXd& a, double low, double high, Eigen
     const double pivot_low = work_low(j, j), pivot_high = work_high(j, j);
     if (!(pivot_low > 0) || !(pivot_high > 0)) return false;
     const double inverse_low = 1 / pivot_low, inverse_high = 1 / pivot_high;
-    const double* column_low = &work_low(0, j);
-    const double* column_high = &work_high(0, j);
+    const double* __restrict column_low = &work_low(0, j);
+    const double* __restrict column_high = &work_high(0, j);
     for (Eigen::Index c = j + 1; c < n; ++c) {
       const double factor_low = column_low[c] * inverse_low, factor_high = column_high[c] * inverse_high;
-      double* trailing_low = &work_low(0, c);
-      double* trailing_high = &work_high(0, c);
+      double* __restrict trailing_low = &work_low(0, c);  // (other columns, other matrices: no overlap)
+      double* __restrict trailing_high = &work_high(0, c);
       for (Eigen::Index r = c; r < n; ++r) {
         trailing_low[r] -= factor_low * column_low[r];
         trailing_high[r] -= factor_high * column_high[r];
@@ -97,19 +97,22 @@ inline void solve_shifted(const Eigen::MatrixXd& a, double shift, const Eigen::V
     // column: contiguous, and each entry the same a_ic − factor_i·a_kc as row by row.
     // The pivot's inverse takes its place (read again only by the back substitution).
     const double inverse_pivot = work(k, k) = 1 / work(k, k);
-    double* factor = &work(0, k);
+    double* __restrict factor = &work(0, k);
+    double* __restrict solution = x.data();
     for (Eigen::Index i = k + 1; i < n; ++i) factor[i] *= inverse_pivot;
     for (Eigen::Index c = k + 1; c < n; ++c) {
-      double* column = &work(0, c);
+      double* __restrict column = &work(0, c);  // (another column: no overlap)
       const double pivot_row = column[k];
       for (Eigen::Index i = k + 1; i < n; ++i) column[i] -= factor[i] * pivot_row;
     }
-    for (Eigen::Index i = k + 1; i < n; ++i) x[i] -= factor[i] * x[k];
+    for (Eigen::Index i = k + 1; i < n; ++i) solution[i] -= factor[i] * solution[k];
   }
+  const double* __restrict lu = work.data();
+  double* __restrict solution = x.data();
   for (Eigen::Index k = n - 1; k >= 0; --k) {
-    double sum = x[k];
-    for (Eigen::Index c = k + 1; c < n; ++c) sum -= work(k, c) * x[c];
-    x[k] = sum * work(k, k);
+    double sum = solution[k];
+    for (Eigen::Index c = k + 1; c < n; ++c) sum -= lu[k + c * n] * solution[c];
+    solution[k] = sum * lu[k + k * n];
   }
 }
 
