@@ -3,13 +3,16 @@
 # pairing and variant, cyclictest over a window, then the plant + controller realtime loop over a
 # window of the same length, back to back (--interleave: cyclictest runs during the loop too).
 #   bench/realtime/run_realtime_bench.sh [BUILD_DIR] [--seconds S] [--pairings "cyclone-cyclone fast-cyclone"]
-#       [--variants "plain spin rt spin+rt"] [--interleave] [--period 0.001]
+#       [--variants "plain spin rt spin+rt"] [--interleave] [--period 0.001] [--placement P]
 #     BUILD_DIR  default build (needs cli/adaptarm)
 #     --seconds  window length (default 60)
 #     --pairings plant-controller vendors (default "cyclone-cyclone fast-cyclone")
 #     --variants plain: no flags; spin: plant and controller --spin-us $SPIN_US (default 200); rt: plant and
 #                controller --rt-priority $RT_PRIORITY (default 80, needs root/CAP_SYS_NICE);
 #                spin+rt: both (default "plain spin rt spin+rt")
+#     --placement where plant and controller run: free (default), one:LIST, split:A,B (plant
+#                process on A, controller on B) or crossed:A,B (split, each loop thread on the
+#                other's CPU); as in bench/lockstep/run_lockstep_bench.sh (tools/lib/script_support.sh)
 # Env: RUN_FILE (default bench/realtime/run_computed_torque.yaml); ADAPTARM_BENCH_DOMAIN first
 #      domain (default 30; one per loop run); PLANT_ARGS and
 #      CONTROLLER_ARGS extra flags for every loop run (e.g. "--cpus 2 --loop-cpu 3" on a host with
@@ -32,8 +35,10 @@ PAIRINGS="cyclone-cyclone fast-cyclone"
 VARIANTS="plain spin rt spin+rt"
 INTERLEAVE=0
 PERIOD=0.001
-parse_options 2,25 --seconds=SECONDS_PER_WINDOW --pairings=PAIRINGS --variants=VARIANTS \
-  --interleave=INTERLEAVE:1 --period=PERIOD @BUILD -- "$@"
+PLACEMENT=free
+parse_options 2,27 --seconds=SECONDS_PER_WINDOW --pairings=PAIRINGS --variants=VARIANTS \
+  --interleave=INTERLEAVE:1 --period=PERIOD --placement=PLACEMENT @BUILD -- "$@"
+set_placement run_realtime_bench "$PLACEMENT"
 RUN_FILE=${RUN_FILE:-$REPO/bench/realtime/run_computed_torque.yaml}  # paper arm + computed torque (see the file)
 SPIN_US=${SPIN_US:-200}
 RT_PRIORITY=${RT_PRIORITY:-80}
@@ -71,11 +76,11 @@ loop_window() {
   [[ $variant == *rt* ]] && { pextra+=" --rt-priority $RT_PRIORITY"; cextra+=" --rt-priority $RT_PRIORITY"; }
   local stats="$WORK/$tag.json"
   timeout $((SECONDS_PER_WINDOW + 60)) "$ADAPTARM" controller --run "$RUN_FILE" --mode realtime --period "$PERIOD" \
-    --dds "$cv" --domain "$dom" $cextra >"$WORK/$tag.controller.log" 2>&1 &
+    --dds "$cv" --domain "$dom" "${CONTROLLER_PLACE[@]}" $cextra >"$WORK/$tag.controller.log" 2>&1 &
   local cpid=$!
   BG+=("$cpid")
   timeout $((SECONDS_PER_WINDOW + 60)) "$ADAPTARM" plant --run "$RUN_FILE" --mode realtime --period "$PERIOD" \
-    --dds "$pv" --domain "$dom" --duration "$SECONDS_PER_WINDOW" --wait-for-readers 1 --stats "$stats" $pextra \
+    --dds "$pv" --domain "$dom" --duration "$SECONDS_PER_WINDOW" --wait-for-readers 1 --stats "$stats" "${PLANT_PLACE[@]}" $pextra \
     >"$WORK/$tag.plant.log" 2>&1
   local prc=$?
   wait "$cpid" 2>/dev/null
@@ -90,7 +95,8 @@ loop_window() {
 echo "# adaptarm realtime bench: $(date -u '+%Y-%m-%d %H:%M:%S UTC'), $(nproc) CPUs, kernel $(uname -r)," \
      "load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "# ${SECONDS_PER_WINDOW} s windows, period ${PERIOD_US} us, late = wake-up >= ${LATE_US} us (deadline - period);" \
-     "$([[ $INTERLEAVE == 1 ]] && echo "cyclictest during the loop" || echo "cyclictest right before the loop")"
+     "$([[ $INTERLEAVE == 1 ]] && echo "cyclictest during the loop" || echo "cyclictest right before the loop");" \
+     "placement $PLACEMENT"
 echo
 printf '| %-15s | %-7s | %-30s | %-48s | %-19s |\n' "plant-ctrl" "variant" "cyclictest: late / p50 p99 max us" \
   "loop: misses / held / safe entries (per min)" "latency p50 p99 max" 

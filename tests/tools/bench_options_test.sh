@@ -46,6 +46,34 @@ help=$("$WORK/bench.sh" --help) || fail "--help exited non-zero"
 [[ $help == $'# bench.sh [BUILD_DIR] [SECONDS] [--pairings P] [--quick]\n#   usage line two' ]] ||
   fail "--help printed: $help"
 
+# set_placement: each placement's flags and taskset prefixes, and a bad one refused by name.
+placement_of() {  # PLACEMENT -> "plant|controller|ping|pong"
+  (set_placement test "$1"; printf '%s|%s|%s|%s\n' "${PLANT_PLACE[*]}" "${CONTROLLER_PLACE[*]}" "${PING_PLACE[*]}" "${PONG_PLACE[*]}")
+}
+expect_placement() {  # PLACEMENT EXPECTED
+  local got
+  got=$(placement_of "$1") || fail "set_placement $1: exited non-zero"
+  [[ $got == "$2" ]] || fail "set_placement $1: '$got', expected '$2'"
+}
+expect_placement free "|||"
+expect_placement one:0 "--cpus 0|--cpus 0|taskset -c 0|taskset -c 0"
+expect_placement split:0,1 "--cpus 0|--cpus 1|taskset -c 0|taskset -c 1"
+expect_placement crossed:2,3 "--cpus 2 --loop-cpu 3|--cpus 3 --loop-cpu 2|taskset -c 2|taskset -c 3"
+for bad in "split:0=got '0'" "split:1,1=got '1,1'" "crossed:0,1,2=got '0,1,2'" "crossed:a,b=got 'a,b'" \
+  "one:=got 'one:'" "diagonal=got 'diagonal'"; do
+  status=0
+  placement_of "${bad%%=*}" >"$WORK/out" 2>"$WORK/err" || status=$?
+  ((status == 1)) || fail "set_placement ${bad%%=*}: exit $status, expected 1"
+  grep -qF -- "${bad#*=}" "$WORK/err" || fail "set_placement ${bad%%=*}: error '$(cat "$WORK/err")' does not say ${bad#*=}"
+done
+# Both benches that place processes refuse a bad placement before they start anything.
+for script in "$repo"/bench/lockstep/run_lockstep_bench.sh "$repo"/bench/realtime/run_realtime_bench.sh; do
+  status=0
+  "$script" "$WORK/no-build" --placement split:0 >"$WORK/out" 2>"$WORK/err" || status=$?
+  ((status == 1)) && grep -qF "needs two different CPUs A,B, got '0'" "$WORK/err" ||
+    fail "$script --placement split:0: exit $status, $(cat "$WORK/err")"
+done
+
 # The real bench scripts: --help is their usage comment; an unknown flag exits 1 at once.
 checked=0
 for script in "$repo"/bench/*/run_*.sh; do

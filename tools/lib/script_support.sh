@@ -99,6 +99,34 @@ next_domain() {
   echo "$d"
 }
 
+# set_placement SCRIPT PLACEMENT: where a bench's plant and controller processes run, as adaptarm
+# flags (PLANT_PLACE, CONTROLLER_PLACE) and as taskset prefixes for a bare ping (the plant's side)
+# and pong (PING_PLACE, PONG_PLACE); exit 1 naming a bad PLACEMENT. PLACEMENT is one of
+#   free         no affinity (all four arrays empty)
+#   one:LIST     every process on the CPUs LIST (--cpus LIST, taskset -c LIST)
+#   split:A,B    plant process on CPU A, controller process on CPU B
+#   crossed:A,B  as split, and each loop thread on the other process's CPU (plant --loop-cpu B,
+#                controller --loop-cpu A): each hand-over to a loop thread stays on the CPU the
+#                sample arrived on, the middleware threads run where the peer's loop waits
+set_placement() {
+  local script=$1 placement=$2 pair a b
+  PLANT_PLACE=() CONTROLLER_PLACE=() PING_PLACE=() PONG_PLACE=()
+  case $placement in
+    free) ;;
+    one:?*)
+      PLANT_PLACE=(--cpus "${placement#one:}") CONTROLLER_PLACE=(--cpus "${placement#one:}")
+      PING_PLACE=(taskset -c "${placement#one:}") PONG_PLACE=(taskset -c "${placement#one:}") ;;
+    split:* | crossed:*)
+      pair=${placement#*:} a=${pair%%,*} b=${pair#*,}
+      [[ $a =~ ^[0-9]+$ && $b =~ ^[0-9]+$ && $a != "$b" ]] ||
+        { echo "$script: --placement ${placement%%:*} needs two different CPUs A,B, got '$pair'" >&2; exit 1; }
+      PLANT_PLACE=(--cpus "$a") CONTROLLER_PLACE=(--cpus "$b") PING_PLACE=(taskset -c "$a") PONG_PLACE=(taskset -c "$b")
+      if [[ $placement == crossed:* ]]; then PLANT_PLACE+=(--loop-cpu "$b") CONTROLLER_PLACE+=(--loop-cpu "$a"); fi ;;
+    *) echo "$script: --placement: expected free, one:LIST, split:A,B or crossed:A,B, got '$placement'" >&2
+       exit 1 ;;
+  esac
+}
+
 # start_bench NAME DEFAULT_DOMAIN [EXE...]: the start of a bench script NAME once BUILD is set:
 # ADAPTARM=$BUILD/cli/adaptarm, DOMAIN=$ADAPTARM_BENCH_DOMAIN (or DEFAULT_DOMAIN; refused outside
 # the usable domains), exit 1 unless ADAPTARM and every EXE can be run, then start_work_dir adaptarm_NAME.
