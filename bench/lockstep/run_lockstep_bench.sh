@@ -15,7 +15,7 @@
 #                            process's middleware threads on the other's loop CPU; ping on A, pong on B
 #                With a placement the ping-pong and ddsperf also run free, and every ratio is
 #                against the faster of the two (a placement never lowers the denominator).
-# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 10; one fresh domain per run, ~14 used);
+# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 10; one fresh domain per run: 18 for the four pairings and the realtime run, 23 with a --placement, 3 (4) more per pairing and --repeat);
 #      REALTIME_PLANT_ARGS extra plant flags for (d), e.g. "--spin-us 200" or "--rt-priority 80".
 #
 # For every pairing plant/controller = fast/fast, cyclone/cyclone, fast/cyclone, cyclone/fast:
