@@ -15,7 +15,8 @@
 #                            process's middleware threads on the other's loop CPU; ping on A, pong on B
 #                With a placement the ping-pong and ddsperf also run free, and every ratio is
 #                against the faster of the two (a placement never lowers the denominator).
-# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 10; one fresh domain per run: 18 for the four pairings and the realtime run, 23 with a --placement, 3 (4) more per pairing and --repeat);
+# Env: ADAPTARM_BENCH_DOMAIN first domain id (default 10; one fresh domain per run: 18 for the four
+#      pairings and the realtime run, 23 with a --placement, 3 (4) more per pairing and --repeat);
 #      REALTIME_PLANT_ARGS extra plant flags for (d), e.g. "--spin-us 200" or "--rt-priority 80".
 #
 # For every pairing plant/controller = fast/fast, cyclone/cyclone, fast/cyclone, cyclone/fast:
@@ -41,7 +42,7 @@ REALTIME_SECONDS=60
 REPEAT=1
 PAIRINGS="fast-fast cyclone-cyclone fast-cyclone cyclone-fast"  # --pairings "" = none (realtime only)
 PLACEMENT=free
-parse_options 2,33 --placement=PLACEMENT --realtime=REALTIME_SECONDS --repeat=REPEAT --pairings=PAIRINGS @BUILD @RUN_SECONDS -- "$@"
+parse_options 2,34 --placement=PLACEMENT --realtime=REALTIME_SECONDS --repeat=REPEAT --pairings=PAIRINGS @BUILD @RUN_SECONDS -- "$@"
 set_placement run_lockstep_bench "$PLACEMENT"
 PINGPONG="$BUILD/bench/transport/bench_pingpong"
 RUN_FILE="$REPO/config/runs/paper_nominal.yaml"
