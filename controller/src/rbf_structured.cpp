@@ -261,7 +261,7 @@ bool RbfStructured::project_single_edge() {
     // then the shift moves by the tolerance, still far closer to λ than to any other eigenvalue.
     double solution_norm = 0;
     for (const double shift : {rho, rho + 32 * std::numeric_limits<double>::epsilon() * norm}) {
-      small_dense::solve_shifted(mass_scaled_, shift, v, mass_work_, w);
+      small_dense::solve_symmetric_shifted(mass_scaled_, shift, v, mass_work_, w);
       solution_norm = w.norm();
       if (solution_norm > 0 && std::isfinite(solution_norm)) break;
     }

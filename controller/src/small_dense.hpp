@@ -5,7 +5,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 namespace adaptarm::controller::small_dense {
 
@@ -70,49 +69,41 @@ inline bool inside_band(const Eigen::MatrixXd& a, double low, double high, Eigen
   return true;
 }
 
-/// x = (a − shift·I)⁻¹ b by Gaussian elimination with partial pivoting, the back substitution
-/// multiplying by the pivots' inverses. A singular matrix gives non-finite entries (the caller
-/// checks). `work` (n × n) and `x` (n) are overwritten.
-inline void solve_shifted(const Eigen::MatrixXd& a, double shift, const Eigen::VectorXd& b, Eigen::MatrixXd& work,
-                          Eigen::VectorXd& x) {
+/// x = (a − shift·I)⁻¹ b for a symmetric a (its lower triangle is read) by LDLᵀ without
+/// pivoting: half the work of an LU with partial pivoting and no pivot search. Made for the
+/// Rayleigh quotient iteration, where a − ρI is semidefinite but for its one near-zero eigenvalue
+/// (ρ next to the extreme eigenvalue it follows): its leading blocks stay away from singular
+/// unless that eigenvector lies in them, and a solve gone inaccurate shows in the next residual
+/// (the caller checks it and falls back). A zero pivot gives non-finite entries (the caller checks).
+/// `work` (n × n) receives L below the diagonal and D⁻¹ on it; `x` (n) is overwritten.
+inline void solve_symmetric_shifted(const Eigen::MatrixXd& a, double shift, const Eigen::VectorXd& b,
+                                    Eigen::MatrixXd& work, Eigen::VectorXd& x) {
   const Eigen::Index n = a.rows();
-  work = a;
-  work.diagonal().array() -= shift;
-  x = b;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    Eigen::Index p = k;  // the first row of the largest |entry| in column k
-    double largest = std::abs(work(k, k));
-    for (Eigen::Index i = k + 1; i < n; ++i) {
-      const double magnitude = std::abs(work(i, k));
-      if (magnitude > largest) {
-        largest = magnitude;
-        p = i;
-      }
-    }
-    if (p != k) {
-      for (Eigen::Index c = k; c < n; ++c) std::swap(work(k, c), work(p, c));
-      std::swap(x[k], x[p]);
-    }
-    // The multipliers in column k below the pivot (not read again), then the update column by
-    // column: contiguous, and each entry the same a_ic − factor_i·a_kc as row by row.
-    // The pivot's inverse takes its place (read again only by the back substitution).
-    const double inverse_pivot = work(k, k) = 1 / work(k, k);
-    double* __restrict factor = &work(0, k);
-    double* __restrict solution = x.data();
-    for (Eigen::Index i = k + 1; i < n; ++i) factor[i] *= inverse_pivot;
-    for (Eigen::Index c = k + 1; c < n; ++c) {
-      double* __restrict column = &work(0, c);  // (another column: no overlap)
-      const double pivot_row = column[k];
-      for (Eigen::Index i = k + 1; i < n; ++i) column[i] -= factor[i] * pivot_row;
-    }
-    for (Eigen::Index i = k + 1; i < n; ++i) solution[i] -= factor[i] * solution[k];
+  for (Eigen::Index c = 0; c < n; ++c) {
+    double* __restrict column = &work(0, c);
+    const double* __restrict source = &a(0, c);
+    column[c] = source[c] - shift;
+    for (Eigen::Index r = c + 1; r < n; ++r) column[r] = source[r];
   }
-  const double* __restrict lu = work.data();
+  for (Eigen::Index j = 0; j < n; ++j) {  // right-looking, as positive_definite_shifted
+    double* __restrict column = &work(0, j);
+    const double inverse = column[j] = 1 / column[j];
+    for (Eigen::Index c = j + 1; c < n; ++c) {
+      const double factor = column[c] * inverse;
+      double* __restrict trailing = &work(0, c);  // (another column: no overlap)
+      for (Eigen::Index r = c; r < n; ++r) trailing[r] -= factor * column[r];
+    }
+    for (Eigen::Index r = j + 1; r < n; ++r) column[r] *= inverse;  // L's column j
+  }
+  const double* __restrict factors = work.data();
   double* __restrict solution = x.data();
-  for (Eigen::Index k = n - 1; k >= 0; --k) {
-    double sum = solution[k];
-    for (Eigen::Index c = k + 1; c < n; ++c) sum -= lu[k + c * n] * solution[c];
-    solution[k] = sum * lu[k + k * n];
+  for (Eigen::Index i = 0; i < n; ++i) solution[i] = b[i];
+  for (Eigen::Index j = 0; j < n; ++j)  // L y = b, by columns
+    for (Eigen::Index i = j + 1; i < n; ++i) solution[i] -= factors[i + j * n] * solution[j];
+  for (Eigen::Index k = n - 1; k >= 0; --k) {  // Lᵀ x = D⁻¹ y
+    double sum = solution[k] * factors[k + k * n];
+    for (Eigen::Index c = k + 1; c < n; ++c) sum -= factors[c + k * n] * solution[c];
+    solution[k] = sum;
   }
 }
 

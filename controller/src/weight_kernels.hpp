@@ -2,8 +2,8 @@
 // The adaptive laws' per-weight loops (thousands of weights at 7 joints: the step's bulk), as
 // plain contiguous loops the compiler vectorises. Each output element is one fixed sequence of
 // IEEE operations — no reassociated reductions, no FMA contraction (-ffp-contract=off on
-// weight_kernels.cpp) — so the AVX2 clone the CPU may pick gives bit-identical results to the
-// baseline (SSE2) one: a lockstep run on one machine equals its sim on another.
+// weight_kernels.cpp) — so the AVX-512 or AVX2 clone the CPU may pick gives bit-identical results
+// to the baseline (SSE2) one: a lockstep run on one machine equals its sim on another.
 //
 // Matrices are column-major rows × cols (Eigen's default), one column per network output.
 
@@ -34,8 +34,8 @@ void step_coefficients(int cols, double rate, const double* gain, const double* 
                        double* step, double* scale);
 
 /// x[i] ← e^{x[i]} for i < count, each exactly as Eigen 3.4's packet exp on SSE2 without FMA
-/// (pexp_double: the value the Gaussian layers got from Eigen's array exp), in both clones; within
-/// 2 ulp of std::exp, not equal to it. Eight per pass (an AVX-512 clone where the CPU has it, elsewhere two or four registers), then four.
+/// (pexp_double: the value the Gaussian layers got from Eigen's array exp), in every clone; within
+/// 2 ulp of std::exp, not equal to it. Eight per pass (one register in the AVX-512 clone), then four.
 void exp_in_place(double* x, int count);
 
 }  // namespace adaptarm::controller::kernels

@@ -1,50 +1,18 @@
 // The M̂ projection's dense kernels (controller/src/small_dense.hpp): the band test against the
 // eigenvalues, and against the two LDLᵀ tests one after the other (the same operations
-// interleaved); the LU solve against row-by-row elimination, bit for bit.
+// interleaved); the shifted symmetric solve against its residual.
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <random>
-#include <utility>
 
 #include "small_dense.hpp"
 
 using namespace adaptarm::controller;
 
 namespace {
-// Gaussian elimination with partial pivoting, rows updated one by one (the solve's earlier form),
-// the back substitution by the pivots' inverses.
-Eigen::VectorXd row_by_row_solve(const Eigen::MatrixXd& a, double shift, const Eigen::VectorXd& b) {
-  const Eigen::Index n = a.rows();
-  Eigen::MatrixXd work = a;
-  work.diagonal().array() -= shift;
-  Eigen::VectorXd x = b;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    Eigen::Index p = k;
-    for (Eigen::Index i = k + 1; i < n; ++i)
-      if (std::abs(work(i, k)) > std::abs(work(p, k))) p = i;
-    if (p != k) {
-      for (Eigen::Index c = k; c < n; ++c) std::swap(work(k, c), work(p, c));
-      std::swap(x[k], x[p]);
-    }
-    const double inverse_pivot = 1 / work(k, k);
-    for (Eigen::Index i = k + 1; i < n; ++i) {
-      const double factor = work(i, k) * inverse_pivot;
-      for (Eigen::Index c = k + 1; c < n; ++c) work(i, c) -= factor * work(k, c);
-      x[i] -= factor * x[k];
-    }
-  }
-  for (Eigen::Index k = n - 1; k >= 0; --k) {
-    double sum = x[k];
-    for (Eigen::Index c = k + 1; c < n; ++c) sum -= work(k, c) * x[c];
-    x[k] = sum * (1 / work(k, k));
-  }
-  return x;
-}
-
 // A symmetric n × n matrix with eigenvalues spread around 1 and entries that are not exactly
 // symmetric in the last bits (as the projection's Â + δ v vᵀ): the lower triangle is what is read.
 Eigen::MatrixXd draw(std::mt19937& random, int n, double spread) {
@@ -96,18 +64,34 @@ TEST(SmallDense, InsideBandAgreesWithTheEigenvalues) {
   EXPECT_GT(outside, 100);
 }
 
-TEST(SmallDense, SolveShiftedIsRowByRowEliminationBitForBit) {
+// The Rayleigh quotient iteration's solve: from the lower triangle alone, (a − σI) x = b to a
+// backward error of rounding, for shifts anywhere and next to an extreme eigenvalue (the
+// iteration's: there x points along that eigenvalue's eigenvector).
+TEST(SmallDense, SolveSymmetricShiftedSolvesFromTheLowerTriangle) {
   std::mt19937 random(22);
   std::normal_distribution<double> normal;
-  for (const int n : {1, 2, 3, 5, 7, 9})
+  int near_extreme = 0;
+  for (const int n : {1, 2, 3, 5, 7, 9, 16})
     for (int draw_index = 0; draw_index < 100; ++draw_index) {
-      const Eigen::MatrixXd a = draw(random, n, 2.0);  // indefinite: the pivot rows move
+      const Eigen::MatrixXd a = draw(random, n, 0.8);
+      Eigen::MatrixXd lower = a.triangularView<Eigen::Lower>();  // the matrix the solve reads
+      lower.triangularView<Eigen::StrictlyUpper>() = lower.transpose().triangularView<Eigen::StrictlyUpper>();
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(lower);
       const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return normal(random); });
-      const double shift = 0.3 * normal(random);
+      const bool extreme = draw_index % 2 == 0;
+      const double shift = extreme ? (draw_index % 4 == 0 ? eigen.eigenvalues()[0] - 1e-9 : eigen.eigenvalues()[n - 1] + 1e-9)
+                                   : 0.3 * normal(random);
       Eigen::MatrixXd work(n, n);
       Eigen::VectorXd x(n);
-      small_dense::solve_shifted(a, shift, b, work, x);
-      const Eigen::VectorXd expected = row_by_row_solve(a, shift, b);
-      EXPECT_EQ(std::memcmp(x.data(), expected.data(), sizeof(double) * n), 0) << n << " " << draw_index;
+      small_dense::solve_symmetric_shifted(a, shift, b, work, x);
+      ASSERT_TRUE(x.allFinite()) << n << " " << draw_index;
+      const Eigen::MatrixXd shifted = lower - shift * Eigen::MatrixXd::Identity(n, n);
+      EXPECT_LE((shifted * x - b).norm(), 1e-12 * (shifted.norm() * x.norm() + b.norm())) << n << " " << draw_index;
+      if (extreme) {
+        const Eigen::VectorXd v = eigen.eigenvectors().col(draw_index % 4 == 0 ? 0 : n - 1);
+        EXPECT_GT(std::abs(v.dot(x)) / x.norm(), 1 - 1e-6) << n << " " << draw_index;
+        ++near_extreme;
+      }
     }
+  EXPECT_GT(near_extreme, 300);
 }
