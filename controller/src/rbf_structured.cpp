@@ -225,7 +225,7 @@ bool RbfStructured::inside_band(const Eigen::MatrixXd& a) {
 // M̂ that sits on the band's edge (the adaptation pushes one direction out, the projection puts
 // it back, step after step: 70 % of the 7-DOF run's steps) has one eigenvalue out of the band,
 // along nearly the direction clamped at the last step. Rayleigh quotient iteration from that
-// vector converges cubically: one n³/3 LU solve from the last step's vector brings the residual
+// vector converges cubically: one n³/6 LDLᵀ solve from the last step's vector brings the residual
 // r = Âv − ρv under √ε‖Â‖, where ρ is λ to ‖r‖²/gap (Kato–Temple), i.e. to rounding. Then
 // Â + (t − ρ) v vᵀ, t = α + η below the band (β − η above), is the projection onto the
 // half-space vᵀXv ≥ t, which holds the true M (docs/control-law.md, 3.); it is kept when two
