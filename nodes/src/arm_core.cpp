@@ -167,6 +167,34 @@ void ArmCore::apply_parameters() {
   grace_.set_grace(p.deadline_grace);
 }
 
+StartWaitOn start_wait_on(const StartMatches& m) {
+  if (m.state_readers < m.wanted_state_readers) return StartWaitOn::kStateReaders;
+  if (m.command_writers < 1) return StartWaitOn::kCommandWriter;
+  if (m.truth_readers < m.wanted_truth_readers) return StartWaitOn::kTruthReaders;
+  return StartWaitOn::kTick;
+}
+
+void ArmCore::wait_for_start_progress() const {
+  constexpr auto kStartPoll = std::chrono::milliseconds(20);
+  constexpr auto kStartTick = std::chrono::milliseconds(1);
+  const StartMatches m{state_pub_->matched_count(), cfg_.wait_for_readers, command_sub->matched_count(),
+                       truth_pub_->matched_count(), cfg_.wait_for_truth_readers};
+  switch (start_wait_on(m)) {
+    case StartWaitOn::kStateReaders:
+      state_pub_->wait_for_matched(cfg_.wait_for_readers, kStartPoll);
+      break;
+    case StartWaitOn::kCommandWriter:
+      command_sub->wait_for_matched(1, kStartPoll);
+      break;
+    case StartWaitOn::kTruthReaders:
+      truth_pub_->wait_for_matched(cfg_.wait_for_truth_readers, kStartPoll);
+      break;
+    case StartWaitOn::kTick:
+      std::this_thread::sleep_for(kStartTick);
+      break;
+  }
+}
+
 ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
   StartWait wait(cfg_.stack, *log_);
   while (!stop) {
@@ -193,7 +221,7 @@ ArmCore::Start ArmCore::wait_for_start(const std::atomic<bool>& stop) {
     if (const std::optional<int> rc = wait.check(missing, !readers)) {
       return *rc == stack::kRecreateParticipant ? Start::kRediscover : Start::kTimedOut;
     }
-    state_pub_->wait_for_matched(cfg_.wait_for_readers, std::chrono::milliseconds(20));
+    wait_for_start_progress();
   }
   return Start::kStopped;
 }

@@ -24,6 +24,19 @@ struct PeriodCommand {
   const char* reason = "no joint_command within the deadline";  ///< why there is none
 };
 
+/// What the plant's start-up wait sleeps on next: the first match still missing (each wait returns
+/// at its match, or after a bound), or a short tick once only the supervisor's run_start or a
+/// ROS 2 reader is missing. Never a match already made: that wait returns at once, and the loop
+/// becomes a busy one. It was: the wait was always on the joint_state readers, so a plant whose
+/// state readers matched before its joint_command subscription spun, and at --rt-priority on the
+/// CPU of its middleware threads starved the thread that would match it (a Fast DDS plant on
+/// --cpus 0 never matched its Cyclone controller: docs/performance.md).
+struct StartMatches {
+  int state_readers, wanted_state_readers, command_writers, truth_readers, wanted_truth_readers;
+};
+enum class StartWaitOn { kStateReaders, kCommandWriter, kTruthReaders, kTick };
+StartWaitOn start_wait_on(const StartMatches& m);
+
 class ArmCore {
  public:
   ArmCore(ArmNodeConfig config, std::unique_ptr<ArmInterface> arm, transport::Participant& participant);
@@ -95,6 +108,7 @@ class ArmCore {
   // cfg_.parameters (after a live set) into the safe mode and the grace window.
   void apply_parameters();
   void set_safe(bool on, std::string_view why, ArmNodeStats& stats);
+  void wait_for_start_progress() const;  // one bounded sleep of wait_for_start (start_wait_on)
   std::uint64_t seq_of(double t) const;
 
   ArmNodeConfig cfg_;

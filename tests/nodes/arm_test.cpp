@@ -49,6 +49,38 @@ std::vector<Action> killed_controller(GraceWindow& grace, int killed_at, int dea
   return actions;
 }
 
+// The plant's start-up wait sleeps on a match still missing, never on one already made (that
+// wait returns at once: a busy loop, which at --rt-priority starved the plant's own middleware
+// threads on its CPU so that they never matched the controller).
+TEST(PlantStartWait, SleepsOnTheFirstMatchStillMissing) {
+  //                                state  of  command  truth  of
+  EXPECT_EQ(start_wait_on(StartMatches{0, 1, 0, 0, 0}), StartWaitOn::kStateReaders);
+  EXPECT_EQ(start_wait_on(StartMatches{1, 1, 0, 0, 0}), StartWaitOn::kCommandWriter) << "the case that spun";
+  EXPECT_EQ(start_wait_on(StartMatches{2, 1, 0, 0, 1}), StartWaitOn::kCommandWriter);
+  EXPECT_EQ(start_wait_on(StartMatches{1, 1, 1, 0, 1}), StartWaitOn::kTruthReaders);
+  EXPECT_EQ(start_wait_on(StartMatches{1, 1, 1, 1, 1}), StartWaitOn::kTick) << "only the supervisor can be missing";
+  EXPECT_EQ(start_wait_on(StartMatches{0, 0, 1, 0, 0}), StartWaitOn::kTick) << "--wait-for-readers 0";
+}
+TEST(PlantStartWait, NeverSleepsOnAMatchAlreadyMade) {
+  for (int state = 0; state <= 2; ++state) {
+    for (int wanted_state = 0; wanted_state <= 2; ++wanted_state) {
+      for (int command = 0; command <= 1; ++command) {
+        for (int truth = 0; truth <= 2; ++truth) {
+          for (int wanted_truth = 0; wanted_truth <= 2; ++wanted_truth) {
+            const StartMatches m{state, wanted_state, command, truth, wanted_truth};
+            const StartWaitOn on = start_wait_on(m);
+            const bool missing = on == StartWaitOn::kStateReaders   ? state < wanted_state
+                                 : on == StartWaitOn::kCommandWriter ? command < 1
+                                 : on == StartWaitOn::kTruthReaders  ? truth < wanted_truth
+                                                                     : true;  // a tick always sleeps
+            EXPECT_TRUE(missing) << state << "/" << wanted_state << " " << command << " " << truth << "/" << wanted_truth;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(GraceWindow, DefaultTenMillisecondsAtOneKilohertzIsTenPeriods) {
   EXPECT_EQ(GraceWindow(0.01, kPeriod).grace_periods(), 10u);
   EXPECT_EQ(GraceWindow(0.0, kPeriod).grace_periods(), 0u);
