@@ -13,7 +13,9 @@
 #include <mutex>
 #include <sched.h>
 #include <sstream>
+#include <stdexcept>
 #include <type_traits>
+#include <string>
 #include <thread>
 
 #include "adaptarm/nodes/controller_node.hpp"
@@ -288,6 +290,19 @@ void register_controller(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   cmd->callback([o, &run] {
     run = [o] {
+      // The poll yields only to threads of its own priority: at --rt-priority its middleware
+      // threads (one below) on the same and only CPU never run until it ends, and each state
+      // waits for that (median state->command latency 297 µs against 97 µs with --loop-cpu
+      // elsewhere, docs/performance.md).
+      if (o->stack.mode == "realtime" && o->spin_us > 0 && o->stack.rt_priority > 0 &&
+          o->stack.loop_on_the_only_middleware_cpu(o->loop_cpu)) {
+        throw std::invalid_argument(
+            fmt::format("--spin-us {} with --rt-priority {}: the loop thread would poll on CPU {}, the only CPU of its "
+                        "middleware threads (--cpus {}), which would then not run until each poll ends; give "
+                        "--loop-cpu another CPU, or drop --spin-us",
+                        o->spin_us, o->stack.rt_priority, o->loop_cpu >= 0 ? std::to_string(o->loop_cpu) : o->stack.cpus,
+                        o->stack.cpus));
+      }
       o->stack.start_process();
       nodes::ControllerNodeConfig c;
       c.robot = o->stack.robot();

@@ -115,6 +115,11 @@ void StackOptions::add_to(CLI::App& cmd, const std::string& need, Verb verb) {
       ->check([](const std::string& v) { return parse_cpu_list(v).empty() ? "expected a list like 2,3 or 2-3, got '" + v + "'" : std::string(); });
 }
 
+bool StackOptions::loop_on_the_only_middleware_cpu(int loop_cpu) const {
+  const std::vector<int> middleware = parse_cpu_list(cpus);
+  return middleware.size() == 1 && (loop_cpu < 0 || loop_cpu == middleware.front());
+}
+
 void StackOptions::start_process() const {
   spdlog::set_level(spdlog::level::from_str(log_level));
   // The verb's own lines (not a node's) under its name, not an empty "[]".

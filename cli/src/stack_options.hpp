@@ -46,6 +46,9 @@ struct StackOptions {
   /// `need`: which of robot/controller/scenario this verb needs ("rcs").
   void add_to(CLI::App& cmd, const std::string& need, Verb verb = Verb::kStackProcess);
 
+  /// Whether a loop thread pinned to `loop_cpu` (--loop-cpu; < 0: not pinned) runs on the one CPU
+  /// that --cpus leaves its middleware threads (--cpus names a single CPU).
+  bool loop_on_the_only_middleware_cpu(int loop_cpu) const;
   /// Installs the log level and the signal handler, --rt-priority and --cpus; call first in the
   /// verb's body (threads started later inherit the policy and the CPU set).
   void start_process() const;

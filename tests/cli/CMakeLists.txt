@@ -37,3 +37,6 @@ set_tests_properties(cli_record_plant PROPERTIES TIMEOUT 60)
 # `adaptarm plant`'s parameter flags: help and refusals from the plant's parameter table.
 add_test(NAME cli_plant_flags COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plant_flags_test.sh $<TARGET_FILE:adaptarm>)
 set_tests_properties(cli_plant_flags PROPERTIES TIMEOUT 60)
+# `adaptarm controller --spin-us --rt-priority` refused where the poll would starve its own middleware.
+add_test(NAME cli_controller_spin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_spin_test.sh $<TARGET_FILE:adaptarm>)
+set_tests_properties(cli_controller_spin PROPERTIES TIMEOUT 60)
