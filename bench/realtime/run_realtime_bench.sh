@@ -87,6 +87,7 @@ loop_window() {
   BG=()
   if [[ $prc -ne 0 || ! -s $stats ]]; then
     echo "# $tag: plant failed (rc $prc): $(tail -n 2 "$WORK/$tag.plant.log" | tr '\n' ' ')" >&2
+    echo "# $tag: controller: $(tail -n 1 "$WORK/$tag.controller.log")" >&2
     return
   fi
   echo "$stats"
