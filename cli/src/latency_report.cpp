@@ -37,7 +37,7 @@ void write_plant_stats(const std::string& path, const nodes::ArmNodeStats& stats
                 "{\n  \"period_s\": %g,\n  \"steps\": %llu,\n  \"commands_applied\": %llu,\n  \"deadline_misses\": %llu,\n"
                 "  \"held_periods\": %llu,\n  \"safe_mode_entries\": %llu,\n  \"commands_dropped\": %llu,\n"
                 "  \"states_resent\": %llu,\n  \"reader_waits\": %llu,\n  \"reader_waits_timed_out\": %llu,\n"
-                "  \"periods_skipped\": %llu,\n"
+                "  \"periods_skipped\": %llu,\n  \"periods_before_first_command\": %llu,\n"
                 "  \"latency_us\": {\"count\": %zu, \"median\": %.1f, \"p99\": %.1f, \"max\": %.1f},\n"
                 "  \"period_jitter_us\": {\"count\": %zu, \"median\": %.1f, \"p99\": %.1f, \"max\": %.1f}\n}\n",
                 period, static_cast<unsigned long long>(stats.steps),
@@ -48,7 +48,8 @@ void write_plant_stats(const std::string& path, const nodes::ArmNodeStats& stats
                 static_cast<unsigned long long>(stats.commands_dropped),
                 static_cast<unsigned long long>(stats.states_resent), static_cast<unsigned long long>(stats.ack_waits),
                 static_cast<unsigned long long>(stats.ack_waits_timed_out),
-                static_cast<unsigned long long>(stats.periods_skipped), lat.count, lat.median_us, lat.p99_us,
+                static_cast<unsigned long long>(stats.periods_skipped),
+                static_cast<unsigned long long>(stats.periods_before_first_command), lat.count, lat.median_us, lat.p99_us,
                 lat.max_us, jit.count, jit.median_us, jit.p99_us, jit.max_us);
   out << buf;
 }

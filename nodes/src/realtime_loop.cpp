@@ -64,6 +64,12 @@ class RealtimeLoop final : public LoopDriver {
         if (!have_command || cmd.seq != last_command_seq) {
           fresh = true;
           last_command_seq = cmd.seq;
+          if (!have_command) {
+            // Until now the arm was braked: a discovery gap (a reader reported matched before
+            // it receives, longer under loss) shows here, not as deadline misses.
+            core_.log().info("first joint_command at step {} (t = {:.3f} s); braked until then", core_.arm().seq(),
+                             core_.arm().time_s());
+          }
           have_command = true;
           const std::int64_t published = core_.published_ns(cmd.state_seq);
           if (published > 0 && queued->received_ns >= published) stats.latency_ns.push_back(queued->received_ns - published);
@@ -75,6 +81,7 @@ class RealtimeLoop final : public LoopDriver {
       const bool signalled = signals != seen_signals;
       seen_signals = signals;
       const bool missed = have_command ? deadline.next(fresh, signalled) : signalled;
+      if (!have_command) ++stats.periods_before_first_command;
       if (!have_command && !missed) {
         core_.idle_period(stats);  // before the first command
         continue;

@@ -15,8 +15,8 @@
 # between a third of and three times their share of the packets the veth ends received, the cut
 # rule dropped packets (in both namespaces in lockstep, where the controller re-sends on silence;
 # in B in realtime, where it only answers states), and the cut lay inside the plant's stepping window
-# (placed by traffic: once the controller's end has received CUT_AFTER_PACKETS, about a third of
-# the run; checked against the plant's "starting"/"run over"/"stopped" log lines). With the
+# (placed by traffic: once the plant's end has received 1000 packets, mostly commands, so the loop
+# is closed; checked against the plant's "starting"/"first joint_command"/"run over"/"stopped" log lines). With the
 # recorder beside the plant in A, for Cyclone/Cyclone and Fast plant/Cyclone controller:
 #   * lockstep with 1 % loss, 5 % loss, and a 500 ms cut mid-run: the plant exits 0 (it did not
 #     deviate: no deadline miss, no safe mode), its re-send path ran (stats states_resent >= 1;
@@ -28,7 +28,8 @@
 #     the cut by itself; it counted at least a deadline miss per two deadlines of the cut
 #     (the vendors signal one per deadline, 3 ms, with no sample); and it applied a command in
 #     at least half of the periods outside the cut (each stall of this VM past grace +
-#     deadline, 13 ms, also brakes the arm until commands resume).
+#     deadline, 13 ms, also brakes the arm until commands resume), not counting the periods
+#     before its first command (a discovery gap, stats periods_before_first_command).
 # Then discovery without multicast: multicast off on both veth ends and dropped (counted) by
 # nftables; the default configs do not assemble (control), the peer templates of config/qos/
 # (cyclonedds_peers.xml, fastdds_peers.xml) run every pairing as above.
@@ -185,16 +186,19 @@ check_loss() {  # tag, percent, rx of A before, rx of B before
       fail "$tag" "$dev: the $loss % loss rule dropped $drops of $rx packets"
   done
 }
-# Drops everything on both veth ends for 0.5 s, once the controller's end has received
-# $2 packets more than $1 (the run is under way: states arrive at one a step). Writes
+# Drops everything on both veth ends for 0.5 s, once the plant's end has received $2 packets
+# more than $1: the loop is closed (commands arrive at one a step; discovery and ACKNACKs add a
+# few dozen). Counting the states the controller's end receives would not do: a Cyclone reader
+# reported matched to a Fast writer drops its data until it has matched the writer too, and under
+# 5 % loss that gap lasted 2.2 s once, so the cut fell before the first command. Writes
 # "cut_on_ms cut_off_ms drops_in_A drops_in_B" to $3. Bounded: 60 s for the traffic to come.
 # The drop rules count into the named counter "cut" (read after they are gone, so the cut
 # lasts its 0.5 s plus two nft calls, not the reading).
 CUT_MS=500
-cut_link() {  # rx of B at the run's start, packets, result file
+cut_link() {  # rx of A at the run's start, packets, result file
   local i
   for ((i = 0; i < 6000; i++)); do
-    (( $(rx_packets "$NS_B" "$VETH_B") - $1 >= $2 )) && break
+    (( $(rx_packets "$NS_A" "$VETH_A") - $1 >= $2 )) && break
     sleep 0.01  # polling the traffic counter (the condition), not a guess at timing
   done
   (( i < 6000 )) || { echo "two_hosts: the run never reached $2 packets: no cut" >&2; return 1; }
@@ -255,7 +259,7 @@ lockstep_fault() {  # plant vendor, controller vendor, domain, loss %, cut (0/1)
   local cpid=$!
   BG+=("$rpid" "$cpid")
   local cutpid=""
-  if (( cut )); then cut_link "$rx_b0" 1000 "$cutres" & cutpid=$!; BG+=("$cutpid"); fi
+  if (( cut )); then cut_link "$rx_a0" 1000 "$cutres" & cutpid=$!; BG+=("$cutpid"); fi
   local prc=0 crc=0 rrc=0 cutrc=0
   ip netns exec "$NS_A" timeout "$FAULT_TIMEOUT" "$EXE" plant --run "$RUN_FILE" --mode lockstep \
     --duration "$FAULT_DURATION" --dds "$pv" --domain "$dom" --wait-for-readers 2 --wait-for-truth-readers 1 \
@@ -301,6 +305,7 @@ RT_RUN_FILE="$WORK/run_computed_torque.yaml"
 printf 'robot: %s\ncontroller: %s\nscenario: %s\ncontrol_period: 0.001\n' "$REPO/config/robots/two_link_paper.yaml" \
   "$REPO/config/controllers/computed_torque.yaml" "$REPO/config/scenarios/paper_nominal.yaml" >"$RT_RUN_FILE"
 RT_DEADLINE_MS=3  # joint_command's deadline, 3 periods (SPEC §4)
+RT_DURATION=8  # s
 realtime_fault() {  # plant vendor, controller vendor, domain
   local pv=$1 cv=$2 dom=$3 tag="realtime $1-plant/$2-controller loss 5 % + 500 ms cut"
   local stats="$WORK/stats_$dom.json" plog="$WORK/plant_$dom.log" clog="$WORK/controller_$dom.log" cutres="$WORK/cut_$dom"
@@ -312,14 +317,15 @@ realtime_fault() {  # plant vendor, controller vendor, domain
     --dds "$cv" --domain "$dom" >"$clog" 2>&1 &
   local cpid=$!
   BG+=("$cpid")
-  # 1000 states into B: about t = 1 s of the 6 s run, which leaves the plant seconds to recover
-  # after the cut even when nft calls under load stretch it to a second or more.
-  cut_link "$rx_b0" 1000 "$cutres" &
+  # 1000 commands into A: about 1 s after the first command of the 8 s run, which leaves the
+  # plant seconds to recover after the cut even when a discovery gap delays the first command by
+  # seconds and nft calls under load stretch the cut to a second or more.
+  cut_link "$rx_a0" 1000 "$cutres" &
   local cutpid=$!
   BG+=("$cutpid")
   local prc=0 crc=0 cutrc=0
   ip netns exec "$NS_A" timeout "$FAULT_TIMEOUT" "$EXE" plant --run "$RT_RUN_FILE" --mode realtime \
-    --duration 6 --dds "$pv" --domain "$dom" --wait-for-readers 1 --stats "$stats" >"$plog" 2>&1 || prc=$?
+    --duration "$RT_DURATION" --dds "$pv" --domain "$dom" --wait-for-readers 1 --stats "$stats" >"$plog" 2>&1 || prc=$?
   wait "$cpid" || crc=$?
   wait "$cutpid" || cutrc=$?
   BG=()
@@ -328,14 +334,16 @@ realtime_fault() {  # plant vendor, controller vendor, domain
   set_loss 0
   [[ $cutrc -eq 0 ]] || fail "$tag" "cutting the link failed (rc $cutrc)"
   check_cut "$tag" "$cutres" "$plog" "stopped at step" b
-  local steps applied misses entries held
+  local steps applied misses entries held unheard
   steps=$(json_int "$stats" steps)
+  unheard=$(json_int "$stats" periods_before_first_command)
   applied=$(json_int "$stats" commands_applied)
   misses=$(json_int "$stats" deadline_misses)
   entries=$(json_int "$stats" safe_mode_entries)
   held=$(json_int "$stats" held_periods)
   echo "two_hosts [$tag] domain $dom: plant rc $prc, controller rc $crc; steps ${steps:-?}, commands applied" \
-       "${applied:-?}, deadline misses ${misses:-?}, held periods ${held:--}, safe-mode entries ${entries:-?}"
+       "${applied:-?}, deadline misses ${misses:-?}, held periods ${held:--}, safe-mode entries ${entries:-?}," \
+       "periods before the first command ${unheard:-?}"
   [[ $prc -eq 0 ]] || fail "$tag" "plant exit code $prc"
   # One miss per two deadlines of the cut at least (each vendor signals one per deadline).
   local min_misses=$(( CUT_MS / RT_DEADLINE_MS / 2 ))
@@ -345,8 +353,15 @@ realtime_fault() {  # plant vendor, controller vendor, domain
   # entry logged inside it or one before it not yet left (a stall just before the cut may have
   # braked it first). A stall elsewhere in the run does not satisfy this.
   if [[ -s $cutres ]]; then
-    local on off line t braked=0 in_cut=0
+    local on off line t braked=0 in_cut=0 first
     read -r on off _ <"$cutres"
+    # The cut came after the first command: it interrupted a closed loop.
+    first=$(log_ms "$plog" "first joint_command at step" || true)
+    if [[ -z "$first" ]]; then
+      fail "$tag" "no 'first joint_command' line in the plant log"
+    elif (( $(ms_between "$first" "$on") > 43200000 )); then
+      fail "$tag" "the cut began before the plant's first command"
+    fi
     while read -r line; do
       t=$(sed -n 's/^\[\([0-9]*\):\([0-9]*\):\([0-9.]*\)\].*/\1 \2 \3/p' <<<"$line" |
           awk '{printf "%.0f\n", ($1 * 3600 + $2 * 60 + $3) * 1000}')
@@ -368,7 +383,7 @@ realtime_fault() {  # plant vendor, controller vendor, domain
   # nothing (ten lost commands in a row at 5 % never happen), but each stall of this VM past
   # grace + deadline (13 ms) brakes the arm until commands resume, and at a load of 16 on the 2
   # cores (other builds) that took up to half the run; alone it is a few percent.
-  local floor=$(( (${steps:-0} - CUT_MS) / 2 ))
+  local floor=$(( (${steps:-0} - ${unheard:-0} - CUT_MS) / 2 ))
   (( ${applied:-0} >= floor && floor > 0 )) ||
     fail "$tag" "commands applied in ${applied:-0} of ${steps:-?} periods (expected >= $floor: half of those outside the cut)"
   if (( failures > before )); then

@@ -55,6 +55,7 @@ struct ArmNodeStats {
   std::uint64_t ack_waits = 0;         ///< lockstep: flow-control waits for the state readers
   std::uint64_t ack_waits_timed_out = 0;  ///< ... after which a reader was still behind
   std::uint64_t periods_skipped = 0;  ///< realtime: periods a stall overran, not run back to back after it
+  std::uint64_t periods_before_first_command = 0;  ///< realtime: braked periods before any joint_command came
   // Realtime only: state publish → command arrival, and period jitter, in ns.
   std::vector<std::int64_t> latency_ns;
   std::vector<std::int64_t> period_error_ns;
