@@ -255,7 +255,14 @@ TEST(VendorConfig, FastDdsSecureProfileTakesDiscoveryOnOnePort) {
   ASSERT_EQ(std::system(make.c_str()), 0) << make;
   constexpr int kDomain = 218;
   constexpr int kMulticastPort = 7400 + 250 * kDomain;  // RTPS default port mapping
-  constexpr int kFirstUnicastPort = kMulticastPort + 10;  // participant index 0
+  // A participant's unicast discovery port is kMulticastPort + 10 + 2·(its index); the index
+  // counts up in a process (the earlier tests' participants took some).
+  auto bound_discovery_ports = [](const std::set<int>& ports) {
+    return std::count_if(ports.begin(), ports.end(), [](int port) {
+      const int offset = port - kMulticastPort - 10;
+      return offset >= 0 && offset < 240 && offset % 2 == 0;
+    });
+  };
   TransportConfig config;
   config.vendor = Vendor::kFastDds;
   config.domain_id = kDomain;
@@ -265,12 +272,33 @@ TEST(VendorConfig, FastDdsSecureProfileTakesDiscoveryOnOnePort) {
     ASSERT_TRUE(secure->secure()) << config.vendor_config_file << " loads no authentication plugin";
     const auto ports = bound_udp_ports();
     EXPECT_EQ(ports.count(kMulticastPort), 0u) << "the secure profile's participant bound the multicast port " << kMulticastPort;
-    EXPECT_EQ(ports.count(kFirstUnicastPort), 1u) << "the secure profile's participant bound no discovery port " << kFirstUnicastPort;
+    EXPECT_EQ(bound_discovery_ports(ports), 1) << "the secure profile's participant bound no unicast discovery port";
   }
   config.vendor_config_file.clear();
   const auto plain = make_participant(config);
   EXPECT_EQ(bound_udp_ports().count(kMulticastPort), 1u)
       << "a default participant bound no multicast port " << kMulticastPort << ": the check above cannot tell";
+}
+
+// Fast DDS registers a file's profiles per process by name, and every adaptarm file names its
+// participant profile 'adaptarm_participant': a later file must still get its own (here: secure
+// after plain, plain after secure). Domain 229 is this test's alone.
+TEST(VendorConfig, EachFastDdsParticipantGetsItsOwnFilesProfileInOneProcess) {
+  if (!available(Vendor::kFastDds)) return;
+  const TempDir ids;
+  const std::string make = std::string(ADAPTARM_SOURCE_DIR) + "/tools/security/make_identities.sh " + ids.path +
+                           " > /dev/null";
+  ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  TransportConfig config;
+  config.vendor = Vendor::kFastDds;
+  config.domain_id = 229;
+  const std::string plain = std::string(ADAPTARM_SOURCE_DIR) + "/config/qos/fastdds_udp_only.xml";
+  const std::string secure = ids.path + "/plant/fastdds.xml";
+  for (const std::string& file : {plain, secure, plain, secure}) {
+    config.vendor_config_file = file;
+    const auto participant = make_participant(config);
+    EXPECT_EQ(participant->secure(), file == secure) << file;
+  }
 }
 
 TEST(VendorConfig, MissingFileIsReportedWithItsName) {

@@ -29,6 +29,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastdds/rtps/transport/SocketTransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "../wall_clock.hpp"
 
@@ -263,6 +264,14 @@ class FastParticipant final : public Participant {
       factory->load_profiles();
       qos = factory->get_default_participant_qos();
       if (!config.vendor_config_file.empty()) {
+        // Fast DDS keeps loaded profiles per process by name, and the first file's
+        // 'adaptarm_participant' wins: a second participant with another file would silently get
+        // the first one's QoS (a secure profile after a plain one: no security). Forget the
+        // earlier file's profiles first; participants already made keep their QoS.
+        if (!last_config_file().empty() && last_config_file() != config.vendor_config_file) {
+          eprosima::fastrtps::xmlparser::XMLProfileManager::DeleteInstance();
+        }
+        last_config_file() = config.vendor_config_file;
         if (factory->load_XML_profiles_file(config.vendor_config_file) != ReturnCode_t::RETCODE_OK) {
           throw std::runtime_error("TransportConfig.vendor_config_file: Fast DDS cannot load '" +
                                    config.vendor_config_file + "' as an XML profiles file");
@@ -367,6 +376,11 @@ class FastParticipant final : public Participant {
     int users = 0;
   };
   // The factory's profile state is process-wide.
+  /// The vendor config file whose profiles Fast DDS holds now (guarded by factory_mutex()).
+  static std::string& last_config_file() {
+    static std::string path;
+    return path;
+  }
   static std::mutex& factory_mutex() {
     static std::mutex mutex;
     return mutex;
