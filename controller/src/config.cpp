@@ -33,6 +33,7 @@ FrameGains make_frame_gains(const FrameConfig& config, int dof) {
   gains.phi = config.phi;
   gains.dead_zone = config.dead_zone;
   gains.start_blend = config.start_blend;
+  gains.gravity_feedforward = config.gravity_feedforward;
   gains.effort_limit = config.effort_limit.empty()
                            ? Eigen::VectorXd::Constant(dof, std::numeric_limits<double>::infinity())
                            : broadcast(config.effort_limit, dof, "frame.effort_limit");

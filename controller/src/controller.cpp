@@ -38,7 +38,9 @@ Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estima
       tau_(Eigen::VectorXd::Zero(dof)), mass_(Eigen::MatrixXd::Identity(dof, dof)),
       mass_times_s_(Eigen::VectorXd::Zero(dof)),
       parameters_("controller " + std::string(estimator_->type()), dof) {
-  if (frame.start_blend > 0) {  // the start from the measured state seeds G(q(0))
+  if (frame.gravity_feedforward && !nominal_model)
+    detail::fail("frame.gravity_feedforward", "true", "needs the arm's nominal model (its G(q) is added to f̂ at every step)");
+  if (frame.start_blend > 0 || frame.gravity_feedforward) {  // both read the nominal G
     if (!nominal_model) detail::fail("frame.start_blend", frame.start_blend, "> 0 needs the arm's nominal model (it seeds G(q(0)))");
     if (nominal_model->dof() != dof)
       detail::fail("nominal_model.dof", nominal_model->dof(), "must equal dof " + std::to_string(dof));
@@ -47,6 +49,9 @@ Controller::Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estima
     nominal_gravity_jacobian_ = Eigen::MatrixXd::Zero(dof, dof);
     gravity_probe_q_ = gravity_probe_plus_ = gravity_probe_minus_ = Eigen::VectorXd::Zero(dof);
   }
+  // computed torque's f̂ holds the model's G already: the feed-forward would count it twice.
+  gravity_feedforward_ = frame.gravity_feedforward && !estimator_->estimate_holds_model_gravity();
+  seed_gravity_ = frame.start_blend > 0 && !frame.gravity_feedforward;
   declare_parameters();
   reset();
 }
@@ -114,7 +119,10 @@ StepStatus Controller::step(double t, const Eigen::VectorXd& q, const Eigen::Vec
   start_blend_.apply(t, frame_.gains().start_blend, signals_);
   frame_.compute_errors(signals_);
   estimator_->estimate(signals_, f_hat_);
-  if (telemetry_.steps == 0 && nominal_model_) {  // frame.start_blend: Ŵ(0) holds G(q(0))
+  if (gravity_feedforward_) {  // f̂ = G_nom(q) + the networks' residual
+    nominal_model_->gravity(*nominal_data_, q, nominal_gravity_);
+    f_hat_ += nominal_gravity_;
+  } else if (telemetry_.steps == 0 && seed_gravity_) {  // frame.start_blend: Ŵ(0) holds G(q(0))
     nominal_model_->gravity(*nominal_data_, q, nominal_gravity_);
     nominal_gravity_slope(q);
     estimator_->seed_gravity(nominal_gravity_, nominal_gravity_jacobian_);
@@ -158,7 +166,10 @@ void Controller::set_gain(T FrameGains::*which, const T& value) {
 
 void Controller::declare_parameters() {
   visit_frame_parameters<FrameGains>([this](const common::ParameterSpec& spec, auto which) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(FrameGains{}.*which)>, double>) {
+    using Value = std::decay_t<decltype(FrameGains{}.*which)>;
+    if constexpr (std::is_same_v<Value, bool>) {
+      // gravity_feedforward, the table's one flag, is chosen at construction (not live).
+    } else if constexpr (std::is_same_v<Value, double>) {
       parameters_.add_number(spec.name, spec.constraint, spec.units, [this, which] { return frame_.gains().*which; },
                              [this, which](double v) { set_gain(which, v); });
     } else {

@@ -54,7 +54,9 @@ std::variant<controller::ControllerConfig, std::string> load_frame_value(const s
 // The member a table entry names, as the registry's list of values.
 template <class Member>
 std::vector<double> as_values(const Member& m) {
-  if constexpr (std::is_same_v<Member, double>) {
+  if constexpr (std::is_same_v<Member, bool>) {
+    return {m ? 1.0 : 0.0};
+  } else if constexpr (std::is_same_v<Member, double>) {
     return {m};
   } else {
     return std::vector<double>(m.data(), m.data() + m.size());
@@ -87,58 +89,87 @@ std::unique_ptr<controller::Controller> pd_robust() {
   return controller::make_controller(config, kDof);
 }
 
+// A frame flag (gravity_feedforward): loaded from YAML into the member, refused there naming key
+// and value when not a boolean, absent from the live registry (chosen at construction).
+template <class Member>
+void walk_frame_flag(const ParameterSpec& spec, Member FrameGains::*member) {
+  ASSERT_FALSE(spec.live) << "the frame's flags are chosen at construction";
+  const FrameGains defaults;
+  const bool flipped = !(defaults.*member);
+  const auto loaded = load_value("pd_robust", "frame", spec.name, flipped ? "true" : "false");
+  ASSERT_TRUE(std::holds_alternative<controller::ControllerConfig>(loaded)) << std::get<std::string>(loaded);
+  controller::ControllerConfig c = std::get<controller::ControllerConfig>(loaded);
+  c.frame.lambda = c.frame.K = c.frame.Ks = {1.0};
+  EXPECT_EQ(controller::make_frame_gains(c.frame, kDof).*member, flipped);
+  const auto refused_yaml = load_value("pd_robust", "frame", spec.name, "0.5");
+  ASSERT_TRUE(std::holds_alternative<std::string>(refused_yaml));
+  EXPECT_NE(std::get<std::string>(refused_yaml).find("frame." + spec.name), std::string::npos) << std::get<std::string>(refused_yaml);
+  EXPECT_NE(std::get<std::string>(refused_yaml).find("'0.5'"), std::string::npos) << std::get<std::string>(refused_yaml);
+  EXPECT_EQ(pd_robust()->parameters().spec(spec.name), nullptr);
+}
+
+// A frame number or per-joint gain: YAML, validation and the live registry agree on it.
+template <class Member>
+void walk_frame_number(const ParameterSpec& spec, Member FrameGains::*member) {
+  const double good = 0.25;
+  const double bad = spec.constraint == Constraint::NonNegative ? -1.0 : 0.0;
+  const std::vector<double> good_values = spec.per_joint ? std::vector<double>(kDof, good) : std::vector<double>{good};
+
+  // YAML: the value lands in the member the table names; the bad one is refused naming key and value.
+  const auto loaded = load_frame_value(spec.name, good);
+  ASSERT_TRUE(std::holds_alternative<controller::ControllerConfig>(loaded)) << std::get<std::string>(loaded);
+  const FrameGains loaded_gains = [&] {
+    controller::ControllerConfig c = std::get<controller::ControllerConfig>(loaded);
+    for (auto* v : {&c.frame.lambda, &c.frame.K, &c.frame.Ks})
+      if (v->empty()) *v = {1.0};
+    return controller::make_frame_gains(c.frame, kDof);
+  }();
+  EXPECT_EQ(as_values(loaded_gains.*member), good_values);
+  const auto refused_yaml = load_frame_value(spec.name, bad);
+  ASSERT_TRUE(std::holds_alternative<std::string>(refused_yaml));
+  EXPECT_NE(std::get<std::string>(refused_yaml).find("frame." + spec.name), std::string::npos);
+  EXPECT_NE(std::get<std::string>(refused_yaml).find("'" + yaml_number(bad) + "'"), std::string::npos);
+
+  // Validation: the same bad value, named with its field and value.
+  EXPECT_EQ(validate_frame_value(member, good), "");
+  const std::string field = "frame." + spec.name + (spec.per_joint ? "[0]" : "");
+  EXPECT_EQ(validate_frame_value(member, bad), field + " = " + adaptarm::detail::format_value(bad) + ": " + common::violation(spec.constraint, bad));
+
+  // Live: set, read back as the frame uses it, refused with the units, nothing changed.
+  auto controller = pd_robust();
+  common::ParameterRegistry& live = controller->parameters();
+  const ParameterSpec* declared = live.spec(spec.name);
+  ASSERT_NE(declared, nullptr);
+  EXPECT_EQ(declared->units, spec.units);
+  EXPECT_FALSE(declared->units.empty()) << "every frame gain has a unit";
+  EXPECT_EQ(declared->constraint, spec.constraint);
+  EXPECT_EQ(declared->per_joint, spec.per_joint);
+  ASSERT_TRUE(live.set(spec.name, {good}));
+  EXPECT_EQ(as_values(controller->frame().gains().*member), good_values);
+  const common::ParameterResult refused = live.set(spec.name, {bad});
+  EXPECT_EQ(refused.reason, spec.name + " = [" + adaptarm::detail::format_value(bad) + "]: " +
+                                common::violation(spec.constraint, bad) + " (" + spec.units + ")");
+  EXPECT_EQ(as_values(controller->frame().gains().*member), good_values);
+
+  // +inf: all three accept it (no limit) or all three refuse it.
+  const bool inf_ok = common::satisfies(spec.constraint, kInf);
+  EXPECT_EQ(std::holds_alternative<controller::ControllerConfig>(load_frame_value(spec.name, kInf)), inf_ok);
+  EXPECT_EQ(validate_frame_value(member, kInf).empty(), inf_ok);
+  EXPECT_EQ(static_cast<bool>(pd_robust()->parameters().set(spec.name, {kInf})), inf_ok);
+}
+
 TEST(ParameterTable, EveryFrameParameterLoadsSetsRefusesAndHasItsUnits) {
   std::vector<std::string> walked;
   controller::visit_frame_parameters<FrameGains>([&](const ParameterSpec& spec, auto member) {
     walked.push_back(spec.name);
     SCOPED_TRACE(spec.name);
-    const double good = 0.25;
-    const double bad = spec.constraint == Constraint::NonNegative ? -1.0 : 0.0;
-    const std::vector<double> good_values = spec.per_joint ? std::vector<double>(kDof, good) : std::vector<double>{good};
-
-    // YAML: the value lands in the member the table names; the bad one is refused naming key and value.
-    const auto loaded = load_frame_value(spec.name, good);
-    ASSERT_TRUE(std::holds_alternative<controller::ControllerConfig>(loaded)) << std::get<std::string>(loaded);
-    const FrameGains loaded_gains = [&] {
-      controller::ControllerConfig c = std::get<controller::ControllerConfig>(loaded);
-      for (auto* v : {&c.frame.lambda, &c.frame.K, &c.frame.Ks})
-        if (v->empty()) *v = {1.0};
-      return controller::make_frame_gains(c.frame, kDof);
-    }();
-    EXPECT_EQ(as_values(loaded_gains.*member), good_values);
-    const auto refused_yaml = load_frame_value(spec.name, bad);
-    ASSERT_TRUE(std::holds_alternative<std::string>(refused_yaml));
-    EXPECT_NE(std::get<std::string>(refused_yaml).find("frame." + spec.name), std::string::npos);
-    EXPECT_NE(std::get<std::string>(refused_yaml).find("'" + yaml_number(bad) + "'"), std::string::npos);
-
-    // Validation: the same bad value, named with its field and value.
-    EXPECT_EQ(validate_frame_value(member, good), "");
-    const std::string field = "frame." + spec.name + (spec.per_joint ? "[0]" : "");
-    EXPECT_EQ(validate_frame_value(member, bad), field + " = " + adaptarm::detail::format_value(bad) + ": " + common::violation(spec.constraint, bad));
-
-    // Live: set, read back as the frame uses it, refused with the units, nothing changed.
-    auto controller = pd_robust();
-    common::ParameterRegistry& live = controller->parameters();
-    const ParameterSpec* declared = live.spec(spec.name);
-    ASSERT_NE(declared, nullptr);
-    EXPECT_EQ(declared->units, spec.units);
-    EXPECT_FALSE(declared->units.empty()) << "every frame gain has a unit";
-    EXPECT_EQ(declared->constraint, spec.constraint);
-    EXPECT_EQ(declared->per_joint, spec.per_joint);
-    ASSERT_TRUE(live.set(spec.name, {good}));
-    EXPECT_EQ(as_values(controller->frame().gains().*member), good_values);
-    const common::ParameterResult refused = live.set(spec.name, {bad});
-    EXPECT_EQ(refused.reason, spec.name + " = [" + adaptarm::detail::format_value(bad) + "]: " +
-                                  common::violation(spec.constraint, bad) + " (" + spec.units + ")");
-    EXPECT_EQ(as_values(controller->frame().gains().*member), good_values);
-
-    // +inf: all three accept it (no limit) or all three refuse it.
-    const bool inf_ok = common::satisfies(spec.constraint, kInf);
-    EXPECT_EQ(std::holds_alternative<controller::ControllerConfig>(load_frame_value(spec.name, kInf)), inf_ok);
-    EXPECT_EQ(validate_frame_value(member, kInf).empty(), inf_ok);
-    EXPECT_EQ(static_cast<bool>(pd_robust()->parameters().set(spec.name, {kInf})), inf_ok);
+    if constexpr (std::is_same_v<std::decay_t<decltype(FrameGains{}.*member)>, bool>) {
+      walk_frame_flag(spec, member);
+    } else {
+      walk_frame_number(spec, member);
+    }
   });
-  EXPECT_EQ(walked, (std::vector<std::string>{"lambda", "K", "Ks", "phi", "effort_limit"}));
+  EXPECT_EQ(walked, (std::vector<std::string>{"lambda", "K", "Ks", "phi", "effort_limit", "gravity_feedforward"}));
 }
 
 // The default of every entry is the struct's initial value, and it satisfies the entry's

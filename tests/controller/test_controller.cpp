@@ -292,3 +292,85 @@ TEST(StartGravity, WithoutTheArmModelIsRefused) {
     EXPECT_NE(std::string(error.what()).find("frame.start_blend"), std::string::npos) << error.what();
   }
 }
+
+// frame.gravity_feedforward: f̂ = G_nom(q) + the estimator's output at every step. The networks
+// see the same signals and adapt on the same s as without it (τ is not clamped here), so their
+// weights move bit for bit as without, and f̂ differs by exactly the model's G(q).
+TEST(GravityFeedforward, FHatIsTheNominalGravityPlusTheSameNetworks) {
+  const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
+  adaptarm::plant::ArmData data = arm->make_data();
+  const SineTrajectory reference(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero(),
+                                 Eigen::Vector2d::Zero());
+  for (const char* type : kLearningTypes) {
+    ControllerConfig config = fixed_gains(type);
+    auto without = make_controller(config, 2, arm);
+    config.frame.gravity_feedforward = true;
+    auto with = make_controller(config, 2, arm);
+    Reference ref;
+    Eigen::VectorXd q, qd, tau(2), gravity(2);
+    for (int k = 0; k < 200; ++k) {
+      const double t = 1e-3 * k;
+      sample_state(2, t, q, qd);
+      reference.evaluate(t, ref);
+      ASSERT_EQ(without->step(t, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+      ASSERT_EQ(with->step(t, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+      arm->gravity(data, q, gravity);
+      const Eigen::VectorXd added = with->telemetry().f_hat - without->telemetry().f_hat;
+      ASSERT_LE((added - gravity).norm(), 1e-12 * (gravity.norm() + without->telemetry().f_hat.norm()))
+          << type << " at step " << k;
+    }
+    for (int i = 0; i < with->estimator().weight_set_count(); ++i)
+      EXPECT_EQ(with->estimator().weight_set(i).weights, without->estimator().weight_set(i).weights) << type << " set " << i;
+  }
+}
+
+// With the feed-forward the start does not seed the weights with G (value or slope): the
+// networks start from zero and f̂(0) is the model's G(q(0)) itself, again after reset().
+TEST(GravityFeedforward, NoGravitySeedTheNetworksStartAtZero) {
+  const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
+  adaptarm::plant::ArmData data = arm->make_data();
+  const Reference ref = sine_at_start();
+  for (const char* type : kLearningTypes) {
+    ControllerConfig config = fixed_gains(type);
+    config.frame.start_blend = 1.0;
+    config.frame.gravity_feedforward = true;
+    auto controller = make_controller(config, 2, arm);
+    for (const Eigen::Vector2d& q0 : {Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.7, 1.2)}) {
+      Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(2), tau(2), gravity(2);
+      arm->gravity(data, q, gravity);
+      controller->reset();
+      ASSERT_EQ(controller->step(0.0, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+      EXPECT_EQ(controller->telemetry().f_hat, gravity) << type << " at q = " << q0.transpose();
+      if (const auto* structured = dynamic_cast<const RbfStructured*>(&controller->estimator())) {
+        EXPECT_EQ(structured->gravity_estimate().norm(), 0.0);
+      }
+    }
+  }
+}
+
+// Computed torque's f̂ is the model's inverse dynamics, G included: the feed-forward adds nothing.
+TEST(GravityFeedforward, ComputedTorqueCountsGravityOnce) {
+  const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
+  const auto friction = adaptarm::plant::FrictionModel::uniform(2, {0.5, 0.1});
+  const Reference ref = sine_at_start();
+  ControllerConfig config = fixed_gains("computed_torque");
+  auto without = make_controller(config, 2, arm, &friction);
+  config.frame.gravity_feedforward = true;
+  auto with = make_controller(config, 2, arm, &friction);
+  Eigen::VectorXd q = Eigen::Vector2d(-0.7, 1.2), qd = Eigen::Vector2d(0.3, -0.2), tau_without(2), tau_with(2);
+  ASSERT_EQ(without->step(0.0, q, qd, ref, 1e-3, tau_without), StepStatus::Ok);
+  ASSERT_EQ(with->step(0.0, q, qd, ref, 1e-3, tau_with), StepStatus::Ok);
+  EXPECT_EQ(tau_with, tau_without);
+}
+
+TEST(GravityFeedforward, WithoutTheArmModelIsRefused) {
+  ControllerConfig config = fixed_gains();
+  config.frame.gravity_feedforward = true;
+  try {
+    make_controller(config, 2);
+    ADD_FAILURE() << "accepted frame.gravity_feedforward without a model";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "frame.gravity_feedforward = true: needs the arm's nominal model (its G(q) is added to f̂ at every step)");
+  }
+}

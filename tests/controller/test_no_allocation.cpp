@@ -6,6 +6,7 @@
 
 #include "adaptarm/controller/controller.hpp"
 #include "adaptarm/controller/estimators.hpp"
+#include "adaptarm/plant/two_link_paper_arm.hpp"
 #include "eigen_no_malloc.hpp"
 
 using namespace adaptarm::controller;
@@ -60,6 +61,31 @@ INSTANTIATE_TEST_SUITE_P(Controllers, NoAllocation,
                          ::testing::Combine(::testing::Values("rbf_smc", "rbf_global", "adaptive_fuzzy",
                                                               "wavelet", "pd_robust"),
                                             ::testing::Values(1, 2, 7)));
+
+// frame.gravity_feedforward: the nominal G(q) of every step goes into the preallocated buffer
+// (the model's own gravity() is checked allocation-free in test_plant_no_malloc).
+TEST(NoAllocation, StepWithTheGravityFeedforward) {
+  const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
+  for (const char* type : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet", "pd_robust"}) {
+    ControllerConfig config;
+    config.type = type;
+    config.frame.lambda = {5.0};
+    config.frame.K = {20.0};
+    config.frame.Ks = {1.0};
+    config.frame.start_blend = 1.0;
+    config.frame.gravity_feedforward = true;
+    auto controller = make_controller(config, 2, arm);
+    Reference ref(2);
+    ref.q.setConstant(0.2);
+    Eigen::VectorXd q = Eigen::VectorXd::Constant(2, 0.1), qd = Eigen::VectorXd::Constant(2, -0.3), tau(2);
+    StepStatus status = StepStatus::Ok;
+    {
+      const NoEigenMalloc guard;
+      for (int k = 0; k < 3 && status == StepStatus::Ok; ++k) status = controller->step(1e-3 * k, q, qd, ref, 1e-3, tau);
+    }
+    EXPECT_EQ(status, StepStatus::Ok) << type;
+  }
+}
 
 // M̂ held on the band's lower edge (as in StructuredProjection.SingleEdgeShortcutEqualsTheEigenSolve:
 // from mid-band, s = −q̈_r/4 along a fixed direction pushes it down every step): the first clamp's

@@ -56,6 +56,23 @@ TEST(NoMalloc, SevenDofMujocoStep) {
   expect_step_allocation_free(sim);
 }
 
+// G(q) alone, as the controller's frame.gravity_feedforward asks the nominal model every step.
+TEST(NoMalloc, GravityQuery) {
+  const TwoLinkPaperArm two_link(TwoLinkParams{});
+  const auto seven_dof = load_urdf_arm(ADAPTARM_ROBOTS_DIR "/seven_dof.urdf", "base_link", "flange");
+  for (const ArmModel* model : {static_cast<const ArmModel*>(&two_link), static_cast<const ArmModel*>(seven_dof.get())}) {
+    ArmData data = model->make_data();
+    const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(model->dof(), -0.6, 0.6);
+    Eigen::VectorXd gravity = Eigen::VectorXd::Zero(model->dof());
+    {
+      const testing::NoEigenMalloc guard;
+      for (int k = 0; k < 3; ++k) model->gravity(data, q, gravity);
+    }
+    EXPECT_TRUE(gravity.allFinite());
+    EXPECT_GT(gravity.norm(), 0.0);
+  }
+}
+
 TEST(NoMalloc, GuardIsActive) { testing::expect_guard_aborts_an_allocation(); }
 
 }  // namespace

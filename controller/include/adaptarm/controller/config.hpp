@@ -33,6 +33,11 @@ struct FrameConfig {
   /// so that the estimate holds the nominal model's G(q(0)) (Estimator::seed_gravity; needs the
   /// arm's model). 0 = track q_d from the first step with the initial weights (the paper).
   double start_blend = 0;
+  /// Nominal gravity + learnt residual: f̂ = G_nom(q) + the estimator's output at every step, G_nom
+  /// of the arm's nominal model (needs it), so the networks learn f − G_nom and start from their
+  /// initial weights (no gravity seed of start_blend, value or slope; the Coulomb seed stays).
+  /// computed_torque's f̂ already holds the model's G: a no-op there. Off = the paper's f̂.
+  bool gravity_feedforward = false;
 };
 
 /// RBF-SMC, structured (paper §4.1): networks for M̂(q), Ĉ(q, q̇), Ĝ(q), F̂(q̇).

@@ -36,7 +36,7 @@ struct Telemetry {
   std::uint64_t steps = 0;             ///< Ok steps since construction / reset()
   double time = 0;                     ///< t of the last Ok step [s]
   Eigen::VectorXd e, s;                ///< tracking error [rad], sliding variable [rad/s]
-  Eigen::VectorXd f_hat;               ///< f̂ [N·m]
+  Eigen::VectorXd f_hat;               ///< f̂ [N·m] (with frame.gravity_feedforward, G_nom(q) included)
   Eigen::VectorXd robust;              ///< K_s ⊙ sw(s) [N·m]
   Eigen::VectorXd tau;                 ///< the clamped command [N·m]
   /// V = ½ sᵀ M s + ½ Σ ‖W*_i − Ŵ_i‖²_F/Φ_i (paper eq 20, centre/width terms omitted: their
@@ -53,8 +53,9 @@ struct Telemetry {
 class Controller {
  public:
   /// Throws std::invalid_argument if `estimator` is null, of another dof, or a gain is bad, or
-  /// frame.start_blend > 0 without `nominal_model` (the arm's model whose G(q(0)) the first
-  /// step's weights hold; shared, of dof n).
+  /// frame.start_blend > 0 or frame.gravity_feedforward without `nominal_model` (the arm's model
+  /// whose G(q(0)) the first step's weights hold, or whose G(q) every step adds to f̂; shared, of
+  /// dof n). With the feed-forward the weights are not seeded: they learn the residual f − G.
   Controller(int dof, const FrameConfig& frame, std::unique_ptr<Estimator> estimator,
              std::shared_ptr<const plant::ArmModel> nominal_model = nullptr);
   // The parameter registry is bound to this controller.
@@ -103,10 +104,13 @@ class Controller {
   std::unique_ptr<Estimator> estimator_;
   std::shared_ptr<const plant::ArmModel> lyapunov_model_;
   std::optional<plant::ArmData> lyapunov_data_;  // set with lyapunov_model_
-  // frame.start_blend > 0: the model whose G(q(0)) the first step seeds, its data, G(q(0)).
+  // frame.start_blend > 0 or frame.gravity_feedforward: the model whose G(q(0)) the first step
+  // seeds or whose G(q) every step adds to f̂, its data, that G.
   std::shared_ptr<const plant::ArmModel> nominal_model_;
   std::optional<plant::ArmData> nominal_data_;
   Eigen::VectorXd nominal_gravity_;
+  bool gravity_feedforward_ = false;  ///< frame.gravity_feedforward, unless f̂ holds G already
+  bool seed_gravity_ = false;         ///< frame.start_blend > 0 without the feed-forward
   Eigen::MatrixXd nominal_gravity_jacobian_;  ///< ∂G/∂q at q(0) (start_blend's seed)
   Eigen::VectorXd gravity_probe_q_, gravity_probe_plus_, gravity_probe_minus_;
   void nominal_gravity_slope(const Eigen::VectorXd& q);

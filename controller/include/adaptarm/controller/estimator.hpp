@@ -78,6 +78,9 @@ class Estimator {
   /// ignore it. Ŵ(0) is then the network's start, not a term added to the law. Default (no
   /// weights: PD + robust, computed torque): nothing.
   virtual void seed_gravity(const Eigen::VectorXd& /*gravity*/, const Eigen::MatrixXd& /*gravity_jacobian*/) {}
+  /// True when f̂ already holds the arm model's G(q) (computed torque's inverse dynamics): the
+  /// Controller then adds no frame.gravity_feedforward, so G is counted once.
+  virtual bool estimate_holds_model_gravity() const { return false; }
 
   // Adaptive weights, explicit so tests and tools can read, set and compare them.
   int weight_set_count() const { return static_cast<int>(weight_sets_.size()); }

@@ -218,6 +218,7 @@ class ExactModel final : public Estimator {
   void estimate(const FrameSignals& signals, Eigen::VectorXd& f_hat) override;
   void adapt(const FrameSignals&, double) override {}
   ModelNorms model_norms() const override;
+  bool estimate_holds_model_gravity() const override { return true; }
   const plant::ArmModel& model() const { return *model_; }
 
  private:

@@ -29,6 +29,7 @@ struct FrameGains {
   bool dead_zone = false;        ///< adaptation on s_Δ = s − φ sat(s/φ) (adaptation_signal)
   Eigen::VectorXd effort_limit;  ///< |τ_i| ≤ effort_limit_i > 0 [N·m]; +inf = no clamp
   double start_blend = 0;        ///< T_b ≥ 0 [s] of StartBlend; 0 = off
+  bool gravity_feedforward = false;  ///< f̂ += nominal G(q) every step (Controller; FrameConfig)
 };
 
 /// The frame's parameter table (adaptarm/common/parameters.hpp): `visit(spec, &Frame::member)`
@@ -38,7 +39,9 @@ struct FrameGains {
 /// boundary_layer, dead_zone and start_blend are chosen per run, not tuned live: not in the table.
 template <class Frame, class Visit>
 void visit_frame_parameters(Visit&& visit) {
+  using common::at_construction;
   using common::Constraint;
+  using common::flag;
   using common::number;
   using common::per_joint;
   visit(per_joint("lambda", Constraint::Positive, "1/s"), &Frame::lambda);  // Λ > 0: a stable sliding surface
@@ -47,6 +50,8 @@ void visit_frame_parameters(Visit&& visit) {
   visit(number("phi", Constraint::Positive, "rad/s"), &Frame::phi);         // boundary-layer width
   // The torque clamp; +inf = none (the arm's own limit where it has one, resolve_for_arm).
   visit(per_joint("effort_limit", Constraint::PositiveOrInfinite, "N·m"), &Frame::effort_limit);
+  // Not live: the networks hold either f or f − G_nom; a switch mid-run would step f̂ by G(q).
+  visit(at_construction(flag("gravity_feedforward")), &Frame::gravity_feedforward);
 }
 
 /// The frame signals of one step, every vector of size n; sized once, reused every step.
