@@ -142,6 +142,7 @@ TuneGrid load_tune_grid(const std::string& path) {
       friction->finish();
       c.friction.push_back(f);
     }
+    c.nominal_friction_scale = h.number_or("nominal_friction_scale", 1, Bound::Positive);
     const std::string source = !c.run_file.empty() ? c.run_file : c.scenario_file;
     std::string fallback = "held_out_" + std::to_string(++index);
     if (!source.empty()) {
@@ -150,8 +151,9 @@ TuneGrid load_tune_grid(const std::string& path) {
       if (const auto dot = fallback.rfind('.'); dot != std::string::npos) fallback.erase(dot);
     }
     c.name = h.string_or("name", fallback);
-    if (source.empty() && c.initial_q.empty() && c.initial_qd.empty() && c.friction.empty()) {
-      h.fail("", "a held-out case needs a run, a scenario, an initial state or a friction");
+    if (source.empty() && c.initial_q.empty() && c.initial_qd.empty() && c.friction.empty() &&
+        c.nominal_friction_scale == 1) {
+      h.fail("", "a held-out case needs a run, a scenario, an initial state, a friction or a nominal_friction_scale");
     }
     if (!names.insert(c.name).second) h.fail_value("name", "two held-out cases have the same name", c.name);
     h.finish();
@@ -186,12 +188,12 @@ std::vector<TuneCase> tune_cases(const TuneGrid& grid, const std::string& run_fi
     if (const auto dot = name.rfind('.'); dot != std::string::npos) name.erase(dot);
     return name;
   };
-  std::vector<TuneCase> cases{{stem(run_file), run_file, "", {}, {}, {}}};
+  std::vector<TuneCase> cases{{stem(run_file), run_file, "", {}, {}, {}, 1}};
   for (const auto& h : grid.held_out) {
     cases.push_back({h.name, h.run_file.empty() ? run_file : h.run_file, h.scenario_file, h.initial_q, h.initial_qd,
-                     h.friction});
+                     h.friction, h.nominal_friction_scale});
   }
-  for (const auto& f : extra_runs) cases.push_back({stem(f), f, "", {}, {}, {}});
+  for (const auto& f : extra_runs) cases.push_back({stem(f), f, "", {}, {}, {}, 1});
   std::set<std::string> names;
   for (const auto& c : cases) {
     if (!names.insert(c.name).second) {
@@ -216,6 +218,16 @@ RunConfig load_tune_run(const TuneCase& c, const std::string& point_controller_f
     if (!run.robot.plant.friction.empty())  // which would the plant step: the case's, or the run's own?
       throw ConfigError(c.run_file + ": plant_friction, and a tune case replaces the arm's friction: give one of them");
     run.robot.friction.assign(static_cast<std::size_t>(run.robot.dof), c.friction.front());
+  }
+  if (c.nominal_friction_scale != 1) {  // the plant keeps its friction, the controllers get it scaled
+    if (run.robot.plant.friction.empty()) set_plant_friction(run.robot, run.robot.friction);
+    run.robot.friction = run.robot.plant.friction;
+    for (auto& joint : run.robot.friction) {
+      joint.coulomb *= c.nominal_friction_scale;
+      joint.viscous *= c.nominal_friction_scale;
+    }
+  }
+  if (!c.friction.empty() || c.nominal_friction_scale != 1) {  // the controller's arm figures follow
     run.controller.arm = {};
     run.controller = controller_for_robot(run.controller, run.robot, run.control_period);
   }

@@ -122,6 +122,46 @@ TEST(TuneGrid, AFrictionCaseReplacesEveryJointsFriction) {
   EXPECT_NEAR(friction.controller.arm.friction_max[6], 0.25 + 0.3 * friction.controller.arm.velocity_range[6], 1e-12);
 }
 
+// A held-out case may tell the controllers the friction wrong, as a real arm's file does: the
+// plant keeps the case's friction, the controllers' nominal (and their arm figures) get it scaled.
+TEST(TuneGrid, ANominalFrictionScaleMisinformsTheControllersNotThePlant) {
+  const std::string dir = temp_dir();
+  const auto grid = config::load_tune_grid(write(dir, "g.yaml", "params:\n  rbf_smc.gain_mass: [100]\nheld_out:\n"
+                                                 "  - { name: under, friction: { coulomb: 0.25, viscous: 0.3 }, "
+                                                 "nominal_friction_scale: 0.5 }\n"
+                                                 "  - { name: over, nominal_friction_scale: 1.5 }\n"));
+  const std::string run_file = kDir + "/runs/seven_dof_nominal.yaml";
+  const auto cases = config::tune_cases(grid, run_file, {});
+  ASSERT_EQ(cases.size(), 3u);
+  const std::string point =
+      write(dir, "p.yaml", config::controller_yaml_with(kDir + "/controllers/rbf_smc.yaml", config::grid_point(grid, 0)));
+  const config::RunConfig tuning = config::load_tune_run(cases[0], point);
+  EXPECT_TRUE(tuning.robot.plant.friction.empty());
+  const config::RunConfig under = config::load_tune_run(cases[1], point);
+  ASSERT_EQ(under.robot.plant.friction.size(), 7u);
+  ASSERT_EQ(under.robot.friction.size(), 7u);
+  for (std::size_t j = 0; j < 7; ++j) {
+    EXPECT_EQ(under.robot.plant.friction[j].coulomb, 0.25);
+    EXPECT_EQ(under.robot.plant.friction[j].viscous, 0.3);
+    EXPECT_EQ(under.robot.friction[j].coulomb, 0.125);
+    EXPECT_EQ(under.robot.friction[j].viscous, 0.15);
+  }
+  EXPECT_NEAR(under.controller.arm.friction_max[6], 0.125 + 0.15 * under.controller.arm.velocity_range[6], 1e-12);
+  const config::RunConfig over = config::load_tune_run(cases[2], point);  // the run's own friction, told × 1.5
+  ASSERT_EQ(over.robot.plant.friction.size(), 7u);
+  for (std::size_t j = 0; j < 7; ++j) {
+    EXPECT_EQ(over.robot.plant.friction[j].coulomb, tuning.robot.friction[j].coulomb);
+    EXPECT_DOUBLE_EQ(over.robot.friction[j].coulomb, 1.5 * tuning.robot.friction[j].coulomb);
+  }
+  try {
+    config::load_tune_grid(write(dir, "bad.yaml", "params:\n  rbf_smc.gain_mass: [100]\nheld_out:\n"
+                                 "  - { name: x, nominal_friction_scale: 0 }\n"));
+    ADD_FAILURE() << "nominal_friction_scale 0 was accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nominal_friction_scale"), std::string::npos) << e.what();
+  }
+}
+
 // Every shipped grid is valid for the shipped controller file of its type: every value of every
 // key passes the strict loader (the last point has every key's last value, the first its first).
 TEST(TuneGrid, ShippedGridsFitTheShippedControllerFiles) {

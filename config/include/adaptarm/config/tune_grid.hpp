@@ -12,6 +12,8 @@
 //     - { scenario: ../scenarios/paper_heldout.yaml }      # another scenario on the tuning run's arm
 //     - { name: start_off, initial: { q: [0.3, -0.2] } }   # the tuning scenario from another start state
 //     - { name: uniform_friction, friction: { coulomb: 0.25, viscous: 0.3 } }  # every joint's friction replaced
+//     - { name: underestimated, friction: { coulomb: 0.25, viscous: 0.3 }, nominal_friction_scale: 0.5 }
+//                                  # ... and the controllers told it × 0.5 (the plant keeps it)
 //   robustness:                    # optional: the pass a point must survive to be the winner
 //     held_out_limit: 0.05         # a held-out case passes when it completes with worst RMS e ≤ this [rad]
 //     margin: [rbf_smc.gain_mass]  # ... and the next larger value of each of these params passes too
@@ -44,6 +46,9 @@ struct HeldOutCase {
   std::string run_file, scenario_file;
   std::vector<double> initial_q, initial_qd;
   std::vector<plant::JointFriction> friction;  ///< empty: the robot's; else one for every joint
+  /// The controllers' nominal friction = the plant's × this (a real arm's friction is an
+  /// estimate; the campaign's nominal_friction_error, fixed here); 1: told exactly.
+  double nominal_friction_scale = 1;
 };
 
 /// The robustness pass (SPEC protocol: no default next to its divergence point). A point passes
@@ -78,6 +83,7 @@ struct TuneCase {
   std::string scenario_file;                  ///< empty: the run's
   std::vector<double> initial_q, initial_qd;  ///< empty: the scenario's
   std::vector<plant::JointFriction> friction;  ///< empty: the robot's; else one for every joint
+  double nominal_friction_scale = 1;          ///< HeldOutCase::nominal_friction_scale
 };
 
 /// The cases of tuning `run_file` on `grid`: the run itself (named after the file), the grid's
