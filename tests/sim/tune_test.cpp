@@ -72,7 +72,7 @@ TEST(TuneGrid, BadFilesNameTheKeyAndTheValue) {
             std::string::npos);
   EXPECT_NE(err("params:\n  frame.K: [1]\nextra: 1\n").find("key 'extra': unknown key"), std::string::npos);
   EXPECT_NE(err("params: {}\n").find("expected at least one key"), std::string::npos);
-  EXPECT_NE(err("params:\n  frame.K: [1]\nheld_out:\n  - { name: x }\n").find("needs a run, a scenario, an initial state or a friction"),
+  EXPECT_NE(err("params:\n  frame.K: [1]\nheld_out:\n  - { name: x }\n").find("needs a run, a scenario, an initial state, a friction or a nominal_friction_scale"),
             std::string::npos);
 }
 
