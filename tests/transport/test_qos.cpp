@@ -241,6 +241,16 @@ struct TempDir {
   ~TempDir() { std::filesystem::remove_all(path); }
 };
 
+/// A fresh set of the stack's secure identities (tools/security/make_identities.sh); the plant's
+/// Fast DDS profile is `path + "/plant/fastdds.xml"`.
+struct SecureIdentities : TempDir {
+  SecureIdentities() {
+    const std::string make =
+        std::string(ADAPTARM_SOURCE_DIR) + "/tools/security/make_identities.sh " + path + " > /dev/null";
+    if (std::system(make.c_str()) != 0) throw std::runtime_error(make + " failed");
+  }
+};
+
 // The secure Fast DDS profile (tools/security/make_identities.sh) takes in discovery on one
 // port: the RTPS metatraffic multicast port (7400 + 250·d) stays unbound, the participant's own
 // unicast discovery port is bound. On two ports Fast DDS 2.9.1 handles newly discovered
@@ -249,10 +259,7 @@ struct TempDir {
 // port: the check can see it when it is there. Domain 218 is this test's alone.
 TEST(VendorConfig, FastDdsSecureProfileTakesDiscoveryOnOnePort) {
   if (!available(Vendor::kFastDds)) return;
-  const TempDir ids;
-  const std::string make = std::string(ADAPTARM_SOURCE_DIR) + "/tools/security/make_identities.sh " + ids.path +
-                           " > /dev/null";
-  ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  const SecureIdentities ids;
   constexpr int kDomain = 218;
   constexpr int kMulticastPort = 7400 + 250 * kDomain;  // RTPS default port mapping
   // A participant's unicast discovery port is kMulticastPort + 10 + 2·(its index); the index
@@ -285,10 +292,7 @@ TEST(VendorConfig, FastDdsSecureProfileTakesDiscoveryOnOnePort) {
 // after plain, plain after secure). Domain 229 is this test's alone.
 TEST(VendorConfig, EachFastDdsParticipantGetsItsOwnFilesProfileInOneProcess) {
   if (!available(Vendor::kFastDds)) return;
-  const TempDir ids;
-  const std::string make = std::string(ADAPTARM_SOURCE_DIR) + "/tools/security/make_identities.sh " + ids.path +
-                           " > /dev/null";
-  ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  const SecureIdentities ids;
   TransportConfig config;
   config.vendor = Vendor::kFastDds;
   config.domain_id = 229;
