@@ -160,9 +160,10 @@ int SupervisorNode::run(const std::atomic<bool>& stop) {
   }
   if (s.logic.run_over()) {
     const supervisor::SupervisorStats& stats = s.logic.stats();
-    s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops; {} states and {} statuses never checked)",
+    s.log->info("run '{}' ended at step {} ({} states checked, {} e-stops; {} states and {} statuses never checked; "
+                "{} states never arrived)",
                 s.cfg.scenario.name, stats.last_seq, stats.states, stats.estops, stats.states_unchecked,
-                stats.tracking_unchecked);
+                stats.tracking_unchecked, stats.states_missed());
     // value: the last state's seq, so a recorder knows when it has the whole run.
     s.channels.events().publish(msg::EventKind::kRunEnd, s.channels.stamp(stats.last_seq), s.cfg.scenario.name, -1,
                                 static_cast<double>(stats.last_seq));

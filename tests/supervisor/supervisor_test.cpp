@@ -105,6 +105,25 @@ TEST(Supervisor, TheRunIsOverAtItsLastStep) {
   EXPECT_EQ(run.logic.stats().states, 2u);
 }
 
+// A state that never arrived (lost, or written before the reader received) is counted as missed;
+// a re-sent copy is not a new state, a refused one was not missed.
+TEST(Supervisor, CountsTheStatesThatNeverArrived) {
+  Watched run;
+  const Eigen::Vector2d zero(0, 0);
+  EXPECT_EQ(run.logic.stats().states_missed(), 0u);
+  run.logic.on_state(3, zero, zero, zero);  // 0..2 written before this reader heard the plant
+  EXPECT_EQ(run.logic.stats().states_missed(), 3u);
+  run.logic.on_state(3, zero, zero, zero);  // a re-sent copy
+  run.logic.on_state(4, zero, zero, zero);
+  run.logic.on_state(7, zero, zero, zero);  // 5 and 6 lost
+  EXPECT_EQ(run.logic.stats().states, 4u);
+  EXPECT_EQ(run.logic.stats().states_distinct, 3u);
+  EXPECT_EQ(run.logic.stats().states_missed(), 5u);
+  run.logic.on_unchecked(SafetyBreach::Limit::UncheckedStates, 2, 9, 16);  // 8 and 9 refused by the queue
+  run.logic.on_state(10, zero, zero, zero);
+  EXPECT_EQ(run.logic.stats().states_missed(), 5u);
+}
+
 // States the node's queue refused were never checked: the monitor failed, which trips the e-stop
 // naming it (latched: once), and is counted per topic. The newest refused state still ends the run.
 TEST(Supervisor, SamplesItsQueueRefusedTripTheEstopAndStillCountTowardTheRunsEnd) {

@@ -18,7 +18,16 @@ struct SupervisorStats {
   std::uint64_t last_seq = 0;  ///< the newest state's seq, checked or not (the run's end)
   std::uint64_t states_unchecked = 0;    ///< joint states refused by the node's full queue
   std::uint64_t tracking_unchecked = 0;  ///< controller statuses refused by the node's full queue
+  std::uint64_t states_distinct = 0;     ///< checked states of a seq newer than every one before
   std::string first_estop;  ///< "e-stop at step k: <breach>" of the first e-stop, empty if none
+  /// States of steps 0..last_seq that never arrived (lost on the way, or written before this
+  /// reader received from the plant: a best-effort reader, or one in its matching gap), neither
+  /// checked nor refused. A state arriving after a newer one counts as missed (rare; an upper bound).
+  std::uint64_t states_missed() const {
+    if (states == 0 && states_unchecked == 0) return 0;
+    const std::uint64_t seen = states_distinct + states_unchecked;
+    return last_seq + 1 > seen ? last_seq + 1 - seen : 0;
+  }
 };
 
 /// An e-stop tripped (`breach` says why: a limit, or SafetyBreach::Limit::Operator) or cleared.
