@@ -136,6 +136,33 @@ void ChainDynamics::mass_matrix(const std::vector<ChainBody>& bodies, const Eige
   composite(bodies, M, nullptr);
 }
 
+void ChainDynamics::gravity(const std::vector<ChainBody>& bodies, const Eigen::Vector3d& gravity,
+                            const Eigen::VectorXd& q, Eigen::VectorXd& G) {
+  const Eigen::Index n = Eigen::Index(bodies.size());
+  transforms(bodies, q);
+  G.resize(n);
+  Vec g_parent = gravity;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    gravity_[b] = times_transposed(orientation_[b], g_parent);
+    g_parent = gravity_[b];
+    composite_mass_[b] = bodies[b].mass;
+    composite_moment_[b] = bodies[b].first_moment;
+  }
+  // composite()'s G and its mass and first-moment recursion, without the inertias.
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    const std::size_t b = std::size_t(i);
+    const double m = composite_mass_[b];
+    const Vec& h = composite_moment_[b];
+    const Vec& g = gravity_[b];
+    G[i] = bodies[b].prismatic ? -m * g[2] : h[1] * g[0] - h[0] * g[1];  // (h × −g)_z
+    if (i > 0) {
+      const Vec hp = times(orientation_[b], h);
+      composite_mass_[b - 1] += m;
+      composite_moment_[b - 1] = plus(composite_moment_[b - 1], plus(hp, scaled(m, origin_[b])));
+    }
+  }
+}
+
 void ChainDynamics::evaluate(const std::vector<ChainBody>& bodies, const Eigen::Vector3d& gravity,
                              const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
                              Eigen::VectorXd& cqd, Eigen::VectorXd& G) {

@@ -41,6 +41,11 @@ class ChainDynamics {
                 Eigen::VectorXd& cqd, Eigen::VectorXd& G);
   /// M(q) alone: the forward transforms and the composite bodies, no velocity terms.
   void mass_matrix(const std::vector<ChainBody>& bodies, const Eigen::VectorXd& q, Eigen::MatrixXd& M);
+  /// G(q) alone: the forward transforms and gravity, then the composite bodies' mass and first
+  /// moment (no inertias, no M, no velocity terms); the same arithmetic as evaluate()'s G, bit for
+  /// bit. The controller's gravity feed-forward calls it every step.
+  void gravity(const std::vector<ChainBody>& bodies, const Eigen::Vector3d& gravity, const Eigen::VectorXd& q,
+               Eigen::VectorXd& G);
 
  private:
   // body_i's orientation and origin in body_{i-1} (i = 0: in the base).

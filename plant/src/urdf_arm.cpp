@@ -378,9 +378,8 @@ class KdlChainArm final : public ArmModel {
 
   void gravity(ArmData& data, const Eigen::VectorXd& q, Eigen::VectorXd& G) const override {
     ChainWorkspace& ws = workspace<ChainWorkspace>(data);
-    ws.velocity.setZero();
-    // The holding torque (inverse dynamics at rest): paper eq 3's G.
-    ws.dynamics.evaluate(ws.bodies, gravity_vector_, q, ws.velocity, ws.mass, ws.torque, G);
+    // The holding torque (inverse dynamics at rest): paper eq 3's G, without M's inertias.
+    ws.dynamics.gravity(ws.bodies, gravity_vector_, q, G);
   }
 
   void dynamics_terms(ArmData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
