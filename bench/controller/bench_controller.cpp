@@ -3,7 +3,8 @@
 // The controllers are ControllerConfig's defaults resolved for the paper arm (2 links) and
 // config/robots/seven_dof.urdf (7 links): derived gains, inertia scaling, M̂ projection. The
 // shipped files differ in frame.phi (0.025) and start_blend (1 s), which change no step's work
-// (measured: 2.48/2.53 µs with φ = 0.025 against 2.49/2.55 at 7 links).
+// (measured: 2.48/2.53 µs with φ = 0.025 against 2.49/2.55 at 7 links). The *_gravity_feedforward
+// rows add frame.gravity_feedforward: one nominal G(q) pass per step.
 // Run: bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -20,7 +21,7 @@ using namespace adaptarm::controller;
 
 namespace {
 /// The default controller of `type` resolved for the paper arm (n = 2) or seven_dof.urdf (n = 7).
-std::unique_ptr<Controller> shipped_controller(const std::string& type, int n) {
+std::unique_ptr<Controller> shipped_controller(const std::string& type, int n, bool gravity_feedforward = false) {
   std::shared_ptr<const adaptarm::plant::ArmModel> arm;
   if (n == 2) arm = std::make_unique<adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
   else arm = adaptarm::plant::load_urdf_arm(ADAPTARM_CONFIG_DIR "/robots/seven_dof.urdf", "base_link", "flange",
@@ -28,12 +29,13 @@ std::unique_ptr<Controller> shipped_controller(const std::string& type, int n) {
   const adaptarm::plant::FrictionModel friction;
   ControllerConfig config;
   config.type = type;
+  config.frame.gravity_feedforward = gravity_feedforward;
   config = resolve_for_arm(config, *arm, &friction, 1e-3);
   return make_controller(config, n, arm, &friction);
 }
 
-void step_loop(benchmark::State& state, const std::string& type, int n) {
-  auto controller = shipped_controller(type, n);
+void step_loop(benchmark::State& state, const std::string& type, int n, bool gravity_feedforward = false) {
+  auto controller = shipped_controller(type, n, gravity_feedforward);
   // The reference is an input of the step (the node evaluates it): one period of the paper's
   // sine (ω = 1 rad/s, 6283 steps) is computed before the loop; its own cost is the reference_* rows.
   const SineTrajectory reference = SineTrajectory::paper(n);
@@ -100,6 +102,8 @@ void reference_loop(benchmark::State& state, int n) {
 
 BENCHMARK_CAPTURE(step_loop, rbf_smc_2link, std::string("rbf_smc"), 2);
 BENCHMARK_CAPTURE(step_loop, rbf_smc_7link, std::string("rbf_smc"), 7);
+BENCHMARK_CAPTURE(step_loop, rbf_smc_gravity_feedforward_2link, std::string("rbf_smc"), 2, true);
+BENCHMARK_CAPTURE(step_loop, rbf_smc_gravity_feedforward_7link, std::string("rbf_smc"), 7, true);
 BENCHMARK_CAPTURE(step_loop, rbf_global_2link, std::string("rbf_global"), 2);
 BENCHMARK_CAPTURE(step_loop, adaptive_fuzzy_2link, std::string("adaptive_fuzzy"), 2);
 BENCHMARK_CAPTURE(step_loop, wavelet_2link, std::string("wavelet"), 2);
