@@ -8,8 +8,10 @@ control_period: 0.001   # 1 kHz control, zero-order hold
 plant_substep: 0.0001   # RK4 at 10 kHz inside each period
 controller_overrides:   # applied to whichever controller runs this case
   # The paper's frame (λ = 5, K = 20) and K_s = 1 (the theory's bound assuming ε0 = 0), the
-  # same for every method; adaptation on s itself (no dead zone), as in the paper.
-  frame: { lambda: 5.0, K: 20.0, Ks: 1.0, boundary_layer: tanh, phi: 0.05, dead_zone: false, start_blend: 0 }
+  # same for every method; adaptation on s itself (no dead zone) and the paper's f̂ (no nominal
+  # gravity feed-forward), as in the paper.
+  frame: { lambda: 5.0, K: 20.0, Ks: 1.0, boundary_layer: tanh, phi: 0.05, dead_zone: false, start_blend: 0,
+           gravity_feedforward: false }
   # Each method's gains as tuned on the declared grid (docs/control-law.md), raw (not
   # inertia-scaled); RBF-SMC with the paper's diagonal layouts and the plain gradient law.
   rbf_smc:

@@ -37,8 +37,9 @@ std::vector<std::string> split_key(const std::string& key) {
   return parts;
 }
 
-// A value of a param: a number or a list of numbers (a per-joint gain). Anything else cannot be
-// a gain; the controller loader would refuse it too, but later and without naming the grid.
+// A value of a param: a number, a list of numbers (a per-joint gain) or true/false (a flag such as
+// frame.gravity_feedforward). Anything else the controller loader would refuse too, but later and
+// without naming the grid.
 void check_value(const MapReader& r, const std::string& key, const YAML::Node& v, std::size_t i) {
   const auto is_number = [](const YAML::Node& n) {
     if (!n.IsScalar()) return false;
@@ -47,13 +48,13 @@ void check_value(const MapReader& r, const std::string& key, const YAML::Node& v
     is >> d;
     return !is.fail() && is.eof();
   };
-  bool ok = is_number(v);
+  bool ok = is_number(v) || (v.IsScalar() && (v.Scalar() == "true" || v.Scalar() == "false"));
   if (v.IsSequence() && v.size() > 0) {
     ok = true;
     for (const auto& e : v) ok = ok && is_number(e);
   }
   if (!ok) {
-    r.fail_value(key, "value " + std::to_string(i + 1) + ": expected a number or a list of numbers", flow_text(v));
+    r.fail_value(key, "value " + std::to_string(i + 1) + ": expected a number, a list of numbers or true/false", flow_text(v));
   }
 }
 

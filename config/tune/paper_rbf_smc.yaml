@@ -6,9 +6,11 @@ description: paper RBF-SMC grid (Φ_M = Φ_C = Φ_G = Φ_F = Φ, leakage k)
 params:
   rbf_smc.gain_mass: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000]
   rbf_smc.leakage: [0, 0.01, 0.1]
-  # The paper's start (zero weights, 0.1 rad off the reference), as config/runs/paper_*.yaml set
-  # it: a point's file is the shipped rbf_smc.yaml, whose own keys win over the run's overrides.
+  # The paper's start (zero weights, 0.1 rad off the reference) and f̂ (no nominal gravity), as
+  # config/runs/paper_*.yaml set them: a point's file is the shipped rbf_smc.yaml, whose own keys
+  # win over the run's overrides.
   frame.start_blend: [0]
+  frame.gravity_feedforward: [false]
 same_as:
   rbf_smc.gain_coriolis: rbf_smc.gain_mass
   rbf_smc.gain_gravity: rbf_smc.gain_mass

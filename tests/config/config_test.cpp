@@ -342,9 +342,12 @@ TEST(RunOverrides, PaperRunsApplyThePaperGainsToEveryController) {
     EXPECT_FALSE(run.controller.frame.dead_zone) << c;
     // The paper's case starts 0.1 rad off with zero weights: no start blend (nor gravity seed).
     EXPECT_EQ(run.controller.frame.start_blend, 0.0) << c;
-    // The shipped file alone starts from the measured state (docs/control-law.md).
+    EXPECT_FALSE(run.controller.frame.gravity_feedforward) << c << ": the paper's f̂ has no nominal gravity";
+    // The shipped file alone starts from the measured state, with the nominal gravity fed forward
+    // (docs/control-law.md).
     const controller::ControllerConfig shipped = load_controller_config(kDir + "/controllers/" + c + ".yaml", 2);
     EXPECT_EQ(shipped.frame.start_blend, 1.0) << c;
+    EXPECT_TRUE(shipped.frame.gravity_feedforward) << c;
   }
   const RunConfig smc = load_run_config(kDir + "/runs/paper_nominal.yaml");
   EXPECT_EQ(smc.controller.rbf_structured.gain_mass, 500.0);

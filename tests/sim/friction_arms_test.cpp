@@ -44,15 +44,14 @@ std::string case_name(const ::testing::TestParamInfo<FrictionLevels::ParamType>&
 }
 
 // Runs the baselines do not complete, measured on the first random case (rk4 plant) and not
-// hidden: on the Kinova Gen3 at low friction its 0.87 rad/s joint 3 is crossed by PD + robust at
-// 0.08 s (no estimate: nothing holds gravity), by the wavelet network at 0.15 s and by RBF global
-// and AF at 1.3 and 2.4 s, while they learn (every method starts from the measured state with
-// G(q(0)) in its weights: docs/control-law.md, "Start from the measured state"); the exact
+// hidden: on the Kinova Gen3 at low friction its 0.87 rad/s joint 3 is crossed by RBF global while
+// it learns (on both plants). Before the shipped files fed the nominal G(q) forward
+// (docs/control-law.md, "Nominal gravity + learnt residual") PD + robust crossed it at 0.08 s
+// (nothing held gravity), the wavelet network at 0.15 s and AF at 2.4 s; with it they complete. The exact
 // model's sgn(q̇) feedforward chatters on the lightest wrists (UR5e 2.6e-4, Gen3 3.7e-4, UR3e 1.4e-4 kg·m²:
 // 2 F_c T/m ≥ 1.3 rad/s per period) up to their velocity limit at uniform friction.
 bool known_failure(const std::string& arm, const std::string& controller, int level) {
-  if (arm == "public/kinova_gen3" && level == 0)
-    return controller == "rbf_global" || controller == "adaptive_fuzzy" || controller == "wavelet" || controller == "pd_robust";
+  if (arm == "public/kinova_gen3" && level == 0) return controller == "rbf_global";
   if (level == 1 && controller == "computed_torque")
     return arm == "public/ur5e" || arm == "public/kinova_gen3" || arm == "public/ur3e";
   return false;

@@ -62,7 +62,7 @@ TEST(TuneGrid, BadFilesNameTheKeyAndTheValue) {
   const std::string dir = temp_dir();
   auto err = [&](const std::string& text) { return error_of(write(dir, "bad.yaml", text)); };
   EXPECT_NE(err("params:\n  frame.K: []\n").find("key 'params.frame.K': expected a non-empty list of values"), std::string::npos);
-  EXPECT_NE(err("params:\n  frame.K: [1, fast]\n").find("key 'params.frame.K': value 2: expected a number or a list of numbers, got 'fast'"),
+  EXPECT_NE(err("params:\n  frame.K: [1, fast]\n").find("key 'params.frame.K': value 2: expected a number, a list of numbers or true/false, got 'fast'"),
             std::string::npos)
       << err("params:\n  frame.K: [1, fast]\n");
   EXPECT_NE(err("params:\n  frame.K: [1, 1]\n").find("a value is listed twice, got '1'"), std::string::npos);

@@ -31,7 +31,8 @@ struct FrameConfig {
   /// T_b ≥ 0 [s]: start from the measured state. The tracked reference starts at the state of
   /// the first step and blends into q_d over T_b (StartBlend), and that step's weights are moved
   /// so that the estimate holds the nominal model's G(q(0)) (Estimator::seed_gravity; needs the
-  /// arm's model). 0 = track q_d from the first step with the initial weights (the paper).
+  /// arm's model; not with gravity_feedforward, which adds G itself). 0 = track q_d from the first
+  /// step with the initial weights (the paper).
   double start_blend = 0;
   /// Nominal gravity + learnt residual: f̂ = G_nom(q) + the estimator's output at every step, G_nom
   /// of the arm's nominal model (needs it), so the networks learn f − G_nom and start from their
@@ -88,7 +89,8 @@ struct RbfStructuredConfig {
   /// never the plant's; 0 where the file gives none): a start that does not stick (docs/
   /// control-law.md, "A start from the nominal model"). 0 = from zero, as every other weight.
   double coulomb_seed = 1.0;
-  /// With frame.start_blend, Ĝ's start holds the nominal G(q(0)) and its slope ∂G/∂q there (the
+  /// With frame.start_blend (and no frame.gravity_feedforward, which seeds nothing), Ĝ's start
+  /// holds the nominal G(q(0)) and its slope ∂G/∂q there (the
   /// minimum-norm weights for both): G to first order over the sine's few tenths of a radian
   /// before any reversal has told gravity and Coulomb friction apart (docs/control-law.md,
   /// "A start from the nominal model"). Off: G(q(0)) only.
