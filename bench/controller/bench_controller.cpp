@@ -3,8 +3,9 @@
 // The controllers are ControllerConfig's defaults resolved for the paper arm (2 links) and
 // config/robots/seven_dof.urdf (7 links): derived gains, inertia scaling, M̂ projection. The
 // shipped files differ in frame.phi (0.025) and start_blend (1 s), which change no step's work
-// (measured: 2.48/2.53 µs with φ = 0.025 against 2.49/2.55 at 7 links). The *_gravity_feedforward
-// rows add frame.gravity_feedforward: one nominal G(q) pass per step.
+// (measured: 2.48/2.53 µs with φ = 0.025 against 2.49/2.55 at 7 links), and in
+// frame.gravity_feedforward (on), which does: the *_gravity_feedforward rows are the shipped step
+// (one G-only chain sweep more per step).
 // Run: bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
