@@ -203,6 +203,20 @@ Reference sine_at_start() {
   reference.evaluate(0.0, ref);
   return ref;
 }
+/// From rest at two start states, each after reset(): one step of `controller` on the reference
+/// at t = 0, then `check(q, G(q))` with the arm's gravity there.
+template <typename Check>
+void first_steps_from_rest(Controller& controller, const adaptarm::plant::ArmModel& arm, Check check) {
+  adaptarm::plant::ArmData data = arm.make_data();
+  const Reference ref = sine_at_start();
+  for (const Eigen::Vector2d& q0 : {Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.7, 1.2)}) {
+    Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(2), tau(2), gravity(2);
+    arm.gravity(data, q, gravity);
+    controller.reset();
+    ASSERT_EQ(controller.step(0.0, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+    check(q, gravity);
+  }
+}
 }  // namespace
 
 // frame.start_blend > 0: the first step's weights hold the nominal G(q(0)) — Ĝ of the structured
@@ -210,21 +224,16 @@ Reference sine_at_start() {
 // PD + robust has no weights (f̂ = 0) and computed torque has the model already.
 TEST(StartGravity, TheFirstEstimateHoldsTheNominalGravity) {
   const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
-  adaptarm::plant::ArmData data = arm->make_data();
   const Reference ref = sine_at_start();
   for (const char* type : {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet"}) {
     ControllerConfig config = fixed_gains(type);
     config.frame.start_blend = 1.0;
     auto controller = make_controller(config, 2, arm);
-    for (const Eigen::Vector2d& q0 : {Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.7, 1.2)}) {
-      Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(2), tau(2), gravity(2);
-      arm->gravity(data, q, gravity);
-      controller->reset();
-      ASSERT_EQ(controller->step(0.0, q, qd, ref, 1e-3, tau), StepStatus::Ok);
+    first_steps_from_rest(*controller, *arm, [&](const Eigen::VectorXd& q, const Eigen::VectorXd& gravity) {
       const auto* structured = dynamic_cast<const RbfStructured*>(&controller->estimator());
       const Eigen::VectorXd held = structured ? structured->gravity_estimate() : controller->telemetry().f_hat;
-      EXPECT_LT((held - gravity).norm(), 1e-12 * gravity.norm()) << type << " at q = " << q0.transpose();
-    }
+      EXPECT_LT((held - gravity).norm(), 1e-12 * gravity.norm()) << type << " at q = " << q.transpose();
+    });
   }
   ControllerConfig config = fixed_gains("pd_robust");
   config.frame.start_blend = 1.0;
@@ -328,23 +337,17 @@ TEST(GravityFeedforward, FHatIsTheNominalGravityPlusTheSameNetworks) {
 // networks start from zero and f̂(0) is the model's G(q(0)) itself, again after reset().
 TEST(GravityFeedforward, NoGravitySeedTheNetworksStartAtZero) {
   const auto arm = std::make_shared<const adaptarm::plant::TwoLinkPaperArm>(adaptarm::plant::TwoLinkParams{});
-  adaptarm::plant::ArmData data = arm->make_data();
-  const Reference ref = sine_at_start();
   for (const char* type : kLearningTypes) {
     ControllerConfig config = fixed_gains(type);
     config.frame.start_blend = 1.0;
     config.frame.gravity_feedforward = true;
     auto controller = make_controller(config, 2, arm);
-    for (const Eigen::Vector2d& q0 : {Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.7, 1.2)}) {
-      Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(2), tau(2), gravity(2);
-      arm->gravity(data, q, gravity);
-      controller->reset();
-      ASSERT_EQ(controller->step(0.0, q, qd, ref, 1e-3, tau), StepStatus::Ok);
-      EXPECT_EQ(controller->telemetry().f_hat, gravity) << type << " at q = " << q0.transpose();
+    first_steps_from_rest(*controller, *arm, [&](const Eigen::VectorXd& q, const Eigen::VectorXd& gravity) {
+      EXPECT_EQ(controller->telemetry().f_hat, gravity) << type << " at q = " << q.transpose();
       if (const auto* structured = dynamic_cast<const RbfStructured*>(&controller->estimator())) {
         EXPECT_EQ(structured->gravity_estimate().norm(), 0.0);
       }
-    }
+    });
   }
 }
 
