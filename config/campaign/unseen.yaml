@@ -1,4 +1,4 @@
-# The second held-out campaign (docs/control-law.md, "A second held-out set"): written after
+# The second held-out campaign (docs/control-law.md, "The second held-out set"): written after
 # every tuning decision of the first one (heldout.yaml) had been taken, run once and reported as
 # it came, never tuned on. Two arms the first set did not have (Franka Panda, UR3e: the lightest
 # wrists yet) beside its four, a new seed (new trajectories and start states on every arm), the

@@ -11,7 +11,7 @@ using namespace adaptarm::controller;
 
 namespace {
 
-// The pre-declared grid (docs/control-law.md §Protocol): 27 runs per method.
+// The pre-declared grid (docs/control-law.md, "Comparison protocol"): 27 runs per method.
 const double kGains[] = {1, 2, 5, 10, 20, 50, 100, 200, 500};
 const double kLeakages[] = {0, 0.01, 0.1};
 const char* kAdaptiveMethods[] = {"rbf_smc", "rbf_global", "adaptive_fuzzy", "wavelet"};
