@@ -155,7 +155,16 @@ RbfStructured::RbfStructured(int dof, const RbfStructuredConfig& config, const A
     set_row_gains(kCoriolis, arm.effective_inertia, n);
     set_row_gains(kGravity, arm.effective_inertia, 1);
     set_row_gains(kFriction, arm.effective_inertia, 1);
-    if (coulomb_) set_row_gains(kCoulomb, arm.effective_inertia, 1);
+    if (coulomb_) {  // coulomb_reference_acceleration: a light joint's Coulomb weight learns faster
+      Eigen::VectorXd mu = arm.effective_inertia;
+      const double a_c = config.coulomb_reference_acceleration;
+      if (a_c > 0 && arm.coulomb.size() == mu.size()) {
+        constexpr double kMaxCoulombRateFactor = 4;  // ζ of the learning loop ≥ 1.1 at gain 500
+        for (Eigen::Index k = 0; k < mu.size(); ++k)
+          mu[k] = std::min(kMaxCoulombRateFactor * mu[k], std::max(mu[k], arm.coulomb[k] / a_c));
+      }
+      set_row_gains(kCoulomb, mu, 1);
+    }
   }
   if (known && config.weight_bound_margin > 0) {
     const double margin = config.weight_bound_margin;

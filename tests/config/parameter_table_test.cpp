@@ -255,7 +255,7 @@ TEST(ParameterTable, EveryEstimatorParameterLoadsIsValidatedAndIsLiveOrNot) {
                        [](auto&& visit) { controller::visit_fuzzy_parameters(visit); }, walked);
   walk_estimator_table("wavelet", &controller::ControllerConfig::wavelet, "wavelet",
                        [](auto&& visit) { controller::visit_wavelet_parameters(visit); }, walked);
-  EXPECT_EQ(walked.size(), 23u + 4u + 4u + 8u);
+  EXPECT_EQ(walked.size(), 24u + 4u + 4u + 8u);
 }
 
 // What the registry lists for each type is the frame's table, the controller's own two, then the

@@ -1,5 +1,7 @@
 // F̂ learns a Coulomb step (docs/control-law.md, "Friction that learns"): one light joint
 // (0.001 kg·m², a wrist), Coulomb friction only, the shipped RBF-SMC settings resolved for it.
+#include <algorithm>
+#include <tuple>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,7 +54,8 @@ struct CoulombRun {
 
 // `nominal_scale`: the controller's nominal Coulomb friction (the robot file's) over the plant's.
 CoulombRun track(double coulomb_width, double coulomb_seed = RbfStructuredConfig{}.coulomb_seed,
-                 double nominal_scale = 1.0) {
+                 double nominal_scale = 1.0,
+                 double reference_acceleration = RbfStructuredConfig{}.coulomb_reference_acceleration) {
   const auto arm = std::make_shared<const LightJoint>();
   plant::JointFriction joint;
   joint.coulomb = kCoulomb;
@@ -62,6 +65,7 @@ CoulombRun track(double coulomb_width, double coulomb_seed = RbfStructuredConfig
   ControllerConfig config;  // the shipped file's settings (config/controllers/rbf_smc.yaml is `rbf_smc: {}`)
   config.rbf_structured.coulomb_width = coulomb_width;
   config.rbf_structured.coulomb_seed = coulomb_seed;
+  config.rbf_structured.coulomb_reference_acceleration = reference_acceleration;
   config = resolve_for_arm(config, *arm, &nominal, 1e-3);
   auto controller = make_controller(config, 1, arm, &nominal);
   plant::ArmSimulator sim(arm, friction, {});
@@ -146,6 +150,38 @@ TEST(CoulombFeature, ASeededCoulombWeightStartsWithoutSticking) {
     EXPECT_LT(off.start_peak, from_zero.start_peak) << "nominal " << scale << " × F_c";
     EXPECT_LT(off.rms_after, 2e-3) << "nominal " << scale << " × F_c";
     EXPECT_NEAR(off.odd_part, kCoulomb, 0.2 * kCoulomb) << "nominal " << scale << " × F_c";
+  }
+}
+
+// rbf_smc.coulomb_reference_acceleration a_c: a joint whose friction outweighs its inertia
+// (F_c/m > a_c) learns its Coulomb weight as a joint of inertia F_c/a_c would, at most 4× its
+// own rate; a heavier one keeps the inertia-scaled rate. From a nominal friction half the plant's
+// (a campaign draw's worst case) the faster weight shortens the start-up stick.
+TEST(CoulombFeature, ALightJointLearnsItsCoulombWeightFaster) {
+  const auto arm = std::make_shared<const LightJoint>();
+  plant::JointFriction joint;
+  joint.coulomb = kCoulomb;
+  const plant::FrictionModel nominal = plant::FrictionModel::uniform(1, joint);
+  for (const double a_c : {0.0, 1000.0, 144.0, 10.0}) {
+    ControllerConfig config;
+    config.rbf_structured.coulomb_reference_acceleration = a_c;
+    config = resolve_for_arm(config, *arm, &nominal, 1e-3);
+    auto estimator = make_estimator(config, 1, arm, &nominal);
+    const WeightSet& coulomb = dynamic_cast<RbfStructured&>(*estimator).weight_set(RbfStructured::kCoulomb);
+    const double m = config.arm.effective_inertia[0];
+    const double expected = a_c > 0 ? std::min(4 * m, std::max(m, kCoulomb / a_c)) : m;
+    EXPECT_DOUBLE_EQ(coulomb.column_gain[0], expected) << "a_c = " << a_c;
+  }
+  // The run: from a zero weight (nominal exact: F_c/m = 250, 1.74× at 144) the stick's peak e
+  // falls 52 → 41 mrad; from a nominal half the plant's, the full 4× (a_c = 10) 25 → 6.5 mrad.
+  const double width = RbfStructuredConfig{}.coulomb_width;
+  for (const auto& [seed, nominal_scale, a_c, shorter] :
+       {std::tuple{0.0, 1.0, 144.0, 0.9}, std::tuple{1.0, 0.5, 10.0, 0.5}}) {
+    const CoulombRun inertia_scaled = track(width, seed, nominal_scale, 0.0);
+    const CoulombRun faster = track(width, seed, nominal_scale, a_c);
+    EXPECT_LT(faster.start_peak, shorter * inertia_scaled.start_peak) << "a_c = " << a_c;
+    EXPECT_LT(faster.rms_after, 2e-3) << "a_c = " << a_c;
+    EXPECT_NEAR(faster.odd_part, kCoulomb, 0.2 * kCoulomb) << "a_c = " << a_c;
   }
 }
 

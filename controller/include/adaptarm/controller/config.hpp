@@ -89,6 +89,16 @@ struct RbfStructuredConfig {
   /// never the plant's; 0 where the file gives none): a start that does not stick (docs/
   /// control-law.md, "A start from the nominal model"). 0 = from zero, as every other weight.
   double coulomb_seed = 1.0;
+  /// A light joint's Coulomb weight learns faster: joint k's rate is gain_coulomb × μ_k with
+  /// μ_k = min(4 m_k, max(m_k, F_c,k / a_c)), a_c this value [rad/s²], m_k its effective inertia,
+  /// F_c,k the nominal Coulomb friction. The inertia-scaled rate starves a joint whose friction
+  /// outweighs its inertia (a harmonic-drive wrist: F_c/m ≈ 10³ rad/s²), which sticks for a
+  /// second where the nominal F_c is low; 4× keeps its learning loop damped (ζ ≥ 1.1 at gain 500;
+  /// docs/control-law.md, "Friction that learns"). 144 rad/s²: the UR wrists (F_c/m ≈ 10³ at
+  /// uniform friction) take the full 4×, the other joints of the campaign arms little or nothing;
+  /// measured on the four campaign sets. 0 = the inertia-scaled rate everywhere (the paper runs
+  /// have no Coulomb feature).
+  double coulomb_reference_acceleration = 144.0;
   /// With frame.start_blend (and no frame.gravity_feedforward, which seeds nothing), Ĝ's start
   /// holds the nominal G(q(0)) and its slope ∂G/∂q there (the
   /// minimum-norm weights for both): G to first order over the sine's few tenths of a radian
@@ -173,6 +183,8 @@ void visit_rbf_structured_parameters(Visit&& visit) {
   visit(at_construction(flag("symmetric_mass")), &C::symmetric_mass);
   visit(at_construction(number("coulomb_width", Constraint::NonNegative)), &C::coulomb_width);
   visit(at_construction(number("coulomb_seed", Constraint::NonNegative)), &C::coulomb_seed);
+  visit(at_construction(number("coulomb_reference_acceleration", Constraint::NonNegative)),
+        &C::coulomb_reference_acceleration);
   visit(at_construction(flag("gravity_seed_slope")), &C::gravity_seed_slope);
   visit(at_construction(flag("friction_at_reference")), &C::friction_at_reference);
   visit(at_construction(number("initial_weight", Constraint::Finite)), &C::initial_weight);
