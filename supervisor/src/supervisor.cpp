@@ -18,7 +18,7 @@ Supervisor::Supervisor(SafetyLimits limits, std::uint64_t end_seq, std::string n
 }
 
 void Supervisor::on_state(std::uint64_t seq, const Joints& q, const Joints& qd, const Joints& tau) {
-  if (stats_.states == 0 || seq > stats_.last_seq) ++stats_.states_distinct;  // a re-sent copy is not
+  if (stats_.states == 0 || seq > stats_.last_seq) ++stats_.states_distinct;  // a re-sent copy is not a new state
   ++stats_.states;
   stats_.last_seq = std::max(stats_.last_seq, seq);
   if (auto breach = monitor_.check_state(q, qd, tau)) trip(*breach, seq);
